@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+project(attitude VERSION 0.1.0
+        DESCRIPTION "See, teach and test 3D orientation interpolation"
+        LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(ATTITUDE_WERROR "Treat warnings as errors" ON)
+option(ATTITUDE_BUILD_TESTS "Build the tests" ON)
+option(ATTITUDE_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+# One place for the warning set; every target of ours links it.
+add_library(attitude_warnings INTERFACE)
+target_compile_options(attitude_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
+  -Wcast-align -Woverloaded-virtual -Wdouble-promotion
+  -Wimplicit-fallthrough -Wformat=2
+  $<$<BOOL:${ATTITUDE_WERROR}>:-Werror>)
+
+add_subdirectory(src)
+
+if(ATTITUDE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(ATTITUDE_BUILD_BENCHMARKS)
+  add_subdirectory(tools/bench)
+endif()

@@ -1,0 +1,34 @@
+# The math library is a leaf: the standard library only, no GPU header, no
+# third-party include path. Everything it does is testable on the CPU.
+add_library(attitude_math STATIC
+  math/rotation.cpp
+  math/orientation.cpp
+  math/interpolate.cpp
+  math/pipeline.cpp
+  math/decompose.cpp)
+target_include_directories(attitude_math PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(attitude_math PRIVATE attitude_warnings)
+
+# Application logic that needs no GPU: the orientation spec language, number
+# parsing, and (later) scenario files.
+add_library(attitude_core STATIC
+  core/numbers.cpp
+  core/orientation_spec.cpp)
+target_link_libraries(attitude_core PUBLIC attitude_math PRIVATE attitude_warnings)
+
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+
+add_library(attitude_cli STATIC
+  cli/interp_command.cpp
+  cli/pipeline_command.cpp
+  cli/format.cpp)
+target_link_libraries(attitude_cli
+  PUBLIC attitude_core CLI11::CLI11 nlohmann_json::nlohmann_json
+  PRIVATE attitude_warnings)
+target_compile_definitions(attitude_cli PUBLIC ATTITUDE_VERSION="${PROJECT_VERSION}")
+
+add_executable(attitude cli/main.cpp)
+target_link_libraries(attitude PRIVATE attitude_cli attitude_warnings)
+# build/attitude, where the README says it is.
+set_target_properties(attitude PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -1,0 +1,38 @@
+// The subcommands. Each has an argument struct that CLI11 fills, a function
+// that registers its options, and a run function that returns the exit status
+// and writes results to `out` and errors to `err`.
+#pragma once
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "cli/format.hpp"
+
+namespace attitude::cli {
+
+struct InterpArgs {
+    std::string from, to;
+    std::vector<std::string> methods;
+    std::string t_values = "0,0.25,0.5,0.75,1";
+    std::string order = "xyz";
+    bool long_way = false;
+    bool json = false;
+};
+CLI::App* add_interp_command(CLI::App& app, InterpArgs& args);
+int run_interp(const InterpArgs& args, std::ostream& out, std::ostream& err);
+
+struct PipelineArgs {
+    std::string eye, coi, up;
+    std::string tilt;
+    std::string fov, fov_axis = "vertical";
+    std::string near, far, size;
+    std::vector<std::string> points;
+    bool json = false;
+};
+CLI::App* add_pipeline_command(CLI::App& app, PipelineArgs& args);
+int run_pipeline(const PipelineArgs& args, std::ostream& out, std::ostream& err);
+
+}  // namespace attitude::cli

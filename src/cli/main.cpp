@@ -1,0 +1,50 @@
+// attitude: see, teach and test 3D orientation interpolation. Subcommands are
+// in cli/*_command.cpp; this file only dispatches and maps errors to exit
+// statuses (SPEC section 6: 0 ok, 1 run-time failure, 2 bad input or usage).
+#include <exception>
+#include <iostream>
+
+#include "cli/commands.hpp"
+
+int main(int argc, char** argv) {
+    using namespace attitude::cli;
+    CLI::App app{"attitude: see, teach and test 3D orientation interpolation.\n"
+                 "Keys are orientation specs such as fixed:xyz:0,90,0 or axis:0,1,0:90 (docs/cli.md).",
+                 "attitude"};
+    app.set_version_flag("--version", std::string("attitude ") + ATTITUDE_VERSION);
+    app.require_subcommand(1);
+    app.failure_message([](const CLI::App* a, const CLI::Error& e) {
+        std::string m = e.what();
+        m += "\nRun '" + a->get_name() + " --help' for usage.";
+        return m;
+    });
+
+    InterpArgs interp;
+    PipelineArgs pipeline;
+    CLI::App* interp_cmd = add_interp_command(app, interp);
+    CLI::App* pipeline_cmd = add_pipeline_command(app, pipeline);
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        print_error(std::cerr, e.what());
+        std::cerr << "Run 'attitude --help' or 'attitude SUBCOMMAND --help' for usage.\n";
+        return kExitBadInput;
+    }
+
+    try {
+        if (interp_cmd->parsed()) return run_interp(interp, std::cout, std::cerr);
+        if (pipeline_cmd->parsed()) return run_pipeline(pipeline, std::cout, std::cerr);
+    } catch (const std::exception& e) {
+        // Nothing should get here; if something does, say so rather than abort.
+        print_error(std::cerr, std::string("internal error: ") + e.what());
+        return kExitFailure;
+    }
+    return kExitBadInput;
+}

@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# Installs the Debian packages attitude needs (only the missing ones, so a second
+# run installs nothing), then configures and builds into build/.
+#
+#   tools/setup.sh                 install, configure, build (RelWithDebInfo)
+#   tools/setup.sh --no-build      install only
+#   BUILD_DIR=out tools/setup.sh   build somewhere else
+set -euo pipefail
+
+repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build_dir=${BUILD_DIR:-$repo/build}
+do_build=1
+for arg in "$@"; do
+  case "$arg" in
+    --no-build) do_build=0 ;;
+    -h|--help) sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "setup.sh: error: unknown argument '$arg'" >&2; exit 2 ;;
+  esac
+done
+
+# Root installs directly; anyone else goes through sudo.
+if [ "$(id -u)" -eq 0 ]; then
+  as_root=()
+elif command -v sudo >/dev/null 2>&1; then
+  as_root=(sudo)
+else
+  echo "setup.sh: error: packages must be installed as root and sudo is not available" >&2
+  exit 1
+fi
+
+mapfile -t wanted < <(grep -Ev '^\s*(#|$)' "$repo/tools/debian-packages.txt" | awk '{print $1}')
+missing=()
+for pkg in "${wanted[@]}"; do
+  status=$(dpkg-query -W -f='${db:Status-Status}' "$pkg" 2>/dev/null || true)
+  [ "$status" = "installed" ] || missing+=("$pkg")
+done
+
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup.sh: installing ${#missing[@]} Debian package(s): ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  "${as_root[@]}" apt-get update -qq
+  "${as_root[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+else
+  echo "setup.sh: all ${#wanted[@]} Debian packages are installed"
+fi
+
+[ "$do_build" -eq 1 ] || exit 0
+
+jobs=$(nproc 2>/dev/null || echo 2)
+if [ ! -f "$build_dir/CMakeCache.txt" ]; then
+  cmake -S "$repo" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo
+fi
+cmake --build "$build_dir" --parallel "$jobs"
+echo "setup.sh: built into $build_dir"

@@ -1,1 +1,33 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
+# CPU-only unit tests of the math library and the spec language. GLM is here
+# only as an independent second opinion (test_glm_agreement.cpp); the library
+# itself never sees it.
+add_executable(attitude_unit_tests
+  unit/test_helpers.hpp
+  unit/test_chapter_examples.cpp
+  unit/test_quaternion.cpp
+  unit/test_conversions.cpp
+  unit/test_interpolation.cpp
+  unit/test_properties.cpp
+  unit/test_glm_agreement.cpp
+  unit/test_pipeline.cpp
+  unit/test_error_considerations.cpp
+  unit/test_orientation_spec.cpp)
+target_link_libraries(attitude_unit_tests PRIVATE attitude_core GTest::gtest_main attitude_warnings)
+target_include_directories(attitude_unit_tests SYSTEM PRIVATE /usr/include/glm)
+gtest_discover_tests(attitude_unit_tests PROPERTIES LABELS cpu DISCOVERY_TIMEOUT 60)
+
+# Black-box tests of the command line: the contract of SPEC section 6.
+add_test(NAME cli_contract
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.py --attitude $<TARGET_FILE:attitude>)
+# The independent Python implementation of SPEC agrees with the binary to 1e-9
+# on random inputs.
+add_test(NAME cli_agrees_with_reference
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/reference/compare_cli.py
+          --attitude $<TARGET_FILE:attitude> --cases 400 --seed 20261213)
+add_test(NAME reference_self_test
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/reference/test_spec_reference.py)
+set_tests_properties(cli_contract cli_agrees_with_reference reference_self_test PROPERTIES LABELS cpu)

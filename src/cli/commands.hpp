@@ -27,6 +27,7 @@ int run_interp(const InterpArgs& args, std::ostream& out, std::ostream& err);
 struct PipelineArgs {
     std::string eye, coi, up;
     std::string tilt;
+    bool up_given = false, tilt_given = false;  // an empty value is still a value
     std::string fov, fov_axis = "vertical";
     std::string near, far, size;
     std::vector<std::string> points;

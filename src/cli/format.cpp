@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <ostream>
 
 namespace attitude::cli {
@@ -26,7 +27,18 @@ std::string fixed(double value, int width, int decimals) {
     // Anything that would print as zero prints as a positive zero.
     if (std::fabs(value) < 0.5 * std::pow(10.0, -decimals)) value = 0.0;
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%*.*f", width, decimals, value);
+    // Beyond a billion, fixed notation is a wall of digits: use an exponent.
+    if (std::fabs(value) >= 1e9) std::snprintf(buf, sizeof buf, "%*.*e", width, decimals, value);
+    else std::snprintf(buf, sizeof buf, "%*.*f", width, decimals, value);
+    return buf;
+}
+
+std::string shortest(double value) {
+    char buf[40];
+    for (int precision = 1; precision <= 17; ++precision) {
+        std::snprintf(buf, sizeof buf, "%.*g", precision, value);
+        if (std::strtod(buf, nullptr) == value) break;
+    }
     return buf;
 }
 

@@ -30,7 +30,7 @@ struct Sample {
     Method method;
     double t;
     Interpolated result;
-    double angle_from_slerp;  // radians
+    Radians angle_from_slerp;
 };
 
 Json key_json(const std::string& spec, const Orientation& o) {
@@ -55,7 +55,7 @@ Json sample_json(const Sample& s, AxisOrder order) {
     j["orthonormality_error"] = orthonormality_error(r.matrix);
     j["quat"] = to_json(q);
     if (s.method == Method::MatrixLerp) j["nearest_rotation_unique"] = r.nearest_rotation_unique;
-    j["angle_from_slerp_deg"] = to_degrees(s.angle_from_slerp);
+    j["angle_from_slerp_deg"] = Degrees(s.angle_from_slerp).value;
     j["fixed_deg"] = Json::array({Degrees(f.a).value, Degrees(f.b).value, Degrees(f.c).value});
     j["axis"] = to_json(aa.axis);
     j["angle_deg"] = Degrees(aa.angle).value;
@@ -84,7 +84,7 @@ void print_table(std::ostream& out, const InterpArgs& args, AxisOrder order, Qua
             << fixed(Degrees(f.b).value, 8, 3) << "," << fixed(Degrees(f.c).value, 8, 3) << ")   "
             << quat_text(q) << "   " << fixed(s.result.matrix.determinant(), 7, 4) << "   "
             << fixed(orthonormality_error(s.result.matrix), 7, 4) << "   "
-            << fixed(to_degrees(s.angle_from_slerp), 7, 3) << " deg";
+            << fixed(Degrees(s.angle_from_slerp).value, 7, 3) << " deg";
         if (s.method == Method::MatrixLerp && !s.result.nearest_rotation_unique) out << "  (nearest rotation not unique)";
         out << "\n";
     }
@@ -144,7 +144,7 @@ int run_interp(const InterpArgs& a, std::ostream& out, std::ostream& err) {
     if (!ts) return print_error(err, "--t '" + a.t_values + "': " + ts.error().message), kExitBadInput;
     for (double t : *ts)
         if (t < 0 || t > 1)
-            return print_error(err, "--t '" + a.t_values + "': " + fixed(t, 0, 6) + " is outside [0, 1]"),
+            return print_error(err, "--t '" + a.t_values + "': " + shortest(t) + " is outside [0, 1]"),
                    kExitBadInput;
 
     const InterpolationOptions options{*order, a.long_way ? QuatPath::LongWay : QuatPath::Shortest};

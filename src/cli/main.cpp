@@ -24,6 +24,20 @@ int main(int argc, char** argv) {
     CLI::App* interp_cmd = add_interp_command(app, interp);
     CLI::App* pipeline_cmd = add_pipeline_command(app, pipeline);
 
+    // CLI11 reports a misspelt subcommand or a stray option before the
+    // subcommand as "A subcommand is required"; name the culprit instead.
+    if (argc > 1) {
+        const std::string first = argv[1];
+        const bool known = first == "interp" || first == "pipeline" || first == "--help" || first == "-h" ||
+                           first == "--version";
+        if (!known) {
+            print_error(std::cerr, (first.starts_with("-") ? "unknown option '" : "unknown subcommand '") + first +
+                                       "' (subcommands: interp, pipeline)");
+            std::cerr << "Run 'attitude --help' for usage.\n";
+            return kExitBadInput;
+        }
+    }
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -57,23 +57,21 @@ Result<Setup> setup_from(const PipelineArgs& a) {
     if (!coi) return coi.error();
     s.observer.eye = *eye;
     s.observer.coi = *coi;
-    if (!a.tilt.empty() && !a.up.empty()) return error("--up and --tilt: give one or the other, not both");
-    if (!a.tilt.empty()) {
+    if (a.tilt_given && a.up_given) return error("--up and --tilt: give one or the other, not both");
+    if (a.tilt_given) {
         auto tilt = number_arg("--tilt", a.tilt);
         if (!tilt) return tilt.error();
         if (std::fabs(*tilt) > 1e6) return error("--tilt '" + a.tilt + "': out of range");
         s.tilt_deg = *tilt;
         s.observer.up = HeadTilt{Radians(Degrees(*tilt))};
-    } else if (!a.up.empty()) {
+    } else if (a.up_given) {
         auto up = vec3_arg("--up", a.up);
         if (!up) return up.error();
-        if (length(*up) == 0) return error("--up '" + a.up + "': the up hint is zero");
+        if (!unit_vector(*up)) return error("--up '" + a.up + "': the up hint is zero");
         s.observer.up = UpHint{*up};
     }
     if (*eye == *coi) return error("--eye and --coi are the same point, so there is no view direction");
-    const Vec3 span = *coi - *eye;
-    if (!is_finite(span) || !std::isfinite(length(span)))
-        return error("--eye and --coi are too far apart to compute in double precision");
+    if (!is_finite(*coi - *eye)) return error("--eye and --coi are too far apart to compute in double precision");
     auto basis = view_basis(s.observer);
     if (!basis) return error("--eye, --coi, --up: the observer's frame cannot be computed");
     s.basis = *basis;
@@ -121,8 +119,9 @@ CLI::App* add_pipeline_command(CLI::App& app, PipelineArgs& a) {
         "pipeline", "Run the display pipeline (world, eye, clip, NDC, screen) on the CPU for some points.");
     sub->add_option("--eye", a.eye, "observer position X,Y,Z")->required();
     sub->add_option("--coi", a.coi, "centre of interest X,Y,Z")->required();
-    sub->add_option("--up", a.up, "up hint X,Y,Z (default 0,1,0)");
-    sub->add_option("--tilt", a.tilt, "head tilt in degrees about the view direction, instead of --up");
+    sub->add_option("--up", a.up, "up hint X,Y,Z (default 0,1,0)")->each([&a](const std::string&) { a.up_given = true; });
+    sub->add_option("--tilt", a.tilt, "head tilt in degrees about the view direction, instead of --up")
+        ->each([&a](const std::string&) { a.tilt_given = true; });
     sub->add_option("--fov", a.fov, "full angle of view in degrees, in (0, 180)")->required();
     sub->add_option("--fov-axis", a.fov_axis, "vertical or horizontal")->capture_default_str();
     sub->add_option("--near", a.near, "near clipping distance, > 0")->required();

@@ -26,13 +26,7 @@ std::vector<std::string_view> split(std::string_view s, char sep) {
     }
 }
 
-// Scaling by the largest component first keeps the squared length from
-// overflowing or underflowing for any finite input.
-std::optional<Vec3> unit(Vec3 v) {
-    const double m = std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)});
-    if (!(m > 0)) return std::nullopt;
-    return normalized(v / m);
-}
+std::optional<Vec3> unit(Vec3 v) { return unit_vector(v); }
 
 Result<Vec3> vec3(std::string_view text, const char* what) {
     auto list = parse_number_list(text, 3);

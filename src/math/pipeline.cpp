@@ -22,19 +22,18 @@ Vec3 fallback_up(Vec3 w) {
 
 std::optional<ViewBasis> view_basis(const Observer& observer, std::optional<Vec3> previous_u) {
     if (!finite(observer.eye) || !finite(observer.coi)) return std::nullopt;
-    const Vec3 view = observer.coi - observer.eye;
-    const double view_length = length(view);
-    if (!(view_length > 0)) return std::nullopt;
+    const auto w = unit_vector(observer.coi - observer.eye);  // empty if equal, or too far apart for double
+    if (!w) return std::nullopt;
     ViewBasis b;
-    b.w = view / view_length;
+    b.w = *w;
 
     const auto* hint = std::get_if<UpHint>(&observer.up);
     b.up_used = hint ? hint->up : Vec3{0, 1, 0};
-    const double up_length = length(b.up_used);
-    if (!finite(b.up_used) || !(up_length > 0)) return std::nullopt;
+    const auto up = unit_vector(b.up_used);
+    if (!up) return std::nullopt;
 
-    Vec3 u = cross(b.w, b.up_used);
-    if (length(u) < kDegenerateUp * up_length) {
+    Vec3 u = cross(b.w, *up);
+    if (length(u) < kDegenerateUp) {
         b.degenerate_up = true;
         if (previous_u && finite(*previous_u)) {
             // Keep last frame's u, minus its component along the new w.

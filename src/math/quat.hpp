@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "math/angle.hpp"
 #include "math/vec.hpp"
 
 namespace attitude {
@@ -65,9 +66,9 @@ constexpr Quat canonical(Quat q) {
 // in 4D, a and b are half that angle apart, and atan2 of the half-chord and
 // half-sum gives a quarter of it, accurately near 0 and near pi, where acos of
 // the dot product loses half the digits.
-inline double rotation_angle_between(Quat a, Quat b) {
+inline Radians rotation_angle_between(Quat a, Quat b) {
     if (dot(a, b) < 0) b = -b;
-    return 4.0 * std::atan2(norm(a - b), norm(a + b));
+    return Radians(4.0 * std::atan2(norm(a - b), norm(a + b)));
 }
 
 inline bool is_finite(Quat q) {

@@ -19,6 +19,14 @@ constexpr double parity(int i, int j) { return ((j - i + 3) % 3 == 1) ? 1.0 : -1
 
 constexpr double kGimbalEpsilon = 1e-10;  // docs/conventions.md
 
+// atan2 in (-pi, pi]: atan2(-0.0, x < 0) is -pi, which is the same angle as pi
+// but outside the stated principal range, and would make fixed-angle lerp go
+// the other way round.
+Radians principal_atan2(double y, double x) {
+    const double a = std::atan2(y, x);
+    return Radians(a == -std::numbers::pi ? std::numbers::pi : a);
+}
+
 }  // namespace
 
 std::optional<AxisOrder> AxisOrder::parse(std::string_view name) {
@@ -160,8 +168,8 @@ FixedAngles fixed_from_matrix(const Mat3& m, AxisOrder order) {
         const double cos_b = std::hypot(m(i, i), m(j, i));
         f.b = Radians(std::atan2(-s * m(k, i), cos_b));
         if (cos_b > kGimbalEpsilon) {
-            f.a = Radians(std::atan2(s * m(k, j), m(k, k)));
-            f.c = Radians(std::atan2(s * m(j, i), m(i, i)));
+            f.a = principal_atan2(s * m(k, j), m(k, k));
+            f.c = principal_atan2(s * m(j, i), m(i, i));
             return f;
         }
     } else {
@@ -172,8 +180,8 @@ FixedAngles fixed_from_matrix(const Mat3& m, AxisOrder order) {
         const double sin_b = std::hypot(m(i, j), m(i, k));
         f.b = Radians(std::atan2(sin_b, m(i, i)));
         if (sin_b > kGimbalEpsilon) {
-            f.a = Radians(std::atan2(m(i, j), s * m(i, k)));
-            f.c = Radians(std::atan2(m(j, i), -s * m(k, i)));
+            f.a = principal_atan2(m(i, j), s * m(i, k));
+            f.c = principal_atan2(m(j, i), -s * m(k, i));
             return f;
         }
     }
@@ -181,7 +189,7 @@ FixedAngles fixed_from_matrix(const Mat3& m, AxisOrder order) {
     // and c is defined. With c = 0, M = R_j(b) R_i(a), whose row j is row j of
     // R_i(a).
     const int k = 3 - i - j;
-    f.a = Radians(std::atan2(-s * m(j, k), m(j, j)));
+    f.a = principal_atan2(-s * m(j, k), m(j, j));
     f.c = Radians(0.0);
     return f;
 }
@@ -213,10 +221,10 @@ ExpMap reduced(const ExpMap& e) {
 }
 
 std::optional<Mat3> look_rotation(Vec3 direction, Vec3 up_hint) {
-    const double dl = length(direction), ul = length(up_hint);
-    if (!(dl > 0) || !(ul > 0)) return std::nullopt;
-    const Vec3 w = direction / dl;
-    const Vec3 u_raw = cross(up_hint / ul, w);
+    const auto d = unit_vector(direction), up = unit_vector(up_hint);
+    if (!d || !up) return std::nullopt;
+    const Vec3 w = *d;
+    const Vec3 u_raw = cross(*up, w);
     const double ulen = length(u_raw);
     if (ulen < 1e-9) return std::nullopt;
     const Vec3 u = u_raw / ulen;

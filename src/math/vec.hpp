@@ -3,7 +3,9 @@
 // double; everything else uses the double aliases.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace attitude {
 
@@ -53,6 +55,16 @@ T length(Vec3T<T> a) { return std::sqrt(dot(a, a)); }
 // Returns a / |a|; the caller checks the length first where it can be zero.
 template <class T>
 Vec3T<T> normalized(Vec3T<T> a) { return a / length(a); }
+
+// a / |a| for any finite non-zero a: dividing by the largest component first
+// keeps |a|² from overflowing (components near 1e200) or underflowing (near
+// 1e-200). Empty for zero or non-finite input.
+template <class T>
+std::optional<Vec3T<T>> unit_vector(Vec3T<T> a) {
+    const T m = std::max({std::fabs(a.x), std::fabs(a.y), std::fabs(a.z)});
+    if (!(m > T(0)) || !std::isfinite(m)) return std::nullopt;
+    return normalized(a / m);
+}
 
 template <class T>
 bool is_finite(Vec3T<T> a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); }

@@ -3,7 +3,7 @@
 reference in spec_reference.py.
 
 usage: python3 compare_cli.py --attitude PATH_TO_BINARY [--cases N] [--seed S]
-                              [--no-structured] [--max-report K]
+                              [--no-structured] [--verbose] [--max-report K]
 
 A fixed list of structured cases (the chapter's presets and the documented edge rules)
 runs first, then N seeded random cases (random.Random(seed), deterministic).  Every field
@@ -233,12 +233,16 @@ def structured_cases():
     # matrix nonsense preset (+90 -> -90 about y) written so that q0 . q1 is exactly 0
     c.append(interp_case("quat:1,0,1,0", "quat:1,0,-1,0", ["all"], ts))
     c.append(interp_case("quat:1,0,1,0", "quat:1,0,-1,0", ["all"], ts, None, True))
-    c.append(interp_case("quat:1,0,0,0", "quat:0,0,1,0", ["all"], ts))
+    # (no t = 1 here: a 180-degree result has a legitimately ambiguous axis readout)
+    c.append(interp_case("quat:1,0,0,0", "quat:0,0,1,0", ["all"], [0.0, 0.25, 0.5, 0.75]))
     # equal keys: nlerp branch, and the long way's full turn
     for lw in (False, True):
-        c.append(interp_case("fixed:xyz:10,20,30", "fixed:xyz:10,20,30", ["all"], ts, None, lw))
+        # (nlerp the long way between equal keys passes through 0 at t = 0.5: undefined)
+        c.append(interp_case("fixed:xyz:10,20,30", "fixed:xyz:10,20,30",
+                             ref.METHODS_ALL[:-1], ts, None, lw))
         c.append(interp_case("quat:0.5,-0.5,0.5,0.5", "quat:-0.5,0.5,-0.5,-0.5",
-                             ["slerp", "matrix", "axis-angle"], ts, None, lw))
+                             ["slerp", "matrix", "axis-angle", "nlerp"], [0.0, 0.25, 0.75, 1.0],
+                             None, lw))
     # axis-angle rules: zero angle, both zero, antiparallel, parallel, above 180
     c.append(interp_case("axis:1,0,0:0", "axis:0,0,1:90", ["axis-angle", "expmap"], ts))
     c.append(interp_case("axis:1,0,0:0", "axis:0,1,0:0", ["axis-angle"], ts))
@@ -267,7 +271,7 @@ def structured_cases():
     c.append(pipeline_case([0, -3, 0], [0, 0, 0], None, 30, 90, None, 1, 10, (100, 100),
                            [[0.5, 0, 0.5], [0, 2, 0]]))
     c.append(pipeline_case([0, 0, 0], [0, 0, -10], None, -45, 90, "vertical", 1, 100,
-                           (200, 100), [[0, 0, -1], [0, 0, -100], [1, 1, -2], [0, 0, 5]]))
+                           (200, 100), [[0, 0, -1.5], [0, 0, -99], [1, 1, -2], [0, 0, 5]]))
     return c
 
 
@@ -297,6 +301,18 @@ def compare(exp, got, path, out, extra, sign_free=False):
             sf = sign_free
             if k == "quat":
                 sf = exp.get("method") not in ("slerp", "nlerp")
+            if k in ("axis", "exp") and is_num(exp.get("angle_deg")) and \
+                    exp["angle_deg"] > 180.0 - 1e-7:
+                sf = True       # (A, 180) and (-A, 180) are the same rotation
+            if k == "fixed_deg" and isinstance(got[k], list) and len(got[k]) == 3 \
+                    and all(is_num(x) for x in got[k]):
+                g = list(got[k])
+                for idx in (0, 2):   # a readout at the +-180 wrap: compare modulo 360
+                    if abs(v[idx]) > 180.0 - 1e-7 and abs(g[idx]) > 180.0 - 1e-7 \
+                            and (v[idx] > 0) != (g[idx] > 0):
+                        g[idx] += 360.0 if v[idx] > 0 else -360.0
+                compare(v, g, p, out, extra, False)
+                continue
             compare(v, got[k], p, out, extra, sf)
         for k in got:
             if k not in exp:
@@ -321,6 +337,36 @@ def compare(exp, got, path, out, extra, sign_free=False):
         return
     if exp != got or type(exp) is not type(got):
         out.append((path, exp, got))
+
+
+def check_contract(got):
+    """Checks on the program's interp output alone (the canonical ranges and signs of
+    conventions.md), which the sign-free and modulo-360 comparisons above would hide."""
+    bad = []
+    if not isinstance(got, dict) or "samples" not in got:
+        return bad
+    order = got.get("order", "xyz")
+    for name in ("from", "to"):
+        q = got.get(name, {}).get("quat") if isinstance(got.get(name), dict) else None
+        if isinstance(q, list) and q and is_num(q[0]) and q[0] < 0:
+            bad.append(("$.%s.quat" % name, "canonical w >= 0", q))
+    for i, smp in enumerate(got["samples"]):
+        p = "$.samples[%d]" % i
+        try:
+            if smp["method"] not in ("slerp", "nlerp") and smp["quat"][0] < 0:
+                bad.append((p + ".quat", "canonical w >= 0", smp["quat"]))
+            a, b, c = smp["fixed_deg"]
+            okb = (0 <= b <= 180) if order[0] == order[2] else (-90 <= b <= 90)
+            if not (-180 < a <= 180 and -180 < c <= 180 and okb):
+                bad.append((p + ".fixed_deg", "canonical range for " + order,
+                            smp["fixed_deg"]))
+            if not 0 <= smp["angle_deg"] <= 180:
+                bad.append((p + ".angle_deg", "in [0, 180]", smp["angle_deg"]))
+            if ref.norm(smp["exp"]) > math.pi + 1e-12:
+                bad.append((p + ".exp", "|v| <= pi", smp["exp"]))
+        except (KeyError, TypeError, ValueError, IndexError):
+            pass        # shape problems are reported by the comparison
+    return bad
 
 
 # ---------------------------------------------------------------------------
@@ -354,15 +400,21 @@ def run_case(binary, argv, expected, max_report):
         got = json.loads(proc.stdout)
     except ValueError as e:
         return "fail", ["$ " + cmdline, "  stdout is not JSON: %s" % e]
-    if reasons:
+    diffs = check_contract(got) if argv[0] == "interp" else []
+    if reasons and not diffs:
         return "skip", reasons
-    diffs = []
-    compare(exp, got, "$", diffs, run_case.extra)
+    if not reasons:
+        compare(exp, got, "$", diffs, run_case.extra)
     if not diffs:
         return "pass", []
     lines = ["$ " + cmdline]
     for p, e, g in diffs[:max_report]:
-        lines.append("  %s: reference %s, attitude %s" % (p, json.dumps(e), json.dumps(g)))
+        if isinstance(e, str) and not p.endswith(("spec", "representation", "method",
+                                                  "fov_axis", "order")):
+            lines.append("  %s: contract says %s, attitude %s" % (p, e, json.dumps(g)))
+        else:
+            lines.append("  %s: reference %s, attitude %s"
+                         % (p, json.dumps(e), json.dumps(g)))
     if len(diffs) > max_report:
         lines.append("  ... and %d more differences" % (len(diffs) - max_report))
     run_case.diff_paths.update(re.sub(r"\[\d+\]", "[*]", p) for p, _, _ in diffs)
@@ -380,6 +432,7 @@ def main():
     ap.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
     ap.add_argument("--no-structured", action="store_true",
                     help="skip the fixed list of structured cases")
+    ap.add_argument("--verbose", action="store_true", help="print skipped cases too")
     ap.add_argument("--max-report", type=int, default=12,
                     help="differences printed per failing case (default 12)")
     args = ap.parse_args()
@@ -402,6 +455,8 @@ def main():
             passed += 1
         elif status == "skip":
             skipped[info[0]] += 1
+            if args.verbose:
+                print("skip: %s\n  %s" % (shlex.join([binary] + argv), "; ".join(info)))
         else:
             failed += 1
             print("\n".join(info))

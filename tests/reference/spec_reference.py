@@ -205,46 +205,53 @@ def _wrap_deg(d):
     return 180.0 if d == -180.0 else d
 
 
-def matrix_to_fixed(order, m):
+def _atan2_deg(y, x, what, watch):
+    """atan2 in degrees for a or c, mapped into (-180, 180].  Next to +-180 the answer
+    jumps; that is a real tie unless y is exactly zero (then the angle is exactly 180)."""
+    d = _wrap_deg(math.degrees(math.atan2(y, x)))
+    if watch and y != 0.0 and 180.0 - abs(d) < 1e-7:
+        note_sensitive("angle at the +-180 wrap (%s)" % what)
+    return d
+
+
+def matrix_to_fixed(order, m, watch=True):
     """Canonical fixed angles (degrees) of rotation matrix m in ORDER = i, j, k, so that
     m = R_k(c) R_j(b) R_i(a).  atan2 only.  Three-axis orders: a, c in (-180, 180],
     b in [-90, 90]; repeated-axis orders: b in [0, 180].  Gimbal lock (cos b, or sin b
-    for repeated orders, below 1e-10): the whole rotation goes into a, c = 0."""
+    for repeated orders, below 1e-10): the whole rotation goes into a, c = 0.
+
+    With s the parity of (i, j, k), three-axis orders read
+      b = atan2(-s m[k][i], hypot(m[i][i], m[j][i])), a = atan2(s m[k][j], m[k][k]),
+      c = atan2(s m[j][i], m[i][i]);
+    repeated-axis orders (i, j, i) with k the remaining axis read
+      b = atan2(hypot(m[i][j], m[i][k]), m[i][i]), a = atan2(m[i][j], s m[i][k]),
+      c = atan2(m[j][i], -s m[k][i]);
+    at gimbal lock m = R_j(b) R_i(a), so a = atan2(-s m[j][k], m[j][j]).
+    watch=False for readouts, which compare_cli.py compares modulo 360 at the wrap."""
     check_order(order)
+    what = "order " + order
     i, j = AXIS_INDEX[order[0]], AXIS_INDEX[order[1]]
     if order[0] != order[2]:
         k = AXIS_INDEX[order[2]]
         s = _parity(i, j, k)
-        cb = math.hypot(m[i][i], m[j][i])
-        b = math.atan2(-s * m[k][i], cb)
-        if cb < GIMBAL_EPS:
-            a, c = math.atan2(-s * m[j][k], m[j][j]), 0.0
-        else:
-            a = math.atan2(s * m[k][j], m[k][k])
-            c = math.atan2(s * m[j][i], m[i][i])
-        lock_measure = cb
+        lock = math.hypot(m[i][i], m[j][i])             # |cos b|
+        b = math.degrees(math.atan2(-s * m[k][i], lock))
     else:
         k = 3 - i - j
         s = _parity(i, j, k)
-        sb = math.hypot(m[i][j], m[i][k])
-        b = math.atan2(sb, m[i][i])
-        if sb < GIMBAL_EPS:
-            a, c = math.atan2(-s * m[j][k], m[j][j]), 0.0
-        else:
-            a = math.atan2(m[i][j], s * m[i][k])
-            c = math.atan2(m[j][i], -s * m[k][i])
-        lock_measure = sb
+        lock = math.hypot(m[i][j], m[i][k])             # |sin b|
+        b = math.degrees(math.atan2(lock, m[i][i]))
     # Next to gimbal lock a and c are ill-conditioned (error ~ eps / cos b), and at the
     # 1e-10 threshold the rule switches: comparisons there are meaningless.
-    if _in_band(lock_measure, 1e-12, 1e-5):
-        note_sensitive("near gimbal lock (order %s, measure %.3g)" % (order, lock_measure))
-    out = [_wrap_deg(math.degrees(a)), math.degrees(b), _wrap_deg(math.degrees(c))]
-    for idx in (0, 2):
-        if idx == 2 and c == 0.0 and lock_measure < GIMBAL_EPS:
-            continue
-        if 180.0 - abs(out[idx]) < 1e-7:
-            note_sensitive("angle at the +-180 wrap (order %s)" % order)
-    return out
+    if _in_band(lock, 1e-12, 1e-5):
+        note_sensitive("near gimbal lock (%s, measure %.3g)" % (what, lock))
+    if lock < GIMBAL_EPS:
+        return [_atan2_deg(-s * m[j][k], m[j][j], what, watch), b, 0.0]
+    if order[0] != order[2]:
+        return [_atan2_deg(s * m[k][j], m[k][k], what, watch), b,
+                _atan2_deg(s * m[j][i], m[i][i], what, watch)]
+    return [_atan2_deg(m[i][j], s * m[i][k], what, watch), b,
+            _atan2_deg(m[j][i], -s * m[k][i], what, watch)]
 
 
 def matrix_to_euler(order, m):
@@ -315,12 +322,12 @@ def quat_to_matrix(q):
             [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]]
 
 
-def quat_canonical_sign(q):
-    """w >= 0; when w == 0 the first non-zero of x, y, z is made positive."""
-    if 0.0 < abs(q[0]) < 1e-7:
-        # the sign of a canonical quaternion flips here; only matters where it is used
-        # as a slerp/nlerp key or for the axis/exp readouts (theta near 180 degrees)
-        note_sensitive("canonical quaternion with w near 0 (theta near 180)")
+def quat_canonical_sign(q, watch=False):
+    """w >= 0; when w == 0 the first non-zero of x, y, z is made positive.
+    watch: the sign matters to the caller (a slerp key, an axis-angle or exp-map key),
+    so record a near-tie (0 < |w| < 1e-7, a rotation of nearly 180 degrees)."""
+    if watch and 0.0 < abs(q[0]) < 1e-7:
+        note_sensitive("canonical key quaternion with w near 0 (theta near 180)")
     if q[0] < 0.0:
         return [-x for x in q]
     if q[0] == 0.0:
@@ -330,7 +337,7 @@ def quat_canonical_sign(q):
     return list(q)
 
 
-def quat_from_matrix(m):
+def quat_from_matrix(m, watch=False):
     """Shepperd's largest-component method, canonical sign (conventions.md).
     The largest of trace, m00, m11, m22 wins; ties go to the first in that list."""
     tr = m[0][0] + m[1][1] + m[2][2]
@@ -355,7 +362,7 @@ def quat_from_matrix(m):
         z = math.sqrt(max(0.0, 1.0 - m[0][0] - m[1][1] + m[2][2])) / 2.0
         f = 1.0 / (4.0 * z)
         q = [(m[1][0] - m[0][1]) * f, (m[0][2] + m[2][0]) * f, (m[1][2] + m[2][1]) * f, z]
-    return quat_canonical_sign(quat_normalized(q))
+    return quat_canonical_sign(quat_normalized(q), watch)
 
 
 def quat_angle_between(a, b):
@@ -373,8 +380,14 @@ def quat_angle_between(a, b):
 
 def rotation_angle_between(a, b):
     """The angle of the rotation that takes orientation b to orientation a, in
-    [0, pi]: twice the 4-vector angle."""
+    [0, pi]: twice the 4-vector angle, 4 atan2(|a - b|, |a + b|)."""
     return 2.0 * quat_angle_between(a, b)
+
+
+# `angle_from_slerp_deg`: the rotation angle between the result and slerp's,
+# 4 atan2(|a - b|, |a + b|) (conventions.md).
+def angle_from_slerp(a, b):
+    return rotation_angle_between(a, b)
 
 
 # ---------------------------------------------------------------------------
@@ -392,10 +405,10 @@ def axis_angle_to_matrix(axis, theta):
             [t * x * z - s * y, t * y * z + s * x, c + t * z * z]]
 
 
-def axis_angle_from_quat(q):
+def axis_angle_from_quat(q, watch=False):
     """Canonical axis-angle from a canonical quaternion: theta = 2 atan2(|v|, w) in
     [0, pi], A = v / |v|; at theta = 0 the axis is reported as (1, 0, 0)."""
-    q = quat_canonical_sign(quat_normalized(q))
+    q = quat_canonical_sign(quat_normalized(q), watch)
     v = q[1:]
     n = norm(v)
     if n == 0.0:
@@ -405,18 +418,18 @@ def axis_angle_from_quat(q):
     return [c / n for c in v], 2.0 * math.atan2(n, q[0])
 
 
-def axis_angle_from_matrix(m):
-    return axis_angle_from_quat(quat_from_matrix(m))
+def axis_angle_from_matrix(m, watch=False):
+    return axis_angle_from_quat(quat_from_matrix(m), watch)
 
 
-def exp_from_quat(q):
+def exp_from_quat(q, watch=False):
     """Canonical exponential map theta A, |v| <= pi."""
-    a, th = axis_angle_from_quat(q)
+    a, th = axis_angle_from_quat(q, watch)
     return vscale(th, a)
 
 
-def exp_from_matrix(m):
-    return exp_from_quat(quat_from_matrix(m))
+def exp_from_matrix(m, watch=False):
+    return exp_from_quat(quat_from_matrix(m), watch)
 
 
 def exp_to_matrix(v):
@@ -606,21 +619,21 @@ def key_quat(key):
     (normalised, sign kept), others canonically."""
     if key["representation"] == "quat":
         return list(key["quat"])
-    return quat_from_matrix(key["matrix"])
+    return quat_from_matrix(key["matrix"], watch=True)
 
 
 def key_axis_angle(key):
     """(A, theta radians) for axis-angle lerp: authored as authored, others canonical."""
     if key["representation"] == "axis":
         return list(key["axis"]), key["angle"]
-    return axis_angle_from_matrix(key["matrix"])
+    return axis_angle_from_matrix(key["matrix"], watch=True)
 
 
 def key_exp(key):
     """Exp-map vector for expmap lerp: authored reduced to |v| <= pi, others canonical."""
     if key["representation"] == "exp":
         return exp_reduce(key["exp"])
-    return exp_from_matrix(key["matrix"])
+    return exp_from_matrix(key["matrix"], watch=True)
 
 
 def key_fixed(key, order):
@@ -633,17 +646,12 @@ def key_fixed(key, order):
     return matrix_to_fixed(order, key["matrix"])
 
 
-# conventions.md says only "keys authored as Euler in that order are used as authored"
-# for the `euler` method; we read it literally (a fixed key in the reversed order is
-# converted canonically).  Set to True to use such fixed keys as authored instead.
-EULER_USES_REVERSED_FIXED_AS_AUTHORED = False
-
-
+# The `euler` method uses keys authored as Euler in its order, or as fixed in the
+# reversed order (Eq 2.23: the same numbers with a and c swapped), as authored.
 def key_euler(key, order):
     if key["representation"] == "euler" and key["order"] == order:
         return list(key["angles_deg"])
-    if (EULER_USES_REVERSED_FIXED_AS_AUTHORED and key["representation"] == "fixed"
-            and key["order"] == order[::-1]):
+    if key["representation"] == "fixed" and key["order"] == order[::-1]:
         a = key["angles_deg"]
         return [a[2], a[1], a[0]]
     return matrix_to_euler(order, key["matrix"])
@@ -816,10 +824,10 @@ def interp_json(from_spec, to_spec, methods=None, ts=None, order="xyz", long_way
                  "quat": list(r["quat"])}
             if method == "matrix":
                 s["nearest_rotation_unique"] = r["nearest_rotation_unique"]
-            s["angle_from_slerp_deg"] = math.degrees(quat_angle_between(r["quat"], ref))
+            s["angle_from_slerp_deg"] = math.degrees(angle_from_slerp(r["quat"], ref))
             canon = quat_canonical_sign(quat_normalized(r["quat"]))
             axis, th = axis_angle_from_quat(canon)
-            s["fixed_deg"] = matrix_to_fixed(order, r["rotation"])
+            s["fixed_deg"] = matrix_to_fixed(order, r["rotation"], watch=False)
             s["axis"] = axis
             s["angle_deg"] = math.degrees(th)
             s["exp"] = vscale(th, axis)

@@ -230,14 +230,17 @@ class Interpolation(Case):
         self.assertAlmostEqual(h["angle_from_slerp_deg"], 0.0, delta=1e-12)
         ang = R.rotation_angle_between(h["quat"], hl["quat"])
         self.assertAlmostEqual(math.degrees(ang), 180.0, delta=1e-9)
-        # the reported angle_from_slerp_deg uses conventions.md's formula: the 4-vector
-        # angle, half the rotation angle (90 degrees here)
-        s = R.interp_json(q0, q1, ["slerp"], [0.5], long_way=True)
-        self.assertAlmostEqual(R.rotation_angle_between(
-            s["samples"][0]["quat"], h["quat"]), math.pi, delta=1e-12)
-        self.assertAlmostEqual(math.degrees(R.quat_angle_between([1, 0, 0, 0],
-                               R.quat_from_axis_angle([0, 0, 1], math.radians(60)))), 30.0,
+        # conventions.md's printed formula 2 atan2(|a-b|, |a+b|) is the 4-vector angle,
+        # half the rotation angle; angle_from_slerp_deg reports the rotation angle
+        q60 = R.quat_from_axis_angle([0, 0, 1], math.radians(60))
+        self.assertAlmostEqual(math.degrees(R.quat_angle_between([1, 0, 0, 0], q60)), 30.0,
                                delta=1e-12)
+        self.assertAlmostEqual(math.degrees(R.angle_from_slerp([1, 0, 0, 0], q60)), 60.0,
+                               delta=1e-12)
+        f = self.sample("axis:0,0,1:0", "axis:0,0,1:120", "fixed", 0.5)
+        self.assertAlmostEqual(f["angle_from_slerp_deg"], 0.0, delta=1e-9)
+        m = self.sample("axis:0,0,1:0", "axis:0,0,1:120", "expmap", 0.25)
+        self.assertAlmostEqual(m["angle_from_slerp_deg"], 0.0, delta=1e-9)
 
     def test_slerp_equal_keys(self):
         s = self.sample("fixed:xyz:10,20,30", "fixed:xyz:10,20,30", "slerp", 0.5)

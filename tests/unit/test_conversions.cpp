@@ -74,6 +74,21 @@ TEST(FixedAngles, ExtractionReproducesAnyRotationForEveryOrder) {
     }
 }
 
+TEST(FixedAngles, MinusZeroEntriesStillGivePlus180) {
+    // A half turn about y has exact zeros, some of them -0.0 after the sign
+    // flips of the extraction; atan2(-0.0, -1) is -180, outside (-180, 180].
+    const Mat3 m = to_matrix(Quat{0, 0, 1, 0});
+    for (const AxisOrder order : AxisOrder::all()) {
+        const FixedAngles f = fixed_from_matrix(m, order);
+        ASSERT_GT(f.a.value, -kPi) << order.name();
+        ASSERT_GT(f.c.value, -kPi) << order.name();
+        ASSERT_TRUE(MatNear(to_matrix(f), m, 1e-15)) << order.name();
+    }
+    const FixedAngles zyx = fixed_from_matrix(m, *AxisOrder::parse("zyx"));
+    EXPECT_EQ(Degrees(zyx.a).value, 180.0);
+    EXPECT_EQ(Degrees(zyx.c).value, 180.0);
+}
+
 TEST(FixedAngles, GimbalLockGivesTheStatedChoiceForEveryOrder) {
     test::Random rnd(103);
     for (const AxisOrder order : AxisOrder::all()) {

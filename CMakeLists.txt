@@ -30,6 +30,9 @@ if(ATTITUDE_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+# The program that writes assets/aircraft.glb, and the checks on what it writes.
+add_subdirectory(tools/aircraft)
+
 if(ATTITUDE_BUILD_BENCHMARKS)
   add_subdirectory(tools/bench)
 endif()

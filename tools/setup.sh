@@ -28,12 +28,17 @@ else
   exit 1
 fi
 
-mapfile -t wanted < <(grep -Ev '^\s*(#|$)' "$repo/tools/debian-packages.txt" | awk '{print $1}')
+# Each line: PACKAGE [COMMAND]. With COMMAND, a machine that already has that
+# command from elsewhere (node and npm from NodeSource, say) keeps it.
+wanted=()
 missing=()
-for pkg in "${wanted[@]}"; do
+while read -r pkg cmd _; do
+  case "$pkg" in ''|'#'*) continue ;; esac
+  wanted+=("$pkg")
+  if [ -n "${cmd:-}" ] && [ "${cmd:0:1}" != "#" ] && command -v "$cmd" >/dev/null 2>&1; then continue; fi
   status=$(dpkg-query -W -f='${db:Status-Status}' "$pkg" 2>/dev/null || true)
   [ "$status" = "installed" ] || missing+=("$pkg")
-done
+done < "$repo/tools/debian-packages.txt"
 
 if [ ${#missing[@]} -gt 0 ]; then
   echo "setup.sh: installing ${#missing[@]} Debian package(s): ${missing[*]}"

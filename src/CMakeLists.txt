@@ -19,12 +19,23 @@ target_link_libraries(attitude_core PUBLIC attitude_math PRIVATE attitude_warnin
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 
+# glTF loading into the project's own mesh data. tinygltf and stb_image are
+# Debian's headers, compiled here once (tinygltf_impl.cpp, without our warning
+# set: it is their code) so that the sanitizer and fuzzer builds instrument
+# them too.
+add_library(attitude_tinygltf STATIC model/tinygltf_impl.cpp)
+target_link_libraries(attitude_tinygltf PUBLIC nlohmann_json::nlohmann_json)
+target_include_directories(attitude_tinygltf PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+add_library(attitude_model STATIC model/gltf_loader.cpp)
+target_link_libraries(attitude_model PUBLIC attitude_core PRIVATE attitude_tinygltf attitude_warnings)
+
 add_library(attitude_cli STATIC
   cli/interp_command.cpp
   cli/pipeline_command.cpp
+  cli/info_command.cpp
   cli/format.cpp)
 target_link_libraries(attitude_cli
-  PUBLIC attitude_core CLI11::CLI11 nlohmann_json::nlohmann_json
+  PUBLIC attitude_core attitude_model CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE attitude_warnings)
 target_compile_definitions(attitude_cli PUBLIC ATTITUDE_VERSION="${PROJECT_VERSION}")
 

@@ -36,4 +36,15 @@ struct PipelineArgs {
 CLI::App* add_pipeline_command(CLI::App& app, PipelineArgs& args);
 int run_pipeline(const PipelineArgs& args, std::ostream& out, std::ostream& err);
 
+struct InfoArgs {
+    std::string model;
+    int scene = -1;
+    bool scene_given = false;
+    bool fit = false;
+    std::vector<std::string> limits;
+    bool json = false;
+};
+CLI::App* add_info_command(CLI::App& app, InfoArgs& args);
+int run_info(const InfoArgs& args, std::ostream& out, std::ostream& err);
+
 }  // namespace attitude::cli

@@ -69,6 +69,27 @@ void print_matrix(std::ostream& out, const std::string& indent, const Mat3& m, i
     }
 }
 
+namespace {
+bool clean(Json& j) {
+    if (j.is_number_float()) {
+        const double v = j.get<double>();
+        if (!std::isfinite(v)) return false;
+        if (v == 0.0) j = 0.0;
+        return true;
+    }
+    if (j.is_structured())
+        for (auto& item : j)
+            if (!clean(item)) return false;
+    return true;
+}
+}  // namespace
+
+bool write_json(std::ostream& out, Json j) {
+    if (!clean(j)) return false;
+    out << j.dump(2) << "\n";
+    return true;
+}
+
 void print_error(std::ostream& err, const std::string& message) { err << "attitude: error: " << message << "\n"; }
 
 }  // namespace attitude::cli

@@ -29,6 +29,10 @@ std::string quat_text(Quat q, int decimals = 4);
 void print_matrix(std::ostream& out, const std::string& indent, const Mat4& m, int decimals = 6);
 void print_matrix(std::ostream& out, const std::string& indent, const Mat3& m, int decimals = 6);
 
+// Writes j to out, with -0 printed as 0. Returns false (and writes nothing)
+// if any number is NaN or infinite: no input may make attitude print one.
+bool write_json(std::ostream& out, Json j);
+
 // "attitude: error: <message>" on stderr, the one shape of every error.
 void print_error(std::ostream& err, const std::string& message);
 

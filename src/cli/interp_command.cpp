@@ -166,7 +166,8 @@ int run_interp(const InterpArgs& a, std::ostream& out, std::ostream& err) {
         Json list = Json::array();
         for (const Sample& s : samples) list.push_back(sample_json(s, *order));
         j["samples"] = std::move(list);
-        out << j.dump(2) << "\n";
+        if (!write_json(out, std::move(j)))
+            return print_error(err, "internal error: a result is not a finite number"), kExitFailure;
     } else {
         print_table(out, a, *order, options.path, samples);
     }

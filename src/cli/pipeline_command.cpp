@@ -172,7 +172,8 @@ int run_pipeline(const PipelineArgs& a, std::ostream& out, std::ostream& err) {
             points.push_back(std::move(q));
         }
         j["points"] = std::move(points);
-        out << j.dump(2) << "\n";
+        if (!write_json(out, std::move(j)))
+            return print_error(err, "internal error: a result is not a finite number"), kExitFailure;
         return kExitOk;
     }
 

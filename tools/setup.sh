@@ -49,6 +49,18 @@ else
   echo "setup.sh: all ${#wanted[@]} Debian packages are installed"
 fi
 
+# The Khronos glTF-Validator that the aircraft_validates test runs, pinned by
+# tools/gltf-validator/package-lock.json: installed when it is missing, or
+# again when the lock file is newer than the last install.
+validator_dir=$repo/tools/gltf-validator
+if [ ! -d "$validator_dir/node_modules/gltf-validator" ] ||
+   [ "$validator_dir/package-lock.json" -nt "$validator_dir/node_modules/.package-lock.json" ]; then
+  echo "setup.sh: installing the glTF-Validator: npm ci in tools/gltf-validator"
+  npm ci --no-audit --no-fund --prefix "$validator_dir"
+else
+  echo "setup.sh: the glTF-Validator is installed (tools/gltf-validator/node_modules)"
+fi
+
 [ "$do_build" -eq 1 ] || exit 0
 
 jobs=$(nproc 2>/dev/null || echo 2)

@@ -13,8 +13,21 @@ target_link_libraries(attitude_math PRIVATE attitude_warnings)
 # parsing, and (later) scenario files.
 add_library(attitude_core STATIC
   core/numbers.cpp
-  core/orientation_spec.cpp)
+  core/orientation_spec.cpp
+  core/scenario.cpp)
 target_link_libraries(attitude_core PUBLIC attitude_math PRIVATE attitude_warnings)
+
+# Rendering: one small device interface (render/device.hpp), the OpenGL
+# backend, and the backend-free frame code. No GL library is linked: contexts
+# come from libEGL or libOSMesa opened at run time.
+include(${PROJECT_SOURCE_DIR}/cmake/shaders.cmake)
+add_library(attitude_render STATIC
+  render/gl_api.cpp
+  render/gl_device.cpp
+  render/image.cpp
+  render/frame.cpp)
+target_link_libraries(attitude_render PUBLIC attitude_model PRIVATE attitude_tinygltf attitude_warnings ${CMAKE_DL_LIBS})
+attitude_embed_shaders(attitude_render aircraft.vert aircraft.frag overlay.vert overlay.frag)
 
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)

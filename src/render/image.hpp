@@ -1,0 +1,28 @@
+// RGBA8 images as the renderers read them back, top row first, and PNG
+// output that never leaves a partial file.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/result.hpp"
+
+namespace attitude::render {
+
+struct Image {
+    int width = 0, height = 0;
+    std::vector<std::uint8_t> rgba;  // width * height * 4, row 0 at the top
+
+    std::uint8_t* pixel(int x, int y) { return &rgba[(static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 4]; }
+    const std::uint8_t* pixel(int x, int y) const {
+        return &rgba[(static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 4];
+    }
+};
+
+// Writes to PATH.tmp-PID, then renames over PATH: readers see the old file or
+// the whole new one. The bytes depend only on the pixels (no timestamp).
+Result<bool> write_png(const Image& image, const std::string& path);
+Result<Image> read_png(const std::string& path);
+
+}  // namespace attitude::render

@@ -14,6 +14,24 @@ endif()
 option(ATTITUDE_WERROR "Treat warnings as errors" ON)
 option(ATTITUDE_BUILD_TESTS "Build the tests" ON)
 option(ATTITUDE_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(ATTITUDE_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ATTITUDE_FUZZ "Build the libFuzzer target tests/fuzz (clang only)" OFF)
+
+# tools/check-sanitizers.sh configures build-asan with ATTITUDE_SANITIZE and
+# build-fuzz with ATTITUDE_FUZZ. Both apply to every target, so that the
+# libraries the tests and the fuzzer call are instrumented too.
+if(ATTITUDE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+endif()
+if(ATTITUDE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "ATTITUDE_FUZZ needs clang (libFuzzer); configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage instrumentation everywhere; tests/fuzz links libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # One place for the warning set; every target of ours links it.
 add_library(attitude_warnings INTERFACE)

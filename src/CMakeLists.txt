@@ -15,7 +15,7 @@ add_library(attitude_core STATIC
   core/numbers.cpp
   core/orientation_spec.cpp
   core/scenario.cpp)
-target_link_libraries(attitude_core PUBLIC attitude_math PRIVATE attitude_warnings)
+target_link_libraries(attitude_core PUBLIC attitude_math PRIVATE nlohmann_json::nlohmann_json attitude_warnings)
 
 # Rendering: one small device interface (render/device.hpp), the OpenGL
 # backend, and the backend-free frame code. No GL library is linked: contexts
@@ -24,10 +24,11 @@ include(${PROJECT_SOURCE_DIR}/cmake/shaders.cmake)
 add_library(attitude_render STATIC
   render/gl_api.cpp
   render/gl_device.cpp
+  render/vk_device.cpp
   render/image.cpp
   render/frame.cpp)
 target_link_libraries(attitude_render PUBLIC attitude_model PRIVATE attitude_tinygltf attitude_warnings ${CMAKE_DL_LIBS})
-attitude_embed_shaders(attitude_render aircraft.vert aircraft.frag overlay.vert overlay.frag)
+attitude_embed_shaders(attitude_render aircraft.vert aircraft.frag overlay.vert overlay.frag capture.vert)
 
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -46,11 +47,13 @@ add_library(attitude_cli STATIC
   cli/interp_command.cpp
   cli/pipeline_command.cpp
   cli/info_command.cpp
+  cli/shot_command.cpp
   cli/format.cpp)
 target_link_libraries(attitude_cli
-  PUBLIC attitude_core attitude_model CLI11::CLI11 nlohmann_json::nlohmann_json
+  PUBLIC attitude_core attitude_model attitude_render CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE attitude_warnings)
-target_compile_definitions(attitude_cli PUBLIC ATTITUDE_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(attitude_cli PUBLIC ATTITUDE_VERSION="${PROJECT_VERSION}"
+  ATTITUDE_DATA_DIR="${PROJECT_SOURCE_DIR}/assets")
 
 add_executable(attitude cli/main.cpp)
 target_link_libraries(attitude PRIVATE attitude_cli attitude_warnings)

@@ -15,7 +15,8 @@ add_executable(attitude_unit_tests
   unit/test_glm_agreement.cpp
   unit/test_pipeline.cpp
   unit/test_error_considerations.cpp
-  unit/test_orientation_spec.cpp)
+  unit/test_orientation_spec.cpp
+  unit/test_scenario.cpp)
 target_link_libraries(attitude_unit_tests PRIVATE attitude_core GTest::gtest_main attitude_warnings)
 target_include_directories(attitude_unit_tests SYSTEM PRIVATE /usr/include/glm)
 gtest_discover_tests(attitude_unit_tests PROPERTIES LABELS cpu DISCOVERY_TIMEOUT 60)
@@ -31,3 +32,9 @@ add_test(NAME cli_agrees_with_reference
 add_test(NAME reference_self_test
   COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/reference/test_spec_reference.py)
 set_tests_properties(cli_contract cli_agrees_with_reference reference_self_test PROPERTIES LABELS cpu)
+
+# Headless rendering on Mesa (label gl).
+add_subdirectory(render)
+add_subdirectory(shot)
+add_subdirectory(model)
+add_subdirectory(fuzz)

@@ -47,4 +47,21 @@ struct InfoArgs {
 CLI::App* add_info_command(CLI::App& app, InfoArgs& args);
 int run_info(const InfoArgs& args, std::ostream& out, std::ostream& err);
 
+struct ShotArgs {
+    std::string scenario, preset, output;
+    std::vector<std::string> sets;
+    std::string from, to, methods, t, frames, layout, size, model, background;
+    bool transparent = false;
+    std::string backend = "gl";
+    std::string gl_context = "auto";
+    std::string vk_device;    // --vk-device: a substring of the Vulkan device's name
+    bool validation = false;  // --validation: VK_LAYER_KHRONOS_validation, any message fails
+    bool quiet = false;
+};
+CLI::App* add_shot_command(CLI::App& app, ShotArgs& args);
+int run_shot(const ShotArgs& args, std::ostream& out, std::ostream& err);
+
+// Where the bundled aircraft and the preset scenarios live.
+std::string data_folder();
+
 }  // namespace attitude::cli

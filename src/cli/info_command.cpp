@@ -8,7 +8,7 @@ namespace attitude::cli {
 
 namespace {
 Json vec_json(Vec3 v) { return Json::array({v.x, v.y, v.z}); }
-Json rgba_json(const model::Vec4f& c) { return Json::array({c[0], c[1], c[2], c[3]}); }
+Json rgba_json(const model::Vec4f& c) { return Json::array({static_cast<double>(c[0]), static_cast<double>(c[1]), static_cast<double>(c[2]), static_cast<double>(c[3])}); }
 }  // namespace
 
 CLI::App* add_info_command(CLI::App& app, InfoArgs& a) {
@@ -82,8 +82,8 @@ int run_info(const InfoArgs& a, std::ostream& out, std::ostream& err) {
     for (std::size_t i = 0; i < m.materials.size(); ++i) {
         const auto& mat = m.materials[i];
         out << "    [" << i << "] " << (mat.name.empty() ? "(unnamed)" : mat.name) << "  base colour ("
-            << fixed(mat.base_color[0], 0, 3) << ", " << fixed(mat.base_color[1], 0, 3) << ", "
-            << fixed(mat.base_color[2], 0, 3) << ", " << fixed(mat.base_color[3], 0, 3) << ")"
+            << fixed(static_cast<double>(mat.base_color[0]), 0, 3) << ", " << fixed(static_cast<double>(mat.base_color[1]), 0, 3) << ", "
+            << fixed(static_cast<double>(mat.base_color[2]), 0, 3) << ", " << fixed(static_cast<double>(mat.base_color[3]), 0, 3) << ")"
             << (mat.base_color_texture >= 0 ? "  texture " + std::to_string(mat.base_color_texture) : std::string())
             << (mat.double_sided ? "  double-sided" : "") << "\n";
     }

@@ -22,19 +22,21 @@ int main(int argc, char** argv) {
     InterpArgs interp;
     PipelineArgs pipeline;
     InfoArgs info;
+    ShotArgs shot;
     CLI::App* interp_cmd = add_interp_command(app, interp);
     CLI::App* pipeline_cmd = add_pipeline_command(app, pipeline);
     CLI::App* info_cmd = add_info_command(app, info);
+    CLI::App* shot_cmd = add_shot_command(app, shot);
 
     // CLI11 reports a misspelt subcommand or a stray option before the
     // subcommand as "A subcommand is required"; name the culprit instead.
     if (argc > 1) {
         const std::string first = argv[1];
-        const bool known = first == "interp" || first == "pipeline" || first == "info" || first == "--help" ||
+        const bool known = first == "interp" || first == "pipeline" || first == "info" || first == "shot" || first == "--help" ||
                            first == "-h" || first == "--version";
         if (!known) {
             print_error(std::cerr, (first.starts_with("-") ? "unknown option '" : "unknown subcommand '") + first +
-                                       "' (subcommands: interp, pipeline, info)");
+                                       "' (subcommands: interp, pipeline, info, shot)");
             std::cerr << "Run 'attitude --help' for usage.\n";
             return kExitBadInput;
         }
@@ -58,6 +60,7 @@ int main(int argc, char** argv) {
         if (interp_cmd->parsed()) return run_interp(interp, std::cout, std::cerr);
         if (pipeline_cmd->parsed()) return run_pipeline(pipeline, std::cout, std::cerr);
         if (info_cmd->parsed()) return run_info(info, std::cout, std::cerr);
+        if (shot_cmd->parsed()) return run_shot(shot, std::cout, std::cerr);
     } catch (const std::exception& e) {
         // Nothing should get here; if something does, say so rather than abort.
         print_error(std::cerr, std::string("internal error: ") + e.what());

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <vector>
 
 #include "core/numbers.hpp"
@@ -43,10 +45,33 @@ Result<Radians> angle(double degrees, const char* what) {
     return Radians(Degrees(degrees));
 }
 
+// %g at this precision, unless it chose an exponent for a number that reads
+// better without one (90, not 9e+01).
+bool plain_g(char* buf, std::size_t size, int precision, double v) {
+    std::snprintf(buf, size, "%.*g", precision, v);
+    const double a = std::fabs(v);
+    return !(std::strchr(buf, 'e') && a >= 1e-4 && a < 1e15);
+}
+
+// The shortest decimal that reads back as the same double.
 std::string fmt(double v) {
     char buf[40];
+    for (int precision = 1; precision <= 17; ++precision)
+        if (plain_g(buf, sizeof buf, precision, v) && std::strtod(buf, nullptr) == v) return buf;
     std::snprintf(buf, sizeof buf, "%.17g", v);
     return buf;
+}
+
+// An angle in degrees, as short as it can be while it still converts to the
+// same radians: 30 degrees is stored as 0.5235987755982988 rad, whose exact
+// degrees are 29.999999999999996, and "30" gives that double back.
+std::string fmt_degrees(Radians r) {
+    char buf[40];
+    const double degrees = Degrees(r).value;
+    for (int precision = 1; precision <= 17; ++precision)
+        if (plain_g(buf, sizeof buf, precision, degrees) && Radians(Degrees(std::strtod(buf, nullptr))).value == r.value)
+            return buf;
+    return fmt(degrees);
 }
 
 Result<Orientation> parse_angles(std::string_view kind, const std::vector<std::string_view>& parts) {
@@ -158,13 +183,13 @@ Result<Orientation> parse_orientation_spec(std::string_view spec) {
 
 std::string to_spec(const Orientation& o) {
     const auto three = [](double a, double b, double c) { return fmt(a) + "," + fmt(b) + "," + fmt(c); };
-    const auto deg = [](Radians r) { return Degrees(r).value; };
+    const auto angles = [](Radians a, Radians b, Radians c) { return fmt_degrees(a) + "," + fmt_degrees(b) + "," + fmt_degrees(c); };
     struct Writer {
         decltype(three)& t;
-        decltype(deg)& d;
-        std::string operator()(const FixedAngles& f) const { return "fixed:" + f.order.name() + ":" + t(d(f.a), d(f.b), d(f.c)); }
-        std::string operator()(const EulerAngles& e) const { return "euler:" + e.order.name() + ":" + t(d(e.a), d(e.b), d(e.c)); }
-        std::string operator()(const AxisAngle& a) const { return "axis:" + t(a.axis.x, a.axis.y, a.axis.z) + ":" + fmt(d(a.angle)); }
+        decltype(angles)& d;
+        std::string operator()(const FixedAngles& f) const { return "fixed:" + f.order.name() + ":" + d(f.a, f.b, f.c); }
+        std::string operator()(const EulerAngles& e) const { return "euler:" + e.order.name() + ":" + d(e.a, e.b, e.c); }
+        std::string operator()(const AxisAngle& a) const { return "axis:" + t(a.axis.x, a.axis.y, a.axis.z) + ":" + fmt_degrees(a.angle); }
         std::string operator()(const Quat& q) const { return "quat:" + fmt(q.w) + "," + t(q.x, q.y, q.z); }
         std::string operator()(const ExpMap& e) const { return "exp:" + t(e.v.x, e.v.y, e.v.z); }
         std::string operator()(const Mat3& m) const {
@@ -177,7 +202,7 @@ std::string to_spec(const Orientation& o) {
             return "look:" + t(l.direction.x, l.direction.y, l.direction.z) + ":" + t(l.up_hint.x, l.up_hint.y, l.up_hint.z);
         }
     };
-    return std::visit(Writer{three, deg}, o.form());
+    return std::visit(Writer{three, angles}, o.form());
 }
 
 }  // namespace attitude

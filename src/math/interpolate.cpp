@@ -53,7 +53,10 @@ Quat full_turn(Quat q0, double t) {
 Quat slerp_oriented(Quat q0, Quat q1, double t) {
     // Omega is the angle between q0 and q1 on the unit sphere in 4D; half the
     // angle of the rotation between them.
-    const double omega = 2.0 * std::atan2(norm(q1 - q0), norm(q1 + q0));
+    // acos of the dot product is accurate away from +-1 (its error grows as
+    // 1 / sqrt(1 - d^2)); near there the half-chord form keeps every digit.
+    const double d = dot(q0, q1);
+    const double omega = std::fabs(d) < 0.9 ? std::acos(d) : 2.0 * std::atan2(norm(q1 - q0), norm(q1 + q0));
     const double s = std::sin(omega);
     if (s < kSlerpEpsilon) {
         if (dot(q0, q1) > 0) return normalized((1.0 - t) * q0 + t * q1);

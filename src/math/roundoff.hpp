@@ -108,11 +108,13 @@ std::vector<OrbitSample> run_orbit(OrbitApproach approach, const OrbitSetup& s) 
         for (size_t k = 0; k < object.size(); ++k) {
             const long double ox = static_cast<long double>(s.moon_radius) *
                                        std::cos(2.0L * std::numbers::pi_v<long double> * k / s.moon_points) +
-                                   s.orbit_radius;
+                                   static_cast<long double>(s.orbit_radius);
             const long double oz = static_cast<long double>(s.moon_radius) *
                                    std::sin(2.0L * std::numbers::pi_v<long double> * k / s.moon_points);
             const long double ex = c * ox, ey = sn * ox;
-            const long double dx = world[k].x - ex, dy = world[k].y - ey, dz = world[k].z - oz;
+            const long double dx = static_cast<long double>(world[k].x) - ex;
+            const long double dy = static_cast<long double>(world[k].y) - ey;
+            const long double dz = static_cast<long double>(world[k].z) - oz;
             sample.drift = std::fmax(sample.drift, static_cast<double>(std::sqrt(dx * dx + dy * dy + dz * dz)));
         }
         sample.coplanarity = detail::coplanarity(world);

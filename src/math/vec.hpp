@@ -54,7 +54,7 @@ T length(Vec3T<T> a) { return std::sqrt(dot(a, a)); }
 
 // Returns a / |a|; the caller checks the length first where it can be zero.
 template <class T>
-Vec3T<T> normalized(Vec3T<T> a) { return a / length(a); }
+Vec3T<T> normalized(Vec3T<T> a) { return (T(1) / length(a)) * a; }
 
 // a / |a| for any finite non-zero a: dividing by the largest component first
 // keeps |a|² from overflowing (components near 1e200) or underflowing (near
@@ -63,6 +63,7 @@ template <class T>
 std::optional<Vec3T<T>> unit_vector(Vec3T<T> a) {
     const T m = std::max({std::fabs(a.x), std::fabs(a.y), std::fabs(a.z)});
     if (!(m > T(0)) || !std::isfinite(m)) return std::nullopt;
+    // Divide, not multiply by 1 / m: for a subnormal m that reciprocal is inf.
     return normalized(a / m);
 }
 

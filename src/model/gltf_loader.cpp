@@ -82,8 +82,10 @@ namespace {
 using Json = nlohmann::json;
 
 std::string mib(std::uint64_t bytes) {
+    if (bytes < (1u << 20)) return std::to_string(bytes) + " bytes";
     std::ostringstream s;
-    s.precision(3);
+    s.setf(std::ios::fixed);
+    s.precision(1);
     s << static_cast<double>(bytes) / (1024.0 * 1024.0) << " MiB";
     return s.str();
 }
@@ -110,6 +112,12 @@ std::string uri_decode(const std::string& s) {
         } else out += s[i];
     }
     return out;
+}
+
+// Whether `real` lies strictly inside `folder` (both resolved paths).
+bool inside(const std::string& folder, const std::string& real) {
+    const std::string prefix = folder == "/" ? folder : folder + "/";
+    return real.size() > prefix.size() && real.compare(0, prefix.size(), prefix) == 0;
 }
 
 struct FileGate {
@@ -151,7 +159,7 @@ Result<std::vector<std::uint8_t>> read_file_inside(FileGate& gate, const std::st
     if (stat(real.c_str(), &st) != 0) return error(what + ": cannot be read (" + std::strerror(errno) + ")");
     if (S_ISDIR(st.st_mode)) return error(what + ": is a directory, not a file");
     // Then through symbolic links, which can point anywhere.
-    if (real.compare(0, gate.folder.size() + 1, gate.folder + "/") != 0)
+    if (!inside(gate.folder, real))
         return error(what + ": resolves outside the model's folder (through a symbolic link)");
     if (!S_ISREG(st.st_mode)) return error(what + ": is not a regular file");
     const auto size = static_cast<std::uint64_t>(st.st_size);
@@ -171,26 +179,31 @@ Result<std::vector<std::uint8_t>> read_file_inside(FileGate& gate, const std::st
 // tinygltf's file system, bound to the gate. It finds files by joining the
 // model's folder (and ".") with the decoded uri; only paths the gate accepts
 // exist, and writing is refused outright.
-std::string relative_to_gate(const FileGate& gate, const std::string& path) {
-    if (path.rfind(gate.folder + "/", 0) == 0) return path.substr(gate.folder.size() + 1);
-    return path;  // "./x" or anything else: the gate judges it as given
+// tinygltf looks in the model's folder (the base directory we give it), then
+// in the working directory ("./" + uri); only the first is ours to serve.
+std::optional<std::string> relative_to_gate(const FileGate& gate, const std::string& path) {
+    const std::string prefix = gate.folder == "/" ? gate.folder : gate.folder + "/";
+    if (gate.folder.empty() || path.compare(0, prefix.size(), prefix) != 0) return std::nullopt;
+    return path.substr(prefix.size());
 }
 bool fs_exists(const std::string& path, void* user) {
     auto& gate = *static_cast<FileGate*>(user);
-    if (gate.folder.empty()) return false;
-    const std::string rel = relative_to_gate(gate, path);
-    if (rel.rfind("./", 0) == 0) return false;  // tinygltf's second search path, the working directory
+    const auto rel = relative_to_gate(gate, path);
+    if (!rel) return false;
     char resolved[PATH_MAX];
-    if (!realpath((gate.folder + "/" + rel).c_str(), resolved)) return false;
-    const std::string real = resolved;
+    if (!realpath((gate.folder + "/" + *rel).c_str(), resolved)) return false;
     struct stat st{};
-    return real.compare(0, gate.folder.size() + 1, gate.folder + "/") == 0 && stat(resolved, &st) == 0 &&
-           S_ISREG(st.st_mode);
+    return inside(gate.folder, resolved) && stat(resolved, &st) == 0 && S_ISREG(st.st_mode);
 }
 std::string fs_expand(const std::string& path, void*) { return path; }
 bool fs_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
     auto& gate = *static_cast<FileGate*>(user);
-    auto data = read_file_inside(gate, relative_to_gate(gate, path), "'" + path + "'");
+    const auto rel = relative_to_gate(gate, path);
+    if (!rel) {
+        if (err) *err = "outside the model's folder";
+        return false;
+    }
+    auto data = read_file_inside(gate, *rel, "'" + path + "'");
     if (!data) {
         gate.last_error = data.error().message;
         if (err) *err = data.error().message;
@@ -216,6 +229,7 @@ struct Container {
     std::string json;
     std::uint64_t bin_size = 0;  // the BIN chunk's length, 0 when absent
     bool has_bin = false;
+    std::uint64_t empty_bin_at = 0;  // where an empty BIN chunk starts (it may be there; tinygltf refuses it)
 };
 
 Result<Container> split_container(const std::uint8_t* data, std::size_t size) {
@@ -232,6 +246,8 @@ Result<Container> split_container(const std::uint8_t* data, std::size_t size) {
         if (20 + json_length > length)
             return error("GLB: the JSON chunk's length " + std::to_string(json_length) + " runs past the end of the file");
         if (json_length == 0) return error("GLB: the JSON chunk is empty");
+        if (json_length % 4 != 0)
+            return error("GLB: the JSON chunk's length " + std::to_string(json_length) + " is not a multiple of 4");
         c.json.assign(reinterpret_cast<const char*>(data + 20), static_cast<std::size_t>(json_length));
         std::uint64_t at = 20 + json_length;
         at = (at + 3) & ~std::uint64_t{3};
@@ -240,8 +256,11 @@ Result<Container> split_container(const std::uint8_t* data, std::size_t size) {
             if (le32(data + at + 4) == 0x004E4942u) {
                 if (at + 8 + bin_length > length)
                     return error("GLB: the BIN chunk's length " + std::to_string(bin_length) + " runs past the end of the file");
-                c.has_bin = true;
+                if (bin_length % 4 != 0)
+                    return error("GLB: the BIN chunk's length " + std::to_string(bin_length) + " is not a multiple of 4");
+                c.has_bin = bin_length > 0;
                 c.bin_size = bin_length;
+                c.empty_bin_at = bin_length == 0 ? at : 0;
             }
         } else if (at < length && at + 8 > length) {
             return error("GLB: " + std::to_string(length - at) + " stray bytes after the JSON chunk");
@@ -257,6 +276,7 @@ Result<Container> split_container(const std::uint8_t* data, std::size_t size) {
 // Where tinygltf would index an array with a number it never checked.
 struct Declared {
     std::vector<std::uint64_t> buffer_bytes;
+    std::vector<bool> image_used;  // as a material's base colour texture
 };
 
 std::optional<std::uint64_t> uint_field(const Json& o, const char* key) {
@@ -314,31 +334,43 @@ Result<Declared> precheck_json(const Json& root, const Container& c, FileGate& g
     if (!root.is_object()) return error("the top level is not a JSON object");
 
     // Depth and integer ranges, without recursion. tinygltf converts integers
-    // to int by truncation and walks "extras" recursively.
-    struct Item {
-        const Json* value;
-        std::uint32_t depth;
-        std::string path;
+    // to int by truncation and walks "extras" recursively. The stack holds one
+    // iterator per level, so memory grows with depth, not with the file, and
+    // a value's path is spelt out only for a message.
+    struct Level {
+        const Json* node;
+        Json::const_iterator it;
     };
-    std::vector<Item> stack{{&root, 0, ""}};
+    std::vector<Level> stack{{&root, root.begin()}};
+    const auto path_here = [&]() {
+        std::string p;
+        for (const Level& l : stack) {
+            if (l.it == l.node->end()) continue;
+            if (l.node->is_object()) p += (p.empty() ? "" : ".") + l.it.key();
+            else p += "[" + std::to_string(l.it - l.node->begin()) + "]";
+        }
+        return p.empty() ? std::string("JSON") : p;
+    };
     while (!stack.empty()) {
-        Item item = std::move(stack.back());
-        stack.pop_back();
-        if (item.depth > limits.max_json_depth)
-            return error((item.path.empty() ? std::string("JSON") : item.path) + ": nested more than " +
-                         std::to_string(limits.max_json_depth) + " levels deep (json_depth)");
-        const Json& v = *item.value;
+        Level& top = stack.back();
+        if (top.it == top.node->end()) {
+            stack.pop_back();
+            if (!stack.empty()) ++stack.back().it;
+            continue;
+        }
+        const Json& v = *top.it;
+        if (stack.size() > limits.max_json_depth)
+            return error(path_here() + ": nested more than " + std::to_string(limits.max_json_depth) +
+                         " levels deep (json_depth)");
         if (v.is_number_integer()) {
             const bool too_big = v.is_number_unsigned() ? v.get<std::uint64_t>() > 0x7fffffffu
                                                         : (v.get<std::int64_t>() < -0x7fffffffll - 1);
-            if (too_big) return error(item.path + ": " + v.dump() + " is out of range");
-        } else if (v.is_object()) {
-            for (auto it = v.begin(); it != v.end(); ++it)
-                stack.push_back({&it.value(), item.depth + 1, item.path.empty() ? it.key() : item.path + "." + it.key()});
-        } else if (v.is_array()) {
-            for (std::size_t i = 0; i < v.size(); ++i)
-                stack.push_back({&v[i], item.depth + 1, item.path + "[" + std::to_string(i) + "]"});
+            if (too_big) return error(path_here() + ": " + v.dump() + " is out of range");
+        } else if (v.is_structured()) {
+            stack.push_back({&v, v.begin()});
+            continue;  // the parent moves on when this level is done
         }
+        ++top.it;
     }
 
     const auto asset = root.find("asset");
@@ -395,6 +427,24 @@ Result<Declared> precheck_json(const Json& root, const Container& c, FileGate& g
         }
     }
 
+    if (const auto accessors = root.find("accessors"); accessors != root.end() && accessors->is_array()) {
+        static const char* kTypes[] = {"SCALAR", "VEC2", "VEC3", "VEC4", "MAT2", "MAT3", "MAT4"};
+        for (std::size_t i = 0; i < accessors->size(); ++i) {
+            const Json& a = (*accessors)[i];
+            const std::string what = idx("accessors", i);
+            if (!a.is_object()) return error(what + ": not an object");
+            if (!uint_field(a, "count")) return error(what + ".count: missing or not a non-negative integer");
+            const auto type = a.find("type");
+            if (type == a.end() || !type->is_string()) return error(what + ".type: missing or not a string");
+            const std::string t = type->get<std::string>();
+            if (std::none_of(std::begin(kTypes), std::end(kTypes), [&](const char* k) { return t == k; }))
+                return error(what + ".type: '" + t + "' is not SCALAR, VEC2, VEC3, VEC4, MAT2, MAT3 or MAT4");
+            const auto ct = uint_field(a, "componentType");
+            if (!ct || (*ct != 5120 && *ct != 5121 && *ct != 5122 && *ct != 5123 && *ct != 5125 && *ct != 5126))
+                return error(what + ".componentType: missing or not a glTF component type");
+        }
+    }
+
     std::vector<std::pair<std::uint64_t, std::uint64_t>> views;  // (buffer, end)
     if (const auto bvs = root.find("bufferViews"); bvs != root.end() && bvs->is_array()) {
         for (std::size_t i = 0; i < bvs->size(); ++i) {
@@ -427,6 +477,8 @@ Result<Declared> precheck_json(const Json& root, const Container& c, FileGate& g
             const Json& im = (*images)[i];
             const std::string what = idx("images", i);
             if (!im.is_object()) return error(what + ": not an object");
+            if (im.contains("bufferView") && im.contains("uri"))
+                return error(what + ": has both a uri and a bufferView (only one is allowed)");
             if (const auto bv = im.find("bufferView"); bv != im.end()) {
                 if (!bv->is_number_unsigned() || bv->get<std::uint64_t>() >= views.size())
                     return error(what + ".bufferView: " + bv->dump() + " is not a bufferView");
@@ -435,6 +487,7 @@ Result<Declared> precheck_json(const Json& root, const Container& c, FileGate& g
                 if (u.rfind("data:", 0) == 0) {
                     auto decoded = check_data_uri(u, what + ".uri");
                     if (!decoded) return decoded.error();
+                    if (*decoded == 0) return error(what + ".uri: the data URI is empty");
                 } else {
                     auto file = read_file_inside(gate, uri_decode(u), what + ".uri '" + u + "'");
                     if (!file) return file.error();
@@ -445,6 +498,22 @@ Result<Declared> precheck_json(const Json& root, const Container& c, FileGate& g
             }
         }
     }
+    // Images worth decoding: those a material's base colour texture shows.
+    if (const auto images = root.find("images"); images != root.end() && images->is_array())
+        d.image_used.assign(images->size(), false);
+    const auto textures = root.find("textures");
+    if (const auto materials = root.find("materials"); materials != root.end() && materials->is_array() &&
+                                                       textures != root.end() && textures->is_array()) {
+        for (const Json& m : *materials) {
+            if (!m.is_object() || !m.contains("pbrMetallicRoughness")) continue;
+            const Json& pbr = m["pbrMetallicRoughness"];
+            if (!pbr.is_object() || !pbr.contains("baseColorTexture") || !pbr["baseColorTexture"].is_object()) continue;
+            const auto ti = uint_field(pbr["baseColorTexture"], "index");
+            if (!ti || *ti >= textures->size() || !(*textures)[*ti].is_object()) continue;
+            const auto source = uint_field((*textures)[*ti], "source");
+            if (source && *source < d.image_used.size()) d.image_used[*source] = true;
+        }
+    }
     return d;
 }
 
@@ -452,6 +521,8 @@ Result<Declared> precheck_json(const Json& root, const Container& c, FileGate& g
 
 struct ImageContext {
     const LoadOptions* options;
+    std::vector<bool> used;           // from precheck_json
+    std::uint64_t decoded_bytes = 0;  // counted against total_bytes
     std::vector<std::string> warnings;
 };
 
@@ -478,7 +549,14 @@ bool load_image(tinygltf::Image* image, const int index, std::string* err, std::
     image->component = 4;
     image->bits = 8;
     image->pixel_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
-    if (!ctx.options->decode_images) return true;
+    const auto i = static_cast<std::size_t>(index);
+    if (!ctx.options->decode_images || i >= ctx.used.size() || !ctx.used[i]) return true;
+    const std::uint64_t bytes_needed = static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h) * 4;
+    if (ctx.decoded_bytes + bytes_needed > lim.max_total_bytes) {
+        if (err) *err = what + ": decoding it would exceed " + mib(lim.max_total_bytes) + " of pixels in all (total_bytes)";
+        return false;
+    }
+    ctx.decoded_bytes += bytes_needed;
     int dw = 0, dh = 0, dc = 0;
     unsigned char* pixels = stbi_load_from_memory(bytes, size, &dw, &dh, &dc, 4);
     if (!pixels || dw != w || dh != h) {
@@ -611,6 +689,10 @@ public:
         const int csize = component_size(a.componentType);
         const int comps = component_count(a.type);
         if (csize == 0) return error(name + ": componentType " + std::to_string(a.componentType) + " is not valid");
+        if (comps == 0) {
+            const char* type = a.type == TINYGLTF_TYPE_MAT2 ? "MAT2" : a.type == TINYGLTF_TYPE_MAT3 ? "MAT3" : "MAT4";
+            return error(name + ": is " + type + "; vertex attributes are SCALAR or VEC2 to VEC4");
+        }
         if (comps < want_components_min || comps > want_components_max)
             return error(name + ": has " + std::to_string(comps) + " components per element, expected " +
                          std::to_string(want_components_min) +
@@ -620,13 +702,23 @@ public:
             return error(name + ": count " + std::to_string(a.count) + " is over the limit of " +
                          std::to_string(o_.limits.max_vertices) + " (vertices)");
         if (components_out) *components_out = comps;
-        std::vector<float> out(static_cast<std::size_t>(a.count) * static_cast<std::size_t>(comps), 0.0f);
+        if (a.bufferView < -1) return error(name + ": bufferView " + std::to_string(a.bufferView) + " does not exist");
         const std::uint64_t element = static_cast<std::uint64_t>(csize) * static_cast<std::uint64_t>(comps);
+        // Every range is checked before the output is allocated.
+        std::optional<Span> span;
         if (a.bufferView >= 0) {
             const std::size_t stride = static_cast<std::size_t>(a.bufferView) < g_.bufferViews.size()
                                            ? g_.bufferViews[static_cast<std::size_t>(a.bufferView)].byteStride : 0;
-            auto span = view_span(a.bufferView, a.byteOffset, a.count, element, stride, name);
-            if (!span) return span.error();
+            auto s = view_span(a.bufferView, a.byteOffset, a.count, element, stride, name);
+            if (!s) return s.error();
+            span = *s;
+        } else if (static_cast<std::uint64_t>(a.count) * element > o_.limits.max_buffer_bytes) {
+            // Zeros from nowhere: as large as a buffer may be, and no larger.
+            return error(name + ": " + std::to_string(a.count) + " elements without a bufferView exceed " +
+                         mib(o_.limits.max_buffer_bytes) + " (buffer_bytes)");
+        }
+        std::vector<float> out(static_cast<std::size_t>(a.count) * static_cast<std::size_t>(comps), 0.0f);
+        if (span) {
             for (std::size_t i = 0; i < a.count; ++i)
                 for (int c = 0; c < comps; ++c)
                     out[i * static_cast<std::size_t>(comps) + static_cast<std::size_t>(c)] =
@@ -932,8 +1024,10 @@ Result<Model> extract(const tinygltf::Model& g, const LoadOptions& o, Model m) {
     for (const Instance& inst : instances) {
         const tinygltf::Mesh& mesh = g.meshes[static_cast<std::size_t>(inst.mesh)];
         const Mat3 linear = inst.transform.upper3x3();
-        const Mat3 normal_matrix = cofactor(linear);
         const bool mirrored = linear.determinant() < 0;
+        // The cofactor is det(M) M^-T: for a mirror its sign turns the
+        // normals inward, so it is negated back.
+        const Mat3 normal_matrix = (mirrored ? -1.0 : 1.0) * cofactor(linear);
         if (!mesh.primitives.empty() && mesh.primitives.front().targets.size() > 0)
             m.warnings.push_back(idx("meshes", static_cast<std::size_t>(inst.mesh)) + ": morph targets are ignored");
         for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
@@ -1025,7 +1119,7 @@ Result<Model> extract(const tinygltf::Model& g, const LoadOptions& o, Model m) {
                 for (std::size_t t = 0; t < tris.size(); t += 3) std::swap(tris[t + 1], tris[t + 2]);
 
             const auto world_position = [&](std::size_t v) {
-                return inst.transform.transform_point({(*positions)[3 * v], (*positions)[3 * v + 1], (*positions)[3 * v + 2]});
+                return inst.transform.transform_point({static_cast<double>((*positions)[3 * v]), static_cast<double>((*positions)[3 * v + 1]), static_cast<double>((*positions)[3 * v + 2])});
             };
             const auto to_f = [](Vec3 p) { return Vec3f{static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)}; };
             const auto color_of = [&](std::size_t v) {
@@ -1038,7 +1132,7 @@ Result<Model> extract(const tinygltf::Model& g, const LoadOptions& o, Model m) {
                 prim.normals.resize(n);
                 for (std::size_t v = 0; v < n; ++v) {
                     prim.positions[v] = to_f(world_position(v));
-                    const Vec3 nn{normals[3 * v], normals[3 * v + 1], normals[3 * v + 2]};
+                    const Vec3 nn{static_cast<double>(normals[3 * v]), static_cast<double>(normals[3 * v + 1]), static_cast<double>(normals[3 * v + 2])};
                     prim.normals[v] = unit_or(normal_matrix * nn, {0, 1, 0});
                 }
                 if (!colors.empty())
@@ -1078,7 +1172,7 @@ Result<Model> extract(const tinygltf::Model& g, const LoadOptions& o, Model m) {
     Bounds b;
     for (const Primitive& p : m.primitives)
         for (const Vec3f& v : p.positions) {
-            const Vec3 d{v.x, v.y, v.z};
+            const Vec3 d{static_cast<double>(v.x), static_cast<double>(v.y), static_cast<double>(v.z)};
             if (!any) b.min = b.max = d;
             any = true;
             for (int k = 0; k < 3; ++k) {
@@ -1095,8 +1189,8 @@ Result<Model> extract(const tinygltf::Model& g, const LoadOptions& o, Model m) {
         const double s = half > 0 ? 1.0 / half : 1.0;
         for (Primitive& p : m.primitives)
             for (Vec3f& v : p.positions)
-                v = {static_cast<float>((double{v.x} - c.x) * s), static_cast<float>((double{v.y} - c.y) * s),
-                     static_cast<float>((double{v.z} - c.z) * s)};
+                v = {static_cast<float>((static_cast<double>(v.x) - c.x) * s), static_cast<float>((static_cast<double>(v.y) - c.y) * s),
+                     static_cast<float>((static_cast<double>(v.z) - c.z) * s)};
         m.bounds = {s * (b.min - c), s * (b.max - c)};
     }
     return m;
@@ -1137,12 +1231,22 @@ Result<Model> load_gltf_from_memory(const std::uint8_t* data, std::size_t size, 
     tinygltf::TinyGLTF loader;
     tinygltf::FsCallbacks fs{&fs_exists, &fs_expand, &fs_read, &fs_write, &gate};
     loader.SetFsCallbacks(fs);
-    ImageContext images{&options, {}};
+    ImageContext images{&options, declared->image_used, 0, {}};
     loader.SetImageLoader(&load_image, &images);
     tinygltf::Model g;
     std::string err, warn;
     const std::string base = gate.folder.empty() ? std::string("/nonexistent-attitude-folder") : gate.folder;
     bool ok = false;
+    std::vector<std::uint8_t> trimmed;
+    if (container->empty_bin_at) {
+        // An empty BIN chunk is allowed (the specification says it SHOULD be
+        // left out); tinygltf refuses it, so it gets the file without it.
+        trimmed.assign(data, data + container->empty_bin_at);
+        const auto n = static_cast<std::uint32_t>(trimmed.size());
+        for (int k = 0; k < 4; ++k) trimmed[static_cast<std::size_t>(8 + k)] = static_cast<std::uint8_t>(n >> (8 * k));
+        data = trimmed.data();
+        size = trimmed.size();
+    }
     try {
         if (container->binary)
             ok = loader.LoadBinaryFromMemory(&g, &err, &warn, data, static_cast<unsigned int>(size), base);

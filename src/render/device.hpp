@@ -1,5 +1,5 @@
 // The rendering interface: the few verbs a frame needs, implemented by the
-// OpenGL backend (gl_device.cpp) and, next, the Vulkan one. The frame code
+// OpenGL backend (gl_device.cpp) and the Vulkan one (vk_device.cpp). The frame code
 // (frame.cpp: layout, labels, overlays) knows no API. A device draws into a
 // target: offscreen and read back (headless), or a window (the viewer).
 #pragma once
@@ -113,5 +113,27 @@ enum class GlContextKind { Auto, Egl, OsMesa };
 // EGL driver) by default, OSMesa as the fallback, or the one asked for. The
 // error says what is missing and what to install or try.
 Result<std::unique_ptr<Device>> create_gl_headless(GlContextKind kind = GlContextKind::Auto);
+
+struct VulkanOptions {
+    // A substring of the device name, any case ("llvmpipe"); empty: lavapipe
+    // (the CPU device) when present, else the first device.
+    std::string device_name;
+    // VK_LAYER_KHRONOS_validation and a debug messenger that collects every
+    // warning and error (vulkan_validation_messages). Debug builds validate
+    // whenever the layer is installed, whatever this says.
+    bool validation = false;
+};
+
+// A headless Vulkan 1.1 device (render/vk_device.cpp), the loader opened at
+// run time. Draws exactly what the OpenGL device draws: clip y is negated by
+// the shaders (flags.z = -1, so capture_clip_positions' y is the library's
+// clip y negated), front faces counter-clockwise, depth [0, 1]. The error says
+// what is missing and what to install or try, and lists the devices when
+// device_name matches none.
+Result<std::unique_ptr<Device>> create_vulkan_headless(const VulkanOptions& options = {});
+
+// What the validation layer reported so far on a Vulkan device (empty when
+// validation is off, and for any other device).
+std::vector<std::string> vulkan_validation_messages(const Device& device);
 
 }  // namespace attitude::render

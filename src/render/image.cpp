@@ -24,6 +24,10 @@ Result<bool> write_png(const Image& image, const std::string& path) {
     if (image.width <= 0 || image.height <= 0 || image.rgba.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 4)
         return error(path + ": internal error: the image is empty or inconsistent");
     std::vector<std::uint8_t> png;
+    // Level 8 (stb's default) spends most of a frame's time in zlib for a few
+    // per cent smaller files; 4 keeps sequences fast. Fixed, so the bytes
+    // stay the same from run to run.
+    stbi_write_png_compression_level = 4;
     if (!stbi_write_png_to_func(&append, &png, image.width, image.height, 4, image.rgba.data(), image.width * 4))
         return error(path + ": PNG encoding failed");
     const std::string tmp = path + ".tmp-" + std::to_string(getpid());

@@ -96,7 +96,7 @@ TEST_F(Gl, VertexShaderRunsTheLibrarysPipeline) {
             double worst = 0;
             for (std::size_t v = 0; v < up.vertices.size(); ++v) {
                 const MeshVertex& mv = up.vertices[v];
-                const PipelinePoint cpu = run_pipeline(st, {640, 360}, {mv.position[0], mv.position[1], mv.position[2]});
+                const PipelinePoint cpu = run_pipeline(st, {640, 360}, {static_cast<double>(mv.position[0]), static_cast<double>(mv.position[1]), static_cast<double>(mv.position[2])});
                 const auto& g = (*clip)[v];
                 const double scale = std::max(1.0, std::fabs(cpu.clip.w));
                 for (int k = 0; k < 4; ++k) worst = std::max(worst, std::fabs(double(g[std::size_t(k)]) - cpu.clip[k]) / scale);
@@ -144,7 +144,7 @@ TEST_F(Gl, NoseMarkerIsWhereThePipelinePredicts) {
         // the tip on the axis projects inside it.
         Vec3 tip{0, 0, 0};
         for (const auto& p : model_->primitives)
-            for (const auto& v : p.positions) if (double{v.z} > tip.z) tip = {v.x, v.y, v.z};
+            for (const auto& v : p.positions) if (static_cast<double>(v.z) > tip.z) tip = {static_cast<double>(v.x), static_cast<double>(v.y), static_cast<double>(v.z)};
         const StageMatrices st = stage_matrices(s, {0, 0, s.width, s.height}, r);
         const PipelinePoint pt = run_pipeline(st, {s.width, s.height}, tip - Vec3{0, 0, 0.02});
         ASSERT_TRUE(pt.inside);

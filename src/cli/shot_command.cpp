@@ -1,0 +1,192 @@
+// attitude shot: a scenario (a file, a preset, or defaults) plus command-line
+// overrides, rendered headless to one PNG, or to a numbered sequence when the
+// scenario has several frames (SPEC sections 6 and 7).
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+#include <ostream>
+
+#include "cli/commands.hpp"
+#include "core/scenario.hpp"
+#include "model/gltf_loader.hpp"
+#include "render/frame.hpp"
+
+namespace attitude::cli {
+
+namespace {
+
+std::string frame_path(const std::string& out, std::size_t index, std::size_t count) {
+    if (count == 1) return out;
+    char number[16];
+    std::snprintf(number, sizeof number, "-%04zu", index);
+    const std::size_t dot = out.rfind('.');
+    const std::size_t slash = out.rfind('/');
+    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return out + number;
+    return out.substr(0, dot) + number + out.substr(dot);
+}
+
+render::Layout to_render(attitude::Layout l) {
+    switch (l) {
+        case attitude::Layout::Single: return render::Layout::Single;
+        case attitude::Layout::Row: return render::Layout::Row;
+        case attitude::Layout::Grid: return render::Layout::Grid;
+    }
+    return render::Layout::Row;
+}
+
+// The frame a scenario describes at one frame index: a grid shows every t at
+// once; single and row layouts show one t per frame.
+render::FrameSpec frame_spec(const Scenario& s, std::size_t frame, const std::vector<double>& ts) {
+    render::FrameSpec f;
+    f.from = *s.keys.from;
+    f.to = *s.keys.to;
+    f.methods = s.methods;
+    f.options = interpolation_options(s);
+    f.layout = to_render(s.layout);
+    f.ts = s.layout == attitude::Layout::Grid ? ts : std::vector<double>{ts[frame]};
+    f.observer = observer_for_frame(s, s.layout == attitude::Layout::Grid ? 0 : frame);
+    f.angle_of_view = Radians(Degrees(s.observer.fov_deg));
+    f.fov_axis = s.observer.fov_axis;
+    f.fov_on_smaller_side = false;  // the scenario says which side the angle spans
+    f.near = s.observer.near;
+    f.far = s.observer.far;
+    f.width = s.image.width;
+    f.height = s.image.height;
+    f.samples = s.image.samples;
+    const auto& b = s.image.background;
+    f.background = {static_cast<float>(b.r), static_cast<float>(b.g), static_cast<float>(b.b), static_cast<float>(b.a)};
+    f.transparent = s.image.transparent;
+    const auto& o = s.overlays;
+    f.overlays = {o.labels, o.world_axes, o.ground_grid, o.local_axes, o.key_ghosts, o.nose_path, o.rotation_axis};
+    f.light_direction = s.lighting.direction;
+    f.ambient = s.lighting.ambient;
+    return f;
+}
+
+}  // namespace
+
+std::string data_folder() { return ATTITUDE_DATA_DIR; }
+
+CLI::App* add_shot_command(CLI::App& app, ShotArgs& a) {
+    CLI::App* sub = app.add_subcommand("shot", "Render a scenario headless to a PNG (or a numbered PNG sequence).");
+    sub->add_option("SCENARIO", a.scenario, "a scenario file (docs/scenarios.md); default: the built-in defaults");
+    sub->add_option("--preset", a.preset, "one of the chapter's presets: " + [] {
+        std::string names;
+        for (const auto& n : preset_names()) names += (names.empty() ? "" : ", ") + n;
+        return names;
+    }());
+    sub->add_option("-o,--output", a.output, "the PNG to write (several frames: OUT-0000.png, OUT-0001.png, ...)")->required();
+    sub->add_option("--set", a.sets, "override a scenario field, KEY=VALUE (repeat), e.g. --set observer.eye=0,1,-5");
+    sub->add_option("--from", a.from, "key K0 (same as --set keys.from=SPEC)");
+    sub->add_option("--to", a.to, "key K1 (same as --set keys.to=SPEC)");
+    sub->add_option("--methods", a.methods, "comma-separated method ids (same as --set methods=...)");
+    sub->add_option("--t", a.t, "comma-separated t values (same as --set t=...)");
+    sub->add_option("--frames", a.frames, "a sequence of N frames, t = i / (N - 1) (same as --set frames=N)");
+    sub->add_option("--layout", a.layout, "single, row or grid (same as --set layout=...)");
+    sub->add_option("--size", a.size, "image size WIDTHxHEIGHT (same as --set size=...)");
+    sub->add_option("--model", a.model, "a .gltf or .glb to draw instead of the bundled aircraft");
+    sub->add_option("--background", a.background, "#rrggbb or #rrggbbaa (same as --set background=...)");
+    sub->add_flag("--transparent", a.transparent, "transparent background (PNG alpha)");
+    sub->add_option("--backend", a.backend, "gl or vulkan")->capture_default_str();
+    sub->add_option("--gl-context", a.gl_context, "headless OpenGL context: auto (EGL, then OSMesa), egl or osmesa")
+        ->capture_default_str();
+    sub->add_option("--vk-device", a.vk_device,
+                    "Vulkan device, any part of its name, e.g. llvmpipe (default: lavapipe, the CPU device, else the first)");
+    sub->add_flag("--validation", a.validation,
+                  "Vulkan: run under VK_LAYER_KHRONOS_validation; any message it reports fails the run (exit 1)");
+    sub->add_flag("--quiet", a.quiet, "print nothing but errors");
+    return sub;
+}
+
+int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
+    const auto bad = [&](const std::string& m) { return print_error(err, m), kExitBadInput; };
+    if (!a.scenario.empty() && !a.preset.empty()) return bad("SCENARIO and --preset: give one or the other");
+    Scenario s;
+    if (!a.scenario.empty()) {
+        auto loaded = load_scenario_file(a.scenario);
+        if (!loaded) return bad(loaded.error().message);
+        s = std::move(loaded).value();
+    } else if (!a.preset.empty()) {
+        auto loaded = load_preset(a.preset, data_folder() + "/scenarios");
+        if (!loaded) return bad("--preset " + a.preset + ": " + loaded.error().message);
+        s = std::move(loaded).value();
+    } else {
+        // The bundled comparison: the chapter's gimbal-lock keys, five methods.
+        auto from = apply_override(s, "keys.from", "fixed:xyz:0,90,0");
+        auto to = apply_override(s, "keys.to", "fixed:xyz:90,45,90");
+        if (!from || !to) return print_error(err, "internal error: default keys"), kExitFailure;
+    }
+    std::vector<std::pair<std::string, std::string>> overrides;
+    const auto add = [&](const char* key, const std::string& value) {
+        if (!value.empty()) overrides.emplace_back(key, value);
+    };
+    add("keys.from", a.from);
+    add("keys.to", a.to);
+    add("methods", a.methods);
+    add("t", a.t);
+    add("frames", a.frames);
+    add("layout", a.layout);
+    add("size", a.size);
+    add("model.path", a.model);
+    add("background", a.background);
+    if (a.transparent) overrides.emplace_back("image.transparent", "true");
+    for (const auto& [key, value] : overrides) {
+        auto r = apply_override(s, key, value);
+        if (!r) return bad(r.error().message);
+    }
+    for (const std::string& assignment : a.sets) {
+        auto r = apply_override(s, assignment);
+        if (!r) return bad(r.error().message);
+    }
+    if (auto complete = check_complete(s); !complete) return bad(complete.error().message);
+    if (a.backend != "gl" && a.backend != "vulkan") return bad("--backend '" + a.backend + "': expected gl or vulkan");
+    const bool vulkan = a.backend == "vulkan";
+    if (!vulkan && !a.vk_device.empty()) return bad("--vk-device: only with --backend vulkan");
+    if (!vulkan && a.validation) return bad("--validation: only with --backend vulkan");
+    render::GlContextKind context = render::GlContextKind::Auto;
+    if (a.gl_context == "egl") context = render::GlContextKind::Egl;
+    else if (a.gl_context == "osmesa") context = render::GlContextKind::OsMesa;
+    else if (a.gl_context != "auto") return bad("--gl-context '" + a.gl_context + "': expected auto, egl or osmesa");
+
+    model::LoadOptions load;
+    load.placement = s.model.placement == ModelPlacement::Fit ? model::Placement::FitUnitCube : model::Placement::AsAuthored;
+    load.scene = s.model.scene;
+    const std::string model_path = s.model.path == kBuiltinAircraft ? data_folder() + "/aircraft.glb" : s.model.path;
+    auto model = model::load_gltf(model_path, load);
+    if (!model) return bad(model.error().message);
+
+    auto device = vulkan ? render::create_vulkan_headless({a.vk_device, a.validation}) : render::create_gl_headless(context);
+    if (!device) return print_error(err, device.error().message), kExitFailure;
+    auto frames = render::FrameRenderer::create(**device, *model);
+    if (!frames) return print_error(err, frames.error().message), kExitFailure;
+
+    const std::vector<double> ts = t_values(s);
+    const std::size_t count = s.layout == attitude::Layout::Grid ? 1 : ts.size();
+    const bool progress = !a.quiet && count > 1 && isatty(STDERR_FILENO);
+    for (std::size_t i = 0; i < count; ++i) {
+        auto image = frames->render(frame_spec(s, i, ts));
+        if (!image) return print_error(err, image.error().message), kExitFailure;
+        const std::string path = frame_path(a.output, i, count);
+        auto written = render::write_png(*image, path);
+        if (!written) return print_error(err, written.error().message), kExitFailure;
+        if (progress) err << "\rattitude shot: frame " << (i + 1) << "/" << count << std::flush;
+    }
+    if (progress) err << "\n";
+    // What the validation layer said (with --validation, or in a debug build).
+    const auto messages = render::vulkan_validation_messages(**device);
+    for (const auto& m : messages) err << "attitude: vulkan validation: " << m << "\n";
+    if (a.validation && !messages.empty())
+        return print_error(err, "--validation: the Vulkan validation layer reported " + std::to_string(messages.size()) +
+                                    " message(s)"),
+               kExitFailure;
+    if (!a.quiet) {
+        const auto& info = (*device)->info();
+        out << "wrote " << (count == 1 ? a.output : frame_path(a.output, 0, count) + " .. " + frame_path(a.output, count - 1, count))
+            << " (" << s.image.width << "x" << s.image.height << ", " << info.api << " on " << info.renderer << ", "
+            << info.context << ")\n";
+    }
+    return kExitOk;
+}
+
+}  // namespace attitude::cli

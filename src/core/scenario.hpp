@@ -1,0 +1,209 @@
+// Scenario files (SPEC section 7, docs/scenarios.md): one JSON file that the
+// viewer, the screenshot generator and the golden tests all read. It names the
+// model and its placement, the two keys, the methods and their options, the t
+// values or frame count, the layout, the observer and view volume, the image,
+// the overlays, the lighting and the golden-image tolerances.
+//
+// Map of this header:
+//   Scenario            the plain struct, every field with its default
+//   parse_scenario      JSON text -> Scenario, strict; messages name the JSON path
+//   load_scenario_file  the same from a file (regular, at most 1 MiB)
+//   to_json             Scenario -> JSON that parses back to the same Scenario
+//   apply_override      one `--set KEY=VALUE`, the same rules as the file
+//   check_complete      what a renderer checks before drawing (keys present)
+//   presets             the chapter's examples shipped in assets/scenarios/
+//   helpers             t values, per-frame observer, perspective, options
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/result.hpp"
+#include "math/interpolate.hpp"
+#include "math/orientation.hpp"
+#include "math/pipeline.hpp"
+
+namespace attitude {
+
+// The model path that names the bundled aircraft (assets/aircraft.glb); the
+// renderer resolves it against the installation or the repository.
+inline constexpr std::string_view kBuiltinAircraft = "builtin:aircraft";
+
+enum class ModelPlacement {
+    Fit,         // "fit": centred and scaled uniformly into [-1, 1], the chapter's object space
+    AsAuthored,  // "as-authored": the file's own coordinates
+};
+
+enum class Layout {
+    Single,  // "single": one viewport, one method; each t is a frame of its own
+    Row,     // "row": one viewport per method, side by side; each t is a frame of its own
+    Grid,    // "grid": one image, a row per method, a column per t value (a filmstrip)
+};
+
+enum class ArcPlane {
+    XY,  // the arc runs from +x over +y to -x
+    YZ,  // the arc runs from +z over +y to -z
+};
+
+// Linear colour components in [0, 1].
+struct Rgba {
+    double r = 0, g = 0, b = 0, a = 1;
+    friend bool operator==(const Rgba&, const Rgba&) = default;
+};
+
+struct Scenario {
+    struct Model {
+        // A relative path in a file is resolved against the file's folder.
+        std::string path{kBuiltinAircraft};
+        ModelPlacement placement = ModelPlacement::Fit;
+        std::optional<int> scene;  // empty: the file's default scene, else scene 0
+        friend bool operator==(const Model&, const Model&) = default;
+    };
+    struct Keys {
+        // Required in a scenario file; empty in a default-constructed Scenario
+        // until an override sets them (check_complete says so).
+        std::optional<Orientation> from, to;
+        // Equal when both are in the same authored form with numbers that
+        // agree to 1e-14 relative: writing a key as text and reading it back
+        // is exact only up to rounding (degrees, renormalised axes).
+        friend bool operator==(const Keys&, const Keys&);
+    };
+    struct ObserverSettings {
+        Vec3 eye{3.5, 2.2, 5.0};  // in front of the aircraft (+z), to its left (+x), above
+        Vec3 coi{0, 0, 0};
+        Vec3 up{0, 1, 0};                // the up hint; ignored when tilt_deg is set
+        std::optional<double> tilt_deg;  // head tilt instead of an up hint (world y, then rolled)
+        double fov_deg = 24;             // full angle of view along fov_axis, for each viewport
+        FovAxis fov_axis = FovAxis::Horizontal;
+        double near = 0.1;
+        double far = 100;
+        friend bool operator==(const ObserverSettings&, const ObserverSettings&) = default;
+    };
+    // The observer moves on a circle about the COI, over the top, across the
+    // frames: frame i of n is at angle from + (to - from) i / (n - 1), measured
+    // from the plane's horizontal axis (+x for xy, +z for yz) toward +y, so 90
+    // is straight over the COI. observer.eye is ignored while an arc is set.
+    struct ObserverArc {
+        double from_deg = 0;
+        double to_deg = 180;
+        double radius = 6;
+        ArcPlane plane = ArcPlane::YZ;
+        friend bool operator==(const ObserverArc&, const ObserverArc&) = default;
+    };
+    struct Image {
+        int width = 1280;
+        int height = 720;
+        int samples = 4;  // MSAA samples per pixel: 1, 2, 4 or 8
+        Rgba background{0x20 / 255.0, 0x24 / 255.0, 0x2a / 255.0, 1.0};  // "#20242a"
+        bool transparent = false;  // write the background's alpha (PNG with transparency)
+        friend bool operator==(const Image&, const Image&) = default;
+    };
+    struct Overlays {
+        bool labels = true;         // method name and t in each viewport
+        bool world_axes = true;     // world x, y, z at the origin
+        bool ground_grid = false;   // a grid in the plane y = 0
+        bool local_axes = true;     // the aircraft's own axes
+        bool key_ghosts = true;     // faint copies at the two keys
+        bool nose_path = true;      // the path the nose tip traces from t = 0 to 1
+        bool rotation_axis = true;  // the axis of the rotation from K0 to the current orientation
+        friend bool operator==(const Overlays&, const Overlays&) = default;
+    };
+    struct Lighting {
+        Vec3 direction{0.4, 1.0, 0.6};  // world space, from the scene toward the light; any length
+        double ambient = 0.25;          // 0..1
+        friend bool operator==(const Lighting&, const Lighting&) = default;
+    };
+    struct Golden {
+        int per_pixel_threshold = 8;  // a pixel differs when a channel differs by more (0..255)
+        double max_differing_fraction = 0.001;  // at most this fraction of pixels may differ
+        double min_ssim = 0.98;                 // and the SSIM must be at least this
+        friend bool operator==(const Golden&, const Golden&) = default;
+    };
+
+    std::string name;
+    std::string description;
+    Model model;
+    Keys keys;
+    std::vector<Method> methods = std::vector<Method>(kFiveMethods.begin(), kFiveMethods.end());
+    AxisOrder order = AxisOrder::xyz();  // for fixed and euler lerp
+    bool long_way = false;               // slerp and nlerp take the path longer than 180 degrees
+    // Exactly one of t and frames is in effect: with frames, t is empty and the
+    // t values are i / (frames - 1).
+    std::vector<double> t{0.5};
+    std::optional<int> frames;
+    Layout layout = Layout::Row;
+    ObserverSettings observer;
+    std::optional<ObserverArc> observer_arc;
+    Image image;
+    Overlays overlays;
+    Lighting lighting;
+    Golden golden;
+
+    friend bool operator==(const Scenario&, const Scenario&) = default;
+};
+
+// Parses and validates a scenario. `source_name` starts every message, which
+// then gives the JSON path and the problem:
+//   "shot.json: $.observer.fov_deg: 200 is out of range (must be in (0, 180))".
+// Unknown fields, duplicate fields, wrong types and bad values are errors. A
+// relative model path is resolved against `base_folder` (empty: left as is).
+Result<Scenario> parse_scenario(std::string_view json_text, const std::string& source_name,
+                                const std::string& base_folder);
+
+// Reads a regular file of at most 1 MiB and parses it with the file's folder
+// (made absolute) as the base folder; messages start with `path`.
+Result<Scenario> load_scenario_file(const std::string& path);
+
+// Every field written out, keys through to_spec, so that parse_scenario of the
+// result gives back an equal Scenario (the model path is written resolved).
+// Keys that are not set are left out, and such a file does not parse.
+std::string to_json(const Scenario& scenario);
+
+// One command-line override, `--set KEY=VALUE`, with KEY a dotted field path
+// ("observer.eye", "keys.from", "image.width", "t", "methods", ...) and VALUE
+// as on the command line: numbers and vectors comma-separated
+// ("observer.eye=0,1,-5"), lists comma-separated ("methods=slerp,fixed",
+// "t=0,0.5,1"), booleans true or false, "model.scene=null", "observer_arc=none".
+// Shorthands: "background" for image.background, "size=WxH" for the image size.
+// Setting t clears frames and the reverse; setting observer.up clears
+// observer.tilt_deg and the reverse; setting an observer_arc field creates the
+// arc with its defaults first. The value is checked by the rules of the file,
+// and the scenario as it then stands by the rules between fields, so overrides
+// apply in order ("--set observer.far=500 --set observer.near=200"). On error
+// the scenario is unchanged and the message starts "--set KEY: ".
+Result<bool> apply_override(Scenario& scenario, const std::string& key, const std::string& value);
+
+// The same for "KEY=VALUE" as typed after --set.
+Result<bool> apply_override(Scenario& scenario, const std::string& assignment);
+
+// The dotted keys apply_override accepts, for --help.
+std::vector<std::string> override_keys();
+
+// What a renderer checks before drawing: both keys set. A parsed file always
+// passes; a default Scenario with overrides may not.
+Result<bool> check_complete(const Scenario& scenario);
+
+// ---- presets ----------------------------------------------------------------
+
+// The chapter's examples, each a file NAME.json in assets/scenarios/.
+std::vector<std::string> preset_names();
+Result<Scenario> load_preset(const std::string& name, const std::string& presets_folder);
+
+// ---- helpers for the renderers ------------------------------------------------
+
+// The t values in order: t, or i / (frames - 1) for i = 0 .. frames - 1.
+std::vector<double> t_values(const Scenario& scenario);
+
+// The observer for frame `frame` (an index into t_values): observer.eye, or the
+// point on observer_arc; the up hint or the head tilt.
+Observer observer_for_frame(const Scenario& scenario, std::size_t frame);
+
+// The view volume for a viewport of the given aspect (width / height).
+Perspective perspective_for(const Scenario& scenario, double aspect);
+
+InterpolationOptions interpolation_options(const Scenario& scenario);
+
+}  // namespace attitude

@@ -1,0 +1,135 @@
+#!/usr/bin/env bash
+# The glTF loader under the sanitizers and the fuzzer.
+#
+#   1. configure $BUILD_DIR (default build-asan) with clang and
+#      -DATTITUDE_SANITIZE=ON (AddressSanitizer + UndefinedBehaviorSanitizer,
+#      no recovery), build the model tests and the attitude binary, and run
+#      `ctest -L model` with leak detection on;
+#   2. configure $FUZZ_BUILD_DIR (default build-fuzz) with -DATTITUDE_FUZZ=ON,
+#      build tests/fuzz/fuzz_gltf_loader and run it for $FUZZ_SECONDS
+#      (default 60) on a copy of tests/fuzz/corpus/ (the committed seeds stay
+#      as they are), failing on any crash, leak, timeout (-timeout=10) or
+#      memory blow-up (-rss_limit_mb=2048), inputs up to 64 KiB;
+#   3. print a summary. Exit status 0 only if every step passed.
+#
+# Both steps always run, so that one report covers both. Environment:
+#   BUILD_DIR, FUZZ_BUILD_DIR, FUZZ_SECONDS, JOBS (default: nproc),
+#   KEEP_FUZZ_WORK=1 (keep the corpus copy, crash artifacts and log),
+#   SANITIZE_WERROR (default OFF: these builds judge what the code does at run
+#   time; warnings as errors are the regular builds' job, and clang finds
+#   warnings there that g++ does not).
+set -euo pipefail
+
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build=${BUILD_DIR:-$root/build-asan}
+fuzz_build=${FUZZ_BUILD_DIR:-$root/build-fuzz}
+fuzz_seconds=${FUZZ_SECONDS:-60}
+jobs=${JOBS:-$(nproc)}
+werror=${SANITIZE_WERROR:-OFF}
+started=$SECONDS
+
+for tool in clang clang++ cmake ninja ctest; do
+  command -v "$tool" >/dev/null || { echo "check-sanitizers: $tool is not installed" >&2; exit 2; }
+done
+
+summary=()
+failed=0
+note() { summary+=("$1"); }
+fail() { summary+=("FAIL  $1"); failed=1; }
+pass() { summary+=("ok    $1"); }
+banner() { printf '\n==== %s\n' "$1"; }
+
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+
+# ---- 1. AddressSanitizer + UBSan: the model tests --------------------------------
+banner "1/2 sanitizers: configure and build $build"
+t0=$SECONDS
+if cmake -S "$root" -B "$build" -G Ninja \
+      -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo --no-warn-unused-cli \
+      -DATTITUDE_WERROR="$werror" -DATTITUDE_SANITIZE=ON -DATTITUDE_BUILD_BENCHMARKS=OFF -DATTITUDE_BUILD_TESTS=ON >/dev/null &&
+   cmake --build "$build" -j "$jobs" --target attitude_model_tests attitude_model_memory_tests attitude; then
+  pass "sanitizer build ($((SECONDS - t0)) s)"
+  banner "1/2 sanitizers: ctest -L model"
+  t0=$SECONDS
+  set +e
+  (cd "$build" && ctest -L model --output-on-failure -j "$jobs" --timeout 300) >"$build/ctest-model.log" 2>&1
+  ctest_status=$?
+  set -e
+  tail -n 40 "$build/ctest-model.log"
+  log="$build/Testing/Temporary/LastTest.log"
+  reports=0
+  if [[ -f $log ]]; then
+    reports=$(grep -cE 'ERROR: (AddressSanitizer|LeakSanitizer)|runtime error:' "$log" || true)
+  fi
+  counts=$(grep -E '^[0-9]+% tests passed' "$build/ctest-model.log" || echo "no ctest summary")
+  if [[ $reports -gt 0 ]]; then
+    fail "sanitizer reports in ctest -L model: $reports (see $log)"
+    grep -E 'ERROR: (AddressSanitizer|LeakSanitizer)|runtime error:' "$log" | sort | uniq -c | head -20 || true
+  else
+    pass "no sanitizer report in ctest -L model"
+  fi
+  if [[ $ctest_status -ne 0 ]]; then
+    fail "ctest -L model: $counts ($((SECONDS - t0)) s)"
+    note "      failed: $(grep -E '^\s+[0-9]+ - ' "$build/ctest-model.log" | sed -E 's/^\s+[0-9]+ - //; s/ +#.*//; s/ \(Failed\)//' | tr '\n' ' ')"
+  else
+    pass "ctest -L model: $counts ($((SECONDS - t0)) s)"
+  fi
+else
+  fail "sanitizer configure or build ($((SECONDS - t0)) s)"
+fi
+
+# ---- 2. libFuzzer ------------------------------------------------------------------
+banner "2/2 fuzzer: configure and build $fuzz_build"
+t0=$SECONDS
+fuzzer=$fuzz_build/tests/fuzz/fuzz_gltf_loader
+if cmake -S "$root" -B "$fuzz_build" -G Ninja \
+      -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo --no-warn-unused-cli \
+      -DATTITUDE_WERROR="$werror" -DATTITUDE_FUZZ=ON -DATTITUDE_BUILD_BENCHMARKS=OFF -DATTITUDE_BUILD_TESTS=ON >/dev/null &&
+   cmake --build "$fuzz_build" -j "$jobs" --target fuzz_gltf_loader; then
+  pass "fuzzer build ($((SECONDS - t0)) s)"
+  banner "2/2 fuzzer: $fuzz_seconds s on a copy of tests/fuzz/corpus"
+  work=$(mktemp -d "${TMPDIR:-/tmp}/attitude-fuzz.XXXXXX")
+  [[ ${KEEP_FUZZ_WORK:-0} == 1 ]] || trap 'rm -rf "$work"' EXIT
+  mkdir -p "$work/corpus" "$work/artifacts"
+  cp "$root"/tests/fuzz/corpus/* "$work/corpus/"
+  seeds=$(ls "$work/corpus" | wc -l)
+  t0=$SECONDS
+  set +e
+  "$fuzzer" -max_total_time="$fuzz_seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+    -dict="$root/tests/fuzz/gltf.dict" -print_final_stats=1 -artifact_prefix="$work/artifacts/" \
+    "$work/corpus" >"$work/fuzz.log" 2>&1
+  fuzz_status=$?
+  set -e
+  tail -n 25 "$work/fuzz.log"
+  execs=$(sed -nE 's/^stat::number_of_executed_units: *([0-9]+).*/\1/p' "$work/fuzz.log" | tail -1)
+  rate=$(sed -nE 's/^stat::average_exec_per_sec: *([0-9]+).*/\1/p' "$work/fuzz.log" | tail -1)
+  last=$(grep -E '^#[0-9]+' "$work/fuzz.log" | tail -1 || true)
+  cov=$(sed -nE 's/.* cov: ([0-9]+).*/\1/p' <<<"$last")
+  ft=$(sed -nE 's/.* ft: ([0-9]+).*/\1/p' <<<"$last")
+  corp=$(sed -nE 's/.* corp: ([0-9]+\/[0-9]+[a-zA-Z]*).*/\1/p' <<<"$last")
+  artifacts=$(ls "$work/artifacts" | wc -l)
+  if [[ $fuzz_status -eq 0 && $artifacts -eq 0 ]]; then
+    pass "fuzzer: ${execs:-?} runs in $((SECONDS - t0)) s, ${rate:-?} exec/s, cov ${cov:-?}, ft ${ft:-?}, corpus ${seeds} seeds -> ${corp:-?}"
+  else
+    fail "fuzzer exited $fuzz_status with $artifacts artifact(s): ${execs:-?} runs, ${rate:-?} exec/s, cov ${cov:-?}"
+    grep -E '^==[0-9]+==ERROR|SUMMARY:|runtime error:|ALARM|out-of-memory|Test unit written' "$work/fuzz.log" | head -20 || true
+    if [[ ${KEEP_FUZZ_WORK:-0} != 1 ]]; then
+      keep=$fuzz_build/fuzz-artifacts
+      mkdir -p "$keep"
+      cp "$work"/artifacts/* "$work/fuzz.log" "$keep/" 2>/dev/null || true
+      note "      artifacts and log kept in $keep"
+    fi
+  fi
+else
+  fail "fuzzer configure or build ($((SECONDS - t0)) s)"
+fi
+
+# ---- summary -----------------------------------------------------------------------
+banner "summary ($((SECONDS - started)) s)"
+printf '%s\n' "${summary[@]}"
+if [[ $failed -ne 0 ]]; then
+  echo "check-sanitizers: FAILED"
+  exit 1
+fi
+echo "check-sanitizers: all passed"

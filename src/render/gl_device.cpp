@@ -367,12 +367,17 @@ public:
         gl_.ReadBuffer(GL_COLOR_ATTACHMENT0);
         gl_.PixelStorei(GL_PACK_ALIGNMENT, 1);
         Image image{width_, height_, std::vector<std::uint8_t>(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_) * 4)};
-        std::vector<std::uint8_t> rows(image.rgba.size());
-        gl_.ReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
-        // GL's row 0 is the bottom; images are top row first.
+        gl_.ReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, image.rgba.data());
+        // GL's row 0 is the bottom; images are top row first: swap rows in place.
         const std::size_t stride = static_cast<std::size_t>(width_) * 4;
-        for (int y = 0; y < height_; ++y)
-            std::memcpy(&image.rgba[static_cast<std::size_t>(y) * stride], &rows[static_cast<std::size_t>(height_ - 1 - y) * stride], stride);
+        std::vector<std::uint8_t> row(stride);
+        for (int y = 0; y < height_ / 2; ++y) {
+            std::uint8_t* top = &image.rgba[static_cast<std::size_t>(y) * stride];
+            std::uint8_t* bottom = &image.rgba[static_cast<std::size_t>(height_ - 1 - y) * stride];
+            std::memcpy(row.data(), top, stride);
+            std::memcpy(top, bottom, stride);
+            std::memcpy(bottom, row.data(), stride);
+        }
         if (const GLenum e = gl_.GetError(); e != GL_NO_ERROR) return error("OpenGL error " + std::to_string(e) + " while drawing the frame");
         return image;
     }

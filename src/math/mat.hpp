@@ -142,6 +142,15 @@ struct Mat4T {
 using Mat3 = Mat3T<double>;
 using Mat4 = Mat4T<double>;
 
+// The cofactor matrix: det(A) A^-T, columns c1 x c2, c2 x c0, c0 x c1. It
+// takes normals through A (up to the determinant's factor) and stays finite
+// when A is singular, where the inverse transpose does not exist.
+template <class T>
+constexpr Mat3T<T> cofactor(const Mat3T<T>& a) {
+    const Vec3T<T> c0 = a.column(0), c1 = a.column(1), c2 = a.column(2);
+    return Mat3T<T>::from_columns(cross(c1, c2), cross(c2, c0), cross(c0, c1));
+}
+
 template <class T>
 T frobenius_norm(const Mat3T<T>& a) {
     T s{};

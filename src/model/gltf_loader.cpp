@@ -831,23 +831,6 @@ Mat4 node_matrix(const tinygltf::Node& n, const std::string& what, std::string* 
     return Mat4::affine(rs, t);
 }
 
-// Normals go through the cofactor matrix of the 3x3 part: the inverse
-// transpose times the determinant, defined (and finite) even when the
-// transform is singular.
-Mat3 cofactor(const Mat3& a) {
-    Mat3 c;
-    c(0, 0) = a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1);
-    c(0, 1) = a(1, 2) * a(2, 0) - a(1, 0) * a(2, 2);
-    c(0, 2) = a(1, 0) * a(2, 1) - a(1, 1) * a(2, 0);
-    c(1, 0) = a(0, 2) * a(2, 1) - a(0, 1) * a(2, 2);
-    c(1, 1) = a(0, 0) * a(2, 2) - a(0, 2) * a(2, 0);
-    c(1, 2) = a(0, 1) * a(2, 0) - a(0, 0) * a(2, 1);
-    c(2, 0) = a(0, 1) * a(1, 2) - a(0, 2) * a(1, 1);
-    c(2, 1) = a(0, 2) * a(1, 0) - a(0, 0) * a(1, 2);
-    c(2, 2) = a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0);
-    return c;
-}
-
 Vec3f unit_or(Vec3 v, Vec3f fallback) {
     const auto u = unit_vector(v);
     if (!u) return fallback;

@@ -9,13 +9,6 @@ namespace attitude::render {
 
 namespace {
 
-// Normals go through the cofactor of the 3x3 part: the inverse transpose up to
-// the determinant's factor, finite even when matrix lerp collapses the model.
-Mat3 cofactor(const Mat3& a) {
-    const Vec3 c0 = a.column(0), c1 = a.column(1), c2 = a.column(2);
-    return Mat3::from_columns(cross(c1, c2), cross(c2, c0), cross(c0, c1));
-}
-
 
 void add_line(std::vector<LineVertex>& out, Vec3 a, Vec3 b, Color c) {
     out.push_back({{float(a.x), float(a.y), float(a.z)}, {c.r, c.g, c.b, c.a}});

@@ -71,6 +71,23 @@ TEST(GramSchmidt, OrthonormalisesAndCanKeepScale) {
     }
 }
 
+TEST(Cofactor, IsTheDeterminantTimesTheInverseTransposeAndFiniteWhenSingular) {
+    test::Random rnd(404);
+    for (int k = 0; k < 500; ++k) {
+        Mat3 a;
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) a(i, j) = rnd.uniform(-2, 2);
+        // cofactor(A)^T A = det(A) I.
+        ASSERT_TRUE(MatNear(cofactor(a).transposed() * a, a.determinant() * Mat3::identity(), 1e-12));
+    }
+    // Figure 2.15's collapsed halfway: no inverse, but a finite (zero) cofactor.
+    const Mat3 flat = Mat3::from_rows({0, 0, 0}, {0, 1, 0}, {0, 0, 0});
+    EXPECT_TRUE(is_finite(cofactor(flat)));
+    // A rotation is its own cofactor.
+    const Mat3 r = to_matrix(rnd.rotation());
+    EXPECT_TRUE(MatNear(cofactor(r), r, 1e-15));
+}
+
 TEST(Decompose, RecoversTranslationRotationAndScaleInAnyOrder) {
     test::Random rnd(403);
     for (const AxisOrder order : AxisOrder::all()) {

@@ -20,14 +20,19 @@ target_link_libraries(attitude_core PUBLIC attitude_math PRIVATE nlohmann_json::
 # Rendering: one small device interface (render/device.hpp), the OpenGL
 # backend, and the backend-free frame code. No GL library is linked: contexts
 # come from libEGL or libOSMesa opened at run time.
+# The viewer's windows come from GLFW (linked: Debian's libglfw3), which opens
+# its own GL and Vulkan libraries at run time as well.
 include(${PROJECT_SOURCE_DIR}/cmake/shaders.cmake)
+find_package(glfw3 3.3 REQUIRED)
 add_library(attitude_render STATIC
   render/gl_api.cpp
   render/gl_device.cpp
   render/vk_device.cpp
   render/image.cpp
-  render/frame.cpp)
-target_link_libraries(attitude_render PUBLIC attitude_model PRIVATE attitude_tinygltf attitude_warnings ${CMAKE_DL_LIBS})
+  render/frame.cpp
+  render/window.cpp
+  render/scenario_frame.cpp)
+target_link_libraries(attitude_render PUBLIC attitude_model PRIVATE glfw attitude_tinygltf attitude_warnings ${CMAKE_DL_LIBS})
 attitude_embed_shaders(attitude_render aircraft.vert aircraft.frag overlay.vert overlay.frag capture.vert)
 
 find_package(CLI11 CONFIG REQUIRED)

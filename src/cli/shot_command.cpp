@@ -11,6 +11,7 @@
 #include "core/scenario.hpp"
 #include "model/gltf_loader.hpp"
 #include "render/frame.hpp"
+#include "render/scenario_frame.hpp"
 
 namespace attitude::cli {
 
@@ -24,44 +25,6 @@ std::string frame_path(const std::string& out, std::size_t index, std::size_t co
     const std::size_t slash = out.rfind('/');
     if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return out + number;
     return out.substr(0, dot) + number + out.substr(dot);
-}
-
-render::Layout to_render(attitude::Layout l) {
-    switch (l) {
-        case attitude::Layout::Single: return render::Layout::Single;
-        case attitude::Layout::Row: return render::Layout::Row;
-        case attitude::Layout::Grid: return render::Layout::Grid;
-    }
-    return render::Layout::Row;
-}
-
-// The frame a scenario describes at one frame index: a grid shows every t at
-// once; single and row layouts show one t per frame.
-render::FrameSpec frame_spec(const Scenario& s, std::size_t frame, const std::vector<double>& ts) {
-    render::FrameSpec f;
-    f.from = *s.keys.from;
-    f.to = *s.keys.to;
-    f.methods = s.methods;
-    f.options = interpolation_options(s);
-    f.layout = to_render(s.layout);
-    f.ts = s.layout == attitude::Layout::Grid ? ts : std::vector<double>{ts[frame]};
-    f.observer = observer_for_frame(s, s.layout == attitude::Layout::Grid ? 0 : frame);
-    f.angle_of_view = Radians(Degrees(s.observer.fov_deg));
-    f.fov_axis = s.observer.fov_axis;
-    f.fov_on_smaller_side = false;  // the scenario says which side the angle spans
-    f.near = s.observer.near;
-    f.far = s.observer.far;
-    f.width = s.image.width;
-    f.height = s.image.height;
-    f.samples = s.image.samples;
-    const auto& b = s.image.background;
-    f.background = {static_cast<float>(b.r), static_cast<float>(b.g), static_cast<float>(b.b), static_cast<float>(b.a)};
-    f.transparent = s.image.transparent;
-    const auto& o = s.overlays;
-    f.overlays = {o.labels, o.world_axes, o.ground_grid, o.local_axes, o.key_ghosts, o.nose_path, o.rotation_axis};
-    f.light_direction = s.lighting.direction;
-    f.ambient = s.lighting.ambient;
-    return f;
 }
 
 }  // namespace
@@ -149,11 +112,7 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
     else if (a.gl_context == "osmesa") context = render::GlContextKind::OsMesa;
     else if (a.gl_context != "auto") return bad("--gl-context '" + a.gl_context + "': expected auto, egl or osmesa");
 
-    model::LoadOptions load;
-    load.placement = s.model.placement == ModelPlacement::Fit ? model::Placement::FitUnitCube : model::Placement::AsAuthored;
-    load.scene = s.model.scene;
-    const std::string model_path = s.model.path == kBuiltinAircraft ? data_folder() + "/aircraft.glb" : s.model.path;
-    auto model = model::load_gltf(model_path, load);
+    auto model = render::load_scenario_model(s, data_folder());
     if (!model) return bad(model.error().message);
 
     auto device = vulkan ? render::create_vulkan_headless({a.vk_device, a.validation}) : render::create_gl_headless(context);
@@ -161,11 +120,10 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
     auto frames = render::FrameRenderer::create(**device, *model);
     if (!frames) return print_error(err, frames.error().message), kExitFailure;
 
-    const std::vector<double> ts = t_values(s);
-    const std::size_t count = s.layout == attitude::Layout::Grid ? 1 : ts.size();
+    const std::size_t count = render::frame_count(s);
     const bool progress = !a.quiet && count > 1 && isatty(STDERR_FILENO);
     for (std::size_t i = 0; i < count; ++i) {
-        auto image = frames->render(frame_spec(s, i, ts));
+        auto image = frames->render(render::frame_spec(s, i));
         if (!image) return print_error(err, image.error().message), kExitFailure;
         const std::string path = frame_path(a.output, i, count);
         auto written = render::write_png(*image, path);

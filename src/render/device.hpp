@@ -14,6 +14,8 @@
 #include "math/mat.hpp"
 #include "render/image.hpp"
 
+struct GLFWwindow;  // the viewer's window (render/window.hpp); no GLFW header here
+
 namespace attitude::render {
 
 struct Color {
@@ -69,6 +71,28 @@ struct DrawState {
 
 enum class Topology { Triangles, Lines };
 
+// A 2D user interface drawn over the frame (the viewer's Dear ImGui panels,
+// converted in the viewer so that no device knows ImGui). Pixel coordinates
+// with the origin at the frame's top-left corner; colours sRGB-encoded RGBA8
+// packed as ImGui packs them (r in the low byte); textured by `texture` (a
+// TextureId, or -1 for none: colour only) with straight alpha blending.
+struct UiVertex {
+    float x, y;
+    float u, v;
+    std::uint32_t rgba;
+};
+struct UiCommand {
+    Rect clip;                     // the scissor, pixels, top-left origin
+    int texture = -1;              // a TextureId, or -1
+    std::uint32_t first_index = 0, index_count = 0;
+    std::uint32_t vertex_offset = 0;  // added to each index
+};
+struct UiDrawList {
+    std::vector<UiVertex> vertices;
+    std::vector<std::uint32_t> indices;
+    std::vector<UiCommand> commands;
+};
+
 using MeshId = int;
 using TextureId = int;
 using GeometryId = int;
@@ -98,8 +122,17 @@ public:
     virtual void set_viewport(Rect r) = 0;  // also the scissor; clears its depth
     virtual void draw_mesh(MeshId mesh, const DrawUniforms& u, const DrawState& s, float opacity = 1.0f) = 0;
     virtual void draw_geometry(GeometryId g, const DrawUniforms& u, const DrawState& s) = 0;
-    // Resolves the samples and returns the frame, top row first.
+    // Draws `ui` over the whole frame, after the viewports, no depth test.
+    // Call at most once per frame, just before end_frame.
+    virtual void draw_ui(const UiDrawList& ui) = 0;
+    // Resolves the samples and returns the frame, top row first. A window
+    // device also shows the frame in its window (and presents it); it returns
+    // the pixels only when request_capture() was called during the frame, and
+    // an empty Image (width 0) otherwise. Headless devices always return them.
     virtual Result<Image> end_frame() = 0;
+    // Window devices: return the pixels of the frame being drawn at
+    // end_frame (the viewer's F12 screenshot, the tests). No-op headless.
+    virtual void request_capture() {}
 
     // The vertex shader's clip-space output for every vertex of a mesh, read
     // back from the GPU (transform feedback in OpenGL): the proof that the GPU
@@ -131,6 +164,18 @@ struct VulkanOptions {
 // what is missing and what to install or try, and lists the devices when
 // device_name matches none.
 Result<std::unique_ptr<Device>> create_vulkan_headless(const VulkanOptions& options = {});
+
+// Window devices (render/window.hpp opens the window): draw exactly what the
+// headless devices draw, into the same offscreen targets, and at end_frame
+// copy the resolved frame into the window and present it. The frame's size is
+// whatever begin_frame asks (the viewer passes the framebuffer size, so high
+// DPI is honoured); a window of another size gets the frame scaled. vsync:
+// wait for the display (swap interval 1, FIFO) or not (0, MAILBOX/IMMEDIATE
+// where offered). The GL window must have been opened for OpenGL 4.5 core and
+// the Vulkan one with GLFW_NO_API.
+Result<std::unique_ptr<Device>> create_gl_window(GLFWwindow* window, bool vsync = true);
+Result<std::unique_ptr<Device>> create_vulkan_window(GLFWwindow* window, const VulkanOptions& options = {},
+                                                     bool vsync = true);
 
 // What the validation layer reported so far on a Vulkan device (empty when
 // validation is off, and for any other device).

@@ -358,6 +358,8 @@ public:
         gl_.BindVertexArray(0);
     }
 
+    void draw_ui(const UiDrawList&) override {}  // not drawn yet: the window work implements it
+
     Result<Image> end_frame() override {
         gl_.Disable(GL_SCISSOR_TEST);
         gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo_);
@@ -553,4 +555,8 @@ Result<std::unique_ptr<Device>> create_gl_headless(GlContextKind kind) {
                  ". Install Mesa (tools/setup.sh does), or try --backend vulkan");
 }
 
+}  // namespace attitude::render
+
+namespace attitude::render {
+Result<std::unique_ptr<Device>> create_gl_window(GLFWwindow*, bool) { return error("OpenGL windows are not built yet"); }
 }  // namespace attitude::render

@@ -520,6 +520,8 @@ public:
         vk_.vkCmdDraw(frame_cmd_, static_cast<std::uint32_t>(g.vertices.size()), 1, 0, 0);
     }
 
+    void draw_ui(const UiDrawList&) override {}  // not drawn yet: the window work implements it
+
     Result<Image> end_frame() override {
         if (!recording_) return error("Vulkan: end_frame without begin_frame");
         recording_ = false;
@@ -1577,4 +1579,10 @@ std::vector<std::string> vulkan_validation_messages(const Device& device) {
     return {};
 }
 
+}  // namespace attitude::render
+
+namespace attitude::render {
+Result<std::unique_ptr<Device>> create_vulkan_window(GLFWwindow*, const VulkanOptions&, bool) {
+    return error("Vulkan windows are not built yet");
+}
 }  // namespace attitude::render

@@ -1,0 +1,51 @@
+// The viewer's window: GLFW, opened for one API. The window device
+// (create_gl_window / create_vulkan_window in render/device.hpp) then draws
+// into it; the viewer reads input from it.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "core/result.hpp"
+
+struct GLFWwindow;
+
+namespace attitude::render {
+
+enum class WindowApi { OpenGL, Vulkan };
+
+struct WindowOptions {
+    std::string title = "attitude";
+    int width = 1600, height = 900;  // screen coordinates (GLFW scales on high DPI)
+    bool visible = true;
+};
+
+// Owns the GLFW window, and GLFW itself while any window is open.
+class Window {
+public:
+    ~Window();
+    Window(const Window&) = delete;
+    Window& operator=(const Window&) = delete;
+
+    GLFWwindow* handle() const { return window_; }
+    WindowApi api() const { return api_; }
+    // The size in pixels (what a frame should be drawn at), and in screen
+    // coordinates (what the mouse reports).
+    void framebuffer_size(int& width, int& height) const;
+    void window_size(int& width, int& height) const;
+    bool should_close() const;
+
+private:
+    friend Result<std::unique_ptr<Window>> open_window(WindowApi, const WindowOptions&);
+    Window(GLFWwindow* w, WindowApi api) : window_(w), api_(api) {}
+    GLFWwindow* window_;
+    WindowApi api_;
+};
+
+// OpenGL: a 4.5 core context (the GL device makes it current). Vulkan: no
+// client API, and GLFW must find a Vulkan loader. No display, or no GLFW
+// support for the API: an error that says so and what to try (attitude shot
+// renders headless), for an exit status of 1.
+Result<std::unique_ptr<Window>> open_window(WindowApi api, const WindowOptions& options = {});
+
+}  // namespace attitude::render

@@ -33,7 +33,7 @@ add_library(attitude_render STATIC
   render/window.cpp
   render/scenario_frame.cpp)
 target_link_libraries(attitude_render PUBLIC attitude_model PRIVATE glfw attitude_tinygltf attitude_warnings ${CMAKE_DL_LIBS})
-attitude_embed_shaders(attitude_render aircraft.vert aircraft.frag overlay.vert overlay.frag capture.vert)
+attitude_embed_shaders(attitude_render aircraft.vert aircraft.frag overlay.vert overlay.frag capture.vert ui.vert ui.frag)
 
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)

@@ -5,7 +5,8 @@ add_library(attitude_math STATIC
   math/orientation.cpp
   math/interpolate.cpp
   math/pipeline.cpp
-  math/decompose.cpp)
+  math/decompose.cpp
+  math/arcball.cpp)
 target_include_directories(attitude_math PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(attitude_math PRIVATE attitude_warnings)
 
@@ -16,6 +17,15 @@ add_library(attitude_core STATIC
   core/orientation_spec.cpp
   core/scenario.cpp)
 target_link_libraries(attitude_core PUBLIC attitude_math PRIVATE nlohmann_json::nlohmann_json attitude_warnings)
+
+# The teaching viewer's state and commands (issue 6): keys, time, methods,
+# readouts, observer, picking, presets, scenario import and export. No GPU, no
+# window, no UI library: the viewer's window code drives it, and
+# tests/viewer/ tests it on the CPU.
+add_library(attitude_viewer_state STATIC
+  viewer/viewer_state.cpp
+  viewer/presets.cpp)
+target_link_libraries(attitude_viewer_state PUBLIC attitude_core attitude_math PRIVATE attitude_warnings)
 
 # Rendering: one small device interface (render/device.hpp), the OpenGL
 # backend, and the backend-free frame code. No GL library is linked: contexts
@@ -30,9 +40,12 @@ add_library(attitude_render STATIC
   render/vk_device.cpp
   render/image.cpp
   render/frame.cpp
+  render/frame_roundoff.cpp
   render/window.cpp
   render/scenario_frame.cpp)
-target_link_libraries(attitude_render PUBLIC attitude_model PRIVATE glfw attitude_tinygltf attitude_warnings ${CMAKE_DL_LIBS})
+# zlib: the PNG writer's deflate (render/image.cpp).
+find_package(ZLIB REQUIRED)
+target_link_libraries(attitude_render PUBLIC attitude_model PRIVATE glfw attitude_tinygltf attitude_warnings ${CMAKE_DL_LIBS} ZLIB::ZLIB)
 attitude_embed_shaders(attitude_render aircraft.vert aircraft.frag overlay.vert overlay.frag capture.vert ui.vert ui.frag)
 
 find_package(CLI11 CONFIG REQUIRED)
@@ -64,3 +77,41 @@ add_executable(attitude cli/main.cpp)
 target_link_libraries(attitude PRIVATE attitude_cli attitude_warnings)
 # build/attitude, where the README says it is.
 set_target_properties(attitude PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# ---- the viewer's window and panels (attitude view) ----
+# Dear ImGui is Debian's libimgui (static, pkg-config imgui); its GLFW platform
+# backend ships only as source under /usr/share/doc, so it is compiled here
+# from there, without our warning set (it is their code). No ImGui renderer
+# backend: viewer/imgui_draw.cpp turns ImDrawData into render::UiDrawList, which
+# either device draws.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+set(ATTITUDE_IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends CACHE PATH
+    "Where Debian's libimgui-dev ships imgui_impl_glfw.cpp")
+find_path(ATTITUDE_IMGUI_BACKEND_HEADERS imgui_impl_glfw.h PATH_SUFFIXES imgui/backends REQUIRED)
+add_library(attitude_imgui_glfw STATIC ${ATTITUDE_IMGUI_BACKENDS}/imgui_impl_glfw.cpp)
+target_include_directories(attitude_imgui_glfw SYSTEM PUBLIC ${IMGUI_INCLUDE_DIRS} ${ATTITUDE_IMGUI_BACKEND_HEADERS})
+target_link_libraries(attitude_imgui_glfw PUBLIC PkgConfig::IMGUI glfw)
+
+add_library(attitude_viewer STATIC
+  viewer/imgui_draw.cpp
+  viewer/viewer_app.cpp)
+target_link_libraries(attitude_viewer
+  PUBLIC attitude_viewer_state attitude_core attitude_model attitude_render
+  PRIVATE attitude_imgui_glfw glfw attitude_warnings)
+target_sources(attitude_cli PRIVATE cli/view_command.cpp)
+target_link_libraries(attitude_cli PRIVATE attitude_viewer)
+
+# ---- golden-image tests (attitude golden, issue 5) ----
+# The comparison (golden/compare.cpp) is CPU only; the harness renders through
+# attitude_render and writes the report.
+add_library(attitude_golden STATIC
+  golden/compare.cpp
+  golden/golden.cpp
+  golden/report.cpp)
+target_link_libraries(attitude_golden
+  PUBLIC attitude_core attitude_model attitude_render
+  PRIVATE nlohmann_json::nlohmann_json attitude_warnings)
+target_compile_definitions(attitude_golden PRIVATE ATTITUDE_GOLDEN_VERSION="${PROJECT_VERSION}")
+target_sources(attitude_cli PRIVATE cli/golden_command.cpp)
+target_link_libraries(attitude_cli PRIVATE attitude_golden)

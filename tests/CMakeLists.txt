@@ -38,3 +38,6 @@ add_subdirectory(render)
 add_subdirectory(shot)
 add_subdirectory(model)
 add_subdirectory(fuzz)
+add_subdirectory(golden)
+# The viewer's state and commands, without a window (label viewer).
+add_subdirectory(viewer)

@@ -4,7 +4,9 @@
 #   1. configure $BUILD_DIR (default build-asan) with clang and
 #      -DATTITUDE_SANITIZE=ON (AddressSanitizer + UndefinedBehaviorSanitizer,
 #      no recovery), build the model tests and the attitude binary, and run
-#      `ctest -L model` with leak detection on;
+#      `ctest -L model` with leak detection on; then, where xvfb-run and
+#      xdotool are installed, open and close `attitude view` under
+#      LeakSanitizer (tests/viewer/lsan.supp);
 #   2. configure $FUZZ_BUILD_DIR (default build-fuzz) with -DATTITUDE_FUZZ=ON,
 #      build tests/fuzz/fuzz_gltf_loader and run it for $FUZZ_SECONDS
 #      (default 60) on a copy of tests/fuzz/corpus/ (the committed seeds stay
@@ -74,6 +76,36 @@ if cmake -S "$root" -B "$build" -G Ninja \
     note "      failed: $(grep -E '^\s+[0-9]+ - ' "$build/ctest-model.log" | sed -E 's/^\s+[0-9]+ - //; s/ +#.*//; s/ \(Failed\)//' | tr '\n' ' ')"
   else
     pass "ctest -L model: $counts ($((SECONDS - t0)) s)"
+  fi
+
+  # The viewer under LeakSanitizer: start `attitude view` (OpenGL) in Xvfb,
+  # wait for its first frame, close the window (WM_DELETE_WINDOW) and expect
+  # exit 0 with no sanitizer report. Leaks allocated inside Mesa, LLVM, X11
+  # and the Vulkan loader are suppressed (tests/viewer/lsan.supp says why for
+  # each); any other, one with a frame in attitude's code, fails.
+  if command -v xvfb-run >/dev/null && command -v xdotool >/dev/null; then
+    banner "1/2 sanitizers: the viewer's window close under LeakSanitizer"
+    t0=$SECONDS
+    # Mesa unloads its driver at exit, before LeakSanitizer looks: its
+    # stacks would be "<unknown module>" and what its globals still held
+    # would look leaked. A dlclose that keeps libraries loaded (test only).
+    keep_libraries=$build/lsan_keep_libraries.so
+    clang -shared -fPIC -O1 -o "$keep_libraries" "$root/tests/viewer/lsan_keep_libraries.c"
+    set +e
+    LD_PRELOAD="$keep_libraries" LSAN_OPTIONS="suppressions=$root/tests/viewer/lsan.supp:print_suppressions=0" \
+      xvfb-run -a -s "-screen 0 1600x1000x24" python3 "$root/tests/viewer/xvfb_viewer.py" \
+      --attitude "$build/attitude" --backend gl --case session --only window_close --timeout 240 \
+      >"$build/viewer-leaks.log" 2>&1
+    viewer_status=$?
+    set -e
+    tail -n 30 "$build/viewer-leaks.log"
+    if [[ $viewer_status -eq 0 ]]; then
+      pass "viewer window close: exit 0, no leak outside the suppressed libraries ($((SECONDS - t0)) s)"
+    else
+      fail "viewer window close under LeakSanitizer (see $build/viewer-leaks.log)"
+    fi
+  else
+    note "skip  viewer leak check: xvfb-run or xdotool not installed"
   fi
 else
   fail "sanitizer configure or build ($((SECONDS - t0)) s)"

@@ -61,6 +61,38 @@ struct ShotArgs {
 CLI::App* add_shot_command(CLI::App& app, ShotArgs& args);
 int run_shot(const ShotArgs& args, std::ostream& out, std::ostream& err);
 
+struct ViewArgs {
+    std::string scenario, preset;
+    std::vector<std::string> sets;
+    std::string backend = "gl";
+    std::string vk_device;
+    std::string size = "1600x900";
+    std::string fallback;               // --fallback PATH: no display, render headless there instead
+    std::string screenshot_dir = ".";   // where F12 writes
+    int exit_after_frames = 0;          // tests and scripts: quit after N frames
+    std::string export_on_exit;         // tests and scripts: write the setup as a scenario when quitting
+    std::vector<std::string> drops;     // tests and scripts: models opened after the first frame, as if dropped
+    bool no_vsync = false;
+};
+CLI::App* add_view_command(CLI::App& app, ViewArgs& args);
+int run_view(const ViewArgs& args, std::ostream& out, std::ostream& err);
+
+// attitude golden run|bless (docs/golden.md).
+struct GoldenArgs {
+    std::string mode;          // "run" or "bless": which subcommand was given
+    std::string dir = ".";     // the scenarios and their goldens
+    std::string backend = "all";
+    std::string results;       // run: default DIR/../golden-results
+    std::vector<std::string> only;
+    int jobs = 0;              // 0: one process per backend, at most one per core
+    bool quiet = false;
+    bool keep_passing = false;  // run: write actual images of passes too
+    std::string variant;       // test-only (hidden): a deliberately wrong render
+    std::string worker;        // internal (hidden): one backend, report to this file
+};
+CLI::App* add_golden_command(CLI::App& app, GoldenArgs& args);
+int run_golden(const GoldenArgs& args, std::ostream& out, std::ostream& err);
+
 // Where the bundled aircraft and the preset scenarios live.
 std::string data_folder();
 

@@ -1,16 +1,25 @@
 // attitude shot: a scenario (a file, a preset, or defaults) plus command-line
 // overrides, rendered headless to one PNG, or to a numbered sequence when the
-// scenario has several frames (SPEC sections 6 and 7).
+// scenario has several frames (SPEC sections 6 and 7). A scenario with a
+// roundoff section is the moon-orbit experiment (render/frame_roundoff.hpp).
+// In a sequence, frame i is encoded and written on a worker thread while
+// frame i + 1 renders.
 #include <unistd.h>
 
+#include <condition_variable>
 #include <cstdio>
+#include <deque>
 #include <iostream>
+#include <mutex>
+#include <optional>
 #include <ostream>
+#include <thread>
 
 #include "cli/commands.hpp"
 #include "core/scenario.hpp"
 #include "model/gltf_loader.hpp"
 #include "render/frame.hpp"
+#include "render/frame_roundoff.hpp"
 #include "render/scenario_frame.hpp"
 
 namespace attitude::cli {
@@ -26,6 +35,73 @@ std::string frame_path(const std::string& out, std::size_t index, std::size_t co
     if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return out + number;
     return out.substr(0, dot) + number + out.substr(dot);
 }
+
+// Writes PNGs on a thread of its own, in the order given. At most kDepth
+// frames wait, so memory stays flat however long the sequence; the first
+// error stops the writer, and the next push or finish returns it. Each file
+// is written whole or not at all (render::write_png).
+class PngWriter {
+public:
+    PngWriter() : thread_([this] { work(); }) {}
+    ~PngWriter() { (void)finish(); }
+    PngWriter(const PngWriter&) = delete;
+    PngWriter& operator=(const PngWriter&) = delete;
+
+    Result<bool> push(render::Image image, std::string path) {
+        std::unique_lock lock(mutex_);
+        changed_.wait(lock, [&] { return queue_.size() < kDepth || failure_; });
+        if (failure_) return error(*failure_);
+        queue_.push_back({std::move(image), std::move(path)});
+        changed_.notify_all();
+        return true;
+    }
+
+    // Waits for every file, then says whether all were written.
+    Result<bool> finish() {
+        {
+            std::lock_guard lock(mutex_);
+            closed_ = true;
+            changed_.notify_all();
+        }
+        if (thread_.joinable()) thread_.join();
+        if (failure_) return error(*failure_);
+        return true;
+    }
+
+private:
+    static constexpr std::size_t kDepth = 2;
+    struct Job {
+        render::Image image;
+        std::string path;
+    };
+    void work() {
+        for (;;) {
+            Job job;
+            {
+                std::unique_lock lock(mutex_);
+                changed_.wait(lock, [&] { return !queue_.empty() || closed_; });
+                if (queue_.empty()) return;
+                job = std::move(queue_.front());
+            }
+            auto written = render::write_png(job.image, job.path);
+            std::lock_guard lock(mutex_);
+            queue_.pop_front();
+            if (!written) {
+                failure_ = written.error().message;
+                queue_.clear();
+            }
+            changed_.notify_all();
+            if (failure_) return;
+        }
+    }
+
+    std::mutex mutex_;
+    std::condition_variable changed_;
+    std::deque<Job> queue_;  // the front is being written while it is in the queue
+    bool closed_ = false;
+    std::optional<std::string> failure_;
+    std::thread thread_;  // last: starts once the members above exist
+};
 
 }  // namespace
 
@@ -52,7 +128,10 @@ CLI::App* add_shot_command(CLI::App& app, ShotArgs& a) {
     sub->add_option("--background", a.background, "#rrggbb or #rrggbbaa (same as --set background=...)");
     sub->add_flag("--transparent", a.transparent, "transparent background (PNG alpha)");
     sub->add_option("--backend", a.backend, "gl or vulkan")->capture_default_str();
-    sub->add_option("--gl-context", a.gl_context, "headless OpenGL context: auto (EGL, then OSMesa), egl or osmesa")
+    sub->add_option("--gl-context", a.gl_context,
+                    "headless OpenGL context: auto (EGL surfaceless, then the EGL device platform, then OSMesa), egl "
+                    "(surfaceless), egl-device (EGL_EXT_platform_device: a GPU's DRM node or Mesa's software device) or "
+                    "osmesa")
         ->capture_default_str();
     sub->add_option("--vk-device", a.vk_device,
                     "Vulkan device, any part of its name, e.g. llvmpipe (default: lavapipe, the CPU device, else the first)");
@@ -109,26 +188,50 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
     if (!vulkan && a.validation) return bad("--validation: only with --backend vulkan");
     render::GlContextKind context = render::GlContextKind::Auto;
     if (a.gl_context == "egl") context = render::GlContextKind::Egl;
+    else if (a.gl_context == "egl-device") context = render::GlContextKind::EglDevice;
     else if (a.gl_context == "osmesa") context = render::GlContextKind::OsMesa;
-    else if (a.gl_context != "auto") return bad("--gl-context '" + a.gl_context + "': expected auto, egl or osmesa");
+    else if (a.gl_context != "auto")
+        return bad("--gl-context '" + a.gl_context + "': expected auto, egl, egl-device or osmesa");
 
     auto model = render::load_scenario_model(s, data_folder());
     if (!model) return bad(model.error().message);
+    // The round-off experiment runs before any device exists: a run too large
+    // for its model is bad input, and the run's cost is the CPU's alone.
+    std::optional<render::RoundoffRenderer> roundoff;
+    render::RoundoffRun roundoff_run;
+    if (s.roundoff) {
+        const render::MoonModel moon = render::moon_model(*model, OrbitSetup{}.moon_radius);
+        auto run = render::run_roundoff(s, moon);
+        if (!run) return bad(run.error().message);
+        roundoff_run = std::move(run).value();
+    }
 
     auto device = vulkan ? render::create_vulkan_headless({a.vk_device, a.validation}) : render::create_gl_headless(context);
     if (!device) return print_error(err, device.error().message), kExitFailure;
-    auto frames = render::FrameRenderer::create(**device, *model);
-    if (!frames) return print_error(err, frames.error().message), kExitFailure;
+    std::optional<render::FrameRenderer> frames;
+    if (s.roundoff) {
+        auto r = render::RoundoffRenderer::create(**device, *model, s, std::move(roundoff_run));
+        if (!r) return print_error(err, r.error().message), kExitFailure;
+        roundoff.emplace(std::move(r).value());
+    } else {
+        auto r = render::FrameRenderer::create(**device, *model);
+        if (!r) return print_error(err, r.error().message), kExitFailure;
+        frames.emplace(std::move(r).value());
+    }
 
-    const std::size_t count = render::frame_count(s);
+    const std::size_t count = roundoff ? roundoff->image_count() : render::frame_count(s);
     const bool progress = !a.quiet && count > 1 && isatty(STDERR_FILENO);
+    PngWriter writer;
     for (std::size_t i = 0; i < count; ++i) {
-        auto image = frames->render(render::frame_spec(s, i));
+        auto image = roundoff ? roundoff->render(i) : frames->render(render::frame_spec(s, i));
         if (!image) return print_error(err, image.error().message), kExitFailure;
-        const std::string path = frame_path(a.output, i, count);
-        auto written = render::write_png(*image, path);
-        if (!written) return print_error(err, written.error().message), kExitFailure;
+        auto queued = writer.push(std::move(image).value(), frame_path(a.output, i, count));
+        if (!queued) return print_error(err, queued.error().message), kExitFailure;
         if (progress) err << "\rattitude shot: frame " << (i + 1) << "/" << count << std::flush;
+    }
+    if (auto written = writer.finish(); !written) {
+        if (progress) err << "\n";
+        return print_error(err, written.error().message), kExitFailure;
     }
     if (progress) err << "\n";
     // What the validation layer said (with --validation, or in a debug build).
@@ -143,6 +246,12 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
         out << "wrote " << (count == 1 ? a.output : frame_path(a.output, 0, count) + " .. " + frame_path(a.output, count - 1, count))
             << " (" << s.image.width << "x" << s.image.height << ", " << info.api << " on " << info.renderer << ", "
             << info.context << ")\n";
+        if (roundoff) {
+            const auto& run = roundoff->run();
+            for (std::size_t i = 0; i < run.at_frames.size(); ++i)
+                for (std::size_t k = 0; k < run.approaches.size(); ++k)
+                    out << render::roundoff_report_line(run.approaches[k], *s.roundoff, run.states[k][i]) << "\n";
+        }
     }
     return kExitOk;
 }

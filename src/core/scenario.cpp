@@ -159,6 +159,7 @@ enum class Kind {
     NumberList,       // one or more numbers
     Choice,           // a string, checked by the setter (an enum name, a spec, an order)
     MethodList,       // method ids, or the string "all"
+    NameList,         // one or more strings, checked by the setter (comma-separated on the command line)
     Colour,           // "#rrggbb", "#rrggbbaa" or four numbers
 };
 
@@ -193,6 +194,11 @@ constexpr Name<Layout> kLayouts[] = {
 constexpr Name<FovAxis> kFovAxes[] = {{FovAxis::Vertical, "vertical"},
                                       {FovAxis::Horizontal, "horizontal"}};
 constexpr Name<ArcPlane> kPlanes[] = {{ArcPlane::XY, "xy"}, {ArcPlane::YZ, "yz"}};
+constexpr Name<OrbitApproach> kApproaches[] = {{OrbitApproach::TransformPoints, "transform-points"},
+                                               {OrbitApproach::UpdateMatrix, "update-matrix"},
+                                               {OrbitApproach::RebuildFromAngle, "rebuild-from-angle"}};
+constexpr Name<RoundoffPrecision> kPrecisions[] = {{RoundoffPrecision::Float, "float"},
+                                                   {RoundoffPrecision::Double, "double"}};
 
 template <class E, size_t N>
 std::string name_of(const Name<E> (&names)[N], E e) {
@@ -439,6 +445,26 @@ MaybeProblem set_samples(Scenario& s, const Value& v, const Context&) {
     return std::nullopt;
 }
 
+// The round-off experiment's cost grows with frames (transform-points on the
+// bundled aircraft: about 0.2 s of CPU per 10^5 frames on the reference
+// machine; the renderer also bounds frames times vertices): 10^7 is two
+// orders beyond what the chapter's effects need.
+constexpr double kMaxRoundoffFrames = 1e7;
+
+MaybeProblem set_approaches(Scenario& s, const Value& v, const Context&) {
+    if (v.texts.empty()) return problem("needs at least one approach");
+    std::vector<OrbitApproach> approaches;
+    for (size_t i = 0; i < v.texts.size(); ++i) {
+        OrbitApproach a{};
+        if (auto p = choose(kApproaches, "approach", v.texts[i], a)) return problem(p->message, i);
+        if (std::find(approaches.begin(), approaches.end(), a) != approaches.end())
+            return problem(in_quotes(v.texts[i]) + " is listed twice", i);
+        approaches.push_back(a);
+    }
+    s.roundoff->approaches = std::move(approaches);
+    return std::nullopt;
+}
+
 using S = Scenario;
 
 const std::vector<Field>& fields() {
@@ -522,6 +548,30 @@ const std::vector<Field>& fields() {
         {"golden.max_differing_fraction", Kind::Number,
          set_fraction<&S::golden, &S::Golden::max_differing_fraction>},
         {"golden.min_ssim", Kind::Number, set_fraction<&S::golden, &S::Golden::min_ssim>},
+        {"roundoff.frames", Kind::Integer,
+         [](S& s, const Value& v, const Context&) -> MaybeProblem {
+             if (auto p = check_range(v.number, 1, kMaxRoundoffFrames, false, false)) return p;
+             s.roundoff->frames = static_cast<long>(v.number);
+             return std::nullopt;
+         }},
+        {"roundoff.frames_per_orbit", Kind::Integer,
+         [](S& s, const Value& v, const Context&) { return to_int(v, 3, 1e6, s.roundoff->frames_per_orbit); }},
+        {"roundoff.precision", Kind::Choice,
+         [](S& s, const Value& v, const Context&) {
+             return choose(kPrecisions, "precision", v.text, s.roundoff->precision);
+         }},
+        {"roundoff.orthonormalize", Kind::Boolean,
+         [](S& s, const Value& v, const Context&) -> MaybeProblem {
+             s.roundoff->orthonormalize = v.boolean;
+             return std::nullopt;
+         }},
+        {"roundoff.approaches", Kind::NameList, set_approaches},
+        {"roundoff.magnify", Kind::Number,
+         [](S& s, const Value& v, const Context&) -> MaybeProblem {
+             if (auto p = check_range(v.number, 1, kMaxCoordinate, false, false)) return p;
+             s.roundoff->magnify = v.number;
+             return std::nullopt;
+         }},
     };
     return table;
 }
@@ -740,6 +790,13 @@ std::variant<Value, Problem> from_json(const Json& j, Kind kind) {
                 v.texts.push_back(j[i].get<std::string>());
             }
             return v;
+        case Kind::NameList:
+            if (!j.is_array()) return Problem{"expected an array of names, got " + type_phrase(j), {}};
+            for (size_t i = 0; i < j.size(); ++i) {
+                if (!j[i].is_string()) return Problem{"expected a name, got " + type_phrase(j[i]), i};
+                v.texts.push_back(j[i].get<std::string>());
+            }
+            return v;
         case Kind::Colour:
             if (j.is_string()) {
                 v.is_text = true;
@@ -784,6 +841,13 @@ std::optional<std::string> walk(const Json& object, const std::string& prefix,
                     continue;
                 }
                 if (!s.observer_arc) s.observer_arc = Scenario::ObserverArc{};
+            }
+            if (key == "roundoff") {
+                if (item.value().is_null()) {
+                    s.roundoff.reset();
+                    continue;
+                }
+                if (!s.roundoff) s.roundoff = Scenario::Roundoff{};
             }
             if (auto e = walk(item.value(), key, here, s, ctx)) return e;
             continue;
@@ -923,6 +987,9 @@ std::variant<Value, Problem> from_text(const std::string& text, Kind kind) {
             }
             v.texts = split_list(text);
             return v;
+        case Kind::NameList:
+            v.texts = split_list(text);
+            return v;
         case Kind::Colour:
             if (!text.empty() && text[0] == '#') {
                 v.is_text = true;
@@ -957,6 +1024,13 @@ Result<bool> set_one(Scenario& scenario, const std::string& key, const std::stri
         scenario = std::move(changed);
         return true;
     }
+    if (key == "roundoff") {
+        if (value != "none")
+            return error(where + "expected none (to remove the round-off experiment); set it with " +
+                         join(dotted(key)));
+        scenario.roundoff.reset();
+        return true;
+    }
     const Field* field = find_field(key);
     if (!field) {
         if (is_group(key))
@@ -976,6 +1050,7 @@ Result<bool> set_one(Scenario& scenario, const std::string& key, const std::stri
     if (const Problem* p = std::get_if<Problem>(&v)) return error(where + p->message);
     Scenario changed = scenario;
     if (key.rfind("observer_arc.", 0) == 0 && !changed.observer_arc) changed.observer_arc = Scenario::ObserverArc{};
+    if (key.rfind("roundoff.", 0) == 0 && !changed.roundoff) changed.roundoff = Scenario::Roundoff{};
     if (auto p = field->set(changed, std::get<Value>(v), Context{}))
         return error(where + p->message);
     if (auto c = check_between_fields(changed)) return error(where + c->message);
@@ -1035,6 +1110,11 @@ Result<Scenario> parse_scenario(std::string_view json_text, const std::string& s
     Scenario s;
     const Context ctx{base_folder};
     if (auto e = walk(doc, "", "$", s, ctx)) return fail(*e);
+    if (s.roundoff && !doc.contains("keys")) {
+        // The experiment draws no keys; the identity keeps every renderer's
+        // frame well defined.
+        s.keys.from = s.keys.to = Orientation(Quat::identity());
+    }
     if (!s.keys.from || !s.keys.to) {
         if (!doc.contains("keys")) return fail("$.keys: required ({\"from\": SPEC, \"to\": SPEC})");
         return fail(std::string("$.keys.") + (s.keys.from ? "to" : "from") +
@@ -1129,6 +1209,18 @@ std::string to_json(const Scenario& s) {
     j["golden"]["per_pixel_threshold"] = s.golden.per_pixel_threshold;
     j["golden"]["max_differing_fraction"] = s.golden.max_differing_fraction;
     j["golden"]["min_ssim"] = s.golden.min_ssim;
+    if (s.roundoff) {
+        Json& r = j["roundoff"];
+        r["frames"] = s.roundoff->frames;
+        r["frames_per_orbit"] = s.roundoff->frames_per_orbit;
+        r["precision"] = name_of(kPrecisions, s.roundoff->precision);
+        r["orthonormalize"] = s.roundoff->orthonormalize;
+        r["approaches"] = Json::array();
+        for (OrbitApproach a : s.roundoff->approaches) r["approaches"].push_back(name_of(kApproaches, a));
+        r["magnify"] = s.roundoff->magnify;
+    } else {
+        j["roundoff"] = nullptr;
+    }
     std::string out;
     write_json(out, j, 0);
     return out + "\n";
@@ -1167,6 +1259,7 @@ std::vector<std::string> override_keys() {
     for (const Field& f : fields())
         keys.emplace_back(f.key);
     keys.emplace_back("observer_arc");
+    keys.emplace_back("roundoff");
     keys.emplace_back("background");
     keys.emplace_back("size");
     return keys;
@@ -1174,6 +1267,7 @@ std::vector<std::string> override_keys() {
 
 Result<bool> check_complete(const Scenario& s) {
     for (const char* which : {"from", "to"}) {
+        if (s.roundoff) break;  // the experiment draws no keys
         const auto& key = std::string(which) == "from" ? s.keys.from : s.keys.to;
         if (!key)
             return error(std::string("keys.") + which +
@@ -1187,7 +1281,7 @@ Result<bool> check_complete(const Scenario& s) {
 // ---- [9] presets and helpers ------------------------------------------------------
 
 std::vector<std::string> preset_names() {
-    return {"gimbal-lock", "matrix-nonsense", "aircraft-placement", "up-vector-flip"};
+    return {"gimbal-lock", "matrix-nonsense", "aircraft-placement", "up-vector-flip", "round-off"};
 }
 
 Result<Scenario> load_preset(const std::string& name, const std::string& presets_folder) {
@@ -1234,6 +1328,27 @@ Perspective perspective_for(const Scenario& s, double aspect) {
     p.near = s.observer.near;
     p.far = s.observer.far;
     return p;
+}
+
+std::string_view approach_id(OrbitApproach approach) {
+    for (const auto& n : kApproaches)
+        if (n.value == approach) return n.name;
+    return "";
+}
+
+std::string_view precision_id(RoundoffPrecision precision) {
+    for (const auto& n : kPrecisions)
+        if (n.value == precision) return n.name;
+    return "";
+}
+
+std::vector<long> roundoff_frames(const Scenario& s) {
+    if (!s.roundoff) return {};
+    const long total = s.roundoff->frames;
+    if (!s.frames) return {total};
+    std::vector<long> at;
+    for (double t : t_values(s)) at.push_back(std::lround(t * static_cast<double>(total)));
+    return at;
 }
 
 InterpolationOptions interpolation_options(const Scenario& s) {

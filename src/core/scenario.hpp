@@ -2,7 +2,9 @@
 // viewer, the screenshot generator and the golden tests all read. It names the
 // model and its placement, the two keys, the methods and their options, the t
 // values or frame count, the layout, the observer and view volume, the image,
-// the overlays, the lighting and the golden-image tolerances.
+// the overlays, the lighting and the golden-image tolerances. A scenario with
+// a roundoff section is the chapter's moon-orbit experiment instead (section
+// 2.1.8): the orbit run the ways it lists, drawn one viewport per way.
 //
 // Map of this header:
 //   Scenario            the plain struct, every field with its default
@@ -25,6 +27,7 @@
 #include "math/interpolate.hpp"
 #include "math/orientation.hpp"
 #include "math/pipeline.hpp"
+#include "math/roundoff.hpp"
 
 namespace attitude {
 
@@ -46,6 +49,11 @@ enum class Layout {
 enum class ArcPlane {
     XY,  // the arc runs from +x over +y to -x
     YZ,  // the arc runs from +z over +y to -z
+};
+
+enum class RoundoffPrecision {
+    Float,   // "float": the scalar type of the run is float
+    Double,  // "double"
 };
 
 // Linear colour components in [0, 1].
@@ -117,10 +125,32 @@ struct Scenario {
         friend bool operator==(const Lighting&, const Lighting&) = default;
     };
     struct Golden {
-        int per_pixel_threshold = 8;  // a pixel differs when a channel differs by more (0..255)
-        double max_differing_fraction = 0.001;  // at most this fraction of pixels may differ
-        double min_ssim = 0.98;                 // and the SSIM must be at least this
+        // From measurements (docs/golden.md): re-renders and other
+        // LP_NUM_THREADS give identical bytes, while a key off by half a
+        // degree changes 0.09 % of pixels and a 10-degree light change moves
+        // pixels by up to 14 levels, which looser defaults let through.
+        int per_pixel_threshold = 2;             // a pixel differs when a channel differs by more (0..255)
+        double max_differing_fraction = 0.0002;  // at most this fraction of pixels may differ
+        double min_ssim = 0.999;                 // and the SSIM must be at least this
         friend bool operator==(const Golden&, const Golden&) = default;
+    };
+
+    // The moon-orbit round-off experiment (chapter section 2.1.8, Figures 2.11
+    // to 2.13; math/roundoff.hpp). When present, attitude shot draws one
+    // viewport per approach instead of the interpolation methods; keys,
+    // methods, t, layout and the observer are not used.
+    struct Roundoff {
+        long frames = 100000;      // simulated animation frames, 1 .. 10^7
+        int frames_per_orbit = 360;  // 3 .. 10^6
+        RoundoffPrecision precision = RoundoffPrecision::Float;
+        bool orthonormalize = false;  // update-matrix only: the chapter's cross-product fix every frame
+        std::vector<OrbitApproach> approaches{OrbitApproach::TransformPoints, OrbitApproach::UpdateMatrix,
+                                              OrbitApproach::RebuildFromAngle};
+        // Every departure from the exact orbit except the moon's place along it
+        // (distance from the earth, size, shear, scatter) is drawn this many
+        // times larger; 1 draws the run as it is.
+        double magnify = 100;
+        friend bool operator==(const Roundoff&, const Roundoff&) = default;
     };
 
     std::string name;
@@ -141,6 +171,7 @@ struct Scenario {
     Overlays overlays;
     Lighting lighting;
     Golden golden;
+    std::optional<Roundoff> roundoff;
 
     friend bool operator==(const Scenario&, const Scenario&) = default;
 };
@@ -166,12 +197,14 @@ std::string to_json(const Scenario& scenario);
 // ("observer.eye", "keys.from", "image.width", "t", "methods", ...) and VALUE
 // as on the command line: numbers and vectors comma-separated
 // ("observer.eye=0,1,-5"), lists comma-separated ("methods=slerp,fixed",
-// "t=0,0.5,1"), booleans true or false, "model.scene=null", "observer_arc=none".
+// "t=0,0.5,1"), booleans true or false, "model.scene=null", "observer_arc=none",
+// "roundoff=none".
 // Shorthands: "background" for image.background, "size=WxH" for the image size.
 // Setting t clears frames and the reverse; setting observer.up clears
 // observer.tilt_deg and the reverse; setting an observer_arc field creates the
-// arc with its defaults first. The value is checked by the rules of the file,
-// and the scenario as it then stands by the rules between fields, so overrides
+// arc with its defaults first, and a roundoff field the roundoff section. The
+// value is checked by the rules of the file, and the scenario as it then
+// stands by the rules between fields, so overrides
 // apply in order ("--set observer.far=500 --set observer.near=200"). On error
 // the scenario is unchanged and the message starts "--set KEY: ".
 Result<bool> apply_override(Scenario& scenario, const std::string& key, const std::string& value);
@@ -182,8 +215,9 @@ Result<bool> apply_override(Scenario& scenario, const std::string& assignment);
 // The dotted keys apply_override accepts, for --help.
 std::vector<std::string> override_keys();
 
-// What a renderer checks before drawing: both keys set. A parsed file always
-// passes; a default Scenario with overrides may not.
+// What a renderer checks before drawing: both keys set (a round-off scenario
+// needs none). A parsed file always passes; a default Scenario with overrides
+// may not.
 Result<bool> check_complete(const Scenario& scenario);
 
 // ---- presets ----------------------------------------------------------------
@@ -205,5 +239,17 @@ Observer observer_for_frame(const Scenario& scenario, std::size_t frame);
 Perspective perspective_for(const Scenario& scenario, double aspect);
 
 InterpolationOptions interpolation_options(const Scenario& scenario);
+
+// Names of the round-off approaches and precisions as scenario files write
+// them: "transform-points", "update-matrix", "rebuild-from-angle"; "float",
+// "double".
+std::string_view approach_id(OrbitApproach approach);
+std::string_view precision_id(RoundoffPrecision precision);
+
+// The simulated frame counts of a round-off scenario's images: its frames
+// alone, or with `frames` (a sequence of n images) round(i / (n - 1) * frames)
+// for i = 0 .. n - 1, starting at the initial placement. Empty without a
+// roundoff section.
+std::vector<long> roundoff_frames(const Scenario& scenario);
 
 }  // namespace attitude

@@ -104,6 +104,11 @@ struct DeviceInfo {
     std::string context;   // how the context was made: "EGL surfaceless", "OSMesa", "GLFW window"
 };
 
+// Threads: a device is used from one thread, the one that made it (a GL
+// context is current on one thread at a time). Several GL devices may share
+// that thread: each entry point makes its own context current first. A window
+// device's end_frame calls GLFW (the window's size and state, the swap), so
+// window devices live on the main thread, as GLFW requires.
 class Device {
 public:
     virtual ~Device() = default;
@@ -117,13 +122,22 @@ public:
     virtual void update_geometry(GeometryId id, const std::vector<LineVertex>& vertices) = 0;
 
     // A frame of width x height pixels with `samples` per pixel, cleared to
-    // `clear` (colours are linear; targets are sRGB-encoded).
+    // `clear` (colours are linear; targets are sRGB-encoded). A size of 0 or
+    // less, or above the driver's limits (GL_MAX_RENDERBUFFER_SIZE and
+    // GL_MAX_FRAMEBUFFER_WIDTH/HEIGHT; maxImageDimension2D and
+    // maxFramebufferWidth/Height), is an error naming the limit, every time
+    // it is asked for; the next good size draws as usual.
     virtual Result<bool> begin_frame(int width, int height, int samples, Color clear) = 0;
-    virtual void set_viewport(Rect r) = 0;  // also the scissor; clears its depth
+    // Also the scissor (clamped to the frame); clears its depth. No size (a
+    // width or height of 0 or less): the draws until the next viewport draw
+    // nothing. Any int is safe: sums are taken in 64 bits and clamped.
+    virtual void set_viewport(Rect r) = 0;
     virtual void draw_mesh(MeshId mesh, const DrawUniforms& u, const DrawState& s, float opacity = 1.0f) = 0;
     virtual void draw_geometry(GeometryId g, const DrawUniforms& u, const DrawState& s) = 0;
     // Draws `ui` over the whole frame, after the viewports, no depth test.
-    // Call at most once per frame, just before end_frame.
+    // Call it any number of times after the viewports, before end_frame; each
+    // list is drawn over the ones before. A command whose indices or vertices
+    // lie past the lists is skipped; clip rects may hold any int.
     virtual void draw_ui(const UiDrawList& ui) = 0;
     // Resolves the samples and returns the frame, top row first. A window
     // device also shows the frame in its window (and presents it); it returns
@@ -140,11 +154,17 @@ public:
     virtual Result<std::vector<std::array<float, 4>>> capture_clip_positions(MeshId mesh, const DrawUniforms& u) = 0;
 };
 
-enum class GlContextKind { Auto, Egl, OsMesa };
+// Egl: EGL's surfaceless platform (EGL_MESA_platform_surfaceless). EglDevice:
+// EGL's device platform (EGL_EXT_platform_device with device enumeration and
+// query), the first listed device that makes a context: a GPU's DRM node, or
+// Mesa's software device (llvmpipe, EGL_MESA_device_software). OsMesa: Mesa's
+// off-screen library.
+enum class GlContextKind { Auto, Egl, EglDevice, OsMesa };
 
 // A headless OpenGL 4.5 core device: EGL surfaceless (Mesa's llvmpipe or any
-// EGL driver) by default, OSMesa as the fallback, or the one asked for. The
-// error says what is missing and what to install or try.
+// EGL driver) by default, then the EGL device platform, then OSMesa, or the
+// one asked for. The error says what each attempt lacked and what to install
+// or try.
 Result<std::unique_ptr<Device>> create_gl_headless(GlContextKind kind = GlContextKind::Auto);
 
 struct VulkanOptions {

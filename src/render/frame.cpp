@@ -31,6 +31,8 @@ std::string label_text(Method m, double t, const Interpolated& r, const Interpol
     return line;
 }
 
+}  // namespace
+
 // stb_easy_font's quads, in pixels with y down, as triangles in NDC of the
 // whole frame (the overlay shader then runs with identity stages).
 void add_text(std::vector<LineVertex>& out, const std::string& text, float x, float y, float scale, Color c,
@@ -50,7 +52,6 @@ void add_text(std::vector<LineVertex>& out, const std::string& text, float x, fl
     }
 }
 
-}  // namespace
 
 Color srgb_to_linear(Color c) {
     const auto f = [](float v) {
@@ -150,11 +151,12 @@ Result<FrameRenderer> FrameRenderer::create(Device& device, const model::Model& 
     return r;
 }
 
-Result<Image> FrameRenderer::render(const FrameSpec& spec) {
+Result<Image> FrameRenderer::render(const FrameSpec& spec, const UiDrawList* ui, bool capture) {
     Color clear = srgb_to_linear(spec.background);
     if (spec.transparent) clear = {0, 0, 0, 0};
     auto begun = device_->begin_frame(spec.width, spec.height, spec.samples, clear);
     if (!begun) return begun.error();
+    if (capture) device_->request_capture();
 
     std::vector<LineVertex> text;
     const float scale = std::max(1.0f, float(std::min(spec.width, spec.height)) / 300.0f);
@@ -233,6 +235,7 @@ Result<Image> FrameRenderer::render(const FrameSpec& spec) {
         device_->update_geometry(text_, text);
         device_->draw_geometry(text_, draw_uniforms(identity, spec), DrawState{false, false, false, true});
     }
+    if (ui) device_->draw_ui(*ui);
     return device_->end_frame();
 }
 

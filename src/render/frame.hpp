@@ -64,7 +64,11 @@ class FrameRenderer {
 public:
     // Uploads the model once; frames are then cheap to draw.
     static Result<FrameRenderer> create(Device& device, const model::Model& model);
-    Result<Image> render(const FrameSpec& spec);
+    // The viewer's extras: `ui`, when given, is drawn over the viewports just
+    // before end_frame (its panels, Device::draw_ui); `capture` asks a window
+    // device for the pixels (Device::request_capture; headless ones always
+    // return them).
+    Result<Image> render(const FrameSpec& spec, const UiDrawList* ui = nullptr, bool capture = false);
 
 private:
     FrameRenderer(Device& d, MeshId m) : device_(&d), mesh_(m) {}
@@ -75,6 +79,13 @@ private:
 
 // Uniforms for one draw from the stage matrices.
 DrawUniforms draw_uniforms(const StageMatrices& stages, const FrameSpec& spec);
+
+// Text as stb_easy_font draws it, `scale` pixels per font unit, its top-left
+// corner at pixel (x, y) of a frame_w x frame_h frame: triangles in the
+// frame's NDC, for a draw with identity stages over the whole frame (the
+// labels of frame.cpp and frame_roundoff.cpp).
+void add_text(std::vector<LineVertex>& out, const std::string& text, float x, float y, float scale, Color c,
+              int frame_w, int frame_h);
 
 // sRGB-encoded to linear, per channel (alpha unchanged).
 Color srgb_to_linear(Color c);

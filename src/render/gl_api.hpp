@@ -54,6 +54,7 @@ using PFNGLDELETETEXTURESPROC = void(APIENTRYP)(GLsizei n, const GLuint* texture
     X(PFNGLBINDBUFFERPROC, BindBuffer)                                        \
     X(PFNGLBINDBUFFERBASEPROC, BindBufferBase)                                \
     X(PFNGLBUFFERDATAPROC, BufferData)                                        \
+    X(PFNGLBUFFERSUBDATAPROC, BufferSubData)                                  \
     X(PFNGLGETBUFFERSUBDATAPROC, GetBufferSubData)                            \
     X(PFNGLDELETEBUFFERSPROC, DeleteBuffers)                                  \
     X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer)                      \
@@ -61,6 +62,7 @@ using PFNGLDELETETEXTURESPROC = void(APIENTRYP)(GLsizei n, const GLuint* texture
     X(PFNGLDISABLEVERTEXATTRIBARRAYPROC, DisableVertexAttribArray)            \
     X(PFNGLVERTEXATTRIB4FPROC, VertexAttrib4f)                                \
     X(PFNGLDRAWELEMENTSPROC, DrawElements)                                    \
+    X(PFNGLDRAWELEMENTSBASEVERTEXPROC, DrawElementsBaseVertex)                \
     X(PFNGLDRAWARRAYSPROC, DrawArrays)                                        \
     X(PFNGLGENFRAMEBUFFERSPROC, GenFramebuffers)                              \
     X(PFNGLBINDFRAMEBUFFERPROC, BindFramebuffer)                              \

@@ -1,7 +1,12 @@
-// The OpenGL 4.5 core backend, headless: a context from EGL (surfaceless) or
-// OSMesa, both opened with dlopen so that a machine without them gets a
-// message instead of a loader error, and frames drawn into multisampled
-// framebuffer objects, resolved, and read back.
+// The OpenGL 4.5 core backend. Headless: a context from EGL (the surfaceless
+// or the device platform) or OSMesa, both opened with dlopen so that a machine
+// without them gets a message instead of a loader error, and frames drawn into
+// multisampled framebuffer objects, resolved, and read back. In a window
+// (GLFW): the same targets, the same pixels, and the resolved frame copied
+// into the window and swapped.
+//
+// Map: contexts (EGL, OSMesa, GLFW); GlDevice (resources, frames, the UI,
+// end_frame's read-back and window copy); the factories at the bottom.
 //
 // Conventions (SPEC section 1): depth [0, 1] through glClipControl; front
 // faces counter-clockwise; sRGB-encoded targets and textures, linear shading.
@@ -12,9 +17,16 @@
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 #include <GL/osmesa.h>
+// GLFW's header must not pull in a GL header of its own: gl_api.hpp has them.
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstring>
+#include <limits>
 #include <map>
+#include <string_view>
 
 #include "render/device.hpp"
 #include "render/gl_api.hpp"
@@ -30,11 +42,27 @@ constexpr float kClipYSign = 1.0f;
 
 // ---- contexts ------------------------------------------------------------------
 
+// Where the GL entry points come from, and, for a window, where the frame is
+// shown. Headless contexts have no window: their frames are only read back.
+//
+// One thread per device (device.hpp): a GL context is current on one thread at
+// a time, and each device's entry points make its own context current first
+// (make_current), so that two devices on that thread do not draw into each
+// other's objects.
 class Context {
 public:
     virtual ~Context() = default;
     virtual gl::GetProcAddress proc() const = 0;
     virtual std::string kind() const = 0;
+    // Makes the context current on this thread; a no-op (one query) when it
+    // already is. False when the driver refuses.
+    virtual bool make_current() = 0;
+    virtual bool has_window() const { return false; }
+    // The window's default framebuffer, in pixels.
+    virtual void window_framebuffer_size(int& width, int& height) const { width = height = 0; }
+    // Whether the window is minimised (iconified): nothing to show then.
+    virtual bool window_hidden() const { return false; }
+    virtual void present() {}
 };
 
 // EGL's entry points, from libEGL.so.1 at run time.
@@ -47,8 +75,10 @@ struct EglLib {
     PFNEGLCREATECONTEXTPROC CreateContext = nullptr;
     PFNEGLDESTROYCONTEXTPROC DestroyContext = nullptr;
     PFNEGLMAKECURRENTPROC MakeCurrent = nullptr;
+    PFNEGLGETCURRENTCONTEXTPROC GetCurrentContext = nullptr;
     PFNEGLGETERRORPROC GetError = nullptr;
     PFNEGLQUERYSTRINGPROC QueryString = nullptr;
+    PFNEGLGETPLATFORMDISPLAYEXTPROC GetPlatformDisplay = nullptr;  // EGL_EXT_platform_base
 };
 EglLib* egl_lib() {
     static EglLib lib;
@@ -56,55 +86,153 @@ EglLib* egl_lib() {
 }
 void* egl_proc(const char* name) { return reinterpret_cast<void*>(egl_lib()->GetProcAddress(name)); }
 
+// Opens libEGL and loads the entry points both EGL context kinds need. The
+// message says what is missing, without naming the context kind.
+Result<bool> load_egl() {
+    EglLib& e = *egl_lib();
+    if (!e.handle) {
+        e.handle = dlopen("libEGL.so.1", RTLD_NOW | RTLD_LOCAL);
+        if (!e.handle) return error("EGL is not available (libEGL.so.1 not found; install libegl1 and libegl-mesa0)");
+        e.GetProcAddress = reinterpret_cast<PFNEGLGETPROCADDRESSPROC>(dlsym(e.handle, "eglGetProcAddress"));
+    }
+    if (!e.GetProcAddress) return error("eglGetProcAddress is missing from libEGL.so.1");
+    const auto load = [&](auto& f, const char* name) {
+        f = reinterpret_cast<std::remove_reference_t<decltype(f)>>(e.GetProcAddress(name));
+        return f != nullptr;
+    };
+    if (!load(e.Initialize, "eglInitialize") || !load(e.Terminate, "eglTerminate") || !load(e.BindAPI, "eglBindAPI") ||
+        !load(e.CreateContext, "eglCreateContext") || !load(e.DestroyContext, "eglDestroyContext") ||
+        !load(e.MakeCurrent, "eglMakeCurrent") || !load(e.GetCurrentContext, "eglGetCurrentContext") ||
+        !load(e.GetError, "eglGetError") || !load(e.QueryString, "eglQueryString"))
+        return error("the library lacks EGL 1.5 entry points");
+    if (!load(e.GetPlatformDisplay, "eglGetPlatformDisplayEXT")) return error("EGL_EXT_platform_base is not supported");
+    return true;
+}
+
+// eglGetPlatformDisplay hands every caller the same EGLDisplay for the same
+// platform and device, and eglTerminate ends every context on it: each
+// context counts as a user of its display, and the last one terminates it.
+std::map<EGLDisplay, int>& display_users() {
+    static std::map<EGLDisplay, int> users;
+    return users;
+}
+void release_display(EGLDisplay display) {
+    auto& users = display_users();
+    if (--users[display] <= 0) {
+        users.erase(display);
+        egl_lib()->Terminate(display);
+    }
+}
+
+// Whether a space-separated EGL extension string names `extension` exactly
+// (EGL_EXT_device_drm is a prefix of EGL_EXT_device_drm_render_node).
+bool has_extension(const char* extensions, std::string_view extension) {
+    if (!extensions) return false;
+    std::string_view rest(extensions);
+    while (!rest.empty()) {
+        const std::size_t space = rest.find(' ');
+        if (rest.substr(0, space) == extension) return true;
+        if (space == std::string_view::npos) break;
+        rest.remove_prefix(space + 1);
+    }
+    return false;
+}
+
+// A context on an EGL display with no surface at all: frames go to
+// framebuffer objects. Two platforms give such a display: Mesa's surfaceless
+// platform, and the device platform (EGL_EXT_platform_device), which names a
+// GPU, or Mesa's software device, without a window system or a DRM master.
 class EglContext : public Context {
 public:
-    static Result<std::unique_ptr<Context>> create() {
+    static Result<std::unique_ptr<Context>> create_surfaceless() {
+        const std::string kind = "EGL surfaceless";
+        if (auto loaded = load_egl(); !loaded) return error(kind + ": " + loaded.error().message);
+        EGLDisplay display = egl_lib()->GetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+        return create_on(display, kind, "no surfaceless display (needs Mesa's EGL_MESA_platform_surfaceless; install libegl-mesa0)");
+    }
+
+    // The first device that makes an OpenGL 4.5 core context; the error lists
+    // what each device said.
+    static Result<std::unique_ptr<Context>> create_on_device() {
+        const std::string kind = "EGL device";
+        if (auto loaded = load_egl(); !loaded) return error(kind + ": " + loaded.error().message);
         EglLib& e = *egl_lib();
-        if (!e.handle) {
-            e.handle = dlopen("libEGL.so.1", RTLD_NOW | RTLD_LOCAL);
-            if (!e.handle) return error("EGL is not available (libEGL.so.1 not found; install libegl1 and libegl-mesa0)");
-            e.GetProcAddress = reinterpret_cast<PFNEGLGETPROCADDRESSPROC>(dlsym(e.handle, "eglGetProcAddress"));
+        const char* client = e.QueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+        for (const char* needed : {"EGL_EXT_platform_device", "EGL_EXT_device_enumeration", "EGL_EXT_device_query"})
+            if (!has_extension(client, needed))
+                return error(kind + ": this EGL lacks " + std::string(needed) + " (Mesa 19.2 or later has it)");
+        auto query_devices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(e.GetProcAddress("eglQueryDevicesEXT"));
+        auto query_device_string = reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(e.GetProcAddress("eglQueryDeviceStringEXT"));
+        if (!query_devices || !query_device_string) return error(kind + ": eglQueryDevicesEXT or eglQueryDeviceStringEXT is missing");
+        EGLDeviceEXT devices[16];
+        EGLint count = 0;
+        if (!query_devices(16, devices, &count) || count == 0) return error(kind + ": the device platform lists no devices (install libegl-mesa0 and libgl1-mesa-dri for "
+                                                                         "Mesa's software device, or try --gl-context egl or osmesa)");
+        std::string tried;
+        for (EGLint i = 0; i < count; ++i) {
+            // A name a person recognises: Mesa's software device (llvmpipe),
+            // or the DRM node of a GPU.
+            const char* extensions = query_device_string(devices[i], EGL_EXTENSIONS);
+            std::string name = "device " + std::to_string(i);
+            if (has_extension(extensions, "EGL_MESA_device_software")) {
+                name = "software";
+            } else if (has_extension(extensions, "EGL_EXT_device_drm")) {
+                if (const char* file = query_device_string(devices[i], EGL_DRM_DEVICE_FILE_EXT)) name = file;
+            }
+            EGLDisplay display = e.GetPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
+            auto made = create_on(display, kind + " (" + name + ")",
+                                  "cannot initialise the display (a GPU's needs read-write access to /dev/dri/renderD*: "
+                                  "add the user to the render group, or try --gl-context egl or osmesa)");
+            if (made) return made;
+            tried += (tried.empty() ? "" : "; ") + made.error().message;
         }
-        if (!e.GetProcAddress) return error("EGL: eglGetProcAddress is missing");
-        const auto load = [&](auto& f, const char* name) { f = reinterpret_cast<std::remove_reference_t<decltype(f)>>(e.GetProcAddress(name)); return f != nullptr; };
-        if (!load(e.Initialize, "eglInitialize") || !load(e.Terminate, "eglTerminate") || !load(e.BindAPI, "eglBindAPI") ||
-            !load(e.CreateContext, "eglCreateContext") || !load(e.DestroyContext, "eglDestroyContext") ||
-            !load(e.MakeCurrent, "eglMakeCurrent") || !load(e.GetError, "eglGetError") || !load(e.QueryString, "eglQueryString"))
-            return error("EGL: the library lacks EGL 1.5 entry points");
-        auto get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(e.GetProcAddress("eglGetPlatformDisplayEXT"));
-        if (!get_platform_display) return error("EGL: EGL_EXT_platform_base is not supported");
-        EGLDisplay display = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+        return error(tried);
+    }
+
+    ~EglContext() override {
+        EglLib& e = *egl_lib();
+        // Another device's context, current now, stays current.
+        if (e.GetCurrentContext() == context_) e.MakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+        e.DestroyContext(display_, context_);
+        release_display(display_);
+    }
+    gl::GetProcAddress proc() const override { return &egl_proc; }
+    std::string kind() const override { return kind_; }
+    bool make_current() override {
+        EglLib& e = *egl_lib();
+        return e.GetCurrentContext() == context_ || e.MakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_);
+    }
+
+private:
+    EglContext(EGLDisplay d, EGLContext c, std::string kind) : display_(d), context_(c), kind_(std::move(kind)) {}
+
+    static Result<std::unique_ptr<Context>> create_on(EGLDisplay display, const std::string& kind, const char* no_display) {
+        EglLib& e = *egl_lib();
         EGLint major = 0, minor = 0;
-        if (display == EGL_NO_DISPLAY || !e.Initialize(display, &major, &minor))
-            return error("EGL: no surfaceless display (needs Mesa's EGL_MESA_platform_surfaceless; install libegl-mesa0)");
-        if (!e.BindAPI(EGL_OPENGL_API)) return error("EGL: desktop OpenGL is not supported by this EGL");
+        if (display == EGL_NO_DISPLAY || !e.Initialize(display, &major, &minor)) return error(kind + ": " + no_display);
+        ++display_users()[display];
+        if (!e.BindAPI(EGL_OPENGL_API)) {
+            release_display(display);
+            return error(kind + ": desktop OpenGL is not supported by this EGL");
+        }
         const EGLint attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5,
                                      EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
         EGLContext context = e.CreateContext(display, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attributes);
         if (context == EGL_NO_CONTEXT) {
-            e.Terminate(display);
-            return error("EGL: cannot create an OpenGL 4.5 core context (install libgl1-mesa-dri for llvmpipe)");
+            release_display(display);
+            return error(kind + ": cannot create an OpenGL 4.5 core context (install libgl1-mesa-dri for llvmpipe)");
         }
         if (!e.MakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) {
             e.DestroyContext(display, context);
-            e.Terminate(display);
-            return error("EGL: cannot make the context current without a surface");
+            release_display(display);
+            return error(kind + ": cannot make the context current without a surface (needs EGL_KHR_surfaceless_context)");
         }
-        return std::unique_ptr<Context>(new EglContext(display, context));
+        return std::unique_ptr<Context>(new EglContext(display, context, kind));
     }
-    ~EglContext() override {
-        EglLib& e = *egl_lib();
-        e.MakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-        e.DestroyContext(display_, context_);
-        e.Terminate(display_);
-    }
-    gl::GetProcAddress proc() const override { return &egl_proc; }
-    std::string kind() const override { return "EGL surfaceless"; }
 
-private:
-    EglContext(EGLDisplay d, EGLContext c) : display_(d), context_(c) {}
     EGLDisplay display_;
     EGLContext context_;
+    std::string kind_;
 };
 
 struct OsMesaLib {
@@ -113,6 +241,7 @@ struct OsMesaLib {
     decltype(&OSMesaMakeCurrent) MakeCurrent = nullptr;
     decltype(&OSMesaDestroyContext) DestroyContext = nullptr;
     decltype(&OSMesaGetProcAddress) GetProcAddress = nullptr;
+    decltype(&OSMesaGetCurrentContext) GetCurrentContext = nullptr;
 };
 OsMesaLib* osmesa_lib() {
     static OsMesaLib lib;
@@ -131,8 +260,9 @@ public:
             o.MakeCurrent = reinterpret_cast<decltype(o.MakeCurrent)>(dlsym(o.handle, "OSMesaMakeCurrent"));
             o.DestroyContext = reinterpret_cast<decltype(o.DestroyContext)>(dlsym(o.handle, "OSMesaDestroyContext"));
             o.GetProcAddress = reinterpret_cast<decltype(o.GetProcAddress)>(dlsym(o.handle, "OSMesaGetProcAddress"));
+            o.GetCurrentContext = reinterpret_cast<decltype(o.GetCurrentContext)>(dlsym(o.handle, "OSMesaGetCurrentContext"));
         }
-        if (!o.CreateContextAttribs || !o.MakeCurrent || !o.DestroyContext || !o.GetProcAddress)
+        if (!o.CreateContextAttribs || !o.MakeCurrent || !o.DestroyContext || !o.GetProcAddress || !o.GetCurrentContext)
             return error("OSMesa: the library lacks OSMesaCreateContextAttribs (needs Mesa 12 or later)");
         const int attributes[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
                                   OSMESA_CONTEXT_MAJOR_VERSION, 4, OSMESA_CONTEXT_MINOR_VERSION, 5, 0};
@@ -140,13 +270,16 @@ public:
         if (!context) return error("OSMesa: cannot create an OpenGL 4.5 core context");
         auto self = std::unique_ptr<OsMesaContext>(new OsMesaContext(context));
         // OSMesa needs a buffer to be current; frames go to framebuffer objects.
-        if (!o.MakeCurrent(context, self->backing_, GL_UNSIGNED_BYTE, 1, 1))
-            return error("OSMesa: cannot make the context current");
+        if (!self->make_current()) return error("OSMesa: cannot make the context current");
         return std::unique_ptr<Context>(std::move(self));
     }
     ~OsMesaContext() override { osmesa_lib()->DestroyContext(context_); }
     gl::GetProcAddress proc() const override { return &osmesa_proc; }
     std::string kind() const override { return "OSMesa"; }
+    bool make_current() override {
+        OsMesaLib& o = *osmesa_lib();
+        return o.GetCurrentContext() == context_ || o.MakeCurrent(context_, backing_, GL_UNSIGNED_BYTE, 1, 1);
+    }
 
 private:
     explicit OsMesaContext(OSMesaContext c) : context_(c) {}
@@ -154,7 +287,63 @@ private:
     unsigned char backing_[4] = {};
 };
 
+// The viewer's window (render/window.hpp): GLFW made the context with the
+// window, for OpenGL 4.5 core. The window stays the caller's: it must outlive
+// the device.
+void* glfw_proc(const char* name) { return reinterpret_cast<void*>(glfwGetProcAddress(name)); }
+
+class GlfwContext : public Context {
+public:
+    static Result<std::unique_ptr<Context>> create(GLFWwindow* window, bool vsync) {
+        if (!window) return error("OpenGL window: no window (open one with open_window(WindowApi::OpenGL))");
+        if (glfwGetWindowAttrib(window, GLFW_CLIENT_API) == GLFW_NO_API)
+            return error("OpenGL window: the window has no OpenGL context (it was opened for Vulkan; open it with WindowApi::OpenGL)");
+        glfwMakeContextCurrent(window);
+        glfwSwapInterval(vsync ? 1 : 0);
+        return std::unique_ptr<Context>(new GlfwContext(window));
+    }
+    ~GlfwContext() override {
+        if (glfwGetCurrentContext() == window_) glfwMakeContextCurrent(nullptr);
+    }
+    gl::GetProcAddress proc() const override { return &glfw_proc; }
+    std::string kind() const override { return "GLFW window"; }
+    bool make_current() override {
+        if (glfwGetCurrentContext() != window_) glfwMakeContextCurrent(window_);
+        return glfwGetCurrentContext() == window_;
+    }
+    bool has_window() const override { return true; }
+    void window_framebuffer_size(int& width, int& height) const override { glfwGetFramebufferSize(window_, &width, &height); }
+    // GLFW on X11 reports an iconified window's old size, not 0 x 0.
+    bool window_hidden() const override { return glfwGetWindowAttrib(window_, GLFW_ICONIFIED) == GLFW_TRUE; }
+    void present() override { glfwSwapBuffers(window_); }
+
+private:
+    explicit GlfwContext(GLFWwindow* w) : window_(w) {}
+    GLFWwindow* window_;
+};
+
 // ---- the device ----------------------------------------------------------------
+
+// glGetError's codes by name, so that a message says what kind of mistake it was.
+std::string gl_error_name(GLenum e) {
+    switch (e) {
+        case GL_INVALID_ENUM: return "GL_INVALID_ENUM (1280)";
+        case GL_INVALID_VALUE: return "GL_INVALID_VALUE (1281)";
+        case GL_INVALID_OPERATION: return "GL_INVALID_OPERATION (1282)";
+        case GL_STACK_OVERFLOW: return "GL_STACK_OVERFLOW (1283)";
+        case GL_STACK_UNDERFLOW: return "GL_STACK_UNDERFLOW (1284)";
+        case GL_OUT_OF_MEMORY: return "GL_OUT_OF_MEMORY (1285)";
+        case GL_INVALID_FRAMEBUFFER_OPERATION: return "GL_INVALID_FRAMEBUFFER_OPERATION (1286)";
+        case GL_CONTEXT_LOST: return "GL_CONTEXT_LOST (1287)";
+        default: return std::to_string(e);
+    }
+}
+
+// A 64-bit pixel coordinate clamped into an int (a Rect's x + width may not
+// fit one).
+int clamp_to_int(std::int64_t v) {
+    return static_cast<int>(std::clamp<std::int64_t>(v, std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
+}
 
 struct GlMesh {
     GLuint vao = 0, vbo = 0, ibo = 0;
@@ -173,12 +362,16 @@ public:
         auto d = std::unique_ptr<GlDevice>(new GlDevice(std::move(context)));
         if (const char* missing = gl::load(d->gl_, d->context_->proc()))
             return error("OpenGL: " + std::string(missing) + " is missing (OpenGL 4.5 is needed)");
+        d->loaded_ = true;
         auto ok = d->init();
         if (!ok) return ok.error();
         return std::unique_ptr<Device>(std::move(d));
     }
 
     ~GlDevice() override {
+        // Nothing was made without the entry points; with them, the objects
+        // are this context's, so it must be the current one.
+        if (!loaded_ || !context_->make_current()) return;
         for (auto& [id, m] : meshes_) {
             gl_.DeleteVertexArrays(1, &m.vao);
             gl_.DeleteBuffers(1, &m.vbo);
@@ -191,6 +384,9 @@ public:
         for (auto& [id, t] : textures_) gl_.DeleteTextures(1, &t);
         release_targets();
         gl_.DeleteBuffers(1, &ubo_);
+        gl_.DeleteVertexArrays(1, &ui_vao_);
+        gl_.DeleteBuffers(1, &ui_buffer_);
+        gl_.DeleteProgram(ui_program_);
         gl_.DeleteProgram(mesh_program_);
         gl_.DeleteProgram(overlay_program_);
         gl_.DeleteProgram(capture_program_);
@@ -199,6 +395,7 @@ public:
     const DeviceInfo& info() const override { return info_; }
 
     Result<MeshId> create_mesh(const MeshUpload& mesh) override {
+        context_->make_current();
         GlMesh m;
         m.vertex_count = static_cast<std::uint32_t>(mesh.vertices.size());
         m.parts = mesh.parts;
@@ -225,6 +422,7 @@ public:
     }
 
     Result<TextureId> create_texture(int width, int height, const std::uint8_t* rgba, bool repeat, bool nearest) override {
+        context_->make_current();
         GLuint t = 0;
         gl_.GenTextures(1, &t);
         gl_.BindTexture(GL_TEXTURE_2D, t);
@@ -242,6 +440,7 @@ public:
     }
 
     GeometryId create_geometry(Topology topology) override {
+        context_->make_current();
         GlGeometry g;
         g.topology = topology;
         gl_.GenVertexArrays(1, &g.vao);
@@ -259,6 +458,7 @@ public:
     }
 
     void update_geometry(GeometryId id, const std::vector<LineVertex>& vertices) override {
+        context_->make_current();
         GlGeometry& g = geometry_.at(id);
         gl_.BindBuffer(GL_ARRAY_BUFFER, g.vbo);
         gl_.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(LineVertex)), vertices.data(), GL_DYNAMIC_DRAW);
@@ -266,14 +466,28 @@ public:
     }
 
     Result<bool> begin_frame(int width, int height, int samples, Color clear) override {
+        if (!context_->make_current())
+            return error("OpenGL: cannot make the " + context_->kind() + " context current on this thread (one thread per device)");
+        if (width <= 0 || height <= 0)
+            return error("OpenGL: a frame needs a positive size, not " + std::to_string(width) + "x" + std::to_string(height));
+        // Larger than the driver's targets: refused here, with the limit, not
+        // left to an incomplete framebuffer.
+        GLint max_renderbuffer = 0, max_width = 0, max_height = 0;
+        gl_.GetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_renderbuffer);
+        gl_.GetIntegerv(GL_MAX_FRAMEBUFFER_WIDTH, &max_width);
+        gl_.GetIntegerv(GL_MAX_FRAMEBUFFER_HEIGHT, &max_height);
+        if (width > std::min(max_renderbuffer, max_width) || height > std::min(max_renderbuffer, max_height))
+            return error("OpenGL: a frame of " + std::to_string(width) + "x" + std::to_string(height) + " is larger than " +
+                         info_.renderer + " allows (GL_MAX_RENDERBUFFER_SIZE " + std::to_string(max_renderbuffer) +
+                         ", GL_MAX_FRAMEBUFFER_WIDTH " + std::to_string(max_width) + ", GL_MAX_FRAMEBUFFER_HEIGHT " +
+                         std::to_string(max_height) + ")");
         GLint max_samples = 1;
         gl_.GetIntegerv(GL_MAX_SAMPLES, &max_samples);
         samples = std::max(1, std::min(samples, static_cast<int>(max_samples)));
         if (width != width_ || height != height_ || samples != samples_) {
+            // The size is remembered only once its targets are complete: a
+            // failed size is tried again next time, not taken as made.
             release_targets();
-            width_ = width;
-            height_ = height;
-            samples_ = samples;
             gl_.GenRenderbuffers(1, &msaa_color_);
             gl_.BindRenderbuffer(GL_RENDERBUFFER, msaa_color_);
             // 0, not 1, asks for a single-sampled buffer: an implementation may
@@ -287,17 +501,25 @@ public:
             gl_.BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo_);
             gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, msaa_color_);
             gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, msaa_depth_);
-            if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+            if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+                release_targets();
                 return error("OpenGL: the multisampled framebuffer is incomplete (" + std::to_string(width) + "x" +
                              std::to_string(height) + ", " + std::to_string(samples) + " samples)");
+            }
             gl_.GenRenderbuffers(1, &resolve_color_);
             gl_.BindRenderbuffer(GL_RENDERBUFFER, resolve_color_);
             gl_.RenderbufferStorageMultisample(GL_RENDERBUFFER, 0, GL_SRGB8_ALPHA8, width, height);
             gl_.GenFramebuffers(1, &resolve_fbo_);
             gl_.BindFramebuffer(GL_FRAMEBUFFER, resolve_fbo_);
             gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolve_color_);
-            if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-                return error("OpenGL: the resolve framebuffer is incomplete");
+            if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+                release_targets();
+                return error("OpenGL: the resolve framebuffer is incomplete (" + std::to_string(width) + "x" +
+                             std::to_string(height) + ")");
+            }
+            width_ = width;
+            height_ = height;
+            samples_ = samples;
         }
         gl_.BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo_);
         gl_.Enable(GL_FRAMEBUFFER_SRGB);
@@ -311,16 +533,35 @@ public:
     }
 
     void set_viewport(Rect r) override {
-        // Rect is top-left based; GL's window origin is the lower-left corner.
-        const int y = height_ - r.y - r.height;
-        gl_.Viewport(r.x, y, r.width, r.height);
+        context_->make_current();
+        // Rect is top-left based; GL's window origin is the lower-left
+        // corner. In 64 bits: r.y + r.height may not fit an int.
         gl_.Enable(GL_SCISSOR_TEST);
-        gl_.Scissor(r.x, y, r.width, r.height);
+        if (r.width <= 0 || r.height <= 0) {
+            // Nothing drawn, as on Vulkan (glViewport refuses a negative size).
+            gl_.Scissor(0, 0, 0, 0);
+            return;
+        }
+        // The size clamped to GL_MAX_VIEWPORT_DIMS before the flip (GL would
+        // clamp it after, moving the top edge), so that the viewport's top
+        // stays at r.y as on Vulkan; the scissor is the viewport clamped to
+        // the frame.
+        const int viewport_width = std::min(r.width, max_viewport_[0]), viewport_height = std::min(r.height, max_viewport_[1]);
+        gl_.Viewport(r.x, clamp_to_int(std::int64_t{height_} - r.y - viewport_height), viewport_width, viewport_height);
+        const std::int64_t x0 = std::max<std::int64_t>(r.x, 0), x1 = std::min<std::int64_t>(std::int64_t{r.x} + r.width, width_);
+        const std::int64_t top = std::max<std::int64_t>(r.y, 0), bottom = std::min<std::int64_t>(std::int64_t{r.y} + r.height, height_);
+        const std::int64_t y0 = height_ - bottom, y1 = height_ - top;  // GL's rows, from the bottom
+        if (x1 <= x0 || y1 <= y0) {
+            gl_.Scissor(0, 0, 0, 0);
+            return;
+        }
+        gl_.Scissor(static_cast<GLint>(x0), static_cast<GLint>(y0), static_cast<GLsizei>(x1 - x0), static_cast<GLsizei>(y1 - y0));
         gl_.DepthMask(GL_TRUE);
         gl_.Clear(GL_DEPTH_BUFFER_BIT);
     }
 
     void draw_mesh(MeshId id, const DrawUniforms& u, const DrawState& s, float opacity) override {
+        context_->make_current();
         const GlMesh& m = meshes_.at(id);
         gl_.UseProgram(mesh_program_);
         gl_.BindVertexArray(m.vao);
@@ -346,6 +587,7 @@ public:
     }
 
     void draw_geometry(GeometryId id, const DrawUniforms& u, const DrawState& s) override {
+        context_->make_current();
         const GlGeometry& g = geometry_.at(id);
         if (g.count == 0) return;
         gl_.UseProgram(overlay_program_);
@@ -358,33 +600,93 @@ public:
         gl_.BindVertexArray(0);
     }
 
-    void draw_ui(const UiDrawList&) override {}  // not drawn yet: the window work implements it
+    void draw_ui(const UiDrawList& ui) override {
+        if (ui.commands.empty() || ui.vertices.empty() || ui.indices.empty()) return;
+        context_->make_current();
+        // One buffer, the vertices then the indices (UiVertex is 20 bytes, so
+        // the indices stay 4-byte aligned), refilled every call. Orphaning it
+        // first lets the driver hand out fresh storage instead of waiting for
+        // the last frame's draws.
+        const std::size_t vertex_bytes = ui.vertices.size() * sizeof(UiVertex);
+        const std::size_t index_bytes = ui.indices.size() * sizeof(std::uint32_t);
+        if (vertex_bytes + index_bytes > ui_capacity_) ui_capacity_ = std::max(vertex_bytes + index_bytes, 2 * ui_capacity_);
+        gl_.BindVertexArray(ui_vao_);
+        gl_.BindBuffer(GL_ARRAY_BUFFER, ui_buffer_);
+        gl_.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(ui_capacity_), nullptr, GL_STREAM_DRAW);
+        gl_.BufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(vertex_bytes), ui.vertices.data());
+        gl_.BufferSubData(GL_ARRAY_BUFFER, static_cast<GLintptr>(vertex_bytes), static_cast<GLsizeiptr>(index_bytes), ui.indices.data());
+
+        // Pixels (top-left origin) to clip space: x_c = 2x/W - 1, y_c = 1 - 2y/H,
+        // the inverse of SPEC section 2's image-to-screen map; every other
+        // stage is the identity. Column-major, as the Draw block reads it.
+        const float w = static_cast<float>(width_), h = static_cast<float>(height_);
+        DrawUniforms du;
+        du.object_to_world = du.world_to_eye = du.normal_to_world = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+        du.eye_to_clip = {2 / w, 0, 0, 0, 0, -2 / h, 0, 0, 0, 0, 1, 0, -1, 1, 0, 1};
+        du.flags = {0, 0, kClipYSign, 1};
+
+        gl_.UseProgram(ui_program_);
+        gl_.Viewport(0, 0, width_, height_);
+        gl_.Enable(GL_SCISSOR_TEST);
+        apply(DrawState{.depth_test = false, .depth_write = false, .cull_back_faces = false, .blend = true});
+        bool uploaded = false;
+        for (const UiCommand& c : ui.commands) {
+            // A command that reaches past the lists is the caller's mistake;
+            // skipping it keeps GL from reading outside the buffer.
+            if (c.index_count == 0 || c.first_index > ui.indices.size() || c.index_count > ui.indices.size() - c.first_index) continue;
+            const auto first = ui.indices.begin() + c.first_index;
+            const std::uint32_t largest = *std::max_element(first, first + c.index_count);
+            if (std::uint64_t{largest} + c.vertex_offset >= ui.vertices.size()) continue;
+            // The scissor, clamped to the frame (in 64 bits: x + width may
+            // not fit an int), from the top-left origin to GL's bottom-left one.
+            const int x0 = std::max(c.clip.x, 0), y0 = std::max(c.clip.y, 0);
+            const int x1 = static_cast<int>(std::min<std::int64_t>(std::int64_t{c.clip.x} + c.clip.width, width_));
+            const int y1 = static_cast<int>(std::min<std::int64_t>(std::int64_t{c.clip.y} + c.clip.height, height_));
+            if (x1 <= x0 || y1 <= y0) continue;
+            gl_.Scissor(x0, height_ - y1, x1 - x0, y1 - y0);
+            const auto texture = textures_.find(c.texture);
+            const float textured = texture != textures_.end() ? 1.0f : 0.0f;
+            if (!uploaded || du.flags[1] != textured) {
+                du.flags[1] = textured;
+                upload(du);
+                uploaded = true;
+            }
+            if (texture != textures_.end()) {
+                gl_.ActiveTexture(GL_TEXTURE1);
+                gl_.BindTexture(GL_TEXTURE_2D, texture->second);
+            }
+            gl_.DrawElementsBaseVertex(GL_TRIANGLES, static_cast<GLsizei>(c.index_count), GL_UNSIGNED_INT,
+                                       reinterpret_cast<const void*>(vertex_bytes + std::size_t{c.first_index} * sizeof(std::uint32_t)),
+                                       static_cast<GLint>(c.vertex_offset));
+        }
+        // The whole frame again, as Vulkan leaves it: a draw after the UI is
+        // not clipped to its last command.
+        gl_.Scissor(0, 0, width_, height_);
+        gl_.BindVertexArray(0);
+    }
+
+    void request_capture() override { capture_requested_ = true; }
 
     Result<Image> end_frame() override {
+        if (!context_->make_current())
+            return error("OpenGL: cannot make the " + context_->kind() + " context current on this thread (one thread per device)");
+        if (!msaa_fbo_) return error("OpenGL: end_frame without a begun frame");
         gl_.Disable(GL_SCISSOR_TEST);
         gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo_);
         gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_);
         gl_.BlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-        gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo_);
-        gl_.ReadBuffer(GL_COLOR_ATTACHMENT0);
-        gl_.PixelStorei(GL_PACK_ALIGNMENT, 1);
-        Image image{width_, height_, std::vector<std::uint8_t>(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_) * 4)};
-        gl_.ReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, image.rgba.data());
-        // GL's row 0 is the bottom; images are top row first: swap rows in place.
-        const std::size_t stride = static_cast<std::size_t>(width_) * 4;
-        std::vector<std::uint8_t> row(stride);
-        for (int y = 0; y < height_ / 2; ++y) {
-            std::uint8_t* top = &image.rgba[static_cast<std::size_t>(y) * stride];
-            std::uint8_t* bottom = &image.rgba[static_cast<std::size_t>(height_ - 1 - y) * stride];
-            std::memcpy(row.data(), top, stride);
-            std::memcpy(top, bottom, stride);
-            std::memcpy(bottom, row.data(), stride);
-        }
-        if (const GLenum e = gl_.GetError(); e != GL_NO_ERROR) return error("OpenGL error " + std::to_string(e) + " while drawing the frame");
+        // A window shows every frame and returns the pixels only when asked
+        // (a read-back costs a GPU wait); a headless device always returns them.
+        Image image;
+        if (!context_->has_window() || capture_requested_) image = read_resolved();
+        capture_requested_ = false;
+        if (context_->has_window()) show_in_window();
+        if (const GLenum e = gl_.GetError(); e != GL_NO_ERROR) return error("OpenGL error " + gl_error_name(e) + " while drawing the frame");
         return image;
     }
 
     Result<std::vector<std::array<float, 4>>> capture_clip_positions(MeshId id, const DrawUniforms& u) override {
+        context_->make_current();
         const GlMesh& m = meshes_.at(id);
         // A surfaceless context has no default framebuffer, and a draw needs
         // a complete one even with rasterisation discarded.
@@ -412,7 +714,7 @@ public:
         gl_.GetBufferSubData(GL_TRANSFORM_FEEDBACK_BUFFER, 0, static_cast<GLsizeiptr>(m.vertex_count * 16), clip.data());
         gl_.DeleteBuffers(1, &out);
         gl_.BindVertexArray(0);
-        if (const GLenum e = gl_.GetError(); e != GL_NO_ERROR) return error("OpenGL error " + std::to_string(e) + " in transform feedback");
+        if (const GLenum e = gl_.GetError(); e != GL_NO_ERROR) return error("OpenGL error " + gl_error_name(e) + " in transform feedback");
         return clip;
     }
 
@@ -429,6 +731,7 @@ private:
         gl_.GetIntegerv(GL_MAJOR_VERSION, &major);
         gl_.GetIntegerv(GL_MINOR_VERSION, &minor);
         if (major * 10 + minor < 45) return error("OpenGL 4.5 is needed, the driver offers " + info_.version);
+        gl_.GetIntegerv(GL_MAX_VIEWPORT_DIMS, max_viewport_);
 
         auto mesh = program("aircraft.vert", "aircraft.frag", false);
         if (!mesh) return mesh.error();
@@ -439,6 +742,25 @@ private:
         auto capture = program("aircraft.vert", "aircraft.frag", true);
         if (!capture) return capture.error();
         capture_program_ = *capture;
+        auto ui = program("ui.vert", "ui.frag", false);
+        if (!ui) return ui.error();
+        ui_program_ = *ui;
+
+        // The panels' vertex array: UiVertex from the one streamed buffer,
+        // which is also the index buffer (draw_ui).
+        gl_.GenVertexArrays(1, &ui_vao_);
+        gl_.BindVertexArray(ui_vao_);
+        gl_.GenBuffers(1, &ui_buffer_);
+        gl_.BindBuffer(GL_ARRAY_BUFFER, ui_buffer_);
+        gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, ui_buffer_);
+        gl_.EnableVertexAttribArray(0);
+        gl_.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(UiVertex), reinterpret_cast<const void*>(offsetof(UiVertex, x)));
+        gl_.EnableVertexAttribArray(1);
+        gl_.VertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, sizeof(UiVertex), reinterpret_cast<const void*>(offsetof(UiVertex, u)));
+        gl_.EnableVertexAttribArray(2);
+        // r in the low byte: in memory r, g, b, a on a little-endian machine.
+        gl_.VertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(UiVertex), reinterpret_cast<const void*>(offsetof(UiVertex, rgba)));
+        gl_.BindVertexArray(0);
 
         gl_.GenBuffers(1, &ubo_);
         gl_.BindBuffer(GL_UNIFORM_BUFFER, ubo_);
@@ -450,7 +772,7 @@ private:
         gl_.CullFace(GL_BACK);
         gl_.DepthFunc(GL_LESS);
         gl_.Enable(GL_MULTISAMPLE);
-        if (const GLenum e = gl_.GetError(); e != GL_NO_ERROR) return error("OpenGL error " + std::to_string(e) + " during set-up");
+        if (const GLenum e = gl_.GetError(); e != GL_NO_ERROR) return error("OpenGL error " + gl_error_name(e) + " during set-up");
         return true;
     }
 
@@ -474,7 +796,10 @@ private:
         auto vs = compile(GL_VERTEX_SHADER, vs_name);
         if (!vs) return vs.error();
         auto fs = compile(GL_FRAGMENT_SHADER, fs_name);
-        if (!fs) return fs.error();
+        if (!fs) {
+            gl_.DeleteShader(*vs);
+            return fs.error();
+        }
         const GLuint p = gl_.CreateProgram();
         gl_.AttachShader(p, *vs);
         gl_.AttachShader(p, *fs);
@@ -510,6 +835,53 @@ private:
         }
     }
 
+    // The resolved frame, top row first.
+    Image read_resolved() {
+        gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo_);
+        gl_.ReadBuffer(GL_COLOR_ATTACHMENT0);
+        gl_.PixelStorei(GL_PACK_ALIGNMENT, 1);
+        Image image{width_, height_, std::vector<std::uint8_t>(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_) * 4)};
+        gl_.ReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, image.rgba.data());
+        // GL's row 0 is the bottom; images are top row first: swap rows in place.
+        const std::size_t stride = static_cast<std::size_t>(width_) * 4;
+        std::vector<std::uint8_t> row(stride);
+        for (int y = 0; y < height_ / 2; ++y) {
+            std::uint8_t* top = &image.rgba[static_cast<std::size_t>(y) * stride];
+            std::uint8_t* bottom = &image.rgba[static_cast<std::size_t>(height_ - 1 - y) * stride];
+            std::memcpy(row.data(), top, stride);
+            std::memcpy(top, bottom, stride);
+            std::memcpy(bottom, row.data(), stride);
+        }
+        return image;
+    }
+
+    // Copies the resolved frame into the window's default framebuffer and
+    // swaps. The frame's bytes are already sRGB-encoded and the window shows
+    // bytes as they are, so the copy converts nothing (GL_FRAMEBUFFER_SRGB
+    // off: no decode on read, no encode on write); a window of another size
+    // gets the frame scaled. That relies on GL 4.4+'s rule that a blit with
+    // GL_FRAMEBUFFER_SRGB off converts nothing; Mesa follows it, but some
+    // older drivers decode an sRGB source regardless (the frame then shows
+    // too dark). Not done yet: reading the resolved frame through an RGBA8
+    // texture view (glTextureView) would be immune to that.
+    void show_in_window() {
+        // Minimised: nothing to show (GLFW on X11 keeps reporting the old
+        // size then), and a swap could wait for a display that never comes.
+        if (context_->window_hidden()) return;
+        int window_width = 0, window_height = 0;
+        context_->window_framebuffer_size(window_width, window_height);
+        if (window_width > 0 && window_height > 0) {  // 0 x 0 while minimised
+            gl_.Disable(GL_FRAMEBUFFER_SRGB);
+            gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo_);
+            gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+            const bool same_size = window_width == width_ && window_height == height_;
+            gl_.BlitFramebuffer(0, 0, width_, height_, 0, 0, window_width, window_height, GL_COLOR_BUFFER_BIT,
+                                same_size ? GL_NEAREST : GL_LINEAR);
+            gl_.Enable(GL_FRAMEBUFFER_SRGB);
+        }
+        context_->present();
+    }
+
     void upload(const DrawUniforms& u) {
         gl_.BindBuffer(GL_UNIFORM_BUFFER, ubo_);
         gl_.BufferData(GL_UNIFORM_BUFFER, sizeof u, &u, GL_DYNAMIC_DRAW);
@@ -528,10 +900,15 @@ private:
 
     std::unique_ptr<Context> context_;
     gl::Api gl_;
+    bool loaded_ = false;  // every entry point in gl_ is there
     DeviceInfo info_;
-    GLuint mesh_program_ = 0, overlay_program_ = 0, capture_program_ = 0, ubo_ = 0;
+    GLuint mesh_program_ = 0, overlay_program_ = 0, capture_program_ = 0, ui_program_ = 0, ubo_ = 0;
+    GLuint ui_vao_ = 0, ui_buffer_ = 0;
+    std::size_t ui_capacity_ = 0;  // bytes of ui_buffer_'s storage
+    bool capture_requested_ = false;
     GLuint msaa_fbo_ = 0, msaa_color_ = 0, msaa_depth_ = 0, resolve_fbo_ = 0, resolve_color_ = 0;
     int width_ = 0, height_ = 0, samples_ = 0;
+    GLint max_viewport_[2] = {1 << 14, 1 << 14};  // GL_MAX_VIEWPORT_DIMS
     int next_id_ = 1;
     std::map<MeshId, GlMesh> meshes_;
     std::map<GeometryId, GlGeometry> geometry_;
@@ -541,22 +918,35 @@ private:
 }  // namespace
 
 Result<std::unique_ptr<Device>> create_gl_headless(GlContextKind kind) {
+    // Auto: EGL surfaceless, then the EGL device platform, then OSMesa; the
+    // error lists what each attempt said.
+    // A context whose device cannot be made (an old GL, a missing entry
+    // point) is an attempt that failed too: the next kind is tried.
     std::string tried;
-    if (kind == GlContextKind::Auto || kind == GlContextKind::Egl) {
-        auto c = EglContext::create();
-        if (c) return GlDevice::create(std::move(c).value());
-        if (kind == GlContextKind::Egl) return c.error();
-        tried = c.error().message;
-    }
-    auto c = OsMesaContext::create();
-    if (c) return GlDevice::create(std::move(c).value());
-    if (kind == GlContextKind::OsMesa) return c.error();
-    return error("no headless OpenGL: " + tried + "; " + c.error().message +
-                 ". Install Mesa (tools/setup.sh does), or try --backend vulkan");
+    const auto attempt = [&](GlContextKind k, Result<std::unique_ptr<Context>> (*make)()) -> std::unique_ptr<Device> {
+        if (kind != GlContextKind::Auto && kind != k) return nullptr;
+        auto c = make();
+        if (!c) {
+            tried += (tried.empty() ? "" : "; ") + c.error().message;
+            return nullptr;
+        }
+        const std::string context_kind = (*c)->kind();
+        auto d = GlDevice::create(std::move(c).value());
+        if (d) return std::move(d).value();
+        tried += (tried.empty() ? "" : "; ") + context_kind + ": " + d.error().message;
+        return nullptr;
+    };
+    if (auto d = attempt(GlContextKind::Egl, &EglContext::create_surfaceless)) return d;
+    if (auto d = attempt(GlContextKind::EglDevice, &EglContext::create_on_device)) return d;
+    if (auto d = attempt(GlContextKind::OsMesa, &OsMesaContext::create)) return d;
+    if (kind != GlContextKind::Auto) return error(tried + " (try --gl-context auto, or --backend vulkan)");
+    return error("no headless OpenGL: " + tried + ". Install Mesa (tools/setup.sh does), or try --backend vulkan");
 }
 
-}  // namespace attitude::render
+Result<std::unique_ptr<Device>> create_gl_window(GLFWwindow* window, bool vsync) {
+    auto c = GlfwContext::create(window, vsync);
+    if (!c) return c.error();
+    return GlDevice::create(std::move(c).value());
+}
 
-namespace attitude::render {
-Result<std::unique_ptr<Device>> create_gl_window(GLFWwindow*, bool) { return error("OpenGL windows are not built yet"); }
 }  // namespace attitude::render

@@ -20,8 +20,13 @@ struct Image {
     }
 };
 
-// Writes to PATH.tmp-PID, then renames over PATH: readers see the old file or
-// the whole new one. The bytes depend only on the pixels (no timestamp).
+// The PNG file's bytes: 8-bit RGB when every alpha is 255, else RGBA; filter
+// Sub on every row, deflate level 2 (image.cpp says why). The bytes depend
+// only on the pixels (no timestamp, no gamma or text chunks).
+Result<std::vector<std::uint8_t>> encode_png(const Image& image);
+
+// encode_png to PATH.tmp-PID, then a rename over PATH: readers see the old
+// file or the whole new one. Safe to call from any thread.
 Result<bool> write_png(const Image& image, const std::string& path);
 Result<Image> read_png(const std::string& path);
 

@@ -1,9 +1,18 @@
-// The Vulkan 1.1 backend, headless: the loader (libvulkan.so.1) opened with
-// dlopen and every entry point fetched through vkGetInstanceProcAddr and
-// vkGetDeviceProcAddr, so that a machine without Vulkan gets a message
-// instead of a loader error. Frames are drawn into a multisampled sRGB colour
-// target with a D32 depth target, resolved by the render pass, copied to a
-// host-visible buffer and read back. It mirrors gl_device.cpp draw for draw.
+// The Vulkan 1.1 backend, headless or in a GLFW window: the loader
+// (libvulkan.so.1) opened with dlopen and every entry point fetched through
+// vkGetInstanceProcAddr and vkGetDeviceProcAddr, so that a machine without
+// Vulkan gets a message instead of a loader error. Frames are drawn into a
+// multisampled sRGB colour target with a D32 depth target, resolved by the
+// render pass, copied to a host-visible buffer and read back. It mirrors
+// gl_device.cpp draw for draw, the viewer's panels (draw_ui) included.
+//
+// The window device (create_vulkan_window) draws into exactly the same
+// targets, so a window frame is a headless frame. At end_frame it acquires a
+// swapchain image, blits the resolved frame into it (scaled, filtered, when
+// the sizes differ), submits waiting on the acquire and signalling the
+// image's own semaphore, and presents. A resized window (or the driver's
+// SUBOPTIMAL / OUT_OF_DATE) gets a new swapchain; a window with no area
+// (minimised) skips the present. Pixels come back only after request_capture.
 //
 // Conventions (SPEC section 1):
 //   - y: Vulkan's framebuffer y points down, so every draw runs the shaders
@@ -30,14 +39,19 @@
 
 #define VK_NO_PROTOTYPES
 #include <vulkan/vulkan.h>
+// After vulkan.h: GLFW then declares glfwCreateWindowSurface.
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <tuple>
 #include <utility>
@@ -142,12 +156,32 @@ constexpr std::uint32_t kSetsPerPool = 64;
     X(vkCmdCopyImageToBuffer)          \
     X(vkCmdBlitImage)
 
+// The window device's extras: VK_KHR_surface (instance) and VK_KHR_swapchain
+// (device), loaded only when there is a window.
+#define ATTITUDE_VK_SURFACE(X)                      \
+    X(vkDestroySurfaceKHR)                          \
+    X(vkGetPhysicalDeviceSurfaceSupportKHR)         \
+    X(vkGetPhysicalDeviceSurfaceCapabilitiesKHR)    \
+    X(vkGetPhysicalDeviceSurfaceFormatsKHR)         \
+    X(vkGetPhysicalDeviceSurfacePresentModesKHR)
+
+#define ATTITUDE_VK_SWAPCHAIN(X)   \
+    X(vkCreateSwapchainKHR)        \
+    X(vkDestroySwapchainKHR)       \
+    X(vkGetSwapchainImagesKHR)     \
+    X(vkAcquireNextImageKHR)       \
+    X(vkQueuePresentKHR)           \
+    X(vkCreateSemaphore)           \
+    X(vkDestroySemaphore)
+
 struct Vk {
     PFN_vkGetInstanceProcAddr vkGetInstanceProcAddr = nullptr;
 #define ATTITUDE_VK_DECLARE(name) PFN_##name name = nullptr;
     ATTITUDE_VK_GLOBAL(ATTITUDE_VK_DECLARE)
     ATTITUDE_VK_INSTANCE(ATTITUDE_VK_DECLARE)
     ATTITUDE_VK_DEVICE(ATTITUDE_VK_DECLARE)
+    ATTITUDE_VK_SURFACE(ATTITUDE_VK_DECLARE)
+    ATTITUDE_VK_SWAPCHAIN(ATTITUDE_VK_DECLARE)
 #undef ATTITUDE_VK_DECLARE
     PFN_vkCreateDebugUtilsMessengerEXT vkCreateDebugUtilsMessengerEXT = nullptr;
     PFN_vkDestroyDebugUtilsMessengerEXT vkDestroyDebugUtilsMessengerEXT = nullptr;
@@ -185,9 +219,38 @@ std::string result_name(VkResult r) {
         case VK_ERROR_TOO_MANY_OBJECTS: return "VK_ERROR_TOO_MANY_OBJECTS";
         case VK_ERROR_FORMAT_NOT_SUPPORTED: return "VK_ERROR_FORMAT_NOT_SUPPORTED";
         case VK_ERROR_OUT_OF_POOL_MEMORY: return "VK_ERROR_OUT_OF_POOL_MEMORY";
+        case VK_SUBOPTIMAL_KHR: return "VK_SUBOPTIMAL_KHR";
+        case VK_ERROR_OUT_OF_DATE_KHR: return "VK_ERROR_OUT_OF_DATE_KHR";
+        case VK_ERROR_SURFACE_LOST_KHR: return "VK_ERROR_SURFACE_LOST_KHR";
+        case VK_ERROR_NATIVE_WINDOW_IN_USE_KHR: return "VK_ERROR_NATIVE_WINDOW_IN_USE_KHR";
         default: return "VkResult " + std::to_string(static_cast<int>(r));
     }
 }
+
+// The formats a window's surface is likely to offer, by name; others by number.
+std::string format_name(VkFormat f) {
+    switch (f) {
+        case VK_FORMAT_B8G8R8A8_SRGB: return "B8G8R8A8_SRGB";
+        case VK_FORMAT_B8G8R8A8_UNORM: return "B8G8R8A8_UNORM";
+        case VK_FORMAT_R8G8B8A8_SRGB: return "R8G8B8A8_SRGB";
+        case VK_FORMAT_R8G8B8A8_UNORM: return "R8G8B8A8_UNORM";
+        case VK_FORMAT_A8B8G8R8_SRGB_PACK32: return "A8B8G8R8_SRGB_PACK32";
+        case VK_FORMAT_A8B8G8R8_UNORM_PACK32: return "A8B8G8R8_UNORM_PACK32";
+        case VK_FORMAT_A2R10G10B10_UNORM_PACK32: return "A2R10G10B10_UNORM_PACK32";
+        case VK_FORMAT_A2B10G10R10_UNORM_PACK32: return "A2B10G10R10_UNORM_PACK32";
+        case VK_FORMAT_R16G16B16A16_SFLOAT: return "R16G16B16A16_SFLOAT";
+        case VK_FORMAT_R5G6B5_UNORM_PACK16: return "R5G6B5_UNORM_PACK16";
+        case VK_FORMAT_B5G6R5_UNORM_PACK16: return "B5G6R5_UNORM_PACK16";
+        default: return "VkFormat " + std::to_string(static_cast<int>(f));
+    }
+}
+
+// What to try when the window's swapchain cannot be made or used.
+constexpr const char* kSwapchainAdvice = " (try another device with --vk-device, or --backend gl)";
+
+// A 64-bit pixel coordinate clamped to [lo, hi] (a Rect's x + width may not
+// fit an int).
+int clamp_coordinate(std::int64_t v, std::int64_t lo, std::int64_t hi) { return static_cast<int>(std::clamp(v, lo, hi)); }
 
 Error vk_error(const char* call, VkResult r) { return error(std::string("Vulkan: ") + call + " failed (" + result_name(r) + ")"); }
 
@@ -312,21 +375,55 @@ struct Targets {
     Buffer readback;
 };
 
-enum class Program { Mesh = 0, Lines = 1, Triangles = 2 };
+enum class Program { Mesh = 0, Lines = 1, Triangles = 2, Ui = 3 };
+
+// The window's swapchain. Its images are written by a blit from the frame's
+// resolved target only; each has its own "blit done" semaphore, since an
+// image is acquired again only after its last present has consumed it.
+struct Swapchain {
+    VkSwapchainKHR swapchain = VK_NULL_HANDLE;
+    VkFormat format = VK_FORMAT_UNDEFINED;
+    VkExtent2D extent{0, 0};
+    std::vector<VkImage> images;
+    std::vector<VkSemaphore> blitted;
+};
+
+// A swapchain replaced (or dropped while minimised) with its semaphores,
+// waiting to be destroyed. vkDeviceWaitIdle and the frame fence cover the
+// queue's batches, not vkQueuePresentKHR's wait on a `blitted` semaphore, so
+// those may still be in use right after the swap. Once a later present has
+// gone through and its frame's fence has signalled twice more, the old
+// presents are long done (the presentation engine consumes presents in
+// order); destroying them then is what the Vulkan samples do without
+// VK_EXT_swapchain_maintenance1's present fences.
+struct RetiredSwapchain {
+    Swapchain swapchain;
+    std::uint64_t free_after = 0;  // the present count at which it may go
+};
+constexpr std::uint64_t kPresentsBeforeFreeing = 2;
+
+// How long end_frame waits for a swapchain image: a hidden window's FIFO
+// surface may never give one (Wayland), and then the present is skipped.
+constexpr std::uint64_t kAcquireTimeoutNs = 1'000'000'000;
 
 class VulkanDevice : public Device {
 public:
-    static Result<std::unique_ptr<Device>> create(const VulkanOptions& options) {
+    // Headless when window is null; else the window device, which presents
+    // every frame to `window` (opened with GLFW_NO_API).
+    static Result<std::unique_ptr<Device>> create(const VulkanOptions& options, GLFWwindow* window = nullptr, bool vsync = true) {
         auto gipa = open_loader();
         if (!gipa) return gipa.error();
         auto d = std::unique_ptr<VulkanDevice>(new VulkanDevice());
         d->vk_.vkGetInstanceProcAddr = gipa->get_instance_proc_addr;
+        d->window_ = window;
+        d->vsync_ = vsync;
         auto ok = d->init(options);
         if (!ok) return ok.error();
         return std::unique_ptr<Device>(std::move(d));
     }
 
     ~VulkanDevice() override {
+        const std::size_t reported_before_teardown = messages().size();
         if (device_ && !device_loaded_ && vk_.vkDestroyDevice) vk_.vkDestroyDevice(device_, nullptr);
         if (device_ && device_loaded_) {
             vk_.vkDeviceWaitIdle(device_);
@@ -341,6 +438,12 @@ public:
             destroy(white_.image);
             vk_.vkDestroySampler(device_, white_.sampler, nullptr);
             release_targets();
+            // At teardown there is no later present to wait for: after the
+            // idle wait the swapchains go with the device.
+            for (auto& r : retired_) release_swapchain(r.swapchain);
+            retired_.clear();
+            release_swapchain(swapchain_);
+            if (acquired_) vk_.vkDestroySemaphore(device_, acquired_, nullptr);
             for (auto& c : chunks_) destroy(c);
             destroy(capture_ubo_);
             for (auto& [key, p] : pipelines_) vk_.vkDestroyPipeline(device_, p, nullptr);
@@ -348,7 +451,7 @@ public:
             if (capture_pipeline_) vk_.vkDestroyPipeline(device_, capture_pipeline_, nullptr);
             if (capture_framebuffer_) vk_.vkDestroyFramebuffer(device_, capture_framebuffer_, nullptr);
             if (capture_pass_) vk_.vkDestroyRenderPass(device_, capture_pass_, nullptr);
-            for (VkShaderModule m : {mesh_vs_, mesh_fs_, overlay_vs_, overlay_fs_, capture_vs_})
+            for (VkShaderModule m : {mesh_vs_, mesh_fs_, overlay_vs_, overlay_fs_, ui_vs_, ui_fs_, capture_vs_})
                 if (m) vk_.vkDestroyShaderModule(device_, m, nullptr);
             for (VkDescriptorPool p : pools_) vk_.vkDestroyDescriptorPool(device_, p, nullptr);
             if (layout_) vk_.vkDestroyPipelineLayout(device_, layout_, nullptr);
@@ -360,8 +463,15 @@ public:
             if (command_pool_) vk_.vkDestroyCommandPool(device_, command_pool_, nullptr);
             vk_.vkDestroyDevice(device_, nullptr);
         }
+        // The surface after the swapchain and the device, before the instance.
+        if (surface_) vk_.vkDestroySurfaceKHR(instance_, surface_, nullptr);
         if (messenger_) vk_.vkDestroyDebugUtilsMessengerEXT(instance_, messenger_, nullptr);
         if (instance_) vk_.vkDestroyInstance(instance_, nullptr);
+        // What the layer says while the device goes (objects left alive) has
+        // no one left to read it from vulkan_validation_messages: say it here.
+        const std::lock_guard lock(messages_->mutex);
+        for (std::size_t i = reported_before_teardown; i < messages_->list.size(); ++i)
+            std::fprintf(stderr, "attitude: Vulkan validation at shutdown: %s\n", messages_->list[i].c_str());
     }
 
     const DeviceInfo& info() const override { return info_; }
@@ -465,10 +575,21 @@ public:
         // with a positive height (y is flipped in clip space instead).
         viewport_empty_ = r.width <= 0 || r.height <= 0;
         if (viewport_empty_) return;  // glViewport(0 wide) draws nothing either
-        VkViewport vp{float(r.x), float(r.y), float(r.width), float(r.height), 0.0f, 1.0f};
+        // The viewport within the device's limits, as GL clamps it: at most
+        // maxViewportDimensions, its origin and far edge inside
+        // viewportBoundsRange. Sums in 64 bits: r.x + r.width may not fit an int.
+        const auto fit = [](int origin, int size, std::uint32_t max_size, double lo, double hi) {
+            const double extent = std::min<double>(size, max_size);
+            const double start = std::clamp<double>(origin, lo, std::max(lo, hi - extent));
+            return std::pair{float(start), float(extent)};
+        };
+        const auto lo = static_cast<double>(limits_.viewportBoundsRange[0]), hi = static_cast<double>(limits_.viewportBoundsRange[1]);
+        const auto [vx, vw] = fit(r.x, r.width, limits_.maxViewportDimensions[0], lo, hi);
+        const auto [vy, vh] = fit(r.y, r.height, limits_.maxViewportDimensions[1], lo, hi);
+        VkViewport vp{vx, vy, vw, vh, 0.0f, 1.0f};
         vk_.vkCmdSetViewport(frame_cmd_, 0, 1, &vp);
-        const int x0 = std::clamp(r.x, 0, targets_.width), x1 = std::clamp(r.x + r.width, 0, targets_.width);
-        const int y0 = std::clamp(r.y, 0, targets_.height), y1 = std::clamp(r.y + r.height, 0, targets_.height);
+        const int x0 = clamp_coordinate(r.x, 0, targets_.width), x1 = clamp_coordinate(std::int64_t{r.x} + r.width, 0, targets_.width);
+        const int y0 = clamp_coordinate(r.y, 0, targets_.height), y1 = clamp_coordinate(std::int64_t{r.y} + r.height, 0, targets_.height);
         VkRect2D scissor{{x0, y0}, {static_cast<std::uint32_t>(x1 - x0), static_cast<std::uint32_t>(y1 - y0)}};
         vk_.vkCmdSetScissor(frame_cmd_, 0, 1, &scissor);
         if (x1 > x0 && y1 > y0) {
@@ -520,22 +641,102 @@ public:
         vk_.vkCmdDraw(frame_cmd_, static_cast<std::uint32_t>(g.vertices.size()), 1, 0, 0);
     }
 
-    void draw_ui(const UiDrawList&) override {}  // not drawn yet: the window work implements it
+    void draw_ui(const UiDrawList& ui) override {
+        if (!recording_ || ui.commands.empty() || ui.vertices.empty() || ui.indices.empty()) return;
+        // A command whose indices or vertices lie past the lists is skipped
+        // (as gl_device.cpp does), never read out of bounds; the others still
+        // draw. An unknown texture draws colour only, as -1 does.
+        const auto drawable = [&](const UiCommand& c) {
+            if (c.index_count == 0 || std::uint64_t{c.first_index} + c.index_count > ui.indices.size()) return false;
+            for (std::uint32_t i = c.first_index; i < c.first_index + c.index_count; ++i)
+                if (std::uint64_t{ui.indices[i]} + c.vertex_offset >= ui.vertices.size()) return false;
+            return true;
+        };
+        const VkDeviceSize vbytes = ui.vertices.size() * sizeof(UiVertex), ibytes = ui.indices.size() * sizeof(std::uint32_t);
+        auto vat = stream_alloc(vbytes, 16);
+        if (!vat) return fail(vat.error().message);
+        std::memcpy(chunks_[vat->first].mapped + vat->second, ui.vertices.data(), vbytes);
+        auto iat = stream_alloc(ibytes, 16);
+        if (!iat) return fail(iat.error().message);
+        std::memcpy(chunks_[iat->first].mapped + iat->second, ui.indices.data(), ibytes);
+
+        // Pixels (top-left origin) to clip space: x_c = 2x/W - 1, y_c = 1 - 2y/H,
+        // the inverse of the image-to-screen map (SPEC section 2); flags.z
+        // then flips y for Vulkan as for every other draw.
+        const float w = float(targets_.width), h = float(targets_.height);
+        DrawUniforms u;
+        const std::array<float, 16> identity{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+        u.object_to_world = u.world_to_eye = u.normal_to_world = identity;
+        u.eye_to_clip = {2.0f / w, 0, 0, 0, 0, -2.0f / h, 0, 0, 0, 0, 1, 0, -1, 1, 0, 1};
+        u.flags = {0, 0, kClipYSign, 1};
+        const DrawState state{false, false, false, true};  // no depth, no culling, straight alpha
+
+        VkViewport vp{0, 0, w, h, 0.0f, 1.0f};
+        vk_.vkCmdSetViewport(frame_cmd_, 0, 1, &vp);
+        vk_.vkCmdBindVertexBuffers(frame_cmd_, 0, 1, &chunks_[vat->first].buffer, &vat->second);
+        vk_.vkCmdBindIndexBuffer(frame_cmd_, chunks_[iat->first].buffer, iat->second, VK_INDEX_TYPE_UINT32);
+        int bound_texture = -2;  // none yet
+        for (const UiCommand& c : ui.commands) {
+            // In 64 bits: x + width may not fit an int.
+            const int x0 = clamp_coordinate(c.clip.x, 0, targets_.width);
+            const int x1 = clamp_coordinate(std::int64_t{c.clip.x} + c.clip.width, 0, targets_.width);
+            const int y0 = clamp_coordinate(c.clip.y, 0, targets_.height);
+            const int y1 = clamp_coordinate(std::int64_t{c.clip.y} + c.clip.height, 0, targets_.height);
+            if (x1 <= x0 || y1 <= y0 || !drawable(c)) continue;
+            const int texture = textures_.count(c.texture) ? c.texture : -1;
+            if (texture != bound_texture) {
+                // Its own uniform slot: the stream keeps every draw's block.
+                u.flags[1] = texture >= 0 ? 1.0f : 0.0f;
+                if (!bind(Program::Ui, state, u, texture)) return;
+                bound_texture = texture;
+            }
+            // The clip rect is top-left based, as Vulkan's framebuffer is.
+            VkRect2D scissor{{x0, y0}, {static_cast<std::uint32_t>(x1 - x0), static_cast<std::uint32_t>(y1 - y0)}};
+            vk_.vkCmdSetScissor(frame_cmd_, 0, 1, &scissor);
+            vk_.vkCmdDrawIndexed(frame_cmd_, c.index_count, 1, c.first_index, static_cast<std::int32_t>(c.vertex_offset), 0);
+        }
+        VkRect2D all{{0, 0}, {static_cast<std::uint32_t>(targets_.width), static_cast<std::uint32_t>(targets_.height)}};
+        vk_.vkCmdSetScissor(frame_cmd_, 0, 1, &all);
+    }
+
+    void request_capture() override { capture_requested_ = true; }
 
     Result<Image> end_frame() override {
         if (!recording_) return error("Vulkan: end_frame without begin_frame");
         recording_ = false;
         vk_.vkCmdEndRenderPass(frame_cmd_);
-        // The render pass left the single-sampled image in TRANSFER_SRC.
-        VkBufferImageCopy copy{};
-        copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-        copy.imageExtent = {static_cast<std::uint32_t>(targets_.width), static_cast<std::uint32_t>(targets_.height), 1};
-        vk_.vkCmdCopyImageToBuffer(frame_cmd_, targets_.color.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                                   targets_.readback.buffer, 1, &copy);
-        host_read_barrier(frame_cmd_, targets_.readback.buffer, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT);
-        if (VkResult r = vk_.vkEndCommandBuffer(frame_cmd_); r != VK_SUCCESS) return vk_error("vkEndCommandBuffer", r);
-        if (auto ok = submit_and_wait(frame_cmd_, frame_fence_); !ok) return ok.error();
+        // Headless frames are always read back; window frames when asked.
+        const bool read_back = !window_ || capture_requested_;
+        capture_requested_ = false;
+        if (read_back) {
+            // The render pass left the single-sampled image in TRANSFER_SRC.
+            VkBufferImageCopy copy{};
+            copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+            copy.imageExtent = {static_cast<std::uint32_t>(targets_.width), static_cast<std::uint32_t>(targets_.height), 1};
+            vk_.vkCmdCopyImageToBuffer(frame_cmd_, targets_.color.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                                       targets_.readback.buffer, 1, &copy);
+            host_read_barrier(frame_cmd_, targets_.readback.buffer, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT);
+        }
+        std::optional<std::uint32_t> shown;  // the swapchain image this frame goes to
+        if (window_) {
+            auto acquired = acquire_and_blit();
+            if (!acquired) {
+                abandon_commands();
+                return acquired.error();
+            }
+            shown = *acquired;
+        }
+        if (VkResult r = vk_.vkEndCommandBuffer(frame_cmd_); r != VK_SUCCESS) {
+            if (shown) forget_acquire();
+            return vk_error("vkEndCommandBuffer", r);
+        }
+        if (shown) {
+            if (auto ok = submit_and_present(*shown); !ok) return ok.error();
+        } else if (auto ok = submit_and_wait(frame_cmd_, frame_fence_); !ok) {
+            return ok.error();
+        }
         if (!deferred_.empty()) return error(deferred_);
+        if (!read_back) return Image{};
         // Vulkan's row 0 is the top: the rows are already in image order.
         Image image{targets_.width, targets_.height, {}};
         image.rgba.assign(targets_.readback.mapped, targets_.readback.mapped + targets_.readback.size);
@@ -636,19 +837,35 @@ private:
         ci.sType = VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO;
         ci.pApplicationInfo = &app;
         const char* layer = kValidationLayer;
-        const char* debug_ext = VK_EXT_DEBUG_UTILS_EXTENSION_NAME;
+        std::vector<const char*> extensions;
+        if (window_) {
+            // VK_KHR_surface and the platform's surface extension (xcb, xlib, wayland).
+            std::uint32_t n = 0;
+            const char** names = glfwGetRequiredInstanceExtensions(&n);
+            if (!names || n == 0)
+                return error("Vulkan: GLFW cannot make Vulkan surfaces here (no surface extensions: install libvulkan1 "
+                             "and mesa-vulkan-drivers, or try --backend gl)");
+            extensions.assign(names, names + n);
+        }
+        if (validation) extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+        ci.enabledExtensionCount = static_cast<std::uint32_t>(extensions.size());
+        ci.ppEnabledExtensionNames = extensions.data();
         // Also catches what instance creation and destruction report.
         VkDebugUtilsMessengerCreateInfoEXT mi = messenger_info(messages_.get());
         if (validation) {
             ci.enabledLayerCount = 1;
             ci.ppEnabledLayerNames = &layer;
-            ci.enabledExtensionCount = 1;
-            ci.ppEnabledExtensionNames = &debug_ext;
             ci.pNext = &mi;
         }
         if (VkResult r = vk_.vkCreateInstance(&ci, nullptr, &instance_); r != VK_SUCCESS) {
             instance_ = VK_NULL_HANDLE;
             if (r == VK_ERROR_INCOMPATIBLE_DRIVER) return no_device();
+            if (r == VK_ERROR_EXTENSION_NOT_PRESENT) {
+                std::string names;
+                for (const char* e : extensions) names += std::string(names.empty() ? "" : ", ") + e;
+                return error("Vulkan: the loader lacks an instance extension among " + names +
+                             " (install libvulkan1 and mesa-vulkan-drivers, or try --backend gl)");
+            }
             return vk_error("vkCreateInstance", r);
         }
 #define ATTITUDE_VK_LOAD_INSTANCE(name) \
@@ -669,6 +886,20 @@ private:
             }
         }
 
+        if (window_) {
+#define ATTITUDE_VK_LOAD_SURFACE(name) \
+    vk_.name = reinterpret_cast<PFN_##name>(vk_.vkGetInstanceProcAddr(instance_, #name)); \
+    if (!vk_.name) return error("Vulkan: the loader lacks " #name);
+            ATTITUDE_VK_SURFACE(ATTITUDE_VK_LOAD_SURFACE)
+#undef ATTITUDE_VK_LOAD_SURFACE
+            if (VkResult r = glfwCreateWindowSurface(instance_, window_, nullptr, &surface_); r != VK_SUCCESS) {
+                surface_ = VK_NULL_HANDLE;
+                std::string m = "Vulkan: cannot make a surface for the window (" + result_name(r) + ")";
+                if (r == VK_ERROR_NATIVE_WINDOW_IN_USE_KHR) m += ": it was opened for OpenGL; open it with WindowApi::Vulkan";
+                return error(m);
+            }
+        }
+
         auto picked = pick_physical_device(options.device_name);
         if (!picked) return picked.error();
         physical_ = *picked;
@@ -681,19 +912,43 @@ private:
         info_.api = "Vulkan";
         info_.renderer = props.deviceName;
         info_.version = "Vulkan " + version_string(props.apiVersion) + ", " + driver_description(props);
-        info_.context = validation ? "headless, validation on" : "headless";
+        // A window device says how its device was chosen (a GPU may win over lavapipe).
+        const std::string how = options.device_name.empty() ? "the first device that presents to it"
+                                                            : "device '" + options.device_name + "' as asked";
+        info_.context = window_ ? "GLFW window, " + how + (validation ? ", validation on" : "")
+                        : validation ? "headless, validation on"
+                                     : "headless";
 
         std::uint32_t nq = 0;
         vk_.vkGetPhysicalDeviceQueueFamilyProperties(physical_, &nq, nullptr);
         std::vector<VkQueueFamilyProperties> families(nq);
         vk_.vkGetPhysicalDeviceQueueFamilyProperties(physical_, &nq, families.data());
+        // One queue draws, copies and (with a window) presents.
+        const auto presents = [&](std::uint32_t i) {
+            VkBool32 ok = VK_FALSE;
+            return !window_ || (vk_.vkGetPhysicalDeviceSurfaceSupportKHR(physical_, i, surface_, &ok) == VK_SUCCESS && ok);
+        };
         std::uint32_t family = nq;
-        for (std::uint32_t i = 0; i < nq; ++i)
+        bool draws = false;
+        for (std::uint32_t i = 0; i < nq && family == nq; ++i)
             if (families[i].queueFlags & VK_QUEUE_GRAPHICS_BIT) {
-                family = i;
-                break;
+                draws = true;
+                if (presents(i)) family = i;
             }
-        if (family == nq) return error("Vulkan: " + info_.renderer + " has no graphics queue");
+        if (!draws) return error("Vulkan: " + info_.renderer + " has no graphics queue");
+        if (family == nq)
+            return error("Vulkan: " + info_.renderer + " cannot present to this window (no graphics queue family supports "
+                         "the surface); devices: " + device_names() + " (choose one by name, or try --backend gl)");
+
+        const char* swapchain_ext = VK_KHR_SWAPCHAIN_EXTENSION_NAME;
+        if (window_) {
+            std::uint32_t n = 0;
+            vk_.vkEnumerateDeviceExtensionProperties(physical_, nullptr, &n, nullptr);
+            std::vector<VkExtensionProperties> exts(n);
+            vk_.vkEnumerateDeviceExtensionProperties(physical_, nullptr, &n, exts.data());
+            if (std::none_of(exts.begin(), exts.end(), [&](const VkExtensionProperties& e) { return std::strcmp(e.extensionName, swapchain_ext) == 0; }))
+                return error("Vulkan: " + info_.renderer + " lacks VK_KHR_swapchain and cannot show a window; devices: " + device_names());
+        }
 
         VkPhysicalDeviceFeatures available{};
         vk_.vkGetPhysicalDeviceFeatures(physical_, &available);
@@ -710,6 +965,10 @@ private:
         di.queueCreateInfoCount = 1;
         di.pQueueCreateInfos = &qi;
         di.pEnabledFeatures = &enabled;
+        if (window_) {
+            di.enabledExtensionCount = 1;
+            di.ppEnabledExtensionNames = &swapchain_ext;
+        }
         if (VkResult r = vk_.vkCreateDevice(physical_, &di, nullptr, &device_); r != VK_SUCCESS) {
             device_ = VK_NULL_HANDLE;
             return vk_error("vkCreateDevice", r);
@@ -718,6 +977,9 @@ private:
     vk_.name = reinterpret_cast<PFN_##name>(vk_.vkGetDeviceProcAddr(device_, #name)); \
     if (!vk_.name) return error("Vulkan: the driver lacks " #name);
         ATTITUDE_VK_DEVICE(ATTITUDE_VK_LOAD_DEVICE)
+        if (window_) {
+            ATTITUDE_VK_SWAPCHAIN(ATTITUDE_VK_LOAD_DEVICE)
+        }
 #undef ATTITUDE_VK_LOAD_DEVICE
         device_loaded_ = true;
         vk_.vkGetDeviceQueue(device_, family, 0, &queue_);
@@ -736,6 +998,10 @@ private:
         const VkFormatFeatureFlags mip_features = VK_FORMAT_FEATURE_BLIT_SRC_BIT | VK_FORMAT_FEATURE_BLIT_DST_BIT |
                                                   VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT;
         can_mipmap_ = (srgb.optimalTilingFeatures & mip_features) == mip_features;
+        can_blit_linear_ = (srgb.optimalTilingFeatures & (VK_FORMAT_FEATURE_BLIT_SRC_BIT | VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT)) ==
+                           (VK_FORMAT_FEATURE_BLIT_SRC_BIT | VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT);
+        if (window_ && !(srgb.optimalTilingFeatures & VK_FORMAT_FEATURE_BLIT_SRC_BIT))
+            return error("Vulkan: " + info_.renderer + " cannot blit from R8G8B8A8_SRGB, so cannot show frames in a window");
 
         VkCommandPoolCreateInfo pool{};
         pool.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO;
@@ -770,7 +1036,8 @@ private:
         layout_ = *pl;
 
         for (auto [name, module] : {std::pair{"aircraft.vert", &mesh_vs_}, std::pair{"aircraft.frag", &mesh_fs_},
-                                    std::pair{"overlay.vert", &overlay_vs_}, std::pair{"overlay.frag", &overlay_fs_}}) {
+                                    std::pair{"overlay.vert", &overlay_vs_}, std::pair{"overlay.frag", &overlay_fs_},
+                                    std::pair{"ui.vert", &ui_vs_}, std::pair{"ui.frag", &ui_fs_}}) {
             auto m = shader_module(name);
             if (!m) return m.error();
             *module = *m;
@@ -785,7 +1052,31 @@ private:
             auto ok = init_capture();
             if (!ok) return ok.error();
         }
+        if (window_) {
+            VkSemaphoreCreateInfo si{};
+            si.sType = VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO;
+            if (VkResult r = vk_.vkCreateSemaphore(device_, &si, nullptr, &acquired_); r != VK_SUCCESS) {
+                acquired_ = VK_NULL_HANDLE;
+                return vk_error("vkCreateSemaphore", r);
+            }
+            auto ok = remake_swapchain();
+            if (!ok) return ok.error();
+        }
         return true;
+    }
+
+    std::string device_names() {
+        std::uint32_t n = 0;
+        vk_.vkEnumeratePhysicalDevices(instance_, &n, nullptr);
+        std::vector<VkPhysicalDevice> devices(n);
+        if (n) vk_.vkEnumeratePhysicalDevices(instance_, &n, devices.data());
+        std::string names;
+        for (std::uint32_t i = 0; i < n; ++i) {
+            VkPhysicalDeviceProperties p{};
+            vk_.vkGetPhysicalDeviceProperties(devices[i], &p);
+            names += std::string(names.empty() ? "" : ", ") + "'" + p.deviceName + "'";
+        }
+        return names.empty() ? "none" : names;
     }
 
     Result<VkPhysicalDevice> pick_physical_device(const std::string& wanted) {
@@ -805,11 +1096,48 @@ private:
             for (const auto& p : props) names += std::string(names.empty() ? "" : ", ") + "'" + p.deviceName + "'";
             return error("no Vulkan device matches '" + wanted + "'; available: " + names);
         }
+        if (window_) {
+            // A window: the first device that can show it (a graphics queue
+            // that presents to the surface, and VK_KHR_swapchain), GPUs
+            // before CPU devices: a desktop user wants the GPU.
+            std::vector<std::size_t> order;
+            for (bool cpu : {false, true})
+                for (std::size_t i = 0; i < devices.size(); ++i)
+                    if ((props[i].deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU) == cpu) order.push_back(i);
+            for (std::size_t i : order)
+                if (can_show_window(devices[i])) return devices[i];
+            return error("Vulkan: no device can present to this window; devices: " + device_names() +
+                         " (install mesa-vulkan-drivers, or try --backend gl)");
+        }
         // Lavapipe, the CPU device, by default: the same pixels on every machine.
         for (std::size_t i = 0; i < devices.size(); ++i)
             if (props[i].deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU || lower(props[i].deviceName).find("llvmpipe") != std::string::npos)
                 return devices[i];
         return devices.front();
+    }
+
+    // Whether a device has a graphics queue family that presents to the
+    // window's surface, and the swapchain extension.
+    bool can_show_window(VkPhysicalDevice device) {
+        std::uint32_t n = 0;
+        vk_.vkEnumerateDeviceExtensionProperties(device, nullptr, &n, nullptr);
+        std::vector<VkExtensionProperties> exts(n);
+        if (n) vk_.vkEnumerateDeviceExtensionProperties(device, nullptr, &n, exts.data());
+        exts.resize(n);
+        if (std::none_of(exts.begin(), exts.end(),
+                         [](const VkExtensionProperties& e) { return std::strcmp(e.extensionName, VK_KHR_SWAPCHAIN_EXTENSION_NAME) == 0; }))
+            return false;
+        std::uint32_t nq = 0;
+        vk_.vkGetPhysicalDeviceQueueFamilyProperties(device, &nq, nullptr);
+        std::vector<VkQueueFamilyProperties> families(nq);
+        vk_.vkGetPhysicalDeviceQueueFamilyProperties(device, &nq, families.data());
+        for (std::uint32_t i = 0; i < nq; ++i) {
+            VkBool32 ok = VK_FALSE;
+            if ((families[i].queueFlags & VK_QUEUE_GRAPHICS_BIT) &&
+                vk_.vkGetPhysicalDeviceSurfaceSupportKHR(device, i, surface_, &ok) == VK_SUCCESS && ok)
+                return true;
+        }
+        return false;
     }
 
     std::string driver_description(const VkPhysicalDeviceProperties& props) {
@@ -1112,8 +1440,253 @@ private:
         recording_ = false;
     }
 
+    // A frame whose render pass has ended but that cannot be submitted.
+    void abandon_commands() { vk_.vkEndCommandBuffer(frame_cmd_); }
+
     void fail(const std::string& message) {
         if (deferred_.empty()) deferred_ = message;
+    }
+
+    // ---- the window ---------------------------------------------------------------
+
+    // A swapchain for the window's size now, replacing the old one (kept as
+    // oldSwapchain while the new one is made, then retired). False when the
+    // window has no area (minimised): end_frame then skips the present.
+    Result<bool> remake_swapchain() {
+        vk_.vkDeviceWaitIdle(device_);
+        int fw = 0, fh = 0;
+        glfwGetFramebufferSize(window_, &fw, &fh);
+        made_for_ = {static_cast<std::uint32_t>(std::max(fw, 0)), static_cast<std::uint32_t>(std::max(fh, 0))};
+        stale_ = false;
+        VkSurfaceCapabilitiesKHR caps{};
+        if (VkResult r = vk_.vkGetPhysicalDeviceSurfaceCapabilitiesKHR(physical_, surface_, &caps); r != VK_SUCCESS)
+            return vk_error("vkGetPhysicalDeviceSurfaceCapabilitiesKHR", r);
+        VkExtent2D extent = caps.currentExtent;
+        if (extent.width == 0xFFFFFFFFu)  // the surface takes the swapchain's size: the framebuffer's
+            extent = {std::clamp(made_for_.width, caps.minImageExtent.width, caps.maxImageExtent.width),
+                      std::clamp(made_for_.height, caps.minImageExtent.height, caps.maxImageExtent.height)};
+        if (extent.width == 0 || extent.height == 0 || made_for_.width == 0 || made_for_.height == 0) {
+            // Kept, not destroyed: it is the oldSwapchain of the next one (a
+            // surface with a live swapchain takes no new one without it).
+            stale_ = true;
+            return false;
+        }
+        if (!(caps.supportedUsageFlags & VK_IMAGE_USAGE_TRANSFER_DST_BIT))
+            return error("Vulkan: " + info_.renderer + "'s window images cannot be written by a transfer (no TRANSFER_DST usage)");
+
+        std::uint32_t n = 0;
+        vk_.vkGetPhysicalDeviceSurfaceFormatsKHR(physical_, surface_, &n, nullptr);
+        std::vector<VkSurfaceFormatKHR> formats(n);
+        if (n) vk_.vkGetPhysicalDeviceSurfaceFormatsKHR(physical_, surface_, &n, formats.data());
+        formats.resize(n);
+        if (formats.empty()) return error("Vulkan: the window's surface offers no format");
+        // An sRGB format, so that the blit copies the encoded frame as it is;
+        // with none, the first format (colours then shown linear, too dark).
+        VkSurfaceFormatKHR format = formats.front();
+        for (VkFormat want : {VK_FORMAT_B8G8R8A8_SRGB, VK_FORMAT_R8G8B8A8_SRGB}) {
+            const auto it = std::find_if(formats.begin(), formats.end(), [&](const VkSurfaceFormatKHR& f) {
+                return f.format == want && f.colorSpace == VK_COLOR_SPACE_SRGB_NONLINEAR_KHR;
+            });
+            if (it != formats.end()) {
+                format = *it;
+                break;
+            }
+        }
+        VkFormatProperties fp{};
+        vk_.vkGetPhysicalDeviceFormatProperties(physical_, format.format, &fp);
+        if (!(fp.optimalTilingFeatures & VK_FORMAT_FEATURE_BLIT_DST_BIT))
+            return error("Vulkan: " + info_.renderer + " cannot blit into the window's format (" + format_name(format.format) + ")" +
+                         kSwapchainAdvice);
+
+        vk_.vkGetPhysicalDeviceSurfacePresentModesKHR(physical_, surface_, &n, nullptr);
+        std::vector<VkPresentModeKHR> modes(n);
+        if (n) vk_.vkGetPhysicalDeviceSurfacePresentModesKHR(physical_, surface_, &n, modes.data());
+        modes.resize(n);
+        const auto offered = [&](VkPresentModeKHR m) { return std::find(modes.begin(), modes.end(), m) != modes.end(); };
+        // FIFO waits for the display and is always there; without vsync the
+        // newest frame wins (MAILBOX) or tears in (IMMEDIATE).
+        VkPresentModeKHR mode = VK_PRESENT_MODE_FIFO_KHR;
+        if (!vsync_) {
+            if (offered(VK_PRESENT_MODE_MAILBOX_KHR)) mode = VK_PRESENT_MODE_MAILBOX_KHR;
+            else if (offered(VK_PRESENT_MODE_IMMEDIATE_KHR)) mode = VK_PRESENT_MODE_IMMEDIATE_KHR;
+        }
+
+        VkSwapchainCreateInfoKHR ci{};
+        ci.sType = VK_STRUCTURE_TYPE_SWAPCHAIN_CREATE_INFO_KHR;
+        ci.surface = surface_;
+        ci.minImageCount = caps.maxImageCount ? std::min(caps.minImageCount + 1, caps.maxImageCount) : caps.minImageCount + 1;
+        ci.imageFormat = format.format;
+        ci.imageColorSpace = format.colorSpace;
+        ci.imageExtent = extent;
+        ci.imageArrayLayers = 1;
+        ci.imageUsage = VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+        ci.imageSharingMode = VK_SHARING_MODE_EXCLUSIVE;
+        ci.preTransform = (caps.supportedTransforms & VK_SURFACE_TRANSFORM_IDENTITY_BIT_KHR) ? VK_SURFACE_TRANSFORM_IDENTITY_BIT_KHR
+                                                                                            : caps.currentTransform;
+        ci.compositeAlpha = VK_COMPOSITE_ALPHA_OPAQUE_BIT_KHR;
+        for (VkCompositeAlphaFlagBitsKHR a : {VK_COMPOSITE_ALPHA_OPAQUE_BIT_KHR, VK_COMPOSITE_ALPHA_INHERIT_BIT_KHR,
+                                              VK_COMPOSITE_ALPHA_PRE_MULTIPLIED_BIT_KHR, VK_COMPOSITE_ALPHA_POST_MULTIPLIED_BIT_KHR})
+            if (caps.supportedCompositeAlpha & a) {
+                ci.compositeAlpha = a;
+                break;
+            }
+        ci.presentMode = mode;
+        ci.clipped = VK_TRUE;
+        ci.oldSwapchain = swapchain_.swapchain;
+        Swapchain made;
+        made.format = format.format;
+        made.extent = extent;
+        VkResult r = vk_.vkCreateSwapchainKHR(device_, &ci, nullptr, &made.swapchain);
+        retire_swapchain(swapchain_);  // retired either way
+        if (r != VK_SUCCESS) {
+            made.swapchain = VK_NULL_HANDLE;
+            return error(vk_error("vkCreateSwapchainKHR", r).message + " for a " + std::to_string(extent.width) + "x" +
+                         std::to_string(extent.height) + " " + format_name(format.format) + " window" + kSwapchainAdvice);
+        }
+        vk_.vkGetSwapchainImagesKHR(device_, made.swapchain, &n, nullptr);
+        made.images.resize(n);
+        vk_.vkGetSwapchainImagesKHR(device_, made.swapchain, &n, made.images.data());
+        VkSemaphoreCreateInfo si{};
+        si.sType = VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO;
+        for (std::uint32_t i = 0; i < n; ++i) {
+            VkSemaphore sem = VK_NULL_HANDLE;
+            if (VkResult sr = vk_.vkCreateSemaphore(device_, &si, nullptr, &sem); sr != VK_SUCCESS) {
+                release_swapchain(made);
+                return vk_error("vkCreateSemaphore", sr);
+            }
+            made.blitted.push_back(sem);
+        }
+        swapchain_ = std::move(made);
+        return true;
+    }
+
+    void release_swapchain(Swapchain& s) {
+        for (VkSemaphore sem : s.blitted) vk_.vkDestroySemaphore(device_, sem, nullptr);
+        if (s.swapchain) vk_.vkDestroySwapchainKHR(device_, s.swapchain, nullptr);
+        s = {};
+    }
+
+    // Acquires a swapchain image and records the blit of the resolved frame
+    // into it (scaled, filtered, when the sizes differ). No image (nothing to
+    // present) when the window has no area or stays out of date.
+    Result<std::optional<std::uint32_t>> acquire_and_blit() {
+        // Minimised: GLFW on X11 keeps reporting the old size, so the
+        // attribute decides; elsewhere the framebuffer has no area.
+        if (glfwGetWindowAttrib(window_, GLFW_ICONIFIED) == GLFW_TRUE) return std::optional<std::uint32_t>{};
+        int fw = 0, fh = 0;
+        glfwGetFramebufferSize(window_, &fw, &fh);
+        if (fw <= 0 || fh <= 0) return std::optional<std::uint32_t>{};  // minimised
+        if (!acquired_) return error(std::string("Vulkan: no acquire semaphore (an earlier frame failed to submit)") + kSwapchainAdvice);
+        // A resized window gets a swapchain of its new size at once: not
+        // every driver reports the old one out of date.
+        if (stale_ || !swapchain_.swapchain || made_for_.width != std::uint32_t(fw) || made_for_.height != std::uint32_t(fh)) {
+            auto ok = remake_swapchain();
+            if (!ok) return ok.error();
+            if (!*ok) return std::optional<std::uint32_t>{};
+        }
+        std::uint32_t index = 0;
+        for (int attempt = 0;; ++attempt) {
+            if (!swapchain_.swapchain) return std::optional<std::uint32_t>{};
+            const VkResult r =
+                vk_.vkAcquireNextImageKHR(device_, swapchain_.swapchain, kAcquireTimeoutNs, acquired_, VK_NULL_HANDLE, &index);
+            if (r == VK_SUCCESS) break;
+            // No image within the timeout (a hidden window): skip this
+            // present; the semaphore was not signalled.
+            if (r == VK_TIMEOUT || r == VK_NOT_READY) return std::optional<std::uint32_t>{};
+            if (r == VK_SUBOPTIMAL_KHR) {  // acquired, semaphore pending: show it, then re-create
+                stale_ = true;
+                break;
+            }
+            if (r != VK_ERROR_OUT_OF_DATE_KHR) return error(vk_error("vkAcquireNextImageKHR", r).message + kSwapchainAdvice);
+            if (attempt == 2) return std::optional<std::uint32_t>{};  // still changing: skip this present
+            auto ok = remake_swapchain();
+            if (!ok) return ok.error();
+            if (!*ok) return std::optional<std::uint32_t>{};
+        }
+        const VkImage dst = swapchain_.images[index];
+        const VkExtent2D e = swapchain_.extent;
+        // The semaphore wait is at the transfer stage; the transition chains to it.
+        image_barrier(frame_cmd_, dst, 0, 1, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 0,
+                      VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT);
+        VkImageBlit blit{};
+        blit.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        blit.srcOffsets[1] = {targets_.width, targets_.height, 1};
+        blit.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        blit.dstOffsets[1] = {static_cast<std::int32_t>(e.width), static_cast<std::int32_t>(e.height), 1};
+        const bool same_size = e.width == std::uint32_t(targets_.width) && e.height == std::uint32_t(targets_.height);
+        // Same size: texel for texel (sRGB decoded and encoded again, exact).
+        vk_.vkCmdBlitImage(frame_cmd_, targets_.color.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, dst,
+                           VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit,
+                           same_size || !can_blit_linear_ ? VK_FILTER_NEAREST : VK_FILTER_LINEAR);
+        image_barrier(frame_cmd_, dst, 0, 1, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
+                      VK_ACCESS_TRANSFER_WRITE_BIT, 0, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT);
+        return std::optional<std::uint32_t>{index};
+    }
+
+    // Submits the frame after the acquire, presents once the blit is done,
+    // and waits for the frame (one frame in flight, as headless).
+    Result<bool> submit_and_present(std::uint32_t index) {
+        const VkPipelineStageFlags wait_stage = VK_PIPELINE_STAGE_TRANSFER_BIT;
+        VkSubmitInfo si{};
+        si.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
+        si.waitSemaphoreCount = 1;
+        si.pWaitSemaphores = &acquired_;
+        si.pWaitDstStageMask = &wait_stage;
+        si.commandBufferCount = 1;
+        si.pCommandBuffers = &frame_cmd_;
+        si.signalSemaphoreCount = 1;
+        si.pSignalSemaphores = &swapchain_.blitted[index];
+        if (VkResult r = vk_.vkQueueSubmit(queue_, 1, &si, frame_fence_); r != VK_SUCCESS) {
+            forget_acquire();
+            return vk_error("vkQueueSubmit", r);
+        }
+        VkPresentInfoKHR pi{};
+        pi.sType = VK_STRUCTURE_TYPE_PRESENT_INFO_KHR;
+        pi.waitSemaphoreCount = 1;
+        pi.pWaitSemaphores = &swapchain_.blitted[index];
+        pi.swapchainCount = 1;
+        pi.pSwapchains = &swapchain_.swapchain;
+        pi.pImageIndices = &index;
+        const VkResult presented = vk_.vkQueuePresentKHR(queue_, &pi);
+        const VkResult waited = vk_.vkWaitForFences(device_, 1, &frame_fence_, VK_TRUE, UINT64_MAX);
+        vk_.vkResetFences(device_, 1, &frame_fence_);
+        if (waited != VK_SUCCESS) return vk_error("vkWaitForFences", waited);
+        ++presents_;
+        free_retired_swapchains();
+        if (presented == VK_SUBOPTIMAL_KHR || presented == VK_ERROR_OUT_OF_DATE_KHR) stale_ = true;  // re-made next frame
+        else if (presented != VK_SUCCESS) return error(vk_error("vkQueuePresentKHR", presented).message + kSwapchainAdvice);
+        return true;
+    }
+
+    // An image was acquired but its frame cannot be submitted: the acquire
+    // semaphore stays signalled (or pending) and the image acquired. A new
+    // semaphore replaces it, so the next acquire does not signal one that is
+    // already signalled, and the swapchain is re-made (retiring the image).
+    void forget_acquire() {
+        vk_.vkDeviceWaitIdle(device_);
+        vk_.vkDestroySemaphore(device_, acquired_, nullptr);
+        acquired_ = VK_NULL_HANDLE;
+        VkSemaphoreCreateInfo si{};
+        si.sType = VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO;
+        if (vk_.vkCreateSemaphore(device_, &si, nullptr, &acquired_) != VK_SUCCESS) acquired_ = VK_NULL_HANDLE;
+        stale_ = true;
+    }
+
+    // Retires a swapchain that may still have presents waiting on its
+    // semaphores (see RetiredSwapchain).
+    void retire_swapchain(Swapchain& s) {
+        if (s.swapchain) retired_.push_back({std::move(s), presents_ + kPresentsBeforeFreeing});
+        s = {};
+    }
+
+    void free_retired_swapchains() {
+        for (auto it = retired_.begin(); it != retired_.end();)
+            if (presents_ >= it->free_after) {
+                release_swapchain(it->swapchain);
+                it = retired_.erase(it);
+            } else {
+                ++it;
+            }
     }
 
     // ---- textures ---------------------------------------------------------------
@@ -1277,6 +1850,16 @@ private:
     }
 
     Result<bool> make_targets(int width, int height, int samples) {
+        // Larger than the device's images or framebuffers: refused with the
+        // limit, before anything is made (vkCreateImage's behaviour is
+        // undefined past maxImageDimension2D).
+        const std::uint32_t max_width = std::min(limits_.maxImageDimension2D, limits_.maxFramebufferWidth);
+        const std::uint32_t max_height = std::min(limits_.maxImageDimension2D, limits_.maxFramebufferHeight);
+        if (std::uint32_t(width) > max_width || std::uint32_t(height) > max_height)
+            return error("Vulkan: a frame of " + std::to_string(width) + "x" + std::to_string(height) + " is larger than " +
+                         info_.renderer + " allows (maxImageDimension2D " + std::to_string(limits_.maxImageDimension2D) +
+                         ", maxFramebufferWidth " + std::to_string(limits_.maxFramebufferWidth) + ", maxFramebufferHeight " +
+                         std::to_string(limits_.maxFramebufferHeight) + ")");
         auto pass = render_pass(samples);
         if (!pass) return pass.error();
         Targets& t = targets_;
@@ -1344,7 +1927,8 @@ private:
                 stream_offset_ = 0;
                 continue;
             }
-            auto chunk = create_buffer(std::max(kStreamChunk, size), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+            auto chunk = create_buffer(std::max(kStreamChunk, size), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT |
+                                                                             VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
             if (!chunk) return chunk.error();
             chunks_.push_back(*chunk);
         }
@@ -1419,7 +2003,7 @@ private:
         if (auto it = pipelines_.find(key); it != pipelines_.end()) return it->second;
         auto pass = render_pass(samples);
         if (!pass) return pass.error();
-        const bool mesh = program == Program::Mesh;
+        const bool mesh = program == Program::Mesh, ui = program == Program::Ui;
 
         VkPipelineShaderStageCreateInfo stages[2]{};
         for (auto& st : stages) {
@@ -1427,12 +2011,12 @@ private:
             st.pName = "main";
         }
         stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
-        stages[0].module = mesh ? mesh_vs_ : overlay_vs_;
+        stages[0].module = mesh ? mesh_vs_ : ui ? ui_vs_ : overlay_vs_;
         stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
-        stages[1].module = mesh ? mesh_fs_ : overlay_fs_;
+        stages[1].module = mesh ? mesh_fs_ : ui ? ui_fs_ : overlay_fs_;
 
-        VkVertexInputBindingDescription binding{0, mesh ? std::uint32_t{sizeof(MeshVertex)} : std::uint32_t{sizeof(LineVertex)},
-                                                VK_VERTEX_INPUT_RATE_VERTEX};
+        const std::uint32_t stride = mesh ? std::uint32_t{sizeof(MeshVertex)} : ui ? std::uint32_t{sizeof(UiVertex)} : std::uint32_t{sizeof(LineVertex)};
+        VkVertexInputBindingDescription binding{0, stride, VK_VERTEX_INPUT_RATE_VERTEX};
         const VkVertexInputAttributeDescription mesh_attributes[4] = {
             {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(MeshVertex, position)},
             {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(MeshVertex, normal)},
@@ -1441,12 +2025,16 @@ private:
         const VkVertexInputAttributeDescription line_attributes[2] = {
             {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(LineVertex, position)},
             {1, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(LineVertex, color)}};
+        // ImGui's packed colour: r in the low byte, i.e. R8G8B8A8 in memory.
+        const VkVertexInputAttributeDescription ui_attributes[3] = {{0, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(UiVertex, x)},
+                                                                     {1, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(UiVertex, u)},
+                                                                     {2, 0, VK_FORMAT_R8G8B8A8_UNORM, offsetof(UiVertex, rgba)}};
         VkPipelineVertexInputStateCreateInfo vi{};
         vi.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO;
         vi.vertexBindingDescriptionCount = 1;
         vi.pVertexBindingDescriptions = &binding;
-        vi.vertexAttributeDescriptionCount = mesh ? 4 : 2;
-        vi.pVertexAttributeDescriptions = mesh ? mesh_attributes : line_attributes;
+        vi.vertexAttributeDescriptionCount = mesh ? 4 : ui ? 3 : 2;
+        vi.pVertexAttributeDescriptions = mesh ? mesh_attributes : ui ? ui_attributes : line_attributes;
 
         VkPipelineInputAssemblyStateCreateInfo ia{};
         ia.sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO;
@@ -1531,6 +2119,19 @@ private:
     VkQueue queue_ = VK_NULL_HANDLE;
     DeviceInfo info_;
     bool can_mipmap_ = false;
+    bool can_blit_linear_ = false;
+
+    // The window device (null headless).
+    GLFWwindow* window_ = nullptr;
+    bool vsync_ = true;
+    VkSurfaceKHR surface_ = VK_NULL_HANDLE;
+    Swapchain swapchain_;
+    VkExtent2D made_for_{0, 0};      // the framebuffer size the swapchain was made for
+    bool stale_ = false;             // suboptimal or out of date: re-make before the next acquire
+    VkSemaphore acquired_ = VK_NULL_HANDLE;
+    std::vector<RetiredSwapchain> retired_;  // freed kPresentsBeforeFreeing presents later
+    std::uint64_t presents_ = 0;             // frames presented and waited for
+    bool capture_requested_ = false;
 
     VkCommandPool command_pool_ = VK_NULL_HANDLE;
     VkCommandBuffer frame_cmd_ = VK_NULL_HANDLE, once_cmd_ = VK_NULL_HANDLE;
@@ -1539,6 +2140,7 @@ private:
     VkDescriptorSetLayout set_layout_ = VK_NULL_HANDLE;
     VkPipelineLayout layout_ = VK_NULL_HANDLE;
     VkShaderModule mesh_vs_ = VK_NULL_HANDLE, mesh_fs_ = VK_NULL_HANDLE, overlay_vs_ = VK_NULL_HANDLE, overlay_fs_ = VK_NULL_HANDLE;
+    VkShaderModule ui_vs_ = VK_NULL_HANDLE, ui_fs_ = VK_NULL_HANDLE;
     std::map<int, VkRenderPass> passes_;
     std::map<std::uint32_t, VkPipeline> pipelines_;
     std::vector<VkDescriptorPool> pools_;
@@ -1582,7 +2184,8 @@ std::vector<std::string> vulkan_validation_messages(const Device& device) {
 }  // namespace attitude::render
 
 namespace attitude::render {
-Result<std::unique_ptr<Device>> create_vulkan_window(GLFWwindow*, const VulkanOptions&, bool) {
-    return error("Vulkan windows are not built yet");
+Result<std::unique_ptr<Device>> create_vulkan_window(GLFWwindow* window, const VulkanOptions& options, bool vsync) {
+    if (!window) return error("Vulkan: no window to draw into (open one with open_window(WindowApi::Vulkan))");
+    return VulkanDevice::create(options, window, vsync);
 }
 }  // namespace attitude::render

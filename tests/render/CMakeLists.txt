@@ -3,9 +3,59 @@ add_executable(attitude_gl_tests test_gl_render.cpp)
 target_link_libraries(attitude_gl_tests PRIVATE attitude_render attitude_core GTest::gtest_main attitude_warnings)
 target_compile_definitions(attitude_gl_tests PRIVATE ATTITUDE_AIRCRAFT="${PROJECT_SOURCE_DIR}/assets/aircraft.glb")
 gtest_discover_tests(attitude_gl_tests PROPERTIES LABELS gl DISCOVERY_TIMEOUT 60)
+# OpenGL: the viewer's panels (draw_ui, test_ui.cpp compiled for OpenGL) and
+# the EGL device platform, headless (label "gl").
+add_executable(attitude_gl_ui_tests test_ui.cpp test_gl_egl_device.cpp)
+target_link_libraries(attitude_gl_ui_tests PRIVATE attitude_render attitude_core GTest::gtest_main attitude_warnings ${CMAKE_DL_LIBS})
+target_compile_definitions(attitude_gl_ui_tests PRIVATE ATTITUDE_TEST_ON_VULKAN=0
+  ATTITUDE_AIRCRAFT="${PROJECT_SOURCE_DIR}/assets/aircraft.glb")
+gtest_discover_tests(attitude_gl_ui_tests PROPERTIES LABELS gl DISCOVERY_TIMEOUT 60)
+# A device in a GLFW window under Xvfb: test_window.cpp compiled for one
+# backend (gl: ATTITUDE_TEST_ON_VULKAN 0, vk: 1) into
+# attitude_<backend>_window_tests, run as the ctest test <backend>_window with
+# `labels`; further arguments are more test properties. The window shows what
+# headless draws. The whole program runs inside one xvfb-run, so one ctest
+# test; without xvfb-run (or ImageMagick's import, which grabs the X screen)
+# the test fails and says why. -noreset: the test closes GLFW and opens it
+# again, and Xvfb would reset when its last client leaves (the window opened
+# after that fails at times).
+find_package(glfw3 3.3 REQUIRED)
+find_program(XVFB_RUN xvfb-run)
+find_program(IMAGEMAGICK_IMPORT import)
+function(attitude_add_window_test backend on_vulkan labels)
+  set(target attitude_${backend}_window_tests)
+  add_executable(${target} test_window.cpp)
+  target_link_libraries(${target} PRIVATE attitude_render attitude_core glfw GTest::gtest_main attitude_warnings)
+  target_compile_definitions(${target} PRIVATE ATTITUDE_TEST_ON_VULKAN=${on_vulkan}
+    ATTITUDE_AIRCRAFT="${PROJECT_SOURCE_DIR}/assets/aircraft.glb"
+    ATTITUDE_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}" ATTITUDE_IMPORT="${IMAGEMAGICK_IMPORT}")
+  set(test ${backend}_window)
+  if(NOT IMAGEMAGICK_IMPORT)
+    add_test(NAME ${test} COMMAND sh -c "echo '${test}: ImageMagick import not found (install imagemagick, tools/debian-packages.txt)' >&2; exit 1")
+  elseif(XVFB_RUN)
+    add_test(NAME ${test} COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24 -noreset" $<TARGET_FILE:${target}>)
+  else()
+    add_test(NAME ${test} COMMAND sh -c "echo '${test}: xvfb-run not found (install xvfb and xauth, tools/debian-packages.txt)' >&2; exit 1")
+  endif()
+  set_tests_properties(${test} PROPERTIES LABELS "${labels}" TIMEOUT 300 ${ARGN})
+endfunction()
+# OpenGL in a GLFW window (labels "gl;viewer").
+attitude_add_window_test(gl 0 "gl;viewer")
 # Headless Vulkan tests on Mesa's lavapipe (label "vulkan"), including the
 # validation layer run and the agreement with the OpenGL backend.
 add_executable(attitude_vk_tests test_vk_render.cpp)
 target_link_libraries(attitude_vk_tests PRIVATE attitude_render attitude_core GTest::gtest_main attitude_warnings)
 target_compile_definitions(attitude_vk_tests PRIVATE ATTITUDE_AIRCRAFT="${PROJECT_SOURCE_DIR}/assets/aircraft.glb")
 gtest_discover_tests(attitude_vk_tests PROPERTIES LABELS vulkan DISCOVERY_TIMEOUT 60)
+# Vulkan: the viewer's panels (draw_ui), headless under the validation layer
+# (label "vulkan"): test_ui.cpp compiled for Vulkan, the same tests and
+# expected pixels as on OpenGL, and the Vulkan-only ones.
+add_executable(attitude_vk_ui_tests test_ui.cpp)
+target_link_libraries(attitude_vk_ui_tests PRIVATE attitude_render attitude_core GTest::gtest_main attitude_warnings)
+target_compile_definitions(attitude_vk_ui_tests PRIVATE ATTITUDE_TEST_ON_VULKAN=1)
+gtest_discover_tests(attitude_vk_ui_tests PROPERTIES LABELS vulkan DISCOVERY_TIMEOUT 60)
+# Vulkan in a GLFW window (labels "vulkan;viewer"): surface, swapchain,
+# resize, the X screen grabbed (attitude_add_window_test above). A validation
+# message printed while a device is destroyed fails it too.
+attitude_add_window_test(vk 1 "vulkan;viewer"
+  FAIL_REGULAR_EXPRESSION "Vulkan validation at shutdown")

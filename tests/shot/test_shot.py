@@ -7,10 +7,16 @@ usage: test_shot.py --attitude BIN --fake-gl-dir DIR
 """
 import json
 import os
+import re
+import struct
 import subprocess
 import sys
 import tempfile
 import unittest
+import zlib
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import roundoff_reference  # noqa: E402
 
 ATTITUDE = None
 FAKE_GL = None
@@ -55,7 +61,7 @@ class Shot(unittest.TestCase):
         self.assertEqual(sorted(os.listdir(self.tmp)), ["seq-0000.png", "seq-0001.png", "seq-0002.png"])
 
     def test_every_preset_renders(self):
-        for name in ("gimbal-lock", "matrix-nonsense", "aircraft-placement", "up-vector-flip"):
+        for name in ("gimbal-lock", "matrix-nonsense", "aircraft-placement", "up-vector-flip", "round-off"):
             out = self.path(name + ".png")
             r = run("shot", "--preset", name, "-o", out, "--size", "320x180")
             self.assertEqual(r.returncode, 0, name + ": " + r.stderr)
@@ -97,6 +103,16 @@ class Shot(unittest.TestCase):
             self.assertEqual(r.returncode, 0, r.stderr)
         with open(a, "rb") as fa, open(b, "rb") as fb:
             self.assertEqual(fa.read(), fb.read(), "the same Mesa llvmpipe behind both contexts")
+
+    def test_egl_device_is_a_context_choice_and_draws_the_same_picture(self):
+        a, b = self.path("egl.png"), self.path("egl-device.png")
+        for ctx, out in (("egl", a), ("egl-device", b)):
+            r = run("shot", "--gl-context", ctx, "-o", out, "--size", "320x180")
+            self.assertEqual(r.returncode, 0, r.stderr)
+        with open(a, "rb") as fa, open(b, "rb") as fb:
+            self.assertEqual(fa.read(), fb.read(), "the same Mesa llvmpipe behind both platforms")
+        r = run("shot", "--help")
+        self.assertIn("egl-device", r.stdout)
 
     def test_vulkan_shot_writes_a_png(self):
         out = self.path("vk.png")
@@ -154,6 +170,201 @@ class Shot(unittest.TestCase):
         r = run("shot", "-o", out, "--size", "64x64")
         self.assertEqual(r.returncode, 1, r.stderr)
         self.assertIn("cannot write", r.stderr)
+
+
+def png_pixels(path):
+    """(width, height, RGBA bytes) of an 8-bit RGB or RGBA PNG, decoded here with
+    zlib alone: a second reader beside stb_image, with every filter type."""
+    with open(path, "rb") as f:
+        data = f.read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
+    pos, idat, header = 8, b"", None
+    while pos < len(data):
+        (length,) = struct.unpack(">I", data[pos:pos + 4])
+        kind, body = data[pos + 4:pos + 8], data[pos + 8:pos + 8 + length]
+        (crc,) = struct.unpack(">I", data[pos + 8 + length:pos + 12 + length])
+        assert zlib.crc32(kind + body) == crc, "bad CRC in %s" % kind
+        if kind == b"IHDR":
+            header = struct.unpack(">IIBBBBB", body)
+        elif kind == b"IDAT":
+            idat += body
+        pos += 12 + length
+    w, h, depth, colour, _, _, interlace = header
+    assert depth == 8 and colour in (2, 6) and interlace == 0, header
+    bpp = 3 if colour == 2 else 4
+    raw, stride = zlib.decompress(idat), w * bpp
+    out, prev = bytearray(), bytearray(stride)
+    for y in range(h):
+        f, row = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for i in range(stride):
+            a = row[i - bpp] if i >= bpp else 0
+            b, c = prev[i], prev[i - bpp] if i >= bpp else 0
+            if f == 1:
+                row[i] = (row[i] + a) & 255
+            elif f == 2:
+                row[i] = (row[i] + b) & 255
+            elif f == 3:
+                row[i] = (row[i] + (a + b) // 2) & 255
+            elif f == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                row[i] = (row[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+            else:
+                assert f == 0, "filter %d" % f
+        prev = row
+        if bpp == 4:
+            out += row
+        else:
+            for x in range(w):
+                out += row[3 * x:3 * x + 3] + b"\xff"
+    return w, h, bytes(out)
+
+
+def magick_pixels(path):
+    """The same through ImageMagick, a third reader (None when it is missing)."""
+    try:
+        r = subprocess.run(["convert", path, "-depth", "8", "rgba:-"], capture_output=True, timeout=60)
+    except FileNotFoundError:
+        return None
+    return r.stdout if r.returncode == 0 else None
+
+
+REPORT = re.compile(r"^round-off (\S+) (float|double)( orthonormalized)? frame (\d+): drift (\S+) "
+                    r"coplanarity (\S+) orthonormality (\S+)$")
+
+
+class RoundOff(unittest.TestCase):
+    """The moon-orbit preset (section 2.1.8): it renders on both backends, the
+    same bytes every time, and the numbers it reports (the ones its labels
+    show) are those of an independent re-run of the experiment."""
+
+    def setUp(self):
+        self.dir = tempfile.TemporaryDirectory()
+        self.tmp = self.dir.name
+
+    def tearDown(self):
+        self.dir.cleanup()
+
+    def reports(self, stdout):
+        return [REPORT.match(line).groups() for line in stdout.splitlines() if line.startswith("round-off ")]
+
+    def test_preset_renders_on_both_backends_with_the_same_bytes_each_time(self):
+        for backend in ("gl", "vulkan"):
+            outs = [os.path.join(self.tmp, "%s-%d.png" % (backend, i)) for i in range(2)]
+            for out in outs:
+                r = run("shot", "--preset", "round-off", "--backend", backend, "-o", out, "--size", "640x360")
+                self.assertEqual(r.returncode, 0, r.stderr)
+                got = self.reports(r.stdout)
+                self.assertEqual([g[0] for g in got], ["transform-points", "update-matrix", "rebuild-from-angle"])
+                self.assertTrue(all(g[1] == "float" and g[3] == "100000" for g in got), got)
+            with open(outs[0], "rb") as a, open(outs[1], "rb") as b:
+                self.assertEqual(a.read(), b.read(), backend)
+            w, h, pixels = png_pixels(outs[0])
+            self.assertEqual((w, h), (640, 360))
+            # Not a blank frame: the orbit, the earth, three moons and labels.
+            self.assertGreater(len(set(pixels[i:i + 4] for i in range(0, len(pixels), 4))), 50)
+
+    def test_reported_numbers_are_those_of_an_independent_run(self):
+        for precision in ("float", "double"):
+            out = os.path.join(self.tmp, precision + ".png")
+            r = run("shot", "--preset", "round-off", "-o", out, "--size", "320x180",
+                    "--set", "roundoff.frames=1500", "--set", "roundoff.frames_per_orbit=100",
+                    "--set", "roundoff.precision=" + precision)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            got = self.reports(r.stdout)
+            self.assertEqual(len(got), 3, r.stdout)
+            for approach, prec, _, frame, drift, coplanarity, ortho in got:
+                want = roundoff_reference.run(approach, prec, int(frame), 100)
+                where = "%s %s" % (approach, prec)
+                # Drift: the C++ exact orbit is long double, ours Decimal.
+                self.assertAlmostEqual(float(drift) / want[0], 1.0, delta=1e-5, msg=where)
+                self.assertAlmostEqual(float(coplanarity) / want[1], 1.0, delta=1e-6, msg=where)
+                if want[2] is None:
+                    self.assertEqual(ortho, "none", where)
+                elif want[2] == 0:
+                    self.assertEqual(float(ortho), 0.0, where)
+                else:
+                    self.assertAlmostEqual(float(ortho) / want[2], 1.0, delta=1e-6, msg=where)
+            # The chapter's point in float: the rebuilt matrix stays rigid, the
+            # other two do not.
+            if precision == "float":
+                by = {g[0]: g for g in got}
+                self.assertGreater(float(by["update-matrix"][6]), 1e-5)
+                self.assertLess(float(by["rebuild-from-angle"][6]), 1e-6)
+                self.assertGreater(float(by["transform-points"][5]), 100 * float(by["update-matrix"][5]))
+
+    def test_frames_make_a_sequence_over_growing_frame_counts(self):
+        out = os.path.join(self.tmp, "seq.png")
+        r = run("shot", "--preset", "round-off", "-o", out, "--size", "240x135", "--frames", "3",
+                "--set", "roundoff.frames=2000", "--set", "roundoff.approaches=update-matrix")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(sorted(os.listdir(self.tmp)), ["seq-0000.png", "seq-0001.png", "seq-0002.png"])
+        got = self.reports(r.stdout)
+        self.assertEqual([(g[0], g[3]) for g in got], [("update-matrix", "0"), ("update-matrix", "1000"),
+                                                       ("update-matrix", "2000")])
+        # Frame 0 is the initial placement: off only by the moon's points rounded to float.
+        self.assertLess(float(got[0][4]), 1e-6)
+        self.assertGreater(float(got[2][4]), 100 * float(got[0][4]))
+
+    def test_bad_round_off_settings_exit_2(self):
+        for sets in (["roundoff.frames=0"], ["roundoff.approaches=spin"], ["roundoff.precision=half"],
+                     ["roundoff.magnify=0"], ["roundoff.frames=10000000"]):  # the last: too many point steps
+            args = ["shot", "--preset", "round-off", "-o", os.path.join(self.tmp, "x.png")]
+            for s in sets:
+                args += ["--set", s]
+            r = run(*args)
+            self.assertEqual(r.returncode, 2, "%s: %s" % (sets, r.stderr))
+            self.assertTrue(r.stderr.startswith("attitude: error: "), r.stderr)
+            self.assertIn("roundoff.", r.stderr)
+            self.assertEqual(os.listdir(self.tmp), [])
+
+
+class PngWriting(unittest.TestCase):
+    """The PNG writer: three decoders agree on the pixels of a real render, an
+    opaque one and a transparent one; a failing writer in a sequence stops the
+    run with exit 1."""
+
+    def setUp(self):
+        self.dir = tempfile.TemporaryDirectory()
+        self.tmp = self.dir.name
+
+    def tearDown(self):
+        self.dir.cleanup()
+
+    def test_three_readers_agree_on_opaque_and_transparent_renders(self):
+        for extra in ([], ["--transparent"]):
+            out = os.path.join(self.tmp, "x.png")
+            r = run("shot", "--preset", "gimbal-lock", "-o", out, "--size", "200x120", *extra)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            w, h, pixels = png_pixels(out)
+            self.assertEqual((w, h), (200, 120))
+            # What was drawn, where nothing covers the background: the far
+            # corners are #20242a (or clear with --transparent).
+            for x, y in ((w - 1, 0), (w - 1, h - 1), (w // 2, h - 1)):
+                i = 4 * (y * w + x)
+                self.assertEqual(pixels[i:i + 4], b"\0\0\0\0" if extra else b"\x20\x24\x2a\xff", (x, y, extra))
+            alphas = set(pixels[3::4])
+            if extra:
+                self.assertIn(0, alphas, "a transparent background")
+                self.assertGreater(len(alphas), 2, "and anti-aliased edges")
+            else:
+                self.assertEqual(alphas, {255})
+            magick = magick_pixels(out)
+            if magick is None:
+                self.skipTest("ImageMagick's convert is not installed")
+            self.assertEqual(magick, pixels, "ImageMagick decodes other pixels %s" % extra)
+
+    def test_a_sequence_whose_frames_cannot_be_written_exits_1_and_leaves_no_file(self):
+        blocker = os.path.join(self.tmp, "seq-0001.png")
+        os.mkdir(blocker)  # frame 1 cannot be renamed over a folder
+        out = os.path.join(self.tmp, "seq.png")
+        r = run("shot", "-o", out, "--frames", "30", "--layout", "single", "--methods", "slerp", "--size", "64x64")
+        self.assertEqual(r.returncode, 1, r.stderr)
+        self.assertTrue(r.stderr.startswith("attitude: error: "), r.stderr)
+        self.assertIn("seq-0001.png: cannot write", r.stderr)
+        left = sorted(os.listdir(self.tmp))
+        self.assertNotIn("seq-0029.png", left, "the run stopped")
+        self.assertFalse([n for n in left if ".tmp-" in n], left)
 
 
 if __name__ == "__main__":

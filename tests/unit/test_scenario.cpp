@@ -108,9 +108,9 @@ TEST(Scenario, DefaultsAreAFiveMethodRowOfTheBundledAircraft) {
                 s.overlays.key_ghosts && s.overlays.nose_path && s.overlays.rotation_axis);
     EXPECT_FALSE(s.overlays.ground_grid);
     EXPECT_EQ(s.lighting.ambient, 0.25);
-    EXPECT_EQ(s.golden.per_pixel_threshold, 8);
-    EXPECT_EQ(s.golden.max_differing_fraction, 0.001);
-    EXPECT_EQ(s.golden.min_ssim, 0.98);
+    EXPECT_EQ(s.golden.per_pixel_threshold, 2);
+    EXPECT_EQ(s.golden.max_differing_fraction, 0.0002);
+    EXPECT_EQ(s.golden.min_ssim, 0.999);
 }
 
 TEST(Scenario, AFileWithOnlyTheKeysGetsEveryDefault) {
@@ -264,7 +264,7 @@ TEST(ScenarioPresets, EachShowsWhatTheChapterShows) {
 TEST(ScenarioPresets, AnUnknownPresetListsTheKnownOnes) {
     EXPECT_EQ(load_preset("moon", kPresets).error().message,
               "unknown preset 'moon' (valid: gimbal-lock, matrix-nonsense, aircraft-placement, "
-              "up-vector-flip)");
+              "up-vector-flip, round-off)");
 }
 
 TEST(ScenarioPresets, TheExampleInTheDocsParses) {
@@ -288,6 +288,8 @@ TEST(Scenario, WritingAndReadingBackGivesTheSameScenario) {
                                        "image": {"background": [0.123456789, 0, 1, 1]}, "t": [0.1, 0.7])"))};
     for (const std::string& name : preset_names())
         cases.push_back(*load_preset(name, kPresets));
+    cases.push_back(parses(R"({"roundoff": {"frames": 1234567, "frames_per_orbit": 17, "precision": "double",
+        "orthonormalize": true, "approaches": ["rebuild-from-angle"], "magnify": 2.5}, "frames": 4})"));
     // Random keys, computed in radians as the viewer's dragged ones are.
     test::Random rnd(77);
     for (int k = 0; k < 500; ++k) {
@@ -342,7 +344,7 @@ TEST(ScenarioErrors, UnknownFieldsNameThePathAndTheValidFields) {
     EXPECT_EQ(fails(with_keys(R"("colour": 1)")),
               "s.json: $.colour: unknown field (valid: name, description, model, keys, methods, "
               "order, long_way, t, "
-              "frames, layout, observer, observer_arc, image, overlays, lighting, golden)");
+              "frames, layout, observer, observer_arc, image, overlays, lighting, golden, roundoff)");
     EXPECT_EQ(fails(with_keys(R"("observer": {"fov": 30})")),
               "s.json: $.observer.fov: unknown field (valid: eye, coi, up, tilt_deg, fov_deg, "
               "fov_axis, near, far)");
@@ -745,7 +747,7 @@ TEST(ScenarioOverrides, UnknownKeysListTheValidOnes) {
               "--set colour: unknown key (valid: name, description, model.*, keys.*, methods, "
               "order, long_way, t, "
               "frames, layout, observer.*, observer_arc.*, image.*, overlays.*, lighting.*, "
-              "golden.*, background, "
+              "golden.*, roundoff.*, background, "
               "size)");
     EXPECT_EQ(
         override_fails("image", "640"),
@@ -773,6 +775,139 @@ TEST(ScenarioOverrides, EveryListedKeyIsAccepted) {
             EXPECT_EQ(r.error().message.find("group"), std::string::npos) << r.error().message;
         }
     }
+}
+
+// ---- the round-off experiment (section 2.1.8) ----------------------------------------------------
+
+TEST(ScenarioRoundoff, AnEmptySectionGetsEveryDefaultAndNeedsNoKeys) {
+    const Scenario plain = parses(with_keys());
+    EXPECT_FALSE(plain.roundoff);
+    const Scenario s = parses(R"({"roundoff": {}})");
+    ASSERT_TRUE(s.roundoff);
+    EXPECT_EQ(s.roundoff->frames, 100000);
+    EXPECT_EQ(s.roundoff->frames_per_orbit, 360);
+    EXPECT_EQ(s.roundoff->precision, RoundoffPrecision::Float);
+    EXPECT_FALSE(s.roundoff->orthonormalize);
+    EXPECT_EQ(s.roundoff->approaches,
+              (std::vector<OrbitApproach>{OrbitApproach::TransformPoints, OrbitApproach::UpdateMatrix,
+                                          OrbitApproach::RebuildFromAngle}));
+    EXPECT_EQ(s.roundoff->magnify, 100);
+    // The identity stands in for the keys, so every renderer's frame is defined.
+    ASSERT_TRUE(s.keys.from && s.keys.to);
+    EXPECT_EQ(to_spec(*s.keys.from), "quat:1,0,0,0");
+    EXPECT_TRUE(check_complete(s).ok());
+    // Keys given are kept; half a pair is still an error.
+    EXPECT_EQ(to_spec(*parses(with_keys(R"("roundoff": {})")).keys.from), "fixed:xyz:0,90,0");
+    EXPECT_EQ(fails(R"({"roundoff": {}, "keys": {"from": "quat:1,0,0,0"}})"),
+              "s.json: $.keys.to: required (an orientation spec)");
+    EXPECT_FALSE(parses(R"({"roundoff": null, "keys": {"from": "quat:1,0,0,0", "to": "quat:1,0,0,0"}})").roundoff);
+}
+
+TEST(ScenarioRoundoff, EveryFieldIsRead) {
+    const Scenario s = parses(R"({"roundoff": {"frames": 2e6, "frames_per_orbit": 1000, "precision": "double",
+        "orthonormalize": true, "approaches": ["rebuild-from-angle", "update-matrix"], "magnify": 1}})");
+    ASSERT_TRUE(s.roundoff);
+    EXPECT_EQ(s.roundoff->frames, 2000000);
+    EXPECT_EQ(s.roundoff->frames_per_orbit, 1000);
+    EXPECT_EQ(s.roundoff->precision, RoundoffPrecision::Double);
+    EXPECT_TRUE(s.roundoff->orthonormalize);
+    EXPECT_EQ(s.roundoff->approaches,
+              (std::vector<OrbitApproach>{OrbitApproach::RebuildFromAngle, OrbitApproach::UpdateMatrix}));
+    EXPECT_EQ(s.roundoff->magnify, 1);
+    EXPECT_EQ(approach_id(OrbitApproach::TransformPoints), "transform-points");
+    EXPECT_EQ(precision_id(RoundoffPrecision::Double), "double");
+}
+
+TEST(ScenarioRoundoff, BadValuesNameTheirPath) {
+    EXPECT_EQ(fails(R"({"roundoff": {"frame": 10}})"),
+              "s.json: $.roundoff.frame: unknown field (valid: frames, frames_per_orbit, precision, "
+              "orthonormalize, approaches, magnify)");
+    EXPECT_EQ(fails(R"({"roundoff": {"frames": 0}})"),
+              "s.json: $.roundoff.frames: 0 is out of range (must be in [1, 1e+07])");
+    EXPECT_EQ(fails(R"({"roundoff": {"frames": 20000000}})"),
+              "s.json: $.roundoff.frames: 2e+07 is out of range (must be in [1, 1e+07])");
+    EXPECT_EQ(fails(R"({"roundoff": {"frames": 10.5}})"),
+              "s.json: $.roundoff.frames: expected an integer, got 10.5");
+    EXPECT_EQ(fails(R"({"roundoff": {"frames_per_orbit": 2}})"),
+              "s.json: $.roundoff.frames_per_orbit: 2 is out of range (must be in [3, 1e+06])");
+    EXPECT_EQ(fails(R"({"roundoff": {"precision": "half"}})"),
+              "s.json: $.roundoff.precision: unknown precision 'half' (valid: float, double)");
+    EXPECT_EQ(fails(R"({"roundoff": {"approaches": []}})"),
+              "s.json: $.roundoff.approaches: needs at least one approach");
+    EXPECT_EQ(fails(R"({"roundoff": {"approaches": "update-matrix"}})"),
+              "s.json: $.roundoff.approaches: expected an array of names, got a string");
+    EXPECT_EQ(fails(R"({"roundoff": {"approaches": ["update-matrix", 3]}})"),
+              "s.json: $.roundoff.approaches[1]: expected a name, got a number");
+    EXPECT_EQ(fails(R"({"roundoff": {"approaches": ["update-matrix", "spin"]}})"),
+              "s.json: $.roundoff.approaches[1]: unknown approach 'spin' (valid: transform-points, "
+              "update-matrix, rebuild-from-angle)");
+    EXPECT_EQ(fails(R"({"roundoff": {"approaches": ["update-matrix", "update-matrix"]}})"),
+              "s.json: $.roundoff.approaches[1]: 'update-matrix' is listed twice");
+    EXPECT_EQ(fails(R"({"roundoff": {"magnify": 0.5}})"),
+              "s.json: $.roundoff.magnify: 0.5 is out of range (must be in [1, 1e+12])");
+    EXPECT_EQ(fails(R"({"roundoff": {"orthonormalize": 1}})"),
+              "s.json: $.roundoff.orthonormalize: expected true or false, got a number");
+    EXPECT_EQ(fails(R"({"roundoff": [1]})"), "s.json: $.roundoff: expected an object, got an array");
+}
+
+TEST(ScenarioRoundoff, OverridesCreateChangeAndRemoveTheSection) {
+    Scenario s = overridden(Scenario{}, "roundoff.frames", "5000");
+    ASSERT_TRUE(s.roundoff);
+    EXPECT_EQ(s.roundoff->frames, 5000);
+    EXPECT_EQ(s.roundoff->precision, RoundoffPrecision::Float);  // the others at their defaults
+    EXPECT_TRUE(check_complete(s).ok()) << "a round-off scenario needs no keys";
+    s = overridden(s, "roundoff.approaches", "update-matrix, rebuild-from-angle");
+    EXPECT_EQ(s.roundoff->approaches,
+              (std::vector<OrbitApproach>{OrbitApproach::UpdateMatrix, OrbitApproach::RebuildFromAngle}));
+    s = overridden(s, "roundoff.precision", "double");
+    s = overridden(s, "roundoff.orthonormalize", "true");
+    s = overridden(s, "roundoff.magnify", "1e6");
+    s = overridden(s, "roundoff.frames_per_orbit", "90");
+    EXPECT_EQ(s.roundoff->precision, RoundoffPrecision::Double);
+    EXPECT_TRUE(s.roundoff->orthonormalize);
+    EXPECT_EQ(s.roundoff->magnify, 1e6);
+    EXPECT_EQ(s.roundoff->frames_per_orbit, 90);
+    EXPECT_EQ(override_fails("roundoff.approaches", "update-matrix,spin", s),
+              "--set roundoff.approaches: unknown approach 'spin' (valid: transform-points, update-matrix, "
+              "rebuild-from-angle)");
+    EXPECT_EQ(override_fails("roundoff.frames", "1e8", s),
+              "--set roundoff.frames: 1e+08 is out of range (must be in [1, 1e+07])");
+    EXPECT_EQ(override_fails("roundoff", "off", s),
+              "--set roundoff: expected none (to remove the round-off experiment); set it with roundoff.frames, "
+              "roundoff.frames_per_orbit, roundoff.precision, roundoff.orthonormalize, roundoff.approaches, "
+              "roundoff.magnify");
+    EXPECT_EQ(override_fails("roundoff.speed", "2", s),
+              "--set roundoff.speed: unknown key (valid: roundoff.frames, roundoff.frames_per_orbit, "
+              "roundoff.precision, roundoff.orthonormalize, roundoff.approaches, roundoff.magnify)");
+    s = overridden(s, "roundoff", "none");
+    EXPECT_FALSE(s.roundoff);
+    EXPECT_FALSE(check_complete(s).ok()) << "without the experiment the keys are needed again";
+}
+
+TEST(ScenarioRoundoff, EachImageIsASimulatedFrameCount) {
+    Scenario s = parses(R"({"roundoff": {"frames": 1000}})");
+    EXPECT_EQ(roundoff_frames(s), std::vector<long>{1000});
+    s = overridden(s, "frames", "5");
+    EXPECT_EQ(roundoff_frames(s), (std::vector<long>{0, 250, 500, 750, 1000}));
+    s = overridden(s, "roundoff.frames", "7");
+    EXPECT_EQ(roundoff_frames(s), (std::vector<long>{0, 2, 4, 5, 7}));  // rounded, half away from zero
+    EXPECT_TRUE(roundoff_frames(parses(with_keys())).empty());
+}
+
+TEST(ScenarioRoundoff, ThePresetIsTheChaptersExperiment) {
+    const Scenario r = *load_preset("round-off", kPresets);
+    ASSERT_TRUE(r.roundoff);
+    EXPECT_EQ(r.roundoff->frames, 100000);
+    EXPECT_EQ(r.roundoff->frames_per_orbit, 360);
+    EXPECT_EQ(r.roundoff->precision, RoundoffPrecision::Float);
+    EXPECT_FALSE(r.roundoff->orthonormalize);
+    EXPECT_EQ(r.roundoff->approaches, Scenario::Roundoff{}.approaches);
+    EXPECT_FALSE(r.frames);
+    const std::string text = to_json(r);
+    EXPECT_NE(text.find("\"approaches\": [\"transform-points\", \"update-matrix\", \"rebuild-from-angle\"]"),
+              std::string::npos)
+        << text;
+    EXPECT_NE(to_json(Scenario{}).find("\"roundoff\": null"), std::string::npos);
 }
 
 // ---- helpers -----------------------------------------------------------------------------------

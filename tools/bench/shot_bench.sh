@@ -14,9 +14,9 @@
 # What it measures (tools/bench/README.md, "Shot benchmark"):
 #   1. attitude shot -o OUT.png --size 1280x720   (the five-method row)
 #   2. attitude shot --frames 120 --layout row --size 1280x720   (120 PNGs),
-#      and --frames 2, to take the start-up out; a small probe built from the
-#      same stb_image_write.h times PNG encoding+writing of the same 120
-#      frames, to take the PNG cost out.
+#      and --frames 2, to take the start-up out; a small probe built from
+#      attitude's own src/render/image.cpp times PNG encoding+writing of the
+#      same 120 frames on one thread.
 #   3. f3d --output=OUT.png --resolution=1280,720 assets/aircraft.glb under
 #      one Xvfb server started for all its runs (and, for reference, under
 #      xvfb-run started afresh for every run).
@@ -151,51 +151,48 @@ seq_med=$MED seq_min=$MIN seq_max=$MAX seq_cpu=$CPU
 nseq=$(find "$work/seq" -name 'seq-*.png' | wc -l)
 [ "$nseq" -eq $FRAMES ] || { echo "shot_bench: error: the sequence wrote $nseq PNGs, not $FRAMES" >&2; exit 1; }
 
-# PNG cost: encode (stb_image_write, as src/render/image.cpp does) and write +
-# rename each of the 120 frames the sequence wrote, timed in-process.
+# PNG cost: encode (render::encode_png, src/render/image.cpp compiled into the
+# probe) and write + rename each of the 120 frames the sequence wrote, timed
+# in-process on one thread. attitude itself does this on a worker thread
+# while the next frame renders, so the sequence's wall time hides most of it.
 png_ms=""
-png_note="no PNG probe (needs c++ and /usr/include/stb/stb_image_write.h)"
-if command -v c++ >/dev/null && [ -f /usr/include/stb/stb_image_write.h ]; then
-  cat >"$work/png_probe.cpp" <<'EOF'
-#define STB_IMAGE_WRITE_IMPLEMENTATION
-#define STBI_WRITE_NO_STDIO
-#include <stb/stb_image_write.h>
+png_note="no PNG probe (needs c++, zlib.h and /usr/include/stb/stb_image.h)"
+if command -v c++ >/dev/null && [ -f /usr/include/stb/stb_image.h ] && [ -f /usr/include/zlib.h ]; then
+  cat >"$work/png_probe.cpp" <<'EOF2'
 #define STB_IMAGE_IMPLEMENTATION
 #include <stb/stb_image.h>
 #include <chrono>
 #include <cstdio>
 #include <string>
 #include <vector>
-static void append(void* c, void* d, int n) {
-    auto* v = static_cast<std::vector<unsigned char>*>(c);
-    v->insert(v->end(), static_cast<unsigned char*>(d), static_cast<unsigned char*>(d) + n);
-}
+#include "render/image.hpp"
 int main(int argc, char** argv) {  // png_probe OUTDIR FRAME.png...: prints "encode_ms write_ms" per frame
     for (int i = 2; i < argc; ++i) {
         int w, h, n;
         unsigned char* px = stbi_load(argv[i], &w, &h, &n, 4);
         if (!px) return 1;
+        attitude::render::Image image{w, h, std::vector<std::uint8_t>(px, px + std::size_t(w) * h * 4)};
+        stbi_image_free(px);
         using clk = std::chrono::steady_clock;
         auto t0 = clk::now();
-        std::vector<unsigned char> png;
-        if (!stbi_write_png_to_func(&append, &png, w, h, 4, px, w * 4)) return 1;
+        auto png = attitude::render::encode_png(image);
+        if (!png) return 1;
         auto t1 = clk::now();
         std::string path = std::string(argv[1]) + "/probe.png", tmp = path + ".tmp";
         std::FILE* f = std::fopen(tmp.c_str(), "wb");
-        if (!f || std::fwrite(png.data(), 1, png.size(), f) != png.size() || std::fclose(f) != 0) return 1;
+        if (!f || std::fwrite(png->data(), 1, png->size(), f) != png->size() || std::fclose(f) != 0) return 1;
         if (std::rename(tmp.c_str(), path.c_str()) != 0) return 1;
         auto t2 = clk::now();
         std::printf("%.4f %.4f\n", std::chrono::duration<double, std::milli>(t1 - t0).count(),
                     std::chrono::duration<double, std::milli>(t2 - t1).count());
-        stbi_image_free(px);
     }
 }
-EOF
-  if c++ -O2 -o "$work/png_probe" "$work/png_probe.cpp" 2>"$work/png_probe.log"; then
+EOF2
+  if c++ -std=c++20 -O2 -I"$repo/src" -o "$work/png_probe" "$work/png_probe.cpp" "$repo/src/render/image.cpp" -lz 2>"$work/png_probe.log"; then
     mkdir -p "$work/probe"
     "$work/png_probe" "$work/probe" "$work"/seq/seq-*.png >"$work/png.times"
     read -r png_ms enc_ms wr_ms < <(awk '{ e += $1; w += $2 } END { printf "%.2f %.2f %.2f\n", (e + w) / NR, e / NR, w / NR }' "$work/png.times")
-    png_note="probe: stb_image_write.h compiled with c++ -O2, the 120 frames above re-encoded in-process"
+    png_note="probe: src/render/image.cpp compiled with c++ -O2, the 120 frames above re-encoded in-process on one thread"
   fi
 fi
 
@@ -209,10 +206,6 @@ seq_fps=$(calc %.2f "$FRAMES / $seq_med")
 frame_ms=$(calc %.2f "($seq_med - $two_med) / ($FRAMES - 2) * 1000")
 startup_s=$(calc %.3f "$two_med - 2 * $frame_ms / 1000")
 steady_fps=$(calc %.2f "1000 / $frame_ms")
-if [ -n "$png_ms" ]; then
-  render_ms=$(calc %.2f "$frame_ms - $png_ms")
-  render_fps=$(awk -v r="$render_ms" 'BEGIN { if (r > 0) printf "%.2f", 1000 / r; else printf "n/a" }')
-fi
 
 mesa=$(dpkg-query -W -f='${Version}' libgl1-mesa-dri 2>/dev/null || true)
 renderer=$(sed -n 's/.*(\([0-9]*x[0-9]*\), \(.*\))$/\2/p' <<<"$shot_line")
@@ -239,7 +232,8 @@ echo "   per frame beyond start-up: $frame_ms ms = ($FRAMES-frame median - 2-fra
 echo "   start-up (process, context, model, shaders): about $startup_s s"
 if [ -n "$png_ms" ]; then
   echo "   PNG per frame: $png_ms ms (encode $enc_ms, write+rename $wr_ms; $png_note)"
-  echo "   render+readback per frame: $render_ms ms  -> $render_fps fps without PNG writing (an estimate: two medians less a separate probe)"
+  echo "   (attitude encodes frame i on a second thread while frame i+1 renders, so a frame costs about"
+  echo "    the larger of render+readback and PNG writing, not their sum, when two CPUs are free)"
 else
   echo "   PNG cost not separated: $png_note"
 fi
@@ -264,4 +258,4 @@ else
   echo "   one shot at most 1/4 of F3D's time: unknown (F3D not measured)"
 fi
 verdict=$(awk -v f="$seq_fps" 'BEGIN { print (f > 30 ? "met" : "not met") }')
-echo "   sequence above 30 fps: $verdict   ($seq_fps fps end to end; $steady_fps beyond start-up${render_fps:+; $render_fps without PNG writing})"
+echo "   sequence above 30 fps: $verdict   ($seq_fps fps end to end; $steady_fps beyond start-up)"

@@ -1,0 +1,261 @@
+// attitude golden run|bless [DIR]: render the scenarios of a goldens folder
+// and compare them with their committed images, or bless new ones
+// (docs/golden.md). One process per backend: with both backends and more than
+// one job the command runs itself again as a worker per backend (--worker
+// FILE, hidden), each worker draws its scenarios in sequence on one device,
+// and this process merges their reports into the results folder.
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <ostream>
+#include <sstream>
+#include <thread>
+
+#include "cli/commands.hpp"
+#include "golden/golden.hpp"
+#include "golden/report.hpp"
+
+extern char** environ;
+
+namespace fs = std::filesystem;
+
+namespace attitude::cli {
+
+namespace {
+
+void add_shared_options(CLI::App* sub, GoldenArgs& a) {
+    sub->add_option("DIR", a.dir, "the folder of scenarios (NAME.json) and their goldens (default: the current folder)");
+    sub->add_option("--backend", a.backend, "gl, vulkan or all")->capture_default_str();
+    sub->add_option("--only", a.only, "just this scenario, by name (repeat for more)");
+    sub->add_option("--jobs", a.jobs, "backend processes at once (default: one per backend, at most one per core)");
+    sub->add_flag("--quiet", a.quiet, "print only failures and the summary");
+    // Test-only: render a deliberately wrong variant (docs/golden.md).
+    sub->add_option("--variant", a.variant, "test-only: render a deliberately wrong variant")->group("");
+    // Internal: run one backend in this process and write its report to FILE.
+    sub->add_option("--worker", a.worker, "internal")->group("");
+}
+
+// The results folder is ours when it is new, empty, or holds a results.json
+// from an earlier run: then the files of that run go. Anything else is the
+// user's, and untouched.
+Result<bool> prepare_results(const std::string& results, bool explicitly_given, const std::string& dir) {
+    std::error_code ec;
+    const fs::path r = fs::absolute(results).lexically_normal();
+    const fs::path d = fs::absolute(dir).lexically_normal();
+    if (!explicitly_given) {
+        const auto [end, _] = std::mismatch(d.begin(), d.end(), r.begin(), r.end());
+        if (end == d.end()) return error("the default results folder " + r.string() + " is inside " + d.string() + "; give --results");
+    }
+    if (fs::exists(r, ec) && !fs::is_directory(r, ec)) return error("--results " + results + ": not a folder");
+    if (fs::is_directory(r, ec) && !fs::is_empty(r, ec) && !fs::exists(r / "results.json", ec))
+        return error("--results " + results +
+                     ": a folder that is not empty and holds no results.json from an earlier run; give another");
+    fs::create_directories(r, ec);
+    if (ec) return error("--results " + results + ": cannot create the folder (" + ec.message() + ")");
+    for (const auto& entry : fs::directory_iterator(r, ec)) {
+        const std::string f = entry.path().filename().string();
+        if (f == "results.json" || f == "index.html" || f.ends_with(".actual.png") || f.ends_with(".expected.png") ||
+            f.ends_with(".diff.png"))
+            fs::remove(entry.path(), ec);
+    }
+    return true;
+}
+
+std::string self_executable() {
+    std::error_code ec;
+    const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+    return ec ? std::string("attitude") : p.string();
+}
+
+struct Worker {
+    golden::Backend backend;
+    pid_t pid = -1;
+    std::string report_file;
+};
+
+Result<Worker> start_worker(golden::Backend backend, const GoldenArgs& a, const std::string& mode,
+                            const std::string& results, int lp_threads) {
+    Worker w;
+    w.backend = backend;
+    w.report_file = (fs::temp_directory_path() / ("attitude-golden-" + std::to_string(getpid()) + "-" +
+                                                  std::string(golden::backend_name(backend)) + ".json"))
+                        .string();
+    std::vector<std::string> args = {self_executable(), "golden", mode, a.dir, "--backend",
+                                     std::string(golden::backend_name(backend)), "--worker", w.report_file};
+    if (!results.empty()) args.insert(args.end(), {"--results", results});
+    for (const auto& n : a.only) args.insert(args.end(), {"--only", n});
+    if (!a.variant.empty()) args.insert(args.end(), {"--variant", a.variant});
+    if (a.quiet) args.emplace_back("--quiet");
+    std::vector<char*> argv;
+    for (auto& s : args) argv.push_back(s.data());
+    argv.push_back(nullptr);
+
+    // Two workers on a small machine: llvmpipe and lavapipe each start one
+    // rasteriser thread per core unless told otherwise (LP_NUM_THREADS, read
+    // at start-up), so split the cores between them unless the user chose.
+    std::vector<std::string> env;
+    for (char** e = environ; *e; ++e) env.emplace_back(*e);
+    if (lp_threads > 0) env.push_back("LP_NUM_THREADS=" + std::to_string(lp_threads));
+    std::vector<char*> envp;
+    for (auto& s : env) envp.push_back(s.data());
+    envp.push_back(nullptr);
+
+    if (const int rc = posix_spawn(&w.pid, argv[0], nullptr, nullptr, argv.data(), envp.data()); rc != 0)
+        return error("cannot start a worker for " + std::string(golden::backend_name(backend)) + ": " + std::strerror(rc));
+    return w;
+}
+
+golden::BackendReport finish_worker(const Worker& w) {
+    int status = 0;
+    waitpid(w.pid, &status, 0);
+    golden::BackendReport failed;
+    failed.backend = w.backend;
+    std::ifstream in(w.report_file);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::error_code ec;
+    fs::remove(w.report_file, ec);
+    if (in) {
+        auto r = golden::backend_report_from_json(text.str());
+        if (r) return std::move(r).value();
+    }
+    failed.device_error = "the worker process for " + std::string(golden::backend_name(w.backend)) +
+                          (WIFSIGNALED(status) ? " was killed by signal " + std::to_string(WTERMSIG(status))
+                                               : " exited with status " + std::to_string(WEXITSTATUS(status))) +
+                          " without a report";
+    return failed;
+}
+
+}  // namespace
+
+CLI::App* add_golden_command(CLI::App& app, GoldenArgs& a) {
+    CLI::App* sub = app.add_subcommand("golden", "Golden-image tests: render scenarios and compare them with committed images.");
+    sub->require_subcommand(1);
+    CLI::App* run = sub->add_subcommand(
+        "run", "Render every scenario in DIR on each backend and compare with its goldens (exit 0 all pass, 1 any "
+               "mismatch or missing golden, 2 bad input).");
+    add_shared_options(run, a);
+    run->add_option("--results", a.results,
+                    "where the report goes: index.html, results.json and the images of failures (default: "
+                    "DIR/../golden-results)");
+    run->add_flag("--keep-passing", a.keep_passing, "write the actual image of passing comparisons too");
+    run->callback([&a] { a.mode = "run"; });
+    CLI::App* bless = sub->add_subcommand("bless", "Render the scenarios in DIR and write their goldens and driver records.");
+    add_shared_options(bless, a);
+    bless->callback([&a] { a.mode = "bless"; });
+    return sub;
+}
+
+int run_golden(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
+    const auto started = std::chrono::steady_clock::now();
+    const auto bad = [&](const std::string& m) { return print_error(err, m), kExitBadInput; };
+    const bool bless = a.mode == "bless";
+    std::vector<golden::Backend> backends;
+    if (a.backend == "gl" || a.backend == "all") backends.push_back(golden::Backend::Gl);
+    if (a.backend == "vulkan" || a.backend == "all") backends.push_back(golden::Backend::Vulkan);
+    if (backends.empty()) return bad("--backend '" + a.backend + "': expected gl, vulkan or all");
+    if (a.jobs < 0) return bad("--jobs " + std::to_string(a.jobs) + ": must be at least 1");
+    if (!a.worker.empty() && backends.size() != 1) return bad("--worker: needs one --backend");
+    if (!a.variant.empty()) {
+        const auto names = golden::variant_names();
+        if (std::find(names.begin(), names.end(), a.variant) == names.end()) {
+            std::string list;
+            for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+            return bad("--variant '" + a.variant + "': unknown (valid: " + list + ")");
+        }
+        if (bless) return bad("--variant: only with golden run; a wrong variant is never blessed");
+    }
+
+    auto cases = golden::find_cases(a.dir, a.only, data_folder());
+    if (!cases) return bad(cases.error().message);
+
+    std::string results;
+    if (!bless) {
+        results = !a.results.empty() ? a.results
+                                     : (fs::absolute(a.dir).lexically_normal().parent_path() / "golden-results").string();
+        if (a.worker.empty())
+            if (auto p = prepare_results(results, !a.results.empty(), a.dir); !p) return bad(p.error().message);
+    }
+
+    golden::RunOptions options;
+    options.dir = a.dir;
+    options.results = results;
+    options.data_folder = data_folder();
+    options.variant = a.variant;
+    options.bless = bless;
+    options.write_all = a.keep_passing;
+    options.quiet = a.quiet;
+
+    if (!a.worker.empty()) {
+        // A worker: one backend, its report to the file the parent named.
+        const auto report = golden::run_backend(backends.front(), *cases, options, out);
+        std::ofstream file(a.worker, std::ios::trunc);
+        file << golden::to_json(report);
+        file.flush();
+        return file ? kExitOk : kExitFailure;
+    }
+
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    const std::size_t jobs =
+        a.jobs > 0 ? static_cast<std::size_t>(a.jobs) : std::min<std::size_t>(backends.size(), cores);
+    std::vector<golden::BackendReport> reports;
+    if (backends.size() == 1 || jobs <= 1) {
+        for (const auto b : backends) reports.push_back(golden::run_backend(b, *cases, options, out));
+    } else {
+        const bool user_threads = std::getenv("LP_NUM_THREADS") != nullptr;
+        const std::size_t at_once = std::min(jobs, backends.size());
+        const int lp_threads = user_threads ? 0 : static_cast<int>(std::max<std::size_t>(1, cores / at_once));
+        for (std::size_t first = 0; first < backends.size(); first += at_once) {
+            std::vector<Worker> workers;
+            for (std::size_t i = first; i < std::min(backends.size(), first + at_once); ++i) {
+                auto w = start_worker(backends[i], a, a.mode, results, lp_threads);
+                if (!w) {
+                    golden::BackendReport failed;
+                    failed.backend = backends[i];
+                    failed.device_error = w.error().message;
+                    reports.push_back(failed);
+                    continue;
+                }
+                workers.push_back(*w);
+            }
+            for (const auto& w : workers) reports.push_back(finish_worker(w));
+        }
+        std::sort(reports.begin(), reports.end(),
+                  [](const auto& x, const auto& y) { return int(x.backend) < int(y.backend); });
+    }
+
+    bool device_failed = false;
+    for (const auto& r : reports)
+        if (!r.device_ok) {
+            print_error(err, std::string(golden::backend_name(r.backend)) + ": " + r.device_error);
+            device_failed = true;
+        }
+    const golden::Totals t = golden::totals(reports);
+    const int status = device_failed || t.failed || t.missing || t.errors ? kExitFailure : kExitOk;
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    if (bless) {
+        out << "golden bless: " << t.passed << " images written, " << t.errors << " not (";
+        for (std::size_t i = 0; i < reports.size(); ++i)
+            out << (i ? ", " : "") << golden::backend_name(reports[i].backend) << " "
+                << (reports[i].device_ok ? golden::describe(reports[i].device) : "no device");
+        out << "); look at each before committing\n";
+        return status;
+    }
+    const std::string index = (fs::path(results) / "index.html").string();
+    if (auto w = golden::write_report(reports, a.dir, results, seconds, status); !w) {
+        print_error(err, w.error().message);
+        return kExitFailure;
+    }
+    out << golden::summary_line(reports, seconds, index) << "\n";
+    return status;
+}
+
+}  // namespace attitude::cli

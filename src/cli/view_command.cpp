@@ -1,0 +1,125 @@
+// attitude view: the teaching viewer (docs/viewer.md). Reads a scenario the
+// way attitude shot does (a file, a preset, or the bundled comparison, then
+// --set overrides), opens a window for the backend asked for and hands over
+// to viewer/viewer_app.cpp. Without a display it fails with a message (exit
+// 1), or with --fallback PATH renders the same scenario headless to PATH.
+#include <charconv>
+#include <iostream>
+#include <ostream>
+
+#include "cli/commands.hpp"
+#include "core/scenario.hpp"
+#include "render/window.hpp"
+#include "viewer/viewer_app.hpp"
+#include "viewer/viewer_state.hpp"
+
+namespace attitude::cli {
+
+namespace {
+
+bool parse_size(const std::string& text, int& width, int& height) {
+    const std::size_t x = text.find('x');
+    if (x == std::string::npos) return false;
+    const char* begin = text.data();
+    const char* end = begin + text.size();
+    auto w = std::from_chars(begin, begin + x, width);
+    auto h = std::from_chars(begin + x + 1, end, height);
+    return w.ec == std::errc{} && w.ptr == begin + x && h.ec == std::errc{} && h.ptr == end && width >= 64 &&
+           height >= 64 && width <= 16384 && height <= 16384;
+}
+
+}  // namespace
+
+CLI::App* add_view_command(CLI::App& app, ViewArgs& a) {
+    CLI::App* sub = app.add_subcommand("view", "Open the teaching viewer: a window with the five methods and panels (docs/viewer.md).");
+    sub->add_option("SCENARIO", a.scenario, "a scenario file to start from (docs/scenarios.md); default: the bundled comparison");
+    sub->add_option("--preset", a.preset, "start from one of the chapter's presets: " + [] {
+        std::string names;
+        for (const auto& n : preset_names()) names += (names.empty() ? "" : ", ") + n;
+        return names;
+    }());
+    sub->add_option("--set", a.sets, "override a scenario field, KEY=VALUE (repeat), as for attitude shot");
+    sub->add_option("--backend", a.backend, "gl or vulkan")->capture_default_str();
+    sub->add_option("--vk-device", a.vk_device, "Vulkan device, any part of its name (default: lavapipe, else the first)");
+    sub->add_option("--size", a.size, "window size WIDTHxHEIGHT in screen coordinates")->capture_default_str();
+    sub->add_flag("--no-vsync", a.no_vsync, "draw as fast as possible instead of waiting for the display");
+    sub->add_option("--fallback", a.fallback,
+                    "when no window can be opened (no display), render the scenario headless to this PNG instead "
+                    "(as attitude shot -o PATH would) and exit 0");
+    sub->add_option("--screenshot-dir", a.screenshot_dir, "where F12 writes attitude-view-NNNN.png")->capture_default_str();
+    sub->add_option("--exit-after-frames", a.exit_after_frames, "for tests and scripts: quit after N frames (0: never)");
+    sub->add_option("--export-on-exit", a.export_on_exit,
+                    "for tests and scripts: write the current setup as a scenario file when the viewer quits");
+    sub->add_option("--drop", a.drops,
+                    "for tests and scripts: after the first frame, open this model as if it had been dropped on "
+                    "the window (repeat for several)");
+    return sub;
+}
+
+int run_view(const ViewArgs& a, std::ostream& out, std::ostream& err) {
+    const auto bad = [&](const std::string& m) { return print_error(err, m), kExitBadInput; };
+    if (!a.scenario.empty() && !a.preset.empty()) return bad("SCENARIO and --preset: give one or the other");
+    Scenario s;
+    if (!a.scenario.empty()) {
+        auto loaded = load_scenario_file(a.scenario);
+        if (!loaded) return bad(loaded.error().message);
+        s = std::move(loaded).value();
+    } else if (!a.preset.empty()) {
+        auto loaded = load_preset(a.preset, data_folder() + "/scenarios");
+        if (!loaded) return bad("--preset " + a.preset + ": " + loaded.error().message);
+        s = std::move(loaded).value();
+    } else {
+        // The bundled comparison, as attitude shot draws it: the chapter's
+        // gimbal-lock keys, five methods.
+        auto from = apply_override(s, "keys.from", "fixed:xyz:0,90,0");
+        auto to = apply_override(s, "keys.to", "fixed:xyz:90,45,90");
+        if (!from || !to) return print_error(err, "internal error: default keys"), kExitFailure;
+    }
+    for (const std::string& assignment : a.sets) {
+        auto r = apply_override(s, assignment);
+        if (!r) return bad(r.error().message);
+    }
+    if (auto complete = check_complete(s); !complete) return bad(complete.error().message);
+    if (a.backend != "gl" && a.backend != "vulkan") return bad("--backend '" + a.backend + "': expected gl or vulkan");
+    const bool vulkan = a.backend == "vulkan";
+    if (!vulkan && !a.vk_device.empty()) return bad("--vk-device: only with --backend vulkan");
+    render::WindowOptions window_options;
+    if (!parse_size(a.size, window_options.width, window_options.height))
+        return bad("--size '" + a.size + "': expected WIDTHxHEIGHT, each 64 to 16384");
+    if (a.exit_after_frames < 0) return bad("--exit-after-frames: must be 0 or more");
+    if (a.screenshot_dir.empty()) return bad("--screenshot-dir: empty");
+    window_options.title = "attitude view" + (a.preset.empty() ? a.scenario.empty() ? "" : " - " + a.scenario : " - " + a.preset);
+
+    auto window = render::open_window(vulkan ? render::WindowApi::Vulkan : render::WindowApi::OpenGL, window_options);
+    if (!window) {
+        if (a.fallback.empty()) return print_error(err, window.error().message), kExitFailure;
+        ShotArgs shot;
+        shot.scenario = a.scenario;
+        shot.preset = a.preset;
+        shot.sets = a.sets;
+        shot.output = a.fallback;
+        shot.backend = a.backend;
+        shot.vk_device = a.vk_device;
+        shot.quiet = true;
+        const int status = run_shot(shot, out, err);
+        if (status != kExitOk) return status;
+        out << "no display (" << window.error().message << "): wrote " << a.fallback << " instead\n";
+        return kExitOk;
+    }
+
+    viewer::ViewerOptions options;
+    options.scenario = std::move(s);
+    options.preset = a.preset;
+    options.overridden = !a.sets.empty();
+    options.vulkan = vulkan;
+    options.vulkan_options.device_name = a.vk_device;
+    options.vsync = !a.no_vsync;
+    options.data_folder = data_folder();
+    options.screenshot_dir = a.screenshot_dir;
+    options.exit_after_frames = a.exit_after_frames;
+    options.export_on_exit = a.export_on_exit;
+    options.drop_after_first_frame = a.drops;
+    return viewer::run_viewer(**window, options, out, err);
+}
+
+}  // namespace attitude::cli

@@ -1,0 +1,528 @@
+// Map: driver records, finding the cases, file names, variants, run_backend
+// (render, compare or bless), and the BackendReport JSON a worker hands over.
+#include "golden/golden.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <ostream>
+#include <sstream>
+#include <system_error>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "core/orientation_spec.hpp"
+#include "render/frame.hpp"
+#include "render/frame_roundoff.hpp"
+#include "render/scenario_frame.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace attitude::golden {
+
+std::string_view backend_name(Backend b) { return b == Backend::Gl ? "gl" : "vulkan"; }
+
+// ---- driver records --------------------------------------------------------------
+
+std::string mesa_version(std::string_view text) {
+    const std::size_t at = text.find("Mesa ");
+    if (at == std::string_view::npos) return "";
+    std::size_t end = at + 5;
+    while (end < text.size() && text[end] != ' ' && text[end] != ')' && text[end] != ',') ++end;
+    return std::string(text.substr(at + 5, end - at - 5));
+}
+
+DriverRecord driver_record(const render::DeviceInfo& info) {
+    std::string mesa = mesa_version(info.version);
+    if (mesa.empty()) mesa = mesa_version(info.renderer);
+    return {info.api, info.renderer, info.version, info.context, mesa};
+}
+
+std::string describe(const DriverRecord& d) {
+    std::string s = d.api + " " + d.renderer + ", " + d.version + ", " + d.context;
+    if (!d.mesa.empty() && d.version.find(d.mesa) == std::string::npos) s += ", Mesa " + d.mesa;
+    return s;
+}
+
+std::string driver_change(const DriverRecord& blessed, const DriverRecord& now) {
+    if (blessed == now) return "";
+    return "driver changed since the golden was blessed: " + describe(blessed) + " -> " + describe(now);
+}
+
+namespace {
+
+json driver_json(const DriverRecord& d) {
+    return {{"api", d.api}, {"renderer", d.renderer}, {"version", d.version}, {"context", d.context}, {"mesa", d.mesa}};
+}
+
+DriverRecord driver_from(const json& j) {
+    const auto str = [&](const char* k) { return j.contains(k) && j[k].is_string() ? j[k].get<std::string>() : ""; };
+    return {str("api"), str("renderer"), str("version"), str("context"), str("mesa")};
+}
+
+std::optional<DriverRecord> read_driver_record(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) return std::nullopt;
+    const json j = json::parse(in, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) return std::nullopt;
+    return driver_from(j.contains("driver") ? j["driver"] : j);
+}
+
+// Written through a temporary file and a rename, as write_png does.
+Result<bool> write_text_atomically(const std::string& path, const std::string& text) {
+    const std::string tmp = path + ".tmp-" + std::to_string(getpid());
+    {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        if (!out) return error(path + ": cannot write (" + tmp + ")");
+        out << text;
+        out.flush();
+        if (!out) return error(path + ": write failed");
+    }
+    std::error_code ec;
+    fs::rename(tmp, path, ec);
+    if (ec) {
+        fs::remove(tmp, ec);
+        return error(path + ": cannot rename into place");
+    }
+    return true;
+}
+
+}  // namespace
+
+// ---- cases and file names -----------------------------------------------------------
+
+std::string golden_file_name(const std::string& name, std::size_t frame, std::size_t frames, Backend b) {
+    std::string base = name;
+    if (frames > 1) {
+        char number[16];
+        std::snprintf(number, sizeof number, "-%04zu", frame);
+        base += number;
+    }
+    return base + "." + std::string(backend_name(b)) + ".png";
+}
+
+std::string driver_file_name(const std::string& name, Backend b) {
+    return name + "." + std::string(backend_name(b)) + ".driver.json";
+}
+
+Result<std::vector<Case>> find_cases(const std::string& dir, const std::vector<std::string>& only,
+                                     const std::string& data_folder) {
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) return error(dir + ": not a folder of golden scenarios");
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator(dir, ec)) {
+        const std::string file = entry.path().filename().string();
+        if (!file.ends_with(".json") || file.ends_with(".driver.json") || !entry.is_regular_file()) continue;
+        names.push_back(file.substr(0, file.size() - 5));
+    }
+    if (ec) return error(dir + ": cannot list the folder");
+    std::sort(names.begin(), names.end());
+    for (const auto& wanted : only)
+        if (std::find(names.begin(), names.end(), wanted) == names.end())
+            return error("--only " + wanted + ": no scenario " + wanted + ".json in " + dir);
+    std::vector<Case> cases;
+    for (const auto& name : names) {
+        if (!only.empty() && std::find(only.begin(), only.end(), name) == only.end()) continue;
+        Case c;
+        c.name = name;
+        c.scenario_path = (fs::path(dir) / (name + ".json")).string();
+        auto s = load_scenario_file(c.scenario_path);
+        if (!s) return s.error();
+        c.scenario = std::move(s).value();
+        auto model = render::load_scenario_model(c.scenario, data_folder);
+        if (!model) return error(c.scenario_path + ": $.model.path: " + model.error().message);
+        c.frames = render::frame_count(c.scenario);
+        cases.push_back(std::move(c));
+    }
+    if (cases.empty()) return error(dir + ": no scenario files (NAME.json) to test");
+    return cases;
+}
+
+// ---- variants ----------------------------------------------------------------------
+
+std::vector<std::string> variant_names() {
+    return {"key-off-half-degree", "methods-swapped", "t-off-0.02", "fov-off-1-degree", "light-changed",
+            "culling-reversed"};
+}
+
+namespace {
+
+template <class... F>
+struct Overloaded : F... {
+    using F::operator()...;
+};
+template <class... F>
+Overloaded(F...) -> Overloaded<F...>;
+
+// The key turned by `d` in its own authored form, so that the methods that use
+// the authored numbers see a key half a degree off and nothing else.
+Orientation nudged(const Orientation& o, Radians d) {
+    const Mat3 turn = rotation_about(Axis::X, d);
+    const auto form = [](Orientation::Form f) { return Orientation(std::move(f)); };
+    return std::visit(Overloaded{
+                          [&](FixedAngles f) {
+                              f.a = f.a + d;
+                              return form(f);
+                          },
+                          [&](EulerAngles e) {
+                              e.a = e.a + d;
+                              return form(e);
+                          },
+                          [&](AxisAngle aa) {
+                              aa.angle = aa.angle + d;
+                              return form(aa);
+                          },
+                          [&](Quat q) { return form(to_quat(AxisAngle{{1, 0, 0}, d}) * q); },
+                          [&](ExpMap e) {
+                              const double n = length(e.v);
+                              if (n < 1e-12) return form(ExpMap{{d.value, 0, 0}});
+                              return form(ExpMap{((n + d.value) / n) * e.v});
+                          },
+                          [&](const Mat3& m) { return form(turn * m); },
+                          [&](const DirectionCosines& dc) { return form(turn * dc.matrix); },
+                      },
+                      o.form());
+}
+
+}  // namespace
+
+Result<bool> apply_variant(const std::string& variant, Scenario& s, model::Model& m) {
+    if (variant == "key-off-half-degree") {
+        s.keys.to = nudged(*s.keys.to, Radians(Degrees(0.5)));
+    } else if (variant == "methods-swapped") {
+        if (s.methods.size() < 2) return error("--variant methods-swapped: the scenario shows fewer than two methods");
+        std::swap(s.methods[0], s.methods[1]);
+    } else if (variant == "t-off-0.02") {
+        std::vector<double> ts = t_values(s);
+        for (double& t : ts) t = t + 0.02 <= 1.0 ? t + 0.02 : t - 0.02;
+        s.t = ts;
+        s.frames.reset();
+    } else if (variant == "fov-off-1-degree") {
+        s.observer.fov_deg += 1;
+    } else if (variant == "light-changed") {
+        // The light turned 10 degrees about world y.
+        s.lighting.direction = rotation_about(Axis::Y, Radians(Degrees(10))) * s.lighting.direction;
+    } else if (variant == "culling-reversed") {
+        // What reversed culling would show, without touching the devices:
+        // every triangle wound the other way, so the back faces are drawn.
+        for (auto& p : m.primitives)
+            for (std::size_t i = 0; i + 2 < p.indices.size(); i += 3) std::swap(p.indices[i + 1], p.indices[i + 2]);
+    } else {
+        std::string names;
+        for (const auto& n : variant_names()) names += (names.empty() ? "" : ", ") + n;
+        return error("--variant '" + variant + "': unknown (valid: " + names + ")");
+    }
+    return true;
+}
+
+// ---- run_backend ---------------------------------------------------------------------
+
+std::string_view status_name(Status s) {
+    switch (s) {
+        case Status::Passed: return "passed";
+        case Status::Failed: return "failed";
+        case Status::Missing: return "missing";
+        case Status::Error: return "error";
+        case Status::Blessed: return "blessed";
+    }
+    return "error";
+}
+
+namespace {
+
+Tolerance tolerance_of(const Scenario& s) {
+    return {s.golden.per_pixel_threshold, s.golden.max_differing_fraction, s.golden.min_ssim};
+}
+
+// A results-folder file name for one image: NAME[-NNNN].BACKEND.KIND.png.
+std::string result_file(const ImageResult& r, const char* kind) {
+    std::string g = golden_file_name(r.name, r.frame, r.frames, r.backend);
+    return g.substr(0, g.size() - 4) + "." + kind + ".png";
+}
+
+}  // namespace
+
+BackendReport run_backend(Backend backend, const std::vector<Case>& cases, const RunOptions& o, std::ostream& progress) {
+    const auto started = std::chrono::steady_clock::now();
+    const std::string tag = "[" + std::string(backend_name(backend)) + "] ";
+    BackendReport report;
+    report.backend = backend;
+    const auto finish = [&] {
+        report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+        return report;
+    };
+    auto device = backend == Backend::Gl ? render::create_gl_headless() : render::create_vulkan_headless();
+    if (!device) {
+        report.device_error = device.error().message;
+        return finish();
+    }
+    report.device_ok = true;
+    report.device = driver_record((*device)->info());
+
+    // One upload per model: the renderer keeps its mesh on the device.
+    std::map<std::string, render::FrameRenderer> renderers;
+    for (const Case& c : cases) {
+        Scenario s = c.scenario;
+        auto model = render::load_scenario_model(s, o.data_folder);
+        ImageResult base;
+        base.name = c.name;
+        base.backend = backend;
+        base.tolerance = tolerance_of(s);
+        const auto fail_case = [&](const std::string& message) {
+            ImageResult r = base;
+            r.frames = c.frames;
+            r.status = Status::Error;
+            r.message = message;
+            progress << tag << c.name << ": error: " << message << "\n" << std::flush;
+            report.images.push_back(r);
+        };
+        if (!model) {
+            fail_case(model.error().message);
+            continue;
+        }
+        if (!o.variant.empty()) {
+            if (auto v = apply_variant(o.variant, s, model.value()); !v) {
+                fail_case(v.error().message);
+                continue;
+            }
+        }
+        // The round-off experiment has its own frame (render/frame_roundoff.hpp),
+        // made per scenario: its run depends on the scenario, not just the model.
+        std::optional<render::RoundoffRenderer> roundoff;
+        if (s.roundoff) {
+            auto run = render::run_roundoff(s, render::moon_model(*model, OrbitSetup{}.moon_radius));
+            if (!run) {
+                fail_case(run.error().message);
+                continue;
+            }
+            auto created = render::RoundoffRenderer::create(**device, *model, s, std::move(run).value());
+            if (!created) {
+                fail_case(created.error().message);
+                continue;
+            }
+            roundoff.emplace(std::move(created).value());
+        }
+        const std::size_t frames = roundoff ? roundoff->image_count() : render::frame_count(s);
+        const std::string key = s.model.path + "|" + std::to_string(int(s.model.placement)) + "|" +
+                                std::to_string(s.model.scene.value_or(-1));
+        auto it = renderers.find(key);
+        if (!roundoff && it == renderers.end()) {
+            auto created = render::FrameRenderer::create(**device, *model);
+            if (!created) {
+                fail_case(created.error().message);
+                continue;
+            }
+            it = renderers.emplace(key, std::move(created).value()).first;
+        }
+        std::vector<render::Image> images;
+        std::string render_error;
+        for (std::size_t f = 0; f < frames; ++f) {
+            auto image = roundoff ? roundoff->render(f) : it->second.render(render::frame_spec(s, f));
+            if (!image) {
+                render_error = "frame " + std::to_string(f) + ": " + image.error().message;
+                break;
+            }
+            images.push_back(std::move(image).value());
+        }
+        if (!render_error.empty()) {
+            fail_case(render_error);  // and nothing blessed: every frame or none
+            continue;
+        }
+
+        const std::string record_path = (fs::path(o.dir) / driver_file_name(c.name, backend)).string();
+        if (o.bless) {
+            std::string written;
+            bool ok = true;
+            for (std::size_t f = 0; f < frames && ok; ++f) {
+                ImageResult r = base;
+                r.frame = f, r.frames = frames;
+                r.golden = (fs::path(o.dir) / golden_file_name(c.name, f, frames, backend)).string();
+                if (auto w = render::write_png(images[f], r.golden); !w) {
+                    r.status = Status::Error;
+                    r.message = w.error().message;
+                    ok = false;
+                } else {
+                    r.status = Status::Blessed;
+                    r.message = "wrote " + r.golden + " (" + std::to_string(images[f].width) + "x" +
+                                std::to_string(images[f].height) + ")";
+                }
+                if (!o.quiet || !ok) progress << tag << r.message << "\n" << std::flush;
+                report.images.push_back(r);
+            }
+            if (ok) {
+                const json record = {{"scenario", c.name + ".json"},
+                                     {"backend", backend_name(backend)},
+                                     {"frames", frames},
+                                     {"blessed_by", std::string("attitude ") + ATTITUDE_GOLDEN_VERSION},
+                                     {"driver", driver_json(report.device)}};
+                if (auto w = write_text_atomically(record_path, record.dump(2) + "\n"); !w) {
+                    report.images.back().status = Status::Error;
+                    report.images.back().message = w.error().message;
+                    progress << tag << w.error().message << "\n" << std::flush;
+                } else if (!o.quiet) {
+                    progress << tag << "wrote " << record_path << "\n" << std::flush;
+                }
+                // A scenario that now has fewer frames leaves no stale goldens behind.
+                std::error_code ec;
+                for (std::size_t f = frames > 1 ? frames : 0;; ++f) {
+                    const fs::path stale = fs::path(o.dir) / golden_file_name(c.name, f, 2, backend);
+                    if (!fs::remove(stale, ec)) break;
+                }
+                if (frames > 1) fs::remove(fs::path(o.dir) / golden_file_name(c.name, 0, 1, backend), ec);
+            }
+            continue;
+        }
+
+        const std::optional<DriverRecord> blessed = read_driver_record(record_path);
+        for (std::size_t f = 0; f < frames; ++f) {
+            ImageResult r = base;
+            r.frame = f, r.frames = frames;
+            r.golden = (fs::path(o.dir) / golden_file_name(c.name, f, frames, backend)).string();
+            r.blessed_with = blessed;
+            const render::Image& actual = images[f];
+            std::error_code ec;
+            const auto write_result = [&](const char* kind, const render::Image& image, std::string& field) {
+                const std::string file = result_file(r, kind);
+                if (auto w = render::write_png(image, (fs::path(o.results) / file).string()); w) field = file;
+                else r.message += "; " + w.error().message;
+            };
+            if (!fs::exists(r.golden, ec)) {
+                r.status = Status::Missing;
+                r.message = "no golden " + r.golden + " (look at the actual image, then bless it)";
+                write_result("actual", actual, r.actual);
+            } else if (auto expected = render::read_png(r.golden); !expected) {
+                r.status = Status::Error;
+                r.message = expected.error().message;
+                write_result("actual", actual, r.actual);
+            } else {
+                r.comparison = compare_images(*expected, actual, r.tolerance);
+                r.status = r.comparison->passed ? Status::Passed : Status::Failed;
+                r.message = r.comparison->summary;
+                if (!r.comparison->passed || o.write_all) write_result("actual", actual, r.actual);
+                if (!r.comparison->passed) {
+                    write_result("expected", *expected, r.expected);
+                    if (r.comparison->same_size) write_result("diff", diff_heat_map(*expected, actual, r.tolerance.per_pixel_threshold), r.diff);
+                }
+            }
+            if (r.status != Status::Passed) {
+                if (!blessed) r.driver_note = "no driver record " + record_path;
+                else r.driver_note = driver_change(*blessed, report.device);
+            }
+            if (!o.quiet || r.status != Status::Passed) {
+                progress << tag << golden_file_name(c.name, f, frames, backend) << ": " << status_name(r.status) << ": "
+                         << r.message;
+                if (!r.driver_note.empty()) progress << "; " << r.driver_note;
+                progress << "\n" << std::flush;
+            }
+            report.images.push_back(std::move(r));
+        }
+    }
+    return finish();
+}
+
+// ---- JSON ------------------------------------------------------------------------------
+
+namespace {
+
+json comparison_json(const Comparison& c) {
+    return {{"same_size", c.same_size},
+            {"expected_size", {c.expected_width, c.expected_height}},
+            {"actual_size", {c.actual_width, c.actual_height}},
+            {"differing_pixels", c.differing_pixels},
+            {"differing_fraction", c.differing_fraction},
+            {"max_channel_difference", c.max_channel_difference},
+            {"ssim", c.ssim},
+            {"passed", c.passed},
+            {"summary", c.summary}};
+}
+
+}  // namespace
+
+std::string to_json(const BackendReport& report) {
+    json images = json::array();
+    for (const auto& r : report.images) {
+        json j = {{"scenario", r.name},
+                  {"backend", backend_name(r.backend)},
+                  {"frame", r.frame},
+                  {"frames", r.frames},
+                  {"status", status_name(r.status)},
+                  {"message", r.message},
+                  {"tolerance",
+                   {{"per_pixel_threshold", r.tolerance.per_pixel_threshold},
+                    {"max_differing_fraction", r.tolerance.max_differing_fraction},
+                    {"min_ssim", r.tolerance.min_ssim}}},
+                  {"comparison", r.comparison ? comparison_json(*r.comparison) : json(nullptr)},
+                  {"golden", r.golden},
+                  {"files", {{"expected", r.expected}, {"actual", r.actual}, {"diff", r.diff}}},
+                  {"blessed_with", r.blessed_with ? driver_json(*r.blessed_with) : json(nullptr)},
+                  {"driver_note", r.driver_note}};
+        images.push_back(std::move(j));
+    }
+    const json j = {{"backend", backend_name(report.backend)},
+                    {"device_ok", report.device_ok},
+                    {"device_error", report.device_error},
+                    {"device", driver_json(report.device)},
+                    {"seconds", report.seconds},
+                    {"images", images}};
+    return j.dump(2);
+}
+
+Result<BackendReport> backend_report_from_json(const std::string& text) {
+    const json j = json::parse(text, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) return error("not a golden backend report");
+    try {
+        BackendReport r;
+        r.backend = j.at("backend").get<std::string>() == "gl" ? Backend::Gl : Backend::Vulkan;
+        r.device_ok = j.at("device_ok").get<bool>();
+        r.device_error = j.at("device_error").get<std::string>();
+        r.device = driver_from(j.at("device"));
+        r.seconds = j.at("seconds").get<double>();
+        for (const json& i : j.at("images")) {
+            ImageResult x;
+            x.name = i.at("scenario").get<std::string>();
+            x.backend = i.at("backend").get<std::string>() == "gl" ? Backend::Gl : Backend::Vulkan;
+            x.frame = i.at("frame").get<std::size_t>();
+            x.frames = i.at("frames").get<std::size_t>();
+            const std::string status = i.at("status").get<std::string>();
+            for (Status s : {Status::Passed, Status::Failed, Status::Missing, Status::Error, Status::Blessed})
+                if (status_name(s) == status) x.status = s;
+            x.message = i.at("message").get<std::string>();
+            const json& t = i.at("tolerance");
+            x.tolerance = {t.at("per_pixel_threshold").get<int>(), t.at("max_differing_fraction").get<double>(),
+                           t.at("min_ssim").get<double>()};
+            if (const json& c = i.at("comparison"); !c.is_null()) {
+                Comparison k;
+                k.same_size = c.at("same_size").get<bool>();
+                k.expected_width = c.at("expected_size").at(0).get<int>();
+                k.expected_height = c.at("expected_size").at(1).get<int>();
+                k.actual_width = c.at("actual_size").at(0).get<int>();
+                k.actual_height = c.at("actual_size").at(1).get<int>();
+                k.differing_pixels = c.at("differing_pixels").get<std::size_t>();
+                k.differing_fraction = c.at("differing_fraction").get<double>();
+                k.max_channel_difference = c.at("max_channel_difference").get<int>();
+                k.ssim = c.at("ssim").get<double>();
+                k.passed = c.at("passed").get<bool>();
+                k.summary = c.at("summary").get<std::string>();
+                x.comparison = k;
+            }
+            x.golden = i.at("golden").get<std::string>();
+            x.expected = i.at("files").at("expected").get<std::string>();
+            x.actual = i.at("files").at("actual").get<std::string>();
+            x.diff = i.at("files").at("diff").get<std::string>();
+            if (const json& b = i.at("blessed_with"); !b.is_null()) x.blessed_with = driver_from(b);
+            x.driver_note = i.at("driver_note").get<std::string>();
+            r.images.push_back(std::move(x));
+        }
+        return r;
+    } catch (const json::exception& e) {
+        return error(std::string("golden backend report: ") + e.what());
+    }
+}
+
+}  // namespace attitude::golden

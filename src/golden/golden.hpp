@@ -1,0 +1,123 @@
+// The golden-image harness (docs/golden.md): a folder of scenario files, each
+// with its committed renders beside it, rendered again and compared.
+//
+// Map of this header:
+//   Backend, DriverRecord   which API, and the renderer and driver strings that made an image
+//   Case, find_cases        the scenarios of a goldens folder, checked up front
+//   golden_path, ...        the file names: NAME.gl.png, NAME-0003.vulkan.png, NAME.gl.driver.json
+//   variants                deliberately wrong renders, for the tests that must fail
+//   ImageResult, BackendReport, run_backend   rendering and comparing (or blessing) on one device
+//   JSON                    a BackendReport to JSON and back (a worker process hands its report over)
+#pragma once
+
+#include <cstddef>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/result.hpp"
+#include "core/scenario.hpp"
+#include "golden/compare.hpp"
+#include "model/mesh.hpp"
+#include "render/device.hpp"
+
+namespace attitude::golden {
+
+enum class Backend { Gl, Vulkan };
+std::string_view backend_name(Backend b);  // "gl", "vulkan"
+
+// What made an image: render::DeviceInfo plus the Mesa version on its own.
+struct DriverRecord {
+    std::string api;       // "OpenGL", "Vulkan"
+    std::string renderer;  // GL_RENDERER ("llvmpipe (LLVM 15.0.6, 256 bits)") or the Vulkan device name
+    std::string version;   // GL_VERSION, or the Vulkan API version and driver info
+    std::string context;   // "EGL surfaceless", "OSMesa", "headless"
+    std::string mesa;      // "22.3.6", or "" when the strings name no Mesa
+    friend bool operator==(const DriverRecord&, const DriverRecord&) = default;
+};
+DriverRecord driver_record(const render::DeviceInfo& info);
+// The version after "Mesa " in a GL_VERSION or Vulkan driver string, "" if none.
+std::string mesa_version(std::string_view text);
+// One line for people: "OpenGL llvmpipe (LLVM 15.0.6, 256 bits), 4.5 (Core Profile) Mesa 22.3.6, EGL surfaceless".
+std::string describe(const DriverRecord& d);
+// "" when the same, else "driver changed since the golden was blessed: OLD -> NEW".
+std::string driver_change(const DriverRecord& blessed, const DriverRecord& now);
+
+// One scenario of a goldens folder.
+struct Case {
+    std::string name;           // the file name without .json
+    std::string scenario_path;  // DIR/NAME.json
+    Scenario scenario;
+    std::size_t frames = 1;     // render::frame_count: one golden per frame
+};
+
+// Every NAME.json in `dir` (not the NAME.BACKEND.driver.json records), in
+// name order, parsed, with its model loaded once to check it. `only`: just
+// these names, each of which must exist. Errors are bad input (exit 2).
+Result<std::vector<Case>> find_cases(const std::string& dir, const std::vector<std::string>& only,
+                                     const std::string& data_folder);
+
+// NAME.BACKEND.png, or NAME-NNNN.BACKEND.png when the scenario has several frames.
+std::string golden_file_name(const std::string& name, std::size_t frame, std::size_t frames, Backend b);
+std::string driver_file_name(const std::string& name, Backend b);  // NAME.BACKEND.driver.json
+
+// ---- variants: deliberately wrong renders -------------------------------------
+
+// key-off-half-degree, methods-swapped, t-off-0.02, fov-off-1-degree,
+// light-changed, culling-reversed (docs/golden.md says what each does).
+std::vector<std::string> variant_names();
+// Changes the scenario or the loaded model; an error when the name is unknown
+// or the variant cannot apply to this scenario (methods-swapped needs two).
+Result<bool> apply_variant(const std::string& variant, Scenario& scenario, model::Model& model);
+
+// ---- rendering and comparing --------------------------------------------------
+
+enum class Status { Passed, Failed, Missing, Error, Blessed };
+std::string_view status_name(Status s);  // "passed", "failed", "missing", "error", "blessed"
+
+struct ImageResult {
+    std::string name;  // the scenario
+    Backend backend = Backend::Gl;
+    std::size_t frame = 0, frames = 1;
+    Status status = Status::Error;
+    std::string message;  // the comparison's summary, or what went wrong, and the driver note
+    Tolerance tolerance;
+    std::optional<Comparison> comparison;
+    std::string golden;                         // the golden's path
+    std::string expected, actual, diff;         // files written into the results folder (names), or ""
+    std::optional<DriverRecord> blessed_with;   // the golden's driver record, when there is one
+    std::string driver_note;                    // driver_change(...), or ""
+};
+
+struct BackendReport {
+    Backend backend = Backend::Gl;
+    bool device_ok = false;
+    std::string device_error;  // why the device could not be made
+    DriverRecord device;
+    std::vector<ImageResult> images;
+    double seconds = 0;
+};
+
+struct RunOptions {
+    std::string dir;          // the goldens folder
+    std::string results;      // the results folder (run only)
+    std::string data_folder;  // the bundled aircraft
+    std::string variant;      // "" or one of variant_names(): test-only
+    bool bless = false;
+    bool write_all = false;   // write the actual image of passing comparisons too
+    bool quiet = false;
+};
+
+// Makes the backend's device, then renders every case in order on it; for a
+// run compares each frame with its golden and writes what failed into
+// options.results, for bless writes the goldens and driver records of every
+// case whose frames all rendered. Progress lines go to `progress`.
+BackendReport run_backend(Backend backend, const std::vector<Case>& cases, const RunOptions& options,
+                          std::ostream& progress);
+
+std::string to_json(const BackendReport& report);
+Result<BackendReport> backend_report_from_json(const std::string& text);
+
+}  // namespace attitude::golden

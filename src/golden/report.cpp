@@ -1,0 +1,206 @@
+#include "golden/report.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <system_error>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace attitude::golden {
+
+namespace {
+
+void count(Totals& t, const ImageResult& r) {
+    switch (r.status) {
+        case Status::Passed:
+        case Status::Blessed: ++t.passed; break;
+        case Status::Failed: ++t.failed; break;
+        case Status::Missing: ++t.missing; break;
+        case Status::Error: ++t.errors; break;
+    }
+}
+
+std::string html_escaped(const std::string& s) {
+    std::string out;
+    for (char c : s) {
+        switch (c) {
+            case '&': out += "&amp;"; break;
+            case '<': out += "&lt;"; break;
+            case '>': out += "&gt;"; break;
+            case '"': out += "&quot;"; break;
+            default: out += c;
+        }
+    }
+    return out;
+}
+
+Result<bool> write_atomically(const std::string& path, const std::string& text) {
+    const std::string tmp = path + ".tmp-" + std::to_string(getpid());
+    {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        if (!out) return error(path + ": cannot write");
+        out << text;
+        out.flush();
+        if (!out) return error(path + ": write failed");
+    }
+    std::error_code ec;
+    fs::rename(tmp, path, ec);
+    if (ec) return fs::remove(tmp, ec), error(path + ": cannot rename into place");
+    return true;
+}
+
+// v with `decimals` digits after the point.
+std::string number(int decimals, double v) {
+    char s[64];
+    std::snprintf(s, sizeof s, "%.*f", decimals, v);
+    return s;
+}
+
+const char* kStyle = R"(
+body { font: 14px/1.4 system-ui, sans-serif; margin: 1.5em; background: #f4f5f7; color: #1d2125; }
+h1 { font-size: 1.4em; margin: 0 0 0.3em; }
+.summary { font-size: 1.1em; margin-bottom: 1em; }
+.case { background: #fff; border-left: 6px solid #aaa; margin: 0.8em 0; padding: 0.6em 0.9em; }
+.case.failed, .case.error { border-color: #d1242f; }
+.case.missing { border-color: #bf8700; }
+.case.passed { border-color: #1a7f37; }
+.status { font-weight: 700; text-transform: uppercase; }
+.failed .status, .error .status { color: #d1242f; }
+.missing .status { color: #bf8700; }
+.passed .status { color: #1a7f37; }
+.numbers, .driver { font-family: ui-monospace, monospace; font-size: 12px; }
+.driver { color: #8250df; }
+.images { display: flex; gap: 12px; flex-wrap: wrap; margin-top: 0.5em; }
+figure { margin: 0; }
+figcaption { font-size: 12px; color: #57606a; }
+img { display: block; max-width: 420px; border: 1px solid #d0d7de;
+      background: repeating-conic-gradient(#ccc 0% 25%, #fff 0% 50%) 50% / 16px 16px; }
+.flick { position: relative; }
+.flick img.actual { position: absolute; top: 0; left: 0; visibility: hidden; }
+.flick:hover img.actual { visibility: visible; }
+table.passed-list { border-collapse: collapse; background: #fff; }
+table.passed-list td, table.passed-list th { padding: 2px 8px; border-bottom: 1px solid #eee; text-align: left; font-size: 12px; }
+)";
+
+}  // namespace
+
+Totals totals(const BackendReport& report) {
+    Totals t;
+    for (const auto& r : report.images) count(t, r);
+    return t;
+}
+
+Totals totals(const std::vector<BackendReport>& reports) {
+    Totals t;
+    for (const auto& b : reports)
+        for (const auto& r : b.images) count(t, r);
+    return t;
+}
+
+std::string summary_line(const std::vector<BackendReport>& reports, double seconds, const std::string& report_path) {
+    const Totals t = totals(reports);
+    std::string s = "golden: " + std::to_string(t.passed) + " passed, " + std::to_string(t.failed) + " failed, " +
+                    std::to_string(t.missing) + " missing";
+    if (t.errors) s += ", " + std::to_string(t.errors) + " errors";
+    s += " (";
+    for (std::size_t i = 0; i < reports.size(); ++i) {
+        const Totals b = totals(reports[i]);
+        s += (i ? ", " : "") + std::string(backend_name(reports[i].backend)) + " ";
+        s += reports[i].device_ok ? std::to_string(b.passed) + "/" + std::to_string(b.images()) : "no device";
+    }
+    s += ") in " + number(0, seconds) + " s";
+    if (!report_path.empty()) s += "; report: " + report_path;
+    return s;
+}
+
+Result<bool> write_report(const std::vector<BackendReport>& reports, const std::string& goldens,
+                          const std::string& results, double seconds, int exit_status) {
+    // results.json: the summary, then every image as the workers reported it.
+    const Totals t = totals(reports);
+    json backends = json::array(), images = json::array();
+    for (const auto& b : reports) {
+        json j = json::parse(to_json(b));
+        const Totals bt = totals(b);
+        backends.push_back({{"backend", j["backend"]},
+                            {"device_ok", b.device_ok},
+                            {"device_error", b.device_error},
+                            {"device", j["device"]},
+                            {"passed", bt.passed},
+                            {"images", bt.images()},
+                            {"seconds", b.seconds}});
+        for (auto& i : j["images"]) images.push_back(std::move(i));
+    }
+    const json summary = {{"goldens", fs::absolute(goldens).lexically_normal().string()},
+                          {"results", fs::absolute(results).lexically_normal().string()},
+                          {"exit_status", exit_status},
+                          {"passed", t.passed},
+                          {"failed", t.failed},
+                          {"missing", t.missing},
+                          {"errors", t.errors},
+                          {"seconds", seconds},
+                          {"summary", summary_line(reports, seconds, "")},
+                          {"backends", backends},
+                          {"images", images}};
+    if (auto w = write_atomically((fs::path(results) / "results.json").string(), summary.dump(2) + "\n"); !w) return w;
+
+    // index.html: failures first, in full; then one table of what passed.
+    std::ostringstream h;
+    h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>attitude golden report</title><style>"
+      << kStyle << "</style></head><body>\n<h1>attitude golden report</h1>\n<p class=\"summary\">"
+      << html_escaped(summary_line(reports, seconds, "")) << "</p>\n<p>Goldens: <code>"
+      << html_escaped(fs::absolute(goldens).lexically_normal().string())
+      << "</code>. Hover over an expected image to see the actual one in its place.</p>\n";
+    for (const auto& b : reports) {
+        h << "<p class=\"driver\">" << backend_name(b.backend) << ": "
+          << html_escaped(b.device_ok ? describe(b.device) : "no device: " + b.device_error) << "</p>\n";
+    }
+    std::vector<const ImageResult*> passed;
+    for (const auto& b : reports)
+        for (const auto& r : b.images) {
+            if (r.status == Status::Passed || r.status == Status::Blessed) {
+                passed.push_back(&r);
+                continue;
+            }
+            const std::string frame =
+                r.frames > 1 ? " frame " + std::to_string(r.frame) + " of " + std::to_string(r.frames) : "";
+            h << "<div class=\"case " << status_name(r.status) << "\">\n<div><span class=\"status\">"
+              << status_name(r.status) << "</span> <b>" << html_escaped(r.name) << "</b>" << frame << " on "
+              << backend_name(r.backend) << "</div>\n<div class=\"numbers\">" << html_escaped(r.message) << "</div>\n";
+            if (r.comparison)
+                h << "<div class=\"numbers\">tolerance: per-pixel threshold " << r.tolerance.per_pixel_threshold
+                  << ", at most " << number(3, 100 * r.tolerance.max_differing_fraction)
+                  << "% differing, SSIM at least " << number(4, r.tolerance.min_ssim) << "</div>\n";
+            if (!r.driver_note.empty()) h << "<div class=\"driver\">" << html_escaped(r.driver_note) << "</div>\n";
+            h << "<div class=\"numbers\">golden: " << html_escaped(r.golden) << "</div>\n<div class=\"images\">\n";
+            if (!r.expected.empty()) {
+                h << "<figure><div class=\"flick\"><img class=\"expected\" src=\"" << html_escaped(r.expected)
+                  << "\" alt=\"expected\">";
+                if (!r.actual.empty()) h << "<img class=\"actual\" src=\"" << html_escaped(r.actual) << "\" alt=\"actual\">";
+                h << "</div><figcaption>expected (hover: actual)</figcaption></figure>\n";
+            }
+            if (!r.actual.empty())
+                h << "<figure><img src=\"" << html_escaped(r.actual) << "\" alt=\"actual\"><figcaption>actual</figcaption></figure>\n";
+            if (!r.diff.empty())
+                h << "<figure><img src=\"" << html_escaped(r.diff)
+                  << "\" alt=\"difference\"><figcaption>difference: blue within the threshold, yellow to red past it</figcaption></figure>\n";
+            h << "</div></div>\n";
+        }
+    if (!passed.empty()) {
+        h << "<h2>Passed</h2>\n<table class=\"passed-list\"><tr><th>scenario</th><th>frame</th><th>backend</th><th>numbers</th></tr>\n";
+        for (const ImageResult* r : passed)
+            h << "<tr><td>" << html_escaped(r->name) << "</td><td>" << (r->frames > 1 ? std::to_string(r->frame) : "")
+              << "</td><td>" << backend_name(r->backend) << "</td><td>" << html_escaped(r->message) << "</td></tr>\n";
+        h << "</table>\n";
+    }
+    h << "</body></html>\n";
+    return write_atomically((fs::path(results) / "index.html").string(), h.str());
+}
+
+}  // namespace attitude::golden

@@ -1,0 +1,1193 @@
+// The viewer's window loop and panels (docs/viewer.md). ViewerState
+// (viewer_state.hpp) holds everything that is not UI; this file turns GLFW
+// input into its commands, draws its scenario with render::FrameRenderer, and
+// lays the Dear ImGui panels over the frame through Device::draw_ui.
+//
+// Map of this file:
+//   Input, callbacks     GLFW events queued for the frame (keys, drops, wheel)
+//   key names            GLFW keys as shortcuts() spells them
+//   small helpers        files, numbers, matrices as ImGui tables
+//   Viewer               the loop: input, panels, frame, screenshots, export
+//     panels             keys, time, methods, overlays, readouts, plots,
+//                        pipeline, observer, model, export, presets, help
+#include "viewer/viewer_app.hpp"
+
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_stdlib.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "core/orientation_spec.hpp"
+#include "model/gltf_loader.hpp"
+#include "render/frame.hpp"
+#include "render/frame_roundoff.hpp"
+#include "render/image.hpp"
+#include "render/scenario_frame.hpp"
+#include "viewer/imgui_draw.hpp"
+#include "viewer/viewer_state.hpp"
+
+namespace attitude::viewer {
+
+namespace {
+
+// ---- input ------------------------------------------------------------------
+
+struct KeyPress {
+    int key;
+    int mods;
+};
+
+// Filled by the GLFW callbacks (installed before ImGui's, which chain to
+// them), emptied once per frame. Key presses are queued rather than polled so
+// that a press and release between two frames (xdotool's) still counts.
+struct Input {
+    std::vector<KeyPress> keys;
+    std::vector<std::string> drops;
+    double wheel = 0;
+    bool activity = false;  // anything at all: the loop stops idling
+};
+
+Input& input_of(GLFWwindow* w) { return *static_cast<Input*>(glfwGetWindowUserPointer(w)); }
+
+void on_key(GLFWwindow* w, int key, int, int action, int mods) {
+    input_of(w).activity = true;
+    if (action == GLFW_PRESS || action == GLFW_REPEAT) input_of(w).keys.push_back({key, mods});
+}
+void on_drop(GLFWwindow* w, int count, const char** paths) {
+    input_of(w).activity = true;
+    for (int i = 0; i < count; ++i) input_of(w).drops.emplace_back(paths[i]);
+}
+void on_scroll(GLFWwindow* w, double, double dy) {
+    input_of(w).activity = true;
+    input_of(w).wheel += dy;
+}
+void on_cursor(GLFWwindow* w, double, double) { input_of(w).activity = true; }
+void on_button(GLFWwindow* w, int, int, int) { input_of(w).activity = true; }
+void on_size(GLFWwindow* w, int, int) { input_of(w).activity = true; }
+
+// ---- key names, as shortcuts() writes them ("Space", "Shift+Right", "F1") ----
+
+std::string base_key_name(int key) {
+    if (key >= GLFW_KEY_A && key <= GLFW_KEY_Z) return std::string(1, static_cast<char>('A' + (key - GLFW_KEY_A)));
+    if (key >= GLFW_KEY_0 && key <= GLFW_KEY_9) return std::string(1, static_cast<char>('0' + (key - GLFW_KEY_0)));
+    if (key >= GLFW_KEY_F1 && key <= GLFW_KEY_F25) return "F" + std::to_string(key - GLFW_KEY_F1 + 1);
+    switch (key) {
+        case GLFW_KEY_SPACE: return "Space";
+        case GLFW_KEY_LEFT: return "Left";
+        case GLFW_KEY_RIGHT: return "Right";
+        case GLFW_KEY_UP: return "Up";
+        case GLFW_KEY_DOWN: return "Down";
+        case GLFW_KEY_HOME: return "Home";
+        case GLFW_KEY_END: return "End";
+        case GLFW_KEY_PAGE_UP: return "PageUp";
+        case GLFW_KEY_PAGE_DOWN: return "PageDown";
+        case GLFW_KEY_TAB: return "Tab";
+        case GLFW_KEY_ESCAPE: return "Escape";
+        case GLFW_KEY_ENTER: return "Enter";
+        case GLFW_KEY_BACKSPACE: return "Backspace";
+        case GLFW_KEY_MINUS: case GLFW_KEY_KP_SUBTRACT: return "-";
+        case GLFW_KEY_EQUAL: return "=";
+        case GLFW_KEY_KP_ADD: return "+";
+        case GLFW_KEY_LEFT_BRACKET: return "[";
+        case GLFW_KEY_RIGHT_BRACKET: return "]";
+        case GLFW_KEY_COMMA: return ",";
+        case GLFW_KEY_PERIOD: return ".";
+        case GLFW_KEY_SLASH: return "/";
+        default: return "";
+    }
+}
+
+std::string key_name(int key, int mods) {
+    std::string base = base_key_name(key);
+    if (base.empty()) return "";
+    std::string name;
+    if (mods & GLFW_MOD_CONTROL) name += "Ctrl+";
+    if (mods & GLFW_MOD_ALT) name += "Alt+";
+    if (mods & GLFW_MOD_SHIFT) name += "Shift+";
+    return name + base;
+}
+
+bool same_key_name(std::string_view a, std::string_view b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i]))) return false;
+    return true;
+}
+
+// The mouse, for the F1 overlay (the keys are all shortcuts()).
+struct MouseBinding {
+    std::string_view action, description;
+};
+constexpr MouseBinding kMouseBindings[] = {
+    {"left drag", "orbit the observer about the COI (in empty space)"},
+    {"middle drag, Shift+left drag", "pan EYE and COI together"},
+    {"wheel", "zoom toward the COI"},
+    {"right drag", "arcball: turn the selected key in the viewport under the mouse"},
+    {"Shift+right drag", "the same, snapped to 15-degree steps"},
+    {"drag in a key's ball (Keys panel)", "arcball in the key's own view; Shift snaps"},
+    {"Ctrl+left click", "pick the vertex under the mouse (Pipeline panel)"},
+    {"drop a .gltf/.glb on the window", "open that model"},
+};
+
+// ---- small helpers -------------------------------------------------------------
+
+// Writes the whole text or nothing: a temporary file renamed into place.
+Result<bool> write_text_file(const std::string& path, const std::string& text) {
+    const std::string temporary = path + ".tmp";
+    {
+        std::ofstream f(temporary, std::ios::binary | std::ios::trunc);
+        if (!f) return error(path + ": cannot write (" + std::strerror(errno) + ")");
+        f << text;
+        f.flush();
+        if (!f) {
+            std::filesystem::remove(temporary);
+            return error(path + ": write failed");
+        }
+    }
+    std::error_code ec;
+    std::filesystem::rename(temporary, path, ec);
+    if (ec) {
+        std::filesystem::remove(temporary);
+        return error(path + ": " + ec.message());
+    }
+    return true;
+}
+
+// dir/attitude-view-NNNN.png with the first number not taken.
+std::string next_screenshot_path(const std::string& dir) {
+    for (int n = 1;; ++n) {
+        char name[64];
+        std::snprintf(name, sizeof name, "attitude-view-%04d.png", n);
+        const std::string path = (std::filesystem::path(dir) / name).string();
+        if (!std::filesystem::exists(path) || n >= 9999) return path;
+    }
+}
+
+void matrix_table(const char* id, const double* values, int rows, int cols) {
+    if (!ImGui::BeginTable(id, cols, ImGuiTableFlags_SizingFixedFit | ImGuiTableFlags_BordersInnerV)) return;
+    for (int i = 0; i < rows; ++i) {
+        ImGui::TableNextRow();
+        for (int j = 0; j < cols; ++j) {
+            ImGui::TableSetColumnIndex(j);
+            ImGui::Text("%9.4f", values[i * cols + j] == 0.0 ? 0.0 : values[i * cols + j]);
+        }
+    }
+    ImGui::EndTable();
+}
+void show_matrix(const char* id, const Mat3& m) {
+    double v[9];
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) v[i * 3 + j] = m(i, j);
+    matrix_table(id, v, 3, 3);
+}
+void show_matrix(const char* id, const Mat4& m) {
+    double v[16];
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) v[i * 4 + j] = m(i, j);
+    matrix_table(id, v, 4, 4);
+}
+void show_vec(const char* label, Vec3 v) { ImGui::Text("%-7s %9.4f %9.4f %9.4f", label, v.x, v.y, v.z); }
+
+bool edit_vec3(const char* label, Vec3& v, bool enter_only) {
+    double a[3] = {v.x, v.y, v.z};
+    const bool changed = enter_only ? ImGui::InputScalarN(label, ImGuiDataType_Double, a, 3, nullptr, nullptr, "%.4f",
+                                                          ImGuiInputTextFlags_EnterReturnsTrue)
+                                    : ImGui::DragScalarN(label, ImGuiDataType_Double, a, 3, 0.01f, nullptr, nullptr, "%.4f");
+    if (changed) v = {a[0], a[1], a[2]};
+    return changed;
+}
+
+std::string method_label(Method m) { return std::string(method_id(m)); }
+
+ImU32 colour(float r, float g, float b, float a = 1.0f) { return ImGui::GetColorU32(ImVec4(r, g, b, a)); }
+
+const char* representation_label(Representation r) {
+    switch (r) {
+        case Representation::Fixed: return "fixed angles";
+        case Representation::Euler: return "Euler angles";
+        case Representation::AxisAngle: return "axis and angle";
+        case Representation::Quaternion: return "quaternion";
+        case Representation::ExpMap: return "exponential map";
+        case Representation::Matrix: return "matrix";
+        case Representation::Look: return "nose and up";
+    }
+    return "?";
+}
+constexpr Representation kRepresentations[] = {Representation::Fixed,      Representation::Euler,  Representation::AxisAngle,
+                                               Representation::Quaternion, Representation::ExpMap, Representation::Matrix,
+                                               Representation::Look};
+
+bool order_combo(const char* label, AxisOrder& order) {
+    bool changed = false;
+    if (ImGui::BeginCombo(label, order.name().c_str())) {
+        for (const AxisOrder& o : AxisOrder::all())
+            if (ImGui::Selectable(o.name().c_str(), o == order)) order = o, changed = true;
+        ImGui::EndCombo();
+    }
+    return changed;
+}
+
+// ---- the viewer ---------------------------------------------------------------
+
+class Viewer {
+public:
+    Viewer(render::Window& window, const ViewerOptions& options, std::ostream& out, std::ostream& err)
+        : window_(window), options_(options), out_(out), err_(err) {}
+    int run();
+
+private:
+    render::Window& window_;
+    const ViewerOptions& options_;
+    std::ostream& out_;
+    std::ostream& err_;
+
+    Input input_;
+    std::unique_ptr<render::Device> device_;
+    std::optional<render::FrameRenderer> frames_;
+    std::vector<Vec3> object_vertices_;  // for picking
+    ViewerState state_;
+
+    // What only the window has.
+    std::string status_;  // the last screenshot or export, for the status line
+    std::string model_path_text_, export_path_text_ = "attitude-view.json";
+    bool screenshot_ = false, screenshot_with_panels_ = false;
+    double frame_ms_ = 0;
+    std::vector<float> frame_ms_history_ = std::vector<float>(120, 0.0f);
+    int frames_drawn_ = 0;
+    float ui_scale_ = 1;
+    enum class Drag { None, Orbit, Pan, Arcball };
+    Drag drag_ = Drag::None;
+    render::Rect drag_viewport_;
+    ImVec2 last_mouse_{};
+    std::optional<RoundoffExperiment> roundoff_;  // the plots, for roundoff_of_
+    // A round-off scenario is drawn as attitude shot draws it (the moon, not
+    // the interpolation row): its renderer, made for roundoff_of_.
+    std::optional<render::RoundoffRenderer> roundoff_frames_;
+    std::optional<Scenario> roundoff_of_;
+    bool show_roundoff_ = true;
+    int shown_tab_ = -1;
+
+    Result<bool> load_model(const std::string& path, bool first);
+    Result<bool> prepare_roundoff();
+    Result<bool> open_dropped_model(const std::string& path);
+    void handle_keys();
+    void handle_drops();
+    void handle_mouse();
+    void build_panels();
+    void panel_keys();
+    void key_ball(int index);
+    void panel_time();
+    void panel_methods();
+    void panel_readouts();
+    void panel_plots();
+    void panel_pipeline();
+    void panel_observer();
+    void panel_model_and_export();
+    void menu_presets();
+    void window_help();
+    void window_status();
+    void window_roundoff();
+    void draw_gimbal_rings();
+    void export_scenario(const std::string& path);
+    void next_preset(int direction);
+    void say(const std::string& text) {
+        status_ = text;
+        out_ << "attitude view: " << text << "\n" << std::flush;
+    }
+    std::optional<render::Rect> viewport_at(double frame_x, double frame_y, Method* method = nullptr) const;
+    float pixels_per_point() const { return ImGui::GetIO().DisplayFramebufferScale.x; }
+};
+
+Result<bool> Viewer::load_model(const std::string& path, bool first) {
+    Scenario s = state_.scenario();
+    s.model.path = path;
+    auto model = render::load_scenario_model(s, options_.data_folder);
+    if (!model) return model.error();
+    auto frames = render::FrameRenderer::create(*device_, *model);
+    if (!frames) return frames.error();
+    // The device keeps the previous model's mesh until it closes: there is no
+    // destroy verb, and models are opened a few times per session at most.
+    frames_.emplace(std::move(frames).value());
+    object_vertices_.clear();
+    for (const auto& p : model->primitives)
+        for (const auto& v : p.positions) object_vertices_.push_back({double(v.x), double(v.y), double(v.z)});
+    state_.clear_pick();
+    if (!first) say("opened " + path);
+    return true;
+}
+
+Result<bool> Viewer::prepare_roundoff() {
+    const Scenario* wanted = state_.roundoff_scenario();
+    if (!wanted) {
+        roundoff_frames_.reset();
+        roundoff_of_.reset();
+        roundoff_.reset();
+        return true;
+    }
+    if (roundoff_of_ && *roundoff_of_ == *wanted) return true;
+    // As src/cli/shot_command.cpp does: the run first, then the renderer.
+    auto model = render::load_scenario_model(*wanted, options_.data_folder);
+    if (!model) return model.error();
+    const render::MoonModel moon = render::moon_model(*model, OrbitSetup{}.moon_radius);
+    auto run = render::run_roundoff(*wanted, moon);
+    if (!run) return run.error();
+    auto frames = render::RoundoffRenderer::create(*device_, *model, *wanted, std::move(run).value());
+    if (!frames) return frames.error();
+    roundoff_frames_.emplace(std::move(frames).value());
+    roundoff_of_ = *wanted;
+    roundoff_ = state_.roundoff_experiment();
+    show_roundoff_ = true;
+    say("round-off plots: " + std::to_string(roundoff_->series.size()) +
+        " series (three approaches, float and double, orthonormalisation on and off)");
+    return true;
+}
+
+std::optional<render::Rect> Viewer::viewport_at(double x, double y, Method* method) const {
+    for (const auto& cell : state_.viewport_cells()) {
+        const PixelRect& r = cell.rect;
+        if (x >= r.x && y >= r.y && x < r.x + r.width && y < r.y + r.height) {
+            if (method) *method = cell.method;
+            return render::Rect{r.x, r.y, r.width, r.height};
+        }
+    }
+    return std::nullopt;
+}
+
+void Viewer::next_preset(int direction) {
+    const auto& guides = preset_guides();
+    if (guides.empty()) return;
+    int index = -1;
+    for (std::size_t i = 0; i < guides.size(); ++i)
+        if (guides[i].name == state_.preset_name()) index = static_cast<int>(i);
+    const int n = static_cast<int>(guides.size());
+    index = index < 0 ? (direction > 0 ? 0 : n - 1) : ((index + direction) % n + n) % n;
+    const std::string& name = guides[static_cast<std::size_t>(index)].name;
+    auto opened = state_.open_preset(name, options_.data_folder + "/scenarios");
+    if (!opened) return say("preset " + name + ": " + opened.error().message);
+    const std::string model = state_.scenario().model.path;
+    if (auto loaded = load_model(model, true); !loaded) say("preset " + name + ": " + loaded.error().message);
+    else say("preset " + name);
+}
+
+void Viewer::handle_keys() {
+    const ImGuiIO& io = ImGui::GetIO();
+    std::vector<KeyPress> keys;
+    keys.swap(input_.keys);
+    for (const KeyPress& k : keys) {
+        // F1 and F12 work even while a text field has focus; every other key
+        // belongs to the text field then.
+        const bool always = k.key == GLFW_KEY_F1 || k.key == GLFW_KEY_F12;
+        if (io.WantCaptureKeyboard && !always) continue;
+        // shortcuts() is the one table: the window has no keys of its own.
+        const std::string name = key_name(k.key, k.mods);
+        if (name.empty()) continue;
+        for (const Shortcut& s : shortcuts())
+            if (same_key_name(s.keys, name)) {
+                (void)state_.run(s.command);  // a refusal shows in the status line
+                break;
+            }
+    }
+    while (auto request = state_.take_request()) {
+        switch (*request) {
+            case Command::Screenshot:
+            case Command::ScreenshotWithPanels:
+                screenshot_ = true;
+                screenshot_with_panels_ = *request == Command::ScreenshotWithPanels;
+                break;
+            case Command::ExportScenario:
+                export_scenario(export_path_text_);
+                break;
+            case Command::NextPreset:
+            case Command::PreviousPreset:
+                next_preset(*request == Command::NextPreset ? 1 : -1);
+                break;
+            case Command::Quit:
+                glfwSetWindowShouldClose(window_.handle(), GLFW_TRUE);
+                break;
+            default:
+                break;
+        }
+    }
+}
+
+void Viewer::handle_drops() {
+    std::vector<std::string> drops;
+    drops.swap(input_.drops);
+    for (const std::string& path : drops) {
+        // The message (stdout and the status line) names the file and the
+        // problem; a file that does not load leaves the previous model.
+        auto requested = state_.request_model(path);
+        if (!requested) {
+            say(state_.message().text);
+            continue;
+        }
+        auto loaded = load_model(path, false);
+        if (loaded) {
+            state_.accept_pending_model();
+        } else {
+            state_.reject_pending_model(loaded.error().message);
+            say(state_.message().text);
+        }
+    }
+}
+
+void Viewer::handle_mouse() {
+    ImGuiIO& io = ImGui::GetIO();
+    const float scale = pixels_per_point();
+    const ImVec2 mouse = io.MousePos;
+    const double fx = double(mouse.x) * double(scale), fy = double(mouse.y) * double(scale);
+    const double dx = double(mouse.x - last_mouse_.x) * double(scale), dy = double(mouse.y - last_mouse_.y) * double(scale);
+    last_mouse_ = mouse;
+
+    if (!io.WantCaptureMouse && input_.wheel != 0) state_.zoom(input_.wheel);
+    input_.wheel = 0;
+
+    if (drag_ != Drag::None) {
+        const bool held = drag_ == Drag::Arcball ? ImGui::IsMouseDown(ImGuiMouseButton_Right)
+                                                 : ImGui::IsMouseDown(ImGuiMouseButton_Left) || ImGui::IsMouseDown(ImGuiMouseButton_Middle);
+        if (!held) {
+            if (drag_ == Drag::Arcball) state_.end_arcball();
+            drag_ = Drag::None;
+            return;
+        }
+        if (drag_ == Drag::Orbit) state_.orbit(dx, dy, drag_viewport_.width, drag_viewport_.height);
+        else if (drag_ == Drag::Pan) state_.pan(dx, dy, drag_viewport_.width, drag_viewport_.height);
+        else state_.update_arcball(fx, fy, io.KeyShift);
+        return;
+    }
+    if (io.WantCaptureMouse) return;
+    Method method = Method::Slerp;
+    const auto viewport = viewport_at(fx, fy, &method);
+    if (!viewport) return;
+    if (ImGui::IsMouseClicked(ImGuiMouseButton_Left) && io.KeyCtrl) {
+        // Also on stdout, for scripts and tests (docs/viewer.md).
+        if (const auto picked = state_.pick(object_vertices_, fx, fy)) {
+            const PipelinePoint& p = picked->point;
+            char text[240];
+            std::snprintf(text, sizeof text, "picked vertex %zu in %s: object (%.4f, %.4f, %.4f) screen (%.1f, %.1f)",
+                          picked->vertex, std::string(method_id(picked->method)).c_str(), p.object.x, p.object.y,
+                          p.object.z, p.screen ? p.screen->x : 0.0, p.screen ? p.screen->y : 0.0);
+            say(text);
+        } else {
+            say("no vertex within reach of the mouse");
+        }
+        return;
+    }
+    drag_viewport_ = *viewport;
+    if (ImGui::IsMouseClicked(ImGuiMouseButton_Left)) drag_ = io.KeyShift ? Drag::Pan : Drag::Orbit;
+    else if (ImGui::IsMouseClicked(ImGuiMouseButton_Middle)) drag_ = Drag::Pan;
+    else if (ImGui::IsMouseClicked(ImGuiMouseButton_Right)) {
+        const auto basis = state_.view_basis_now();
+        if (!basis) return;
+        state_.select_method(method);
+        state_.begin_arcball(state_.selected_key(),
+                             arcball_circle_for(viewport->x, viewport->y, viewport->width, viewport->height), *basis, fx, fy);
+        drag_ = Drag::Arcball;
+    }
+}
+
+// ---- panels -----------------------------------------------------------------------
+
+void Viewer::key_ball(int index) {
+    // The key's own view: a ball seen as the main observer sees it, the key's
+    // axes projected on it (x red, y green, the nose z blue). Dragging in it
+    // is Shoemake's arcball on that key.
+    const float size = 150.0f * ui_scale_;
+    const ImVec2 origin = ImGui::GetCursorScreenPos();
+    ImGui::InvisibleButton("ball", ImVec2(size, size), ImGuiButtonFlags_MouseButtonLeft);
+    const float scale = pixels_per_point();
+    const ArcballCircle ball{double(origin.x + size / 2) * double(scale), double(origin.y + size / 2) * double(scale),
+                             double(size / 2 - 4) * double(scale)};
+    const auto basis = state_.view_basis_now();
+    const ImVec2 mouse = ImGui::GetIO().MousePos;
+    const double mx = double(mouse.x) * double(scale), my = double(mouse.y) * double(scale);
+    if (basis && ImGui::IsItemActivated()) state_.begin_arcball(index, ball, *basis, mx, my);
+    if (state_.arcball_active() && ImGui::IsItemActive()) state_.update_arcball(mx, my, ImGui::GetIO().KeyShift);
+    if (state_.arcball_active() && ImGui::IsItemDeactivated()) state_.end_arcball();
+
+    ImDrawList* draw = ImGui::GetWindowDrawList();
+    const ImVec2 centre(origin.x + size / 2, origin.y + size / 2);
+    const float radius = size / 2 - 4;
+    draw->AddCircleFilled(centre, radius, colour(0.16f, 0.18f, 0.22f), 48);
+    draw->AddCircle(centre, radius, colour(0.6f, 0.6f, 0.65f), 48, 1.5f);
+    if (!basis) return;
+    const Mat3 world_to_ball = ball_to_world(*basis).transposed();
+    const Mat3& key = state_.key(index).matrix();
+    const ImU32 axis_colours[3] = {colour(1.0f, 0.35f, 0.35f), colour(0.35f, 0.9f, 0.35f), colour(0.45f, 0.6f, 1.0f)};
+    for (int c = 0; c < 3; ++c) {
+        const Vec3 a = world_to_ball * key.column(c);
+        const ImVec2 tip(centre.x + float(a.x) * radius, centre.y - float(a.y) * radius);
+        // Axes pointing away from the viewer are drawn faint.
+        draw->AddLine(centre, tip, a.z >= 0 ? axis_colours[c] : (axis_colours[c] & 0x60FFFFFFu), 2.5f);
+        draw->AddCircleFilled(tip, 3.0f, a.z >= 0 ? axis_colours[c] : (axis_colours[c] & 0x60FFFFFFu));
+    }
+}
+
+void Viewer::panel_keys() {
+    if (!ImGui::CollapsingHeader("Keys", ImGuiTreeNodeFlags_DefaultOpen)) return;
+    if (ImGui::BeginTabBar("keys")) {
+        // The open tab is the selected key: a click on a tab selects it, and
+        // a key selected from the keyboard opens its tab.
+        const int wanted = state_.selected_key();
+        const bool force = wanted != shown_tab_;
+        int open_tab = -1;
+        for (int index = 0; index < 2; ++index) {
+            const std::string tab = "K" + std::to_string(index) + (index == 0 ? " (t = 0)" : " (t = 1)");
+            if (!ImGui::BeginTabItem(tab.c_str(), nullptr, force && index == wanted ? ImGuiTabItemFlags_SetSelected : 0)) continue;
+            open_tab = index;
+            ImGui::PushID(index);
+            const KeyForms f = state_.key_forms_of(index);
+            ImGui::Text("authored: %s   spec: %s", std::string(representation_name(f.authored)).c_str(), f.spec.c_str());
+            Representation shown = state_.editor_representation(index);
+            ImGui::SetNextItemWidth(160 * ui_scale_);
+            if (ImGui::BeginCombo("edit as", representation_label(shown))) {
+                for (Representation r : kRepresentations)
+                    if (ImGui::Selectable(representation_label(r), r == shown)) state_.set_editor_representation(index, r);
+                ImGui::EndCombo();
+            }
+            shown = state_.editor_representation(index);
+            AxisOrder order = state_.editor_order(index);
+            if (shown == Representation::Fixed || shown == Representation::Euler) {
+                ImGui::SameLine();
+                ImGui::SetNextItemWidth(70 * ui_scale_);
+                if (order_combo("order", order)) state_.set_editor_order(index, order);
+            }
+            switch (shown) {
+                case Representation::Fixed:
+                case Representation::Euler: {
+                    const bool fixed = shown == Representation::Fixed;
+                    std::array<double, 3> deg = fixed ? f.fixed_deg : f.euler_deg;
+                    if (ImGui::DragScalarN("a, b, c (deg)", ImGuiDataType_Double, deg.data(), 3,
+                                           0.5f, nullptr, nullptr, "%.2f"))
+                        (void)state_.set_key(index, fixed ? key_from_fixed(order, deg) : key_from_euler(order, deg));
+                    break;
+                }
+                case Representation::AxisAngle: {
+                    Vec3 axis = f.axis;
+                    double angle = f.angle_deg;
+                    if (edit_vec3("axis", axis, false)) (void)state_.set_key(index, key_from_axis_angle(axis, angle));
+                    if (ImGui::DragScalar("angle (deg)", ImGuiDataType_Double, &angle, 0.5f, nullptr, nullptr, "%.2f"))
+                        (void)state_.set_key(index, key_from_axis_angle(f.axis, angle));
+                    break;
+                }
+                case Representation::Quaternion: {
+                    double q[4] = {f.quat.w, f.quat.x, f.quat.y, f.quat.z};
+                    if (ImGui::InputScalarN("w, x, y, z", ImGuiDataType_Double, q, 4, nullptr, nullptr, "%.5f",
+                                            ImGuiInputTextFlags_EnterReturnsTrue))
+                        (void)state_.set_key(index, key_from_quat({q[0], q[1], q[2], q[3]}));
+                    ImGui::TextDisabled("Enter applies; the quaternion is normalised, its sign kept");
+                    break;
+                }
+                case Representation::ExpMap: {
+                    Vec3 v = f.exp_map;
+                    if (edit_vec3("theta A (rad)", v, false)) (void)state_.set_key(index, key_from_exp_map(v));
+                    break;
+                }
+                case Representation::Matrix: {
+                    Mat3 m = f.matrix;
+                    bool entered = false;
+                    for (int i = 0; i < 3; ++i) {
+                        double row[3] = {m(i, 0), m(i, 1), m(i, 2)};
+                        const std::string label = "row " + std::to_string(i);
+                        if (ImGui::InputScalarN(label.c_str(), ImGuiDataType_Double, row, 3, nullptr, nullptr, "%.5f",
+                                                ImGuiInputTextFlags_EnterReturnsTrue)) {
+                            for (int j = 0; j < 3; ++j) m(i, j) = row[j];
+                            entered = true;
+                        }
+                    }
+                    if (entered) (void)state_.set_key(index, key_from_matrix(m));
+                    ImGui::TextDisabled("Enter applies; refused unless a rotation within 1e-6");
+                    break;
+                }
+                case Representation::Look: {
+                    Vec3 d = f.look_direction, up = f.look_up;
+                    const bool a = edit_vec3("nose along", d, true);
+                    const bool b = edit_vec3("up hint", up, true);
+                    if (a || b) (void)state_.set_key(index, key_from_look(d, up));
+                    break;
+                }
+            }
+            std::string spec = f.spec;
+            if (ImGui::InputText("spec", &spec, ImGuiInputTextFlags_EnterReturnsTrue))
+                (void)state_.set_key(index, key_from_spec(spec));
+            ImGui::TextDisabled("every form, read from the authored one:");
+            ImGui::Text("fixed %s %.2f %.2f %.2f   euler %.2f %.2f %.2f", order.name().c_str(), f.fixed_deg[0], f.fixed_deg[1],
+                        f.fixed_deg[2], f.euler_deg[0], f.euler_deg[1], f.euler_deg[2]);
+            ImGui::Text("axis %.3f %.3f %.3f  angle %.2f   exp %.3f %.3f %.3f", f.axis.x, f.axis.y, f.axis.z, f.angle_deg,
+                        f.exp_map.x, f.exp_map.y, f.exp_map.z);
+            ImGui::Text("quat %.4f %.4f %.4f %.4f", f.quat.w, f.quat.x, f.quat.y, f.quat.z);
+            key_ball(index);
+            ImGui::SameLine();
+            ImGui::BeginGroup();
+            ImGui::TextWrapped("Drag in the ball to turn K%d (Shift: 15-degree steps), or right-drag in a viewport.", index);
+            const std::string copy = "copy " + method_label(state_.selected_method()) + " at t into K" + std::to_string(index);
+            if (ImGui::Button(copy.c_str())) (void)state_.copy_interpolated_to_key(state_.selected_method(), index);
+            if (ImGui::Button("swap keys")) state_.swap_keys();
+            ImGui::SameLine();
+            if (ImGui::Button("reset all")) state_.reset();
+            ImGui::EndGroup();
+            ImGui::PopID();
+            ImGui::EndTabItem();
+        }
+        ImGui::EndTabBar();
+        if (open_tab >= 0 && (!force || open_tab == wanted)) {
+            if (open_tab != wanted) state_.select_key(open_tab);
+            shown_tab_ = open_tab;
+        }
+    }
+}
+
+void Viewer::panel_time() {
+    if (!ImGui::CollapsingHeader("Time", ImGuiTreeNodeFlags_DefaultOpen)) return;
+    Playback& p = state_.playback();
+    double t = p.t();
+    const double zero = 0, one = 1;
+    if (ImGui::SliderScalar("t", ImGuiDataType_Double, &t, &zero, &one, "%.3f")) p.set_t(t);
+    if (ImGui::Button(p.playing() ? "pause" : "play ")) p.toggle_play();
+    ImGui::SameLine();
+    if (ImGui::ArrowButton("back", ImGuiDir_Left)) p.step_frame(-1);
+    ImGui::SameLine();
+    if (ImGui::ArrowButton("forward", ImGuiDir_Right)) p.step_frame(+1);
+    ImGui::SameLine();
+    for (LoopMode mode : {LoopMode::Once, LoopMode::Loop, LoopMode::PingPong}) {
+        if (ImGui::RadioButton(std::string(loop_mode_name(mode)).c_str(), p.loop_mode() == mode)) p.set_loop_mode(mode);
+        ImGui::SameLine();
+    }
+    ImGui::NewLine();
+    double speed = p.speed();
+    const double lo = Playback::kMinSpeed, hi = Playback::kMaxSpeed;
+    ImGui::SetNextItemWidth(150 * ui_scale_);
+    if (ImGui::SliderScalar("speed", ImGuiDataType_Double, &speed, &lo, &hi, "%.2fx", ImGuiSliderFlags_Logarithmic))
+        p.set_speed(speed);
+    ImGui::SameLine();
+    int fps = p.frames_per_second();
+    ImGui::SetNextItemWidth(80 * ui_scale_);
+    if (ImGui::InputInt("steps/s", &fps)) p.set_frames_per_second(fps);
+}
+
+void Viewer::panel_methods() {
+    if (!ImGui::CollapsingHeader("Methods and overlays")) return;
+    int column = 0;
+    for (Method m : kAllMethods) {
+        bool on = state_.method_enabled(m);
+        if (ImGui::Checkbox(method_label(m).c_str(), &on)) (void)state_.set_method_enabled(m, on);
+        if (++column % 4 != 0) ImGui::SameLine();
+    }
+    ImGui::NewLine();
+    AxisOrder order = state_.scenario().order;
+    ImGui::SetNextItemWidth(70 * ui_scale_);
+    if (order_combo("fixed/euler order", order)) state_.set_order(order);
+    ImGui::SameLine();
+    bool long_way = state_.scenario().long_way;
+    if (ImGui::Checkbox("slerp the long way", &long_way)) state_.set_long_way(long_way);
+    ImGui::SetNextItemWidth(120 * ui_scale_);
+    if (ImGui::BeginCombo("selected method", method_label(state_.selected_method()).c_str())) {
+        for (Method m : kAllMethods)
+            if (ImGui::Selectable(method_label(m).c_str(), m == state_.selected_method())) state_.select_method(m);
+        ImGui::EndCombo();
+    }
+    ImGui::SameLine();
+    ImGui::TextDisabled("(copy into a key, pipeline)");
+    ImGui::Separator();
+    Scenario::Overlays& o = state_.overlays();
+    ImGui::Checkbox("labels", &o.labels);
+    ImGui::SameLine();
+    ImGui::Checkbox("world axes", &o.world_axes);
+    ImGui::SameLine();
+    ImGui::Checkbox("ground grid", &o.ground_grid);
+    ImGui::Checkbox("local axes", &o.local_axes);
+    ImGui::SameLine();
+    ImGui::Checkbox("key ghosts", &o.key_ghosts);
+    ImGui::SameLine();
+    ImGui::Checkbox("nose-tip path", &o.nose_path);
+    ImGui::Checkbox("rotation axis", &o.rotation_axis);
+    ImGui::SameLine();
+    bool rings = state_.gimbal_rings_shown();
+    if (ImGui::Checkbox("gimbal rings (fixed)", &rings)) state_.show_gimbal_rings(rings);
+}
+
+void Viewer::panel_readouts() {
+    if (!ImGui::CollapsingHeader("Readouts at t", ImGuiTreeNodeFlags_DefaultOpen)) return;
+    const auto readouts = state_.readouts();
+    for (const MethodReadout& r : readouts) {
+        const std::string id = method_label(r.method);
+        ImGui::PushID(id.c_str());
+        const bool open = ImGui::TreeNodeEx("r", r.method == state_.selected_method() ? ImGuiTreeNodeFlags_DefaultOpen : 0,
+                                            "%-12s det %.3f  |MtM-I| %.3f  %.1f deg from slerp", id.c_str(), r.determinant,
+                                            r.orthonormality_error, r.degrees_from_slerp);
+        if (open) {
+            show_matrix("m", r.matrix);
+            ImGui::Text("quat%s  %.4f %.4f %.4f %.4f", r.is_nearest_rotation ? " (nearest rotation)" : "", r.quat.w, r.quat.x,
+                        r.quat.y, r.quat.z);
+            if (r.is_nearest_rotation && !r.nearest_rotation_unique) ImGui::TextColored(ImVec4(1, 0.6f, 0.3f, 1), "the nearest rotation is not unique");
+            ImGui::Text("fixed %s  %.2f %.2f %.2f", r.order.name().c_str(), r.fixed_deg[0], r.fixed_deg[1], r.fixed_deg[2]);
+            ImGui::Text("axis %.3f %.3f %.3f angle %.2f", r.axis.x, r.axis.y, r.axis.z, r.angle_deg);
+            ImGui::Text("exp map %.4f %.4f %.4f", r.exp_map.x, r.exp_map.y, r.exp_map.z);
+            ImGui::TreePop();
+        }
+        ImGui::PopID();
+    }
+}
+
+void Viewer::panel_plots() {
+    if (!ImGui::CollapsingHeader("Plots over t")) return;
+    const auto plots = state_.plots(101);
+    const float width = ImGui::GetContentRegionAvail().x;
+    for (const MethodPlot& p : plots) {
+        const std::string id = method_label(p.method);
+        ImGui::PushID(id.c_str());
+        ImGui::Text("%s", id.c_str());
+        const auto plot = [&](const char* what, const std::vector<double>& values) {
+            std::vector<float> v(values.begin(), values.end());
+            const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+            char overlay[96];
+            std::snprintf(overlay, sizeof overlay, "%s %.2f..%.2f", what, v.empty() ? 0.0 : double(*lo), v.empty() ? 0.0 : double(*hi));
+            const float top = v.empty() ? 1.0f : std::max(*hi, *lo + 1e-3f);
+            ImGui::PlotLines(what, v.data(), static_cast<int>(v.size()), 0, overlay, v.empty() ? 0.0f : *lo, top,
+                             ImVec2(width, 36 * ui_scale_));
+        };
+        plot("##speed", p.angular_speed_deg);
+        plot("##slerp", p.degrees_from_slerp);
+        plot("##det", p.determinant);
+        ImGui::PopID();
+    }
+    ImGui::TextDisabled("per method: angular speed (deg per unit t), degrees from slerp, determinant");
+}
+
+void Viewer::panel_pipeline() {
+    if (!ImGui::CollapsingHeader("Pipeline")) return;
+    const Scenario s = state_.exported_scenario();
+    const Method m = state_.selected_method();
+    PixelRect rect{0, 0, s.image.width, s.image.height};
+    for (const auto& cell : state_.viewport_cells())
+        if (cell.method == m) rect = cell.rect;
+    const Interpolated r = interpolate(m, state_.key(0), state_.key(1), state_.t(), state_.options());
+    const StageMatrices st = stage_matrices_for(s, rect, r.matrix);
+    ImGui::Text("for %s's viewport (%dx%d)", method_label(m).c_str(), rect.width, rect.height);
+    ImGui::TextDisabled("object to world");
+    show_matrix("o2w", st.object_to_world);
+    ImGui::TextDisabled("world to eye");
+    show_matrix("w2e", st.world_to_eye);
+    ImGui::TextDisabled("eye to clip (perspective)");
+    show_matrix("e2c", st.eye_to_clip);
+    if (const auto basis = state_.view_basis_now()) {
+        show_vec("u", basis->u);
+        show_vec("v", basis->v);
+        show_vec("w", basis->w);
+        if (basis->degenerate_up) ImGui::TextColored(ImVec4(1, 0.6f, 0.3f, 1), "UP is parallel to the view: u fell back");
+    }
+    ImGui::Separator();
+    const auto& pick = state_.picked();
+    if (!pick) {
+        ImGui::TextDisabled("Ctrl+click near a vertex to follow it through the pipeline");
+        return;
+    }
+    ImGui::Text("vertex %zu in %s's viewport (%.1f px from the mouse)", pick->vertex, method_label(pick->method).c_str(),
+                pick->distance_px);
+    const PipelinePoint& p = pick->point;
+    show_vec("object", p.object);
+    show_vec("world", p.world);
+    show_vec("eye", p.eye);
+    ImGui::Text("%-7s %9.4f %9.4f %9.4f %9.4f", "clip", p.clip.x, p.clip.y, p.clip.z, p.clip.w);
+    if (p.ndc) show_vec("NDC", *p.ndc);
+    if (p.screen) show_vec("screen", *p.screen);
+    ImGui::Text("%s", p.inside ? "inside the view volume" : "outside the view volume");
+    if (ImGui::Button("clear pick")) state_.clear_pick();
+}
+
+void Viewer::panel_observer() {
+    if (!ImGui::CollapsingHeader("Observer")) return;
+    const auto& o = state_.scenario().observer;
+    Vec3 eye = o.eye, coi = o.coi, up = o.up;
+    const bool a = edit_vec3("EYE", eye, true);
+    const bool b = edit_vec3("COI", coi, true);
+    const bool c = edit_vec3("UP", up, true);
+    if (a || b || c) (void)state_.set_observer(eye, coi, up);
+    ImGui::TextDisabled("Enter applies. Left drag orbits, middle or Shift+left pans, wheel zooms.");
+    if (ImGui::Button("reset view (R)")) state_.reset_view();
+}
+
+void Viewer::panel_model_and_export() {
+    if (!ImGui::CollapsingHeader("Model, screenshot, export")) return;
+    ImGui::TextWrapped("model: %s", state_.scenario().model.path.c_str());
+    const bool entered = ImGui::InputText("##model", &model_path_text_, ImGuiInputTextFlags_EnterReturnsTrue);
+    ImGui::SameLine();
+    if (ImGui::Button("open model") || entered) input_.drops.push_back(model_path_text_);
+    ImGui::TextDisabled("or drop a .gltf / .glb file on the window");
+    ImGui::InputText("##export", &export_path_text_);
+    ImGui::SameLine();
+    if (ImGui::Button("export scenario")) export_scenario(export_path_text_);
+    if (ImGui::Button("screenshot (F12)")) screenshot_ = true, screenshot_with_panels_ = false;
+    ImGui::SameLine();
+    if (ImGui::Button("with panels (Shift+F12)")) screenshot_ = true, screenshot_with_panels_ = true;
+}
+
+void Viewer::menu_presets() {
+    if (!ImGui::BeginMenu("Presets")) return;
+    for (const PresetGuide& g : preset_guides()) {
+        if (ImGui::MenuItem(g.title.c_str(), nullptr, g.name == state_.preset_name())) {
+            auto opened = state_.open_preset(g.name, options_.data_folder + "/scenarios");
+            if (opened) {
+                if (auto loaded = load_model(state_.scenario().model.path, true); !loaded) say(loaded.error().message);
+                else say("preset " + g.name);
+            }
+        }
+        if (ImGui::IsItemHovered()) {
+            ImGui::BeginTooltip();
+            ImGui::PushTextWrapPos(ImGui::GetFontSize() * 30.0f);
+            ImGui::TextUnformatted(g.what_to_look_for.c_str());
+            ImGui::PopTextWrapPos();
+            ImGui::EndTooltip();
+        }
+    }
+    ImGui::EndMenu();
+}
+
+void Viewer::window_help() {
+    if (!state_.help_shown()) return;
+    const ImGuiIO& io = ImGui::GetIO();
+    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x * 0.5f, io.DisplaySize.y * 0.5f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+    ImGui::SetNextWindowBgAlpha(0.94f);
+    bool open = true;
+    if (ImGui::Begin("Help (F1)", &open, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoCollapse)) {
+        if (ImGui::BeginTable("help", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit)) {
+            const auto row = [](std::string_view keys, std::string_view what) {
+                ImGui::TableNextRow();
+                ImGui::TableSetColumnIndex(0);
+                ImGui::TextUnformatted(keys.data(), keys.data() + keys.size());
+                ImGui::TableSetColumnIndex(1);
+                ImGui::TextUnformatted(what.data(), what.data() + what.size());
+            };
+            for (const Shortcut& s : shortcuts()) row(s.keys, s.description);
+            for (const MenuOnlyCommand& m : menu_only_commands()) row("(no key)", m.where);
+            for (const MouseBinding& b : kMouseBindings) row(b.action, b.description);
+            ImGui::EndTable();
+        }
+        ImGui::TextDisabled("Keys go to the viewer unless a text field has focus (F1 and F12 always do).");
+    }
+    ImGui::End();
+    if (!open) state_.show_help(false);
+}
+
+void Viewer::window_status() {
+    const ImGuiIO& io = ImGui::GetIO();
+    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 8, io.DisplaySize.y - 8), ImGuiCond_Always, ImVec2(1, 1));
+    ImGui::SetNextWindowBgAlpha(0.7f);
+    const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
+                                   ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav;
+    if (ImGui::Begin("status", nullptr, flags)) {
+        const auto& info = device_->info();
+        ImGui::Text("frame %.1f ms (up to %.0f fps)  %s on %s  t = %.3f %s  F1: help", frame_ms_,
+                    frame_ms_ > 0 ? 1000.0 / frame_ms_ : 0.0,
+                    info.api.c_str(), info.renderer.c_str(), state_.t(), state_.playback().playing() ? "playing" : "paused");
+        ImGui::PlotLines("##frame-ms", frame_ms_history_.data(), static_cast<int>(frame_ms_history_.size()), 0, nullptr, 0.0f,
+                         std::numeric_limits<float>::max(), ImVec2(ImGui::GetContentRegionAvail().x, 24 * ui_scale_));
+        const Message& m = state_.message();
+        if (m.level == Message::Level::Error) ImGui::TextColored(ImVec4(1, 0.45f, 0.4f, 1), "%s", m.text.c_str());
+        else if (m.level == Message::Level::Info) ImGui::TextColored(ImVec4(0.6f, 0.85f, 1, 1), "%s", m.text.c_str());
+        if (!status_.empty() && status_ != m.text) ImGui::TextUnformatted(status_.c_str());
+    }
+    ImGui::End();
+}
+
+void Viewer::window_roundoff() {
+    if (!state_.roundoff_active() || !show_roundoff_ || !roundoff_) return;
+    ImGui::SetNextWindowSize(ImVec2(460 * ui_scale_, 420 * ui_scale_), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowPos(ImVec2(ImGui::GetIO().DisplaySize.x - 470 * ui_scale_, 10), ImGuiCond_FirstUseEver);
+    if (ImGui::Begin("Moon round-off (section 2.1.8)", &show_roundoff_)) {
+        ImGui::TextWrapped("The moon orbits %ld frames, %d per orbit. Drift from the exact orbit, log10, per series "
+                           "(float and double; matrix update with and without orthonormalisation):",
+                           roundoff_->setup.frames, roundoff_->setup.frames_per_orbit);
+        const float width = ImGui::GetContentRegionAvail().x;
+        for (const RoundoffSeries& s : roundoff_->series) {
+            std::vector<float> drift;
+            for (const OrbitSample& sample : s.samples) drift.push_back(float(std::log10(std::max(sample.drift, 1e-18))));
+            char overlay[160];
+            std::snprintf(overlay, sizeof overlay, "%s: %.2g at the end", s.label.c_str(),
+                          s.samples.empty() ? 0.0 : s.samples.back().drift);
+            ImGui::PlotLines(("##" + s.label).c_str(), drift.data(), static_cast<int>(drift.size()), 0, overlay, -17.0f, 1.0f,
+                             ImVec2(width, 38 * ui_scale_));
+        }
+    }
+    ImGui::End();
+}
+
+void Viewer::draw_gimbal_rings() {
+    // Drawn in 2D over the fixed-angle viewport (the frame code knows no
+    // rings): each ring's world points through that viewport's stages.
+    if (!state_.gimbal_rings_shown() || !state_.method_enabled(Method::FixedLerp) || state_.roundoff_active()) return;
+    const Scenario s = state_.exported_scenario();
+    std::optional<PixelRect> rect;
+    for (const auto& cell : state_.viewport_cells())
+        if (cell.method == Method::FixedLerp) rect = cell.rect;
+    if (!rect) return;
+    const StageMatrices world = stage_matrices_for(s, *rect, Mat3::identity());
+    const GimbalRings rings = state_.current_gimbal_rings();
+    ImDrawList* draw = ImGui::GetBackgroundDrawList();
+    const float scale = pixels_per_point();
+    const ImU32 ring_colours[3] = {colour(0.95f, 0.55f, 0.2f), colour(0.85f, 0.85f, 0.3f), colour(0.3f, 0.85f, 0.9f)};
+    for (int i = 0; i < 3; ++i) {
+        std::vector<ImVec2> points;
+        for (const Vec3& p : rings.rings[static_cast<std::size_t>(i)].points) {
+            const PipelinePoint q = run_pipeline(world, {rect->width, rect->height}, p);
+            if (!q.screen) continue;
+            points.emplace_back(float(rect->x + q.screen->x) / scale, float(rect->y + q.screen->y) / scale);
+        }
+        if (points.size() > 1)
+            draw->AddPolyline(points.data(), static_cast<int>(points.size()), ring_colours[i], ImDrawFlags_None,
+                              rings.near_lock ? 3.0f : 2.0f);
+    }
+    if (rings.near_lock) {
+        const ImVec2 at(float(rect->x + 6) / scale, float(rect->y + rect->height) / scale - 24 * ui_scale_);
+        draw->AddText(at, colour(1.0f, 0.5f, 0.3f), "gimbal lock: two rings coincide");
+    }
+}
+
+void Viewer::build_panels() {
+    const ImGuiIO& io = ImGui::GetIO();
+    ImGui::SetNextWindowPos(ImVec2(8, io.DisplaySize.y * 0.42f), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSize(ImVec2(430 * ui_scale_, io.DisplaySize.y * 0.58f - 16), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowBgAlpha(0.88f);
+    if (ImGui::Begin("attitude", nullptr, ImGuiWindowFlags_MenuBar)) {
+        if (ImGui::BeginMenuBar()) {
+            if (ImGui::BeginMenu("File")) {
+                if (ImGui::MenuItem("Screenshot", "F12")) screenshot_ = true, screenshot_with_panels_ = false;
+                if (ImGui::MenuItem("Screenshot with panels", "Shift+F12")) screenshot_ = true, screenshot_with_panels_ = true;
+                if (ImGui::MenuItem("Export scenario")) export_scenario(export_path_text_);
+                if (ImGui::MenuItem("Quit", "Esc")) glfwSetWindowShouldClose(window_.handle(), GLFW_TRUE);
+                ImGui::EndMenu();
+            }
+            menu_presets();
+            if (ImGui::BeginMenu("Help")) {
+                if (ImGui::MenuItem("Shortcuts", "F1", state_.help_shown())) state_.show_help(!state_.help_shown());
+                ImGui::EndMenu();
+            }
+            ImGui::EndMenuBar();
+        }
+        if (const PresetGuide* g = find_preset_guide(state_.preset_name())) {
+            ImGui::TextColored(ImVec4(0.6f, 0.85f, 1, 1), "%s", g->title.c_str());
+            ImGui::TextWrapped("%s", g->what_to_look_for.c_str());
+            if (g->is_roundoff && !show_roundoff_ && ImGui::Button("show the round-off plots")) show_roundoff_ = true;
+        }
+        panel_time();
+        panel_keys();
+        panel_methods();
+        panel_observer();
+        panel_model_and_export();
+    }
+    ImGui::End();
+
+    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 8, io.DisplaySize.y * 0.42f), ImGuiCond_FirstUseEver, ImVec2(1, 0));
+    ImGui::SetNextWindowSize(ImVec2(440 * ui_scale_, io.DisplaySize.y * 0.58f - 110 * ui_scale_), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowBgAlpha(0.88f);
+    if (ImGui::Begin("Why")) {
+        panel_readouts();
+        panel_plots();
+        panel_pipeline();
+    }
+    ImGui::End();
+    window_roundoff();
+    window_status();
+    window_help();
+    draw_gimbal_rings();
+}
+
+void Viewer::export_scenario(const std::string& path) {
+    if (path.empty()) return say("export: give a file name");
+    auto written = write_text_file(path, state_.exported_json());
+    say(written ? "exported the setup to " + path + " (attitude shot " + path + " -o OUT.png renders this frame)"
+                : "export: " + written.error().message);
+}
+
+int Viewer::run() {
+    glfwSetWindowUserPointer(window_.handle(), &input_);
+    // Ours first: ImGui's callbacks call the ones installed before them.
+    glfwSetKeyCallback(window_.handle(), on_key);
+    glfwSetScrollCallback(window_.handle(), on_scroll);
+    glfwSetCursorPosCallback(window_.handle(), on_cursor);
+    glfwSetMouseButtonCallback(window_.handle(), on_button);
+    glfwSetFramebufferSizeCallback(window_.handle(), on_size);
+    glfwSetDropCallback(window_.handle(), on_drop);
+
+    auto device = options_.vulkan ? render::create_vulkan_window(window_.handle(), options_.vulkan_options, options_.vsync)
+                                  : render::create_gl_window(window_.handle(), options_.vsync);
+    if (!device) return err_ << "attitude: error: " << device.error().message << "\n", 1;
+    device_ = std::move(device).value();
+
+    // A preset as such (its guide shown, the menu marking it), unless --set
+    // changed it: then the scenario the command line made.
+    if (!options_.preset.empty() && !options_.overridden) {
+        auto opened = state_.open_preset(options_.preset, options_.data_folder + "/scenarios");
+        if (!opened) return err_ << "attitude: error: --preset " << options_.preset << ": " << opened.error().message << "\n", 2;
+    } else {
+        auto state = ViewerState::from_scenario(options_.scenario);
+        if (!state) return err_ << "attitude: error: " << state.error().message << "\n", 2;
+        state_ = std::move(state).value();
+    }
+    if (auto loaded = load_model(state_.scenario().model.path, true); !loaded)
+        return err_ << "attitude: error: " << loaded.error().message << "\n", 2;
+
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGuiIO& io = ImGui::GetIO();
+    io.IniFilename = nullptr;  // no imgui.ini left in whatever folder the viewer was started from
+    ImGui::StyleColorsDark();
+    // High DPI: ImGui lays out in screen coordinates; the monitor's content
+    // scale over the framebuffer's scale is how much bigger a point should be.
+    float content_x = 1, content_y = 1;
+    glfwGetWindowContentScale(window_.handle(), &content_x, &content_y);
+    int fb_w = 0, fb_h = 0, win_w = 0, win_h = 0;
+    window_.framebuffer_size(fb_w, fb_h);
+    window_.window_size(win_w, win_h);
+    const float fb_scale = win_w > 0 ? float(fb_w) / float(win_w) : 1.0f;
+    ui_scale_ = std::max(1.0f, content_x / std::max(fb_scale, 1.0f));
+    ImGui::GetStyle().ScaleAllSizes(ui_scale_);
+    ImFontConfig font;
+    font.SizePixels = 13.0f * ui_scale_ * std::max(fb_scale, 1.0f);
+    io.Fonts->AddFontDefault(&font);
+    io.FontGlobalScale = 1.0f / std::max(fb_scale, 1.0f);
+    const bool backend_ok = options_.vulkan ? ImGui_ImplGlfw_InitForVulkan(window_.handle(), true)
+                                            : ImGui_ImplGlfw_InitForOpenGL(window_.handle(), true);
+    int status = 0;
+    if (!backend_ok) {
+        err_ << "attitude: error: ImGui's GLFW backend did not start\n";
+        status = 1;
+    } else if (auto atlas = upload_font_atlas(*device_); !atlas) {
+        err_ << "attitude: error: the panels' font: " << atlas.error().message << "\n";
+        status = 1;
+    }
+
+    double last_time = glfwGetTime();
+    int quiet_frames = 0;
+    while (status == 0 && !window_.should_close()) {
+        // Idle when nothing moves: wait for input instead of redrawing the
+        // same frame (software rendering shares the CPU with everything).
+        if (state_.playback().playing() || drag_ != Drag::None || quiet_frames < 4 || options_.exit_after_frames > 0)
+            glfwPollEvents();
+        else
+            glfwWaitEventsTimeout(0.25);
+        quiet_frames = input_.activity ? 0 : quiet_frames + 1;
+        input_.activity = false;
+
+        // dt moves t; the readout is the work of a frame (panels, drawing,
+        // presenting), not the time spent waiting for input.
+        const double now = glfwGetTime();
+        const double dt = now - last_time;
+        last_time = now;
+
+        // Minimised: GLFW on X11 keeps reporting the window's size, so ask
+        // for the state itself; draw and present nothing, wait for events
+        // (a restore is one) instead of spinning.
+        if (glfwGetWindowAttrib(window_.handle(), GLFW_ICONIFIED)) {
+            glfwWaitEventsTimeout(0.25);
+            last_time = glfwGetTime();
+            continue;
+        }
+        window_.framebuffer_size(fb_w, fb_h);
+        if (fb_w <= 0 || fb_h <= 0) continue;  // minimised where the size says so
+        state_.set_frame_size(fb_w, fb_h);
+        if (auto ready = prepare_roundoff(); !ready) {
+            say("round-off: " + ready.error().message);
+            state_.close_roundoff();
+            roundoff_frames_.reset();
+            roundoff_of_.reset();
+        }
+
+        ImGui_ImplGlfw_NewFrame();
+        ImGui::NewFrame();
+        handle_keys();
+        handle_drops();
+        handle_mouse();
+        state_.playback().advance(dt);
+        build_panels();
+        ImGui::Render();
+        const render::UiDrawList ui = to_ui_draw_list(*ImGui::GetDrawData());
+
+        const render::FrameSpec spec = render::frame_spec(state_.exported_scenario(), 0);
+        // What attitude shot draws for exported_scenario(): the interpolation
+        // row, or the round-off experiment (its last frame count, the only
+        // one of the bundled preset).
+        const auto draw = [&](const render::UiDrawList* panels, bool capture) {
+            if (roundoff_frames_) {
+                roundoff_frames_->set_image_size(fb_w, fb_h);
+                return roundoff_frames_->render(roundoff_frames_->image_count() - 1, panels, capture);
+            }
+            return frames_->render(spec, panels, capture);
+        };
+        if (screenshot_) {
+            screenshot_ = false;
+            const std::string path = next_screenshot_path(options_.screenshot_dir);
+            // Without panels: exactly what `attitude shot` of the exported
+            // scenario draws. This frame is also shown, for one frame.
+            auto image = draw(screenshot_with_panels_ ? &ui : nullptr, true);
+            if (!image) {
+                err_ << "attitude: error: " << image.error().message << "\n";
+                status = 1;
+                break;
+            }
+            if (image->width == 0) say("screenshot: the device returned no pixels");
+            else if (auto written = render::write_png(*image, path); !written) say("screenshot: " + written.error().message);
+            else say("screenshot " + path);
+            if (screenshot_with_panels_) {
+                ++frames_drawn_;
+                continue;
+            }
+        }
+        auto shown = draw(&ui, false);
+        if (!shown) {
+            err_ << "attitude: error: " << shown.error().message << "\n";
+            status = 1;
+            break;
+        }
+        const double work_ms = (glfwGetTime() - now) * 1000.0;
+        frame_ms_ = frames_drawn_ == 0 ? work_ms : 0.9 * frame_ms_ + 0.1 * work_ms;
+        frame_ms_history_.erase(frame_ms_history_.begin());
+        frame_ms_history_.push_back(float(work_ms));
+        if (++frames_drawn_ == 1) {
+            // Tests wait for this line before they send keys.
+            const auto& info = device_->info();
+            out_ << "attitude view: first frame " << fb_w << "x" << fb_h << " (" << info.api << " on " << info.renderer << ", "
+                 << info.context << ")\n"
+                 << std::flush;
+            // --drop: after the first frame, as if each file had been dropped
+            // on the window (XDND, which test tools cannot send).
+            std::vector<const char*> paths;
+            for (const std::string& p : options_.drop_after_first_frame) paths.push_back(p.c_str());
+            if (!paths.empty()) on_drop(window_.handle(), static_cast<int>(paths.size()), paths.data());
+        }
+        if (options_.exit_after_frames > 0 && frames_drawn_ >= options_.exit_after_frames) break;
+    }
+
+    if (!options_.export_on_exit.empty()) {
+        auto written = write_text_file(options_.export_on_exit, state_.exported_json());
+        if (!written) err_ << "attitude: error: --export-on-exit: " << written.error().message << "\n", status = 1;
+        else out_ << "attitude view: exported the setup to " << options_.export_on_exit << "\n";
+    }
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+    const auto messages = render::vulkan_validation_messages(*device_);
+    for (const auto& m : messages) err_ << "attitude: vulkan validation: " << m << "\n";
+    device_.reset();
+    return status;
+}
+
+}  // namespace
+
+int run_viewer(render::Window& window, const ViewerOptions& options, std::ostream& out, std::ostream& err) {
+    Viewer viewer(window, options, out, err);
+    return viewer.run();
+}
+
+}  // namespace attitude::viewer

@@ -1,0 +1,40 @@
+// The teaching viewer (attitude view): a GLFW window drawn by either device,
+// the five methods side by side across it, and Dear ImGui panels over them.
+#pragma once
+
+#include <iosfwd>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/scenario.hpp"
+#include "render/device.hpp"
+#include "render/window.hpp"
+
+namespace attitude::viewer {
+
+struct ViewerOptions {
+    Scenario scenario;            // complete (check_complete passed)
+    std::string preset;           // the preset it came from, if any (the presets menu marks it)
+    bool overridden = false;      // --set changed the scenario: start from `scenario`, not the preset
+    bool vulkan = false;
+    render::VulkanOptions vulkan_options;
+    bool vsync = true;
+    std::string data_folder;      // the bundled aircraft and the presets
+    std::string screenshot_dir = ".";  // where F12 writes attitude-view-NNNN.png
+    // For tests and scripts: quit after this many frames (0: run until
+    // closed), and write the setup as a scenario file when quitting.
+    int exit_after_frames = 0;
+    std::string export_on_exit;
+    // For tests and scripts (--drop): after the first frame, open these
+    // models as if they had been dropped on the window, through the drop
+    // callback itself.
+    std::vector<std::string> drop_after_first_frame;
+};
+
+// Runs the viewer in an open window until it is closed (Esc, the window's
+// close button, or exit_after_frames). Returns the exit status: 0 on a clean
+// close, 1 when the device or the first frame fails (the message on `err`).
+int run_viewer(render::Window& window, const ViewerOptions& options, std::ostream& out, std::ostream& err);
+
+}  // namespace attitude::viewer

@@ -1,0 +1,1017 @@
+#include "viewer/viewer_state.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+#include <system_error>
+
+#include "core/orientation_spec.hpp"
+
+namespace attitude::viewer {
+
+namespace {
+
+// As the spec language: angles beyond this carry no meaningful fraction of a
+// turn in a double.
+constexpr double kMaxAngleDegrees = 1e9;
+
+bool finite3(const std::array<double, 3>& v) {
+    return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+}
+
+Result<bool> check_angles(const std::array<double, 3>& degrees, const char* what) {
+    if (!finite3(degrees)) return error(std::string(what) + ": the angles must be finite numbers");
+    for (double d : degrees)
+        if (std::fabs(d) > kMaxAngleDegrees)
+            return error(std::string(what) + ": an angle beyond 1e9 degrees is not meaningful");
+    return true;
+}
+
+std::array<double, 3> degrees_of(Radians a, Radians b, Radians c) {
+    return {Degrees(a).value, Degrees(b).value, Degrees(c).value};
+}
+
+// The order a fixed or Euler key was authored in, else `fallback`.
+AxisOrder order_of(const Orientation& key, AxisOrder fallback) {
+    if (const auto* f = std::get_if<FixedAngles>(&key.form())) return f->order;
+    if (const auto* e = std::get_if<EulerAngles>(&key.form())) return e->order;
+    return fallback;
+}
+
+Observer to_observer(const Scenario::ObserverSettings& o) {
+    Observer observer{o.eye, o.coi};
+    if (o.tilt_deg)
+        observer.up = HeadTilt{Radians(Degrees(*o.tilt_deg))};
+    else
+        observer.up = UpHint{o.up};
+    return observer;
+}
+
+std::string three_decimals(double value) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%.3f", value);
+    return text;
+}
+
+}  // namespace
+
+// ---- key editing ------------------------------------------------------------
+
+KeyForms key_forms(const Orientation& key, AxisOrder order) {
+    KeyForms f;
+    f.authored = key.representation();
+    f.spec = to_spec(key);
+    f.order = order;
+    const FixedAngles fixed = key.fixed(order);
+    f.fixed_deg = degrees_of(fixed.a, fixed.b, fixed.c);
+    const EulerAngles euler = key.euler(order);
+    f.euler_deg = degrees_of(euler.a, euler.b, euler.c);
+    const AxisAngle aa = key.axis_angle();
+    f.axis = aa.axis;
+    f.angle_deg = Degrees(aa.angle).value;
+    f.quat = key.quat();
+    f.exp_map = key.exp_map().v;
+    f.matrix = key.matrix();
+    if (const auto* look = std::get_if<DirectionCosines>(&key.form())) {
+        f.look_direction = look->direction;
+        f.look_up = look->up_hint;
+    } else {
+        // Eq 2.19: the columns are the images of the axes; the nose is +z.
+        f.look_direction = f.matrix.column(2);
+        f.look_up = f.matrix.column(1);
+    }
+    return f;
+}
+
+Result<Orientation> key_from_fixed(AxisOrder order, std::array<double, 3> degrees) {
+    if (auto ok = check_angles(degrees, "fixed angles"); !ok) return ok.error();
+    return Orientation(
+        FixedAngles{order, Degrees(degrees[0]), Degrees(degrees[1]), Degrees(degrees[2])});
+}
+
+Result<Orientation> key_from_euler(AxisOrder order, std::array<double, 3> degrees) {
+    if (auto ok = check_angles(degrees, "Euler angles"); !ok) return ok.error();
+    return Orientation(
+        EulerAngles{order, Degrees(degrees[0]), Degrees(degrees[1]), Degrees(degrees[2])});
+}
+
+Result<Orientation> key_from_axis_angle(Vec3 axis, double angle_deg) {
+    if (!is_finite(axis) || !std::isfinite(angle_deg))
+        return error("axis-angle: the axis and angle must be finite numbers");
+    const auto unit = unit_vector(axis);
+    if (!unit) return error("axis-angle: the axis is zero");
+    if (std::fabs(angle_deg) > kMaxAngleDegrees)
+        return error("axis-angle: an angle beyond 1e9 degrees is not meaningful");
+    return Orientation(AxisAngle{*unit, Degrees(angle_deg)});
+}
+
+Result<Orientation> key_from_quat(Quat q) {
+    if (!is_finite(q)) return error("quaternion: the components must be finite numbers");
+    const double m = std::max({std::fabs(q.w), std::fabs(q.x), std::fabs(q.y), std::fabs(q.z)});
+    if (!(m > 0)) return error("quaternion: the zero quaternion is not a rotation");
+    // Scaled by the largest component first so that tiny or huge inputs
+    // normalise without underflow or overflow, as the spec language does.
+    return Orientation(normalized((1.0 / m) * q));
+}
+
+Result<Orientation> key_from_exp_map(Vec3 v) {
+    if (!is_finite(v)) return error("exponential map: the components must be finite numbers");
+    if (length(v) > to_radians(kMaxAngleDegrees))
+        return error(
+            "exponential map: a vector this long (an angle beyond 1e9 degrees) is not meaningful");
+    return Orientation(ExpMap{v});
+}
+
+Result<Orientation> key_from_matrix(const Mat3& m) {
+    if (!is_finite(m)) return error("matrix: the elements must be finite numbers");
+    if (!is_rotation(m, 1e-6)) {
+        char text[200];
+        std::snprintf(
+            text, sizeof text,
+            "matrix: not a rotation (needs orthonormal rows with determinant +1 within 1e-6; "
+            "‖MᵀM − I‖_F = %.3g, det = %.9g)",
+            orthonormality_error(m), m.determinant());
+        return error(text);
+    }
+    return Orientation(m);
+}
+
+Result<Orientation> key_from_look(Vec3 direction, Vec3 up_hint) {
+    if (!is_finite(direction) || !is_finite(up_hint))
+        return error("look: the direction and up hint must be finite numbers");
+    const auto d = unit_vector(direction);
+    if (!d) return error("look: the direction is zero");
+    const auto u = unit_vector(up_hint);
+    if (!u) return error("look: the up hint is zero");
+    const auto m = look_rotation(*d, *u);
+    if (!m)
+        return error(
+            "look: the direction is parallel to the up hint, so the up (+y) axis is undefined");
+    return Orientation(DirectionCosines{*d, *u, *m});
+}
+
+Result<Orientation> key_from_spec(std::string_view spec) {
+    return parse_orientation_spec(spec);
+}
+
+Orientation key_in_representation(Quat q, Representation representation, AxisOrder order) {
+    const Mat3 m = to_matrix(q);
+    switch (representation) {
+        case Representation::Fixed:
+            return Orientation(fixed_from_matrix(m, order));
+        case Representation::Euler:
+            return Orientation(euler_from_matrix(m, order));
+        case Representation::AxisAngle:
+            return Orientation(axis_angle_from_quat(q));
+        case Representation::Quaternion:
+            return Orientation(normalized(q));
+        case Representation::ExpMap:
+            return Orientation(exp_from_quat(q));
+        case Representation::Matrix:
+            return Orientation(m);
+        case Representation::Look: {
+            const Vec3 d = m.column(2), up = m.column(1);
+            return Orientation(DirectionCosines{d, up, look_rotation(d, up).value_or(m)});
+        }
+    }
+    return Orientation(normalized(q));
+}
+
+// ---- time -------------------------------------------------------------------
+
+std::string_view loop_mode_name(LoopMode mode) {
+    switch (mode) {
+        case LoopMode::Once:
+            return "once";
+        case LoopMode::Loop:
+            return "loop";
+        case LoopMode::PingPong:
+            return "ping-pong";
+    }
+    return "?";
+}
+
+void Playback::set_t(double t) {
+    if (std::isnan(t)) return;
+    t_ = std::clamp(t, 0.0, 1.0);
+}
+
+void Playback::play() {
+    if (loop_ == LoopMode::Once && t_ >= 1.0) t_ = 0.0;
+    playing_ = true;
+}
+
+void Playback::set_speed(double speed) {
+    if (std::isnan(speed)) return;
+    speed_ = std::clamp(speed, kMinSpeed, kMaxSpeed);
+}
+
+void Playback::set_frames_per_second(int fps) {
+    fps_ = std::clamp(fps, 1, 1000);
+}
+
+void Playback::advance(double dt_seconds) {
+    if (!playing_ || !(dt_seconds > 0) || !std::isfinite(dt_seconds)) return;
+    const double distance = dt_seconds * speed_ / seconds_per_pass_;
+    if (!std::isfinite(distance)) return;
+    switch (loop_) {
+        case LoopMode::Once:
+            t_ += distance;
+            if (t_ >= 1.0) {
+                t_ = 1.0;
+                playing_ = false;
+            }
+            break;
+        case LoopMode::Loop:
+            t_ = std::fmod(t_ + distance, 1.0);
+            break;
+        case LoopMode::PingPong: {
+            // Unfold the bounce onto a phase in [0, 2): forward over [0, 1],
+            // back over [1, 2). fmod keeps any number of bounces exact in
+            // direction and in range, however large dt is.
+            double phase = forward_ ? t_ : 2.0 - t_;
+            phase = std::fmod(phase + distance, 2.0);
+            forward_ = phase <= 1.0;
+            t_ = forward_ ? phase : 2.0 - phase;
+            break;
+        }
+    }
+    // No clamp here on purpose: each branch stays in [0, 1] by construction,
+    // and the tests check that, which a clamp would hide.
+}
+
+double Playback::frame_step() const {
+    return speed_ / (seconds_per_pass_ * fps_);
+}
+
+void Playback::step_frame(int direction) {
+    playing_ = false;
+    if (direction == 0) return;
+    set_t(t_ + (direction > 0 ? 1.0 : -1.0) * frame_step());
+}
+
+// ---- readouts and plots -----------------------------------------------------
+
+MethodReadout method_readout(Method method, const Orientation& k0, const Orientation& k1, double t,
+                             const InterpolationOptions& options) {
+    const Interpolated r = interpolate(method, k0, k1, t, options);
+    const Interpolated slerp = interpolate(Method::Slerp, k0, k1, t, options);
+    MethodReadout out;
+    out.method = method;
+    out.matrix = r.matrix;
+    out.determinant = r.matrix.determinant();
+    out.orthonormality_error = orthonormality_error(r.matrix);
+    out.quat = r.quat;  // matrix lerp: its nearest rotation (docs/conventions.md)
+    out.is_nearest_rotation = method == Method::MatrixLerp;
+    out.nearest_rotation_unique = r.nearest_rotation_unique;
+    out.order = options.order;
+    const FixedAngles f = fixed_from_matrix(to_matrix(r.quat), options.order);
+    out.fixed_deg = degrees_of(f.a, f.b, f.c);
+    const AxisAngle aa = axis_angle_from_quat(r.quat);
+    out.axis = aa.axis;
+    out.angle_deg = Degrees(aa.angle).value;
+    out.exp_map = exp_from_quat(r.quat).v;
+    out.degrees_from_slerp = Degrees(rotation_angle_between(r.quat, slerp.quat)).value;
+    return out;
+}
+
+MethodPlot method_plot(Method method, const Orientation& k0, const Orientation& k1,
+                       const InterpolationOptions& options, int samples) {
+    samples = std::max(samples, 2);
+    MethodPlot plot;
+    plot.method = method;
+    const double step = 1.0 / (samples - 1);
+    Quat previous;
+    for (int i = 0; i < samples; ++i) {
+        const double t = i == samples - 1 ? 1.0 : i * step;
+        const Interpolated r = interpolate(method, k0, k1, t, options);
+        const Interpolated slerp = interpolate(Method::Slerp, k0, k1, t, options);
+        plot.t.push_back(t);
+        plot.determinant.push_back(r.matrix.determinant());
+        plot.degrees_from_slerp.push_back(
+            Degrees(rotation_angle_between(r.quat, slerp.quat)).value);
+        if (i > 0) {
+            const double dt = t - plot.t[static_cast<std::size_t>(i - 1)];
+            plot.speed_t.push_back(plot.t[static_cast<std::size_t>(i - 1)] + 0.5 * dt);
+            plot.angular_speed_deg.push_back(
+                Degrees(rotation_angle_between(previous, r.quat)).value / dt);
+        }
+        previous = r.quat;
+    }
+    return plot;
+}
+
+// ---- observer navigation ------------------------------------------------------
+
+Scenario::ObserverSettings orbited(const Scenario::ObserverSettings& observer, double dx_px,
+                                   double dy_px, int viewport_width, int viewport_height) {
+    const Vec3 offset = observer.eye - observer.coi;
+    const double distance = length(offset);
+    if (!(distance > 0) || !std::isfinite(dx_px) || !std::isfinite(dy_px)) return observer;
+    const double yaw =
+        std::atan2(offset.x, offset.z) - dx_px / std::max(1, viewport_width) * std::numbers::pi;
+    const double limit = to_radians(kMaxOrbitElevationDeg);
+    const double elevation =
+        std::clamp(std::asin(std::clamp(offset.y / distance, -1.0, 1.0)) +
+                       dy_px / std::max(1, viewport_height) * (0.5 * std::numbers::pi),
+                   -limit, limit);
+    Scenario::ObserverSettings out = observer;
+    out.eye =
+        observer.coi + distance * Vec3{std::cos(elevation) * std::sin(yaw), std::sin(elevation),
+                                       std::cos(elevation) * std::cos(yaw)};
+    return out;
+}
+
+Scenario::ObserverSettings panned(const Scenario::ObserverSettings& observer, double dx_px,
+                                  double dy_px, int viewport_width, int viewport_height) {
+    const auto basis = view_basis(to_observer(observer));
+    if (!basis || !std::isfinite(dx_px) || !std::isfinite(dy_px)) return observer;
+    const double distance = length(observer.coi - observer.eye);
+    const double visible = 2.0 * distance * std::tan(0.5 * to_radians(observer.fov_deg));
+    const int pixels = observer.fov_axis == FovAxis::Horizontal ? viewport_width : viewport_height;
+    const double per_pixel = visible / std::max(1, pixels);
+    // Dragging right moves the scene right, so the observer moves left (-u);
+    // dragging down (y down on screen) moves it up (+v).
+    const Vec3 shift = (-dx_px * per_pixel) * basis->u + (dy_px * per_pixel) * basis->v;
+    Scenario::ObserverSettings out = observer;
+    out.eye = observer.eye + shift;
+    out.coi = observer.coi + shift;
+    return out;
+}
+
+Scenario::ObserverSettings zoomed(const Scenario::ObserverSettings& observer, double steps) {
+    const Vec3 offset = observer.eye - observer.coi;
+    const double distance = length(offset);
+    if (!(distance > 0) || !std::isfinite(steps)) return observer;
+    const double wanted = distance * std::pow(0.9, steps);
+    const double upper = std::max(kMinZoomDistance, 0.9 * observer.far);
+    const double d = std::clamp(std::isfinite(wanted) ? wanted : upper, kMinZoomDistance, upper);
+    Scenario::ObserverSettings out = observer;
+    out.eye = observer.coi + (d / distance) * offset;
+    return out;
+}
+
+// ---- picking ----------------------------------------------------------------
+
+std::optional<VertexPick> pick_vertex(std::span<const Vec3> object_vertices,
+                                      const StageMatrices& stages, const PixelRect& viewport,
+                                      double mouse_x, double mouse_y, double max_distance_px) {
+    struct Candidate {
+        std::size_t index;
+        double distance;
+        PipelinePoint point;
+    };
+    std::vector<Candidate> near;
+    const Viewport vp{std::max(1, viewport.width), std::max(1, viewport.height)};
+    for (std::size_t i = 0; i < object_vertices.size(); ++i) {
+        const PipelinePoint p = run_pipeline(stages, vp, object_vertices[i]);
+        if (!p.inside || !p.screen) continue;
+        const double d =
+            std::hypot(mouse_x - (viewport.x + p.screen->x), mouse_y - (viewport.y + p.screen->y));
+        if (d <= max_distance_px) near.push_back({i, d, p});
+    }
+    if (near.empty()) return std::nullopt;
+    double best = near.front().distance;
+    for (const auto& c : near)
+        best = std::min(best, c.distance);
+    // Among those within half a pixel of the nearest, the one in front.
+    const Candidate* chosen = nullptr;
+    for (const auto& c : near)
+        if (c.distance <= best + 0.5 && (!chosen || c.point.screen->z < chosen->point.screen->z))
+            chosen = &c;
+    VertexPick pick;
+    pick.vertex = chosen->index;
+    pick.distance_px = chosen->distance;
+    pick.point = chosen->point;
+    return pick;
+}
+
+StageMatrices stage_matrices_for(const Scenario& scenario, const PixelRect& viewport,
+                                 const Mat3& object_rotation) {
+    // As render::stage_matrices does for render::frame_spec(scenario, 0).
+    StageMatrices s;
+    s.object_to_world = Mat4::affine(object_rotation);
+    const Observer observer = observer_for_frame(scenario, 0);
+    const auto basis = view_basis(observer);
+    s.world_to_eye = basis ? world_to_eye(*basis, observer.eye) : Mat4::identity();
+    s.eye_to_clip = eye_to_clip(perspective_for(
+        scenario, static_cast<double>(viewport.width) / std::max(1, viewport.height)));
+    return s;
+}
+
+// ---- gimbal rings -------------------------------------------------------------
+
+GimbalRings gimbal_rings(const FixedAngles& angles, double outer_radius, int segments) {
+    segments = std::max(segments, 8);
+    const auto& axes = angles.order.axes;
+    const auto unit_axis = [](Axis a) {
+        Vec3 e{};
+        e[static_cast<int>(a)] = 1;
+        return e;
+    };
+    // Eq 2.23 read as a gimbal: R = R(c) R(b) R(a), outermost first.
+    const Mat3 outer = rotation_about(axes[2], angles.c);
+    const Mat3 middle = outer * rotation_about(axes[1], angles.b);
+    const Mat3 inner = middle * rotation_about(axes[0], angles.a);
+    const std::array<const Mat3*, 3> frames{&outer, &middle, &inner};
+    const std::array<Axis, 3> ring_axes{axes[2], axes[1], axes[0]};
+    const std::array<char, 3> names{'c', 'b', 'a'};
+    const std::array<double, 3> scale{1.0, 0.85, 0.7};
+
+    GimbalRings out;
+    for (std::size_t k = 0; k < 3; ++k) {
+        GimbalRing& ring = out.rings[k];
+        ring.angle_name = names[k];
+        ring.local_axis = ring_axes[k];
+        ring.radius = outer_radius * scale[k];
+        // Each ring spins about its axis inside the ring that carries it, so
+        // its axis is the carrier's frame applied to the local axis.
+        const Mat3& carrier = k == 0 ? Mat3::identity() : *frames[k - 1];
+        ring.axis = carrier * unit_axis(ring_axes[k]);
+        const int i = (static_cast<int>(ring_axes[k]) + 1) % 3,
+                  j = (static_cast<int>(ring_axes[k]) + 2) % 3;
+        Vec3 ei{}, ej{};
+        ei[i] = 1;
+        ej[j] = 1;
+        for (int s = 0; s <= segments; ++s) {
+            const double phi = 2.0 * std::numbers::pi * (s == segments ? 0 : s) / segments;
+            ring.points.push_back(*frames[k] *
+                                  (ring.radius * (std::cos(phi) * ei + std::sin(phi) * ej)));
+        }
+    }
+    out.lock_alignment = std::fabs(dot(out.rings[0].axis, out.rings[2].axis));
+    out.near_lock = out.lock_alignment > std::cos(to_radians(5.0));
+    return out;
+}
+
+// ---- commands and shortcuts ----------------------------------------------------
+
+std::span<const Shortcut> shortcuts() {
+    static constexpr Shortcut kShortcuts[] = {
+        {Command::TogglePlay, "Space", "play / pause"},
+        {Command::StepForward, "Right", "one frame forward"},
+        {Command::StepBack, "Left", "one frame back"},
+        {Command::GoToStart, "Home", "t = 0"},
+        {Command::GoToEnd, "End", "t = 1"},
+        {Command::CycleLoopMode, "L", "loop mode: once, loop, ping-pong"},
+        {Command::SpeedUp, "]", "twice as fast"},
+        {Command::SlowDown, "[", "half as fast"},
+        {Command::SwitchKey, "K", "select the other key (K0 / K1: the one a right-drag turns)"},
+        {Command::SwapKeys, "X", "swap the keys"},
+        {Command::CopyToKey0, "Shift+1", "copy the selected method's orientation at t into key 0"},
+        {Command::CopyToKey1, "Shift+2", "copy the selected method's orientation at t into key 1"},
+        {Command::SelectNextMethod, "M", "select the next method shown"},
+        {Command::ToggleMatrixLerp, "1", "matrix lerp on / off"},
+        {Command::ToggleFixedLerp, "2", "fixed-angle lerp on / off"},
+        {Command::ToggleAxisAngleLerp, "3", "axis-angle lerp on / off"},
+        {Command::ToggleSlerp, "4", "slerp on / off"},
+        {Command::ToggleExpMapLerp, "5", "exponential-map lerp on / off"},
+        {Command::ToggleMatrixLerpOrtho, "6", "orthonormalised matrix lerp on / off"},
+        {Command::ToggleEulerLerp, "7", "Euler-angle lerp on / off"},
+        {Command::ToggleNlerp, "8", "nlerp on / off"},
+        {Command::CycleOrder, "O", "next axis order for fixed and Euler lerp"},
+        {Command::ToggleLongWay, "W", "slerp and nlerp: shortest or long way"},
+        {Command::ToggleGimbalRings, "G", "gimbal rings of the fixed-angle method"},
+        {Command::ResetView, "R", "reset the view"},
+        {Command::Reset, "Ctrl+R", "reset everything to the scenario or preset opened"},
+        {Command::ToggleHelp, "F1", "this help"},
+        {Command::Screenshot, "F12", "screenshot of the frame without panels (in --screenshot-dir)"},
+        {Command::ScreenshotWithPanels, "Shift+F12", "screenshot with the panels"},
+        {Command::ExportScenario, "Ctrl+E", "export the current setup as a scenario file"},
+        {Command::NextPreset, "P", "next preset"},
+        {Command::PreviousPreset, "Shift+P", "previous preset"},
+        {Command::Quit, "Escape", "quit (as does closing the window)"},
+    };
+    return kShortcuts;
+}
+
+std::span<const MenuOnlyCommand> menu_only_commands() {
+    static constexpr MenuOnlyCommand kMenuOnly[] = {
+        {Command::SelectKey0, "the Keys panel's K0 tab (K switches)"},
+        {Command::SelectKey1, "the Keys panel's K1 tab (K switches)"},
+    };
+    return kMenuOnly;
+}
+
+// ---- the state ------------------------------------------------------------------
+
+ViewerState::ViewerState() {
+    Scenario s;
+    s.keys.from = Orientation(FixedAngles{AxisOrder::xyz(), Degrees(0), Degrees(0), Degrees(0)});
+    s.keys.to = Orientation(FixedAngles{AxisOrder::xyz(), Degrees(90), Degrees(45), Degrees(90)});
+    adopt(s);
+}
+
+Result<ViewerState> ViewerState::from_scenario(const Scenario& scenario) {
+    if (auto complete = check_complete(scenario); !complete) return complete.error();
+    ViewerState state;
+    state.adopt(scenario);
+    return state;
+}
+
+void ViewerState::adopt(const Scenario& scenario) {
+    if (scenario.roundoff) {
+        // Not an interpolation: held beside the keys, which stay.
+        roundoff_ = scenario;
+        return;
+    }
+    roundoff_.reset();
+    Scenario s = scenario;
+    // The viewer shows one t at a time: a grid becomes a row.
+    if (s.layout == Layout::Grid) s.layout = Layout::Row;
+    const std::vector<double> ts = t_values(scenario);
+    opened_t_ = ts.empty() ? 0.5 : ts.front();
+    scenario_ = s;
+    opened_ = s;
+    playback_.pause();
+    playback_.set_t(opened_t_);
+    for (int k = 0; k < 2; ++k) {
+        editor_representation_[static_cast<std::size_t>(k)] = key(k).representation();
+        editor_order_[static_cast<std::size_t>(k)] = order_of(key(k), scenario_.order);
+    }
+    selected_method_ = scenario_.methods.empty() ? Method::Slerp : scenario_.methods.front();
+    if (method_enabled(Method::Slerp)) selected_method_ = Method::Slerp;
+    arcball_.reset();
+    picked_.reset();
+    pending_model_.reset();
+}
+
+void ViewerState::set_error(std::string text) {
+    message_ = {Message::Level::Error, std::move(text)};
+}
+void ViewerState::set_info(std::string text) {
+    message_ = {Message::Level::Info, std::move(text)};
+}
+
+Result<bool> ViewerState::open_scenario_file(const std::string& path) {
+    auto loaded = load_scenario_file(path);
+    if (!loaded) {
+        set_error(loaded.error().message);
+        return loaded.error();
+    }
+    adopt(*loaded);
+    preset_name_.clear();
+    set_info("opened " + path);
+    return true;
+}
+
+Result<bool> ViewerState::open_preset(const std::string& name, const std::string& presets_folder) {
+    auto loaded = load_preset(name, presets_folder);
+    if (!loaded) {
+        set_error("preset: " + loaded.error().message);
+        return error("preset: " + loaded.error().message);
+    }
+    adopt(*loaded);
+    preset_name_ = name;
+    set_info("preset " + name);
+    return true;
+}
+
+void ViewerState::reset() {
+    if (roundoff_) return;  // nothing of the round-off scenario is edited
+    const Scenario::Image image =
+        scenario_.image;  // the window's size is not the scenario's to reset
+    adopt(opened_);
+    scenario_.image.width = image.width;
+    scenario_.image.height = image.height;
+    set_info("reset");
+}
+
+void ViewerState::reset_view() {
+    scenario_.observer = opened_.observer;
+    scenario_.observer_arc = opened_.observer_arc;
+}
+
+Scenario ViewerState::exported_scenario() const {
+    if (roundoff_) {
+        Scenario r = *roundoff_;
+        r.image.width = frame_width();
+        r.image.height = frame_height();
+        return r;
+    }
+    Scenario s = scenario_;
+    s.observer = current_observer();
+    s.t = {t()};
+    s.frames.reset();
+    s.observer_arc.reset();
+    s.layout = s.layout == Layout::Single && s.methods.size() == 1 ? Layout::Single : Layout::Row;
+    s.observer.fov_axis = cell_fov_axis();
+    return s;
+}
+
+FovAxis ViewerState::cell_fov_axis() const {
+    // The angle of view spans each cell's smaller side, so that the cell
+    // sees at least fov_deg both ways whatever the window's shape: a grid
+    // preset authored with a vertical angle for wide cells (gimbal-lock: 26
+    // degrees) keeps the whole aircraft in the row's tall cells, and a
+    // horizontal one stays whole in a wide, low window.
+    // A single viewport keeps what its scenario says: the window is then the
+    // scenario's own frame, and the export stays the file opened.
+    const auto cells = viewport_cells();
+    if (cells.size() < 2) return scenario_.observer.fov_axis;
+    const PixelRect& r = cells.front().rect;
+    return r.width <= r.height ? FovAxis::Horizontal : FovAxis::Vertical;
+}
+
+RoundoffExperiment ViewerState::roundoff_experiment() const {
+    return run_roundoff_experiment(roundoff_ ? orbit_setup_for(*roundoff_->roundoff)
+                                             : OrbitSetup{});
+}
+
+std::string ViewerState::exported_json() const {
+    return to_json(exported_scenario());
+}
+
+void ViewerState::set_frame_size(int width, int height) {
+    scenario_.image.width = std::clamp(width, 16, 8192);
+    scenario_.image.height = std::clamp(height, 16, 8192);
+}
+
+std::vector<ViewerState::ViewportCell> ViewerState::viewport_cells() const {
+    // As render::plan_viewports lays out a single or row frame.
+    const int w = frame_width(), h = frame_height();
+    std::vector<ViewportCell> cells;
+    if (scenario_.methods.empty()) return cells;
+    if (scenario_.layout == Layout::Single && scenario_.methods.size() == 1) {
+        cells.push_back({{0, 0, w, h}, scenario_.methods.front()});
+        return cells;
+    }
+    const int n = static_cast<int>(scenario_.methods.size());
+    for (int m = 0; m < n; ++m) {
+        const int x0 = m * w / n, x1 = (m + 1) * w / n;
+        cells.push_back({{x0, 0, x1 - x0, h}, scenario_.methods[static_cast<std::size_t>(m)]});
+    }
+    return cells;
+}
+
+const Orientation& ViewerState::key(int index) const {
+    assert(index == 0 || index == 1);
+    return index == 0 ? *scenario_.keys.from : *scenario_.keys.to;
+}
+
+void ViewerState::select_key(int index) {
+    selected_key_ = std::clamp(index, 0, 1);
+}
+
+Representation ViewerState::editor_representation(int index) const {
+    return editor_representation_[static_cast<std::size_t>(std::clamp(index, 0, 1))];
+}
+void ViewerState::set_editor_representation(int index, Representation r) {
+    editor_representation_[static_cast<std::size_t>(std::clamp(index, 0, 1))] = r;
+}
+AxisOrder ViewerState::editor_order(int index) const {
+    return editor_order_[static_cast<std::size_t>(std::clamp(index, 0, 1))];
+}
+void ViewerState::set_editor_order(int index, AxisOrder order) {
+    editor_order_[static_cast<std::size_t>(std::clamp(index, 0, 1))] = order;
+}
+
+KeyForms ViewerState::key_forms_of(int index) const {
+    return key_forms(key(index), editor_order(index));
+}
+
+Result<bool> ViewerState::set_key(int index, const Result<Orientation>& value) {
+    assert(index == 0 || index == 1);
+    if (!value) {
+        const std::string text = "key " + std::to_string(index) + ": " + value.error().message;
+        set_error(text);
+        return error(text);
+    }
+    (index == 0 ? scenario_.keys.from : scenario_.keys.to) = *value;
+    editor_representation_[static_cast<std::size_t>(index)] = value->representation();
+    editor_order_[static_cast<std::size_t>(index)] = order_of(*value, editor_order(index));
+    return true;
+}
+
+void ViewerState::swap_keys() {
+    std::swap(scenario_.keys.from, scenario_.keys.to);
+    std::swap(editor_representation_[0], editor_representation_[1]);
+    std::swap(editor_order_[0], editor_order_[1]);
+}
+
+Result<bool> ViewerState::copy_interpolated_to_key(Method m, int index) {
+    assert(index == 0 || index == 1);
+    const Interpolated r = interpolate(m, key(0), key(1), t(), options());
+    const Orientation& target = key(index);
+    const Orientation copied = key_in_representation(r.quat, target.representation(),
+                                                     order_of(target, editor_order(index)));
+    (index == 0 ? scenario_.keys.from : scenario_.keys.to) = copied;
+    std::string text = std::string(method_id(m)) + " at t = " + three_decimals(t()) +
+                       " copied into key " + std::to_string(index);
+    if (m == Method::MatrixLerp && !is_rotation(r.matrix, 1e-9)) {
+        text += ": matrix lerp's result is not a rotation (det " +
+                three_decimals(r.matrix.determinant()) + "), so its nearest rotation was copied";
+        if (!r.nearest_rotation_unique) text += " (not unique: the one nearest the identity)";
+    }
+    set_info(text);
+    return true;
+}
+
+void ViewerState::begin_arcball(int key_index, const ArcballCircle& ball, const ViewBasis& basis,
+                                double mouse_x, double mouse_y) {
+    const int k = std::clamp(key_index, 0, 1);
+    arcball_ = ArcballDrag{k, key(k), ball, basis, arcball_point(ball, mouse_x, mouse_y)};
+}
+
+void ViewerState::update_arcball(double mouse_x, double mouse_y, bool snap) {
+    if (!arcball_) return;
+    const ArcballDrag& drag = *arcball_;
+    Quat q = arcball_world_rotation(drag.basis, drag.start_point,
+                                    arcball_point(drag.ball, mouse_x, mouse_y));
+    // The snap rounds the drag's own rotation (its angle about its axis), so
+    // a snapped drag turns the start key by a whole number of 15-degree steps.
+    if (snap) q = snapped_to_step(q, Degrees(kArcballSnapDeg));
+    // A world-space rotation applies after the key's own (Eq 2.32).
+    const Quat turned = normalized(then(drag.start_key.quat(), q));
+    (drag.key_index == 0 ? scenario_.keys.from : scenario_.keys.to) =
+        key_in_representation(turned, drag.start_key.representation(),
+                              order_of(drag.start_key, editor_order(drag.key_index)));
+}
+
+void ViewerState::end_arcball() {
+    arcball_.reset();
+}
+
+void ViewerState::cancel_arcball() {
+    if (!arcball_) return;
+    (arcball_->key_index == 0 ? scenario_.keys.from : scenario_.keys.to) = arcball_->start_key;
+    arcball_.reset();
+}
+
+bool ViewerState::method_enabled(Method m) const {
+    return std::find(scenario_.methods.begin(), scenario_.methods.end(), m) !=
+           scenario_.methods.end();
+}
+
+Result<bool> ViewerState::set_method_enabled(Method m, bool on) {
+    if (on == method_enabled(m)) return true;
+    std::vector<Method> methods;
+    for (Method candidate : kAllMethods)
+        if (candidate == m ? on : method_enabled(candidate)) methods.push_back(candidate);
+    if (methods.empty()) {
+        const std::string text = "methods: at least one method must stay on";
+        set_error(text);
+        return error(text);
+    }
+    scenario_.methods = methods;
+    if (scenario_.layout == Layout::Single && methods.size() != 1) scenario_.layout = Layout::Row;
+    if (!method_enabled(selected_method_)) selected_method_ = methods.front();
+    return true;
+}
+
+GimbalRings ViewerState::current_gimbal_rings() const {
+    const AxisOrder order = scenario_.order;
+    return gimbal_rings(fixed_lerp(key(0).fixed(order), key(1).fixed(order), t()));
+}
+
+std::vector<MethodReadout> ViewerState::readouts() const {
+    std::vector<MethodReadout> out;
+    for (Method m : scenario_.methods)
+        out.push_back(method_readout(m, key(0), key(1), t(), options()));
+    return out;
+}
+
+std::vector<MethodPlot> ViewerState::plots(int samples) const {
+    std::vector<MethodPlot> out;
+    for (Method m : scenario_.methods)
+        out.push_back(method_plot(m, key(0), key(1), options(), samples));
+    return out;
+}
+
+Scenario::ObserverSettings ViewerState::current_observer() const {
+    Scenario::ObserverSettings o = scenario_.observer;
+    if (scenario_.observer_arc) {
+        // observer_for_frame's arc at a single t value: the current one.
+        Scenario at_t = scenario_;
+        at_t.t = {t()};
+        at_t.frames.reset();
+        o.eye = observer_for_frame(at_t, 0).eye;
+    }
+    return o;
+}
+
+void ViewerState::leave_arc() {
+    if (!scenario_.observer_arc) return;
+    scenario_.observer = current_observer();
+    scenario_.observer_arc.reset();
+    set_info("observer: left the scenario's arc; the camera is yours");
+}
+
+void ViewerState::orbit(double dx_px, double dy_px, int viewport_width, int viewport_height) {
+    leave_arc();
+    scenario_.observer = orbited(scenario_.observer, dx_px, dy_px, viewport_width, viewport_height);
+}
+
+void ViewerState::pan(double dx_px, double dy_px, int viewport_width, int viewport_height) {
+    leave_arc();
+    // Along the axis the frame's angle of view spans (exported_scenario()).
+    Scenario::ObserverSettings shown = scenario_.observer;
+    shown.fov_axis = cell_fov_axis();
+    const Scenario::ObserverSettings moved =
+        panned(shown, dx_px, dy_px, viewport_width, viewport_height);
+    scenario_.observer.eye = moved.eye;
+    scenario_.observer.coi = moved.coi;
+}
+
+void ViewerState::zoom(double steps) {
+    leave_arc();
+    scenario_.observer = zoomed(scenario_.observer, steps);
+}
+
+Result<bool> ViewerState::set_observer(Vec3 eye, Vec3 coi, Vec3 up) {
+    const auto refuse = [&](const std::string& text) -> Result<bool> {
+        set_error("observer: " + text);
+        return error("observer: " + text);
+    };
+    if (!is_finite(eye) || !is_finite(coi) || !is_finite(up))
+        return refuse("EYE, COI and UP must be finite");
+    if (eye == coi) return refuse("EYE and COI must differ");
+    if (!unit_vector(up)) return refuse("UP must not be zero");
+    Scenario::ObserverSettings o = scenario_.observer;
+    o.eye = eye;
+    o.coi = coi;
+    o.up = up;
+    o.tilt_deg.reset();
+    const auto basis = view_basis(to_observer(o));
+    if (!basis) return refuse("EYE and COI are too close");
+    leave_arc();
+    scenario_.observer = o;
+    if (basis->degenerate_up) {
+        char text[160];
+        std::snprintf(
+            text, sizeof text,
+            "observer: UP is parallel to the view direction; the fallback up (%g, %g, %g) is used",
+            basis->up_used.x, basis->up_used.y, basis->up_used.z);
+        set_info(text);
+    }
+    return true;
+}
+
+std::optional<ViewBasis> ViewerState::view_basis_now() const {
+    return view_basis(to_observer(current_observer()));
+}
+
+std::optional<VertexPick> ViewerState::pick(std::span<const Vec3> object_vertices, double mouse_x,
+                                            double mouse_y) {
+    picked_.reset();
+    const Scenario frame = exported_scenario();
+    for (const ViewportCell& cell : viewport_cells()) {
+        const PixelRect& r = cell.rect;
+        if (mouse_x < r.x || mouse_x >= r.x + r.width || mouse_y < r.y || mouse_y >= r.y + r.height)
+            continue;
+        const Interpolated orientation = interpolate(cell.method, key(0), key(1), t(), options());
+        auto found = pick_vertex(object_vertices, stage_matrices_for(frame, r, orientation.matrix),
+                                 r, mouse_x, mouse_y);
+        if (found) {
+            found->method = cell.method;
+            picked_ = found;
+        }
+        break;
+    }
+    return picked_;
+}
+
+Result<bool> ViewerState::request_model(const std::string& path) {
+    namespace fs = std::filesystem;
+    const auto refuse = [&](const std::string& why) -> Result<bool> {
+        set_error("model: " + path + ": " + why + "; keeping the previous model");
+        return error("model: " + path + ": " + why);
+    };
+    std::error_code ec;
+    const fs::file_status status = fs::status(path, ec);
+    if (ec || !fs::exists(status)) return refuse("no such file");
+    if (!fs::is_regular_file(status)) return refuse("not a regular file");
+    std::string extension = fs::path(path).extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (extension != ".gltf" && extension != ".glb") return refuse("not a .gltf or .glb file");
+    const fs::path absolute = fs::absolute(path, ec);
+    pending_model_ = ec ? path : absolute.lexically_normal().string();
+    return true;
+}
+
+void ViewerState::accept_pending_model() {
+    if (!pending_model_) return;
+    scenario_.model.path = *pending_model_;
+    set_info("opened model " + *pending_model_);
+    pending_model_.reset();
+    picked_.reset();
+}
+
+void ViewerState::reject_pending_model(const std::string& message) {
+    set_error("model: " + message + "; keeping the previous model");
+    pending_model_.reset();
+}
+
+Result<bool> ViewerState::run(Command command) {
+    const auto toggle = [&](Method m) { return set_method_enabled(m, !method_enabled(m)); };
+    switch (command) {
+        case Command::TogglePlay:
+            playback_.toggle_play();
+            return true;
+        case Command::StepForward:
+            playback_.step_frame(+1);
+            return true;
+        case Command::StepBack:
+            playback_.step_frame(-1);
+            return true;
+        case Command::GoToStart:
+            playback_.set_t(0);
+            return true;
+        case Command::GoToEnd:
+            playback_.set_t(1);
+            return true;
+        case Command::CycleLoopMode:
+            playback_.set_loop_mode(playback_.loop_mode() == LoopMode::Once   ? LoopMode::Loop
+                                    : playback_.loop_mode() == LoopMode::Loop ? LoopMode::PingPong
+                                                                              : LoopMode::Once);
+            return true;
+        case Command::SpeedUp:
+            playback_.set_speed(2 * playback_.speed());
+            return true;
+        case Command::SlowDown:
+            playback_.set_speed(0.5 * playback_.speed());
+            return true;
+        case Command::SelectKey0:
+            select_key(0);
+            return true;
+        case Command::SelectKey1:
+            select_key(1);
+            return true;
+        case Command::SwapKeys:
+            swap_keys();
+            return true;
+        case Command::CopyToKey0:
+            return copy_interpolated_to_key(selected_method_, 0);
+        case Command::CopyToKey1:
+            return copy_interpolated_to_key(selected_method_, 1);
+        case Command::ToggleLongWay:
+            set_long_way(!scenario_.long_way);
+            return true;
+        case Command::Reset:
+            reset();
+            return true;
+        case Command::ResetView:
+            reset_view();
+            return true;
+        case Command::ToggleGimbalRings:
+            gimbal_rings_shown_ = !gimbal_rings_shown_;
+            return true;
+        case Command::ToggleHelp:
+            help_shown_ = !help_shown_;
+            return true;
+        case Command::SwitchKey:
+            select_key(1 - selected_key_);
+            return true;
+        case Command::Screenshot:
+        case Command::ScreenshotWithPanels:
+        case Command::ExportScenario:
+        case Command::NextPreset:
+        case Command::PreviousPreset:
+        case Command::Quit:
+            requests_.push_back(command);
+            return true;
+        case Command::ToggleMatrixLerp:
+            return toggle(Method::MatrixLerp);
+        case Command::ToggleFixedLerp:
+            return toggle(Method::FixedLerp);
+        case Command::ToggleAxisAngleLerp:
+            return toggle(Method::AxisAngleLerp);
+        case Command::ToggleSlerp:
+            return toggle(Method::Slerp);
+        case Command::ToggleExpMapLerp:
+            return toggle(Method::ExpMapLerp);
+        case Command::ToggleMatrixLerpOrtho:
+            return toggle(Method::MatrixLerpOrtho);
+        case Command::ToggleEulerLerp:
+            return toggle(Method::EulerLerp);
+        case Command::ToggleNlerp:
+            return toggle(Method::Nlerp);
+        case Command::CycleOrder: {
+            const auto& all = AxisOrder::all();
+            const auto it = std::find(all.begin(), all.end(), scenario_.order);
+            scenario_.order = it == all.end() || it + 1 == all.end() ? all.front() : *(it + 1);
+            return true;
+        }
+        case Command::SelectNextMethod: {
+            const auto& methods = scenario_.methods;
+            const auto it = std::find(methods.begin(), methods.end(), selected_method_);
+            selected_method_ =
+                it == methods.end() || it + 1 == methods.end() ? methods.front() : *(it + 1);
+            return true;
+        }
+    }
+    return true;
+}
+
+std::optional<Command> ViewerState::take_request() {
+    if (requests_.empty()) return std::nullopt;
+    const Command oldest = requests_.front();
+    requests_.erase(requests_.begin());
+    return oldest;
+}
+
+}  // namespace attitude::viewer

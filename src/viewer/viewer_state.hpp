@@ -1,0 +1,571 @@
+// CHANGED: kRoundoffPresetName is now "round-off", the core preset
+// (assets/scenarios/round-off.json, a scenario with a roundoff section), no
+// longer a viewer-only "moon-roundoff"; preset_guides() has exactly one entry
+// per preset_names(). Round-off scenarios are held beside the interpolation
+// state (roundoff_scenario()). Everything else only grew.
+//
+// The teaching viewer's state and commands (issue 6), apart from any UI: no
+// window, no GPU, no ImGui. The window code reads this state, draws it, and
+// turns mouse and keyboard input into the calls below; everything here is
+// unit-tested on the CPU (tests/viewer/).
+//
+// The Scenario (core/scenario.hpp) is the single source of truth for what is
+// drawn: keys, methods, order, long way, observer, overlays, image. What only
+// the viewer has (t, playback, selection, editing forms, pick, messages) lives
+// beside it in ViewerState. exported_scenario() is the frame on screen as a
+// scenario: render::frame_spec(state.exported_scenario(), 0) is what the
+// window draws, and `attitude shot` renders the exported file identically.
+//
+// Map of this header:
+//   PixelRect, Message          small plain types
+//   KeyForms, key editing       one key in every representation; set from any
+//   Playback                    t, play/pause, loop/ping-pong, speed, stepping
+//   MethodReadout, MethodPlot   what each method gives at t, and over t
+//   observer navigation         orbit, pan, zoom as pure functions of pixels
+//   picking                     the vertex under the mouse through the pipeline
+//   gimbal rings                the fixed-angle method's three rings
+//   presets, round-off          the chapter's presets with what to look for;
+//                               the moon experiment as plot data
+//   Command, Shortcut           every keyboard command, for the F1 help
+//   ViewerState                 the whole state and its commands
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/result.hpp"
+#include "core/scenario.hpp"
+#include "math/arcball.hpp"
+#include "math/interpolate.hpp"
+#include "math/orientation.hpp"
+#include "math/pipeline.hpp"
+#include "math/roundoff.hpp"
+
+namespace attitude::viewer {
+
+// A rectangle in pixels of the whole frame: x right, y DOWN from the top-left
+// corner (mouse coordinates). The same as render::Rect, kept here so that this
+// library needs no render header.
+struct PixelRect {
+    int x = 0, y = 0, width = 0, height = 0;
+    friend bool operator==(const PixelRect&, const PixelRect&) = default;
+};
+
+// The last thing worth telling the user: a refused edit, a model that did not
+// load, the fallback an observer edit took. The window shows it in a status
+// line; each command that fails sets an Error, some successes set an Info.
+struct Message {
+    enum class Level { None, Info, Error };
+    Level level = Level::None;
+    std::string text;
+};
+
+// ---- key editing ------------------------------------------------------------
+
+// One key read in every representation. `authored` is the form the methods use
+// (SPEC section 4): editing a form makes it the authored one, and the others
+// are then re-read from it (conversions of math/rotation.hpp, canonical where
+// the authored form is another). Angles are degrees where people type them.
+struct KeyForms {
+    Representation authored = Representation::Quaternion;
+    std::string spec;                   // core/orientation_spec.hpp text, e.g. "fixed:xyz:0,90,0"
+    AxisOrder order;                    // the order `fixed` and `euler` are read in
+    std::array<double, 3> fixed_deg{};  // fixed angles a, b, c in `order`
+    std::array<double, 3> euler_deg{};  // Euler angles a, b, c in `order`
+    Vec3 axis{1, 0, 0};  // axis-angle: unit axis and angle in degrees, [0, 180] unless authored
+    double angle_deg = 0;
+    Quat quat;                     // w, x, y, z; unit
+    Vec3 exp_map;                  // radians, |v| <= pi
+    Mat3 matrix;                   // the rotation matrix (an authored matrix as given)
+    Vec3 look_direction{0, 0, 1};  // where the nose (+z) points: matrix column 2
+    Vec3 look_up{0, 1, 0};         // the up hint: authored, or matrix column 1
+};
+
+KeyForms key_forms(const Orientation& key, AxisOrder order);
+
+// Builders for each representation. Each validates and returns the key in that
+// authored form, or an error naming the problem ("axis-angle: the axis is
+// zero"); on error the caller's key stays as it was. Not finite input is
+// refused everywhere.
+Result<Orientation> key_from_fixed(AxisOrder order, std::array<double, 3> degrees);
+Result<Orientation> key_from_euler(AxisOrder order, std::array<double, 3> degrees);
+Result<Orientation> key_from_axis_angle(Vec3 axis, double angle_deg);  // axis != 0, normalised
+Result<Orientation> key_from_quat(Quat q);  // q != 0, normalised, sign kept
+Result<Orientation> key_from_exp_map(Vec3 v_radians);
+Result<Orientation> key_from_matrix(const Mat3& m);               // a rotation within 1e-6
+Result<Orientation> key_from_look(Vec3 direction, Vec3 up_hint);  // non-zero, not parallel
+Result<Orientation> key_from_spec(std::string_view spec);         // the spec language
+
+// The same rotation as `q`, written in `representation` (the arcball and
+// "copy into key" keep a key's authored form): fixed/euler in `order`, look
+// with the new matrix's column 1 as the up hint.
+Orientation key_in_representation(Quat q, Representation representation, AxisOrder order);
+
+// ---- time -------------------------------------------------------------------
+
+enum class LoopMode {
+    Once,      // play from t to 1 and stop
+    Loop,      // 1 wraps to 0
+    PingPong,  // bounce between 0 and 1
+};
+std::string_view loop_mode_name(LoopMode mode);  // "once", "loop", "ping-pong"
+
+// t and how it moves. At speed 1 one pass from 0 to 1 takes seconds_per_pass.
+class Playback {
+  public:
+    static constexpr double kDefaultSecondsPerPass = 4.0;
+    static constexpr double kMinSpeed = 0.01, kMaxSpeed = 100.0;
+
+    double t() const { return t_; }
+    bool playing() const { return playing_; }
+    LoopMode loop_mode() const { return loop_; }
+    double speed() const { return speed_; }
+    int frames_per_second() const { return fps_; }
+    bool moving_forward() const { return forward_; }  // ping-pong's current direction
+
+    void set_t(double t);  // clamped to [0, 1]; NaN is ignored
+    void play();           // in Once mode at t = 1, starts again from 0
+    void pause() { playing_ = false; }
+    void toggle_play() { playing_ ? pause() : play(); }
+    void set_loop_mode(LoopMode mode) { loop_ = mode; }
+    void set_speed(double speed);         // clamped to [kMinSpeed, kMaxSpeed]; NaN ignored
+    void set_frames_per_second(int fps);  // clamped to [1, 1000]
+
+    // Moves t by dt seconds of play (nothing while paused, for dt <= 0 or not
+    // finite). Once stops at 1; Loop wraps; PingPong reflects at 0 and 1 any
+    // number of times. t never leaves [0, 1], for any dt.
+    void advance(double dt_seconds);
+    // One frame (1 / frames_per_second seconds at the current speed) forward
+    // (+1) or back (-1), clamped to [0, 1], and pauses.
+    void step_frame(int direction);
+    // The change in t that one step_frame makes.
+    double frame_step() const;
+
+  private:
+    double t_ = 0.5;
+    bool playing_ = false;
+    LoopMode loop_ = LoopMode::PingPong;
+    double speed_ = 1.0;
+    int fps_ = 60;
+    bool forward_ = true;
+    double seconds_per_pass_ = kDefaultSecondsPerPass;
+};
+
+// ---- readouts and plots -----------------------------------------------------
+
+// What one method gives at the current t (the panel "per method").
+struct MethodReadout {
+    Method method = Method::Slerp;
+    Mat3 matrix;  // the raw result: not a rotation for matrix lerp
+    double determinant = 1;
+    double orthonormality_error = 0;  // ‖MᵀM − I‖_F
+    // The rest describe `quat`: the result's rotation, for matrix lerp its
+    // nearest rotation (is_nearest_rotation, and nearest_rotation_unique as
+    // math/rotation.hpp's nearest_rotation says).
+    Quat quat;
+    bool is_nearest_rotation = false;
+    bool nearest_rotation_unique = true;
+    std::array<double, 3> fixed_deg{};  // fixed angles in the scenario's order
+    AxisOrder order;
+    Vec3 axis{1, 0, 0};  // canonical axis-angle, angle in [0, 180]
+    double angle_deg = 0;
+    Vec3 exp_map;                   // radians
+    double degrees_from_slerp = 0;  // rotation angle between this and slerp at the same t
+};
+
+MethodReadout method_readout(Method method, const Orientation& k0, const Orientation& k1, double t,
+                             const InterpolationOptions& options);
+
+// A method sampled over t. t[i] = i / (samples - 1). Angular speed is in
+// DEGREES PER UNIT t, one value per interval [t[i], t[i+1]] (at speed_t[i],
+// the interval's midpoint): the rotation angle between consecutive samples
+// divided by the step. For slerp it is the constant angle between the keys.
+struct MethodPlot {
+    Method method = Method::Slerp;
+    std::vector<double> t;
+    std::vector<double> degrees_from_slerp;  // per t
+    std::vector<double> determinant;         // per t
+    std::vector<double> speed_t;             // size samples - 1
+    std::vector<double> angular_speed_deg;   // size samples - 1, degrees per unit t
+};
+
+MethodPlot method_plot(Method method, const Orientation& k0, const Orientation& k1,
+                       const InterpolationOptions& options, int samples = 101);  // samples >= 2
+
+// ---- observer navigation ------------------------------------------------------
+// Pure functions of mouse deltas in pixels (x right, y down) and the viewport's
+// size; each returns the new observer settings (fov, near, far, up kept).
+
+// Orbit about the COI: a drag across the viewport's width turns the eye 180
+// degrees about the world up (+y) through the COI (drag right: the eye goes
+// left, the scene seems to turn right); across its height, 90 degrees of
+// elevation. Elevation stays within ±kMaxOrbitElevationDeg, short of the poles
+// where the up hint would be parallel to the view. Distance to the COI kept.
+inline constexpr double kMaxOrbitElevationDeg = 85.0;
+Scenario::ObserverSettings orbited(const Scenario::ObserverSettings& observer, double dx_px,
+                                   double dy_px, int viewport_width, int viewport_height);
+
+// Pan: EYE and COI move together in the view plane (u, v) so that the point at
+// the COI follows the mouse: a drag of the viewport's fov-axis extent moves
+// them by the visible width (or height) at the COI's distance.
+Scenario::ObserverSettings panned(const Scenario::ObserverSettings& observer, double dx_px,
+                                  double dy_px, int viewport_width, int viewport_height);
+
+// Zoom: the distance from EYE to COI is multiplied by 0.9^steps (positive steps,
+// e.g. mouse wheel up, come closer), along the view direction, and clamped to
+// [kMinZoomDistance, 0.9 * far]. The COI stays.
+inline constexpr double kMinZoomDistance = 0.05;
+Scenario::ObserverSettings zoomed(const Scenario::ObserverSettings& observer, double steps);
+
+// ---- picking ----------------------------------------------------------------
+
+// A vertex under the mouse, with its coordinates in every space of the
+// pipeline (math/pipeline.hpp; screen relative to the viewport's top left).
+struct VertexPick {
+    std::size_t vertex = 0;         // index into the list given
+    Method method = Method::Slerp;  // the viewport's method (ViewerState::pick)
+    double distance_px = 0;         // from the mouse, on screen
+    PipelinePoint point;
+};
+
+// The vertex nearest the mouse on screen within max_distance_px, among those
+// inside the view volume (clip w > 0 and NDC within the volume); a tie within
+// half a pixel goes to the one nearer the eye (smaller depth). No depth test
+// against the model's faces: a vertex behind the surface can be picked when
+// nothing nearer is within reach. Mouse in frame pixels; `viewport` where the
+// viewport lies in the frame.
+std::optional<VertexPick> pick_vertex(std::span<const Vec3> object_vertices,
+                                      const StageMatrices& stages, const PixelRect& viewport,
+                                      double mouse_x, double mouse_y, double max_distance_px = 6.0);
+
+// The stage matrices the frame code uses for a scenario's viewport
+// (render::stage_matrices with render::frame_spec's settings: the scenario's
+// fov axis, its observer for frame 0, its near and far).
+StageMatrices stage_matrices_for(const Scenario& scenario, const PixelRect& viewport,
+                                 const Mat3& object_rotation);
+
+// ---- gimbal rings -------------------------------------------------------------
+
+// The fixed-angle method drawn as a gimbal. Fixed ORDER (a, b, c) is
+// R(c about axes[2]) R(b about axes[1]) R(a about axes[0]) (Eq 2.23): the
+// outer ring turns with c about the world axes[2] and carries the middle ring,
+// which turns with b about its own axes[1] and carries the inner ring, which
+// turns with a about its own axes[0] and carries the aircraft. When b makes the
+// inner ring's axis parallel to the outer's (b = ±90 for Tait-Bryan orders,
+// 0 or 180 for proper Euler ones) two rings coincide: gimbal lock.
+struct GimbalRing {
+    char angle_name = 'a';      // which of the fixed angles turns it: 'a', 'b' or 'c'
+    Axis local_axis = Axis::X;  // the order's axis it turns about
+    Vec3 axis;                  // that axis in world space, unit
+    double radius = 1;
+    std::vector<Vec3> points;  // a closed loop (first point repeated last), world space
+};
+struct GimbalRings {
+    std::array<GimbalRing, 3> rings;  // outer (c), middle (b), inner (a)
+    double lock_alignment = 0;        // |outer axis . inner axis|: 1 at gimbal lock
+    bool near_lock = false;           // lock_alignment > cos(5 degrees)
+};
+GimbalRings gimbal_rings(const FixedAngles& angles, double outer_radius = 1.5, int segments = 64);
+
+// ---- presets and the round-off experiment -------------------------------------
+
+// A menu entry: a preset scenario (assets/scenarios/NAME.json), the moon
+// round-off experiment among them (is_roundoff: its scenario has a roundoff
+// section), each with a paragraph saying what to look for.
+struct PresetGuide {
+    std::string name;   // the file name without .json
+    std::string title;  // for the menu
+    std::string what_to_look_for;
+    bool is_roundoff = false;
+};
+inline constexpr std::string_view kRoundoffPresetName = "round-off";
+// One per preset of core's preset_names(), in its order.
+const std::vector<PresetGuide>& preset_guides();
+const PresetGuide* find_preset_guide(std::string_view name);  // nullptr when unknown
+
+// The chapter's moon (section 2.1.8, Figures 2.11 to 2.13) as plot data: the
+// three approaches in float and in double, and the matrix-update approach with
+// the per-frame orthonormalisation on: eight series of samples over frames.
+struct RoundoffSeries {
+    OrbitApproach approach = OrbitApproach::TransformPoints;
+    bool single_precision = false;  // float, else double
+    bool orthonormalized = false;   // UpdateMatrix with orthonormalize_each_frame
+    std::string label;              // "update matrix, float, orthonormalised"
+    std::vector<OrbitSample> samples;
+};
+struct RoundoffExperiment {
+    OrbitSetup setup;
+    std::vector<RoundoffSeries> series;
+};
+RoundoffExperiment run_roundoff_experiment(const OrbitSetup& setup = {});
+// The setup of a scenario's roundoff section (frames, frames per orbit; 100
+// samples over the run), for run_roundoff_experiment.
+OrbitSetup orbit_setup_for(const Scenario::Roundoff& roundoff);
+
+// ---- commands and shortcuts ----------------------------------------------------
+
+enum class Command {
+    TogglePlay,
+    StepForward,
+    StepBack,
+    CycleLoopMode,
+    SpeedUp,
+    SlowDown,
+    GoToStart,
+    GoToEnd,
+    SelectKey0,
+    SelectKey1,
+    SwapKeys,
+    CopyToKey0,
+    CopyToKey1,  // the selected method's result at t (selected_method())
+    ToggleLongWay,
+    Reset,
+    ResetView,
+    ToggleGimbalRings,
+    ToggleHelp,
+    Screenshot,
+    ExportScenario,  // the window does these; run() only records the request
+    // Methods on and off, in kAllMethods order; the fixed-angle order; the
+    // method the readouts, copy and picking use.
+    ToggleMatrixLerp,
+    ToggleFixedLerp,
+    ToggleAxisAngleLerp,
+    ToggleSlerp,
+    ToggleExpMapLerp,
+    ToggleMatrixLerpOrtho,
+    ToggleEulerLerp,
+    ToggleNlerp,
+    CycleOrder,
+    SelectNextMethod,
+    // The keyboard's way to the selected key (K0 <-> K1); the Keys panel's
+    // tabs select one directly (SelectKey0, SelectKey1: menu-only).
+    SwitchKey,
+    // Requests for the window, recorded like Screenshot (take_request()).
+    ScreenshotWithPanels,
+    NextPreset,
+    PreviousPreset,
+    Quit,  // keep last: kCommandCount counts up to here
+};
+inline constexpr int kCommandCount = static_cast<int>(Command::Quit) + 1;
+
+// The single table of keyboard shortcuts: the window matches a key press
+// against `keys` ("Space", "Right", "Shift+F12", "Ctrl+E", "1") and has no
+// bindings of its own; the F1 overlay lists exactly these. No two share a
+// key and modifiers (tests/viewer/test_commands.cpp).
+struct Shortcut {
+    Command command;
+    std::string_view keys;
+    std::string_view description;
+};
+std::span<const Shortcut> shortcuts();
+// The commands with no shortcut, and where the window offers them instead.
+// Every Command is in exactly one of shortcuts() and menu_only_commands().
+struct MenuOnlyCommand {
+    Command command;
+    std::string_view where;
+};
+std::span<const MenuOnlyCommand> menu_only_commands();
+
+// ---- the state ------------------------------------------------------------------
+
+class ViewerState {
+  public:
+    // A state showing `scenario` (its keys must be set: check_complete). t
+    // starts at its first t value; an observer arc is followed (see below).
+    // `reset()` comes back here.
+    static Result<ViewerState> from_scenario(const Scenario& scenario);
+    // The default: builtin aircraft, keys fixed:xyz:0,0,0 and
+    // fixed:xyz:90,45,90 (the chapter's pair), the five methods.
+    ViewerState();
+
+    const Scenario& scenario() const { return scenario_; }
+
+    // ---- open, reset, presets, export
+    Result<bool> open_scenario_file(const std::string& path);  // on error nothing changes
+    Result<bool> open_preset(const std::string& name, const std::string& presets_folder);
+    // A scenario with a roundoff section (the round-off preset, or such a
+    // file) does not replace the keys and methods: it is held beside them and
+    // roundoff_active() is set until another scenario or preset is opened or
+    // close_roundoff() is called. While active, exported_scenario() is that
+    // scenario (image size = frame size), and reset() keeps it.
+    bool roundoff_active() const { return roundoff_.has_value(); }
+    const Scenario* roundoff_scenario() const { return roundoff_ ? &*roundoff_ : nullptr; }
+    void close_roundoff() { roundoff_.reset(); }
+    // The eight series (run_roundoff_experiment) for the active round-off
+    // scenario's frames, or for OrbitSetup{} when none is active.
+    RoundoffExperiment roundoff_experiment() const;
+    const std::string& preset_name() const { return preset_name_; }  // "" when not from a preset
+    void reset();       // back to the scenario or preset it was opened with, t included
+    void reset_view();  // only the observer back to it
+
+    // The frame on screen as a scenario: t = [current t], no frames, no arc
+    // (its eye is the current one), layout row (single when it was single and
+    // one method is on), image size = frame size, fov_axis cell_fov_axis(). to_json of it parses back
+    // to an equal Scenario.
+    Scenario exported_scenario() const;
+    std::string exported_json() const;
+
+    // ---- the frame's size (the window's drawable), clamped to [16, 8192]
+    void set_frame_size(int width, int height);
+    int frame_width() const { return scenario_.image.width; }
+    int frame_height() const { return scenario_.image.height; }
+    // Each method's viewport in the frame, as render::plan_viewports lays out
+    // exported_scenario() (row: side by side in the methods' order).
+    struct ViewportCell {
+        PixelRect rect;
+        Method method;
+    };
+    std::vector<ViewportCell> viewport_cells() const;
+    // The axis the observer's angle of view spans in exported_scenario():
+    // for a row, each cell's smaller side (horizontal for the tall cells of
+    // a row), so that every cell sees at least fov_deg across and up,
+    // whatever the scenario authored (a grid's vertical angle was for its
+    // wide cells); a single viewport keeps the scenario's own axis.
+    FovAxis cell_fov_axis() const;
+
+    // ---- keys
+    const Orientation& key(int index) const;  // 0 or 1
+    int selected_key() const { return selected_key_; }
+    void select_key(int index);  // clamped to 0 or 1
+    // The form each key's editor shows and the order its fixed/euler fields
+    // use; the key's authored form is what counts for the methods.
+    Representation editor_representation(int index) const;
+    void set_editor_representation(int index, Representation r);
+    AxisOrder editor_order(int index) const;
+    void set_editor_order(int index, AxisOrder order);
+    KeyForms key_forms_of(int index) const;  // key_forms(key(index), editor_order(index))
+    // Set a key from a builder's result: on error the key is unchanged and
+    // the message says why (prefixed "key 0: "). The editor then shows the
+    // new authored form.
+    Result<bool> set_key(int index, const Result<Orientation>& value);
+    void swap_keys();
+    // Method m's result at the current t into a key, written in that key's
+    // current authored form. Matrix lerp's result is usually no rotation:
+    // its nearest rotation is copied and the message says so (and whether it
+    // was unique).
+    Result<bool> copy_interpolated_to_key(Method m, int index);
+
+    // ---- arcball drag on a key, in a view with `basis` (the key's own view or
+    // the main one). begin, then update with each mouse position: the key is
+    // the start key rotated (in world space) by the drag from the start point,
+    // snapped to 15-degree steps of the drag's angle when `snap`. end() keeps
+    // it, cancel() restores the start key.
+    static constexpr double kArcballSnapDeg = 15.0;
+    void begin_arcball(int key_index, const ArcballCircle& ball, const ViewBasis& basis,
+                       double mouse_x, double mouse_y);
+    void update_arcball(double mouse_x, double mouse_y, bool snap);
+    void end_arcball();
+    void cancel_arcball();
+    bool arcball_active() const { return arcball_.has_value(); }
+
+    // ---- time
+    Playback& playback() { return playback_; }
+    const Playback& playback() const { return playback_; }
+    double t() const { return playback_.t(); }
+
+    // ---- methods and options
+    bool method_enabled(Method m) const;
+    // Keeps the methods in kAllMethods order; refuses to turn off the last one.
+    Result<bool> set_method_enabled(Method m, bool on);
+    Method selected_method() const { return selected_method_; }  // for readouts, copy and picking
+    void select_method(Method m) { selected_method_ = m; }
+    void set_order(AxisOrder order) { scenario_.order = order; }  // fixed and euler lerp
+    void set_long_way(bool long_way) { scenario_.long_way = long_way; }
+    InterpolationOptions options() const { return interpolation_options(scenario_); }
+
+    // ---- overlays: the scenario's, plus the viewer-only gimbal rings
+    Scenario::Overlays& overlays() { return scenario_.overlays; }
+    bool gimbal_rings_shown() const { return gimbal_rings_shown_; }
+    void show_gimbal_rings(bool on) { gimbal_rings_shown_ = on; }
+    // The fixed-angle method's rings at the current t (its interpolated
+    // fixed angles in the scenario's order).
+    GimbalRings current_gimbal_rings() const;
+    bool help_shown() const { return help_shown_; }
+    void show_help(bool on) { help_shown_ = on; }
+
+    // ---- readouts and plots for every enabled method
+    std::vector<MethodReadout> readouts() const;
+    std::vector<MethodPlot> plots(int samples = 101) const;
+
+    // ---- observer
+    // A scenario's observer_arc (up-vector-flip) is kept and followed: the eye
+    // is on the arc at the current t, as `attitude shot` puts frame i at its t.
+    // Orbit, pan, zoom and set_observer take the camera off the arc first
+    // (the eye stays where it is), and an Info message says so.
+    bool observer_on_arc() const { return scenario_.observer_arc.has_value(); }
+    Scenario::ObserverSettings current_observer() const;  // eye on the arc at t when on one
+    void orbit(double dx_px, double dy_px, int viewport_width, int viewport_height);
+    void pan(double dx_px, double dy_px, int viewport_width, int viewport_height);
+    void zoom(double steps);
+    // EYE, COI, UP typed in: refused when not finite, EYE == COI or UP == 0.
+    // UP parallel to the view is accepted: the pipeline's fallback
+    // (math/pipeline.hpp view_basis) replaces it, and an Info message says so.
+    // Clears any head tilt.
+    Result<bool> set_observer(Vec3 eye, Vec3 coi, Vec3 up);
+    std::optional<ViewBasis> view_basis_now() const;  // of the current observer
+
+    // ---- picking in the frame (viewport_cells()), object vertices of the model
+    // with the viewport's method's orientation at t; the result is kept.
+    std::optional<VertexPick> pick(std::span<const Vec3> object_vertices, double mouse_x,
+                                   double mouse_y);
+    const std::optional<VertexPick>& picked() const { return picked_; }
+    void clear_pick() { picked_.reset(); }
+
+    // ---- the model: a path is checked (a regular file, .gltf or .glb, any
+    // case), then pending until the window has loaded it; then accept or
+    // reject. On reject the previous model stays and the message says why.
+    Result<bool> request_model(const std::string& path);
+    const std::optional<std::string>& pending_model() const { return pending_model_; }
+    void accept_pending_model();  // scenario.model.path = the pending path
+    void reject_pending_model(const std::string& message);
+
+    // ---- commands from the keyboard (shortcuts()); Screenshot,
+    // ScreenshotWithPanels, ExportScenario, NextPreset, PreviousPreset and
+    // Quit are recorded for the window: take_request() returns and removes
+    // the oldest one not yet taken (several may come in one frame).
+    Result<bool> run(Command command);
+    std::optional<Command> take_request();
+
+    // ---- messages
+    const Message& message() const { return message_; }
+    void clear_message() { message_ = {}; }
+
+  private:
+    Scenario scenario_;
+    Scenario opened_;  // what reset() comes back to
+    std::string preset_name_;
+    std::optional<Scenario> roundoff_;
+    Playback playback_;
+    double opened_t_ = 0.5;
+    int selected_key_ = 0;
+    std::array<Representation, 2> editor_representation_{Representation::Fixed,
+                                                         Representation::Fixed};
+    std::array<AxisOrder, 2> editor_order_{AxisOrder::xyz(), AxisOrder::xyz()};
+    Method selected_method_ = Method::Slerp;
+    bool gimbal_rings_shown_ = false;
+    bool help_shown_ = false;
+    struct ArcballDrag {
+        int key_index = 0;
+        Orientation start_key;
+        ArcballCircle ball;
+        ViewBasis basis;
+        Vec3 start_point;
+    };
+    std::optional<ArcballDrag> arcball_;
+    std::optional<VertexPick> picked_;
+    std::optional<std::string> pending_model_;
+    std::vector<Command> requests_;  // oldest first
+    Message message_;
+
+    void adopt(const Scenario& scenario);  // a newly opened scenario becomes state and reset target
+    void leave_arc();                      // the camera off the arc, where it is now
+    void set_error(std::string text);
+    void set_info(std::string text);
+};
+
+}  // namespace attitude::viewer

@@ -1,0 +1,213 @@
+"""attitude golden end to end (label golden). One check per invocation:
+
+  must-fail      deliberately wrong renders (--variant) of a sample of goldens fail
+  deterministic  blessing twice gives byte-identical PNGs, and another
+                 LP_NUM_THREADS passes against the committed goldens
+  report         a failing run's index.html references files that exist, and
+                 headless Chromium shows it (a screenshot that is not blank)
+  cli            exit statuses, the summary line, results.json, missing goldens,
+                 both backends in worker processes, no device
+"""
+import argparse
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import pngs  # noqa: E402
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+# scenario -> the variants that must fail on it. Left out on purpose (docs/golden.md):
+# t-off-0.02 on identical-keys and light-changed on textured-model change
+# (almost) nothing they could show.
+MUST_FAIL = {
+    "key-off-half-degree": ["gimbal-lock", "one-sample-no-lines", "matrix-nonsense"],
+    "methods-swapped": ["aircraft-placement", "antipodal-quat-short", "all-methods"],
+    "t-off-0.02": ["gimbal-lock", "up-vector-flip", "keys-180-apart"],
+    "fov-off-1-degree": ["matrix-lerp-singular", "textured-model", "filmstrip"],
+    "light-changed": ["aircraft-placement", "degenerate-up", "matrix-nonsense"],
+    "culling-reversed": ["identical-keys", "transparent-background", "textured-model"],
+}
+
+
+def run(attitude, *args, env=None, check_status=None):
+    e = dict(os.environ)
+    e.update(env or {})
+    p = subprocess.run([attitude, *args], capture_output=True, text=True, env=e, timeout=300)
+    if check_status is not None and p.returncode != check_status:
+        raise AssertionError(f"{' '.join(args)}: exit {p.returncode}, expected {check_status}\n"
+                             f"stdout:\n{p.stdout}\nstderr:\n{p.stderr}")
+    return p
+
+
+def results(folder):
+    return json.load(open(os.path.join(folder, "results.json")))
+
+
+def must_fail(a, tmp, backend):
+    for variant, names in MUST_FAIL.items():
+        out = os.path.join(tmp, variant)
+        only = [x for n in names for x in ("--only", n)]
+        run(a.attitude, "golden", "run", HERE, "--backend", backend, "--variant", variant, "--results", out,
+            "--quiet", *only, check_status=1)
+        r = results(out)
+        for image in r["images"]:
+            assert image["status"] == "failed", f"{variant} on {image['scenario']}: {image['status']}: {image['message']}"
+            assert image["files"]["actual"] and image["files"]["diff"], image
+            print(f"{variant:22s} {image['scenario']:24s} {image['frame']}: {image['message']}")
+        assert len(r["images"]) >= len(names)
+
+
+def deterministic(a, tmp):
+    # Bless a sample twice into copies of the folder: the PNGs must be byte-identical.
+    sample = ["gimbal-lock", "transparent-background", "one-sample-no-lines"]
+    copies = []
+    for k in range(2):
+        d = os.path.join(tmp, f"bless{k}")
+        os.makedirs(d)
+        for n in sample:
+            shutil.copy(os.path.join(HERE, n + ".json"), d)
+        run(a.attitude, "golden", "bless", d, "--quiet", check_status=0)
+        copies.append(d)
+    for f in sorted(os.listdir(copies[0])):
+        if f.endswith(".png"):
+            same = open(os.path.join(copies[0], f), "rb").read() == open(os.path.join(copies[1], f), "rb").read()
+            assert same, f"{f}: two renders on this machine differ"
+            print(f"byte-identical: {f}")
+    # The committed goldens under other rasteriser thread counts.
+    for threads in ("1", "3"):
+        out = os.path.join(tmp, "threads" + threads)
+        p = run(a.attitude, "golden", "run", HERE, "--results", out, "--quiet", *[x for n in sample for x in ("--only", n)],
+                env={"LP_NUM_THREADS": threads}, check_status=0)
+        print(f"LP_NUM_THREADS={threads}: {p.stdout.strip()}")
+        assert all(i["comparison"]["max_channel_difference"] == 0 for i in results(out)["images"])
+
+
+def report(a, tmp):
+    out = os.path.join(tmp, "report")
+    run(a.attitude, "golden", "run", HERE, "--backend", "gl", "--variant", "key-off-half-degree", "--results", out,
+        "--only", "gimbal-lock", "--only", "aircraft-placement", "--quiet", check_status=1)
+    html = open(os.path.join(out, "index.html")).read()
+    refs = re.findall(r'src="([^"]+)"', html)
+    assert refs, "the report shows no images"
+    for ref in refs:
+        assert os.path.isfile(os.path.join(out, ref)), f"index.html references {ref}, which is not there"
+    assert "failed" in html and "hover" in html.lower()
+    shot = a.screenshot or os.path.join(tmp, "report.png")
+    p = subprocess.run([a.chromium, "--headless=new", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
+                        f"--screenshot={shot}", "--window-size=1400,900", "file://" + os.path.join(out, "index.html")],
+                       capture_output=True, text=True, timeout=120)
+    assert os.path.isfile(shot), f"no screenshot: {p.stderr[-2000:]}"
+    w, h, rows = pngs.read_png(shot)
+    colours = set()
+    for y in range(0, h, 7):
+        row = rows[y]
+        for x in range(0, w, 7):
+            colours.add(row[4 * x:4 * x + 3])
+    print(f"screenshot {shot}: {w}x{h}, {len(colours)} distinct colours in a 1/49 sample")
+    assert len(colours) > 50, "the screenshot of the report looks blank"
+
+
+def cli(a, tmp):
+    # Bad input: exit 2 with a message naming the culprit.
+    for args, words in [
+        (["golden", "run", os.path.join(tmp, "nowhere")], "nowhere"),
+        (["golden", "run", HERE, "--only", "no-such-scenario"], "no-such-scenario"),
+        (["golden", "run", HERE, "--backend", "metal"], "--backend"),
+        (["golden", "run", HERE, "--variant", "nonsense"], "--variant"),
+        (["golden", "run", HERE, "--jobs", "-1"], "--jobs"),
+        (["golden"], ""),
+    ]:
+        p = run(a.attitude, *args, check_status=2)
+        assert words in p.stderr, (args, p.stderr)
+    bad = os.path.join(tmp, "bad")
+    os.makedirs(bad)
+    open(os.path.join(bad, "broken.json"), "w").write('{"keys": {"from": "fixed:xyz:0,0,0"}, "image": {"width": 3}}')
+    p = run(a.attitude, "golden", "run", bad, check_status=2)
+    assert "broken.json" in p.stderr and "$." in p.stderr, p.stderr
+    # A folder that is not a results folder is left alone.
+    mine = os.path.join(tmp, "mine")
+    os.makedirs(mine)
+    open(os.path.join(mine, "notes.txt"), "w").write("keep")
+    p = run(a.attitude, "golden", "run", HERE, "--only", "identical-keys", "--results", mine, check_status=2)
+    assert "results.json" in p.stderr and os.path.isfile(os.path.join(mine, "notes.txt"))
+
+    # A scenario without goldens: missing, exit 1, the actual image kept for a look.
+    fresh = os.path.join(tmp, "fresh")
+    os.makedirs(fresh)
+    shutil.copy(os.path.join(HERE, "identical-keys.json"), fresh)
+    out = os.path.join(tmp, "fresh-results")
+    p = run(a.attitude, "golden", "run", fresh, "--results", out, check_status=1)
+    line = p.stdout.strip().splitlines()[-1]
+    assert re.fullmatch(r"golden: 0 passed, 0 failed, 2 missing \(gl 0/1, vulkan 0/1\) in \d+ s; report: .*index\.html",
+                        line), line
+    r = results(out)
+    assert r["missing"] == 2 and r["exit_status"] == 1
+    assert all(os.path.isfile(os.path.join(out, i["files"]["actual"])) for i in r["images"])
+    # Bless (both backends, each in its own worker process), then it passes.
+    p = run(a.attitude, "golden", "bless", fresh, check_status=0)
+    assert "identical-keys.gl.png" in p.stdout and "identical-keys.vulkan.png" in p.stdout, p.stdout
+    for f in ("identical-keys.gl.png", "identical-keys.vulkan.png", "identical-keys.gl.driver.json",
+              "identical-keys.vulkan.driver.json"):
+        assert os.path.isfile(os.path.join(fresh, f)), f
+    record = json.load(open(os.path.join(fresh, "identical-keys.gl.driver.json")))
+    assert record["driver"]["renderer"] and record["driver"]["version"], record
+    p = run(a.attitude, "golden", "run", fresh, "--results", out, check_status=0)
+    assert "2 passed, 0 failed, 0 missing (gl 1/1, vulkan 1/1)" in p.stdout, p.stdout
+    # One process and one at a time give the same.
+    run(a.attitude, "golden", "run", fresh, "--results", out, "--jobs", "1", check_status=0)
+    # A changed driver record is named in the failure message.
+    rec_path = os.path.join(fresh, "identical-keys.gl.driver.json")
+    record["driver"]["version"] = "4.5 (Core Profile) Mesa 1.0.0"
+    record["driver"]["mesa"] = "1.0.0"
+    json.dump(record, open(rec_path, "w"))
+    run(a.attitude, "golden", "run", fresh, "--results", out, "--backend", "gl", check_status=0)
+    p = run(a.attitude, "golden", "run", fresh, "--results", out, "--backend", "gl", "--variant", "fov-off-1-degree",
+            check_status=1)
+    assert "driver changed since the golden was blessed" in p.stdout and "Mesa 1.0.0, EGL surfaceless -> " in p.stdout, p.stdout
+    # A size mismatch fails with both sizes named.
+    s = json.load(open(os.path.join(fresh, "identical-keys.json")))
+    s["image"]["width"] = 320
+    json.dump(s, open(os.path.join(fresh, "identical-keys.json"), "w"))
+    p = run(a.attitude, "golden", "run", fresh, "--results", out, "--backend", "gl", check_status=1)
+    assert "640x360" in p.stdout and "320x360" in p.stdout, p.stdout
+    # No device: exit 1 with the device's message, and bless writes nothing.
+    if a.fake_gl_dir:
+        env = {"LD_LIBRARY_PATH": a.fake_gl_dir}
+        p = run(a.attitude, "golden", "run", fresh, "--results", out, "--backend", "gl", env=env, check_status=1)
+        assert "gl:" in p.stderr and "no device" in p.stdout, (p.stdout, p.stderr)
+        before = sorted(os.listdir(fresh))
+        shutil.copy(os.path.join(HERE, "keys-180-apart.json"), fresh)
+        p = run(a.attitude, "golden", "bless", fresh, "--backend", "gl", "--only", "keys-180-apart", env=env,
+                check_status=1)
+        assert not any(f.startswith("keys-180-apart.") and f.endswith(".png") for f in os.listdir(fresh)), os.listdir(fresh)
+        assert sorted(os.listdir(fresh)) == sorted(before + ["keys-180-apart.json"])
+    print("cli: ok")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("check", choices=["must-fail-gl", "must-fail-vulkan", "deterministic", "report", "cli"])
+    ap.add_argument("--attitude", required=True)
+    ap.add_argument("--chromium", default="chromium")
+    ap.add_argument("--screenshot", help="where to keep the report's screenshot")
+    ap.add_argument("--fake-gl-dir", help="empty libEGL/libOSMesa/libvulkan stand-ins (tests/shot)")
+    a = ap.parse_args()
+    with tempfile.TemporaryDirectory(prefix="attitude-golden-") as tmp:
+        if a.check.startswith("must-fail"):
+            must_fail(a, tmp, a.check.split("-")[-1])
+        elif a.check == "deterministic":
+            deterministic(a, tmp)
+        elif a.check == "report":
+            report(a, tmp)
+        else:
+            cli(a, tmp)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,115 @@
+// The vertex under the mouse, through the pipeline.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "model/gltf_loader.hpp"
+#include "unit/test_helpers.hpp"
+#include "viewer/viewer_state.hpp"
+
+namespace attitude::viewer {
+namespace {
+
+std::vector<Vec3> aircraft_vertices() {
+    auto model = model::load_gltf(std::string(ATTITUDE_DATA_DIR) + "/aircraft.glb", {});
+    EXPECT_TRUE(model) << (model ? "" : model.error().message);
+    std::vector<Vec3> out;
+    if (!model) return out;
+    for (const auto& p : model->primitives)
+        for (const auto& v : p.positions)
+            out.push_back({double(v.x), double(v.y), double(v.z)});
+    return out;
+}
+
+TEST(Picking, ThePredictedScreenPositionPicksThatVertex) {
+    const std::vector<Vec3> vertices = aircraft_vertices();
+    ASSERT_GT(vertices.size(), 100u);
+    ViewerState state;
+    state.set_frame_size(1500, 600);
+    state.playback().set_t(0.4);
+    const auto cells = state.viewport_cells();
+    ASSERT_EQ(cells.size(), 5u);
+    std::mt19937 rng(7);
+    int checked = 0;
+    for (const auto& cell : cells) {
+        const Interpolated r =
+            interpolate(cell.method, state.key(0), state.key(1), 0.4, state.options());
+        const StageMatrices stages =
+            stage_matrices_for(state.exported_scenario(), cell.rect, r.matrix);
+        for (int n = 0; n < 20; ++n) {
+            const std::size_t i =
+                std::uniform_int_distribution<std::size_t>(0, vertices.size() - 1)(rng);
+            const PipelinePoint p =
+                run_pipeline(stages, {cell.rect.width, cell.rect.height}, vertices[i]);
+            if (!p.inside) continue;
+            const double x = cell.rect.x + p.screen->x, y = cell.rect.y + p.screen->y;
+            const auto picked = state.pick(vertices, x, y);
+            ASSERT_TRUE(picked);
+            EXPECT_EQ(picked->method, cell.method);
+            EXPECT_LE(picked->distance_px, 0.5);
+            // Another vertex at the same spot (a seam, a mirrored face) can
+            // win on depth; it is then at least as near the eye.
+            if (picked->vertex != i) {
+                EXPECT_LE(picked->point.screen->z, p.screen->z);
+            } else {
+                EXPECT_EQ(picked->point.object, vertices[i]);
+            }
+            EXPECT_TRUE(state.picked());
+            ++checked;
+        }
+    }
+    EXPECT_GT(checked, 50);
+}
+
+TEST(Picking, EverySpaceIsReported) {
+    const std::vector<Vec3> vertices{{0.5, 0.25, -0.5}};
+    Scenario s;
+    s.keys.from = Orientation();
+    s.keys.to = Orientation();
+    const PixelRect rect{100, 0, 300, 200};
+    const Mat3 rotation = to_matrix(AxisAngle{{0, 1, 0}, Degrees(30)});
+    const StageMatrices stages = stage_matrices_for(s, rect, rotation);
+    const PipelinePoint expected = run_pipeline(stages, {300, 200}, vertices[0]);
+    ASSERT_TRUE(expected.inside);
+    const auto picked =
+        pick_vertex(vertices, stages, rect, 100 + expected.screen->x + 3, expected.screen->y - 2);
+    ASSERT_TRUE(picked);
+    EXPECT_NEAR(picked->distance_px, std::sqrt(13.0), 1e-9);
+    EXPECT_EQ(picked->point.world, expected.world);
+    EXPECT_NEAR(length(picked->point.world - rotation * vertices[0]), 0, 1e-15);
+    EXPECT_EQ(picked->point.eye, expected.eye);
+    EXPECT_EQ(picked->point.clip, expected.clip);
+    EXPECT_EQ(*picked->point.ndc, *expected.ndc);
+}
+
+TEST(Picking, NothingWithinReachPicksNothing) {
+    const std::vector<Vec3> vertices{{0, 0, 0}, {0, 0, 40}};  // the second is behind the eye
+    Scenario s;
+    s.keys.from = Orientation();
+    s.keys.to = Orientation();
+    const PixelRect rect{0, 0, 400, 400};
+    const StageMatrices stages = stage_matrices_for(s, rect, Mat3::identity());
+    const Vec3 centre = *run_pipeline(stages, {400, 400}, vertices[0]).screen;
+    EXPECT_FALSE(pick_vertex(vertices, stages, rect, centre.x + 7, centre.y));
+    EXPECT_TRUE(pick_vertex(vertices, stages, rect, centre.x + 5, centre.y));
+    EXPECT_FALSE(pick_vertex(std::span<const Vec3>(vertices).subspan(1), stages, rect, centre.x,
+                             centre.y, 1e9));
+}
+
+TEST(Picking, TheNearerOfTwoCoincidingVerticesWins) {
+    Scenario s;
+    s.keys.from = Orientation();
+    s.keys.to = Orientation();
+    const Vec3 eye = s.observer.eye;
+    const std::vector<Vec3> vertices{0.5 * eye,
+                                     0.25 * eye};  // on one line of sight; the first is nearer
+    const PixelRect rect{0, 0, 400, 400};
+    const StageMatrices stages = stage_matrices_for(s, rect, Mat3::identity());
+    const Vec3 at = *run_pipeline(stages, {400, 400}, vertices[1]).screen;
+    const auto picked = pick_vertex(vertices, stages, rect, at.x, at.y);
+    ASSERT_TRUE(picked);
+    EXPECT_EQ(picked->vertex, 0u);
+}
+
+}  // namespace
+}  // namespace attitude::viewer

@@ -1,0 +1,565 @@
+#!/usr/bin/env python3
+"""The viewer end to end under a virtual X display (ctest label `viewer`).
+
+Cases (--case):
+  session   start `attitude view` on one backend; wait for its window and its
+            first frame; F12 screenshots must show five viewports and change
+            after Right (step), Space (play, then pause) and P (next preset);
+            Ctrl+E exports the setup, and the project's golden harness
+            (`attitude golden run`, SSIM included) passes the viewer's own
+            F12 screenshot as the golden of that scenario; the screen grab
+            shows the window with its panels; Escape closes the viewer with
+            exit status 0 and the setup written by --export-on-exit.
+            Also: left-drag orbits (F12 changes, the exported eye moves at
+            the same distance from the COI), the wheel zooms (distance x
+            0.9), Ctrl+click picks a vertex (stdout line), --drop of a good
+            .glb replaces the model and of a bad one keeps it (message, F12
+            unchanged, still running), and --preset round-off shows the
+            moon as `attitude shot` of its export draws it, with the plots.
+  fallback  no display: exit 1 with a message naming the problem; with
+            --fallback PATH exit 0 and PATH written by the headless renderer.
+
+Run the session case under xvfb-run (tests/viewer/CMakeLists.txt does):
+  xvfb-run -a -s "-screen 0 1600x1000x24" xvfb_viewer.py --attitude BIN --backend gl
+"""
+import argparse
+import json
+import os
+import queue
+import shutil
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+import unittest
+
+ARGS = None
+REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+# The scenario's background, #20242a: a pixel farther than this from it is
+# something drawn (aircraft, overlay, label).
+BACKGROUND = (0x20, 0x24, 0x2A)
+
+
+def rgb_pixels(path):
+    """(width, height, bytes RGB) of a PNG, through ImageMagick."""
+    size = subprocess.run(["identify", "-format", "%w %h", path], check=True, capture_output=True, text=True).stdout
+    width, height = (int(v) for v in size.split())
+    data = subprocess.run(["convert", path, "-alpha", "off", "-depth", "8", "rgb:-"], check=True,
+                          capture_output=True).stdout
+    assert len(data) == width * height * 3, (path, len(data), width, height)
+    return width, height, data
+
+
+def differing_fraction(a, b, threshold):
+    """The fraction of pixels with some channel differing by more than threshold (the golden rule)."""
+    wa, ha, da = a
+    wb, hb, db = b
+    assert (wa, ha) == (wb, hb), f"sizes differ: {wa}x{ha} and {wb}x{hb}"
+    if da == db:
+        return 0.0
+    differing = 0
+    for i in range(0, len(da), 3):
+        if abs(da[i] - db[i]) > threshold or abs(da[i + 1] - db[i + 1]) > threshold or abs(da[i + 2] - db[i + 2]) > threshold:
+            differing += 1
+    return differing / (wa * ha)
+
+
+def golden_run(attitude, backend, scenario_path, screenshot_path, name="viewer-export"):
+    """The project's golden harness on the viewer's screenshot: the exported
+    scenario as NAME.json and the F12 image as its golden NAME.BACKEND.png
+    (docs/golden.md; the driver record is optional, its absence only noted).
+    Returns (exit status, output): 0 when `attitude shot`'s render of the
+    scenario is within its golden tolerance (threshold, fraction and SSIM)."""
+    work = tempfile.mkdtemp(prefix="attitude-view-golden-")
+    try:
+        goldens = os.path.join(work, "goldens")
+        os.mkdir(goldens)
+        shutil.copy(scenario_path, os.path.join(goldens, f"{name}.json"))
+        shutil.copy(screenshot_path, os.path.join(goldens, f"{name}.{backend}.png"))
+        r = subprocess.run([attitude, "golden", "run", goldens, "--backend", backend, "--results",
+                            os.path.join(work, "results")], capture_output=True, text=True, timeout=600)
+        return r.returncode, r.stdout + r.stderr
+    finally:
+        if not (ARGS and ARGS.keep):
+            shutil.rmtree(work, ignore_errors=True)
+
+
+def drawn_fraction_per_column(image, columns):
+    """For each of `columns` equal vertical strips, the fraction of pixels that are not background."""
+    width, height, data = image
+    counts = [0] * columns
+    for y in range(0, height, 2):
+        row = y * width * 3
+        for x in range(0, width, 2):
+            i = row + x * 3
+            if abs(data[i] - BACKGROUND[0]) + abs(data[i + 1] - BACKGROUND[1]) + abs(data[i + 2] - BACKGROUND[2]) > 24:
+                counts[x * columns // width] += 1
+    per_column = (width // 2 // columns) * (height // 2)
+    return [c / per_column for c in counts]
+
+
+class Viewer:
+    """An `attitude view` process, its stdout lines collected by a thread."""
+
+    def __init__(self, args, cwd):
+        self.lines = queue.Queue()
+        self.all_lines = []
+        self.process = subprocess.Popen(args, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        self.stderr = []
+        threading.Thread(target=self._read, args=(self.process.stdout, self.lines), daemon=True).start()
+        threading.Thread(target=self._collect, args=(self.process.stderr,), daemon=True).start()
+
+    def _read(self, stream, out):
+        for line in stream:
+            self.all_lines.append(line)
+            out.put(line.rstrip("\n"))
+
+    def _collect(self, stream):
+        for line in stream:
+            self.stderr.append(line)
+
+    def wait_for(self, prefix, timeout):
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            try:
+                line = self.lines.get(timeout=0.2)
+            except queue.Empty:
+                if self.process.poll() is not None and self.lines.empty():
+                    break
+                continue
+            if line.startswith(prefix):
+                return line
+        raise AssertionError(f"no line starting {prefix!r} within {timeout} s; stdout: {''.join(self.all_lines)!r} "
+                             f"stderr: {''.join(self.stderr)!r} exit: {self.process.poll()}")
+
+    def kill(self):
+        if self.process.poll() is None:
+            self.process.kill()
+            self.process.wait()
+
+
+def xdotool(*args, timeout=30):
+    return subprocess.run(["xdotool", *args], check=True, capture_output=True, text=True, timeout=timeout).stdout.strip()
+
+
+def send_wm_delete_window(window_id):
+    """What a window manager's close button does: a WM_DELETE_WINDOW client
+    message (xdotool's windowclose destroys the window instead, which no
+    desktop does). Through libX11 with ctypes: Xvfb runs no window manager."""
+    import ctypes
+    import ctypes.util
+
+    x11 = ctypes.cdll.LoadLibrary(ctypes.util.find_library("X11") or "libX11.so.6")
+    x11.XOpenDisplay.restype = ctypes.c_void_p
+    x11.XOpenDisplay.argtypes = [ctypes.c_char_p]
+    x11.XInternAtom.restype = ctypes.c_ulong
+    x11.XInternAtom.argtypes = [ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int]
+    x11.XSendEvent.argtypes = [ctypes.c_void_p, ctypes.c_ulong, ctypes.c_int, ctypes.c_long, ctypes.c_void_p]
+    x11.XFlush.argtypes = [ctypes.c_void_p]
+    x11.XCloseDisplay.argtypes = [ctypes.c_void_p]
+
+    class ClientMessage(ctypes.Structure):
+        _fields_ = [("type", ctypes.c_int), ("serial", ctypes.c_ulong), ("send_event", ctypes.c_int),
+                    ("display", ctypes.c_void_p), ("window", ctypes.c_ulong), ("message_type", ctypes.c_ulong),
+                    ("format", ctypes.c_int), ("data", ctypes.c_long * 5)]
+
+    class Event(ctypes.Union):
+        _fields_ = [("message", ClientMessage), ("pad", ctypes.c_long * 24)]
+
+    display = x11.XOpenDisplay(None)
+    assert display, "XOpenDisplay failed"
+    event = Event()
+    event.message.type = 33  # ClientMessage
+    event.message.window = int(window_id)
+    event.message.message_type = x11.XInternAtom(display, b"WM_PROTOCOLS", 0)
+    event.message.format = 32
+    event.message.data[0] = x11.XInternAtom(display, b"WM_DELETE_WINDOW", 0)
+    event.message.data[1] = 0  # CurrentTime
+    x11.XSendEvent(display, int(window_id), 0, 0, ctypes.byref(event))
+    x11.XFlush(display)
+    x11.XCloseDisplay(display)
+
+
+class ViewerHelpers:
+    """Keys, mouse, screenshots and exports for a test that has self.viewer,
+    self.window (after start()), self.dir and self.shots."""
+
+    def start(self, *extra, size="1000x600"):
+        self.dir = tempfile.mkdtemp(prefix=f"attitude-view-{ARGS.backend}-")
+        self.shots = os.path.join(self.dir, "shots")
+        os.mkdir(self.shots)
+        self.viewer = Viewer([ARGS.attitude, "view", "--backend", ARGS.backend, "--size", size, "--screenshot-dir",
+                              self.shots, *extra], cwd=self.dir)
+        self.viewer.wait_for("attitude view: first frame ", ARGS.timeout)
+        self.window = xdotool("search", "--sync", "--name", "^attitude view", timeout=ARGS.timeout).split()[0]
+
+    def stop(self):
+        if not hasattr(self, "viewer"):
+            return
+        self.viewer.kill()
+        if ARGS.keep:
+            print(f"kept {self.dir}", file=sys.stderr)
+        else:
+            shutil.rmtree(self.dir, ignore_errors=True)
+
+    def key(self, *keys):
+        # Sent to the focused window: Xvfb has no window manager, so the
+        # viewer's window gets focus explicitly first.
+        xdotool("windowfocus", "--sync", self.window)
+        xdotool("key", "--delay", "60", *keys)
+
+    def screenshot_path(self, keys="F12"):
+        self.key(keys)
+        line = self.viewer.wait_for("attitude view: screenshot ", ARGS.timeout)
+        path = line.split("attitude view: screenshot ", 1)[1].strip()
+        self.assertTrue(os.path.isfile(path), path)
+        return path
+
+    def screenshot(self):
+        path = self.screenshot_path()
+        return path, rgb_pixels(path)
+
+    def export(self):
+        """Ctrl+E: the setup as the viewer's scenario file, parsed."""
+        self.key("ctrl+e")
+        self.viewer.wait_for("attitude view: exported the setup to ", ARGS.timeout)
+        path = os.path.join(self.dir, "attitude-view.json")
+        with open(path) as f:
+            return path, json.load(f)
+
+    def mouse_to(self, x, y):
+        """Window coordinates (the frame's pixels: no high DPI under Xvfb)."""
+        xdotool("mousemove", "--window", self.window, "--sync", str(x), str(y))
+        time.sleep(0.3)  # a frame or two, so that ImGui sees the position
+
+    def assert_quits_cleanly(self):
+        self.key("Escape")
+        try:
+            status = self.viewer.process.wait(timeout=ARGS.timeout)
+        except subprocess.TimeoutExpired:
+            self.fail("the viewer did not exit after Escape")
+        time.sleep(0.2)
+        self.assertEqual(status, 0, "".join(self.viewer.stderr))
+
+
+def distance(a, b):
+    return sum((x - y) ** 2 for x, y in zip(a, b)) ** 0.5
+
+
+class ViewerSession(ViewerHelpers, unittest.TestCase):
+    def setUp(self):
+        self.assertTrue(os.environ.get("DISPLAY"), "run under xvfb-run")
+        self.dir = tempfile.mkdtemp(prefix=f"attitude-view-{ARGS.backend}-")
+        self.shots = os.path.join(self.dir, "shots")
+        os.mkdir(self.shots)
+        self.exported_on_exit = os.path.join(self.dir, "on-exit.json")
+        self.viewer = Viewer([ARGS.attitude, "view", "--backend", ARGS.backend, "--size", "1500x860", "--screenshot-dir",
+                              self.shots, "--export-on-exit", self.exported_on_exit], cwd=self.dir)
+
+    def tearDown(self):
+        self.viewer.kill()
+        if ARGS.keep:
+            print(f"kept {self.dir}", file=sys.stderr)
+        else:
+            shutil.rmtree(self.dir, ignore_errors=True)
+
+    def assert_five_viewports(self, image, what):
+        drawn = drawn_fraction_per_column(image, 5)
+        for i, fraction in enumerate(drawn):
+            self.assertGreater(fraction, 0.01, f"{what}: viewport {i} shows nothing (drawn fractions {drawn})")
+
+    def test_keys_screenshots_export_and_close(self):
+        first = self.viewer.wait_for("attitude view: first frame ", ARGS.timeout)
+        self.assertIn("OpenGL" if ARGS.backend == "gl" else "Vulkan", first)
+        self.window = xdotool("search", "--sync", "--name", "^attitude view", timeout=ARGS.timeout).split()[0]
+
+        # F12: the frame without panels, five methods side by side.
+        path0, shot0 = self.screenshot()
+        self.assertEqual(os.path.dirname(path0), self.shots)
+        self.assertEqual(shot0[:2], (1500, 860))
+        self.assert_five_viewports(shot0, "first screenshot")
+
+        # Ctrl+E exports the setup; attitude shot renders it as the viewer drew it.
+        self.key("ctrl+e")
+        exported_line = self.viewer.wait_for("attitude view: exported the setup to ", ARGS.timeout)
+        exported = os.path.join(self.dir, "attitude-view.json")
+        self.assertIn("attitude-view.json", exported_line)
+        with open(exported) as f:
+            scenario = json.load(f)
+        self.assertEqual((scenario["image"]["width"], scenario["image"]["height"]), (1500, 860))
+        status, output = golden_run(ARGS.attitude, ARGS.backend, exported, path0)
+        self.assertEqual(status, 0, f"attitude golden run: the export's render is not the viewer's F12:\n{output}")
+
+        # Right: one frame forward; the labels' t and the poses move.
+        self.key("Right")
+        _, shot1 = self.screenshot()
+        self.assertGreater(differing_fraction(shot0, shot1, 8), 0.0005, "Right changed nothing")
+
+        # Space plays, Space pauses: t moves on.
+        self.key("space")
+        time.sleep(1.5)
+        self.key("space")
+        _, shot2 = self.screenshot()
+        self.assertGreater(differing_fraction(shot1, shot2, 8), 0.002, "play changed nothing")
+
+        # P: the next preset, a different pair of keys (and maybe layout).
+        self.key("p")
+        self.viewer.wait_for("attitude view: preset ", ARGS.timeout)
+        _, shot3 = self.screenshot()
+        self.assertGreater(differing_fraction(shot2, shot3, 8), 0.01, "P changed nothing")
+
+        # Shift+F12: with the panels; the screen grab shows the same window.
+        self.key("shift+F12")
+        line = self.viewer.wait_for("attitude view: screenshot ", ARGS.timeout)
+        with_panels_path = line.split("attitude view: screenshot ", 1)[1].strip()
+        with_panels = rgb_pixels(with_panels_path)
+        self.assertGreater(differing_fraction(shot3, with_panels, 8), 0.05, "Shift+F12 shows no panels")
+        grab = os.path.join(self.dir, "grab.png")
+        geometry = xdotool("getwindowgeometry", "--shell", self.window)
+        g = dict(line.split("=", 1) for line in geometry.splitlines())
+        subprocess.run(["import", "-window", "root", "-crop", f"{g['WIDTH']}x{g['HEIGHT']}+{g['X']}+{g['Y']}", "+repage", grab],
+                       check=True, timeout=ARGS.timeout)
+        grabbed = rgb_pixels(grab)
+        self.assertEqual(grabbed[:2], (1500, 860))
+        # The frame-time plot and readout change from frame to frame; the rest is the same picture.
+        self.assertLess(differing_fraction(with_panels, grabbed, 8), 0.03, "the window does not show the frame the device drew")
+        if ARGS.artifacts:
+            os.makedirs(ARGS.artifacts, exist_ok=True)
+            shutil.copy(grab, os.path.join(ARGS.artifacts, f"grab-{ARGS.backend}.png"))
+            shutil.copy(path0, os.path.join(ARGS.artifacts, f"f12-{ARGS.backend}.png"))
+
+        # Escape: a clean exit, the setup written on the way out.
+        self.key("Escape")
+        try:
+            status = self.viewer.process.wait(timeout=ARGS.timeout)
+        except subprocess.TimeoutExpired:
+            self.fail("the viewer did not exit after Escape")
+        time.sleep(0.2)
+        self.assertEqual(status, 0, "".join(self.viewer.stderr))
+        self.assertNotIn("LeakSanitizer", "".join(self.viewer.stderr))
+        self.assertTrue(os.path.isfile(self.exported_on_exit))
+        subprocess.run([ARGS.attitude, "shot", self.exported_on_exit, "-o", os.path.join(self.dir, "on-exit.png"), "--quiet"],
+                       check=True, timeout=ARGS.timeout)
+
+    def test_window_close_exits_cleanly(self):
+        self.viewer.wait_for("attitude view: first frame ", ARGS.timeout)
+        self.window = xdotool("search", "--sync", "--name", "^attitude view", timeout=ARGS.timeout).split()[0]
+        send_wm_delete_window(self.window)
+        try:
+            status = self.viewer.process.wait(timeout=ARGS.timeout)
+        except subprocess.TimeoutExpired:
+            self.fail("the viewer did not exit when its window closed")
+        time.sleep(0.2)  # the stderr reader's last lines (a sanitizer's report)
+        self.assertEqual(status, 0, "".join(self.viewer.stderr))
+        # Under tools/check-sanitizers.sh the binary has AddressSanitizer:
+        # LeakSanitizer reports at exit (and exits non-zero) for any leak not
+        # in tests/viewer/lsan.supp.
+        self.assertNotIn("LeakSanitizer", "".join(self.viewer.stderr))
+        self.assertNotIn("AddressSanitizer", "".join(self.viewer.stderr))
+
+
+class ViewerMouse(ViewerHelpers, unittest.TestCase):
+    """Orbit, zoom and pick with xdotool's mouse, at 1000x600: five cells of
+    200x600; the panels start at y = 0.42 * 600 on the left (x < 440) and the
+    right (x > 550), so the top of every cell and the middle cell are clear."""
+
+    def setUp(self):
+        self.start()
+
+    def tearDown(self):
+        self.stop()
+
+    def test_ctrl_click_picks_a_vertex_of_the_aircraft(self):
+        # The aircraft's origin is at the middle cell's centre (axis-angle, x
+        # 400 to 600): some vertex is within the pick's 6 pixels of a point near it.
+        picked = None
+        for dx, dy in ((0, 0), (4, 0), (-4, 0), (0, 4), (0, -4), (8, 8), (-8, -8), (12, 0), (-12, 0)):
+            self.mouse_to(500 + dx, 300 + dy)
+            xdotool("keydown", "ctrl")
+            time.sleep(0.2)
+            xdotool("click", "1")
+            time.sleep(0.2)
+            xdotool("keyup", "ctrl")
+            line = self.viewer.wait_for("attitude view: ", ARGS.timeout)
+            if line.startswith("attitude view: picked vertex "):
+                picked = line
+                break
+            self.assertEqual(line, "attitude view: no vertex within reach of the mouse")
+        self.assertIsNotNone(picked, "no Ctrl+click near the middle cell's centre picked a vertex")
+        self.assertIn(" in axis-angle: object (", picked)
+
+    def test_left_drag_orbits_and_the_wheel_zooms(self):
+        path0 = self.screenshot_path()
+        _, before = self.export()
+        coi = before["observer"]["coi"]
+        eye0 = before["observer"]["eye"]
+
+        # Left drag in empty space (the top of the middle cell), 120 pixels right.
+        self.mouse_to(500, 80)
+        xdotool("mousedown", "1")
+        time.sleep(0.3)
+        for x in range(510, 630, 10):
+            xdotool("mousemove", "--window", self.window, str(x), "80")
+            time.sleep(0.08)
+        time.sleep(0.3)
+        xdotool("mouseup", "1")
+        time.sleep(0.3)
+        path1 = self.screenshot_path()
+        _, orbited = self.export()
+        eye1 = orbited["observer"]["eye"]
+        self.assertGreater(distance(eye0, eye1), 0.1, f"the drag did not move the eye: {eye0} -> {eye1}")
+        self.assertAlmostEqual(distance(eye1, coi), distance(eye0, coi), places=6)
+        self.assertEqual(orbited["observer"]["coi"], coi)
+        self.assertGreater(differing_fraction(rgb_pixels(path0), rgb_pixels(path1), 8), 0.002, "the orbit changed nothing")
+
+        # The wheel, one step up (button 4): 0.9 times the distance to the COI.
+        self.mouse_to(500, 80)
+        xdotool("click", "4")
+        time.sleep(0.5)
+        _, zoomed = self.export()
+        eye2 = zoomed["observer"]["eye"]
+        self.assertAlmostEqual(distance(eye2, coi), 0.9 * distance(eye1, coi), places=6)
+        self.assert_quits_cleanly()
+
+
+class ViewerDrop(ViewerHelpers, unittest.TestCase):
+    """Opening a model: --drop PATH goes through the drop callback after the
+    first frame (xdotool cannot send XDND)."""
+
+    def tearDown(self):
+        self.stop()
+
+    def test_a_bad_file_keeps_the_model_and_the_viewer_running(self):
+        bad = os.path.join(tempfile.gettempdir(), f"attitude-view-bad-{os.getpid()}.glb")
+        with open(bad, "wb") as f:
+            f.write(b"glTF\x02\x00\x00\x00 this is not a binary glTF file")
+        try:
+            self.start("--drop", bad)
+            line = self.viewer.wait_for("attitude view: model: ", ARGS.timeout)
+        finally:
+            os.remove(bad)
+        self.assertIn(bad, line)
+        self.assertIn("keeping the previous model", line)
+        self.assertIsNone(self.viewer.process.poll(), "the viewer stopped")
+        path = self.screenshot_path()
+        exported, scenario = self.export()
+        self.assertNotIn("bad", scenario["model"]["path"])
+        status, output = golden_run(ARGS.attitude, ARGS.backend, exported, path)
+        self.assertEqual(status, 0, output)
+        # F12 unchanged: the same as a viewer that never saw the drop.
+        reference = tempfile.mkdtemp(prefix="attitude-view-ref-")
+        try:
+            shot = os.path.join(reference, "shot.png")
+            subprocess.run([ARGS.attitude, "shot", "--set", "image.width=1000", "--set", "image.height=600", "-o",
+                            shot, "--backend", ARGS.backend, "--quiet"], check=True, timeout=ARGS.timeout)
+            self.assertLessEqual(differing_fraction(rgb_pixels(path), rgb_pixels(shot), 2), 0.0002)
+        finally:
+            shutil.rmtree(reference, ignore_errors=True)
+        self.assert_quits_cleanly()
+
+    def test_a_good_glb_replaces_the_model(self):
+        good = os.path.join(REPO, "tests", "model", "fixtures", "textured.glb")
+        self.start("--drop", good)
+        line = self.viewer.wait_for("attitude view: opened ", ARGS.timeout)
+        self.assertIn("textured.glb", line)
+        path = self.screenshot_path()
+        exported, scenario = self.export()
+        self.assertTrue(scenario["model"]["path"].endswith("textured.glb"), scenario["model"])
+        status, output = golden_run(ARGS.attitude, ARGS.backend, exported, path)
+        self.assertEqual(status, 0, output)
+        reference = tempfile.mkdtemp(prefix="attitude-view-ref-")
+        try:
+            shot = os.path.join(reference, "shot.png")
+            subprocess.run([ARGS.attitude, "shot", "--set", "image.width=1000", "--set", "image.height=600", "-o",
+                            shot, "--backend", ARGS.backend, "--quiet"], check=True, timeout=ARGS.timeout)
+            self.assertGreater(differing_fraction(rgb_pixels(path), rgb_pixels(shot), 8), 0.01,
+                               "the dropped model looks like the aircraft")
+        finally:
+            shutil.rmtree(reference, ignore_errors=True)
+        self.assert_quits_cleanly()
+
+
+class ViewerRoundoff(ViewerHelpers, unittest.TestCase):
+    """--preset round-off: the moon experiment, drawn as attitude shot draws
+    its export, and the drift plot window."""
+
+    def tearDown(self):
+        self.stop()
+
+    def test_round_off_preset_is_what_shot_renders(self):
+        self.start("--preset", "round-off", size="1200x700")
+        # Printed when the experiment is ready, before the first frame.
+        plots = [l for l in self.viewer.all_lines if l.startswith("attitude view: round-off plots: ")]
+        self.assertEqual(len(plots), 1, "".join(self.viewer.all_lines))
+        self.assertIn("8 series", plots[0])
+        path = self.screenshot_path()
+        with_panels = self.screenshot_path("shift+F12")
+        exported, scenario = self.export()
+        self.assertIn("roundoff", scenario)
+        self.assertEqual((scenario["image"]["width"], scenario["image"]["height"]), (1200, 700))
+        status, output = golden_run(ARGS.attitude, ARGS.backend, exported, path, name="round-off-export")
+        self.assertEqual(status, 0, output)
+        self.assertGreater(differing_fraction(rgb_pixels(path), rgb_pixels(with_panels), 8), 0.05,
+                           "Shift+F12 shows no panels")
+        if ARGS.artifacts:
+            os.makedirs(ARGS.artifacts, exist_ok=True)
+            shutil.copy(path, os.path.join(ARGS.artifacts, f"round-off-f12-{ARGS.backend}.png"))
+            shutil.copy(with_panels, os.path.join(ARGS.artifacts, f"round-off-shift-f12-{ARGS.backend}.png"))
+        self.assert_quits_cleanly()
+
+
+class NoDisplay(unittest.TestCase):
+    def run_view(self, *extra):
+        env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+        return subprocess.run([ARGS.attitude, "view", *extra], env=env, capture_output=True, text=True, timeout=ARGS.timeout)
+
+    def test_no_display_is_a_run_time_failure_with_a_message(self):
+        r = self.run_view()
+        self.assertEqual(r.returncode, 1, r.stderr)
+        self.assertIn("attitude: error:", r.stderr)
+        self.assertIn("DISPLAY", r.stderr)
+
+    def test_fallback_renders_headless_instead(self):
+        with tempfile.TemporaryDirectory() as d:
+            out = os.path.join(d, "comparison.png")
+            r = self.run_view("--fallback", out)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn(f"wrote {out} instead", r.stdout)
+            self.assertTrue(r.stdout.startswith("no display ("), r.stdout)
+            image = rgb_pixels(out)
+            self.assertEqual(image[:2], (1280, 720))  # attitude shot's default comparison
+            reference = os.path.join(d, "shot.png")
+            subprocess.run([ARGS.attitude, "shot", "-o", reference, "--quiet"], check=True, timeout=ARGS.timeout)
+            self.assertEqual(differing_fraction(image, rgb_pixels(reference), 0), 0.0)
+
+    def test_bad_arguments_are_exit_2(self):
+        for extra in (["--backend", "metal"], ["--size", "12x"], ["--preset", "no-such-preset"], ["/no/such/file.json"]):
+            r = self.run_view("--fallback", "/nonexistent-dir/x.png", *extra)
+            self.assertEqual(r.returncode, 2, (extra, r.stderr))
+            self.assertIn("attitude: error:", r.stderr)
+
+
+def main():
+    global ARGS
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--attitude", required=True)
+    parser.add_argument("--backend", default="gl", choices=["gl", "vulkan"])
+    parser.add_argument("--case", default="session", choices=["session", "interaction", "fallback"])
+    parser.add_argument("--only", help="run only the tests whose name contains this")
+    parser.add_argument("--timeout", type=float, default=120, help="seconds to wait for each step")
+    parser.add_argument("--keep", action="store_true", help="keep the work folder")
+    parser.add_argument("--artifacts", help="copy the F12 screenshot and the screen grab here")
+    ARGS, rest = parser.parse_known_args()
+    cases = {"session": [ViewerSession], "interaction": [ViewerMouse, ViewerDrop, ViewerRoundoff],
+             "fallback": [NoDisplay]}[ARGS.case]
+    loader = unittest.TestLoader()
+    tests = [t for c in cases for t in loader.loadTestsFromTestCase(c) if not ARGS.only or ARGS.only in t.id()]
+    suite = unittest.TestSuite(tests)
+    result = unittest.TextTestRunner(verbosity=2).run(suite)
+    sys.exit(0 if result.wasSuccessful() else 1)
+
+
+if __name__ == "__main__":
+    main()

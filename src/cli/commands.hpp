@@ -10,6 +10,8 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/format.hpp"
+#include "core/result.hpp"
+#include "core/scenario.hpp"
 
 namespace attitude::cli {
 
@@ -95,5 +97,10 @@ int run_golden(const GoldenArgs& args, std::ostream& out, std::ostream& err);
 
 // Where the bundled aircraft and the preset scenarios live.
 std::string data_folder();
+
+// The scenario `shot` and `view` start from before their overrides: a file, a
+// preset, or the bundled comparison (the gimbal-lock keys, five methods).
+// Both given, or a bad file or preset name: the message for exit status 2.
+Result<Scenario> starting_scenario(const std::string& scenario_file, const std::string& preset);
 
 }  // namespace attitude::cli

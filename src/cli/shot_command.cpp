@@ -6,6 +6,7 @@
 // frame i + 1 renders.
 #include <unistd.h>
 
+#include <cassert>
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
@@ -107,6 +108,22 @@ private:
 
 std::string data_folder() { return ATTITUDE_DATA_DIR; }
 
+Result<Scenario> starting_scenario(const std::string& scenario_file, const std::string& preset) {
+    if (!scenario_file.empty() && !preset.empty()) return error("SCENARIO and --preset: give one or the other");
+    if (!scenario_file.empty()) return load_scenario_file(scenario_file);
+    if (!preset.empty()) {
+        auto loaded = load_preset(preset, data_folder() + "/scenarios");
+        if (!loaded) return error("--preset " + preset + ": " + loaded.error().message);
+        return loaded;
+    }
+    // The bundled comparison: the chapter's gimbal-lock keys, five methods.
+    Scenario s;
+    const bool keys_set = apply_override(s, "keys.from", "fixed:xyz:0,90,0") && apply_override(s, "keys.to", "fixed:xyz:90,45,90");
+    assert(keys_set && "the default keys are valid specs");
+    (void)keys_set;
+    return s;
+}
+
 CLI::App* add_shot_command(CLI::App& app, ShotArgs& a) {
     CLI::App* sub = app.add_subcommand("shot", "Render a scenario headless to a PNG (or a numbered PNG sequence).");
     sub->add_option("SCENARIO", a.scenario, "a scenario file (docs/scenarios.md); default: the built-in defaults");
@@ -143,22 +160,9 @@ CLI::App* add_shot_command(CLI::App& app, ShotArgs& a) {
 
 int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
     const auto bad = [&](const std::string& m) { return print_error(err, m), kExitBadInput; };
-    if (!a.scenario.empty() && !a.preset.empty()) return bad("SCENARIO and --preset: give one or the other");
-    Scenario s;
-    if (!a.scenario.empty()) {
-        auto loaded = load_scenario_file(a.scenario);
-        if (!loaded) return bad(loaded.error().message);
-        s = std::move(loaded).value();
-    } else if (!a.preset.empty()) {
-        auto loaded = load_preset(a.preset, data_folder() + "/scenarios");
-        if (!loaded) return bad("--preset " + a.preset + ": " + loaded.error().message);
-        s = std::move(loaded).value();
-    } else {
-        // The bundled comparison: the chapter's gimbal-lock keys, five methods.
-        auto from = apply_override(s, "keys.from", "fixed:xyz:0,90,0");
-        auto to = apply_override(s, "keys.to", "fixed:xyz:90,45,90");
-        if (!from || !to) return print_error(err, "internal error: default keys"), kExitFailure;
-    }
+    auto start = starting_scenario(a.scenario, a.preset);
+    if (!start) return bad(start.error().message);
+    Scenario s = std::move(start).value();
     std::vector<std::pair<std::string, std::string>> overrides;
     const auto add = [&](const char* key, const std::string& value) {
         if (!value.empty()) overrides.emplace_back(key, value);

@@ -58,23 +58,9 @@ CLI::App* add_view_command(CLI::App& app, ViewArgs& a) {
 
 int run_view(const ViewArgs& a, std::ostream& out, std::ostream& err) {
     const auto bad = [&](const std::string& m) { return print_error(err, m), kExitBadInput; };
-    if (!a.scenario.empty() && !a.preset.empty()) return bad("SCENARIO and --preset: give one or the other");
-    Scenario s;
-    if (!a.scenario.empty()) {
-        auto loaded = load_scenario_file(a.scenario);
-        if (!loaded) return bad(loaded.error().message);
-        s = std::move(loaded).value();
-    } else if (!a.preset.empty()) {
-        auto loaded = load_preset(a.preset, data_folder() + "/scenarios");
-        if (!loaded) return bad("--preset " + a.preset + ": " + loaded.error().message);
-        s = std::move(loaded).value();
-    } else {
-        // The bundled comparison, as attitude shot draws it: the chapter's
-        // gimbal-lock keys, five methods.
-        auto from = apply_override(s, "keys.from", "fixed:xyz:0,90,0");
-        auto to = apply_override(s, "keys.to", "fixed:xyz:90,45,90");
-        if (!from || !to) return print_error(err, "internal error: default keys"), kExitFailure;
-    }
+    auto start = starting_scenario(a.scenario, a.preset);
+    if (!start) return bad(start.error().message);
+    Scenario s = std::move(start).value();
     for (const std::string& assignment : a.sets) {
         auto r = apply_override(s, assignment);
         if (!r) return bad(r.error().message);

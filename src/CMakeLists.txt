@@ -42,11 +42,12 @@ add_library(attitude_render STATIC
   render/frame.cpp
   render/frame_roundoff.cpp
   render/window.cpp
-  render/scenario_frame.cpp)
+  render/scenario_frame.cpp
+  render/heap_tuning.cpp)
 # zlib: the PNG writer's deflate (render/image.cpp).
 find_package(ZLIB REQUIRED)
 target_link_libraries(attitude_render PUBLIC attitude_model PRIVATE glfw attitude_tinygltf attitude_warnings ${CMAKE_DL_LIBS} ZLIB::ZLIB)
-attitude_embed_shaders(attitude_render aircraft.vert aircraft.frag overlay.vert overlay.frag capture.vert ui.vert ui.frag)
+attitude_embed_shaders(attitude_render aircraft.vert aircraft.frag overlay.vert overlay.frag capture.vert ui.vert ui.frag resolve.vert resolve.frag)
 
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)

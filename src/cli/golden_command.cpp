@@ -22,6 +22,7 @@
 #include "cli/commands.hpp"
 #include "golden/golden.hpp"
 #include "golden/report.hpp"
+#include "render/heap_tuning.hpp"
 
 extern char** environ;
 
@@ -156,6 +157,7 @@ CLI::App* add_golden_command(CLI::App& app, GoldenArgs& a) {
 
 int run_golden(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
     const auto started = std::chrono::steady_clock::now();
+    render::tune_heap_for_rendering();  // render/heap_tuning.hpp: fewer page faults per frame
     const auto bad = [&](const std::string& m) { return print_error(err, m), kExitBadInput; };
     const bool bless = a.mode == "bless";
     std::vector<golden::Backend> backends;

@@ -21,6 +21,7 @@
 #include "model/gltf_loader.hpp"
 #include "render/frame.hpp"
 #include "render/frame_roundoff.hpp"
+#include "render/heap_tuning.hpp"
 #include "render/scenario_frame.hpp"
 
 namespace attitude::cli {
@@ -159,6 +160,9 @@ CLI::App* add_shot_command(CLI::App& app, ShotArgs& a) {
 }
 
 int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
+    // Before anything large is allocated: the frame's buffers and LLVM's
+    // allocations then come from a huge-page heap (render/heap_tuning.hpp).
+    render::tune_heap_for_rendering();
     const auto bad = [&](const std::string& m) { return print_error(err, m), kExitBadInput; };
     auto start = starting_scenario(a.scenario, a.preset);
     if (!start) return bad(start.error().message);

@@ -72,6 +72,8 @@ using PFNGLDELETETEXTURESPROC = void(APIENTRYP)(GLsizei n, const GLuint* texture
     X(PFNGLGENRENDERBUFFERSPROC, GenRenderbuffers)                            \
     X(PFNGLBINDRENDERBUFFERPROC, BindRenderbuffer)                            \
     X(PFNGLRENDERBUFFERSTORAGEMULTISAMPLEPROC, RenderbufferStorageMultisample) \
+    X(PFNGLTEXSTORAGE2DMULTISAMPLEPROC, TexStorage2DMultisample)              \
+    X(PFNGLFRAMEBUFFERTEXTURE2DPROC, FramebufferTexture2D)                    \
     X(PFNGLDELETERENDERBUFFERSPROC, DeleteRenderbuffers)                      \
     X(PFNGLBLITFRAMEBUFFERPROC, BlitFramebuffer)                              \
     X(PFNGLREADBUFFERPROC, ReadBuffer)                                        \

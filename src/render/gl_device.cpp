@@ -390,6 +390,8 @@ public:
         gl_.DeleteProgram(mesh_program_);
         gl_.DeleteProgram(overlay_program_);
         gl_.DeleteProgram(capture_program_);
+        gl_.DeleteProgram(resolve_program_);
+        gl_.DeleteVertexArrays(1, &empty_vao_);
     }
 
     const DeviceInfo& info() const override { return info_; }
@@ -481,34 +483,47 @@ public:
                          info_.renderer + " allows (GL_MAX_RENDERBUFFER_SIZE " + std::to_string(max_renderbuffer) +
                          ", GL_MAX_FRAMEBUFFER_WIDTH " + std::to_string(max_width) + ", GL_MAX_FRAMEBUFFER_HEIGHT " +
                          std::to_string(max_height) + ")");
-        GLint max_samples = 1;
+        // The colour is a multisample texture and the depth a renderbuffer:
+        // both limits apply.
+        GLint max_samples = 1, max_texture_samples = 1;
         gl_.GetIntegerv(GL_MAX_SAMPLES, &max_samples);
+        gl_.GetIntegerv(GL_MAX_COLOR_TEXTURE_SAMPLES, &max_texture_samples);
+        max_samples = std::min(max_samples, max_texture_samples);
         samples = std::max(1, std::min(samples, static_cast<int>(max_samples)));
         if (width != width_ || height != height_ || samples != samples_) {
             // The size is remembered only once its targets are complete: a
             // failed size is tried again next time, not taken as made.
             release_targets();
-            gl_.GenRenderbuffers(1, &msaa_color_);
-            gl_.BindRenderbuffer(GL_RENDERBUFFER, msaa_color_);
-            // 0, not 1, asks for a single-sampled buffer: an implementation may
-            // treat 1 as multisampled.
-            const GLsizei storage_samples = samples > 1 ? samples : 0;
-            gl_.RenderbufferStorageMultisample(GL_RENDERBUFFER, storage_samples, GL_SRGB8_ALPHA8, width, height);
+            // The frame is drawn into msaa_fbo_ and read from resolve_fbo_'s
+            // single-sampled colour. With several samples the colour is a
+            // multisample texture, for end_frame's resolve shader to read;
+            // with one, msaa_fbo_ draws straight into the resolve colour.
+            gl_.GenRenderbuffers(1, &resolve_color_);
+            gl_.BindRenderbuffer(GL_RENDERBUFFER, resolve_color_);
+            gl_.RenderbufferStorageMultisample(GL_RENDERBUFFER, 0, GL_SRGB8_ALPHA8, width, height);
+            if (samples > 1) {
+                gl_.GenTextures(1, &msaa_color_);
+                gl_.BindTexture(GL_TEXTURE_2D_MULTISAMPLE, msaa_color_);
+                gl_.TexStorage2DMultisample(GL_TEXTURE_2D_MULTISAMPLE, samples, GL_SRGB8_ALPHA8, width, height, GL_TRUE);
+                gl_.BindTexture(GL_TEXTURE_2D_MULTISAMPLE, 0);
+            }
             gl_.GenRenderbuffers(1, &msaa_depth_);
             gl_.BindRenderbuffer(GL_RENDERBUFFER, msaa_depth_);
-            gl_.RenderbufferStorageMultisample(GL_RENDERBUFFER, storage_samples, GL_DEPTH_COMPONENT32F, width, height);
+            // 0, not 1, asks for a single-sampled buffer: an implementation may
+            // treat 1 as multisampled.
+            gl_.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples > 1 ? samples : 0, GL_DEPTH_COMPONENT32F, width, height);
             gl_.GenFramebuffers(1, &msaa_fbo_);
             gl_.BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo_);
-            gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, msaa_color_);
+            if (samples > 1)
+                gl_.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D_MULTISAMPLE, msaa_color_, 0);
+            else
+                gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolve_color_);
             gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, msaa_depth_);
             if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
                 release_targets();
                 return error("OpenGL: the multisampled framebuffer is incomplete (" + std::to_string(width) + "x" +
                              std::to_string(height) + ", " + std::to_string(samples) + " samples)");
             }
-            gl_.GenRenderbuffers(1, &resolve_color_);
-            gl_.BindRenderbuffer(GL_RENDERBUFFER, resolve_color_);
-            gl_.RenderbufferStorageMultisample(GL_RENDERBUFFER, 0, GL_SRGB8_ALPHA8, width, height);
             gl_.GenFramebuffers(1, &resolve_fbo_);
             gl_.BindFramebuffer(GL_FRAMEBUFFER, resolve_fbo_);
             gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolve_color_);
@@ -671,10 +686,9 @@ public:
         if (!context_->make_current())
             return error("OpenGL: cannot make the " + context_->kind() + " context current on this thread (one thread per device)");
         if (!msaa_fbo_) return error("OpenGL: end_frame without a begun frame");
+        // Off for the resolve and for a window's copy (a blit is scissored).
         gl_.Disable(GL_SCISSOR_TEST);
-        gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo_);
-        gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_);
-        gl_.BlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+        if (samples_ > 1) resolve();
         // A window shows every frame and returns the pixels only when asked
         // (a read-back costs a GPU wait); a headless device always returns them.
         Image image;
@@ -693,6 +707,11 @@ public:
         if (!msaa_fbo_) {
             auto made = begin_frame(16, 16, 1, {});
             if (!made) return made.error();
+        }
+        if (!capture_program_) {
+            auto capture = program("aircraft.vert", "aircraft.frag", true);
+            if (!capture) return capture.error();
+            capture_program_ = *capture;
         }
         gl_.BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo_);
         GLuint out = 0;
@@ -739,12 +758,15 @@ private:
         auto overlay = program("overlay.vert", "overlay.frag", false);
         if (!overlay) return overlay.error();
         overlay_program_ = *overlay;
-        auto capture = program("aircraft.vert", "aircraft.frag", true);
-        if (!capture) return capture.error();
-        capture_program_ = *capture;
+        // The transform-feedback program (capture_clip_positions) is linked
+        // on first use: only the tests and the pipeline check ask for it.
         auto ui = program("ui.vert", "ui.frag", false);
         if (!ui) return ui.error();
         ui_program_ = *ui;
+        auto resolving = program("resolve.vert", "resolve.frag", false);
+        if (!resolving) return resolving.error();
+        resolve_program_ = *resolving;
+        gl_.GenVertexArrays(1, &empty_vao_);
 
         // The panels' vertex array: UiVertex from the one streamed buffer,
         // which is also the index buffer (draw_ui).
@@ -835,6 +857,21 @@ private:
         }
     }
 
+    // The samples' mean into the resolve colour, drawn by resolve.vert/.frag:
+    // one triangle over the frame, no depth, no blending.
+    void resolve() {
+        gl_.BindFramebuffer(GL_FRAMEBUFFER, resolve_fbo_);
+        gl_.Viewport(0, 0, width_, height_);
+        apply(DrawState{.depth_test = false, .depth_write = false, .cull_back_faces = false, .blend = false});
+        gl_.UseProgram(resolve_program_);
+        gl_.ActiveTexture(GL_TEXTURE2);
+        gl_.BindTexture(GL_TEXTURE_2D_MULTISAMPLE, msaa_color_);
+        gl_.BindVertexArray(empty_vao_);
+        gl_.DrawArrays(GL_TRIANGLES, 0, 3);
+        gl_.BindVertexArray(0);
+        gl_.BindTexture(GL_TEXTURE_2D_MULTISAMPLE, 0);
+    }
+
     // The resolved frame, top row first.
     Image read_resolved() {
         gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo_);
@@ -891,7 +928,7 @@ private:
     void release_targets() {
         if (msaa_fbo_) gl_.DeleteFramebuffers(1, &msaa_fbo_);
         if (resolve_fbo_) gl_.DeleteFramebuffers(1, &resolve_fbo_);
-        if (msaa_color_) gl_.DeleteRenderbuffers(1, &msaa_color_);
+        if (msaa_color_) gl_.DeleteTextures(1, &msaa_color_);
         if (msaa_depth_) gl_.DeleteRenderbuffers(1, &msaa_depth_);
         if (resolve_color_) gl_.DeleteRenderbuffers(1, &resolve_color_);
         msaa_fbo_ = resolve_fbo_ = msaa_color_ = msaa_depth_ = resolve_color_ = 0;
@@ -902,10 +939,12 @@ private:
     gl::Api gl_;
     bool loaded_ = false;  // every entry point in gl_ is there
     DeviceInfo info_;
-    GLuint mesh_program_ = 0, overlay_program_ = 0, capture_program_ = 0, ui_program_ = 0, ubo_ = 0;
+    GLuint mesh_program_ = 0, overlay_program_ = 0, capture_program_ = 0, ui_program_ = 0, resolve_program_ = 0, ubo_ = 0;
+    GLuint empty_vao_ = 0;  // the resolve triangle's: a core context draws only with a vertex array bound
     GLuint ui_vao_ = 0, ui_buffer_ = 0;
     std::size_t ui_capacity_ = 0;  // bytes of ui_buffer_'s storage
     bool capture_requested_ = false;
+    // msaa_color_ is a multisample texture, made only when samples_ > 1.
     GLuint msaa_fbo_ = 0, msaa_color_ = 0, msaa_depth_ = 0, resolve_fbo_ = 0, resolve_color_ = 0;
     int width_ = 0, height_ = 0, samples_ = 0;
     GLint max_viewport_[2] = {1 << 14, 1 << 14};  // GL_MAX_VIEWPORT_DIMS

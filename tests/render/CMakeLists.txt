@@ -59,3 +59,8 @@ gtest_discover_tests(attitude_vk_ui_tests PROPERTIES LABELS vulkan DISCOVERY_TIM
 # message printed while a device is destroyed fails it too.
 attitude_add_window_test(vk 1 "vulkan;viewer"
   FAIL_REGULAR_EXPRESSION "Vulkan validation at shutdown")
+# The heap set up for software rendering (render/heap_tuning.hpp): CPU only,
+# a process of its own so that nothing else has shaped the heap first.
+add_executable(attitude_heap_tests test_heap_tuning.cpp)
+target_link_libraries(attitude_heap_tests PRIVATE attitude_render GTest::gtest_main attitude_warnings)
+gtest_discover_tests(attitude_heap_tests PROPERTIES LABELS cpu DISCOVERY_TIMEOUT 60)

@@ -17,8 +17,11 @@ layout(binding = 1) uniform sampler2D base_color_texture;
 layout(location = 0) out vec4 out_color;
 
 void main() {
-    vec4 base = color;
-    if (u.flags.y > 0.5) base *= texture(base_color_texture, texcoord);
+    // flags.y is 0 or 1, so the mix is exactly 1 or the texel. No branch on a
+    // uniform: lavapipe (Mesa 22.3) compiles the shader again, with the
+    // uniform's value inlined, for every draw whose uniforms change when a
+    // branch depends on one (about 100 compiles a frame: 2.7 fps, not 30).
+    vec4 base = color * mix(vec4(1.0), texture(base_color_texture, texcoord), u.flags.y);
     float ambient = u.light_to_world.w;
     float len = length(world_normal);
     float diffuse = 0.0;

@@ -22,6 +22,7 @@ void main() {
     // Not normalised here: a collapsed matrix gives a zero normal, which the
     // fragment shader turns into flat ambient light instead of NaN.
     world_normal = (u.normal_to_world * vec4(in_normal, 0.0)).xyz;
-    color = u.flags.x > 0.5 ? in_color * u.base_color : u.base_color;
+    // flags.x is 0 or 1; a mix, not a choice: aircraft.frag says why.
+    color = mix(vec4(1.0), in_color, u.flags.x) * u.base_color;
     texcoord = in_texcoord;
 }

@@ -16,7 +16,7 @@ layout(binding = 1) uniform sampler2D ui_texture;
 layout(location = 0) out vec4 out_color;
 
 void main() {
-    vec4 c = color;
-    if (u.flags.y > 0.5) c *= texture(ui_texture, texcoord);  // the font atlas: white, coverage in alpha
-    out_color = c;
+    // The font atlas (white, coverage in alpha) when flags.y is 1; a mix, not
+    // a branch on a uniform: aircraft.frag says why.
+    out_color = color * mix(vec4(1.0), texture(ui_texture, texcoord), u.flags.y);
 }

@@ -12,6 +12,7 @@
 #include "cli/format.hpp"
 #include "core/result.hpp"
 #include "core/scenario.hpp"
+#include "render/device.hpp"
 
 namespace attitude::cli {
 
@@ -89,6 +90,7 @@ struct GoldenArgs {
     int jobs = 0;              // 0: one process per backend, at most one per core
     bool quiet = false;
     bool keep_passing = false;  // run: write actual images of passes too
+    std::string gl_context = "auto";  // --gl-context (parse_gl_context)
     std::string variant;       // test-only (hidden): a deliberately wrong render
     std::string worker;        // internal (hidden): one backend, report to this file
 };
@@ -97,6 +99,14 @@ int run_golden(const GoldenArgs& args, std::ostream& out, std::ostream& err);
 
 // Where the bundled aircraft and the preset scenarios live.
 std::string data_folder();
+
+// --gl-context's values (shot, golden): auto, egl, egl-device, osmesa. The
+// error is the message for exit status 2.
+inline constexpr const char* kGlContextHelp =
+    "headless OpenGL context: auto (OSMesa, then EGL surfaceless, then the EGL device platform), egl "
+    "(surfaceless: a GPU where EGL finds one), egl-device (EGL_EXT_platform_device: a GPU's DRM node or "
+    "Mesa's software device) or osmesa";
+Result<render::GlContextKind> parse_gl_context(const std::string& value);
 
 // The scenario `shot` and `view` start from before their overrides: a file, a
 // preset, or the bundled comparison (the gimbal-lock keys, five methods).

@@ -36,6 +36,7 @@ void add_shared_options(CLI::App* sub, GoldenArgs& a) {
     sub->add_option("DIR", a.dir, "the folder of scenarios (NAME.json) and their goldens (default: the current folder)");
     sub->add_option("--backend", a.backend, "gl, vulkan or all")->capture_default_str();
     sub->add_option("--only", a.only, "just this scenario, by name (repeat for more)");
+    sub->add_option("--gl-context", a.gl_context, kGlContextHelp)->capture_default_str();
     sub->add_option("--jobs", a.jobs, "backend processes at once (default: one per backend, at most one per core)");
     sub->add_flag("--quiet", a.quiet, "print only failures and the summary");
     // Test-only: render a deliberately wrong variant (docs/golden.md).
@@ -94,6 +95,7 @@ Result<Worker> start_worker(golden::Backend backend, const GoldenArgs& a, const 
     if (!results.empty()) args.insert(args.end(), {"--results", results});
     for (const auto& n : a.only) args.insert(args.end(), {"--only", n});
     if (!a.variant.empty()) args.insert(args.end(), {"--variant", a.variant});
+    args.insert(args.end(), {"--gl-context", a.gl_context});
     if (a.quiet) args.emplace_back("--quiet");
     std::vector<char*> argv;
     for (auto& s : args) argv.push_back(s.data());
@@ -164,6 +166,8 @@ int run_golden(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
     if (a.backend == "gl" || a.backend == "all") backends.push_back(golden::Backend::Gl);
     if (a.backend == "vulkan" || a.backend == "all") backends.push_back(golden::Backend::Vulkan);
     if (backends.empty()) return bad("--backend '" + a.backend + "': expected gl, vulkan or all");
+    const auto gl_context = parse_gl_context(a.gl_context);
+    if (!gl_context) return bad(gl_context.error().message);
     if (a.jobs < 0) return bad("--jobs " + std::to_string(a.jobs) + ": must be at least 1");
     if (!a.worker.empty() && backends.size() != 1) return bad("--worker: needs one --backend");
     if (!a.variant.empty()) {
@@ -192,6 +196,7 @@ int run_golden(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
     options.results = results;
     options.data_folder = data_folder();
     options.variant = a.variant;
+    options.gl_context = *gl_context;
     options.bless = bless;
     options.write_all = a.keep_passing;
     options.quiet = a.quiet;

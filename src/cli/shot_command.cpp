@@ -44,7 +44,8 @@ std::string frame_path(const std::string& out, std::size_t index, std::size_t co
 // is written whole or not at all (render::write_png).
 class PngWriter {
 public:
-    PngWriter() : thread_([this] { work(); }) {}
+    // threads: encode_png's, per image.
+    explicit PngWriter(int threads) : threads_(threads), thread_([this] { work(); }) {}
     ~PngWriter() { (void)finish(); }
     PngWriter(const PngWriter&) = delete;
     PngWriter& operator=(const PngWriter&) = delete;
@@ -85,7 +86,7 @@ private:
                 if (queue_.empty()) return;
                 job = std::move(queue_.front());
             }
-            auto written = render::write_png(job.image, job.path);
+            auto written = render::write_png(job.image, job.path, threads_);
             std::lock_guard lock(mutex_);
             queue_.pop_front();
             if (!written) {
@@ -97,6 +98,7 @@ private:
         }
     }
 
+    const int threads_;
     std::mutex mutex_;
     std::condition_variable changed_;
     std::deque<Job> queue_;  // the front is being written while it is in the queue
@@ -125,6 +127,14 @@ Result<Scenario> starting_scenario(const std::string& scenario_file, const std::
     return s;
 }
 
+Result<render::GlContextKind> parse_gl_context(const std::string& value) {
+    if (value == "auto") return render::GlContextKind::Auto;
+    if (value == "egl") return render::GlContextKind::Egl;
+    if (value == "egl-device") return render::GlContextKind::EglDevice;
+    if (value == "osmesa") return render::GlContextKind::OsMesa;
+    return error("--gl-context '" + value + "': expected auto, egl, egl-device or osmesa");
+}
+
 CLI::App* add_shot_command(CLI::App& app, ShotArgs& a) {
     CLI::App* sub = app.add_subcommand("shot", "Render a scenario headless to a PNG (or a numbered PNG sequence).");
     sub->add_option("SCENARIO", a.scenario, "a scenario file (docs/scenarios.md); default: the built-in defaults");
@@ -146,11 +156,7 @@ CLI::App* add_shot_command(CLI::App& app, ShotArgs& a) {
     sub->add_option("--background", a.background, "#rrggbb or #rrggbbaa (same as --set background=...)");
     sub->add_flag("--transparent", a.transparent, "transparent background (PNG alpha)");
     sub->add_option("--backend", a.backend, "gl or vulkan")->capture_default_str();
-    sub->add_option("--gl-context", a.gl_context,
-                    "headless OpenGL context: auto (EGL surfaceless, then the EGL device platform, then OSMesa), egl "
-                    "(surfaceless), egl-device (EGL_EXT_platform_device: a GPU's DRM node or Mesa's software device) or "
-                    "osmesa")
-        ->capture_default_str();
+    sub->add_option("--gl-context", a.gl_context, kGlContextHelp)->capture_default_str();
     sub->add_option("--vk-device", a.vk_device,
                     "Vulkan device, any part of its name, e.g. llvmpipe (default: lavapipe, the CPU device, else the first)");
     sub->add_flag("--validation", a.validation,
@@ -194,12 +200,8 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
     const bool vulkan = a.backend == "vulkan";
     if (!vulkan && !a.vk_device.empty()) return bad("--vk-device: only with --backend vulkan");
     if (!vulkan && a.validation) return bad("--validation: only with --backend vulkan");
-    render::GlContextKind context = render::GlContextKind::Auto;
-    if (a.gl_context == "egl") context = render::GlContextKind::Egl;
-    else if (a.gl_context == "egl-device") context = render::GlContextKind::EglDevice;
-    else if (a.gl_context == "osmesa") context = render::GlContextKind::OsMesa;
-    else if (a.gl_context != "auto")
-        return bad("--gl-context '" + a.gl_context + "': expected auto, egl, egl-device or osmesa");
+    const auto context = parse_gl_context(a.gl_context);
+    if (!context) return bad(context.error().message);
 
     auto model = render::load_scenario_model(s, data_folder());
     if (!model) return bad(model.error().message);
@@ -214,7 +216,7 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
         roundoff_run = std::move(run).value();
     }
 
-    auto device = vulkan ? render::create_vulkan_headless({a.vk_device, a.validation}) : render::create_gl_headless(context);
+    auto device = vulkan ? render::create_vulkan_headless({a.vk_device, a.validation}) : render::create_gl_headless(*context);
     if (!device) return print_error(err, device.error().message), kExitFailure;
     std::optional<render::FrameRenderer> frames;
     if (s.roundoff) {
@@ -229,7 +231,9 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
 
     const std::size_t count = roundoff ? roundoff->image_count() : render::frame_count(s);
     const bool progress = !a.quiet && count > 1 && isatty(STDERR_FILENO);
-    PngWriter writer;
+    // One image: nothing else runs while it is compressed, so both halves at
+    // once. A sequence: the next frame renders meanwhile, on the other cores.
+    PngWriter writer(count == 1 ? 2 : 1);
     for (std::size_t i = 0; i < count; ++i) {
         auto image = roundoff ? roundoff->render(i) : frames->render(render::frame_spec(s, i));
         if (!image) return print_error(err, image.error().message), kExitFailure;

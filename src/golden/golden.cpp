@@ -257,7 +257,7 @@ BackendReport run_backend(Backend backend, const std::vector<Case>& cases, const
         report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
         return report;
     };
-    auto device = backend == Backend::Gl ? render::create_gl_headless() : render::create_vulkan_headless();
+    auto device = backend == Backend::Gl ? render::create_gl_headless(o.gl_context) : render::create_vulkan_headless();
     if (!device) {
         report.device_error = device.error().message;
         return finish();

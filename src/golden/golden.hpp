@@ -105,6 +105,7 @@ struct RunOptions {
     std::string results;      // the results folder (run only)
     std::string data_folder;  // the bundled aircraft
     std::string variant;      // "" or one of variant_names(): test-only
+    render::GlContextKind gl_context = render::GlContextKind::Auto;  // the OpenGL backend's
     bool bless = false;
     bool write_all = false;   // write the actual image of passing comparisons too
     bool quiet = false;

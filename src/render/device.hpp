@@ -161,10 +161,10 @@ public:
 // off-screen library.
 enum class GlContextKind { Auto, Egl, EglDevice, OsMesa };
 
-// A headless OpenGL 4.5 core device: EGL surfaceless (Mesa's llvmpipe or any
-// EGL driver) by default, then the EGL device platform, then OSMesa, or the
-// one asked for. The error says what each attempt lacked and what to install
-// or try.
+// A headless OpenGL 4.5 core device: OSMesa (Mesa's llvmpipe, where Mesa
+// still ships it) by default, then EGL surfaceless (llvmpipe or any EGL
+// driver, a GPU's included), then the EGL device platform, or the one asked
+// for. The error says what each attempt lacked and what to install or try.
 Result<std::unique_ptr<Device>> create_gl_headless(GlContextKind kind = GlContextKind::Auto);
 
 struct VulkanOptions {

@@ -28,6 +28,7 @@
 #include <map>
 #include <string_view>
 
+#include "render/depth_rects.hpp"
 #include "render/device.hpp"
 #include "render/gl_api.hpp"
 #include "render/shaders.hpp"
@@ -70,7 +71,6 @@ struct EglLib {
     void* handle = nullptr;
     PFNEGLGETPROCADDRESSPROC GetProcAddress = nullptr;
     PFNEGLINITIALIZEPROC Initialize = nullptr;
-    PFNEGLTERMINATEPROC Terminate = nullptr;
     PFNEGLBINDAPIPROC BindAPI = nullptr;
     PFNEGLCREATECONTEXTPROC CreateContext = nullptr;
     PFNEGLDESTROYCONTEXTPROC DestroyContext = nullptr;
@@ -100,7 +100,7 @@ Result<bool> load_egl() {
         f = reinterpret_cast<std::remove_reference_t<decltype(f)>>(e.GetProcAddress(name));
         return f != nullptr;
     };
-    if (!load(e.Initialize, "eglInitialize") || !load(e.Terminate, "eglTerminate") || !load(e.BindAPI, "eglBindAPI") ||
+    if (!load(e.Initialize, "eglInitialize") || !load(e.BindAPI, "eglBindAPI") ||
         !load(e.CreateContext, "eglCreateContext") || !load(e.DestroyContext, "eglDestroyContext") ||
         !load(e.MakeCurrent, "eglMakeCurrent") || !load(e.GetCurrentContext, "eglGetCurrentContext") ||
         !load(e.GetError, "eglGetError") || !load(e.QueryString, "eglQueryString"))
@@ -110,19 +110,11 @@ Result<bool> load_egl() {
 }
 
 // eglGetPlatformDisplay hands every caller the same EGLDisplay for the same
-// platform and device, and eglTerminate ends every context on it: each
-// context counts as a user of its display, and the last one terminates it.
-std::map<EGLDisplay, int>& display_users() {
-    static std::map<EGLDisplay, int> users;
-    return users;
-}
-void release_display(EGLDisplay display) {
-    auto& users = display_users();
-    if (--users[display] <= 0) {
-        users.erase(display);
-        egl_lib()->Terminate(display);
-    }
-}
+// platform and device, and eglTerminate would end every context on it. A
+// display, once initialised, therefore stays so until the process ends, as
+// most EGL programs leave theirs: terminating the last one unloads Mesa's
+// driver and LLVM (about 7 ms at the end of every `attitude shot` on these
+// machines), and the next device would load them again.
 
 // Whether a space-separated EGL extension string names `extension` exactly
 // (EGL_EXT_device_drm is a prefix of EGL_EXT_device_drm_render_node).
@@ -194,7 +186,6 @@ public:
         // Another device's context, current now, stays current.
         if (e.GetCurrentContext() == context_) e.MakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
         e.DestroyContext(display_, context_);
-        release_display(display_);
     }
     gl::GetProcAddress proc() const override { return &egl_proc; }
     std::string kind() const override { return kind_; }
@@ -210,21 +201,14 @@ private:
         EglLib& e = *egl_lib();
         EGLint major = 0, minor = 0;
         if (display == EGL_NO_DISPLAY || !e.Initialize(display, &major, &minor)) return error(kind + ": " + no_display);
-        ++display_users()[display];
-        if (!e.BindAPI(EGL_OPENGL_API)) {
-            release_display(display);
-            return error(kind + ": desktop OpenGL is not supported by this EGL");
-        }
+        if (!e.BindAPI(EGL_OPENGL_API)) return error(kind + ": desktop OpenGL is not supported by this EGL");
         const EGLint attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5,
                                      EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
         EGLContext context = e.CreateContext(display, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attributes);
-        if (context == EGL_NO_CONTEXT) {
-            release_display(display);
+        if (context == EGL_NO_CONTEXT)
             return error(kind + ": cannot create an OpenGL 4.5 core context (install libgl1-mesa-dri for llvmpipe)");
-        }
         if (!e.MakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) {
             e.DestroyContext(display, context);
-            release_display(display);
             return error(kind + ": cannot make the context current without a surface (needs EGL_KHR_surfaceless_context)");
         }
         return std::unique_ptr<Context>(new EglContext(display, context, kind));
@@ -544,6 +528,7 @@ public:
         gl_.ClearDepth(1.0);
         gl_.DepthMask(GL_TRUE);
         gl_.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        depth_written_.begin_frame(width, height);
         return true;
     }
 
@@ -555,6 +540,7 @@ public:
         if (r.width <= 0 || r.height <= 0) {
             // Nothing drawn, as on Vulkan (glViewport refuses a negative size).
             gl_.Scissor(0, 0, 0, 0);
+            depth_written_.set_viewport({});
             return;
         }
         // The size clamped to GL_MAX_VIEWPORT_DIMS before the flip (GL would
@@ -568,16 +554,21 @@ public:
         const std::int64_t y0 = height_ - bottom, y1 = height_ - top;  // GL's rows, from the bottom
         if (x1 <= x0 || y1 <= y0) {
             gl_.Scissor(0, 0, 0, 0);
+            depth_written_.set_viewport({});
             return;
         }
         gl_.Scissor(static_cast<GLint>(x0), static_cast<GLint>(y0), static_cast<GLsizei>(x1 - x0), static_cast<GLsizei>(y1 - y0));
-        gl_.DepthMask(GL_TRUE);
-        gl_.Clear(GL_DEPTH_BUFFER_BIT);
+        // Cleared only where this frame wrote depth already (depth_rects.hpp).
+        if (depth_written_.set_viewport({static_cast<int>(x0), static_cast<int>(top), static_cast<int>(x1), static_cast<int>(bottom)})) {
+            gl_.DepthMask(GL_TRUE);
+            gl_.Clear(GL_DEPTH_BUFFER_BIT);
+        }
     }
 
     void draw_mesh(MeshId id, const DrawUniforms& u, const DrawState& s, float opacity) override {
         context_->make_current();
         const GlMesh& m = meshes_.at(id);
+        if (s.depth_test && s.depth_write) depth_written_.wrote_depth();
         gl_.UseProgram(mesh_program_);
         gl_.BindVertexArray(m.vao);
         for (const MeshPart& p : m.parts) {
@@ -605,6 +596,7 @@ public:
         context_->make_current();
         const GlGeometry& g = geometry_.at(id);
         if (g.count == 0) return;
+        if (s.depth_test && s.depth_write) depth_written_.wrote_depth();
         gl_.UseProgram(overlay_program_);
         gl_.BindVertexArray(g.vao);
         apply(s);
@@ -677,6 +669,7 @@ public:
         // The whole frame again, as Vulkan leaves it: a draw after the UI is
         // not clipped to its last command.
         gl_.Scissor(0, 0, width_, height_);
+        depth_written_.set_scissor({0, 0, width_, height_});
         gl_.BindVertexArray(0);
     }
 
@@ -947,6 +940,7 @@ private:
     // msaa_color_ is a multisample texture, made only when samples_ > 1.
     GLuint msaa_fbo_ = 0, msaa_color_ = 0, msaa_depth_ = 0, resolve_fbo_ = 0, resolve_color_ = 0;
     int width_ = 0, height_ = 0, samples_ = 0;
+    DepthWrittenRects depth_written_;  // where set_viewport must clear depth
     GLint max_viewport_[2] = {1 << 14, 1 << 14};  // GL_MAX_VIEWPORT_DIMS
     int next_id_ = 1;
     std::map<MeshId, GlMesh> meshes_;
@@ -957,8 +951,12 @@ private:
 }  // namespace
 
 Result<std::unique_ptr<Device>> create_gl_headless(GlContextKind kind) {
-    // Auto: EGL surfaceless, then the EGL device platform, then OSMesa; the
-    // error lists what each attempt said.
+    // Auto: OSMesa, then EGL surfaceless, then the EGL device platform; the
+    // error lists what each attempt said. OSMesa first: it is always Mesa's
+    // llvmpipe, the renderer the goldens are made with, even on a machine
+    // with a GPU, and it starts about 18 ms sooner than EGL (a bare context:
+    // 122 against 140 ms a process here; libEGL_mesa brings 26 libraries, and
+    // glvnd its dispatch). Mesa 25.1 removed OSMesa: there Auto is EGL.
     // A context whose device cannot be made (an old GL, a missing entry
     // point) is an attempt that failed too: the next kind is tried.
     std::string tried;
@@ -975,9 +973,9 @@ Result<std::unique_ptr<Device>> create_gl_headless(GlContextKind kind) {
         tried += (tried.empty() ? "" : "; ") + context_kind + ": " + d.error().message;
         return nullptr;
     };
+    if (auto d = attempt(GlContextKind::OsMesa, &OsMesaContext::create)) return d;
     if (auto d = attempt(GlContextKind::Egl, &EglContext::create_surfaceless)) return d;
     if (auto d = attempt(GlContextKind::EglDevice, &EglContext::create_on_device)) return d;
-    if (auto d = attempt(GlContextKind::OsMesa, &OsMesaContext::create)) return d;
     if (kind != GlContextKind::Auto) return error(tried + " (try --gl-context auto, or --backend vulkan)");
     return error("no headless OpenGL: " + tried + ". Install Mesa (tools/setup.sh does), or try --backend vulkan");
 }

@@ -42,6 +42,11 @@ HeapTuning tune() {
     // frame's buffers reuse pages already faulted in.
     (void)mallopt(M_TOP_PAD, static_cast<int>(128 * kMiB));
     (void)mallopt(M_TRIM_THRESHOLD, static_cast<int>(256 * kMiB));
+    // Every thread allocates from that heap too: the PNG writer's and
+    // llvmpipe's threads would each start an arena of their own, fresh 4 KiB
+    // pages again (about 10 ms of a shot). They allocate little and seldom,
+    // so sharing one arena's lock costs nothing measurable.
+    (void)mallopt(M_ARENA_MAX, 1);
     t.applied = true;
     // One allocation grows the heap by the pad now, so that one madvise
     // covers where the device's buffers will be carved from.

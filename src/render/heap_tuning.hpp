@@ -9,15 +9,14 @@
 // shot` took about 18,000 of them (roughly 200 ms of a 0.39 s run).
 //
 // tune_heap_for_rendering() asks glibc (mallopt(3)) to serve blocks of up to
-// 32 MiB from its main heap, to grow that heap in large steps and not to give
-// freed memory back, and then marks the heap for transparent huge pages
-// (madvise(2), MADV_HUGEPAGE): one fault per 2 MiB instead of per 4 KiB. The
-// same shot then takes about 5,000 faults. The result is the same process
-// memory, a few MB more resident at most.
+// 32 MiB from its main heap, to every thread, to grow that heap in large
+// steps and not to give freed memory back, and then marks the heap for
+// transparent huge pages (madvise(2), MADV_HUGEPAGE): one fault per 2 MiB
+// instead of per 4 KiB. The same shot then takes about 5,000 faults. The
+// result is the same process memory, a few MB more resident at most.
 //
 // For short rendering runs (attitude shot, attitude golden). Call it on the
-// main thread (the heap it tunes is the main thread's arena) before the
-// device is made. Elsewhere than glibc on Linux, and under the address, thread
+// main thread before any other thread starts and before the device is made. Elsewhere than glibc on Linux, and under the address, thread
 // or memory sanitizer (which bring their own allocator), it does nothing.
 #pragma once
 

@@ -8,9 +8,12 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <system_error>
+#include <thread>
 
 #include <stb/stb_image.h>
 
@@ -38,27 +41,47 @@ void put_chunk(std::vector<std::uint8_t>& out, const char type[4], const std::ui
     put_u32(out, static_cast<std::uint32_t>(crc32(0, out.data() + start, static_cast<uInt>(size + 4))));
 }
 
-}  // namespace
+// Rows [first, last) filtered and deflated as raw deflate data (RFC 1951, no
+// zlib wrapper). A piece that is not the last ends with a sync flush, on a
+// byte boundary and without the final-block bit, so that the next piece's
+// blocks follow it in one valid stream; the next piece starts with an empty
+// window, which costs a few hundred bytes over one stream.
+struct DeflatedRows {
+    std::vector<std::uint8_t> bytes;
+    uLong adler = 1;       // Adler-32 of the filtered rows (what the reader inflates)
+    std::size_t length = 0;  // their byte count
+    bool ok = false;
+};
 
-Result<std::vector<std::uint8_t>> encode_png(const Image& image) {
-    const auto w = static_cast<std::size_t>(image.width), h = static_cast<std::size_t>(image.height);
-    if (image.width <= 0 || image.height <= 0 || image.rgba.size() != w * h * 4)
-        return error("internal error: the image is empty or inconsistent");
-    // An opaque image is written as RGB: a quarter less to compress, and
-    // every reader gives back alpha 255.
-    bool opaque = true;
-    for (std::size_t i = 3; i < image.rgba.size() && opaque; i += 4) opaque = image.rgba[i] == 255;
-    const std::size_t channels = opaque ? 3 : 4, stride = w * channels;
-
+DeflatedRows deflate_rows(const Image& image, std::size_t channels, std::size_t first, std::size_t last, bool last_piece) {
+    DeflatedRows out;
+    const auto w = static_cast<std::size_t>(image.width);
+    const std::size_t stride = w * channels;
     z_stream z{};
-    if (deflateInit2(&z, kDeflateLevel, Z_DEFLATED, 15, 8, Z_DEFAULT_STRATEGY) != Z_OK)
-        return error("PNG encoding failed (zlib: deflateInit2)");
-    std::vector<std::uint8_t> compressed(deflateBound(&z, static_cast<uLong>((stride + 1) * h)));
-    z.next_out = compressed.data();
-    z.avail_out = static_cast<uInt>(compressed.size());
+    if (deflateInit2(&z, kDeflateLevel, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK) return out;
+    out.length = (stride + 1) * (last - first);
+    // The output grows as deflate fills it: a frame compresses to a few per
+    // cent of its rows, and a buffer of deflateBound's size would be zeroed,
+    // every page of it touched, for nothing.
+    out.bytes.resize(std::min<std::size_t>(deflateBound(&z, static_cast<uLong>(out.length)), std::size_t{256} << 10));
+    z.next_out = out.bytes.data();
+    z.avail_out = static_cast<uInt>(out.bytes.size());
+    // deflate returns when its input is used up or its output full; full, it
+    // gets more room and goes on.
+    const auto run = [&](int flush) {
+        for (;;) {
+            const int status = deflate(&z, flush);
+            if (status != Z_OK || z.avail_out > 0) return status;
+            const std::size_t used = out.bytes.size();
+            out.bytes.resize(2 * used);
+            z.next_out = out.bytes.data() + used;
+            z.avail_out = static_cast<uInt>(out.bytes.size() - used);
+        }
+    };
+    const int finish = last_piece ? Z_FINISH : Z_SYNC_FLUSH;
     std::vector<std::uint8_t> row(stride + 1);
     int status = Z_OK;
-    for (std::size_t y = 0; y < h && status == Z_OK; ++y) {
+    for (std::size_t y = first; y < last && status == Z_OK; ++y) {
         const std::uint8_t* src = image.rgba.data() + y * w * 4;
         row[0] = kFilterSub;
         std::uint8_t* dst = row.data() + 1;
@@ -68,14 +91,59 @@ Result<std::vector<std::uint8_t>> encode_png(const Image& image) {
                 dst[c] = static_cast<std::uint8_t>(src[c] - left[c]);
                 left[c] = src[c];
             }
+        out.adler = adler32(out.adler, row.data(), static_cast<uInt>(row.size()));
         z.next_in = row.data();
         z.avail_in = static_cast<uInt>(row.size());
-        status = deflate(&z, y + 1 == h ? Z_FINISH : Z_NO_FLUSH);
+        status = run(y + 1 < last ? Z_NO_FLUSH : finish);
     }
-    const bool finished = status == Z_STREAM_END;
-    compressed.resize(z.total_out);
+    if (first == last) status = run(finish);
+    out.ok = last_piece ? status == Z_STREAM_END : status == Z_OK && z.avail_in == 0;
+    out.bytes.resize(z.total_out);
     deflateEnd(&z);
-    if (!finished) return error("PNG encoding failed (zlib: deflate)");
+    return out;
+}
+
+}  // namespace
+
+Result<std::vector<std::uint8_t>> encode_png(const Image& image, int threads) {
+    const auto w = static_cast<std::size_t>(image.width), h = static_cast<std::size_t>(image.height);
+    if (image.width <= 0 || image.height <= 0 || image.rgba.size() != w * h * 4)
+        return error("internal error: the image is empty or inconsistent");
+    // An opaque image is written as RGB: a quarter less to compress, and
+    // every reader gives back alpha 255.
+    bool opaque = true;
+    for (std::size_t i = 3; i < image.rgba.size() && opaque; i += 4) opaque = image.rgba[i] == 255;
+    const std::size_t channels = opaque ? 3 : 4;
+
+    // The top and bottom halves are deflated as two independent pieces,
+    // always, so the bytes are the same whether one thread or two made them.
+    const std::size_t middle = h / 2;
+    DeflatedRows top, bottom;
+    std::thread helper;
+    if (threads > 1 && middle > 0) {
+        try {
+            helper = std::thread([&] { top = deflate_rows(image, channels, 0, middle, false); });
+        } catch (const std::system_error&) {  // no thread to be had: this one does both halves
+        }
+    }
+    struct JoinOnExit {
+        std::thread& thread;
+        ~JoinOnExit() {
+            if (thread.joinable()) thread.join();
+        }
+    } join_on_exit{helper};
+    bottom = deflate_rows(image, channels, middle, h, true);
+    if (helper.joinable()) helper.join();
+    else top = deflate_rows(image, channels, 0, middle, false);
+    if (!top.ok || !bottom.ok) return error("PNG encoding failed (zlib: deflate)");
+
+    // The zlib stream (RFC 1950): header, the pieces, the Adler-32 of all the
+    // filtered rows.
+    std::vector<std::uint8_t> compressed = {0x78, 0x5e};  // deflate, 32 KiB window, "fast" level; a multiple of 31
+    compressed.reserve(2 + top.bytes.size() + bottom.bytes.size() + 4);
+    compressed.insert(compressed.end(), top.bytes.begin(), top.bytes.end());
+    compressed.insert(compressed.end(), bottom.bytes.begin(), bottom.bytes.end());
+    put_u32(compressed, static_cast<std::uint32_t>(adler32_combine(top.adler, bottom.adler, static_cast<z_off_t>(bottom.length))));
 
     std::vector<std::uint8_t> png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
     png.reserve(compressed.size() + 64);
@@ -94,8 +162,8 @@ Result<std::vector<std::uint8_t>> encode_png(const Image& image) {
     return png;
 }
 
-Result<bool> write_png(const Image& image, const std::string& path) {
-    auto png = encode_png(image);
+Result<bool> write_png(const Image& image, const std::string& path, int threads) {
+    auto png = encode_png(image, threads);
     if (!png) return error(path + ": " + png.error().message);
     const std::string tmp = path + ".tmp-" + std::to_string(getpid());
     std::FILE* f = std::fopen(tmp.c_str(), "wb");

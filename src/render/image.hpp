@@ -22,12 +22,15 @@ struct Image {
 
 // The PNG file's bytes: 8-bit RGB when every alpha is 255, else RGBA; filter
 // Sub on every row, deflate level 2 (image.cpp says why). The bytes depend
-// only on the pixels (no timestamp, no gamma or text chunks).
-Result<std::vector<std::uint8_t>> encode_png(const Image& image);
+// only on the pixels (no timestamp, no gamma or text chunks), not on
+// `threads`: with 2 or more, the two halves of the image are compressed at
+// once (a single frame waits for its PNG about half as long); with 1, one
+// after the other. A sequence's writer uses 1: its other cores are rendering.
+Result<std::vector<std::uint8_t>> encode_png(const Image& image, int threads = 1);
 
 // encode_png to PATH.tmp-PID, then a rename over PATH: readers see the old
 // file or the whole new one. Safe to call from any thread.
-Result<bool> write_png(const Image& image, const std::string& path);
+Result<bool> write_png(const Image& image, const std::string& path, int threads = 1);
 Result<Image> read_png(const std::string& path);
 
 }  // namespace attitude::render

@@ -56,6 +56,7 @@
 #include <tuple>
 #include <utility>
 
+#include "render/depth_rects.hpp"
 #include "render/device.hpp"
 #include "render/shaders.hpp"
 
@@ -566,6 +567,7 @@ public:
         VkRect2D all{{0, 0}, {static_cast<std::uint32_t>(width), static_cast<std::uint32_t>(height)}};
         vk_.vkCmdSetScissor(frame_cmd_, 0, 1, &all);
         viewport_empty_ = false;
+        depth_written_.begin_frame(width, height);
         return true;
     }
 
@@ -574,7 +576,10 @@ public:
         // Rect is top-left based, as Vulkan's framebuffer is: used as it is,
         // with a positive height (y is flipped in clip space instead).
         viewport_empty_ = r.width <= 0 || r.height <= 0;
-        if (viewport_empty_) return;  // glViewport(0 wide) draws nothing either
+        if (viewport_empty_) {  // glViewport(0 wide) draws nothing either
+            depth_written_.set_viewport({});
+            return;
+        }
         // The viewport within the device's limits, as GL clamps it: at most
         // maxViewportDimensions, its origin and far edge inside
         // viewportBoundsRange. Sums in 64 bits: r.x + r.width may not fit an int.
@@ -592,7 +597,8 @@ public:
         const int y0 = clamp_coordinate(r.y, 0, targets_.height), y1 = clamp_coordinate(std::int64_t{r.y} + r.height, 0, targets_.height);
         VkRect2D scissor{{x0, y0}, {static_cast<std::uint32_t>(x1 - x0), static_cast<std::uint32_t>(y1 - y0)}};
         vk_.vkCmdSetScissor(frame_cmd_, 0, 1, &scissor);
-        if (x1 > x0 && y1 > y0) {
+        // Cleared only where this frame wrote depth already (depth_rects.hpp).
+        if (depth_written_.set_viewport({x0, y0, x1, y1})) {
             VkClearAttachment depth{};
             depth.aspectMask = VK_IMAGE_ASPECT_DEPTH_BIT;
             depth.clearValue.depthStencil = {1.0f, 0};
@@ -604,6 +610,7 @@ public:
     void draw_mesh(MeshId id, const DrawUniforms& u, const DrawState& s, float opacity) override {
         if (!recording_ || viewport_empty_) return;
         const VulkanMesh& m = meshes_.at(id);
+        if (s.depth_test && s.depth_write) depth_written_.wrote_depth();
         const VkDeviceSize zero = 0;
         vk_.vkCmdBindVertexBuffers(frame_cmd_, 0, 1, &m.vertices.buffer, &zero);
         vk_.vkCmdBindIndexBuffer(frame_cmd_, m.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
@@ -634,6 +641,7 @@ public:
             g.chunk = at->first;
             g.offset = at->second;
         }
+        if (s.depth_test && s.depth_write) depth_written_.wrote_depth();
         DrawUniforms gu = u;
         gu.flags[2] = kClipYSign;
         if (!bind(g.topology == Topology::Lines ? Program::Lines : Program::Triangles, s, gu, -1)) return;
@@ -697,6 +705,7 @@ public:
         }
         VkRect2D all{{0, 0}, {static_cast<std::uint32_t>(targets_.width), static_cast<std::uint32_t>(targets_.height)}};
         vk_.vkCmdSetScissor(frame_cmd_, 0, 1, &all);
+        depth_written_.set_scissor({0, 0, targets_.width, targets_.height});
     }
 
     void request_capture() override { capture_requested_ = true; }
@@ -2159,6 +2168,7 @@ private:
 
     Targets targets_;
     bool recording_ = false, viewport_empty_ = false;
+    DepthWrittenRects depth_written_;  // where set_viewport must clear depth
     VkPipeline bound_pipeline_ = VK_NULL_HANDLE;
     std::string deferred_;  // the first error inside a frame, returned by end_frame
     std::vector<Buffer> chunks_;

@@ -15,6 +15,13 @@ foreach(backend gl vulkan)
     COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_golden.py must-fail-${backend}
             --attitude $<TARGET_FILE:attitude>)
 endforeach()
+# The GL goldens through EGL surfaceless as well: OSMesa is the default
+# context where Mesa ships it, EGL the one that lasts (Mesa 25.1 removed
+# OSMesa); on llvmpipe both must pass against the same goldens (here they
+# draw the same bytes).
+add_test(NAME golden_run_gl_egl
+  COMMAND $<TARGET_FILE:attitude> golden run ${golden_dir} --backend gl --gl-context egl --quiet
+          --results ${golden_results}-gl-egl)
 add_test(NAME golden_deterministic
   COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_golden.py deterministic --attitude $<TARGET_FILE:attitude>)
 add_test(NAME golden_report_in_chromium
@@ -25,5 +32,5 @@ add_test(NAME golden_cli
           --fake-gl-dir ${CMAKE_BINARY_DIR}/tests/shot/fake-gl)
 set_tests_properties(golden_run_gl golden_run_vulkan golden_must_fail_gl golden_must_fail_vulkan golden_deterministic
   golden_report_in_chromium golden_cli PROPERTIES LABELS golden)
-set_tests_properties(golden_run_gl PROPERTIES LABELS "golden;gl")
+set_tests_properties(golden_run_gl golden_run_gl_egl PROPERTIES LABELS "golden;gl")
 set_tests_properties(golden_run_vulkan PROPERTIES LABELS "golden;vulkan")

@@ -169,7 +169,17 @@ def cli(a, tmp):
     run(a.attitude, "golden", "run", fresh, "--results", out, "--backend", "gl", check_status=0)
     p = run(a.attitude, "golden", "run", fresh, "--results", out, "--backend", "gl", "--variant", "fov-off-1-degree",
             check_status=1)
-    assert "driver changed since the golden was blessed" in p.stdout and "Mesa 1.0.0, EGL surfaceless -> " in p.stdout, p.stdout
+    blessed_with = "Mesa 1.0.0, " + record["driver"]["context"] + " -> "
+    assert "driver changed since the golden was blessed" in p.stdout and blessed_with in p.stdout, p.stdout
+    # Blessed and run through another context: the record names both.
+    run(a.attitude, "golden", "bless", fresh, "--backend", "gl", "--only", "identical-keys", "--gl-context", "egl",
+        check_status=0)
+    assert json.load(open(rec_path))["driver"]["context"] == "EGL surfaceless"
+    p = run(a.attitude, "golden", "run", fresh, "--results", out, "--backend", "gl", "--gl-context", "osmesa",
+            "--variant", "fov-off-1-degree", check_status=1)
+    assert re.search(r"driver changed since the golden was blessed: [^\n]*EGL surfaceless -> [^\n]*OSMesa", p.stdout), p.stdout
+    p = run(a.attitude, "golden", "run", fresh, "--results", out, "--gl-context", "wgl", check_status=2)
+    assert "--gl-context 'wgl'" in p.stderr, p.stderr
     # A size mismatch fails with both sizes named.
     s = json.load(open(os.path.join(fresh, "identical-keys.json")))
     s["image"]["width"] = 320

@@ -64,3 +64,8 @@ attitude_add_window_test(vk 1 "vulkan;viewer"
 add_executable(attitude_heap_tests test_heap_tuning.cpp)
 target_link_libraries(attitude_heap_tests PRIVATE attitude_render GTest::gtest_main attitude_warnings)
 gtest_discover_tests(attitude_heap_tests PROPERTIES LABELS cpu DISCOVERY_TIMEOUT 60)
+# No shader branches on the Draw block's uniforms: lavapipe would compile the
+# shader again for every draw (test_shader_sources.py says why).
+add_test(NAME shader_sources_no_uniform_branches
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_shader_sources.py ${PROJECT_SOURCE_DIR}/shaders)
+set_tests_properties(shader_sources_no_uniform_branches PROPERTIES LABELS cpu)

@@ -1,7 +1,8 @@
 // render::tune_heap_for_rendering (render/heap_tuning.hpp): after it, a block
 // the size of one 4-sample 1280x720 target comes from the main heap, in a
 // region marked for transparent huge pages, and (where the kernel's THP mode
-// allows it) is backed by huge pages once written. Without the tuning, glibc
+// allows it) is backed by huge pages once written, and another thread's
+// blocks come from the same heap. Without the tuning, glibc
 // maps such a block on its own with 4 KiB pages, and every check here fails.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -12,6 +13,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "render/heap_tuning.hpp"
 
@@ -99,6 +101,13 @@ TEST(HeapTuning, FrameSizedBlocksComeFromAHugePageHeap) {
                                                            << thp_mode() << ")";
     }
     std::free(block);
+
+    // Another thread's blocks come from the same heap (one arena for all).
+    void* from_thread = nullptr;
+    std::thread([&] { from_thread = std::malloc(std::size_t{1} << 20); }).join();
+    ASSERT_NE(from_thread, nullptr);
+    EXPECT_EQ(mapping_of(from_thread).name, "[heap]") << "a thread's block should come from the main heap too";
+    std::free(from_thread);
 #endif
 }
 

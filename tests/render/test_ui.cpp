@@ -336,6 +336,39 @@ TEST_F(UI_SUITE, UiAfterViewportsLeavesThemAlone) {
     EXPECT_TRUE(is_background(without, 80, 10));
 }
 
+// set_viewport leaves depth 1.0 inside its rectangle: where an earlier
+// viewport of the frame wrote depth, it clears (the devices skip the clear
+// where nothing was written yet, render/depth_rects.hpp). A far green quad in
+// a viewport that overlaps a near red one shows in the overlap only if the
+// red one's depth was cleared there.
+TEST_F(UI_SUITE, SetViewportClearsDepthWhereTheFrameDrewBefore) {
+    const GeometryId fill = device_->create_geometry(Topology::Triangles);
+    const auto quad = [&](Color c, float z) {
+        std::vector<LineVertex> v;
+        for (const auto& p : {std::array<float, 2>{-1, -1}, {1, -1}, {1, 1}, {-1, -1}, {1, 1}, {-1, 1}})
+            v.push_back(LineVertex{{p[0], p[1], z}, {c.r, c.g, c.b, c.a}});
+        device_->update_geometry(fill, v);
+    };
+    DrawUniforms u;
+    u.object_to_world = u.world_to_eye = u.eye_to_clip = u.normal_to_world = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+    ASSERT_TRUE(device_->begin_frame(kWidth, kHeight, 4, background_linear()).ok());
+    device_->set_viewport(Rect{0, 0, 64, kHeight});
+    quad({0.8f, 0.1f, 0.1f, 1}, 0.2f);  // near
+    device_->draw_geometry(fill, u, DrawState{});
+    device_->set_viewport(Rect{32, 0, 64, kHeight});  // overlaps x 32..63
+    quad({0.1f, 0.6f, 0.1f, 1}, 0.8f);  // far
+    device_->draw_geometry(fill, u, DrawState{});
+    auto image = device_->end_frame();
+    ASSERT_TRUE(image.ok()) << image.error().message;
+    const std::uint8_t* only_red = image->pixel(16, 32);
+    const std::uint8_t* overlap = image->pixel(48, 32);
+    const std::uint8_t* only_green = image->pixel(80, 32);
+    EXPECT_GT(only_red[0], 200);
+    EXPECT_GT(only_green[1], 150);
+    EXPECT_GT(overlap[1], 150) << "the far quad is hidden in the overlap: set_viewport did not clear depth there";
+    EXPECT_LT(overlap[0], 100);
+}
+
 // The streamed buffer grows for a longer list and a short one after it
 // leaves nothing of the long one behind.
 TEST_F(UI_SUITE, BufferGrowsAndShrinks) {

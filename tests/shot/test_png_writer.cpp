@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <zlib.h>
+
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <random>
@@ -59,6 +62,49 @@ TEST_F(PngWriter, TheBytesDependOnlyOnThePixels) {
     auto a = encode_png(image), b = encode_png(Image(image));
     ASSERT_TRUE(a.ok() && b.ok());
     EXPECT_TRUE(*a == *b);
+}
+
+// The IDAT data inflated by zlib itself, which checks the stream and its
+// Adler-32 (stb_image does not check the latter).
+std::vector<std::uint8_t> inflate_idat(const std::vector<std::uint8_t>& png) {
+    std::vector<std::uint8_t> idat;
+    for (std::size_t at = 8; at + 12 <= png.size();) {
+        const std::size_t length = (std::size_t{png[at]} << 24) | (std::size_t{png[at + 1]} << 16) | (std::size_t{png[at + 2]} << 8) | png[at + 3];
+        if (std::equal(png.begin() + static_cast<std::ptrdiff_t>(at + 4), png.begin() + static_cast<std::ptrdiff_t>(at + 8), "IDAT"))
+            idat.insert(idat.end(), png.begin() + static_cast<std::ptrdiff_t>(at + 8), png.begin() + static_cast<std::ptrdiff_t>(at + 8 + length));
+        at += 12 + length;
+    }
+    z_stream z{};
+    EXPECT_EQ(inflateInit(&z), Z_OK);
+    std::vector<std::uint8_t> out(1 << 20), all;
+    z.next_in = idat.data();
+    z.avail_in = static_cast<uInt>(idat.size());
+    int status = Z_OK;
+    while (status == Z_OK) {
+        z.next_out = out.data();
+        z.avail_out = static_cast<uInt>(out.size());
+        status = inflate(&z, Z_NO_FLUSH);
+        all.insert(all.end(), out.data(), out.data() + (out.size() - z.avail_out));
+    }
+    inflateEnd(&z);
+    EXPECT_EQ(status, Z_STREAM_END) << "zlib: " << (z.msg ? z.msg : "?");
+    EXPECT_EQ(z.avail_in, 0u) << "bytes after the end of the zlib stream";
+    return all;
+}
+
+TEST_F(PngWriter, OneThreadOrTwoWriteTheSameValidStream) {
+    unsigned seed = 20;
+    for (bool opaque : {true, false})
+        for (auto [w, h] : {std::pair{1, 1}, {5, 2}, {3, 7}, {1280, 720}}) {
+            const Image image = random_image(w, h, opaque, seed++);
+            auto one = encode_png(image, 1), two = encode_png(image, 2);
+            ASSERT_TRUE(one.ok() && two.ok());
+            EXPECT_TRUE(*one == *two) << w << "x" << h << ": the bytes must not depend on the thread count";
+            const std::vector<std::uint8_t> rows = inflate_idat(*one);
+            const std::size_t stride = static_cast<std::size_t>(w) * (opaque ? 3 : 4) + 1;
+            ASSERT_EQ(rows.size(), stride * static_cast<std::size_t>(h)) << w << "x" << h;
+            for (int y = 0; y < h; ++y) EXPECT_EQ(rows[static_cast<std::size_t>(y) * stride], 1) << "row " << y << ": filter Sub";
+        }
 }
 
 TEST_F(PngWriter, AnInconsistentImageOrAMissingFolderWritesNothing) {

@@ -12,8 +12,10 @@
 #   KEEP=1        keep the scratch folder with the PNGs
 #
 # What it measures (tools/bench/README.md, "Shot benchmark"):
-#   1. attitude shot -o OUT.png --size 1280x720   (the five-method row)
-#   2. attitude shot --frames 120 --layout row --size 1280x720   (120 PNGs),
+#   1. attitude shot -o OUT.png --size 1280x720   (the five-method row), on
+#      OpenGL and on Vulkan (--backend vulkan), with the page faults of one run
+#   2. attitude shot --frames 120 --layout row --size 1280x720   (120 PNGs,
+#      both backends),
 #      and --frames 2, to take the start-up out; a small probe built from
 #      attitude's own src/render/image.cpp times PNG encoding+writing of the
 #      same 120 frames on one thread.
@@ -105,6 +107,14 @@ measure() {
 calc() { awk "BEGIN { printf \"$1\n\", $2 }"; }   # calc FORMAT EXPR
 png_size() { python3 -c 'import struct,sys; d=open(sys.argv[1],"rb").read(24); print("%dx%d" % struct.unpack(">II", d[16:24]) if d[:8]==b"\x89PNG\r\n\x1a\n" else "not-a-png")' "$1"; }
 loadavg() { cut -d' ' -f1-3 /proc/loadavg; }
+# faults CMD...: minor page faults of one run of CMD, from wait4's rusage of
+# that one child (posix_spawn: no copy of python's own pages is counted)
+faults() {
+  python3 -c 'import os, sys
+pid = os.posix_spawnp(sys.argv[1], sys.argv[1:], os.environ, file_actions=[(os.POSIX_SPAWN_OPEN, 1, "/dev/null", os.O_WRONLY, 0)])
+_, status, usage = os.wait4(pid, 0)
+sys.exit("shot_bench: error: " + " ".join(sys.argv[1:]) + " failed") if os.waitstatus_to_exitcode(status) else print(usage.ru_minflt)' "$@"
+}
 
 load_before=$(loadavg)
 
@@ -113,6 +123,12 @@ shot_line=$("$att" shot -o "$work/shot.png" --size ${W}x$H)
 [ "$(png_size "$work/shot.png")" = ${W}x$H ] || { echo "shot_bench: error: attitude shot did not write a ${W}x$H PNG" >&2; exit 1; }
 measure shot "$RUNS" 1 "$att" shot --quiet -o "$work/shot.png" --size ${W}x$H
 shot_med=$MED shot_min=$MIN shot_max=$MAX shot_cpu=$CPU
+shot_faults=$(faults "$att" shot --quiet -o "$work/shot.png" --size ${W}x$H)
+# The same on Vulkan (lavapipe).
+vk_line=$("$att" shot --backend vulkan -o "$work/vk.png" --size ${W}x$H)
+measure vkshot "$RUNS" 1 "$att" shot --backend vulkan --quiet -o "$work/vk.png" --size ${W}x$H
+vk_med=$MED vk_min=$MIN vk_max=$MAX vk_cpu=$CPU
+vk_faults=$(faults "$att" shot --backend vulkan --quiet -o "$work/vk.png" --size ${W}x$H)
 
 # --- 3. F3D, right after, so that the ratio compares like with like ----------
 f3d_note=""
@@ -150,6 +166,9 @@ measure seq "$SEQ_RUNS" 0 "$att" shot --quiet -o "$work/seq/seq.png" --frames $F
 seq_med=$MED seq_min=$MIN seq_max=$MAX seq_cpu=$CPU
 nseq=$(find "$work/seq" -name 'seq-*.png' | wc -l)
 [ "$nseq" -eq $FRAMES ] || { echo "shot_bench: error: the sequence wrote $nseq PNGs, not $FRAMES" >&2; exit 1; }
+mkdir -p "$work/vkseq"
+measure vkseq "$SEQ_RUNS" 0 "$att" shot --backend vulkan --quiet -o "$work/vkseq/seq.png" --frames $FRAMES --layout row --size ${W}x$H
+vkseq_med=$MED vkseq_min=$MIN vkseq_max=$MAX vkseq_cpu=$CPU
 
 # PNG cost: encode (render::encode_png, src/render/image.cpp compiled into the
 # probe) and write + rename each of the 120 frames the sequence wrote, timed
@@ -203,30 +222,36 @@ load_after=$(loadavg)
 # takes out start-up (context, model, shaders, first frames); then those
 # frames less the probe's PNG cost.
 seq_fps=$(calc %.2f "$FRAMES / $seq_med")
+vkseq_fps=$(calc %.2f "$FRAMES / $vkseq_med")
 frame_ms=$(calc %.2f "($seq_med - $two_med) / ($FRAMES - 2) * 1000")
 startup_s=$(calc %.3f "$two_med - 2 * $frame_ms / 1000")
 steady_fps=$(calc %.2f "1000 / $frame_ms")
 
 mesa=$(dpkg-query -W -f='${Version}' libgl1-mesa-dri 2>/dev/null || true)
 renderer=$(sed -n 's/.*(\([0-9]*x[0-9]*\), \(.*\))$/\2/p' <<<"$shot_line")
+vk_renderer=$(sed -n 's/.*(\([0-9]*x[0-9]*\), \(.*\))$/\2/p' <<<"$vk_line")
+gl_context=${renderer##*, }
 build_type=$(sed -n 's/^CMAKE_BUILD_TYPE:STRING=//p' "$(dirname "$bin_src")/CMakeCache.txt" 2>/dev/null || true)
 timer=$([ "$have_hyperfine" = 1 ] && hyperfine --version || echo "date +%s.%N (hyperfine not used)")
 
 echo "== attitude shot benchmark ($(date -u +%Y-%m-%dT%H:%M:%SZ)) =="
 echo "machine:   $(nproc) CPUs, $(grep -m1 '^model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//') ($(grep -m1 '^cpu MHz' /proc/cpuinfo | awk '{ printf "%.0f MHz", $NF }')), $(awk '/MemTotal/ { printf "%.0f GiB", $2 / 1048576 }' /proc/meminfo)"
 echo "load avg:  $load_before (before)  $load_after (after)"
-echo "Mesa:      ${mesa:-unknown (no dpkg)}; attitude: $renderer"
+echo "Mesa:      ${mesa:-unknown (no dpkg)}; attitude: $renderer; $vk_renderer"
 echo "attitude:  $bin_src (${build_type:-build type unknown})"
 echo "timer:     $timer; $RUNS runs each (sequence: $SEQ_RUNS), 1 warm-up run (sequence: none)"
 echo "           wall times; CPU = mean user+sys of the process, all its threads (hyperfine only)"
 for n in "${install_note[@]}"; do echo "tools:     $n"; done
 echo
 echo "1. one shot, five-method row, ${W}x$H:  attitude shot -o OUT.png --size ${W}x$H"
-printf '   median %.3f s   (min %.3f, max %.3f)%s\n' "$shot_med" "$shot_min" "$shot_max" "${shot_cpu:+   CPU $shot_cpu s}"
+printf '   median %.3f s   (min %.3f, max %.3f)%s   %s page faults\n' "$shot_med" "$shot_min" "$shot_max" "${shot_cpu:+   CPU $shot_cpu s}" "$shot_faults"
+echo "   Vulkan (--backend vulkan):"
+printf '   median %.3f s   (min %.3f, max %.3f)%s   %s page faults\n' "$vk_med" "$vk_min" "$vk_max" "${vk_cpu:+   CPU $vk_cpu s}" "$vk_faults"
 echo
 echo "2. sequence, $FRAMES frames, ${W}x$H row:  attitude shot -o DIR/seq.png --frames $FRAMES --layout row --size ${W}x$H"
 printf '   median %.3f s   (min %.3f, max %.3f)%s\n' "$seq_med" "$seq_min" "$seq_max" "${seq_cpu:+   CPU $seq_cpu s}"
 echo "   -> $seq_fps fps end to end (start-up and PNG writing included)"
+printf '   Vulkan: median %.3f s   (min %.3f, max %.3f)%s  -> %s fps end to end\n' "$vkseq_med" "$vkseq_min" "$vkseq_max" "${vkseq_cpu:+   CPU $vkseq_cpu s}" "$vkseq_fps"
 printf '   --frames 2: median %.3f s (min %.3f, max %.3f)\n' "$two_med" "$two_min" "$two_max"
 echo "   per frame beyond start-up: $frame_ms ms = ($FRAMES-frame median - 2-frame median) / $((FRAMES - 2))  -> $steady_fps fps with PNG writing"
 echo "   start-up (process, context, model, shaders): about $startup_s s"
@@ -243,9 +268,10 @@ if [ "$have_f3d" = 1 ]; then
   printf '   under one Xvfb for all runs:  median %.3f s   (min %.3f, max %.3f)%s\n' "$f3d_med" "$f3d_min" "$f3d_max" "${f3d_cpu:+   CPU $f3d_cpu s}"
   printf '   under xvfb-run for each run:  median %.3f s   (min %.3f, max %.3f)  (reference: includes starting Xvfb)\n' "$f3dx_med" "$f3dx_min" "$f3dx_max"
   ratio=$(calc %.2f "$shot_med / $f3d_med")
-  echo "   attitude/f3d (medians of this run): $ratio   (vs f3d under xvfb-run: $(calc %.2f "$shot_med / $f3dx_med"))"
+  vk_ratio=$(calc %.2f "$vk_med / $f3d_med")
+  echo "   attitude/f3d (medians of this run): $ratio   (vs f3d under xvfb-run: $(calc %.2f "$shot_med / $f3dx_med")); Vulkan: $vk_ratio"
   echo "   note: F3D draws one view of the model; attitude draws five viewports (one per method) with overlays."
-  echo "         F3D runs through Xvfb's GLX with the same Mesa llvmpipe (swrast_dri.so); attitude is EGL surfaceless."
+  echo "         F3D runs through Xvfb's GLX with the same Mesa llvmpipe; attitude's OpenGL context: $gl_context."
 else
   echo "   not measured: $f3d_note"
 fi
@@ -253,9 +279,13 @@ echo
 echo "targets:"
 if [ "$have_f3d" = 1 ]; then
   verdict=$(awk -v a="$shot_med" -v f="$f3d_med" 'BEGIN { print (a <= 0.25 * f ? "met" : "not met") }')
-  echo "   one shot at most 1/4 of F3D's time: $verdict   (attitude/f3d = $ratio, target <= 0.25)"
+  echo "   one shot at most 1/4 of F3D's time, OpenGL: $verdict   (attitude/f3d = $ratio, target <= 0.25)"
+  verdict=$(awk -v a="$vk_med" -v f="$f3d_med" 'BEGIN { print (a <= 0.25 * f ? "met" : "not met") }')
+  echo "   one shot at most 1/4 of F3D's time, Vulkan: $verdict   (attitude/f3d = $vk_ratio, target <= 0.25)"
 else
   echo "   one shot at most 1/4 of F3D's time: unknown (F3D not measured)"
 fi
 verdict=$(awk -v f="$seq_fps" 'BEGIN { print (f > 30 ? "met" : "not met") }')
-echo "   sequence above 30 fps: $verdict   ($seq_fps fps end to end; $steady_fps beyond start-up)"
+echo "   sequence above 30 fps, OpenGL: $verdict   ($seq_fps fps end to end; $steady_fps beyond start-up)"
+verdict=$(awk -v f="$vkseq_fps" 'BEGIN { print (f > 30 ? "met" : "not met") }')
+echo "   sequence above 30 fps, Vulkan: $verdict   ($vkseq_fps fps end to end)"

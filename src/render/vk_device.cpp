@@ -265,11 +265,9 @@ std::string version_string(std::uint32_t v) {
            std::to_string(VK_API_VERSION_PATCH(v));
 }
 
-// What the loader had to go on, for the "no device" message: the driver
-// manifests in its search path, and any environment override.
-std::string installed_drivers() {
-    std::set<std::string> found;
-    std::vector<std::filesystem::path> dirs;
+// The driver manifests (*.json) in the loader's search path.
+std::vector<std::filesystem::path> driver_manifests() {
+    std::vector<std::filesystem::path> dirs, found;
     const auto split = [&](const char* list, const char* fallback) {
         const std::string s = list && *list ? list : fallback;
         std::size_t start = 0;
@@ -286,8 +284,16 @@ std::string installed_drivers() {
     for (const auto& d : dirs) {
         std::error_code ec;
         for (const auto& e : std::filesystem::directory_iterator(d, ec))
-            if (e.path().extension() == ".json") found.insert(e.path().filename().string());
+            if (e.path().extension() == ".json") found.push_back(e.path());
     }
+    return found;
+}
+
+// What the loader had to go on, for the "no device" message: the driver
+// manifests in its search path, and any environment override.
+std::string installed_drivers() {
+    std::set<std::string> found;
+    for (const auto& m : driver_manifests()) found.insert(m.filename().string());
     std::string text;
     if (found.empty()) {
         text = "no Vulkan driver is installed (no manifest in */vulkan/icd.d)";
@@ -372,6 +378,7 @@ struct Targets {
     int width = 0, height = 0, samples = 0;
     ImageRes msaa_color, depth, color;  // color: the resolve target, or the only one with 1 sample
     VkFramebuffer framebuffer = VK_NULL_HANDLE;
+    VkFramebuffer resolve_framebuffer = VK_NULL_HANDLE;  // with several samples: color, for the resolve pass
     VkRenderPass pass = VK_NULL_HANDLE;
     Buffer readback;
 };
@@ -414,13 +421,32 @@ public:
     static Result<std::unique_ptr<Device>> create(const VulkanOptions& options, GLFWwindow* window = nullptr, bool vsync = true) {
         auto gipa = open_loader();
         if (!gipa) return gipa.error();
-        auto d = std::unique_ptr<VulkanDevice>(new VulkanDevice());
-        d->vk_.vkGetInstanceProcAddr = gipa->get_instance_proc_addr;
-        d->window_ = window;
-        d->vsync_ = vsync;
-        auto ok = d->init(options);
-        if (!ok) return ok.error();
-        return std::unique_ptr<Device>(std::move(d));
+        const auto make = [&]() -> Result<std::unique_ptr<Device>> {
+            auto d = std::unique_ptr<VulkanDevice>(new VulkanDevice());
+            d->vk_.vkGetInstanceProcAddr = gipa->get_instance_proc_addr;
+            d->window_ = window;
+            d->vsync_ = vsync;
+            auto ok = d->init(options);
+            if (!ok) return ok.error();
+            return std::unique_ptr<Device>(std::move(d));
+        };
+        // The default headless device is lavapipe: the loader is pointed at
+        // lavapipe's manifest alone (VK_DRIVER_FILES, for the instance's
+        // creation only), since opening every installed driver (radv, anv,
+        // hasvk here) costs about 16 ms of a 0.2 s shot. Not when the user
+        // names a device or sets the loader's driver variables; and without
+        // lavapipe there, the unrestricted search as before.
+        const bool user_drivers = std::getenv("VK_DRIVER_FILES") || std::getenv("VK_ICD_FILENAMES") || std::getenv("VK_ADD_DRIVER_FILES");
+        if (window || !options.device_name.empty() || user_drivers) return make();
+        std::string lavapipe;
+        for (const auto& m : driver_manifests())
+            if (m.filename().string().starts_with("lvp_icd")) lavapipe += (lavapipe.empty() ? "" : ":") + m.string();
+        if (lavapipe.empty()) return make();
+        setenv("VK_DRIVER_FILES", lavapipe.c_str(), 1);
+        auto restricted = make();
+        unsetenv("VK_DRIVER_FILES");
+        if (restricted) return restricted;
+        return make();
     }
 
     ~VulkanDevice() override {
@@ -452,7 +478,11 @@ public:
             if (capture_pipeline_) vk_.vkDestroyPipeline(device_, capture_pipeline_, nullptr);
             if (capture_framebuffer_) vk_.vkDestroyFramebuffer(device_, capture_framebuffer_, nullptr);
             if (capture_pass_) vk_.vkDestroyRenderPass(device_, capture_pass_, nullptr);
-            for (VkShaderModule m : {mesh_vs_, mesh_fs_, overlay_vs_, overlay_fs_, ui_vs_, ui_fs_, capture_vs_})
+            if (resolve_pipeline_) vk_.vkDestroyPipeline(device_, resolve_pipeline_, nullptr);
+            if (resolve_pass_) vk_.vkDestroyRenderPass(device_, resolve_pass_, nullptr);
+            if (resolve_layout_) vk_.vkDestroyPipelineLayout(device_, resolve_layout_, nullptr);
+            if (resolve_set_layout_) vk_.vkDestroyDescriptorSetLayout(device_, resolve_set_layout_, nullptr);
+            for (VkShaderModule m : {mesh_vs_, mesh_fs_, overlay_vs_, overlay_fs_, ui_vs_, ui_fs_, capture_vs_, resolve_vs_, resolve_fs_})
                 if (m) vk_.vkDestroyShaderModule(device_, m, nullptr);
             for (VkDescriptorPool p : pools_) vk_.vkDestroyDescriptorPool(device_, p, nullptr);
             if (layout_) vk_.vkDestroyPipelineLayout(device_, layout_, nullptr);
@@ -714,6 +744,7 @@ public:
         if (!recording_) return error("Vulkan: end_frame without begin_frame");
         recording_ = false;
         vk_.vkCmdEndRenderPass(frame_cmd_);
+        if (targets_.samples > 1) record_resolve();
         // Headless frames are always read back; window frames when asked.
         const bool read_back = !window_ || capture_requested_;
         capture_requested_ = false;
@@ -1056,6 +1087,7 @@ private:
         auto w = make_texture(1, 1, white, false, true);
         if (!w) return w.error();
         white_ = *w;
+        if (auto ok = init_resolve(); !ok) return ok.error();
 
         if (enabled.vertexPipelineStoresAndAtomics) {
             auto ok = init_capture();
@@ -1167,6 +1199,158 @@ private:
             if (driver.driverInfo[0]) return std::string(driver.driverName) + " " + driver.driverInfo;
         }
         return "driver " + version_string(props.driverVersion);
+    }
+
+    // The multisample resolve as a draw of ours (shaders/resolve.*), as on
+    // OpenGL, not the render pass's resolve attachment: lavapipe resolves
+    // those with blit shaders that LLVM compiles again in every process,
+    // about 50 ms of a one-shot frame, where this pipeline's shaders come
+    // out of Mesa's cache. A pass of its own after the frame's: the
+    // multisampled colour, sampled (texelFetch per sample), into the
+    // single-sampled target. Same bytes as before on lavapipe.
+    Result<bool> init_resolve() {
+        VkDescriptorSetLayoutBinding binding{2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr};
+        auto sl = set_layout(&binding, 1);
+        if (!sl) return sl.error();
+        resolve_set_layout_ = *sl;
+        auto pl = pipeline_layout(resolve_set_layout_);
+        if (!pl) return pl.error();
+        resolve_layout_ = *pl;
+        VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1};
+        VkDescriptorPoolCreateInfo dp{};
+        dp.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
+        dp.maxSets = 1;
+        dp.poolSizeCount = 1;
+        dp.pPoolSizes = &size;
+        VkDescriptorPool pool = VK_NULL_HANDLE;
+        if (VkResult r = vk_.vkCreateDescriptorPool(device_, &dp, nullptr, &pool); r != VK_SUCCESS) return vk_error("vkCreateDescriptorPool", r);
+        pools_.push_back(pool);
+        VkDescriptorSetAllocateInfo da{};
+        da.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
+        da.descriptorPool = pool;
+        da.descriptorSetCount = 1;
+        da.pSetLayouts = &resolve_set_layout_;
+        if (VkResult r = vk_.vkAllocateDescriptorSets(device_, &da, &resolve_set_); r != VK_SUCCESS) return vk_error("vkAllocateDescriptorSets", r);
+        for (auto [name, module] : {std::pair{"resolve.vert", &resolve_vs_}, std::pair{"resolve.frag", &resolve_fs_}}) {
+            auto m = shader_module(name);
+            if (!m) return m.error();
+            *module = *m;
+        }
+
+        // One single-sampled colour attachment, every pixel written, left
+        // in TRANSFER_SRC for end_frame's copy or blit.
+        VkAttachmentDescription a{};
+        a.format = kColorFormat;
+        a.samples = VK_SAMPLE_COUNT_1_BIT;
+        a.loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+        a.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+        a.stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+        a.stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+        a.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+        a.finalLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+        VkAttachmentReference color{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
+        VkSubpassDescription sub{};
+        sub.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
+        sub.colorAttachmentCount = 1;
+        sub.pColorAttachments = &color;
+        VkSubpassDependency deps[2]{};
+        // The previous frame's copy or blit of this image before the writes.
+        deps[0].srcSubpass = VK_SUBPASS_EXTERNAL;
+        deps[0].dstSubpass = 0;
+        deps[0].srcStageMask = VK_PIPELINE_STAGE_TRANSFER_BIT;
+        deps[0].dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+        deps[0].srcAccessMask = 0;
+        deps[0].dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
+        // The resolved colour before end_frame copies it.
+        deps[1].srcSubpass = 0;
+        deps[1].dstSubpass = VK_SUBPASS_EXTERNAL;
+        deps[1].srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+        deps[1].dstStageMask = VK_PIPELINE_STAGE_TRANSFER_BIT;
+        deps[1].srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
+        deps[1].dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
+        VkRenderPassCreateInfo rp{};
+        rp.sType = VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO;
+        rp.attachmentCount = 1;
+        rp.pAttachments = &a;
+        rp.subpassCount = 1;
+        rp.pSubpasses = &sub;
+        rp.dependencyCount = 2;
+        rp.pDependencies = deps;
+        if (VkResult r = vk_.vkCreateRenderPass(device_, &rp, nullptr, &resolve_pass_); r != VK_SUCCESS) return vk_error("vkCreateRenderPass", r);
+
+        VkPipelineShaderStageCreateInfo stages[2]{};
+        for (auto& st : stages) {
+            st.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+            st.pName = "main";
+        }
+        stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
+        stages[0].module = resolve_vs_;
+        stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
+        stages[1].module = resolve_fs_;
+        VkPipelineVertexInputStateCreateInfo vi{};
+        vi.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO;
+        VkPipelineInputAssemblyStateCreateInfo ia{};
+        ia.sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO;
+        ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+        VkPipelineViewportStateCreateInfo vp{};
+        vp.sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO;
+        vp.viewportCount = 1;
+        vp.scissorCount = 1;
+        VkPipelineRasterizationStateCreateInfo rs{};
+        rs.sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO;
+        rs.polygonMode = VK_POLYGON_MODE_FILL;
+        rs.cullMode = VK_CULL_MODE_NONE;
+        rs.lineWidth = 1.0f;
+        VkPipelineMultisampleStateCreateInfo ms{};
+        ms.sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO;
+        ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+        VkPipelineColorBlendAttachmentState blend{};
+        blend.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
+        VkPipelineColorBlendStateCreateInfo cb{};
+        cb.sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO;
+        cb.attachmentCount = 1;
+        cb.pAttachments = &blend;
+        const VkDynamicState dynamic[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+        VkPipelineDynamicStateCreateInfo dy{};
+        dy.sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO;
+        dy.dynamicStateCount = 2;
+        dy.pDynamicStates = dynamic;
+        VkGraphicsPipelineCreateInfo gp{};
+        gp.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO;
+        gp.stageCount = 2;
+        gp.pStages = stages;
+        gp.pVertexInputState = &vi;
+        gp.pInputAssemblyState = &ia;
+        gp.pViewportState = &vp;
+        gp.pRasterizationState = &rs;
+        gp.pMultisampleState = &ms;
+        gp.pColorBlendState = &cb;
+        gp.pDynamicState = &dy;
+        gp.layout = resolve_layout_;
+        gp.renderPass = resolve_pass_;
+        if (VkResult r = vk_.vkCreateGraphicsPipelines(device_, VK_NULL_HANDLE, 1, &gp, nullptr, &resolve_pipeline_); r != VK_SUCCESS) {
+            resolve_pipeline_ = VK_NULL_HANDLE;
+            return vk_error("vkCreateGraphicsPipelines (resolve)", r);
+        }
+        return true;
+    }
+
+    // Records the resolve pass (init_resolve) into the frame's commands.
+    void record_resolve() {
+        VkRenderPassBeginInfo rp{};
+        rp.sType = VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO;
+        rp.renderPass = resolve_pass_;
+        rp.framebuffer = targets_.resolve_framebuffer;
+        rp.renderArea = {{0, 0}, {static_cast<std::uint32_t>(targets_.width), static_cast<std::uint32_t>(targets_.height)}};
+        vk_.vkCmdBeginRenderPass(frame_cmd_, &rp, VK_SUBPASS_CONTENTS_INLINE);
+        vk_.vkCmdBindPipeline(frame_cmd_, VK_PIPELINE_BIND_POINT_GRAPHICS, resolve_pipeline_);
+        const VkViewport viewport{0, 0, float(targets_.width), float(targets_.height), 0.0f, 1.0f};
+        vk_.vkCmdSetViewport(frame_cmd_, 0, 1, &viewport);
+        vk_.vkCmdSetScissor(frame_cmd_, 0, 1, &rp.renderArea);
+        vk_.vkCmdBindDescriptorSets(frame_cmd_, VK_PIPELINE_BIND_POINT_GRAPHICS, resolve_layout_, 0, 1, &resolve_set_, 0, nullptr);
+        vk_.vkCmdDraw(frame_cmd_, 3, 1, 0, 0);
+        vk_.vkCmdEndRenderPass(frame_cmd_);
+        bound_pipeline_ = VK_NULL_HANDLE;
     }
 
     Result<bool> init_capture() {
@@ -1801,30 +1985,23 @@ private:
         a[0].format = kColorFormat;
         a[0].samples = count;
         a[0].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-        a[0].storeOp = msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
+        a[0].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
         a[0].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
         a[0].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
         a[0].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-        a[0].finalLayout = msaa ? VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL : VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+        // Multisampled, it is read by the resolve pass (init_resolve).
+        a[0].finalLayout = msaa ? VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL : VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
         // 1: depth
         a[1] = a[0];
         a[1].format = kDepthFormat;
         a[1].storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
         a[1].finalLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
-        // 2: the resolve target
-        a[2] = a[0];
-        a[2].samples = VK_SAMPLE_COUNT_1_BIT;
-        a[2].loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
-        a[2].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-        a[2].finalLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
         VkAttachmentReference color{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
         VkAttachmentReference depth{1, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
-        VkAttachmentReference resolve{2, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
         VkSubpassDescription sub{};
         sub.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
         sub.colorAttachmentCount = 1;
         sub.pColorAttachments = &color;
-        sub.pResolveAttachments = msaa ? &resolve : nullptr;
         sub.pDepthStencilAttachment = &depth;
         const VkPipelineStageFlags attachment_stages = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT |
                                                        VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
@@ -1837,16 +2014,17 @@ private:
         deps[0].srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
         deps[0].dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT |
                                 VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
-        // The resolved (or only) colour before end_frame copies it.
+        // The only colour before end_frame copies it, or the multisampled
+        // one before the resolve pass samples it.
         deps[1].srcSubpass = 0;
         deps[1].dstSubpass = VK_SUBPASS_EXTERNAL;
         deps[1].srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
-        deps[1].dstStageMask = VK_PIPELINE_STAGE_TRANSFER_BIT;
+        deps[1].dstStageMask = msaa ? VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT : VK_PIPELINE_STAGE_TRANSFER_BIT;
         deps[1].srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
-        deps[1].dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
+        deps[1].dstAccessMask = msaa ? VK_ACCESS_SHADER_READ_BIT : VK_ACCESS_TRANSFER_READ_BIT;
         VkRenderPassCreateInfo ci{};
         ci.sType = VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO;
-        ci.attachmentCount = msaa ? 3 : 2;
+        ci.attachmentCount = 2;
         ci.pAttachments = a;
         ci.subpassCount = 1;
         ci.pSubpasses = &sub;
@@ -1875,7 +2053,7 @@ private:
         t.pass = *pass;
         const auto where = [&] { return " (" + std::to_string(width) + "x" + std::to_string(height) + ", " + std::to_string(samples) + " samples)"; };
         if (samples > 1) {
-            auto c = create_image(width, height, kColorFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSIENT_ATTACHMENT_BIT,
+            auto c = create_image(width, height, kColorFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT,
                                   samples, 1, VK_IMAGE_ASPECT_COLOR_BIT);
             if (!c) return error(c.error().message + where());
             t.msaa_color = *c;
@@ -1888,11 +2066,11 @@ private:
                               VK_IMAGE_ASPECT_COLOR_BIT);
         if (!c) return error(c.error().message + where());
         t.color = *c;
-        VkImageView views[3] = {samples > 1 ? t.msaa_color.view : t.color.view, t.depth.view, t.color.view};
+        VkImageView views[2] = {samples > 1 ? t.msaa_color.view : t.color.view, t.depth.view};
         VkFramebufferCreateInfo fb{};
         fb.sType = VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO;
         fb.renderPass = t.pass;
-        fb.attachmentCount = samples > 1 ? 3 : 2;
+        fb.attachmentCount = 2;
         fb.pAttachments = views;
         fb.width = static_cast<std::uint32_t>(width);
         fb.height = static_cast<std::uint32_t>(height);
@@ -1900,6 +2078,25 @@ private:
         if (VkResult r = vk_.vkCreateFramebuffer(device_, &fb, nullptr, &t.framebuffer); r != VK_SUCCESS) {
             t.framebuffer = VK_NULL_HANDLE;
             return error(vk_error("vkCreateFramebuffer", r).message + where());
+        }
+        if (samples > 1) {
+            fb.renderPass = resolve_pass_;
+            fb.attachmentCount = 1;
+            fb.pAttachments = &t.color.view;
+            if (VkResult r = vk_.vkCreateFramebuffer(device_, &fb, nullptr, &t.resolve_framebuffer); r != VK_SUCCESS) {
+                t.resolve_framebuffer = VK_NULL_HANDLE;
+                return error(vk_error("vkCreateFramebuffer", r).message + where());
+            }
+            // No frame is in flight here (begin_frame), so the set may change.
+            VkDescriptorImageInfo image{white_.sampler, t.msaa_color.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+            VkWriteDescriptorSet w{};
+            w.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+            w.dstSet = resolve_set_;
+            w.dstBinding = 2;
+            w.descriptorCount = 1;
+            w.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+            w.pImageInfo = &image;
+            vk_.vkUpdateDescriptorSets(device_, 1, &w, 0, nullptr);
         }
         auto rb = create_buffer(VkDeviceSize(width) * VkDeviceSize(height) * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
         if (!rb) return rb.error();
@@ -1913,6 +2110,7 @@ private:
     void release_targets() {
         Targets& t = targets_;
         if (t.framebuffer) vk_.vkDestroyFramebuffer(device_, t.framebuffer, nullptr);
+        if (t.resolve_framebuffer) vk_.vkDestroyFramebuffer(device_, t.resolve_framebuffer, nullptr);
         destroy(t.msaa_color);
         destroy(t.depth);
         destroy(t.color);
@@ -2157,6 +2355,13 @@ private:
     std::map<std::pair<std::size_t, TextureId>, VkDescriptorSet> sets_;
     VulkanTexture white_;
 
+    // The resolve pass (init_resolve).
+    VkRenderPass resolve_pass_ = VK_NULL_HANDLE;
+    VkPipeline resolve_pipeline_ = VK_NULL_HANDLE;
+    VkPipelineLayout resolve_layout_ = VK_NULL_HANDLE;
+    VkDescriptorSetLayout resolve_set_layout_ = VK_NULL_HANDLE;
+    VkDescriptorSet resolve_set_ = VK_NULL_HANDLE;
+    VkShaderModule resolve_vs_ = VK_NULL_HANDLE, resolve_fs_ = VK_NULL_HANDLE;
     VkDescriptorSetLayout capture_set_layout_ = VK_NULL_HANDLE;
     VkPipelineLayout capture_layout_ = VK_NULL_HANDLE;
     VkShaderModule capture_vs_ = VK_NULL_HANDLE;

@@ -7,7 +7,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <set>
+#include <string>
 
 #include "core/orientation_spec.hpp"
 #include "model/gltf_loader.hpp"
@@ -118,6 +121,43 @@ TEST(VkCreate, ADeviceIsChosenByAnySubstringOfItsName) {
     auto d = create_vulkan_headless({"LLVMPIPE", false});
     ASSERT_TRUE(d.ok()) << d.error().message;
     EXPECT_NE((*d)->info().renderer.find("llvmpipe"), std::string::npos);
+}
+
+// The libraries of this process whose file name contains `part`
+// (/proc/self/maps), e.g. other Vulkan drivers than lavapipe.
+std::set<std::string> mapped_libraries(const std::string& part) {
+    std::set<std::string> found;
+    std::ifstream maps("/proc/self/maps");
+    std::string line;
+    while (std::getline(maps, line)) {
+        const auto slash = line.rfind('/');
+        if (slash != std::string::npos && line.find(part, slash) != std::string::npos) found.insert(line.substr(slash + 1));
+    }
+    return found;
+}
+
+// The default headless device is lavapipe, found with the loader pointed at
+// lavapipe's manifest alone: no other driver is opened, and the variable that
+// did it is gone again afterwards. A user's own driver variable is obeyed.
+TEST(VkCreate, TheDefaultDeviceOpensNoOtherDriverAndLeavesTheEnvironmentAlone) {
+    if (std::getenv("VK_DRIVER_FILES") || std::getenv("VK_ICD_FILENAMES") || std::getenv("VK_ADD_DRIVER_FILES"))
+        GTEST_SKIP() << "the environment names Vulkan drivers already";
+    auto d = create_vulkan_headless();
+    ASSERT_TRUE(d.ok()) << d.error().message;
+    EXPECT_NE((*d)->info().renderer.find("llvmpipe"), std::string::npos);
+    EXPECT_EQ(std::getenv("VK_DRIVER_FILES"), nullptr);
+    std::set<std::string> drivers = mapped_libraries("libvulkan_");
+    drivers.erase("libvulkan_lvp.so");
+    EXPECT_TRUE(drivers.empty()) << "other drivers were opened: " << *drivers.begin();
+}
+
+TEST(VkCreate, AUsersDriverVariableIsObeyed) {
+    if (std::getenv("VK_DRIVER_FILES")) GTEST_SKIP() << "VK_DRIVER_FILES is set already";
+    setenv("VK_DRIVER_FILES", "/nonexistent/no_icd.json", 1);
+    auto d = create_vulkan_headless();
+    unsetenv("VK_DRIVER_FILES");
+    ASSERT_FALSE(d.ok()) << "a device was made although VK_DRIVER_FILES names no driver";
+    EXPECT_NE(d.error().message.find("VK_DRIVER_FILES=/nonexistent/no_icd.json"), std::string::npos) << d.error().message;
 }
 
 // The vertex shader's clip-space output, written to a storage buffer by

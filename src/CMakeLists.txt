@@ -7,7 +7,14 @@ add_library(attitude_math STATIC
   math/pipeline.cpp
   math/decompose.cpp
   math/arcball.cpp)
-target_include_directories(attitude_math PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Its own sources see an include root that holds math/ alone (a link to
+# src/math in the build tree), so that an #include of any other module of
+# ours fails to compile; what links it sees all of src/.
+# tools/check-module-deps.py (ctest module_boundaries) checks every module.
+set(ATTITUDE_MATH_ROOT ${CMAKE_CURRENT_BINARY_DIR}/include-roots/math)
+file(MAKE_DIRECTORY ${ATTITUDE_MATH_ROOT})
+file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/math ${ATTITUDE_MATH_ROOT}/math SYMBOLIC)
+target_include_directories(attitude_math PRIVATE ${ATTITUDE_MATH_ROOT} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(attitude_math PRIVATE attitude_warnings)
 
 # Application logic that needs no GPU: the orientation spec language, number
@@ -18,35 +25,48 @@ add_library(attitude_core STATIC
   core/scenario.cpp)
 target_link_libraries(attitude_core PUBLIC attitude_math PRIVATE nlohmann_json::nlohmann_json attitude_warnings)
 
+# The frame plan (issue 11): what each image of a scenario shows, decided on
+# the CPU once for shot, golden and the viewer: layouts, stage matrices,
+# uniforms, overlays, labels as text runs, the round-off experiment. No GPU,
+# no graphics API: scene/plan.hpp is plain data.
+add_library(attitude_scene STATIC
+  scene/frame.cpp
+  scene/roundoff.cpp
+  scene/shot.cpp)
+target_link_libraries(attitude_scene PUBLIC attitude_core attitude_model attitude_math PRIVATE attitude_warnings)
+
 # The teaching viewer's state and commands (issue 6): keys, time, methods,
 # readouts, observer, picking, presets, scenario import and export. No GPU, no
 # window, no UI library: the viewer's window code drives it, and
-# tests/viewer/ tests it on the CPU.
+# tests/viewer/ tests it on the CPU. Its viewports and stages are the plan's.
 add_library(attitude_viewer_state STATIC
   viewer/viewer_state.cpp
   viewer/presets.cpp)
-target_link_libraries(attitude_viewer_state PUBLIC attitude_core attitude_math PRIVATE attitude_warnings)
+target_link_libraries(attitude_viewer_state PUBLIC attitude_scene attitude_core attitude_math PRIVATE attitude_warnings)
 
-# Rendering: one small device interface (render/device.hpp), the OpenGL
-# backend, and the backend-free frame code. No GL library is linked: contexts
-# come from libEGL or libOSMesa opened at run time.
-# The viewer's windows come from GLFW (linked: Debian's libglfw3), which opens
-# its own GL and Vulkan libraries at run time as well.
+# The device interface and what draws through it without a GPU: the painter
+# (a plan onto any device), the recording device of the CPU tests, and the
+# images devices return (PNG with zlib's deflate, render/image.cpp).
+find_package(ZLIB REQUIRED)
+add_library(attitude_device STATIC
+  render/painter.cpp
+  render/recording_device.cpp
+  render/image.cpp)
+target_link_libraries(attitude_device PUBLIC attitude_scene PRIVATE attitude_tinygltf attitude_warnings ZLIB::ZLIB)
+
+# The backends: OpenGL and Vulkan, headless and in windows. No GL library is
+# linked: contexts come from libEGL or libOSMesa opened at run time, and the
+# Vulkan loader too. The viewer's windows come from GLFW (linked: Debian's
+# libglfw3), which opens its own GL and Vulkan libraries at run time as well.
 include(${PROJECT_SOURCE_DIR}/cmake/shaders.cmake)
 find_package(glfw3 3.3 REQUIRED)
 add_library(attitude_render STATIC
   render/gl_api.cpp
   render/gl_device.cpp
   render/vk_device.cpp
-  render/image.cpp
-  render/frame.cpp
-  render/frame_roundoff.cpp
   render/window.cpp
-  render/scenario_frame.cpp
   render/heap_tuning.cpp)
-# zlib: the PNG writer's deflate (render/image.cpp).
-find_package(ZLIB REQUIRED)
-target_link_libraries(attitude_render PUBLIC attitude_model PRIVATE glfw attitude_tinygltf attitude_warnings ${CMAKE_DL_LIBS} ZLIB::ZLIB)
+target_link_libraries(attitude_render PUBLIC attitude_device PRIVATE glfw attitude_warnings ${CMAKE_DL_LIBS})
 attitude_embed_shaders(attitude_render aircraft.vert aircraft.frag overlay.vert overlay.frag capture.vert ui.vert ui.frag resolve.vert resolve.frag)
 
 find_package(CLI11 CONFIG REQUIRED)
@@ -69,7 +89,7 @@ add_library(attitude_cli STATIC
   cli/shot_command.cpp
   cli/format.cpp)
 target_link_libraries(attitude_cli
-  PUBLIC attitude_core attitude_model attitude_render CLI11::CLI11 nlohmann_json::nlohmann_json
+  PUBLIC attitude_core attitude_model attitude_scene attitude_render CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE attitude_warnings)
 target_compile_definitions(attitude_cli PUBLIC ATTITUDE_VERSION="${PROJECT_VERSION}"
   ATTITUDE_DATA_DIR="${PROJECT_SOURCE_DIR}/assets")
@@ -98,7 +118,7 @@ add_library(attitude_viewer STATIC
   viewer/imgui_draw.cpp
   viewer/viewer_app.cpp)
 target_link_libraries(attitude_viewer
-  PUBLIC attitude_viewer_state attitude_core attitude_model attitude_render
+  PUBLIC attitude_viewer_state attitude_core attitude_model attitude_scene attitude_render
   PRIVATE attitude_imgui_glfw glfw attitude_warnings)
 target_sources(attitude_cli PRIVATE cli/view_command.cpp)
 target_link_libraries(attitude_cli PRIVATE attitude_viewer)
@@ -111,7 +131,7 @@ add_library(attitude_golden STATIC
   golden/golden.cpp
   golden/report.cpp)
 target_link_libraries(attitude_golden
-  PUBLIC attitude_core attitude_model attitude_render
+  PUBLIC attitude_core attitude_model attitude_scene attitude_render
   PRIVATE nlohmann_json::nlohmann_json attitude_warnings)
 target_compile_definitions(attitude_golden PRIVATE ATTITUDE_GOLDEN_VERSION="${PROJECT_VERSION}")
 target_sources(attitude_cli PRIVATE cli/golden_command.cpp)

@@ -31,8 +31,14 @@ add_test(NAME cli_agrees_with_reference
           --attitude $<TARGET_FILE:attitude> --cases 400 --seed 20261213)
 add_test(NAME reference_self_test
   COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/reference/test_spec_reference.py)
-set_tests_properties(cli_contract cli_agrees_with_reference reference_self_test PROPERTIES LABELS cpu)
+# Each module includes only what it may (tools/check-module-deps.py), and the
+# check reports a forbidden include it is shown.
+add_test(NAME module_boundaries
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/modules/test_module_boundaries.py)
+set_tests_properties(cli_contract cli_agrees_with_reference reference_self_test module_boundaries PROPERTIES LABELS cpu)
 
+# The frame plan and the painter, on the CPU (label cpu).
+add_subdirectory(scene)
 # Headless rendering on Mesa (label gl).
 add_subdirectory(render)
 add_subdirectory(shot)

@@ -19,10 +19,9 @@
 #include "cli/commands.hpp"
 #include "core/scenario.hpp"
 #include "model/gltf_loader.hpp"
-#include "render/frame.hpp"
-#include "render/frame_roundoff.hpp"
 #include "render/heap_tuning.hpp"
-#include "render/scenario_frame.hpp"
+#include "render/painter.hpp"
+#include "scene/shot.hpp"
 
 namespace attitude::cli {
 
@@ -203,39 +202,25 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
     const auto context = parse_gl_context(a.gl_context);
     if (!context) return bad(context.error().message);
 
-    auto model = render::load_scenario_model(s, data_folder());
+    auto model = scene::load_scenario_model(s, data_folder());
     if (!model) return bad(model.error().message);
-    // The round-off experiment runs before any device exists: a run too large
-    // for its model is bad input, and the run's cost is the CPU's alone.
-    std::optional<render::RoundoffRenderer> roundoff;
-    render::RoundoffRun roundoff_run;
-    if (s.roundoff) {
-        const render::MoonModel moon = render::moon_model(*model, OrbitSetup{}.moon_radius);
-        auto run = render::run_roundoff(s, moon);
-        if (!run) return bad(run.error().message);
-        roundoff_run = std::move(run).value();
-    }
+    // The shot (and a round-off experiment's run) before any device exists:
+    // a run too large for its model is bad input, and the run's cost is the
+    // CPU's alone.
+    auto shot = scene::Shot::create(s, scene::share_model(std::move(model).value()));
+    if (!shot) return bad(shot.error().message);
 
     auto device = vulkan ? render::create_vulkan_headless({a.vk_device, a.validation}) : render::create_gl_headless(*context);
     if (!device) return print_error(err, device.error().message), kExitFailure;
-    std::optional<render::FrameRenderer> frames;
-    if (s.roundoff) {
-        auto r = render::RoundoffRenderer::create(**device, *model, s, std::move(roundoff_run));
-        if (!r) return print_error(err, r.error().message), kExitFailure;
-        roundoff.emplace(std::move(r).value());
-    } else {
-        auto r = render::FrameRenderer::create(**device, *model);
-        if (!r) return print_error(err, r.error().message), kExitFailure;
-        frames.emplace(std::move(r).value());
-    }
+    render::Painter painter(**device);
 
-    const std::size_t count = roundoff ? roundoff->image_count() : render::frame_count(s);
+    const std::size_t count = shot->image_count();
     const bool progress = !a.quiet && count > 1 && isatty(STDERR_FILENO);
     // One image: nothing else runs while it is compressed, so both halves at
     // once. A sequence: the next frame renders meanwhile, on the other cores.
     PngWriter writer(count == 1 ? 2 : 1);
     for (std::size_t i = 0; i < count; ++i) {
-        auto image = roundoff ? roundoff->render(i) : frames->render(render::frame_spec(s, i));
+        auto image = painter.draw(shot->plan(i));
         if (!image) return print_error(err, image.error().message), kExitFailure;
         auto queued = writer.push(std::move(image).value(), frame_path(a.output, i, count));
         if (!queued) return print_error(err, queued.error().message), kExitFailure;
@@ -258,12 +243,7 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
         out << "wrote " << (count == 1 ? a.output : frame_path(a.output, 0, count) + " .. " + frame_path(a.output, count - 1, count))
             << " (" << s.image.width << "x" << s.image.height << ", " << info.api << " on " << info.renderer << ", "
             << info.context << ")\n";
-        if (roundoff) {
-            const auto& run = roundoff->run();
-            for (std::size_t i = 0; i < run.at_frames.size(); ++i)
-                for (std::size_t k = 0; k < run.approaches.size(); ++k)
-                    out << render::roundoff_report_line(run.approaches[k], *s.roundoff, run.states[k][i]) << "\n";
-        }
+        for (const std::string& line : shot->report_lines()) out << line << "\n";
     }
     return kExitOk;
 }

@@ -17,9 +17,8 @@
 #include <nlohmann/json.hpp>
 
 #include "core/orientation_spec.hpp"
-#include "render/frame.hpp"
-#include "render/frame_roundoff.hpp"
-#include "render/scenario_frame.hpp"
+#include "render/painter.hpp"
+#include "scene/shot.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -135,9 +134,9 @@ Result<std::vector<Case>> find_cases(const std::string& dir, const std::vector<s
         auto s = load_scenario_file(c.scenario_path);
         if (!s) return s.error();
         c.scenario = std::move(s).value();
-        auto model = render::load_scenario_model(c.scenario, data_folder);
+        auto model = scene::load_scenario_model(c.scenario, data_folder);
         if (!model) return error(c.scenario_path + ": $.model.path: " + model.error().message);
-        c.frames = render::frame_count(c.scenario);
+        c.frames = scene::image_count(c.scenario);
         cases.push_back(std::move(c));
     }
     if (cases.empty()) return error(dir + ": no scenario files (NAME.json) to test");
@@ -265,11 +264,13 @@ BackendReport run_backend(Backend backend, const std::vector<Case>& cases, const
     report.device_ok = true;
     report.device = driver_record((*device)->info());
 
-    // One upload per model: the renderer keeps its mesh on the device.
-    std::map<std::string, render::FrameRenderer> renderers;
+    // One load and one upload per model: the painter keeps a model's mesh on
+    // the device while a shot holds the model. A variant that changes the
+    // model (culling-reversed) gets a copy of its own.
+    render::Painter painter(**device);
+    std::map<std::string, scene::ModelRef> models;
     for (const Case& c : cases) {
         Scenario s = c.scenario;
-        auto model = render::load_scenario_model(s, o.data_folder);
         ImageResult base;
         base.name = c.name;
         base.backend = backend;
@@ -282,48 +283,36 @@ BackendReport run_backend(Backend backend, const std::vector<Case>& cases, const
             progress << tag << c.name << ": error: " << message << "\n" << std::flush;
             report.images.push_back(r);
         };
-        if (!model) {
-            fail_case(model.error().message);
-            continue;
+        const std::string key = s.model.path + "|" + std::to_string(int(s.model.placement)) + "|" +
+                                std::to_string(s.model.scene.value_or(-1));
+        auto cached = models.find(key);
+        if (cached == models.end()) {
+            auto model = scene::load_scenario_model(s, o.data_folder);
+            if (!model) {
+                fail_case(model.error().message);
+                continue;
+            }
+            cached = models.emplace(key, scene::share_model(std::move(model).value())).first;
         }
+        scene::ModelRef model = cached->second;
         if (!o.variant.empty()) {
-            if (auto v = apply_variant(o.variant, s, model.value()); !v) {
+            model::Model changed = *model.model;
+            if (auto v = apply_variant(o.variant, s, changed); !v) {
                 fail_case(v.error().message);
                 continue;
             }
+            model = scene::share_model(std::move(changed));
         }
-        // The round-off experiment has its own frame (render/frame_roundoff.hpp),
-        // made per scenario: its run depends on the scenario, not just the model.
-        std::optional<render::RoundoffRenderer> roundoff;
-        if (s.roundoff) {
-            auto run = render::run_roundoff(s, render::moon_model(*model, OrbitSetup{}.moon_radius));
-            if (!run) {
-                fail_case(run.error().message);
-                continue;
-            }
-            auto created = render::RoundoffRenderer::create(**device, *model, s, std::move(run).value());
-            if (!created) {
-                fail_case(created.error().message);
-                continue;
-            }
-            roundoff.emplace(std::move(created).value());
+        auto shot = scene::Shot::create(s, model);
+        if (!shot) {
+            fail_case(shot.error().message);
+            continue;
         }
-        const std::size_t frames = roundoff ? roundoff->image_count() : render::frame_count(s);
-        const std::string key = s.model.path + "|" + std::to_string(int(s.model.placement)) + "|" +
-                                std::to_string(s.model.scene.value_or(-1));
-        auto it = renderers.find(key);
-        if (!roundoff && it == renderers.end()) {
-            auto created = render::FrameRenderer::create(**device, *model);
-            if (!created) {
-                fail_case(created.error().message);
-                continue;
-            }
-            it = renderers.emplace(key, std::move(created).value()).first;
-        }
+        const std::size_t frames = shot->image_count();
         std::vector<render::Image> images;
         std::string render_error;
         for (std::size_t f = 0; f < frames; ++f) {
-            auto image = roundoff ? roundoff->render(f) : it->second.render(render::frame_spec(s, f));
+            auto image = painter.draw(shot->plan(f));
             if (!image) {
                 render_error = "frame " + std::to_string(f) + ": " + image.error().message;
                 break;

@@ -50,7 +50,7 @@ struct Case {
     std::string name;           // the file name without .json
     std::string scenario_path;  // DIR/NAME.json
     Scenario scenario;
-    std::size_t frames = 1;     // render::frame_count: one golden per frame
+    std::size_t frames = 1;     // scene::image_count: one golden per frame
 };
 
 // Every NAME.json in `dir` (not the NAME.BACKEND.driver.json records), in

@@ -2,7 +2,7 @@
 // value, for both devices' set_viewport (render/device.hpp: "clears its
 // depth"). A rectangle that no depth-writing draw has touched since
 // begin_frame is still clear, so a viewport there needs no clear of its own;
-// the layouts' viewports are disjoint (render/frame.hpp), so a frame of them
+// the layouts' viewports are disjoint (scene/frame.hpp), so a frame of them
 // clears depth once, at the start. That matters on llvmpipe: a scissored
 // depth clear is a draw of its own there, with its own shaders to load, and
 // the five clears of the default row were 9% of a one-shot `attitude shot`
@@ -14,10 +14,10 @@
 namespace attitude::render {
 
 // Pixels [x0, x1) x [y0, y1) of the frame, from its top-left corner.
-struct PixelRect {
+struct PixelBox {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
     bool empty() const { return x1 <= x0 || y1 <= y0; }
-    bool meets(const PixelRect& o) const { return !empty() && !o.empty() && x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1; }
+    bool meets(const PixelBox& o) const { return !empty() && !o.empty() && x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1; }
 };
 
 class DepthWrittenRects {
@@ -37,21 +37,21 @@ public:
     }
     // The next viewport's scissor rectangle: whether its depth must be
     // cleared (some depth was written inside it this frame).
-    bool set_viewport(const PixelRect& scissor) {
+    bool set_viewport(const PixelBox& scissor) {
         set_scissor(scissor);
-        for (const PixelRect& w : written_)
+        for (const PixelBox& w : written_)
             if (w.meets(scissor)) return true;
         return false;
     }
     // A scissor set without a viewport's clear (after the panels).
-    void set_scissor(const PixelRect& scissor) {
+    void set_scissor(const PixelBox& scissor) {
         current_ = scissor;
         current_written_ = false;
     }
 
 private:
-    std::vector<PixelRect> written_;  // scissors that depth-writing draws used
-    PixelRect current_;
+    std::vector<PixelBox> written_;  // scissors that depth-writing draws used
+    PixelBox current_;
     bool current_written_ = false;
 };
 

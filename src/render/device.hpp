@@ -1,7 +1,9 @@
 // The rendering interface: the few verbs a frame needs, implemented by the
-// OpenGL backend (gl_device.cpp) and the Vulkan one (vk_device.cpp). The frame code
-// (frame.cpp: layout, labels, overlays) knows no API. A device draws into a
-// target: offscreen and read back (headless), or a window (the viewer).
+// OpenGL backend (gl_device.cpp), the Vulkan one (vk_device.cpp) and the
+// recording device of the CPU tests (recording_device.hpp). What a frame
+// shows is decided by scene::Plan (scene/plan.hpp); render::Painter draws a
+// plan through these verbs. A device draws into a target: offscreen and read
+// back (headless), or a window (the viewer).
 #pragma once
 
 #include <array>
@@ -13,19 +15,11 @@
 #include "core/result.hpp"
 #include "math/mat.hpp"
 #include "render/image.hpp"
+#include "scene/draw_types.hpp"
 
 struct GLFWwindow;  // the viewer's window (render/window.hpp); no GLFW header here
 
 namespace attitude::render {
-
-struct Color {
-    float r = 0, g = 0, b = 0, a = 1;
-};
-
-// Pixels, origin at the top-left corner (SPEC section 1, screen space).
-struct Rect {
-    int x = 0, y = 0, width = 0, height = 0;
-};
 
 struct MeshVertex {
     float position[3];
@@ -33,11 +27,6 @@ struct MeshVertex {
     float color[4];
     float texcoord[2];
 };
-struct LineVertex {
-    float position[3];
-    float color[4];
-};
-
 struct MeshPart {
     std::uint32_t first_index = 0, index_count = 0;
     Color base_color;
@@ -50,26 +39,6 @@ struct MeshUpload {
     std::vector<std::uint32_t> indices;
     std::vector<MeshPart> parts;
 };
-
-// Mirrors `uniform Draw` in shaders/pipeline.glsl, std140: column-major
-// matrices (Mat4::to_column_major_float), vec4s.
-struct DrawUniforms {
-    std::array<float, 16> object_to_world, world_to_eye, eye_to_clip, normal_to_world;
-    std::array<float, 4> base_color{1, 1, 1, 1};
-    std::array<float, 4> light_to_world{0, 1, 0, 0.3f};  // xyz toward the light, w ambient
-    std::array<float, 4> flags{0, 0, 1, 1};              // vertex colours, texture, clip y sign, opacity
-    std::array<float, 4> eye_position{0, 0, 0, 1};
-};
-static_assert(sizeof(DrawUniforms) == 4 * 64 + 4 * 16, "std140 layout of uniform Draw");
-
-struct DrawState {
-    bool depth_test = true;
-    bool depth_write = true;
-    bool cull_back_faces = true;
-    bool blend = false;
-};
-
-enum class Topology { Triangles, Lines };
 
 // A 2D user interface drawn over the frame (the viewer's Dear ImGui panels,
 // converted in the viewer so that no device knows ImGui). Pixel coordinates
@@ -97,6 +66,22 @@ using MeshId = int;
 using TextureId = int;
 using GeometryId = int;
 
+// A texture's pixels and sampling, as glTF's sampler gives them.
+enum class Wrap { Repeat, ClampToEdge, MirroredRepeat };
+struct TextureDesc {
+    int width = 0, height = 0;
+    const std::uint8_t* srgb_rgba = nullptr;  // width * height * 4 bytes, rows top to bottom
+    Wrap wrap_s = Wrap::Repeat, wrap_t = Wrap::Repeat;
+    bool nearest = false;  // NEAREST filtering, else trilinear (mipmapped)
+};
+
+// How many objects a device holds, for the tests that prove what is
+// replaced is freed.
+struct LiveObjects {
+    std::size_t meshes = 0, textures = 0, geometries = 0;
+    friend bool operator==(const LiveObjects&, const LiveObjects&) = default;
+};
+
 struct DeviceInfo {
     std::string api;       // "OpenGL" or "Vulkan"
     std::string renderer;  // GL_RENDERER, or the Vulkan device name
@@ -114,12 +99,18 @@ public:
     virtual ~Device() = default;
     virtual const DeviceInfo& info() const = 0;
 
+    // Each create has its destroy. Destroying an id the device does not hold
+    // (never made, or destroyed already) does nothing; destroying one during
+    // a frame takes effect when the frame has been drawn.
     virtual Result<MeshId> create_mesh(const MeshUpload& mesh) = 0;
-    virtual Result<TextureId> create_texture(int width, int height, const std::uint8_t* srgb_rgba, bool repeat,
-                                             bool nearest) = 0;
+    virtual void destroy_mesh(MeshId mesh) = 0;
+    virtual Result<TextureId> create_texture(const TextureDesc& texture) = 0;
+    virtual void destroy_texture(TextureId texture) = 0;
     // Overlay geometry (lines, or triangles for text), replaced whole by update.
     virtual GeometryId create_geometry(Topology topology) = 0;
     virtual void update_geometry(GeometryId id, const std::vector<LineVertex>& vertices) = 0;
+    virtual void destroy_geometry(GeometryId id) = 0;
+    virtual LiveObjects live_objects() const = 0;
 
     // A frame of width x height pixels with `samples` per pixel, cleared to
     // `clear` (colours are linear; targets are sRGB-encoded). A size of 0 or

@@ -407,22 +407,47 @@ public:
         return id;
     }
 
-    Result<TextureId> create_texture(int width, int height, const std::uint8_t* rgba, bool repeat, bool nearest) override {
+    void destroy_mesh(MeshId id) override {
+        const auto it = meshes_.find(id);
+        if (it == meshes_.end() || !context_->make_current()) return;
+        // GL orders the deletion after the draws already issued with them.
+        gl_.DeleteVertexArrays(1, &it->second.vao);
+        gl_.DeleteBuffers(1, &it->second.vbo);
+        gl_.DeleteBuffers(1, &it->second.ibo);
+        meshes_.erase(it);
+    }
+
+    Result<TextureId> create_texture(const TextureDesc& desc) override {
         context_->make_current();
         GLuint t = 0;
         gl_.GenTextures(1, &t);
         gl_.BindTexture(GL_TEXTURE_2D, t);
         gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-        gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
+        gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, desc.width, desc.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                       desc.srgb_rgba);
         gl_.GenerateMipmap(GL_TEXTURE_2D);
-        const GLint wrap = repeat ? GL_REPEAT : GL_CLAMP_TO_EDGE;
-        gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap);
-        gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap);
-        gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, nearest ? GL_NEAREST : GL_LINEAR_MIPMAP_LINEAR);
-        gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, nearest ? GL_NEAREST : GL_LINEAR);
+        const auto wrap = [](Wrap w) -> GLint {
+            switch (w) {
+                case Wrap::Repeat: return GL_REPEAT;
+                case Wrap::ClampToEdge: return GL_CLAMP_TO_EDGE;
+                case Wrap::MirroredRepeat: return GL_MIRRORED_REPEAT;
+            }
+            return GL_REPEAT;
+        };
+        gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap(desc.wrap_s));
+        gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap(desc.wrap_t));
+        gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, desc.nearest ? GL_NEAREST : GL_LINEAR_MIPMAP_LINEAR);
+        gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, desc.nearest ? GL_NEAREST : GL_LINEAR);
         const TextureId id = next_id_++;
         textures_[id] = t;
         return id;
+    }
+
+    void destroy_texture(TextureId id) override {
+        const auto it = textures_.find(id);
+        if (it == textures_.end() || !context_->make_current()) return;
+        gl_.DeleteTextures(1, &it->second);
+        textures_.erase(it);
     }
 
     GeometryId create_geometry(Topology topology) override {
@@ -450,6 +475,16 @@ public:
         gl_.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(LineVertex)), vertices.data(), GL_DYNAMIC_DRAW);
         g.count = static_cast<GLsizei>(vertices.size());
     }
+
+    void destroy_geometry(GeometryId id) override {
+        const auto it = geometry_.find(id);
+        if (it == geometry_.end() || !context_->make_current()) return;
+        gl_.DeleteVertexArrays(1, &it->second.vao);
+        gl_.DeleteBuffers(1, &it->second.vbo);
+        geometry_.erase(it);
+    }
+
+    LiveObjects live_objects() const override { return {meshes_.size(), textures_.size(), geometry_.size()}; }
 
     Result<bool> begin_frame(int width, int height, int samples, Color clear) override {
         if (!context_->make_current())

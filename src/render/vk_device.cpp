@@ -49,6 +49,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -454,6 +455,8 @@ public:
         if (device_ && !device_loaded_ && vk_.vkDestroyDevice) vk_.vkDestroyDevice(device_, nullptr);
         if (device_ && device_loaded_) {
             vk_.vkDeviceWaitIdle(device_);
+            for (auto& release : retired_objects_) release();
+            retired_objects_.clear();
             for (auto& [id, m] : meshes_) {
                 destroy(m.vertices);
                 destroy(m.indices);
@@ -534,8 +537,35 @@ public:
         return id;
     }
 
-    Result<TextureId> create_texture(int width, int height, const std::uint8_t* rgba, bool repeat, bool nearest) override {
-        auto t = make_texture(width, height, rgba, repeat, nearest);
+    // Out of the maps at once (a later draw cannot name them); their Vulkan
+    // objects once no frame can read them (retire).
+    void destroy_mesh(MeshId id) override {
+        auto node = meshes_.extract(id);
+        if (node.empty()) return;
+        retire([this, m = node.mapped()]() mutable {
+            destroy(m.vertices);
+            destroy(m.indices);
+        });
+    }
+
+    void destroy_texture(TextureId id) override {
+        auto node = textures_.extract(id);
+        if (node.empty()) return;
+        // Its descriptor sets stay in their pools until the device goes; ids
+        // are never reused, so none is looked up again.
+        std::erase_if(sets_, [id](const auto& entry) { return entry.first.second == id; });
+        retire([this, t = node.mapped()]() mutable {
+            destroy(t.image);
+            vk_.vkDestroySampler(device_, t.sampler, nullptr);
+        });
+    }
+
+    void destroy_geometry(GeometryId id) override { geometry_.erase(id); }  // its copies live in the frame's stream
+
+    LiveObjects live_objects() const override { return {meshes_.size(), textures_.size(), geometry_.size()}; }
+
+    Result<TextureId> create_texture(const TextureDesc& desc) override {
+        auto t = make_texture(desc);
         if (!t) return t.error();
         const TextureId id = next_id_++;
         textures_[id] = *t;
@@ -559,6 +589,7 @@ public:
     Result<bool> begin_frame(int width, int height, int samples, Color clear) override {
         if (width <= 0 || height <= 0) return error("Vulkan: a frame needs a positive size, not " + std::to_string(width) + "x" + std::to_string(height));
         if (recording_) abandon_frame();
+        release_retired();
         samples = clamp_samples(samples);
         if (width != targets_.width || height != targets_.height || samples != targets_.samples) {
             release_targets();
@@ -1084,7 +1115,7 @@ private:
         }
         // Untextured parts still bind something at binding 1.
         const std::uint8_t white[4] = {255, 255, 255, 255};
-        auto w = make_texture(1, 1, white, false, true);
+        auto w = make_texture({1, 1, white, Wrap::ClampToEdge, Wrap::ClampToEdge, true});
         if (!w) return w.error();
         white_ = *w;
         if (auto ok = init_resolve(); !ok) return ok.error();
@@ -1882,11 +1913,34 @@ private:
             }
     }
 
+    // ---- destroying what a frame may still read --------------------------------
+
+    // Outside a frame the GPU is waited for and `release` runs now; during
+    // one it runs when the next frame begins or the device goes, after the
+    // GPU has finished with the frame that may have drawn the object.
+    void retire(std::function<void()> release) {
+        if (!recording_) {
+            vk_.vkDeviceWaitIdle(device_);
+            release();
+            return;
+        }
+        retired_objects_.push_back(std::move(release));
+    }
+    void release_retired() {
+        if (retired_objects_.empty()) return;
+        vk_.vkDeviceWaitIdle(device_);
+        for (auto& release : retired_objects_) release();
+        retired_objects_.clear();
+    }
+
     // ---- textures ---------------------------------------------------------------
 
     // sRGB texels, mipmapped with linear filtering (glGenerateMipmap and
     // GL_LINEAR_MIPMAP_LINEAR), or nearest with no mipmaps (GL_NEAREST).
-    Result<VulkanTexture> make_texture(int width, int height, const std::uint8_t* rgba, bool repeat, bool nearest) {
+    Result<VulkanTexture> make_texture(const TextureDesc& desc) {
+        const int width = desc.width, height = desc.height;
+        const std::uint8_t* rgba = desc.srgb_rgba;
+        const bool nearest = desc.nearest;
         if (width <= 0 || height <= 0 || !rgba) return error("Vulkan: a texture needs pixels and a positive size");
         std::uint32_t levels = 1;
         if (!nearest && can_mipmap_)
@@ -1947,8 +2001,17 @@ private:
         si.magFilter = nearest ? VK_FILTER_NEAREST : VK_FILTER_LINEAR;
         si.minFilter = nearest ? VK_FILTER_NEAREST : VK_FILTER_LINEAR;
         si.mipmapMode = nearest ? VK_SAMPLER_MIPMAP_MODE_NEAREST : VK_SAMPLER_MIPMAP_MODE_LINEAR;
-        const VkSamplerAddressMode wrap = repeat ? VK_SAMPLER_ADDRESS_MODE_REPEAT : VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-        si.addressModeU = si.addressModeV = si.addressModeW = wrap;
+        const auto wrap = [](Wrap w) {
+            switch (w) {
+                case Wrap::Repeat: return VK_SAMPLER_ADDRESS_MODE_REPEAT;
+                case Wrap::ClampToEdge: return VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+                case Wrap::MirroredRepeat: return VK_SAMPLER_ADDRESS_MODE_MIRRORED_REPEAT;
+            }
+            return VK_SAMPLER_ADDRESS_MODE_REPEAT;
+        };
+        si.addressModeU = wrap(desc.wrap_s);
+        si.addressModeV = wrap(desc.wrap_t);
+        si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
         si.minLod = 0.0f;
         si.maxLod = nearest ? 0.0f : VK_LOD_CLAMP_NONE;  // GL_NEAREST samples the base level only
         if (VkResult r = vk_.vkCreateSampler(device_, &si, nullptr, &t.sampler); r != VK_SUCCESS) {
@@ -2382,6 +2445,7 @@ private:
     std::uint64_t epoch_ = 0;
 
     int next_id_ = 1;
+    std::vector<std::function<void()>> retired_objects_;  // retire(): released at the next frame
     std::map<MeshId, VulkanMesh> meshes_;
     std::map<GeometryId, VulkanGeometry> geometry_;
     std::map<TextureId, VulkanTexture> textures_;

@@ -59,7 +59,7 @@ Result<render::TextureId> upload_font_atlas(render::Device& device) {
     if (!pixels || width <= 0 || height <= 0) return error("ImGui built no font atlas");
     // White glyphs with coverage in alpha: white is the same in sRGB and
     // linear, and alpha is never encoded, so the sRGB texture is exact.
-    auto id = device.create_texture(width, height, pixels, false, false);
+    auto id = device.create_texture({width, height, pixels, render::Wrap::ClampToEdge, render::Wrap::ClampToEdge, false});
     if (!id) return id.error();
     io.Fonts->SetTexID(imgui_texture(*id));
     return *id;

@@ -31,10 +31,9 @@
 
 #include "core/orientation_spec.hpp"
 #include "model/gltf_loader.hpp"
-#include "render/frame.hpp"
-#include "render/frame_roundoff.hpp"
 #include "render/image.hpp"
-#include "render/scenario_frame.hpp"
+#include "render/painter.hpp"
+#include "scene/shot.hpp"
 #include "viewer/imgui_draw.hpp"
 #include "viewer/viewer_state.hpp"
 
@@ -255,7 +254,9 @@ private:
 
     Input input_;
     std::unique_ptr<render::Device> device_;
-    std::optional<render::FrameRenderer> frames_;
+    // After device_: the painter frees its meshes while the device lives.
+    std::optional<render::Painter> painter_;
+    scene::ModelRef model_;  // the interpolation frame's model
     std::vector<Vec3> object_vertices_;  // for picking
     ViewerState state_;
 
@@ -269,12 +270,12 @@ private:
     float ui_scale_ = 1;
     enum class Drag { None, Orbit, Pan, Arcball };
     Drag drag_ = Drag::None;
-    render::Rect drag_viewport_;
+    Rect drag_viewport_;
     ImVec2 last_mouse_{};
     std::optional<RoundoffExperiment> roundoff_;  // the plots, for roundoff_of_
     // A round-off scenario is drawn as attitude shot draws it (the moon, not
-    // the interpolation row): its renderer, made for roundoff_of_.
-    std::optional<render::RoundoffRenderer> roundoff_frames_;
+    // the interpolation row): its shot, made (and run) once for roundoff_of_.
+    std::optional<scene::Shot> roundoff_shot_;
     std::optional<Scenario> roundoff_of_;
     bool show_roundoff_ = true;
     int shown_tab_ = -1;
@@ -306,22 +307,20 @@ private:
         status_ = text;
         out_ << "attitude view: " << text << "\n" << std::flush;
     }
-    std::optional<render::Rect> viewport_at(double frame_x, double frame_y, Method* method = nullptr) const;
+    std::optional<Rect> viewport_at(double frame_x, double frame_y, Method* method = nullptr) const;
     float pixels_per_point() const { return ImGui::GetIO().DisplayFramebufferScale.x; }
 };
 
 Result<bool> Viewer::load_model(const std::string& path, bool first) {
     Scenario s = state_.scenario();
     s.model.path = path;
-    auto model = render::load_scenario_model(s, options_.data_folder);
+    auto model = scene::load_scenario_model(s, options_.data_folder);
     if (!model) return model.error();
-    auto frames = render::FrameRenderer::create(*device_, *model);
-    if (!frames) return frames.error();
-    // The device keeps the previous model's mesh until it closes: there is no
-    // destroy verb, and models are opened a few times per session at most.
-    frames_.emplace(std::move(frames).value());
+    // The previous model's mesh leaves the device at the next draw, when no
+    // plan holds the model any more (render::Painter).
+    model_ = scene::share_model(std::move(model).value());
     object_vertices_.clear();
-    for (const auto& p : model->primitives)
+    for (const auto& p : model_.model->primitives)
         for (const auto& v : p.positions) object_vertices_.push_back({double(v.x), double(v.y), double(v.z)});
     state_.clear_pick();
     if (!first) say("opened " + path);
@@ -331,21 +330,17 @@ Result<bool> Viewer::load_model(const std::string& path, bool first) {
 Result<bool> Viewer::prepare_roundoff() {
     const Scenario* wanted = state_.roundoff_scenario();
     if (!wanted) {
-        roundoff_frames_.reset();
+        roundoff_shot_.reset();
         roundoff_of_.reset();
         roundoff_.reset();
         return true;
     }
     if (roundoff_of_ && *roundoff_of_ == *wanted) return true;
-    // As src/cli/shot_command.cpp does: the run first, then the renderer.
-    auto model = render::load_scenario_model(*wanted, options_.data_folder);
+    auto model = scene::load_scenario_model(*wanted, options_.data_folder);
     if (!model) return model.error();
-    const render::MoonModel moon = render::moon_model(*model, OrbitSetup{}.moon_radius);
-    auto run = render::run_roundoff(*wanted, moon);
-    if (!run) return run.error();
-    auto frames = render::RoundoffRenderer::create(*device_, *model, *wanted, std::move(run).value());
-    if (!frames) return frames.error();
-    roundoff_frames_.emplace(std::move(frames).value());
+    auto shot = scene::Shot::create(*wanted, scene::share_model(std::move(model).value()));
+    if (!shot) return shot.error();
+    roundoff_shot_.emplace(std::move(shot).value());
     roundoff_of_ = *wanted;
     roundoff_ = state_.roundoff_experiment();
     show_roundoff_ = true;
@@ -354,12 +349,12 @@ Result<bool> Viewer::prepare_roundoff() {
     return true;
 }
 
-std::optional<render::Rect> Viewer::viewport_at(double x, double y, Method* method) const {
+std::optional<Rect> Viewer::viewport_at(double x, double y, Method* method) const {
     for (const auto& cell : state_.viewport_cells()) {
-        const PixelRect& r = cell.rect;
+        const Rect& r = cell.rect;
         if (x >= r.x && y >= r.y && x < r.x + r.width && y < r.y + r.height) {
             if (method) *method = cell.method;
-            return render::Rect{r.x, r.y, r.width, r.height};
+            return Rect{r.x, r.y, r.width, r.height};
         }
     }
     return std::nullopt;
@@ -770,11 +765,11 @@ void Viewer::panel_pipeline() {
     if (!ImGui::CollapsingHeader("Pipeline")) return;
     const Scenario s = state_.exported_scenario();
     const Method m = state_.selected_method();
-    PixelRect rect{0, 0, s.image.width, s.image.height};
+    Rect rect{0, 0, s.image.width, s.image.height};
     for (const auto& cell : state_.viewport_cells())
         if (cell.method == m) rect = cell.rect;
     const Interpolated r = interpolate(m, state_.key(0), state_.key(1), state_.t(), state_.options());
-    const StageMatrices st = stage_matrices_for(s, rect, r.matrix);
+    const StageMatrices st = state_.stages_for(rect, r.matrix);
     ImGui::Text("for %s's viewport (%dx%d)", method_label(m).c_str(), rect.width, rect.height);
     ImGui::TextDisabled("object to world");
     show_matrix("o2w", st.object_to_world);
@@ -928,12 +923,11 @@ void Viewer::draw_gimbal_rings() {
     // Drawn in 2D over the fixed-angle viewport (the frame code knows no
     // rings): each ring's world points through that viewport's stages.
     if (!state_.gimbal_rings_shown() || !state_.method_enabled(Method::FixedLerp) || state_.roundoff_active()) return;
-    const Scenario s = state_.exported_scenario();
-    std::optional<PixelRect> rect;
+    std::optional<Rect> rect;
     for (const auto& cell : state_.viewport_cells())
         if (cell.method == Method::FixedLerp) rect = cell.rect;
     if (!rect) return;
-    const StageMatrices world = stage_matrices_for(s, *rect, Mat3::identity());
+    const StageMatrices world = state_.stages_for(*rect, Mat3::identity());
     const GimbalRings rings = state_.current_gimbal_rings();
     ImDrawList* draw = ImGui::GetBackgroundDrawList();
     const float scale = pixels_per_point();
@@ -1025,6 +1019,7 @@ int Viewer::run() {
                                   : render::create_gl_window(window_.handle(), options_.vsync);
     if (!device) return err_ << "attitude: error: " << device.error().message << "\n", 1;
     device_ = std::move(device).value();
+    painter_.emplace(*device_);
 
     // A preset as such (its guide shown, the menu marking it), unless --set
     // changed it: then the scenario the command line made.
@@ -1101,7 +1096,7 @@ int Viewer::run() {
         if (auto ready = prepare_roundoff(); !ready) {
             say("round-off: " + ready.error().message);
             state_.close_roundoff();
-            roundoff_frames_.reset();
+            roundoff_shot_.reset();
             roundoff_of_.reset();
         }
 
@@ -1115,16 +1110,23 @@ int Viewer::run() {
         ImGui::Render();
         const render::UiDrawList ui = to_ui_draw_list(*ImGui::GetDrawData());
 
-        const render::FrameSpec spec = render::frame_spec(state_.exported_scenario(), 0);
         // What attitude shot draws for exported_scenario(): the interpolation
         // row, or the round-off experiment (its last frame count, the only
         // one of the bundled preset).
-        const auto draw = [&](const render::UiDrawList* panels, bool capture) {
-            if (roundoff_frames_) {
-                roundoff_frames_->set_image_size(fb_w, fb_h);
-                return roundoff_frames_->render(roundoff_frames_->image_count() - 1, panels, capture);
+        std::optional<scene::Shot> row;
+        if (!roundoff_shot_) {
+            auto made = scene::Shot::create(state_.exported_scenario(), model_);
+            if (!made) {
+                err_ << "attitude: error: " << made.error().message << "\n";
+                status = 1;
+                break;
             }
-            return frames_->render(spec, panels, capture);
+            row.emplace(std::move(made).value());
+        }
+        const scene::Plan plan = roundoff_shot_ ? roundoff_shot_->plan(roundoff_shot_->image_count() - 1, fb_w, fb_h)
+                                                : row->plan(0, fb_w, fb_h);
+        const auto draw = [&](const render::UiDrawList* panels, bool capture) {
+            return painter_->draw(plan, panels, capture);
         };
         if (screenshot_) {
             screenshot_ = false;
@@ -1179,6 +1181,7 @@ int Viewer::run() {
     ImGui::DestroyContext();
     const auto messages = render::vulkan_validation_messages(*device_);
     for (const auto& m : messages) err_ << "attitude: vulkan validation: " << m << "\n";
+    painter_.reset();
     device_.reset();
     return status;
 }

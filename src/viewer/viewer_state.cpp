@@ -9,6 +9,8 @@
 #include <system_error>
 
 #include "core/orientation_spec.hpp"
+#include "scene/frame.hpp"
+#include "scene/shot.hpp"
 
 namespace attitude::viewer {
 
@@ -357,7 +359,7 @@ Scenario::ObserverSettings zoomed(const Scenario::ObserverSettings& observer, do
 // ---- picking ----------------------------------------------------------------
 
 std::optional<VertexPick> pick_vertex(std::span<const Vec3> object_vertices,
-                                      const StageMatrices& stages, const PixelRect& viewport,
+                                      const StageMatrices& stages, const Rect& viewport,
                                       double mouse_x, double mouse_y, double max_distance_px) {
     struct Candidate {
         std::size_t index;
@@ -387,19 +389,6 @@ std::optional<VertexPick> pick_vertex(std::span<const Vec3> object_vertices,
     pick.distance_px = chosen->distance;
     pick.point = chosen->point;
     return pick;
-}
-
-StageMatrices stage_matrices_for(const Scenario& scenario, const PixelRect& viewport,
-                                 const Mat3& object_rotation) {
-    // As render::stage_matrices does for render::frame_spec(scenario, 0).
-    StageMatrices s;
-    s.object_to_world = Mat4::affine(object_rotation);
-    const Observer observer = observer_for_frame(scenario, 0);
-    const auto basis = view_basis(observer);
-    s.world_to_eye = basis ? world_to_eye(*basis, observer.eye) : Mat4::identity();
-    s.eye_to_clip = eye_to_clip(perspective_for(
-        scenario, static_cast<double>(viewport.width) / std::max(1, viewport.height)));
-    return s;
 }
 
 // ---- gimbal rings -------------------------------------------------------------
@@ -612,8 +601,7 @@ FovAxis ViewerState::cell_fov_axis() const {
     // scenario's own frame, and the export stays the file opened.
     const auto cells = viewport_cells();
     if (cells.size() < 2) return scenario_.observer.fov_axis;
-    const PixelRect& r = cells.front().rect;
-    return r.width <= r.height ? FovAxis::Horizontal : FovAxis::Vertical;
+    return scene::smaller_side(cells.front().rect);
 }
 
 RoundoffExperiment ViewerState::roundoff_experiment() const {
@@ -631,20 +619,17 @@ void ViewerState::set_frame_size(int width, int height) {
 }
 
 std::vector<ViewerState::ViewportCell> ViewerState::viewport_cells() const {
-    // As render::plan_viewports lays out a single or row frame.
-    const int w = frame_width(), h = frame_height();
+    // The layout exported_scenario() has: single when it was single and one
+    // method is on, else a row.
+    const Layout layout = scenario_.layout == Layout::Single && scenario_.methods.size() == 1 ? Layout::Single : Layout::Row;
     std::vector<ViewportCell> cells;
-    if (scenario_.methods.empty()) return cells;
-    if (scenario_.layout == Layout::Single && scenario_.methods.size() == 1) {
-        cells.push_back({{0, 0, w, h}, scenario_.methods.front()});
-        return cells;
-    }
-    const int n = static_cast<int>(scenario_.methods.size());
-    for (int m = 0; m < n; ++m) {
-        const int x0 = m * w / n, x1 = (m + 1) * w / n;
-        cells.push_back({{x0, 0, x1 - x0, h}, scenario_.methods[static_cast<std::size_t>(m)]});
-    }
+    for (const scene::Cell& c : scene::layout_cells(layout, scenario_.methods, {t()}, frame_width(), frame_height()))
+        cells.push_back({c.rect, c.method});
     return cells;
+}
+
+StageMatrices ViewerState::stages_for(const Rect& viewport, const Mat3& rotation) const {
+    return scene::stage_matrices(scene::frame_spec(exported_scenario(), 0), viewport, rotation);
 }
 
 const Orientation& ViewerState::key(int index) const {
@@ -857,14 +842,12 @@ std::optional<ViewBasis> ViewerState::view_basis_now() const {
 std::optional<VertexPick> ViewerState::pick(std::span<const Vec3> object_vertices, double mouse_x,
                                             double mouse_y) {
     picked_.reset();
-    const Scenario frame = exported_scenario();
     for (const ViewportCell& cell : viewport_cells()) {
-        const PixelRect& r = cell.rect;
+        const Rect& r = cell.rect;
         if (mouse_x < r.x || mouse_x >= r.x + r.width || mouse_y < r.y || mouse_y >= r.y + r.height)
             continue;
         const Interpolated orientation = interpolate(cell.method, key(0), key(1), t(), options());
-        auto found = pick_vertex(object_vertices, stage_matrices_for(frame, r, orientation.matrix),
-                                 r, mouse_x, mouse_y);
+        auto found = pick_vertex(object_vertices, stages_for(r, orientation.matrix), r, mouse_x, mouse_y);
         if (found) {
             found->method = cell.method;
             picked_ = found;

@@ -13,11 +13,11 @@
 // drawn: keys, methods, order, long way, observer, overlays, image. What only
 // the viewer has (t, playback, selection, editing forms, pick, messages) lives
 // beside it in ViewerState. exported_scenario() is the frame on screen as a
-// scenario: render::frame_spec(state.exported_scenario(), 0) is what the
-// window draws, and `attitude shot` renders the exported file identically.
+// scenario: scene::Shot of state.exported_scenario() plans what the window
+// draws, and `attitude shot` renders the exported file identically.
 //
 // Map of this header:
-//   PixelRect, Message          small plain types
+//   Message                     a small plain type
 //   KeyForms, key editing       one key in every representation; set from any
 //   Playback                    t, play/pause, loop/ping-pong, speed, stepping
 //   MethodReadout, MethodPlot   what each method gives at t, and over t
@@ -45,16 +45,9 @@
 #include "math/orientation.hpp"
 #include "math/pipeline.hpp"
 #include "math/roundoff.hpp"
+#include "scene/draw_types.hpp"
 
 namespace attitude::viewer {
-
-// A rectangle in pixels of the whole frame: x right, y DOWN from the top-left
-// corner (mouse coordinates). The same as render::Rect, kept here so that this
-// library needs no render header.
-struct PixelRect {
-    int x = 0, y = 0, width = 0, height = 0;
-    friend bool operator==(const PixelRect&, const PixelRect&) = default;
-};
 
 // The last thing worth telling the user: a refused edit, a model that did not
 // load, the fallback an observer edit took. The window shows it in a status
@@ -240,14 +233,8 @@ struct VertexPick {
 // nothing nearer is within reach. Mouse in frame pixels; `viewport` where the
 // viewport lies in the frame.
 std::optional<VertexPick> pick_vertex(std::span<const Vec3> object_vertices,
-                                      const StageMatrices& stages, const PixelRect& viewport,
+                                      const StageMatrices& stages, const Rect& viewport,
                                       double mouse_x, double mouse_y, double max_distance_px = 6.0);
-
-// The stage matrices the frame code uses for a scenario's viewport
-// (render::stage_matrices with render::frame_spec's settings: the scenario's
-// fov axis, its observer for frame 0, its near and far).
-StageMatrices stage_matrices_for(const Scenario& scenario, const PixelRect& viewport,
-                                 const Mat3& object_rotation);
 
 // ---- gimbal rings -------------------------------------------------------------
 
@@ -414,13 +401,16 @@ class ViewerState {
     void set_frame_size(int width, int height);
     int frame_width() const { return scenario_.image.width; }
     int frame_height() const { return scenario_.image.height; }
-    // Each method's viewport in the frame, as render::plan_viewports lays out
+    // Each method's viewport in the frame: scene::layout_cells of
     // exported_scenario() (row: side by side in the methods' order).
     struct ViewportCell {
-        PixelRect rect;
+        Rect rect;
         Method method;
     };
     std::vector<ViewportCell> viewport_cells() const;
+    // The stages of a viewport of exported_scenario() showing `rotation`:
+    // scene::stage_matrices, what the plan gives its draws.
+    StageMatrices stages_for(const Rect& viewport, const Mat3& rotation) const;
     // The axis the observer's angle of view spans in exported_scenario():
     // for a row, each cell's smaller side (horizontal for the tall cells of
     // a row), so that every cell sees at least fov_deg across and up,

@@ -12,7 +12,7 @@
 
 #include "core/orientation_spec.hpp"
 #include "model/gltf_loader.hpp"
-#include "render/frame.hpp"
+#include "frame_painter.hpp"
 
 namespace attitude::render {
 namespace {
@@ -58,7 +58,7 @@ Rendered render_with(GlContextKind kind, const model::Model& model) {
     auto device = create_gl_headless(kind);
     EXPECT_TRUE(device.ok()) << device.error().message;
     if (!device) return {};
-    auto frames = FrameRenderer::create(**device, model);
+    auto frames = FramePainter::create(**device, model);
     EXPECT_TRUE(frames.ok()) << frames.error().message;
     if (!frames) return {};
     auto image = frames->render(aircraft_frame());

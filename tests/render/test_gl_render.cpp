@@ -8,7 +8,7 @@
 
 #include "core/orientation_spec.hpp"
 #include "model/gltf_loader.hpp"
-#include "render/frame.hpp"
+#include "frame_painter.hpp"
 
 namespace attitude::render {
 namespace {
@@ -24,9 +24,9 @@ protected:
         auto m = model::load_gltf(ATTITUDE_AIRCRAFT, o);
         ASSERT_TRUE(m.ok()) << m.error().message;
         model_ = new model::Model(std::move(m).value());
-        auto f = FrameRenderer::create(*device_, *model_);
+        auto f = FramePainter::create(*device_, *model_);
         ASSERT_TRUE(f.ok()) << f.error().message;
-        frame_ = new FrameRenderer(std::move(f).value());
+        frame_ = new FramePainter(std::move(f).value());
     }
     static void TearDownTestSuite() {
         delete frame_;
@@ -59,7 +59,7 @@ protected:
     }
     static inline Device* device_ = nullptr;
     static inline model::Model* model_ = nullptr;
-    static inline FrameRenderer* frame_ = nullptr;
+    static inline FramePainter* frame_ = nullptr;
 };
 
 TEST_F(Gl, ContextIsOpenGL45OnMesa) {
@@ -112,7 +112,7 @@ TEST_F(Gl, EveryMethodShowsTheKeysAtZeroAndOne) {
         for (double t : {0.0, 1.0}) {
             FrameSpec s = spec(from, to);
             s.ts = {t};
-            s.overlays = Overlays{false, false, false, false, false, false, false};
+            s.overlays = Scenario::Overlays{false, false, false, false, false, false, false};
             const Image row = render(s);
             // The same frame with every viewport showing slerp, which returns
             // the key exactly.
@@ -133,8 +133,11 @@ TEST_F(Gl, NoseMarkerIsWhereThePipelinePredicts) {
         s.layout = Layout::Single;
         s.width = 400;
         s.height = 300;
-        s.overlays = Overlays{false, false, false, false, false, false, false};
+        s.overlays = Scenario::Overlays{false, false, false, false, false, false, false};
         s.observer = {{0, 0.4, 0}, {0, 0, 0}};
+        // A wide angle: the nose tip is close to the eye.
+        s.angle_of_view = Radians(Degrees(40));
+        s.fov_axis = FovAxis::Vertical;
         // Look at the nose from in front of it, wherever the key puts it.
         const Mat3 r = s.from.matrix();
         const Vec3 nose_dir = r * Vec3{0, 0, 1};
@@ -163,7 +166,7 @@ TEST_F(Gl, BackFaceCullingKeepsTheClosedModelWhole) {
     FrameSpec s = spec("fixed:xyz:20,30,0", "fixed:xyz:20,30,0");
     s.methods = {Method::Slerp};
     s.layout = Layout::Single;
-    s.overlays = Overlays{false, false, false, false, false, false, false};
+    s.overlays = Scenario::Overlays{false, false, false, false, false, false, false};
     const StageMatrices st = stage_matrices(s, {0, 0, s.width, s.height}, s.from.matrix());
     // Draw directly through the device with each culling choice.
     MeshUpload up;
@@ -269,7 +272,7 @@ TEST_F(Gl, TransparentBackgroundHasZeroAlphaAroundAnOpaqueModel) {
     s.layout = Layout::Single;
     s.methods = {Method::Slerp};
     s.transparent = true;
-    s.overlays = Overlays{false, false, false, false, false, false, false};
+    s.overlays = Scenario::Overlays{false, false, false, false, false, false, false};
     const Image image = render(s);
     EXPECT_EQ(image.pixel(0, 0)[3], 0);
     EXPECT_EQ(image.pixel(s.width - 1, s.height - 1)[3], 0);

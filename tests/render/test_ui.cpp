@@ -27,7 +27,7 @@
 #include <vector>
 
 #include "render/device.hpp"
-#include "render/frame.hpp"
+#include "frame_painter.hpp"
 
 #ifndef ATTITUDE_TEST_ON_VULKAN
 #error "ATTITUDE_TEST_ON_VULKAN must be 0 (OpenGL) or 1 (Vulkan): see tests/render/CMakeLists.txt"
@@ -157,7 +157,7 @@ class UI_SUITE : public ::testing::Test {
     static Image draw_two_lists(bool green_over_the_first) {
         const std::uint8_t texels[] = {255, 0, 0,   255, 0,   255, 0,   255,
                                        0,   0, 255, 255, 128, 128, 128, 255};
-        auto texture = device_->create_texture(2, 2, texels, false, true);
+        auto texture = device_->create_texture({2, 2, texels, Wrap::ClampToEdge, Wrap::ClampToEdge, true});
         EXPECT_TRUE(texture.ok()) << texture.error().message;
         if (!texture.ok()) return Image{};
         UiBuilder first;
@@ -216,7 +216,7 @@ TEST_F(UI_SUITE, UntexturedQuadKeepsItsSrgbColourAndPlace) {
 TEST_F(UI_SUITE, TexturedQuadShowsItsTexture) {
     const std::uint8_t texels[] = {255, 0, 0,   255, 0,   255, 0,   255,   // top: red, green
                                    0,   0, 255, 255, 128, 128, 128, 255};  // bottom: blue, grey
-    auto texture = device_->create_texture(2, 2, texels, false, true);
+    auto texture = device_->create_texture({2, 2, texels, Wrap::ClampToEdge, Wrap::ClampToEdge, true});
     ASSERT_TRUE(texture.ok()) << texture.error().message;
     UiBuilder ui;
     ui.quad(32, 8, 48, 24, rgba(255, 255, 255), *texture);
@@ -533,7 +533,7 @@ TEST_F(UI_SUITE, EveryCommandKeepsItsOwnUniformsOverTwoLists) {
 Image textured_frame(Device& device) {
     const std::uint8_t texels[] = {255, 0, 0,   255, 0,   255, 0,   255,
                                    0,   0, 255, 255, 128, 128, 128, 255};
-    auto texture = device.create_texture(2, 2, texels, false, true);
+    auto texture = device.create_texture({2, 2, texels, Wrap::ClampToEdge, Wrap::ClampToEdge, true});
     EXPECT_TRUE(texture.ok()) << texture.error().message;
     UiBuilder ui;
     ui.quad(8, 8, 40, 40, rgba(255, 255, 255), texture.ok() ? *texture : -1);
@@ -631,7 +631,7 @@ TEST_F(UI_SUITE, DrawsWhatOpenGLDraws) {
     const std::uint8_t texels[] = {255, 0, 0,   255, 0,   255, 0,   255,
                                    0,   0, 255, 255, 128, 128, 128, 255};
     const auto list = [&](Device& d) {
-        auto texture = d.create_texture(2, 2, texels, false, true);
+        auto texture = d.create_texture({2, 2, texels, Wrap::ClampToEdge, Wrap::ClampToEdge, true});
         EXPECT_TRUE(texture.ok()) << texture.error().message;
         UiBuilder ui;
         ui.quad(4, 4, 40, 36, rgba(255, 255, 255), texture.ok() ? *texture : -1);

@@ -14,7 +14,7 @@
 
 #include "core/orientation_spec.hpp"
 #include "model/gltf_loader.hpp"
-#include "render/frame.hpp"
+#include "frame_painter.hpp"
 
 namespace attitude::render {
 namespace {
@@ -71,9 +71,9 @@ protected:
         ASSERT_TRUE(d.ok()) << d.error().message;
         device_ = std::move(d).value().release();
         model_ = new model::Model(load_aircraft());
-        auto f = FrameRenderer::create(*device_, *model_);
+        auto f = FramePainter::create(*device_, *model_);
         ASSERT_TRUE(f.ok()) << f.error().message;
-        frame_ = new FrameRenderer(std::move(f).value());
+        frame_ = new FramePainter(std::move(f).value());
     }
     static void TearDownTestSuite() {
         // Debug builds run every test here under the validation layer.
@@ -100,7 +100,7 @@ protected:
     }
     static inline Device* device_ = nullptr;
     static inline model::Model* model_ = nullptr;
-    static inline FrameRenderer* frame_ = nullptr;
+    static inline FramePainter* frame_ = nullptr;
 };
 
 TEST_F(Vk, DeviceIsLavapipe) {
@@ -238,7 +238,7 @@ TEST_F(Vk, EveryMethodShowsTheKeysAtZeroAndOne) {
         for (double t : {0.0, 1.0}) {
             FrameSpec s = spec(from, to);
             s.ts = {t};
-            s.overlays = Overlays{false, false, false, false, false, false, false};
+            s.overlays = Scenario::Overlays{false, false, false, false, false, false, false};
             const Image row = render(s);
             FrameSpec reference = s;
             reference.methods.assign(5, Method::Slerp);
@@ -255,10 +255,13 @@ TEST_F(Vk, NoseMarkerIsWhereThePipelinePredicts) {
         s.layout = Layout::Single;
         s.width = 400;
         s.height = 300;
-        s.overlays = Overlays{false, false, false, false, false, false, false};
+        s.overlays = Scenario::Overlays{false, false, false, false, false, false, false};
         const Mat3 r = s.from.matrix();
         const Vec3 nose_dir = r * Vec3{0, 0, 1};
         s.observer = {{0, 0.4, 0}, {0, 0, 0}};
+        // A wide angle: the nose tip is close to the eye.
+        s.angle_of_view = Radians(Degrees(40));
+        s.fov_axis = FovAxis::Vertical;
         s.observer.eye = 3.0 * nose_dir + 0.6 * (r * Vec3{0, 1, 0});
         const Image image = render(s);
         Vec3 tip{0, 0, 0};
@@ -372,7 +375,7 @@ TEST_F(Vk, TransparentBackgroundHasZeroAlphaAroundAnOpaqueModel) {
     s.layout = Layout::Single;
     s.methods = {Method::Slerp};
     s.transparent = true;
-    s.overlays = Overlays{false, false, false, false, false, false, false};
+    s.overlays = Scenario::Overlays{false, false, false, false, false, false, false};
     const Image image = render(s);
     EXPECT_EQ(image.pixel(0, 0)[3], 0);
     EXPECT_EQ(image.pixel(s.width - 1, s.height - 1)[3], 0);
@@ -411,7 +414,7 @@ TEST_F(Vk, AFilmstripGridDrawsEveryCell) {
     s.height = 500;
     const Image image = render(s);
     ASSERT_EQ(image.width, 500);
-    for (const ViewportPlan& plan : plan_viewports(s)) {
+    for (const scene::Cell& plan : layout_cells(s)) {
         int lit = 0;
         for (int y = plan.rect.y; y < plan.rect.y + plan.rect.height; ++y)
             for (int x = plan.rect.x; x < plan.rect.x + plan.rect.width; ++x) lit += image.pixel(x, y)[0] > 150;
@@ -434,7 +437,7 @@ MeshUpload textured_quad(TextureId texture) {
 constexpr std::uint8_t kTexels[16] = {200, 30, 30, 255, 30, 200, 30, 255, 30, 30, 200, 255, 240, 240, 240, 255};
 
 Image draw_textured(Device& d, bool nearest) {
-    auto tex = d.create_texture(2, 2, kTexels, false, nearest);
+    auto tex = d.create_texture({2, 2, kTexels, Wrap::ClampToEdge, Wrap::ClampToEdge, nearest});
     EXPECT_TRUE(tex.ok()) << tex.error().message;
     auto mesh = d.create_mesh(textured_quad(*tex));
     EXPECT_TRUE(mesh.ok());
@@ -471,7 +474,7 @@ TEST(VkValidation, AFullFrameReportsNothing) {
     Device& device = **d;
     EXPECT_NE(device.info().context.find("validation"), std::string::npos) << device.info().context;
     const model::Model model = load_aircraft();
-    auto f = FrameRenderer::create(device, model);
+    auto f = FramePainter::create(device, model);
     ASSERT_TRUE(f.ok()) << f.error().message;
     FrameSpec s = make_spec("fixed:xyz:0,90,0", "fixed:xyz:90,45,90");
     s.overlays.ground_grid = true;
@@ -523,8 +526,8 @@ TEST(VkAgainstGl, TheSameFrameOnBothBackends) {
     auto vk = create_vulkan_headless();
     ASSERT_TRUE(vk.ok()) << vk.error().message;
     const model::Model model = load_aircraft();
-    auto gl_frames = FrameRenderer::create(**gl, model);
-    auto vk_frames = FrameRenderer::create(**vk, model);
+    auto gl_frames = FramePainter::create(**gl, model);
+    auto vk_frames = FramePainter::create(**vk, model);
     ASSERT_TRUE(gl_frames.ok() && vk_frames.ok());
     FrameSpec s = make_spec("fixed:xyz:0,90,0", "fixed:xyz:90,45,90");  // labels and overlays on, 4 samples
     ASSERT_EQ(s.samples, 4);
@@ -563,7 +566,7 @@ TEST(VkAgainstGl, TheSameFrameOnBothBackends) {
 
     // One sample, no lines (labels, ghosts, the model): the same bytes.
     s.samples = 1;
-    s.overlays = Overlays{true, false, false, false, true, false, false};
+    s.overlays = Scenario::Overlays{true, false, false, false, true, false, false};
     auto a1 = gl_frames->render(s);
     auto b1 = vk_frames->render(s);
     ASSERT_TRUE(a1.ok() && b1.ok());

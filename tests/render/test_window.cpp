@@ -35,7 +35,7 @@
 
 #include "core/orientation_spec.hpp"
 #include "model/gltf_loader.hpp"
-#include "render/frame.hpp"
+#include "frame_painter.hpp"
 #include "render/window.hpp"
 
 #ifndef ATTITUDE_TEST_ON_VULKAN
@@ -160,7 +160,7 @@ std::vector<Image> headless_frames(const model::Model& model,
     auto device = create_headless();
     EXPECT_TRUE(device.ok()) << device.error().message;
     if (!device) return images;
-    auto frames = FrameRenderer::create(**device, model);
+    auto frames = FramePainter::create(**device, model);
     EXPECT_TRUE(frames.ok()) << frames.error().message;
     if (!frames) return images;
     for (auto [w, h] : sizes) {
@@ -286,7 +286,7 @@ TEST_F(WINDOW_SUITE, ShowsTheHeadlessFrameBeforeAndAfterAResize) {
         auto device = create_window_device((*window)->handle());
         ASSERT_TRUE(device.ok()) << device.error().message;
         expect_window_device_info(**device);
-        auto frames = FrameRenderer::create(**device, model);
+        auto frames = FramePainter::create(**device, model);
         ASSERT_TRUE(frames.ok()) << frames.error().message;
         ASSERT_TRUE(wait_for_framebuffer_size(**window, 640, 360))
             << "the window did not get 640 x 360 pixels";

@@ -1,8 +1,8 @@
 # The teaching viewer's state and commands (src/viewer/viewer_state.hpp), with
 # no window: keys, time, methods, readouts, observer, picking, presets,
-# scenario import and export. test_frame_agreement.cpp also links the render
-# library (no device is opened) to check that the viewer lays out and projects
-# a frame exactly as the frame code does.
+# scenario import and export. test_plan_agreement.cpp checks that what the
+# viewer picks and shows in its pipeline panel is the frame plan's own
+# layout and stages.
 add_executable(attitude_viewer_state_tests
   test_arcball.cpp
   test_key_editor.cpp
@@ -14,9 +14,9 @@ add_executable(attitude_viewer_state_tests
   test_gimbal_rings.cpp
   test_presets.cpp
   test_scenario_io.cpp
-  test_frame_agreement.cpp)
+  test_plan_agreement.cpp)
 target_link_libraries(attitude_viewer_state_tests PRIVATE
-  attitude_viewer_state attitude_model attitude_render GTest::gtest_main attitude_warnings)
+  attitude_viewer_state attitude_scene attitude_model GTest::gtest_main attitude_warnings)
 target_include_directories(attitude_viewer_state_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(attitude_viewer_state_tests PRIVATE ATTITUDE_DATA_DIR="${PROJECT_SOURCE_DIR}/assets")
 gtest_discover_tests(attitude_viewer_state_tests DISCOVERY_TIMEOUT 60)

@@ -1,6 +1,7 @@
 // Orbit, pan, zoom and typed-in observers.
 #include <gtest/gtest.h>
 
+#include "scene/shot.hpp"
 #include "unit/test_helpers.hpp"
 #include "viewer/viewer_state.hpp"
 
@@ -54,10 +55,10 @@ TEST(Pan, TheCoiFollowsTheMouse) {
     s.keys.to = Orientation();
     s.observer = observer_at({3, 2, 5});
     s.observer.fov_axis = FovAxis::Horizontal;
-    const PixelRect viewport{0, 0, 640, 480};
+    const Rect viewport{0, 0, 640, 480};
     const Vec3 old_coi = s.observer.coi;
     const auto screen_of = [&](const Scenario& sc, Vec3 p) {
-        return *run_pipeline(stage_matrices_for(sc, viewport, Mat3::identity()), {640, 480}, p)
+        return *run_pipeline(scene::stage_matrices(scene::frame_spec(sc, 0), viewport, Mat3::identity()), {640, 480}, p)
                     .screen;
     };
     const Vec3 before = screen_of(s, old_coi);

@@ -4,6 +4,7 @@
 #include <random>
 
 #include "model/gltf_loader.hpp"
+#include "scene/shot.hpp"
 #include "unit/test_helpers.hpp"
 #include "viewer/viewer_state.hpp"
 
@@ -35,7 +36,7 @@ TEST(Picking, ThePredictedScreenPositionPicksThatVertex) {
         const Interpolated r =
             interpolate(cell.method, state.key(0), state.key(1), 0.4, state.options());
         const StageMatrices stages =
-            stage_matrices_for(state.exported_scenario(), cell.rect, r.matrix);
+            scene::stage_matrices(scene::frame_spec(state.exported_scenario(), 0), cell.rect, r.matrix);
         for (int n = 0; n < 20; ++n) {
             const std::size_t i =
                 std::uniform_int_distribution<std::size_t>(0, vertices.size() - 1)(rng);
@@ -66,9 +67,9 @@ TEST(Picking, EverySpaceIsReported) {
     Scenario s;
     s.keys.from = Orientation();
     s.keys.to = Orientation();
-    const PixelRect rect{100, 0, 300, 200};
+    const Rect rect{100, 0, 300, 200};
     const Mat3 rotation = to_matrix(AxisAngle{{0, 1, 0}, Degrees(30)});
-    const StageMatrices stages = stage_matrices_for(s, rect, rotation);
+    const StageMatrices stages = scene::stage_matrices(scene::frame_spec(s, 0), rect, rotation);
     const PipelinePoint expected = run_pipeline(stages, {300, 200}, vertices[0]);
     ASSERT_TRUE(expected.inside);
     const auto picked =
@@ -87,8 +88,8 @@ TEST(Picking, NothingWithinReachPicksNothing) {
     Scenario s;
     s.keys.from = Orientation();
     s.keys.to = Orientation();
-    const PixelRect rect{0, 0, 400, 400};
-    const StageMatrices stages = stage_matrices_for(s, rect, Mat3::identity());
+    const Rect rect{0, 0, 400, 400};
+    const StageMatrices stages = scene::stage_matrices(scene::frame_spec(s, 0), rect, Mat3::identity());
     const Vec3 centre = *run_pipeline(stages, {400, 400}, vertices[0]).screen;
     EXPECT_FALSE(pick_vertex(vertices, stages, rect, centre.x + 7, centre.y));
     EXPECT_TRUE(pick_vertex(vertices, stages, rect, centre.x + 5, centre.y));
@@ -103,8 +104,8 @@ TEST(Picking, TheNearerOfTwoCoincidingVerticesWins) {
     const Vec3 eye = s.observer.eye;
     const std::vector<Vec3> vertices{0.5 * eye,
                                      0.25 * eye};  // on one line of sight; the first is nearer
-    const PixelRect rect{0, 0, 400, 400};
-    const StageMatrices stages = stage_matrices_for(s, rect, Mat3::identity());
+    const Rect rect{0, 0, 400, 400};
+    const StageMatrices stages = scene::stage_matrices(scene::frame_spec(s, 0), rect, Mat3::identity());
     const Vec3 at = *run_pipeline(stages, {400, 400}, vertices[1]).screen;
     const auto picked = pick_vertex(vertices, stages, rect, at.x, at.y);
     ASSERT_TRUE(picked);

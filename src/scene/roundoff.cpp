@@ -1,11 +1,11 @@
-#include "render/frame_roundoff.hpp"
+#include "scene/roundoff.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 
-namespace attitude::render {
+namespace attitude::scene {
 
 namespace {
 
@@ -28,9 +28,12 @@ void add_line(std::vector<LineVertex>& out, Vec3 a, Vec3 b, Color c) {
 
 std::string_view approach_words(OrbitApproach a) {
     switch (a) {
-        case OrbitApproach::TransformPoints: return "transform points";
-        case OrbitApproach::UpdateMatrix: return "update matrix";
-        case OrbitApproach::RebuildFromAngle: return "rebuild from angle";
+        case OrbitApproach::TransformPoints:
+            return "transform points";
+        case OrbitApproach::UpdateMatrix:
+            return "update matrix";
+        case OrbitApproach::RebuildFromAngle:
+            return "rebuild from angle";
     }
     return "";
 }
@@ -60,8 +63,9 @@ Vec3 ring_object_point(const OrbitSetup& s, int k) {
 // Flat-shaded triangles with the lighting of shaders/aircraft.frag baked into
 // their colours (two-sided: the normal is turned toward the eye), so that a
 // moon whose vertices the run moved one by one needs no mesh of its own.
-void add_lit_triangles(std::vector<LineVertex>& out, const MoonModel& moon, const std::vector<Vec3>& positions,
-                       Vec3 eye, Vec3 light, double ambient, float opacity) {
+void add_lit_triangles(std::vector<LineVertex>& out, const MoonModel& moon,
+                       const std::vector<Vec3>& positions, Vec3 eye, Vec3 light, double ambient,
+                       float opacity) {
     for (const MoonModel::Triangle& t : moon.triangles) {
         const Vec3 a = positions[t.a], b = positions[t.b], c = positions[t.c];
         Vec3 n = cross(b - a, c - a);
@@ -72,9 +76,11 @@ void add_lit_triangles(std::vector<LineVertex>& out, const MoonModel& moon, cons
             diffuse = std::max(dot(n, light), 0.0);
         }
         const float shade = static_cast<float>(ambient + (1.0 - ambient) * diffuse);
-        const float rgba[4] = {t.color.r * shade, t.color.g * shade, t.color.b * shade, t.color.a * opacity};
+        const float rgba[4] = {t.color.r * shade, t.color.g * shade, t.color.b * shade,
+                               t.color.a * opacity};
         for (const Vec3& p : {a, b, c})
-            out.push_back({{float(p.x), float(p.y), float(p.z)}, {rgba[0], rgba[1], rgba[2], rgba[3]}});
+            out.push_back(
+                {{float(p.x), float(p.y), float(p.z)}, {rgba[0], rgba[1], rgba[2], rgba[3]}});
     }
 }
 
@@ -103,14 +109,16 @@ MoonModel moon_model(const model::Model& model, double moon_radius) {
         }
         const auto first = static_cast<std::uint32_t>(moon.points.size());
         for (const auto& v : p.positions)
-            moon.points.push_back(moon_radius * (turn * Vec3{double(v.x), double(v.y), double(v.z)}));
+            moon.points.push_back(moon_radius *
+                                  (turn * Vec3{double(v.x), double(v.y), double(v.z)}));
         for (std::size_t i = 0; i + 2 < p.indices.size(); i += 3) {
             Color c = base;
             if (!p.colors.empty()) {  // the first corner's vertex colour for the face
                 const auto& vc = p.colors[p.indices[i]];
                 c = {c.r * vc[0], c.g * vc[1], c.b * vc[2], c.a * vc[3]};
             }
-            moon.triangles.push_back({first + p.indices[i], first + p.indices[i + 1], first + p.indices[i + 2], c});
+            moon.triangles.push_back(
+                {first + p.indices[i], first + p.indices[i + 1], first + p.indices[i + 2], c});
         }
     }
     return moon;
@@ -124,13 +132,16 @@ Result<RoundoffRun> run_roundoff(const Scenario& s, const MoonModel& moon) {
     run.approaches = r.approaches;
     const long last = *std::max_element(run.at_frames.begin(), run.at_frames.end());
     const OrbitSetup setup = roundoff_setup(r, last);
-    const double steps = static_cast<double>(moon.points.size() + static_cast<std::size_t>(setup.moon_points)) *
-                         static_cast<double>(last);
-    if (std::find(r.approaches.begin(), r.approaches.end(), OrbitApproach::TransformPoints) != r.approaches.end() &&
+    const double steps =
+        static_cast<double>(moon.points.size() + static_cast<std::size_t>(setup.moon_points)) *
+        static_cast<double>(last);
+    if (std::find(r.approaches.begin(), r.approaches.end(), OrbitApproach::TransformPoints) !=
+            r.approaches.end() &&
         steps > kMaxPointSteps) {
         char message[200];
         std::snprintf(message, sizeof message,
-                      "roundoff.frames: %ld frames of transform-points on a model of %zu vertices is %.2g point "
+                      "roundoff.frames: %ld frames of transform-points on a model of %zu vertices "
+                      "is %.2g point "
                       "steps, over the limit of %.0e (fewer frames or a smaller model)",
                       last, moon.points.size() - 1, steps, kMaxPointSteps);
         return error(message);
@@ -142,7 +153,8 @@ Result<RoundoffRun> run_roundoff(const Scenario& s, const MoonModel& moon) {
     return run;
 }
 
-std::string roundoff_label(OrbitApproach approach, const Scenario::Roundoff& r, const OrbitState& state) {
+std::string roundoff_label(OrbitApproach approach, const Scenario::Roundoff& r,
+                           const OrbitState& state) {
     const OrbitSample& m = state.sample;
     const bool fixed = r.orthonormalize && approach == OrbitApproach::UpdateMatrix;
     char matrix[40];
@@ -151,26 +163,32 @@ std::string roundoff_label(OrbitApproach approach, const Scenario::Roundoff& r, 
     else
         std::snprintf(matrix, sizeof matrix, "none");
     char text[320];
-    std::snprintf(text, sizeof text, "%s, %s%s\n%s frames (%.1f orbits)\ndrift %.1e  |MtM-I| %s\noff-plane %.1e",
-                  std::string(approach_words(approach)).c_str(), std::string(precision_id(r.precision)).c_str(),
-                  fixed ? ", orthonormalized" : "", frames_text(state.frame).c_str(),
-                  static_cast<double>(state.frame) / r.frames_per_orbit, m.drift, matrix, m.coplanarity);
+    std::snprintf(text, sizeof text,
+                  "%s, %s%s\n%s frames (%.1f orbits)\ndrift %.1e  |MtM-I| %s\noff-plane %.1e",
+                  std::string(approach_words(approach)).c_str(),
+                  std::string(precision_id(r.precision)).c_str(), fixed ? ", orthonormalized" : "",
+                  frames_text(state.frame).c_str(),
+                  static_cast<double>(state.frame) / r.frames_per_orbit, m.drift, matrix,
+                  m.coplanarity);
     return text;
 }
 
-std::string roundoff_report_line(OrbitApproach approach, const Scenario::Roundoff& r, const OrbitState& state) {
+std::string roundoff_report_line(OrbitApproach approach, const Scenario::Roundoff& r,
+                                 const OrbitState& state) {
     char matrix[40] = "none";
     if (state.has_matrix) std::snprintf(matrix, sizeof matrix, "%.6e", state.sample.orthonormality);
     char line[320];
-    std::snprintf(line, sizeof line, "round-off %s %s%s frame %ld: drift %.6e coplanarity %.6e orthonormality %s",
-                  std::string(approach_id(approach)).c_str(), std::string(precision_id(r.precision)).c_str(),
-                  r.orthonormalize && approach == OrbitApproach::UpdateMatrix ? " orthonormalized" : "", state.frame,
-                  state.sample.drift, state.sample.coplanarity, matrix);
+    std::snprintf(
+        line, sizeof line,
+        "round-off %s %s%s frame %ld: drift %.6e coplanarity %.6e orthonormality %s",
+        std::string(approach_id(approach)).c_str(), std::string(precision_id(r.precision)).c_str(),
+        r.orthonormalize && approach == OrbitApproach::UpdateMatrix ? " orthonormalized" : "",
+        state.frame, state.sample.drift, state.sample.coplanarity, matrix);
     return line;
 }
 
-RoundoffDrawing roundoff_drawing(const OrbitSetup& setup, const MoonModel& moon, const OrbitState& state,
-                                 double magnify) {
+RoundoffDrawing roundoff_drawing(const OrbitSetup& setup, const MoonModel& moon,
+                                 const OrbitState& state, double magnify) {
     const Vec3 centre = state.points.at(0);
     const Mat3 along = detail::rotation_z(std::atan2(centre.y, centre.x));
     const Vec3 offset{setup.orbit_radius, 0, 0};
@@ -179,38 +197,22 @@ RoundoffDrawing roundoff_drawing(const OrbitSetup& setup, const MoonModel& moon,
         return rigid + magnify * (world - rigid);
     };
     RoundoffDrawing d;
-    for (std::size_t i = 0; i < moon.points.size(); ++i) d.moon.push_back(drawn(moon.points[i], state.points[i]));
+    for (std::size_t i = 0; i < moon.points.size(); ++i)
+        d.moon.push_back(drawn(moon.points[i], state.points[i]));
     for (int k = 0; k < setup.moon_points; ++k)
-        d.ring.push_back(drawn(ring_object_point(setup, k), state.ring[static_cast<std::size_t>(k)]));
+        d.ring.push_back(
+            drawn(ring_object_point(setup, k), state.ring[static_cast<std::size_t>(k)]));
     return d;
 }
 
-Result<RoundoffRenderer> RoundoffRenderer::create(Device& device, const model::Model& model, const Scenario& scenario,
-                                                   RoundoffRun run) {
-    if (!scenario.roundoff) return error("internal error: not a round-off scenario");
-    RoundoffRenderer r(device, scenario);
-    r.moon_ = moon_model(model, OrbitSetup{}.moon_radius);
-    if (run.states.size() != run.approaches.size()) return error("internal error: round-off run without states");
-    for (const auto& states : run.states)
-        if (states.size() != run.at_frames.size() || (!states.empty() && states[0].points.size() != r.moon_.points.size()))
-            return error("internal error: round-off run of another model");
-    r.run_ = std::move(run);
-    r.lines_ = device.create_geometry(Topology::Lines);
-    r.moon_geometry_ = device.create_geometry(Topology::Triangles);
-    r.ghost_ = device.create_geometry(Topology::Triangles);
-    r.text_ = device.create_geometry(Topology::Triangles);
-    r.frame_lines_ = device.create_geometry(Topology::Lines);
-    return r;
-}
-
-Result<Image> RoundoffRenderer::render(std::size_t image, const UiDrawList* ui, bool capture) {
-    const Scenario& s = scenario_;
+Plan plan_roundoff(const Scenario& s, const RoundoffRun& run, const MoonModel& moon,
+                   std::size_t image, int width, int height) {
     const Scenario::Roundoff& ro = *s.roundoff;
-    const OrbitSetup setup = roundoff_setup(ro, run_.at_frames.at(image));
+    const OrbitSetup setup = roundoff_setup(ro, run.at_frames.at(image));
 
     FrameSpec spec;  // what draw_uniforms and stage_matrices read
-    spec.width = s.image.width;
-    spec.height = s.image.height;
+    spec.width = width;
+    spec.height = height;
     spec.samples = s.image.samples;
     const auto& b = s.image.background;
     spec.background = {static_cast<float>(b.r), static_cast<float>(b.g), static_cast<float>(b.b),
@@ -224,40 +226,46 @@ Result<Image> RoundoffRenderer::render(std::size_t image, const UiDrawList* ui, 
     const auto aim = [&](Vec3 focus, Vec3 direction, double half_extent) {
         FrameSpec f = spec;
         const double distance = half_extent / std::tan(to_radians(kFovDeg / 2));
-        f.observer = Observer{focus + distance * unit_vector(direction).value_or(Vec3{0, 0, 1}), focus};
+        f.observer =
+            Observer{focus + distance * unit_vector(direction).value_or(Vec3{0, 0, 1}), focus};
         f.near = 0.1 * distance;
         f.far = 10 * distance;
         return f;
     };
 
-    Color clear = srgb_to_linear(spec.background);
-    if (spec.transparent) clear = {0, 0, 0, 0};
-    auto begun = device_->begin_frame(spec.width, spec.height, spec.samples, clear);
-    if (!begun) return begun.error();
-    if (capture) device_->request_capture();
+    Plan plan;
+    plan.width = spec.width;
+    plan.height = spec.height;
+    plan.samples = spec.samples;
+    plan.clear = spec.transparent ? Color{0, 0, 0, 0} : srgb_to_linear(spec.background);
+    plan.frame_uniforms = draw_uniforms(StageMatrices{}, spec);
 
     const Vec3 light = unit_vector(spec.light_direction).value_or(Vec3{0, 1, 0});
     const float scale = std::max(1.0f, float(std::min(spec.width, spec.height)) / 300.0f);
-    std::vector<LineVertex> text, frames;  // both in the frame's NDC
-    const int n = static_cast<int>(run_.approaches.size());
-    const Color earth{0.3f, 0.55f, 1.0f, 1}, orbit{0.42f, 0.42f, 0.48f, 1}, ring{1.0f, 0.8f, 0.2f, 1};
+    std::vector<LineVertex>& frames = plan.frame_lines;  // in the frame's NDC
+    const int n = static_cast<int>(run.approaches.size());
+    const Color earth{0.3f, 0.55f, 1.0f, 1}, orbit{0.42f, 0.42f, 0.48f, 1},
+        ring{1.0f, 0.8f, 0.2f, 1};
     for (int col = 0; col < n; ++col) {
         const int x0 = col * spec.width / n, x1 = (col + 1) * spec.width / n;
-        const OrbitApproach approach = run_.approaches[static_cast<std::size_t>(col)];
-        const OrbitState& state = run_.states[static_cast<std::size_t>(col)].at(image);
-        const RoundoffDrawing drawing = roundoff_drawing(setup, moon_, state, ro.magnify);
+        const OrbitApproach approach = run.approaches[static_cast<std::size_t>(col)];
+        const OrbitState& state = run.states[static_cast<std::size_t>(col)].at(image);
+        const RoundoffDrawing drawing = roundoff_drawing(setup, moon, state, ro.magnify);
 
         // World-space geometry, the same in both views.
         std::vector<LineVertex> lines;
         const double e = 0.12 * setup.orbit_radius;  // the earth: an octahedron's edges
         const Vec3 tips[6] = {{e, 0, 0}, {-e, 0, 0}, {0, e, 0}, {0, -e, 0}, {0, 0, e}, {0, 0, -e}};
         for (int i = 0; i < 2; ++i)
-            for (int j = 2; j < 6; ++j) add_line(lines, tips[i], tips[j], earth);
+            for (int j = 2; j < 6; ++j)
+                add_line(lines, tips[i], tips[j], earth);
         for (int i = 2; i < 4; ++i)
-            for (int j = 4; j < 6; ++j) add_line(lines, tips[i], tips[j], earth);
+            for (int j = 4; j < 6; ++j)
+                add_line(lines, tips[i], tips[j], earth);
         constexpr int kSegments = 720;
         for (int i = 0; i < kSegments; ++i) {
-            const double a0 = 2 * std::numbers::pi * i / kSegments, a1 = 2 * std::numbers::pi * (i + 1) / kSegments;
+            const double a0 = 2 * std::numbers::pi * i / kSegments,
+                         a1 = 2 * std::numbers::pi * (i + 1) / kSegments;
             add_line(lines, setup.orbit_radius * Vec3{std::cos(a0), std::sin(a0), 0},
                      setup.orbit_radius * Vec3{std::cos(a1), std::sin(a1), 0}, orbit);
         }
@@ -268,22 +276,23 @@ Result<Image> RoundoffRenderer::render(std::size_t image, const UiDrawList* ui, 
             for (const Vec3 axis : {Vec3{tick, 0, 0}, Vec3{0, tick, 0}, Vec3{0, 0, tick}})
                 add_line(lines, p - axis, p + axis, ring);
         }
-        std::vector<LineVertex> moon, ghost;
-
         const auto draw_scene = [&](const Rect& rect, const FrameSpec& view) {
-            device_->set_viewport(rect);
-            const DrawUniforms u = draw_uniforms(stage_matrices(view, rect, Mat3::identity()), view);
-            device_->update_geometry(lines_, lines);
-            device_->draw_geometry(lines_, u, DrawState{true, true, false, false});
-            moon.clear();
-            ghost.clear();
-            add_lit_triangles(moon, moon_, drawing.moon, view.observer.eye, light, view.ambient, 1.0f);
-            add_lit_triangles(ghost, moon_, state.exact_points, view.observer.eye, light, view.ambient,
-                              kGhostOpacity);
-            device_->update_geometry(moon_geometry_, moon);
-            device_->draw_geometry(moon_geometry_, u, DrawState{true, true, false, false});
-            device_->update_geometry(ghost_, ghost);
-            device_->draw_geometry(ghost_, u, DrawState{true, false, false, true});
+            ViewportPlan vp;
+            vp.rect = rect;
+            vp.stages = stage_matrices(view, rect, Mat3::identity());
+            const DrawUniforms u = draw_uniforms(vp.stages, view);
+            std::vector<LineVertex> lit, ghost;
+            add_lit_triangles(lit, moon, drawing.moon, view.observer.eye, light, view.ambient,
+                              1.0f);
+            add_lit_triangles(ghost, moon, state.exact_points, view.observer.eye, light,
+                              view.ambient, kGhostOpacity);
+            vp.draws.push_back(
+                GeometryDraw{Topology::Lines, lines, u, DrawState{true, true, false, false}});
+            vp.draws.push_back(GeometryDraw{Topology::Triangles, std::move(lit), u,
+                                            DrawState{true, true, false, false}});
+            vp.draws.push_back(GeometryDraw{Topology::Triangles, std::move(ghost), u,
+                                            DrawState{true, false, false, true}});
+            plan.viewports.push_back(std::move(vp));
         };
 
         // The whole orbit, above its plane, between the label and the close view.
@@ -296,17 +305,21 @@ Result<Image> RoundoffRenderer::render(std::size_t image, const UiDrawList* ui, 
         // place, so that its ring shows as an ellipse and its top faces the eye.
         const Vec3 exact_centre = state.exact_points.at(0), drawn_centre = drawing.moon.at(0);
         const Vec3 focus = 0.5 * (exact_centre + drawn_centre);
-        const Vec3 radial = unit_vector(Vec3{exact_centre.x, exact_centre.y, 0}).value_or(Vec3{1, 0, 0});
+        const Vec3 radial =
+            unit_vector(Vec3{exact_centre.x, exact_centre.y, 0}).value_or(Vec3{1, 0, 0});
         const Vec3 along{-radial.y, radial.x, 0};
         const double reach = 0.5 * length(drawn_centre - exact_centre) + 2.2 * setup.moon_radius;
-        const Rect inset{x0 + 4, split + 4, x1 - x0 - 8, spec.height - split - 8 - static_cast<int>(16 * scale)};
+        const Rect inset{x0 + 4, split + 4, x1 - x0 - 8,
+                         spec.height - split - 8 - static_cast<int>(16 * scale)};
         if (inset.width > 8 && inset.height > 8) {
-            draw_scene(inset, aim(focus, -0.9 * along + 1.0 * Vec3{0, 0, 1} + 0.35 * radial, reach));
+            draw_scene(inset,
+                       aim(focus, -0.9 * along + 1.0 * Vec3{0, 0, 1} + 0.35 * radial, reach));
             // Its frame, in NDC.
             const auto ndc = [&](double px, double py) {
                 return Vec3{px / spec.width * 2 - 1, 1 - py / spec.height * 2, 0};
             };
-            const double l = inset.x, r = inset.x + inset.width, t = inset.y, bm = inset.y + inset.height;
+            const double l = inset.x, r = inset.x + inset.width, t = inset.y,
+                         bm = inset.y + inset.height;
             const Color edge{0.35f, 0.35f, 0.4f, 1};
             add_line(frames, ndc(l, t), ndc(r, t), edge);
             add_line(frames, ndc(r, t), ndc(r, bm), edge);
@@ -316,37 +329,33 @@ Result<Image> RoundoffRenderer::render(std::size_t image, const UiDrawList* ui, 
 
         if (s.overlays.labels) {
             const std::string label = roundoff_label(approach, ro, state);
-            std::size_t longest = 0, run = 0;
-            for (char ch : label) run = ch == '\n' ? (longest = std::max(longest, run), 0) : run + 1;
-            longest = std::max(longest, run);
-            const float fit = float(x1 - x0 - 8) / (6.0f * float(std::max<std::size_t>(longest, 1)));
+            std::size_t longest = 0, line = 0;
+            for (char ch : label)
+                line = ch == '\n' ? (longest = std::max(longest, line), 0) : line + 1;
+            longest = std::max(longest, line);
+            const float fit =
+                float(x1 - x0 - 8) / (6.0f * float(std::max<std::size_t>(longest, 1)));
             const float sc = std::max(1.0f, std::min(scale, fit));
-            add_text(text, label, float(x0) + 4 * sc, 4 * sc, sc, {0.92f, 0.92f, 0.92f, 1}, spec.width, spec.height);
-            add_text(text, "the moon, close up", float(inset.x) + 4 * sc, float(inset.y) + 4 * sc, sc,
-                     {0.6f, 0.6f, 0.65f, 1}, spec.width, spec.height);
+            plan.labels.push_back(
+                {label, float(x0) + 4 * sc, 4 * sc, sc, {0.92f, 0.92f, 0.92f, 1}});
+            plan.labels.push_back({"the moon, close up",
+                                   float(inset.x) + 4 * sc,
+                                   float(inset.y) + 4 * sc,
+                                   sc,
+                                   {0.6f, 0.6f, 0.65f, 1}});
         }
     }
     if (s.overlays.labels && ro.magnify != 1) {
         char note[120];
-        std::snprintf(note, sizeof note, "moon and ring: error across the orbit drawn x%g, along it as it is",
+        std::snprintf(note, sizeof note,
+                      "moon and ring: error across the orbit drawn x%g, along it as it is",
                       ro.magnify);
         const float fit = float(spec.width - 8) / (6.0f * float(std::string(note).size()));
         const float sc = std::max(1.0f, std::min(scale, fit));
-        add_text(text, note, 4 * sc, float(spec.height) - 14 * sc, sc, {0.7f, 0.7f, 0.7f, 1}, spec.width,
-                 spec.height);
+        plan.labels.push_back(
+            {note, 4 * sc, float(spec.height) - 14 * sc, sc, {0.7f, 0.7f, 0.7f, 1}});
     }
-    device_->set_viewport({0, 0, spec.width, spec.height});
-    const DrawUniforms identity = draw_uniforms(StageMatrices{}, spec);
-    if (!frames.empty()) {
-        device_->update_geometry(frame_lines_, frames);
-        device_->draw_geometry(frame_lines_, identity, DrawState{false, false, false, false});
-    }
-    if (!text.empty()) {
-        device_->update_geometry(text_, text);
-        device_->draw_geometry(text_, identity, DrawState{false, false, false, true});
-    }
-    if (ui) device_->draw_ui(*ui);
-    return device_->end_frame();
+    return plan;
 }
 
-}  // namespace attitude::render
+}  // namespace attitude::scene

@@ -1,7 +1,7 @@
 // The round-off frame (chapter section 2.1.8, Figures 2.11 to 2.13): the moon
 // orbiting the earth, animated the ways a scenario's roundoff section lists,
-// one viewport per way, side by side. Knows no graphics API: it speaks
-// render::Device, like frame.cpp.
+// one viewport per way, side by side, planned on the CPU like the
+// interpolation frame (scene/frame.hpp).
 //
 // Each column shows the whole orbit seen from above its plane, and below it a
 // close view of the moon, each with:
@@ -26,10 +26,10 @@
 #include "core/scenario.hpp"
 #include "math/roundoff.hpp"
 #include "model/mesh.hpp"
-#include "render/device.hpp"
-#include "render/frame.hpp"
+#include "scene/frame.hpp"
+#include "scene/plan.hpp"
 
-namespace attitude::render {
+namespace attitude::scene {
 
 // The experiment's setup for a scenario's roundoff section, run up to
 // `frames` simulated frames.
@@ -65,11 +65,13 @@ Result<RoundoffRun> run_roundoff(const Scenario& scenario, const MoonModel& moon
 //   drift 1.5e-02  |MtM-I| 4.2e-03
 //   off-plane 8.1e-07
 // (transform-points has no matrix and says so).
-std::string roundoff_label(OrbitApproach approach, const Scenario::Roundoff& r, const OrbitState& state);
+std::string roundoff_label(OrbitApproach approach, const Scenario::Roundoff& r,
+                           const OrbitState& state);
 
 // One line per approach for stdout, with the numbers at full precision:
 //   round-off update-matrix float frame 100000: drift 1.517292e-02 ...
-std::string roundoff_report_line(OrbitApproach approach, const Scenario::Roundoff& r, const OrbitState& state);
+std::string roundoff_report_line(OrbitApproach approach, const Scenario::Roundoff& r,
+                                 const OrbitState& state);
 
 // Where the moon's points are drawn. With phi the angle of the moon's actual
 // centre about the earth, G(p) = Rz(phi) (p + (r, 0, 0)) is the rigid moon on
@@ -81,33 +83,15 @@ std::string roundoff_report_line(OrbitApproach approach, const Scenario::Roundof
 struct RoundoffDrawing {
     std::vector<Vec3> moon, ring;  // drawn positions of MoonModel::points and of the ring
 };
-RoundoffDrawing roundoff_drawing(const OrbitSetup& setup, const MoonModel& moon, const OrbitState& state,
-                                 double magnify);
+RoundoffDrawing roundoff_drawing(const OrbitSetup& setup, const MoonModel& moon,
+                                 const OrbitState& state, double magnify);
 
-class RoundoffRenderer {
-public:
-    // Draws `run`, the experiment run_roundoff made for this scenario and
-    // model, one image per entry of run.at_frames.
-    static Result<RoundoffRenderer> create(Device& device, const model::Model& model, const Scenario& scenario,
-                                           RoundoffRun run);
-    std::size_t image_count() const { return run_.at_frames.size(); }
-    const RoundoffRun& run() const { return run_; }
-    // `ui` and `capture` as FrameRenderer::render (the viewer's panels over
-    // the frame, and its F12 from a window device).
-    Result<Image> render(std::size_t image, const UiDrawList* ui = nullptr, bool capture = false);
-    // The viewer's window changes size: the frame follows it.
-    void set_image_size(int width, int height) {
-        scenario_.image.width = width;
-        scenario_.image.height = height;
-    }
+// The plan of image `image` (< run.at_frames.size()) of a round-off
+// scenario at width x height pixels: per approach a column with the whole
+// orbit above and a close view of the moon below, then the insets' frames
+// and the labels. `run` and `moon` are what run_roundoff and moon_model made
+// for this scenario and model.
+Plan plan_roundoff(const Scenario& scenario, const RoundoffRun& run, const MoonModel& moon,
+                   std::size_t image, int width, int height);
 
-private:
-    RoundoffRenderer(Device& d, const Scenario& s) : device_(&d), scenario_(s) {}
-    Device* device_;
-    Scenario scenario_;
-    MoonModel moon_;
-    RoundoffRun run_;
-    GeometryId lines_ = -1, moon_geometry_ = -1, ghost_ = -1, text_ = -1, frame_lines_ = -1;
-};
-
-}  // namespace attitude::render
+}  // namespace attitude::scene

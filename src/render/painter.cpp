@@ -1,0 +1,224 @@
+#include "render/painter.hpp"
+
+#include <stb/stb_easy_font.h>
+
+#include <algorithm>
+#include <string>
+#include <utility>
+
+namespace attitude::render {
+
+namespace {
+
+Wrap wrap_of(bool repeat, bool mirror) {
+    if (mirror) return Wrap::MirroredRepeat;
+    return repeat ? Wrap::Repeat : Wrap::ClampToEdge;
+}
+
+}  // namespace
+
+MeshUpload mesh_upload(const model::Model& model, const std::vector<TextureId>& textures) {
+    MeshUpload up;
+    for (const auto& p : model.primitives) {
+        MeshPart part;
+        part.first_index = static_cast<std::uint32_t>(up.indices.size());
+        part.index_count = static_cast<std::uint32_t>(p.indices.size());
+        const auto base = static_cast<std::uint32_t>(up.vertices.size());
+        if (p.material >= 0) {
+            const auto& m = model.materials[static_cast<std::size_t>(p.material)];
+            part.base_color = {m.base_color[0], m.base_color[1], m.base_color[2], m.base_color[3]};
+            part.texture = m.base_color_texture >= 0 && !p.texcoords.empty()
+                               ? textures.at(static_cast<std::size_t>(m.base_color_texture))
+                               : -1;
+            part.double_sided = m.double_sided;
+        } else {
+            part.base_color = {0.8f, 0.8f, 0.8f, 1.0f};
+        }
+        part.vertex_colors = !p.colors.empty();
+        for (std::size_t v = 0; v < p.positions.size(); ++v) {
+            MeshVertex mv{};
+            mv.position[0] = p.positions[v].x, mv.position[1] = p.positions[v].y,
+            mv.position[2] = p.positions[v].z;
+            mv.normal[0] = p.normals[v].x, mv.normal[1] = p.normals[v].y,
+            mv.normal[2] = p.normals[v].z;
+            for (int k = 0; k < 4; ++k)
+                mv.color[k] = p.colors.empty() ? 1.0f : p.colors[v][static_cast<std::size_t>(k)];
+            if (!p.texcoords.empty())
+                mv.texcoord[0] = p.texcoords[v][0], mv.texcoord[1] = p.texcoords[v][1];
+            up.vertices.push_back(mv);
+        }
+        for (std::uint32_t i : p.indices)
+            up.indices.push_back(base + i);
+        up.parts.push_back(part);
+    }
+    return up;
+}
+
+// stb_easy_font's quads, in pixels with y down, as triangles in NDC of the
+// whole frame (the overlay shader then runs with identity stages).
+void add_text(std::vector<LineVertex>& out, const scene::TextRun& run, int frame_w, int frame_h) {
+    static char buffer[200000];
+    std::string copy = run.text;
+    const int quads = stb_easy_font_print(0, 0, copy.data(), nullptr, buffer, sizeof buffer);
+    const auto* v = reinterpret_cast<const float*>(buffer);  // x, y, z, colour (4 bytes) per vertex
+    const Color c = run.color;
+    const float x = run.x, y = run.y, scale = run.size;
+    const auto ndc = [&](float px, float py) {
+        return LineVertex{{(x + px * scale) / float(frame_w) * 2.0f - 1.0f,
+                           1.0f - (y + py * scale) / float(frame_h) * 2.0f, 0.0f},
+                          {c.r, c.g, c.b, c.a}};
+    };
+    for (int q = 0; q < quads; ++q) {
+        const float* p = v + q * 16;
+        const LineVertex a = ndc(p[0], p[1]), b = ndc(p[4], p[5]), cc = ndc(p[8], p[9]),
+                         d = ndc(p[12], p[13]);
+        out.insert(out.end(), {a, cc, b, a, d, cc});
+    }
+}
+
+Painter::~Painter() {
+    release_all();
+}
+
+Painter::Painter(Painter&& other) noexcept
+    : device_(other.device_),
+      cache_(std::move(other.cache_)),
+      lines_(std::move(other.lines_)),
+      triangles_(std::move(other.triangles_)) {
+    other.cache_.clear();
+    other.lines_.clear();
+    other.triangles_.clear();
+}
+
+Painter& Painter::operator=(Painter&& other) noexcept {
+    if (this != &other) {
+        release_all();
+        device_ = other.device_;
+        cache_ = std::move(other.cache_);
+        lines_ = std::move(other.lines_);
+        triangles_ = std::move(other.triangles_);
+        other.cache_.clear();
+        other.lines_.clear();
+        other.triangles_.clear();
+    }
+    return *this;
+}
+
+void Painter::release(CachedModel& cached) {
+    device_->destroy_mesh(cached.mesh);
+    for (TextureId t : cached.textures)
+        device_->destroy_texture(t);
+    cached.mesh = -1;
+    cached.textures.clear();
+}
+
+void Painter::release_all() {
+    for (CachedModel& c : cache_)
+        release(c);
+    cache_.clear();
+    for (GeometryId g : lines_)
+        device_->destroy_geometry(g);
+    for (GeometryId g : triangles_)
+        device_->destroy_geometry(g);
+    lines_.clear();
+    triangles_.clear();
+}
+
+std::size_t Painter::release_unused() {
+    std::size_t released = 0;
+    for (CachedModel& c : cache_)
+        if (c.model.expired()) {
+            release(c);
+            ++released;
+        }
+    std::erase_if(cache_, [](const CachedModel& c) { return c.mesh < 0; });
+    return released;
+}
+
+Result<MeshId> Painter::mesh_for(const scene::ModelRef& ref) {
+    for (const CachedModel& c : cache_)
+        if (c.id == ref.id) return c.mesh;
+    if (!ref.model) return error("internal error: a plan draws a mesh without a model");
+    CachedModel cached;
+    cached.id = ref.id;
+    cached.model = ref.model;
+    for (const auto& t : ref.model->textures) {
+        auto id = device_->create_texture({t.width, t.height, t.rgba.data(),
+                                           wrap_of(t.repeat_s, t.mirror_s),
+                                           wrap_of(t.repeat_t, t.mirror_t), t.nearest});
+        if (!id) {
+            release(cached);
+            return id.error();
+        }
+        cached.textures.push_back(*id);
+    }
+    auto mesh = device_->create_mesh(mesh_upload(*ref.model, cached.textures));
+    if (!mesh) {
+        release(cached);
+        return mesh.error();
+    }
+    cached.mesh = *mesh;
+    cache_.push_back(std::move(cached));
+    return *mesh;
+}
+
+GeometryId Painter::geometry(Topology topology, std::size_t index) {
+    std::vector<GeometryId>& pool = topology == Topology::Lines ? lines_ : triangles_;
+    while (pool.size() <= index)
+        pool.push_back(device_->create_geometry(topology));
+    return pool[index];
+}
+
+Result<Image> Painter::draw(const scene::Plan& plan, const UiDrawList* ui, bool capture) {
+    release_unused();
+    // The mesh before the frame: an upload that fails leaves no frame begun.
+    MeshId mesh = -1;
+    const bool draws_mesh =
+        std::any_of(plan.viewports.begin(), plan.viewports.end(), [](const scene::ViewportPlan& v) {
+            return std::any_of(v.draws.begin(), v.draws.end(), [](const scene::Draw& d) {
+                return std::holds_alternative<scene::MeshDraw>(d);
+            });
+        });
+    if (draws_mesh) {
+        auto m = mesh_for(plan.model);
+        if (!m) return m.error();
+        mesh = *m;
+    }
+
+    auto begun = device_->begin_frame(plan.width, plan.height, plan.samples, plan.clear);
+    if (!begun) return begun.error();
+    if (capture) device_->request_capture();
+
+    std::size_t used_lines = 0, used_triangles = 0;
+    const auto draw_geometry = [&](Topology topology, const std::vector<LineVertex>& vertices,
+                                   const DrawUniforms& u, const DrawState& state) {
+        const GeometryId g =
+            geometry(topology, topology == Topology::Lines ? used_lines++ : used_triangles++);
+        device_->update_geometry(g, vertices);
+        device_->draw_geometry(g, u, state);
+    };
+    for (const scene::ViewportPlan& vp : plan.viewports) {
+        device_->set_viewport(vp.rect);
+        for (const scene::Draw& d : vp.draws) {
+            if (const auto* m = std::get_if<scene::MeshDraw>(&d))
+                device_->draw_mesh(mesh, m->uniforms, m->state, m->opacity);
+            else if (const auto* g = std::get_if<scene::GeometryDraw>(&d))
+                draw_geometry(g->topology, g->vertices, g->uniforms, g->state);
+        }
+    }
+    std::vector<LineVertex> text;
+    for (const scene::TextRun& run : plan.labels)
+        add_text(text, run, plan.width, plan.height);
+    if (!plan.frame_lines.empty() || !text.empty())
+        device_->set_viewport({0, 0, plan.width, plan.height});
+    if (!plan.frame_lines.empty())
+        draw_geometry(Topology::Lines, plan.frame_lines, plan.frame_uniforms,
+                      DrawState{false, false, false, false});
+    if (!text.empty())
+        draw_geometry(Topology::Triangles, text, plan.frame_uniforms,
+                      DrawState{false, false, false, true});
+    if (ui) device_->draw_ui(*ui);
+    return device_->end_frame();
+}
+
+}  // namespace attitude::render

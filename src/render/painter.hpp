@@ -1,0 +1,67 @@
+// Draws a frame plan (scene/plan.hpp) on a device, deciding nothing: the
+// viewports in order with their draws, then the frame-wide lines and the
+// labels, then the caller's user interface. Keeps each model's mesh and
+// textures on the device while a ModelRef to the model lives, and frees them
+// at the next draw after the last one is gone (the viewer replacing its
+// model), and the overlay buffers it reuses from frame to frame.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "render/device.hpp"
+#include "scene/plan.hpp"
+
+namespace attitude::render {
+
+// The model's primitives as one mesh upload (textures given as device ids,
+// one per model texture, in order).
+MeshUpload mesh_upload(const model::Model& model, const std::vector<TextureId>& textures);
+
+// Text as stb_easy_font draws it: triangles in the normalised device
+// coordinates of a frame_w x frame_h frame, for a draw with identity stages
+// over the whole frame.
+void add_text(std::vector<LineVertex>& out, const scene::TextRun& run, int frame_w, int frame_h);
+
+class Painter {
+  public:
+    // The device must outlive the painter.
+    explicit Painter(Device& device) : device_(&device) {}
+    ~Painter();
+    Painter(const Painter&) = delete;
+    Painter& operator=(const Painter&) = delete;
+    Painter(Painter&& other) noexcept;
+    Painter& operator=(Painter&& other) noexcept;
+
+    // `ui`, when given, is drawn over the frame (Device::draw_ui); `capture`
+    // asks a window device for the pixels (Device::request_capture;
+    // headless devices always return them).
+    Result<Image> draw(const scene::Plan& plan, const UiDrawList* ui = nullptr,
+                       bool capture = false);
+
+    // Models whose meshes are on the device now.
+    std::size_t cached_models() const { return cache_.size(); }
+    // Drops the meshes of models no ModelRef holds any more (draw does this
+    // first); returns how many went.
+    std::size_t release_unused();
+
+  private:
+    struct CachedModel {
+        std::uint64_t id = 0;
+        std::weak_ptr<const model::Model> model;
+        MeshId mesh = -1;
+        std::vector<TextureId> textures;
+    };
+    Result<MeshId> mesh_for(const scene::ModelRef& model);
+    GeometryId geometry(Topology topology, std::size_t index);
+    void release(CachedModel& cached);
+    void release_all();
+
+    Device* device_;
+    std::vector<CachedModel> cache_;
+    // Overlay buffers, reused in order each frame: lines and triangles.
+    std::vector<GeometryId> lines_, triangles_;
+};
+
+}  // namespace attitude::render

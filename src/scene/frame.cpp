@@ -1,0 +1,240 @@
+#include "scene/frame.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace attitude {
+
+Color srgb_to_linear(Color c) {
+    const auto f = [](float v) {
+        return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
+    };
+    return {f(c.r), f(c.g), f(c.b), c.a};
+}
+
+}  // namespace attitude
+
+namespace attitude::scene {
+
+namespace {
+
+// The one place the frame's defaults come from.
+const Scenario& default_scenario() {
+    static const Scenario s;
+    return s;
+}
+
+void add_line(std::vector<LineVertex>& out, Vec3 a, Vec3 b, Color c) {
+    out.push_back({{float(a.x), float(a.y), float(a.z)}, {c.r, c.g, c.b, c.a}});
+    out.push_back({{float(b.x), float(b.y), float(b.z)}, {c.r, c.g, c.b, c.a}});
+}
+
+// The world-space overlays of one viewport showing `method` at t, whose
+// interpolated rotation is `rotation`.
+std::vector<LineVertex> overlay_lines(const FrameSpec& spec, Method method, double t,
+                                      const Mat3& rotation) {
+    std::vector<LineVertex> lines;
+    const Scenario::Overlays& o = spec.overlays;
+    if (o.world_axes) {
+        add_line(lines, {0, 0, 0}, {1.6, 0, 0}, {0.9f, 0.2f, 0.2f, 1});
+        add_line(lines, {0, 0, 0}, {0, 1.6, 0}, {0.2f, 0.8f, 0.2f, 1});
+        add_line(lines, {0, 0, 0}, {0, 0, 1.6}, {0.25f, 0.45f, 1.0f, 1});
+    }
+    if (o.ground_grid)
+        for (int k = -4; k <= 4; ++k) {
+            const double g = k * 0.5;
+            add_line(lines, {g, -1.2, -2}, {g, -1.2, 2}, {0.4f, 0.4f, 0.45f, 1});
+            add_line(lines, {-2, -1.2, g}, {2, -1.2, g}, {0.4f, 0.4f, 0.45f, 1});
+        }
+    if (o.local_axes) {
+        add_line(lines, {0, 0, 0}, 1.25 * rotation.column(0), {1.0f, 0.55f, 0.55f, 1});
+        add_line(lines, {0, 0, 0}, 1.25 * rotation.column(1), {0.55f, 1.0f, 0.55f, 1});
+        add_line(lines, {0, 0, 0}, 1.25 * rotation.column(2), {0.6f, 0.75f, 1.0f, 1});
+    }
+    if (o.nose_path) {
+        // The nose tip's path over t in [0, 1], pushed out onto a sphere of
+        // radius 1.3 so that it stays visible around the model.
+        Vec3 previous{};
+        for (int i = 0; i <= 64; ++i) {
+            const Interpolated s = interpolate(method, spec.from, spec.to, i / 64.0, spec.options);
+            const Vec3 nose = s.matrix * Vec3{0, 0, 1};
+            const Vec3 p = 1.3 * unit_vector(nose).value_or(Vec3{0, 0, 1});
+            if (i > 0) add_line(lines, previous, p, {1.0f, 0.8f, 0.2f, 1});
+            previous = p;
+        }
+    }
+    if (o.rotation_axis && method == Method::AxisAngleLerp) {
+        // Eq 2.25's axis, lerped as axis-angle interpolation lerps it.
+        const AxisAngle aa = axis_angle_lerp(spec.from.axis_angle(), spec.to.axis_angle(), t);
+        const Vec3 a = unit_vector(aa.axis).value_or(Vec3{1, 0, 0});
+        add_line(lines, -1.5 * a, 1.5 * a, {0.95f, 0.3f, 0.95f, 1});
+    }
+    return lines;
+}
+
+}  // namespace
+
+FrameSpec::FrameSpec() {
+    const Scenario& s = default_scenario();
+    observer = observer_for_frame(s, 0);
+    angle_of_view = Radians(Degrees(s.observer.fov_deg));
+    fov_axis = s.observer.fov_axis;
+    near = s.observer.near;
+    far = s.observer.far;
+    width = s.image.width;
+    height = s.image.height;
+    samples = s.image.samples;
+    const Rgba& b = s.image.background;
+    background = {static_cast<float>(b.r), static_cast<float>(b.g), static_cast<float>(b.b),
+                  static_cast<float>(b.a)};
+    transparent = s.image.transparent;
+    overlays = s.overlays;
+    light_direction = s.lighting.direction;
+    ambient = s.lighting.ambient;
+    layout = s.layout;
+    methods = s.methods;
+}
+
+std::vector<Cell> layout_cells(Layout layout, const std::vector<Method>& methods,
+                               const std::vector<double>& ts, int w, int h) {
+    std::vector<Cell> cells;
+    if (methods.empty() || ts.empty()) return cells;
+    const auto cell = [&](int col, int cols, int row, int rows) {
+        const int x0 = col * w / cols, x1 = (col + 1) * w / cols;
+        const int y0 = row * h / rows, y1 = (row + 1) * h / rows;
+        return Rect{x0, y0, x1 - x0, y1 - y0};
+    };
+    const int nm = static_cast<int>(methods.size()), nt = static_cast<int>(ts.size());
+    switch (layout) {
+        case Layout::Single:
+            cells.push_back({{0, 0, w, h}, methods.front(), ts.front()});
+            break;
+        case Layout::Row:
+            for (int m = 0; m < nm; ++m)
+                cells.push_back(
+                    {cell(m, nm, 0, 1), methods[static_cast<std::size_t>(m)], ts.front()});
+            break;
+        case Layout::Grid:  // methods down, t across: a filmstrip per method
+            for (int m = 0; m < nm; ++m)
+                for (int t = 0; t < nt; ++t)
+                    cells.push_back({cell(t, nt, m, nm), methods[static_cast<std::size_t>(m)],
+                                     ts[static_cast<std::size_t>(t)]});
+            break;
+    }
+    return cells;
+}
+
+std::vector<Cell> layout_cells(const FrameSpec& spec) {
+    return layout_cells(spec.layout, spec.methods, spec.ts, spec.width, spec.height);
+}
+
+FovAxis smaller_side(const Rect& viewport) {
+    return viewport.width <= viewport.height ? FovAxis::Horizontal : FovAxis::Vertical;
+}
+
+StageMatrices stage_matrices(const FrameSpec& spec, const Rect& viewport,
+                             const Mat3& object_rotation) {
+    StageMatrices s;
+    s.object_to_world = Mat4::affine(object_rotation);
+    const auto basis = view_basis(spec.observer);
+    // The scenario validated EYE != COI; a degenerate up has a fallback.
+    s.world_to_eye = basis ? world_to_eye(*basis, spec.observer.eye) : Mat4::identity();
+    FovAxis axis = spec.fov_axis;
+    if (spec.fov_on_smaller_side) axis = smaller_side(viewport);
+    s.eye_to_clip = eye_to_clip({spec.angle_of_view, axis,
+                                 static_cast<double>(viewport.width) / std::max(1, viewport.height),
+                                 spec.near, spec.far});
+    return s;
+}
+
+DrawUniforms draw_uniforms(const StageMatrices& st, const FrameSpec& spec) {
+    DrawUniforms u;
+    u.object_to_world = st.object_to_world.to_column_major_float();
+    u.world_to_eye = st.world_to_eye.to_column_major_float();
+    u.eye_to_clip = st.eye_to_clip.to_column_major_float();
+    u.normal_to_world =
+        Mat4::affine(cofactor(st.object_to_world.upper3x3())).to_column_major_float();
+    const Vec3 l = unit_vector(spec.light_direction).value_or(Vec3{0, 1, 0});
+    u.light_to_world = {float(l.x), float(l.y), float(l.z), float(spec.ambient)};
+    u.eye_position = {float(spec.observer.eye.x), float(spec.observer.eye.y),
+                      float(spec.observer.eye.z), 1};
+    return u;
+}
+
+std::string label_text(const FrameSpec& spec, Method m, double t) {
+    const Interpolated r = interpolate(m, spec.from, spec.to, t, spec.options);
+    char line[160];
+    const std::string id(method_id(m));
+    if (m == Method::MatrixLerp) {
+        std::snprintf(line, sizeof line, "%s  t=%.2f\ndet %.3f err %.3f", id.c_str(), t,
+                      r.matrix.determinant(), orthonormality_error(r.matrix));
+    } else if (m == Method::Slerp) {
+        std::snprintf(line, sizeof line, "%s  t=%.2f\n%.1f of %.1f deg", id.c_str(), t,
+                      Degrees(rotation_angle_between(spec.from.quat(), r.quat)).value,
+                      Degrees(rotation_angle_between(spec.from.quat(), spec.to.quat())).value);
+    } else {
+        const Interpolated slerp = interpolate(Method::Slerp, spec.from, spec.to, t, spec.options);
+        const double from_slerp = Degrees(rotation_angle_between(r.quat, slerp.quat)).value;
+        std::snprintf(line, sizeof line, "%s  t=%.2f\n%.1f deg from slerp", id.c_str(), t,
+                      from_slerp < 0.05 ? 0.0 : from_slerp);
+    }
+    return line;
+}
+
+Plan plan_frame(const FrameSpec& spec, const ModelRef& model) {
+    Plan plan;
+    plan.width = spec.width;
+    plan.height = spec.height;
+    plan.samples = spec.samples;
+    plan.clear = spec.transparent ? Color{0, 0, 0, 0} : srgb_to_linear(spec.background);
+    plan.model = model;
+    plan.frame_uniforms = draw_uniforms(StageMatrices{}, spec);
+
+    const float scale = std::max(1.0f, float(std::min(spec.width, spec.height)) / 300.0f);
+    for (const Cell& cell : layout_cells(spec)) {
+        ViewportPlan vp;
+        vp.rect = cell.rect;
+        vp.method = cell.method;
+        vp.t = cell.t;
+        const Interpolated r = interpolate(cell.method, spec.from, spec.to, cell.t, spec.options);
+        vp.stages = stage_matrices(spec, cell.rect, r.matrix);
+        vp.draws.push_back(MeshDraw{draw_uniforms(vp.stages, spec), DrawState{}, 1.0f});
+
+        // World-space overlays: identity object-to-world, the view's stages.
+        StageMatrices world = vp.stages;
+        world.object_to_world = Mat4::identity();
+        std::vector<LineVertex> lines = overlay_lines(spec, cell.method, cell.t, r.matrix);
+        if (!lines.empty())
+            vp.draws.push_back(GeometryDraw{Topology::Lines, std::move(lines),
+                                            draw_uniforms(world, spec),
+                                            DrawState{true, true, false, false}});
+        if (spec.overlays.key_ghosts) {
+            const DrawState ghost{true, false, true, true};
+            for (const Orientation* k : {&spec.from, &spec.to})
+                vp.draws.push_back(
+                    MeshDraw{draw_uniforms(stage_matrices(spec, cell.rect, k->matrix()), spec),
+                             ghost, 0.22f});
+        }
+        if (spec.overlays.labels) {
+            // Small enough that the longest line fits its viewport.
+            std::string label = label_text(spec, cell.method, cell.t);
+            std::size_t longest = 0, run = 0;
+            for (char ch : label)
+                run = ch == '\n' ? (longest = std::max(longest, run), 0) : run + 1;
+            longest = std::max(longest, run);
+            const float fit =
+                float(cell.rect.width - 8) / (6.0f * float(std::max<std::size_t>(longest, 1)));
+            const float s = std::max(1.0f, std::min(scale, fit));
+            plan.labels.push_back({std::move(label),
+                                   float(cell.rect.x) + 4 * s,
+                                   float(cell.rect.y) + 4 * s,
+                                   s,
+                                   {0.92f, 0.92f, 0.92f, 1}});
+        }
+        plan.viewports.push_back(std::move(vp));
+    }
+    return plan;
+}
+
+}  // namespace attitude::scene

@@ -1,0 +1,84 @@
+// The interpolation frame: the same two keys, each method side by side (a
+// row), or methods by t values (a filmstrip grid), or one viewport; each
+// viewport with its label and the overlays a teacher needs. Turns a FrameSpec
+// into a Plan (scene/plan.hpp) on the CPU.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/scenario.hpp"
+#include "math/interpolate.hpp"
+#include "math/pipeline.hpp"
+#include "scene/plan.hpp"
+
+namespace attitude::scene {
+
+// One frame's settings, resolved from a scenario (frame_spec in
+// scene/shot.hpp). Every default is the default Scenario's: this struct
+// declares none of its own.
+struct FrameSpec {
+    FrameSpec();
+
+    Orientation from, to;
+    std::vector<Method> methods;
+    std::vector<double> ts{0.5};
+    InterpolationOptions options;
+    Layout layout = Layout::Row;
+
+    Observer observer;
+    Radians angle_of_view;
+    FovAxis fov_axis;
+    // When set, the angle of view spans each viewport's smaller side, so a
+    // tall cell of a row and a wide cell of a grid both show the whole model
+    // (the round-off frame's views); scenarios say which side (fov_axis).
+    bool fov_on_smaller_side = false;
+    double near, far;
+
+    int width, height, samples;
+    Color background;  // sRGB-encoded, as people write colours
+    bool transparent;
+    Scenario::Overlays overlays;
+    Vec3 light_direction;  // toward the light, world space
+    double ambient;
+};
+
+// The rectangles of a layout of `methods` x `ts` in a width x height frame:
+// single, the whole frame (the first method at the first t); row, a column
+// per method; grid, methods down and t across (a filmstrip per method).
+// Cells split the frame at x0 = col * width / cols, so they tile it exactly.
+struct Cell {
+    Rect rect;
+    Method method;
+    double t;
+};
+std::vector<Cell> layout_cells(Layout layout, const std::vector<Method>& methods,
+                               const std::vector<double>& ts, int width, int height);
+std::vector<Cell> layout_cells(const FrameSpec& spec);
+
+// The axis along a viewport's smaller side (horizontal for a tall or square
+// cell): what fov_on_smaller_side spans, and the viewer's row.
+FovAxis smaller_side(const Rect& viewport);
+
+// The per-stage matrices a viewport's vertex shader gets (SPEC section 2):
+// object to world (the orientation, eq 2.1's rotation part), world to eye
+// (the observer's u, v, w basis, section 2.1.2) and eye to clip (the
+// perspective, section 2.1.3) for a viewport of this size.
+StageMatrices stage_matrices(const FrameSpec& spec, const Rect& viewport,
+                             const Mat3& object_rotation);
+
+// Uniforms for one draw from the stage matrices; normals go through the
+// cofactor of object to world (eq 2.9's inverse transpose, up to scale).
+DrawUniforms draw_uniforms(const StageMatrices& stages, const FrameSpec& spec);
+
+// The label of one viewport: the method and t, then the determinant and
+// orthonormality error (matrix lerp), the angle covered (slerp), or how far
+// it is from slerp (the others).
+std::string label_text(const FrameSpec& spec, Method method, double t);
+
+// The whole frame: per cell, the model at the interpolated orientation, the
+// world overlays, the key ghosts; then the labels (each as large as fits
+// its viewport, up to one size per image height).
+Plan plan_frame(const FrameSpec& spec, const ModelRef& model);
+
+}  // namespace attitude::scene

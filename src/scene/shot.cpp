@@ -1,0 +1,103 @@
+#include "scene/shot.hpp"
+
+#include <atomic>
+
+#include "model/gltf_loader.hpp"
+
+namespace attitude::scene {
+
+ModelRef share_model(model::Model model) {
+    static std::atomic<std::uint64_t> next_id{1};
+    return {std::make_shared<const model::Model>(std::move(model)), next_id.fetch_add(1)};
+}
+
+Result<model::Model> load_scenario_model(const Scenario& s, const std::string& data_folder) {
+    model::LoadOptions load;
+    load.placement = s.model.placement == ModelPlacement::Fit ? model::Placement::FitUnitCube
+                                                              : model::Placement::AsAuthored;
+    load.scene = s.model.scene;
+    const std::string path =
+        s.model.path == kBuiltinAircraft ? data_folder + "/aircraft.glb" : s.model.path;
+    return model::load_gltf(path, load);
+}
+
+FrameSpec frame_spec(const Scenario& s, std::size_t frame) {
+    const std::vector<double> ts = t_values(s);
+    const bool grid = s.layout == Layout::Grid;
+    FrameSpec f;
+    // A round-off scenario has no keys (its frame shows none).
+    f.from = s.keys.from.value_or(Orientation{});
+    f.to = s.keys.to.value_or(Orientation{});
+    f.methods = s.methods;
+    f.options = interpolation_options(s);
+    f.layout = s.layout;
+    f.ts = grid ? ts : std::vector<double>{ts.at(frame)};
+    f.observer = observer_for_frame(s, grid ? 0 : frame);
+    f.angle_of_view = Radians(Degrees(s.observer.fov_deg));
+    f.fov_axis = s.observer.fov_axis;
+    f.fov_on_smaller_side = false;  // the scenario says which side the angle spans
+    f.near = s.observer.near;
+    f.far = s.observer.far;
+    f.width = s.image.width;
+    f.height = s.image.height;
+    f.samples = s.image.samples;
+    const auto& b = s.image.background;
+    f.background = {static_cast<float>(b.r), static_cast<float>(b.g), static_cast<float>(b.b),
+                    static_cast<float>(b.a)};
+    f.transparent = s.image.transparent;
+    f.overlays = s.overlays;
+    f.light_direction = s.lighting.direction;
+    f.ambient = s.lighting.ambient;
+    return f;
+}
+
+Result<Shot> Shot::create(const Scenario& scenario, ModelRef model) {
+    if (!model.model) return error("internal error: a shot without a model");
+    if (!scenario.roundoff && (!scenario.keys.from || !scenario.keys.to))
+        return error("internal error: a shot of an incomplete scenario");
+    Shot shot(scenario, std::move(model));
+    if (scenario.roundoff) {
+        shot.moon_ = moon_model(*shot.model_.model, OrbitSetup{}.moon_radius);
+        auto run = run_roundoff(scenario, shot.moon_);
+        if (!run) return run.error();
+        shot.run_ = std::move(run).value();
+    }
+    return shot;
+}
+
+std::size_t image_count(const Scenario& s) {
+    if (s.roundoff) return roundoff_frames(s).size();
+    return s.layout == Layout::Grid ? 1 : t_values(s).size();
+}
+
+std::size_t Shot::image_count() const {
+    return run_ ? run_->at_frames.size() : scene::image_count(scenario_);
+}
+
+Plan Shot::plan(std::size_t image) const {
+    return plan(image, scenario_.image.width, scenario_.image.height);
+}
+
+Plan Shot::plan(std::size_t image, int width, int height) const {
+    if (run_) {
+        Plan p = plan_roundoff(scenario_, *run_, moon_, image, width, height);
+        p.model = model_;
+        return p;
+    }
+    FrameSpec spec = frame_spec(scenario_, image);
+    spec.width = width;
+    spec.height = height;
+    return plan_frame(spec, model_);
+}
+
+std::vector<std::string> Shot::report_lines() const {
+    std::vector<std::string> lines;
+    if (!run_) return lines;
+    for (std::size_t i = 0; i < run_->at_frames.size(); ++i)
+        for (std::size_t k = 0; k < run_->approaches.size(); ++k)
+            lines.push_back(
+                roundoff_report_line(run_->approaches[k], *scenario_.roundoff, run_->states[k][i]));
+    return lines;
+}
+
+}  // namespace attitude::scene

@@ -1,0 +1,67 @@
+// From a scenario (core/scenario.hpp) and its model to the plans of its
+// images: the one place that decides what attitude shot, attitude golden and
+// the viewer draw. A Shot is made once per scenario; it alone decides
+// between the interpolation frame (scene/frame.hpp) and the round-off
+// experiment (scene/roundoff.hpp), and runs the experiment once.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/result.hpp"
+#include "core/scenario.hpp"
+#include "model/mesh.hpp"
+#include "scene/frame.hpp"
+#include "scene/plan.hpp"
+#include "scene/roundoff.hpp"
+
+namespace attitude::scene {
+
+// The scenario's model, with "builtin:aircraft" read from data_folder.
+Result<model::Model> load_scenario_model(const Scenario& scenario, const std::string& data_folder);
+
+// The interpolation frame at index `frame` (< the shot's image_count): a
+// grid shows every t at once; single and row layouts show the frame's own t.
+FrameSpec frame_spec(const Scenario& scenario, std::size_t frame);
+
+// How many images the scenario makes (Shot::image_count), without running
+// a round-off experiment.
+std::size_t image_count(const Scenario& scenario);
+
+class Shot {
+  public:
+    // `scenario` must be complete (check_complete). Errors, naming the
+    // field: a round-off run too large for its model.
+    static Result<Shot> create(const Scenario& scenario, ModelRef model);
+
+    const Scenario& scenario() const { return scenario_; }
+    const ModelRef& model() const { return model_; }
+    bool is_roundoff() const { return run_.has_value(); }
+
+    // How many images the scenario makes: one per round-off frame count; for
+    // the interpolation frame one for a grid (every t at once), else one per
+    // t value.
+    std::size_t image_count() const;
+
+    // Image `image` (< image_count) at the scenario's size, or at another
+    // (the viewer's window).
+    Plan plan(std::size_t image) const;
+    Plan plan(std::size_t image, int width, int height) const;
+
+    // The round-off run (nullptr for the interpolation frame), and its
+    // report for stdout: one line per image and approach
+    // (roundoff_report_line).
+    const RoundoffRun* roundoff_run() const { return run_ ? &*run_ : nullptr; }
+    std::vector<std::string> report_lines() const;
+
+  private:
+    Shot(const Scenario& s, ModelRef m) : scenario_(s), model_(std::move(m)) {}
+    Scenario scenario_;
+    ModelRef model_;
+    std::optional<RoundoffRun> run_;
+    MoonModel moon_;
+};
+
+}  // namespace attitude::scene

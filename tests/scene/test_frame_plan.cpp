@@ -1,0 +1,289 @@
+// The interpolation frame's plan (scene/frame.hpp, scene/shot.hpp) on the
+// CPU: layouts, stages, overlays, labels, and which scenario makes which
+// images. The recording-device tests (test_painter.cpp) then show that the
+// painter draws exactly this.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "core/orientation_spec.hpp"
+#include "scene/shot.hpp"
+
+namespace attitude::scene {
+namespace {
+
+Scenario two_keys(const char* from = "fixed:xyz:0,90,0", const char* to = "fixed:xyz:90,45,90") {
+    Scenario s;
+    s.keys.from = *parse_orientation_spec(from);
+    s.keys.to = *parse_orientation_spec(to);
+    return s;
+}
+
+// A model the plan never reads (it only passes it on to the painter).
+ModelRef empty_model() {
+    return share_model(model::Model{});
+}
+
+Plan plan_of(const Scenario& s, std::size_t image = 0) {
+    auto shot = Shot::create(s, empty_model());
+    EXPECT_TRUE(shot) << shot.error().message;
+    return shot->plan(image);
+}
+
+std::vector<const MeshDraw*> meshes(const ViewportPlan& vp) {
+    std::vector<const MeshDraw*> out;
+    for (const Draw& d : vp.draws)
+        if (const auto* m = std::get_if<MeshDraw>(&d)) out.push_back(m);
+    return out;
+}
+
+std::size_t line_vertices(const ViewportPlan& vp) {
+    std::size_t n = 0;
+    for (const Draw& d : vp.draws)
+        if (const auto* g = std::get_if<GeometryDraw>(&d))
+            n += g->topology == Topology::Lines ? g->vertices.size() : 0;
+    return n;
+}
+
+TEST(LayoutCells, RowsTileAnOddWidthExactly) {
+    const std::vector<Method> five(kFiveMethods.begin(), kFiveMethods.end());
+    const auto cells = layout_cells(Layout::Row, five, {0.5}, 1283, 611);
+    ASSERT_EQ(cells.size(), 5u);
+    int x = 0;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+        EXPECT_EQ(cells[i].rect.x, x);
+        EXPECT_EQ(cells[i].rect.y, 0);
+        EXPECT_EQ(cells[i].rect.height, 611);
+        EXPECT_GE(cells[i].rect.width, 256);
+        EXPECT_LE(cells[i].rect.width, 257);
+        EXPECT_EQ(cells[i].method, five[i]);
+        x += cells[i].rect.width;
+    }
+    EXPECT_EQ(x, 1283);
+}
+
+TEST(LayoutCells, GridPutsMethodsDownAndTAcross) {
+    const std::vector<Method> two{Method::Slerp, Method::FixedLerp};
+    const auto cells = layout_cells(Layout::Grid, two, {0, 0.5, 1}, 300, 200);
+    ASSERT_EQ(cells.size(), 6u);
+    EXPECT_EQ(cells[0].rect, (Rect{0, 0, 100, 100}));
+    EXPECT_EQ(cells[2].rect, (Rect{200, 0, 100, 100}));
+    EXPECT_EQ(cells[3].rect, (Rect{0, 100, 100, 100}));
+    EXPECT_EQ(cells[4].method, Method::FixedLerp);
+    EXPECT_EQ(cells[4].t, 0.5);
+    EXPECT_EQ(cells[5].t, 1.0);
+}
+
+TEST(LayoutCells, SingleIsTheWholeFrameAndNothingIsNothing) {
+    const auto one =
+        layout_cells(Layout::Single, {Method::ExpMapLerp, Method::Slerp}, {0.3, 0.7}, 640, 480);
+    ASSERT_EQ(one.size(), 1u);
+    EXPECT_EQ(one[0].rect, (Rect{0, 0, 640, 480}));
+    EXPECT_EQ(one[0].method, Method::ExpMapLerp);
+    EXPECT_EQ(one[0].t, 0.3);
+    EXPECT_TRUE(layout_cells(Layout::Row, {}, {0.5}, 640, 480).empty());
+}
+
+TEST(FrameSpecDefaults, AreTheDefaultScenarios) {
+    const FrameSpec spec;
+    const Scenario s;
+    const FrameSpec from_scenario = frame_spec(two_keys(), 0);
+    EXPECT_EQ(spec.observer.eye, s.observer.eye);
+    EXPECT_EQ(spec.observer.eye, from_scenario.observer.eye);
+    EXPECT_EQ(spec.angle_of_view.value, from_scenario.angle_of_view.value);
+    EXPECT_EQ(spec.fov_axis, from_scenario.fov_axis);
+    EXPECT_EQ(spec.fov_on_smaller_side, from_scenario.fov_on_smaller_side);
+    EXPECT_EQ(spec.ambient, s.lighting.ambient);
+    EXPECT_EQ(spec.light_direction, s.lighting.direction);
+    EXPECT_EQ(spec.width, s.image.width);
+    EXPECT_EQ(spec.samples, s.image.samples);
+    EXPECT_EQ(spec.background, from_scenario.background);
+    EXPECT_EQ(spec.overlays, s.overlays);
+    EXPECT_EQ(spec.methods, s.methods);
+}
+
+TEST(FramePlan, EachViewportDrawsTheInterpolatedModelThenOverlaysThenGhosts) {
+    Scenario s = two_keys();
+    s.t = {0.25};
+    const Plan plan = plan_of(s);
+    EXPECT_EQ(plan.width, s.image.width);
+    EXPECT_EQ(plan.height, s.image.height);
+    EXPECT_EQ(plan.samples, s.image.samples);
+    ASSERT_EQ(plan.viewports.size(), s.methods.size());
+    const FrameSpec spec = frame_spec(s, 0);
+    for (std::size_t i = 0; i < plan.viewports.size(); ++i) {
+        const ViewportPlan& vp = plan.viewports[i];
+        SCOPED_TRACE(std::string(method_id(*vp.method)));
+        EXPECT_EQ(vp.method, s.methods[i]);
+        EXPECT_EQ(vp.t, 0.25);
+        const Mat3 r =
+            interpolate(*vp.method, *s.keys.from, *s.keys.to, 0.25, interpolation_options(s))
+                .matrix;
+        const StageMatrices expected = stage_matrices(spec, vp.rect, r);
+        EXPECT_EQ(vp.stages.object_to_world, expected.object_to_world);
+        EXPECT_EQ(vp.stages.eye_to_clip, expected.eye_to_clip);
+        // The model, the overlay lines, the two ghosts: in that order.
+        ASSERT_EQ(vp.draws.size(), 4u);
+        const auto* model = std::get_if<MeshDraw>(&vp.draws[0]);
+        ASSERT_TRUE(model);
+        EXPECT_EQ(model->opacity, 1.0f);
+        EXPECT_EQ(model->state, DrawState{});
+        EXPECT_EQ(model->uniforms.object_to_world,
+                  expected.object_to_world.to_column_major_float());
+        const auto* lines = std::get_if<GeometryDraw>(&vp.draws[1]);
+        ASSERT_TRUE(lines);
+        EXPECT_EQ(lines->topology, Topology::Lines);
+        EXPECT_EQ(lines->uniforms.object_to_world, Mat4::identity().to_column_major_float());
+        EXPECT_FALSE(lines->state.cull_back_faces);
+        for (int k = 0; k < 2; ++k) {
+            const auto* ghost = std::get_if<MeshDraw>(&vp.draws[2 + static_cast<std::size_t>(k)]);
+            ASSERT_TRUE(ghost);
+            EXPECT_FLOAT_EQ(ghost->opacity, 0.22f);
+            EXPECT_TRUE(ghost->state.blend);
+            EXPECT_FALSE(ghost->state.depth_write);
+            const Mat3 key = (k == 0 ? *s.keys.from : *s.keys.to).matrix();
+            EXPECT_EQ(ghost->uniforms.object_to_world, Mat4::affine(key).to_column_major_float());
+        }
+    }
+}
+
+TEST(FramePlan, EachOverlayAddsItsOwnLinesAndNothingElse) {
+    Scenario s = two_keys();
+    s.overlays = {false, false, false, false, false, false, false};
+    const Plan bare = plan_of(s);
+    for (const ViewportPlan& vp : bare.viewports) {
+        ASSERT_EQ(vp.draws.size(), 1u) << "only the model";
+        EXPECT_EQ(line_vertices(vp), 0u);
+    }
+    EXPECT_TRUE(bare.labels.empty());
+    const auto with = [&](auto set) {
+        Scenario t = s;
+        set(t.overlays);
+        return plan_of(t);
+    };
+    // Vertex counts: three axes, a 9 x 2 grid of lines, 64 path segments.
+    const Plan world = with([](Scenario::Overlays& o) { o.world_axes = true; });
+    const Plan grid = with([](Scenario::Overlays& o) { o.ground_grid = true; });
+    const Plan local = with([](Scenario::Overlays& o) { o.local_axes = true; });
+    const Plan path = with([](Scenario::Overlays& o) { o.nose_path = true; });
+    const Plan axis = with([](Scenario::Overlays& o) { o.rotation_axis = true; });
+    const Plan ghosts = with([](Scenario::Overlays& o) { o.key_ghosts = true; });
+    for (std::size_t i = 0; i < s.methods.size(); ++i) {
+        EXPECT_EQ(line_vertices(world.viewports[i]), 6u);
+        EXPECT_EQ(line_vertices(grid.viewports[i]), 36u);
+        EXPECT_EQ(line_vertices(local.viewports[i]), 6u);
+        EXPECT_EQ(line_vertices(path.viewports[i]), 128u);
+        EXPECT_EQ(line_vertices(axis.viewports[i]),
+                  s.methods[i] == Method::AxisAngleLerp ? 2u : 0u);
+        EXPECT_EQ(meshes(ghosts.viewports[i]).size(), 3u);
+        EXPECT_EQ(line_vertices(ghosts.viewports[i]), 0u);
+    }
+    // The local axes are the columns of the interpolated matrix, 1.25 long.
+    const ViewportPlan& slerp = local.viewports[3];
+    ASSERT_EQ(slerp.method, Method::Slerp);
+    const Mat3 r =
+        interpolate(Method::Slerp, *s.keys.from, *s.keys.to, 0.5, interpolation_options(s)).matrix;
+    const auto& v = std::get<GeometryDraw>(slerp.draws[1]).vertices;
+    EXPECT_FLOAT_EQ(v[1].position[0], float(1.25 * r(0, 0)));
+    EXPECT_FLOAT_EQ(v[1].position[1], float(1.25 * r(1, 0)));
+    EXPECT_FLOAT_EQ(v[5].position[2], float(1.25 * r(2, 2)));
+}
+
+TEST(FramePlan, LabelsAreTextRunsInsideTheirViewports) {
+    Scenario s = two_keys();
+    const Plan plan = plan_of(s);
+    ASSERT_EQ(plan.labels.size(), plan.viewports.size());
+    for (std::size_t i = 0; i < plan.labels.size(); ++i) {
+        const TextRun& run = plan.labels[i];
+        const Rect& r = plan.viewports[i].rect;
+        EXPECT_EQ(
+            run.text.rfind(std::string(method_id(*plan.viewports[i].method)) + "  t=0.50\n", 0), 0u)
+            << run.text;
+        EXPECT_GT(run.x, float(r.x));
+        EXPECT_LT(run.x, float(r.x + r.width));
+        EXPECT_GT(run.y, 0.0f);
+        EXPECT_GE(run.size, 1.0f);
+        // The longest line's ink fits the viewport: 6 units a glyph, the last
+        // one's unit of spacing after it not counted.
+        std::size_t longest = 0, line = 0;
+        for (char c : run.text)
+            line = c == '\n' ? (longest = std::max(longest, line), 0) : line + 1;
+        longest = std::max(longest, line);
+        EXPECT_LE(run.x + run.size * (6.0f * float(longest) - 1.0f), float(r.x + r.width))
+            << run.text;
+    }
+    // What each label says (the chapter's gimbal-lock keys at t = 0.5).
+    EXPECT_EQ(plan.labels[0].text, "matrix  t=0.50\ndet 0.854 err 0.207");
+    EXPECT_EQ(plan.labels[3].text, "slerp  t=0.50\n22.5 of 45.0 deg");
+    EXPECT_EQ(plan.labels[1].text, "fixed  t=0.50\n17.1 deg from slerp");
+}
+
+TEST(FramePlan, ClearColourIsTheLinearBackgroundOrTransparent) {
+    Scenario s = two_keys();
+    s.image.background = {0.5, 0.25, 1.0, 1.0};
+    const Plan opaque = plan_of(s);
+    EXPECT_EQ(opaque.clear, srgb_to_linear({0.5f, 0.25f, 1.0f, 1.0f}));
+    EXPECT_NEAR(opaque.clear.r, 0.2140, 1e-4);  // IEC 61966-2-1
+    s.image.transparent = true;
+    EXPECT_EQ(plan_of(s).clear, (Color{0, 0, 0, 0}));
+}
+
+TEST(Shot, ImagesPerLayoutAndFrames) {
+    Scenario s = two_keys();
+    s.t = {0.1, 0.6, 0.9};
+    auto row = Shot::create(s, empty_model());
+    ASSERT_TRUE(row);
+    EXPECT_FALSE(row->is_roundoff());
+    ASSERT_EQ(row->image_count(), 3u);
+    EXPECT_EQ(image_count(s), 3u);
+    EXPECT_EQ(row->plan(1).viewports.front().t, 0.6);
+    EXPECT_EQ(row->plan(2).viewports.back().t, 0.9);
+    s.layout = Layout::Grid;
+    auto grid = Shot::create(s, empty_model());
+    ASSERT_TRUE(grid);
+    ASSERT_EQ(grid->image_count(), 1u);
+    EXPECT_EQ(grid->plan(0).viewports.size(), 3 * s.methods.size());
+    EXPECT_TRUE(grid->report_lines().empty());
+}
+
+TEST(Shot, PlansAtAnotherSizeForTheViewer) {
+    const Scenario s = two_keys();
+    auto shot = Shot::create(s, empty_model());
+    ASSERT_TRUE(shot);
+    const Plan plan = shot->plan(0, 1600, 900);
+    EXPECT_EQ(plan.width, 1600);
+    EXPECT_EQ(plan.height, 900);
+    EXPECT_EQ(plan.viewports.back().rect.x + plan.viewports.back().rect.width, 1600);
+    EXPECT_EQ(plan.viewports.back().rect.height, 900);
+}
+
+TEST(Shot, TheObserverArcMovesWithTheFrame) {
+    Scenario s = two_keys();
+    s.frames = 3;
+    s.t.clear();
+    s.observer_arc = Scenario::ObserverArc{};
+    auto shot = Shot::create(s, empty_model());
+    ASSERT_TRUE(shot);
+    ASSERT_EQ(shot->image_count(), 3u);
+    const Plan first = shot->plan(0), last = shot->plan(2);
+    EXPECT_NE(first.viewports[0].stages.world_to_eye, last.viewports[0].stages.world_to_eye);
+    EXPECT_EQ(first.viewports[0].stages.world_to_eye,
+              stage_matrices(frame_spec(s, 0), {}, Mat3::identity()).world_to_eye);
+}
+
+TEST(Shot, RefusesAnIncompleteScenarioAndNoModel) {
+    EXPECT_FALSE(Shot::create(Scenario{}, empty_model()));
+    EXPECT_FALSE(Shot::create(two_keys(), ModelRef{}));
+}
+
+TEST(ModelRef, IdsAreNeverReused) {
+    const ModelRef a = share_model(model::Model{}), b = share_model(model::Model{});
+    EXPECT_NE(a.id, b.id);
+    EXPECT_NE(a.id, 0u);
+}
+
+}  // namespace
+}  // namespace attitude::scene

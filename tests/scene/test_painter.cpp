@@ -1,0 +1,284 @@
+// render::Painter on the recording device: it draws a plan exactly, in
+// order, and decides nothing; it uploads a model once and frees it when the
+// last reference goes (the viewer switching models); and the calls it makes
+// are the plan's, for layouts, overlays, labels and the round-off frame.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "core/orientation_spec.hpp"
+#include "render/painter.hpp"
+#include "render/recording_device.hpp"
+#include "scene/shot.hpp"
+
+namespace attitude::render {
+namespace {
+
+using Verb = RecordedCall::Verb;
+
+const scene::ModelRef& aircraft() {
+    static const scene::ModelRef model = [] {
+        auto m = scene::load_scenario_model(Scenario{}, ATTITUDE_DATA_DIR);
+        EXPECT_TRUE(m) << m.error().message;
+        return scene::share_model(std::move(m).value());
+    }();
+    return model;
+}
+
+Scenario gimbal_lock_row() {
+    Scenario s;
+    s.keys.from = *parse_orientation_spec("fixed:xyz:0,90,0");
+    s.keys.to = *parse_orientation_spec("fixed:xyz:90,45,90");
+    s.image.width = 640;
+    s.image.height = 360;
+    return s;
+}
+
+scene::Plan plan_of(const Scenario& s, const scene::ModelRef& model, std::size_t image = 0) {
+    auto shot = scene::Shot::create(s, model);
+    EXPECT_TRUE(shot) << shot.error().message;
+    return shot->plan(image);
+}
+
+std::string said(const std::vector<RecordedCall>& calls) {
+    std::string s;
+    for (const auto& c : calls)
+        s += verb_name(c.verb) + " ";
+    return s;
+}
+
+// The calls a plan must become, drawn by hand from the plan: begin, per
+// viewport its viewport and draws in order, the frame layer, the UI, end.
+void expect_drawn_exactly(const scene::Plan& plan, const std::vector<RecordedCall>& frame,
+                          bool ui) {
+    std::size_t i = 0;
+    const auto next = [&](Verb v) -> const RecordedCall& {
+        while (i < frame.size() &&
+               (frame[i].verb == Verb::UpdateGeometry || frame[i].verb == Verb::CreateGeometry))
+            ++i;
+        EXPECT_LT(i, frame.size()) << "missing " << verb_name(v) << " in " << said(frame);
+        static const RecordedCall none;
+        if (i >= frame.size()) return none;
+        EXPECT_EQ(frame[i].verb, v) << "call " << i << " of " << said(frame);
+        return frame[i++];
+    };
+    const RecordedCall& begin = next(Verb::BeginFrame);
+    EXPECT_EQ(begin.rect, (Rect{0, 0, plan.width, plan.height}));
+    EXPECT_EQ(begin.samples, plan.samples);
+    EXPECT_EQ(begin.clear, plan.clear);
+    for (const scene::ViewportPlan& vp : plan.viewports) {
+        EXPECT_EQ(next(Verb::SetViewport).rect, vp.rect);
+        for (const scene::Draw& d : vp.draws) {
+            if (const auto* m = std::get_if<scene::MeshDraw>(&d)) {
+                const RecordedCall& c = next(Verb::DrawMesh);
+                EXPECT_EQ(c.uniforms.object_to_world, m->uniforms.object_to_world);
+                EXPECT_EQ(c.uniforms.eye_to_clip, m->uniforms.eye_to_clip);
+                EXPECT_EQ(c.state, m->state);
+                EXPECT_EQ(c.opacity, m->opacity);
+            } else {
+                const auto& g = std::get<scene::GeometryDraw>(d);
+                const RecordedCall& c = next(Verb::DrawGeometry);
+                EXPECT_EQ(c.topology, g.topology);
+                EXPECT_EQ(c.vertices.size(), g.vertices.size());
+                EXPECT_EQ(c.uniforms.world_to_eye, g.uniforms.world_to_eye);
+                EXPECT_EQ(c.state, g.state);
+            }
+        }
+    }
+    if (!plan.frame_lines.empty() || !plan.labels.empty()) {
+        EXPECT_EQ(next(Verb::SetViewport).rect, (Rect{0, 0, plan.width, plan.height}));
+    }
+    if (!plan.frame_lines.empty()) {
+        const RecordedCall& c = next(Verb::DrawGeometry);
+        EXPECT_EQ(c.vertices.size(), plan.frame_lines.size());
+        EXPECT_FALSE(c.state.depth_test);
+    }
+    if (!plan.labels.empty()) {
+        const RecordedCall& text = next(Verb::DrawGeometry);
+        EXPECT_EQ(text.topology, Topology::Triangles);
+        EXPECT_TRUE(text.state.blend);
+        EXPECT_FALSE(text.state.depth_test);
+        EXPECT_EQ(text.uniforms.object_to_world, plan.frame_uniforms.object_to_world);
+        EXPECT_GT(text.vertices.size(), 0u);
+    }
+    if (ui) {
+        next(Verb::DrawUi);
+    }
+    next(Verb::EndFrame);
+    EXPECT_EQ(i, frame.size()) << said(frame);
+}
+
+TEST(Painter, DrawsTheRowPlanExactly) {
+    RecordingDevice device;
+    Painter painter(device);
+    const scene::Plan plan = plan_of(gimbal_lock_row(), aircraft());
+    auto image = painter.draw(plan);
+    ASSERT_TRUE(image) << image.error().message;
+    EXPECT_EQ(image->width, 640);
+    EXPECT_EQ(image->height, 360);
+    expect_drawn_exactly(plan, device.last_frame(), false);
+}
+
+TEST(Painter, DrawsGridsSingleViewportsAndBareFrames) {
+    Scenario grid = gimbal_lock_row();
+    grid.layout = Layout::Grid;
+    grid.t = {0, 0.5, 1};
+    Scenario single = gimbal_lock_row();
+    single.layout = Layout::Single;
+    single.methods = {Method::ExpMapLerp};
+    Scenario bare = gimbal_lock_row();
+    bare.overlays = {false, false, false, false, false, false, false};
+    Scenario grounded = gimbal_lock_row();
+    grounded.overlays.ground_grid = true;
+    for (const Scenario* s : {&grid, &single, &bare, &grounded}) {
+        RecordingDevice device;
+        Painter painter(device);
+        const scene::Plan plan = plan_of(*s, aircraft());
+        ASSERT_TRUE(painter.draw(plan));
+        expect_drawn_exactly(plan, device.last_frame(), false);
+    }
+}
+
+TEST(Painter, DrawsTheRoundoffPlanExactly) {
+    auto preset = load_preset("round-off", std::string(ATTITUDE_DATA_DIR) + "/scenarios");
+    ASSERT_TRUE(preset);
+    Scenario s = std::move(preset).value();
+    s.roundoff->frames = 360;
+    RecordingDevice device;
+    Painter painter(device);
+    const scene::Plan plan = plan_of(s, aircraft());
+    ASSERT_TRUE(painter.draw(plan));
+    const auto frame = device.last_frame();
+    expect_drawn_exactly(plan, frame, false);
+    // The moon is geometry of its own: the model's mesh is never uploaded.
+    EXPECT_EQ(device.live_objects().meshes, 0u);
+}
+
+TEST(Painter, TheUiGoesLastAndCaptureIsAsked) {
+    RecordingDevice device;
+    Painter painter(device);
+    const scene::Plan plan = plan_of(gimbal_lock_row(), aircraft());
+    const UiDrawList ui;
+    ASSERT_TRUE(painter.draw(plan, &ui, true));
+    std::vector<RecordedCall> frame = device.last_frame();
+    ASSERT_GE(frame.size(), 2u);
+    EXPECT_EQ(frame[1].verb, Verb::RequestCapture);
+    frame.erase(frame.begin() + 1);
+    expect_drawn_exactly(plan, frame, true);
+}
+
+TEST(Painter, LabelsBecomeGlyphTrianglesWhereTheRunSays) {
+    RecordingDevice device;
+    Painter painter(device);
+    scene::Plan plan;
+    plan.width = 200;
+    plan.height = 100;
+    plan.labels.push_back({"I", 50, 20, 2, {1, 0, 0, 1}});
+    ASSERT_TRUE(painter.draw(plan));
+    const auto frame = device.last_frame();
+    const RecordedCall* text = nullptr;
+    for (const auto& c : frame)
+        if (c.verb == Verb::DrawGeometry) text = &c;
+    ASSERT_NE(text, nullptr);
+    ASSERT_FALSE(text->vertices.empty());
+    EXPECT_EQ(text->vertices.size() % 6, 0u) << "two triangles a quad";
+    // Every glyph vertex lies right of and below the run's corner, in NDC,
+    // and has the run's colour.
+    for (const LineVertex& v : text->vertices) {
+        const float px = (v.position[0] + 1) / 2 * 200, py = (1 - v.position[1]) / 2 * 100;
+        EXPECT_GE(px, 50.0f - 1e-3f);
+        EXPECT_GE(py, 20.0f - 1e-3f);
+        EXPECT_LT(px, 50.0f + 2 * 6);
+        EXPECT_LT(py, 20.0f + 2 * 12);
+        EXPECT_EQ(v.color[0], 1.0f);
+        EXPECT_EQ(v.color[1], 0.0f);
+    }
+}
+
+TEST(Painter, UploadsAModelOnceAndReusesItsOverlayBuffers) {
+    RecordingDevice device;
+    Painter painter(device);
+    Scenario s = gimbal_lock_row();
+    s.frames = 4;
+    s.t.clear();
+    auto shot = scene::Shot::create(s, aircraft());
+    ASSERT_TRUE(shot);
+    for (std::size_t i = 0; i < shot->image_count(); ++i)
+        ASSERT_TRUE(painter.draw(shot->plan(i)));
+    int meshes = 0, geometries_after_first = 0;
+    bool first_done = false;
+    for (const auto& c : device.calls()) {
+        meshes += c.verb == Verb::CreateMesh;
+        if (c.verb == Verb::EndFrame) first_done = true;
+        if (first_done) geometries_after_first += c.verb == Verb::CreateGeometry;
+    }
+    EXPECT_EQ(meshes, 1);
+    EXPECT_EQ(geometries_after_first, 0);
+    EXPECT_EQ(painter.cached_models(), 1u);
+    // The upload is the model: every primitive a part, every index.
+    const MeshUpload& up = device.mesh(1);
+    EXPECT_EQ(up.parts.size(), aircraft().model->primitives.size());
+    EXPECT_EQ(up.indices.size(), 3 * aircraft().model->triangle_count());
+}
+
+TEST(Painter, SwitchingModelsFiftyTimesLeavesTheLiveObjectsWhereTheyStarted) {
+    RecordingDevice device;
+    const LiveObjects at_start = device.live_objects();
+    {
+        Painter painter(device);
+        // A textured model, so that textures are counted too.
+        model::Model textured = *aircraft().model;
+        const std::vector<std::uint8_t> texels(4 * 4 * 4, 200);
+        textured.textures.push_back(
+            {"t", 4, 4, texels, true, false, false, true, true});  // mirrored in t
+        textured.materials.push_back({});
+        textured.materials.back().base_color_texture = 0;
+        textured.primitives.front().material = static_cast<int>(textured.materials.size() - 1);
+        textured.primitives.front().texcoords.assign(textured.primitives.front().positions.size(),
+                                                     {0.5f, 0.5f});
+
+        scene::ModelRef current = scene::share_model(textured);
+        ASSERT_TRUE(painter.draw(plan_of(gimbal_lock_row(), current)));
+        const LiveObjects one_model = device.live_objects();
+        EXPECT_EQ(one_model.meshes, 1u);
+        EXPECT_EQ(one_model.textures, 1u);
+        for (int i = 0; i < 50; ++i) {
+            current = scene::share_model(textured);  // the viewer opening another file
+            ASSERT_TRUE(painter.draw(plan_of(gimbal_lock_row(), current)));
+            EXPECT_EQ(device.live_objects(), one_model) << "after switch " << i;
+        }
+        EXPECT_EQ(painter.cached_models(), 1u);
+        // The texture's sampling reaches the device as the model says.
+        for (const auto& c : device.calls())
+            if (c.verb == Verb::CreateTexture) {
+                EXPECT_EQ(c.texture.wrap_s, Wrap::Repeat);
+                EXPECT_EQ(c.texture.wrap_t, Wrap::MirroredRepeat);
+                EXPECT_TRUE(c.texture.nearest);
+            }
+        // Held elsewhere (two shots of one model), a model stays.
+        const scene::ModelRef kept = current;
+        current = scene::share_model(textured);
+        ASSERT_TRUE(painter.draw(plan_of(gimbal_lock_row(), current)));
+        EXPECT_EQ(painter.cached_models(), 2u);
+        EXPECT_EQ(painter.release_unused(), 0u);
+    }
+    EXPECT_EQ(device.live_objects(), at_start) << "the painter frees all it made";
+}
+
+TEST(Painter, AFailedUploadBeginsNoFrame) {
+    RecordingDevice device;
+    Painter painter(device);
+    model::Model broken = *aircraft().model;
+    broken.textures.push_back(
+        {"empty", 0, 0, {}, true, true, false, false, false});  // no pixels: refused
+    auto image = painter.draw(plan_of(gimbal_lock_row(), scene::share_model(broken)));
+    ASSERT_FALSE(image);
+    for (const auto& c : device.calls())
+        EXPECT_NE(c.verb, Verb::BeginFrame);
+    EXPECT_EQ(device.live_objects(), LiveObjects{});
+}
+
+}  // namespace
+}  // namespace attitude::render

@@ -20,6 +20,7 @@ target_link_libraries(attitude_math PRIVATE attitude_warnings)
 # Application logic that needs no GPU: the orientation spec language, number
 # parsing, and (later) scenario files.
 add_library(attitude_core STATIC
+  core/atomic_file.cpp
   core/numbers.cpp
   core/orientation_spec.cpp
   core/scenario.cpp)
@@ -62,6 +63,9 @@ include(${PROJECT_SOURCE_DIR}/cmake/shaders.cmake)
 find_package(glfw3 3.3 REQUIRED)
 add_library(attitude_render STATIC
   render/gl_api.cpp
+  render/gl_context_egl.cpp
+  render/gl_context_glfw.cpp
+  render/gl_context_osmesa.cpp
   render/gl_device.cpp
   render/vk_device.cpp
   render/window.cpp
@@ -87,7 +91,8 @@ add_library(attitude_cli STATIC
   cli/pipeline_command.cpp
   cli/info_command.cpp
   cli/shot_command.cpp
-  cli/format.cpp)
+  cli/format.cpp
+  cli/device_options.cpp)
 target_link_libraries(attitude_cli
   PUBLIC attitude_core attitude_model attitude_scene attitude_render CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE attitude_warnings)

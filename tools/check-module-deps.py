@@ -34,7 +34,7 @@ POSIX = ["unistd.h", "sys/", "fcntl.h", "dlfcn.h", "malloc.h", "spawn.h", "signa
 # module name -> (project modules it may include, system header prefixes beyond the standard library)
 RULES = {
     "math": ({"math"}, []),
-    "core": ({"core", "math"}, ["nlohmann/", "sys/stat.h"]),
+    "core": ({"core", "math"}, ["nlohmann/", "sys/stat.h", "unistd.h", "fcntl.h"]),
     "model": ({"model", "core", "math"}, ["tiny_gltf.h", "stb/", "nlohmann/", "sys/stat.h", "unistd.h", "fcntl.h"]),
     "scene": ({"scene", "model", "core", "math"}, []),
     "viewer-state": ({"viewer-state", "scene", "model", "core", "math"}, []),
@@ -51,6 +51,7 @@ RULES = {
 FILE_MODULES = {
     "viewer/viewer_state.hpp": "viewer-state", "viewer/viewer_state.cpp": "viewer-state",
     "viewer/presets.cpp": "viewer-state",
+    "render/backend.hpp": "device", "render/frame_checks.hpp": "device", "render/depth_rects.hpp": "device",
     "render/device.hpp": "device", "render/image.hpp": "device", "render/image.cpp": "device",
     "render/painter.hpp": "device", "render/painter.cpp": "device",
     "render/recording_device.hpp": "device", "render/recording_device.cpp": "device",

@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli/device_options.hpp"
 #include "cli/format.hpp"
 #include "core/result.hpp"
 #include "core/scenario.hpp"
@@ -55,10 +56,7 @@ struct ShotArgs {
     std::vector<std::string> sets;
     std::string from, to, methods, t, frames, layout, size, model, background;
     bool transparent = false;
-    std::string backend = "gl";
-    std::string gl_context = "auto";
-    std::string vk_device;    // --vk-device: a substring of the Vulkan device's name
-    bool validation = false;  // --validation: VK_LAYER_KHRONOS_validation, any message fails
+    DeviceArgs device;  // --backend, --gl-context, --vk-device, --validation
     bool quiet = false;
 };
 CLI::App* add_shot_command(CLI::App& app, ShotArgs& args);
@@ -67,14 +65,14 @@ int run_shot(const ShotArgs& args, std::ostream& out, std::ostream& err);
 struct ViewArgs {
     std::string scenario, preset;
     std::vector<std::string> sets;
-    std::string backend = "gl";
-    std::string vk_device;
+    DeviceArgs device;  // --backend, --vk-device
     std::string size = "1600x900";
     std::string fallback;               // --fallback PATH: no display, render headless there instead
     std::string screenshot_dir = ".";   // where F12 writes
     int exit_after_frames = 0;          // tests and scripts: quit after N frames
     std::string export_on_exit;         // tests and scripts: write the setup as a scenario when quitting
     std::vector<std::string> drops;     // tests and scripts: models opened after the first frame, as if dropped
+    bool print_device_objects = false;  // tests: the device's live objects at exit
     bool no_vsync = false;
 };
 CLI::App* add_view_command(CLI::App& app, ViewArgs& args);
@@ -84,13 +82,12 @@ int run_view(const ViewArgs& args, std::ostream& out, std::ostream& err);
 struct GoldenArgs {
     std::string mode;          // "run" or "bless": which subcommand was given
     std::string dir = ".";     // the scenarios and their goldens
-    std::string backend = "all";
+    DeviceArgs device{"all", "auto", "", false};  // --backend (gl, vulkan or all), --gl-context
     std::string results;       // run: default DIR/../golden-results
     std::vector<std::string> only;
     int jobs = 0;              // 0: one process per backend, at most one per core
     bool quiet = false;
     bool keep_passing = false;  // run: write actual images of passes too
-    std::string gl_context = "auto";  // --gl-context (parse_gl_context)
     std::string variant;       // test-only (hidden): a deliberately wrong render
     std::string worker;        // internal (hidden): one backend, report to this file
 };

@@ -20,6 +20,7 @@
 #include <thread>
 
 #include "cli/commands.hpp"
+#include "core/atomic_file.hpp"
 #include "golden/golden.hpp"
 #include "golden/report.hpp"
 #include "render/heap_tuning.hpp"
@@ -34,9 +35,8 @@ namespace {
 
 void add_shared_options(CLI::App* sub, GoldenArgs& a) {
     sub->add_option("DIR", a.dir, "the folder of scenarios (NAME.json) and their goldens (default: the current folder)");
-    sub->add_option("--backend", a.backend, "gl, vulkan or all")->capture_default_str();
+    add_device_options(sub, a.device, kGoldenDevices);
     sub->add_option("--only", a.only, "just this scenario, by name (repeat for more)");
-    sub->add_option("--gl-context", a.gl_context, kGlContextHelp)->capture_default_str();
     sub->add_option("--jobs", a.jobs, "backend processes at once (default: one per backend, at most one per core)");
     sub->add_flag("--quiet", a.quiet, "print only failures and the summary");
     // Test-only: render a deliberately wrong variant (docs/golden.md).
@@ -78,24 +78,24 @@ std::string self_executable() {
 }
 
 struct Worker {
-    golden::Backend backend;
+    render::Backend backend;
     pid_t pid = -1;
     std::string report_file;
 };
 
-Result<Worker> start_worker(golden::Backend backend, const GoldenArgs& a, const std::string& mode,
+Result<Worker> start_worker(render::Backend backend, const GoldenArgs& a, const std::string& mode,
                             const std::string& results, int lp_threads) {
     Worker w;
     w.backend = backend;
     w.report_file = (fs::temp_directory_path() / ("attitude-golden-" + std::to_string(getpid()) + "-" +
-                                                  std::string(golden::backend_name(backend)) + ".json"))
+                                                  std::string(render::backend_id(backend)) + ".json"))
                         .string();
     std::vector<std::string> args = {self_executable(), "golden", mode, a.dir, "--backend",
-                                     std::string(golden::backend_name(backend)), "--worker", w.report_file};
+                                     std::string(render::backend_id(backend)), "--worker", w.report_file};
     if (!results.empty()) args.insert(args.end(), {"--results", results});
     for (const auto& n : a.only) args.insert(args.end(), {"--only", n});
     if (!a.variant.empty()) args.insert(args.end(), {"--variant", a.variant});
-    args.insert(args.end(), {"--gl-context", a.gl_context});
+    args.insert(args.end(), {"--gl-context", a.device.gl_context});
     if (a.quiet) args.emplace_back("--quiet");
     std::vector<char*> argv;
     for (auto& s : args) argv.push_back(s.data());
@@ -112,7 +112,7 @@ Result<Worker> start_worker(golden::Backend backend, const GoldenArgs& a, const 
     envp.push_back(nullptr);
 
     if (const int rc = posix_spawn(&w.pid, argv[0], nullptr, nullptr, argv.data(), envp.data()); rc != 0)
-        return error("cannot start a worker for " + std::string(golden::backend_name(backend)) + ": " + std::strerror(rc));
+        return error("cannot start a worker for " + std::string(render::backend_id(backend)) + ": " + std::strerror(rc));
     return w;
 }
 
@@ -130,7 +130,7 @@ golden::BackendReport finish_worker(const Worker& w) {
         auto r = golden::backend_report_from_json(text.str());
         if (r) return std::move(r).value();
     }
-    failed.device_error = "the worker process for " + std::string(golden::backend_name(w.backend)) +
+    failed.device_error = "the worker process for " + std::string(render::backend_id(w.backend)) +
                           (WIFSIGNALED(status) ? " was killed by signal " + std::to_string(WTERMSIG(status))
                                                : " exited with status " + std::to_string(WEXITSTATUS(status))) +
                           " without a report";
@@ -162,12 +162,9 @@ int run_golden(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
     render::tune_heap_for_rendering();  // render/heap_tuning.hpp: fewer page faults per frame
     const auto bad = [&](const std::string& m) { return print_error(err, m), kExitBadInput; };
     const bool bless = a.mode == "bless";
-    std::vector<golden::Backend> backends;
-    if (a.backend == "gl" || a.backend == "all") backends.push_back(golden::Backend::Gl);
-    if (a.backend == "vulkan" || a.backend == "all") backends.push_back(golden::Backend::Vulkan);
-    if (backends.empty()) return bad("--backend '" + a.backend + "': expected gl, vulkan or all");
-    const auto gl_context = parse_gl_context(a.gl_context);
-    if (!gl_context) return bad(gl_context.error().message);
+    const auto devices = parse_device_args(a.device, kGoldenDevices);
+    if (!devices) return bad(devices.error().message);
+    const std::vector<render::Backend>& backends = devices->backends;
     if (a.jobs < 0) return bad("--jobs " + std::to_string(a.jobs) + ": must be at least 1");
     if (!a.worker.empty() && backends.size() != 1) return bad("--worker: needs one --backend");
     if (!a.variant.empty()) {
@@ -196,7 +193,7 @@ int run_golden(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
     options.results = results;
     options.data_folder = data_folder();
     options.variant = a.variant;
-    options.gl_context = *gl_context;
+    options.gl_context = devices->headless.gl_context;
     options.bless = bless;
     options.write_all = a.keep_passing;
     options.quiet = a.quiet;
@@ -204,10 +201,10 @@ int run_golden(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
     if (!a.worker.empty()) {
         // A worker: one backend, its report to the file the parent named.
         const auto report = golden::run_backend(backends.front(), *cases, options, out);
-        std::ofstream file(a.worker, std::ios::trunc);
-        file << golden::to_json(report);
-        file.flush();
-        return file ? kExitOk : kExitFailure;
+        // Whole or not at all: the parent reads it once this process ends.
+        if (auto written = write_file_atomically(a.worker, golden::to_json(report)); !written)
+            return print_error(err, written.error().message), kExitFailure;
+        return kExitOk;
     }
 
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
@@ -242,7 +239,7 @@ int run_golden(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
     bool device_failed = false;
     for (const auto& r : reports)
         if (!r.device_ok) {
-            print_error(err, std::string(golden::backend_name(r.backend)) + ": " + r.device_error);
+            print_error(err, std::string(render::backend_id(r.backend)) + ": " + r.device_error);
             device_failed = true;
         }
     const golden::Totals t = golden::totals(reports);
@@ -251,7 +248,7 @@ int run_golden(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
     if (bless) {
         out << "golden bless: " << t.passed << " images written, " << t.errors << " not (";
         for (std::size_t i = 0; i < reports.size(); ++i)
-            out << (i ? ", " : "") << golden::backend_name(reports[i].backend) << " "
+            out << (i ? ", " : "") << render::backend_id(reports[i].backend) << " "
                 << (reports[i].device_ok ? golden::describe(reports[i].device) : "no device");
         out << "); look at each before committing\n";
         return status;

@@ -126,14 +126,6 @@ Result<Scenario> starting_scenario(const std::string& scenario_file, const std::
     return s;
 }
 
-Result<render::GlContextKind> parse_gl_context(const std::string& value) {
-    if (value == "auto") return render::GlContextKind::Auto;
-    if (value == "egl") return render::GlContextKind::Egl;
-    if (value == "egl-device") return render::GlContextKind::EglDevice;
-    if (value == "osmesa") return render::GlContextKind::OsMesa;
-    return error("--gl-context '" + value + "': expected auto, egl, egl-device or osmesa");
-}
-
 CLI::App* add_shot_command(CLI::App& app, ShotArgs& a) {
     CLI::App* sub = app.add_subcommand("shot", "Render a scenario headless to a PNG (or a numbered PNG sequence).");
     sub->add_option("SCENARIO", a.scenario, "a scenario file (docs/scenarios.md); default: the built-in defaults");
@@ -154,12 +146,7 @@ CLI::App* add_shot_command(CLI::App& app, ShotArgs& a) {
     sub->add_option("--model", a.model, "a .gltf or .glb to draw instead of the bundled aircraft");
     sub->add_option("--background", a.background, "#rrggbb or #rrggbbaa (same as --set background=...)");
     sub->add_flag("--transparent", a.transparent, "transparent background (PNG alpha)");
-    sub->add_option("--backend", a.backend, "gl or vulkan")->capture_default_str();
-    sub->add_option("--gl-context", a.gl_context, kGlContextHelp)->capture_default_str();
-    sub->add_option("--vk-device", a.vk_device,
-                    "Vulkan device, any part of its name, e.g. llvmpipe (default: lavapipe, the CPU device, else the first)");
-    sub->add_flag("--validation", a.validation,
-                  "Vulkan: run under VK_LAYER_KHRONOS_validation; any message it reports fails the run (exit 1)");
+    add_device_options(sub, a.device, kShotDevices);
     sub->add_flag("--quiet", a.quiet, "print nothing but errors");
     return sub;
 }
@@ -195,12 +182,8 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
         if (!r) return bad(r.error().message);
     }
     if (auto complete = check_complete(s); !complete) return bad(complete.error().message);
-    if (a.backend != "gl" && a.backend != "vulkan") return bad("--backend '" + a.backend + "': expected gl or vulkan");
-    const bool vulkan = a.backend == "vulkan";
-    if (!vulkan && !a.vk_device.empty()) return bad("--vk-device: only with --backend vulkan");
-    if (!vulkan && a.validation) return bad("--validation: only with --backend vulkan");
-    const auto context = parse_gl_context(a.gl_context);
-    if (!context) return bad(context.error().message);
+    const auto devices = parse_device_args(a.device, kShotDevices);
+    if (!devices) return bad(devices.error().message);
 
     auto model = scene::load_scenario_model(s, data_folder());
     if (!model) return bad(model.error().message);
@@ -210,7 +193,7 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
     auto shot = scene::Shot::create(s, scene::share_model(std::move(model).value()));
     if (!shot) return bad(shot.error().message);
 
-    auto device = vulkan ? render::create_vulkan_headless({a.vk_device, a.validation}) : render::create_gl_headless(*context);
+    auto device = render::create_headless(devices->backends.front(), devices->headless);
     if (!device) return print_error(err, device.error().message), kExitFailure;
     render::Painter painter(**device);
 
@@ -234,7 +217,7 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
     // What the validation layer said (with --validation, or in a debug build).
     const auto messages = render::vulkan_validation_messages(**device);
     for (const auto& m : messages) err << "attitude: vulkan validation: " << m << "\n";
-    if (a.validation && !messages.empty())
+    if (a.device.validation && !messages.empty())
         return print_error(err, "--validation: the Vulkan validation layer reported " + std::to_string(messages.size()) +
                                     " message(s)"),
                kExitFailure;

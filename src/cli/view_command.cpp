@@ -39,8 +39,7 @@ CLI::App* add_view_command(CLI::App& app, ViewArgs& a) {
         return names;
     }());
     sub->add_option("--set", a.sets, "override a scenario field, KEY=VALUE (repeat), as for attitude shot");
-    sub->add_option("--backend", a.backend, "gl or vulkan")->capture_default_str();
-    sub->add_option("--vk-device", a.vk_device, "Vulkan device, any part of its name (default: lavapipe, else the first)");
+    add_device_options(sub, a.device, kViewDevices);
     sub->add_option("--size", a.size, "window size WIDTHxHEIGHT in screen coordinates")->capture_default_str();
     sub->add_flag("--no-vsync", a.no_vsync, "draw as fast as possible instead of waiting for the display");
     sub->add_option("--fallback", a.fallback,
@@ -52,7 +51,9 @@ CLI::App* add_view_command(CLI::App& app, ViewArgs& a) {
                     "for tests and scripts: write the current setup as a scenario file when the viewer quits");
     sub->add_option("--drop", a.drops,
                     "for tests and scripts: after the first frame, open this model as if it had been dropped on "
-                    "the window (repeat for several)");
+                    "the window (repeat for several: one is opened each frame)");
+    sub->add_flag("--print-device-objects", a.print_device_objects,
+                  "for tests: when quitting, print how many meshes, textures and geometries the device holds");
     return sub;
 }
 
@@ -66,9 +67,9 @@ int run_view(const ViewArgs& a, std::ostream& out, std::ostream& err) {
         if (!r) return bad(r.error().message);
     }
     if (auto complete = check_complete(s); !complete) return bad(complete.error().message);
-    if (a.backend != "gl" && a.backend != "vulkan") return bad("--backend '" + a.backend + "': expected gl or vulkan");
-    const bool vulkan = a.backend == "vulkan";
-    if (!vulkan && !a.vk_device.empty()) return bad("--vk-device: only with --backend vulkan");
+    const auto devices = parse_device_args(a.device, kViewDevices);
+    if (!devices) return bad(devices.error().message);
+    const render::Backend backend = devices->backends.front();
     render::WindowOptions window_options;
     if (!parse_size(a.size, window_options.width, window_options.height))
         return bad("--size '" + a.size + "': expected WIDTHxHEIGHT, each 64 to 16384");
@@ -76,7 +77,7 @@ int run_view(const ViewArgs& a, std::ostream& out, std::ostream& err) {
     if (a.screenshot_dir.empty()) return bad("--screenshot-dir: empty");
     window_options.title = "attitude view" + (a.preset.empty() ? a.scenario.empty() ? "" : " - " + a.scenario : " - " + a.preset);
 
-    auto window = render::open_window(vulkan ? render::WindowApi::Vulkan : render::WindowApi::OpenGL, window_options);
+    auto window = render::open_window(backend, window_options);
     if (!window) {
         if (a.fallback.empty()) return print_error(err, window.error().message), kExitFailure;
         ShotArgs shot;
@@ -84,8 +85,7 @@ int run_view(const ViewArgs& a, std::ostream& out, std::ostream& err) {
         shot.preset = a.preset;
         shot.sets = a.sets;
         shot.output = a.fallback;
-        shot.backend = a.backend;
-        shot.vk_device = a.vk_device;
+        shot.device = a.device;
         shot.quiet = true;
         const int status = run_shot(shot, out, err);
         if (status != kExitOk) return status;
@@ -97,14 +97,15 @@ int run_view(const ViewArgs& a, std::ostream& out, std::ostream& err) {
     options.scenario = std::move(s);
     options.preset = a.preset;
     options.overridden = !a.sets.empty();
-    options.vulkan = vulkan;
-    options.vulkan_options.device_name = a.vk_device;
+    options.backend = backend;
+    options.vulkan_options = devices->headless.vulkan;
     options.vsync = !a.no_vsync;
     options.data_folder = data_folder();
     options.screenshot_dir = a.screenshot_dir;
     options.exit_after_frames = a.exit_after_frames;
     options.export_on_exit = a.export_on_exit;
     options.drop_after_first_frame = a.drops;
+    options.print_device_objects = a.print_device_objects;
     return viewer::run_viewer(**window, options, out, err);
 }
 

@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/atomic_file.hpp"
 #include "core/orientation_spec.hpp"
 #include "render/painter.hpp"
 #include "scene/shot.hpp"
@@ -24,8 +25,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace attitude::golden {
-
-std::string_view backend_name(Backend b) { return b == Backend::Gl ? "gl" : "vulkan"; }
 
 // ---- driver records --------------------------------------------------------------
 
@@ -73,24 +72,6 @@ std::optional<DriverRecord> read_driver_record(const std::string& path) {
     return driver_from(j.contains("driver") ? j["driver"] : j);
 }
 
-// Written through a temporary file and a rename, as write_png does.
-Result<bool> write_text_atomically(const std::string& path, const std::string& text) {
-    const std::string tmp = path + ".tmp-" + std::to_string(getpid());
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out) return error(path + ": cannot write (" + tmp + ")");
-        out << text;
-        out.flush();
-        if (!out) return error(path + ": write failed");
-    }
-    std::error_code ec;
-    fs::rename(tmp, path, ec);
-    if (ec) {
-        fs::remove(tmp, ec);
-        return error(path + ": cannot rename into place");
-    }
-    return true;
-}
 
 }  // namespace
 
@@ -103,11 +84,11 @@ std::string golden_file_name(const std::string& name, std::size_t frame, std::si
         std::snprintf(number, sizeof number, "-%04zu", frame);
         base += number;
     }
-    return base + "." + std::string(backend_name(b)) + ".png";
+    return base + "." + std::string(render::backend_id(b)) + ".png";
 }
 
 std::string driver_file_name(const std::string& name, Backend b) {
-    return name + "." + std::string(backend_name(b)) + ".driver.json";
+    return name + "." + std::string(render::backend_id(b)) + ".driver.json";
 }
 
 Result<std::vector<Case>> find_cases(const std::string& dir, const std::vector<std::string>& only,
@@ -249,7 +230,7 @@ std::string result_file(const ImageResult& r, const char* kind) {
 
 BackendReport run_backend(Backend backend, const std::vector<Case>& cases, const RunOptions& o, std::ostream& progress) {
     const auto started = std::chrono::steady_clock::now();
-    const std::string tag = "[" + std::string(backend_name(backend)) + "] ";
+    const std::string tag = "[" + std::string(render::backend_id(backend)) + "] ";
     BackendReport report;
     report.backend = backend;
     const auto finish = [&] {
@@ -346,11 +327,11 @@ BackendReport run_backend(Backend backend, const std::vector<Case>& cases, const
             }
             if (ok) {
                 const json record = {{"scenario", c.name + ".json"},
-                                     {"backend", backend_name(backend)},
+                                     {"backend", render::backend_id(backend)},
                                      {"frames", frames},
                                      {"blessed_by", std::string("attitude ") + ATTITUDE_GOLDEN_VERSION},
                                      {"driver", driver_json(report.device)}};
-                if (auto w = write_text_atomically(record_path, record.dump(2) + "\n"); !w) {
+                if (auto w = write_file_atomically(record_path, record.dump(2) + "\n"); !w) {
                     report.images.back().status = Status::Error;
                     report.images.back().message = w.error().message;
                     progress << tag << w.error().message << "\n" << std::flush;
@@ -437,7 +418,7 @@ std::string to_json(const BackendReport& report) {
     json images = json::array();
     for (const auto& r : report.images) {
         json j = {{"scenario", r.name},
-                  {"backend", backend_name(r.backend)},
+                  {"backend", render::backend_id(r.backend)},
                   {"frame", r.frame},
                   {"frames", r.frames},
                   {"status", status_name(r.status)},
@@ -453,7 +434,7 @@ std::string to_json(const BackendReport& report) {
                   {"driver_note", r.driver_note}};
         images.push_back(std::move(j));
     }
-    const json j = {{"backend", backend_name(report.backend)},
+    const json j = {{"backend", render::backend_id(report.backend)},
                     {"device_ok", report.device_ok},
                     {"device_error", report.device_error},
                     {"device", driver_json(report.device)},
@@ -465,9 +446,14 @@ std::string to_json(const BackendReport& report) {
 Result<BackendReport> backend_report_from_json(const std::string& text) {
     const json j = json::parse(text, nullptr, false);
     if (j.is_discarded() || !j.is_object()) return error("not a golden backend report");
+    const auto backend_of = [](const json& value) -> std::optional<Backend> {
+        return value.is_string() ? render::parse_backend(value.get<std::string>()) : std::nullopt;
+    };
     try {
         BackendReport r;
-        r.backend = j.at("backend").get<std::string>() == "gl" ? Backend::Gl : Backend::Vulkan;
+        const auto backend = backend_of(j.at("backend"));
+        if (!backend) return error("a golden backend report names no backend (gl or vulkan)");
+        r.backend = *backend;
         r.device_ok = j.at("device_ok").get<bool>();
         r.device_error = j.at("device_error").get<std::string>();
         r.device = driver_from(j.at("device"));
@@ -475,7 +461,7 @@ Result<BackendReport> backend_report_from_json(const std::string& text) {
         for (const json& i : j.at("images")) {
             ImageResult x;
             x.name = i.at("scenario").get<std::string>();
-            x.backend = i.at("backend").get<std::string>() == "gl" ? Backend::Gl : Backend::Vulkan;
+            x.backend = backend_of(i.at("backend")).value_or(r.backend);
             x.frame = i.at("frame").get<std::size_t>();
             x.frames = i.at("frames").get<std::size_t>();
             const std::string status = i.at("status").get<std::string>();

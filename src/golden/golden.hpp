@@ -21,12 +21,12 @@
 #include "core/scenario.hpp"
 #include "golden/compare.hpp"
 #include "model/mesh.hpp"
+#include "render/backend.hpp"
 #include "render/device.hpp"
 
 namespace attitude::golden {
 
-enum class Backend { Gl, Vulkan };
-std::string_view backend_name(Backend b);  // "gl", "vulkan"
+using render::Backend;  // the one spelling of a backend (render/backend.hpp)
 
 // What made an image: render::DeviceInfo plus the Mesa version on its own.
 struct DriverRecord {

@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/atomic_file.hpp"
+
 namespace fs = std::filesystem;
 using nlohmann::json;
 
@@ -39,21 +41,6 @@ std::string html_escaped(const std::string& s) {
         }
     }
     return out;
-}
-
-Result<bool> write_atomically(const std::string& path, const std::string& text) {
-    const std::string tmp = path + ".tmp-" + std::to_string(getpid());
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out) return error(path + ": cannot write");
-        out << text;
-        out.flush();
-        if (!out) return error(path + ": write failed");
-    }
-    std::error_code ec;
-    fs::rename(tmp, path, ec);
-    if (ec) return fs::remove(tmp, ec), error(path + ": cannot rename into place");
-    return true;
 }
 
 // v with `decimals` digits after the point.
@@ -112,7 +99,7 @@ std::string summary_line(const std::vector<BackendReport>& reports, double secon
     s += " (";
     for (std::size_t i = 0; i < reports.size(); ++i) {
         const Totals b = totals(reports[i]);
-        s += (i ? ", " : "") + std::string(backend_name(reports[i].backend)) + " ";
+        s += (i ? ", " : "") + std::string(render::backend_id(reports[i].backend)) + " ";
         s += reports[i].device_ok ? std::to_string(b.passed) + "/" + std::to_string(b.images()) : "no device";
     }
     s += ") in " + number(0, seconds) + " s";
@@ -148,7 +135,7 @@ Result<bool> write_report(const std::vector<BackendReport>& reports, const std::
                           {"summary", summary_line(reports, seconds, "")},
                           {"backends", backends},
                           {"images", images}};
-    if (auto w = write_atomically((fs::path(results) / "results.json").string(), summary.dump(2) + "\n"); !w) return w;
+    if (auto w = write_file_atomically((fs::path(results) / "results.json").string(), summary.dump(2) + "\n"); !w) return w;
 
     // index.html: failures first, in full; then one table of what passed.
     std::ostringstream h;
@@ -158,7 +145,7 @@ Result<bool> write_report(const std::vector<BackendReport>& reports, const std::
       << html_escaped(fs::absolute(goldens).lexically_normal().string())
       << "</code>. Hover over an expected image to see the actual one in its place.</p>\n";
     for (const auto& b : reports) {
-        h << "<p class=\"driver\">" << backend_name(b.backend) << ": "
+        h << "<p class=\"driver\">" << render::backend_id(b.backend) << ": "
           << html_escaped(b.device_ok ? describe(b.device) : "no device: " + b.device_error) << "</p>\n";
     }
     std::vector<const ImageResult*> passed;
@@ -172,7 +159,7 @@ Result<bool> write_report(const std::vector<BackendReport>& reports, const std::
                 r.frames > 1 ? " frame " + std::to_string(r.frame) + " of " + std::to_string(r.frames) : "";
             h << "<div class=\"case " << status_name(r.status) << "\">\n<div><span class=\"status\">"
               << status_name(r.status) << "</span> <b>" << html_escaped(r.name) << "</b>" << frame << " on "
-              << backend_name(r.backend) << "</div>\n<div class=\"numbers\">" << html_escaped(r.message) << "</div>\n";
+              << render::backend_id(r.backend) << "</div>\n<div class=\"numbers\">" << html_escaped(r.message) << "</div>\n";
             if (r.comparison)
                 h << "<div class=\"numbers\">tolerance: per-pixel threshold " << r.tolerance.per_pixel_threshold
                   << ", at most " << number(3, 100 * r.tolerance.max_differing_fraction)
@@ -196,11 +183,11 @@ Result<bool> write_report(const std::vector<BackendReport>& reports, const std::
         h << "<h2>Passed</h2>\n<table class=\"passed-list\"><tr><th>scenario</th><th>frame</th><th>backend</th><th>numbers</th></tr>\n";
         for (const ImageResult* r : passed)
             h << "<tr><td>" << html_escaped(r->name) << "</td><td>" << (r->frames > 1 ? std::to_string(r->frame) : "")
-              << "</td><td>" << backend_name(r->backend) << "</td><td>" << html_escaped(r->message) << "</td></tr>\n";
+              << "</td><td>" << render::backend_id(r->backend) << "</td><td>" << html_escaped(r->message) << "</td></tr>\n";
         h << "</table>\n";
     }
     h << "</body></html>\n";
-    return write_atomically((fs::path(results) / "index.html").string(), h.str());
+    return write_file_atomically((fs::path(results) / "index.html").string(), h.str());
 }
 
 }  // namespace attitude::golden

@@ -14,6 +14,7 @@
 
 #include "core/result.hpp"
 #include "math/mat.hpp"
+#include "render/backend.hpp"
 #include "render/image.hpp"
 #include "scene/draw_types.hpp"
 
@@ -175,6 +176,15 @@ struct VulkanOptions {
 // what is missing and what to install or try, and lists the devices when
 // device_name matches none.
 Result<std::unique_ptr<Device>> create_vulkan_headless(const VulkanOptions& options = {});
+
+// Either headless device, as the command line's device options choose it.
+struct HeadlessOptions {
+    GlContextKind gl_context = GlContextKind::Auto;
+    VulkanOptions vulkan;
+};
+inline Result<std::unique_ptr<Device>> create_headless(Backend backend, const HeadlessOptions& options = {}) {
+    return backend == Backend::Gl ? create_gl_headless(options.gl_context) : create_vulkan_headless(options.vulkan);
+}
 
 // Window devices (render/window.hpp opens the window): draw exactly what the
 // headless devices draw, into the same offscreen targets, and at end_frame

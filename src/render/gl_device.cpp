@@ -5,32 +5,26 @@
 // (GLFW): the same targets, the same pixels, and the resolved frame copied
 // into the window and swapped.
 //
-// Map: contexts (EGL, OSMesa, GLFW); GlDevice (resources, frames, the UI,
-// end_frame's read-back and window copy); the factories at the bottom.
+// Map: GlDevice (resources, frames, the UI, end_frame's read-back and window
+// copy); the factories at the bottom. The contexts it draws through are
+// render/gl_context.hpp's, one kind a file: gl_context_egl.cpp,
+// gl_context_osmesa.cpp, gl_context_glfw.cpp.
 //
 // Conventions (SPEC section 1): depth [0, 1] through glClipControl; front
 // faces counter-clockwise; sRGB-encoded targets and textures, linear shading.
 // GL's window origin is the lower-left corner, so clip y keeps its sign
 // (flags.z = +1) and only the read-back reverses the rows.
-#include <dlfcn.h>
-
-#include <EGL/egl.h>
-#include <EGL/eglext.h>
-#include <GL/osmesa.h>
-// GLFW's header must not pull in a GL header of its own: gl_api.hpp has them.
-#define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>
-
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <limits>
 #include <map>
-#include <string_view>
 
 #include "render/depth_rects.hpp"
 #include "render/device.hpp"
+#include "render/frame_checks.hpp"
 #include "render/gl_api.hpp"
+#include "render/gl_context.hpp"
 #include "render/shaders.hpp"
 
 namespace attitude::render {
@@ -40,271 +34,6 @@ namespace {
 // OpenGL's framebuffer y points up, like NDC: clip y keeps its sign
 // (shaders/pipeline.glsl, eye_to_clip).
 constexpr float kClipYSign = 1.0f;
-
-// ---- contexts ------------------------------------------------------------------
-
-// Where the GL entry points come from, and, for a window, where the frame is
-// shown. Headless contexts have no window: their frames are only read back.
-//
-// One thread per device (device.hpp): a GL context is current on one thread at
-// a time, and each device's entry points make its own context current first
-// (make_current), so that two devices on that thread do not draw into each
-// other's objects.
-class Context {
-public:
-    virtual ~Context() = default;
-    virtual gl::GetProcAddress proc() const = 0;
-    virtual std::string kind() const = 0;
-    // Makes the context current on this thread; a no-op (one query) when it
-    // already is. False when the driver refuses.
-    virtual bool make_current() = 0;
-    virtual bool has_window() const { return false; }
-    // The window's default framebuffer, in pixels.
-    virtual void window_framebuffer_size(int& width, int& height) const { width = height = 0; }
-    // Whether the window is minimised (iconified): nothing to show then.
-    virtual bool window_hidden() const { return false; }
-    virtual void present() {}
-};
-
-// EGL's entry points, from libEGL.so.1 at run time.
-struct EglLib {
-    void* handle = nullptr;
-    PFNEGLGETPROCADDRESSPROC GetProcAddress = nullptr;
-    PFNEGLINITIALIZEPROC Initialize = nullptr;
-    PFNEGLBINDAPIPROC BindAPI = nullptr;
-    PFNEGLCREATECONTEXTPROC CreateContext = nullptr;
-    PFNEGLDESTROYCONTEXTPROC DestroyContext = nullptr;
-    PFNEGLMAKECURRENTPROC MakeCurrent = nullptr;
-    PFNEGLGETCURRENTCONTEXTPROC GetCurrentContext = nullptr;
-    PFNEGLGETERRORPROC GetError = nullptr;
-    PFNEGLQUERYSTRINGPROC QueryString = nullptr;
-    PFNEGLGETPLATFORMDISPLAYEXTPROC GetPlatformDisplay = nullptr;  // EGL_EXT_platform_base
-};
-EglLib* egl_lib() {
-    static EglLib lib;
-    return &lib;
-}
-void* egl_proc(const char* name) { return reinterpret_cast<void*>(egl_lib()->GetProcAddress(name)); }
-
-// Opens libEGL and loads the entry points both EGL context kinds need. The
-// message says what is missing, without naming the context kind.
-Result<bool> load_egl() {
-    EglLib& e = *egl_lib();
-    if (!e.handle) {
-        e.handle = dlopen("libEGL.so.1", RTLD_NOW | RTLD_LOCAL);
-        if (!e.handle) return error("EGL is not available (libEGL.so.1 not found; install libegl1 and libegl-mesa0)");
-        e.GetProcAddress = reinterpret_cast<PFNEGLGETPROCADDRESSPROC>(dlsym(e.handle, "eglGetProcAddress"));
-    }
-    if (!e.GetProcAddress) return error("eglGetProcAddress is missing from libEGL.so.1");
-    const auto load = [&](auto& f, const char* name) {
-        f = reinterpret_cast<std::remove_reference_t<decltype(f)>>(e.GetProcAddress(name));
-        return f != nullptr;
-    };
-    if (!load(e.Initialize, "eglInitialize") || !load(e.BindAPI, "eglBindAPI") ||
-        !load(e.CreateContext, "eglCreateContext") || !load(e.DestroyContext, "eglDestroyContext") ||
-        !load(e.MakeCurrent, "eglMakeCurrent") || !load(e.GetCurrentContext, "eglGetCurrentContext") ||
-        !load(e.GetError, "eglGetError") || !load(e.QueryString, "eglQueryString"))
-        return error("the library lacks EGL 1.5 entry points");
-    if (!load(e.GetPlatformDisplay, "eglGetPlatformDisplayEXT")) return error("EGL_EXT_platform_base is not supported");
-    return true;
-}
-
-// eglGetPlatformDisplay hands every caller the same EGLDisplay for the same
-// platform and device, and eglTerminate would end every context on it. A
-// display, once initialised, therefore stays so until the process ends, as
-// most EGL programs leave theirs: terminating the last one unloads Mesa's
-// driver and LLVM (about 7 ms at the end of every `attitude shot` on these
-// machines), and the next device would load them again.
-
-// Whether a space-separated EGL extension string names `extension` exactly
-// (EGL_EXT_device_drm is a prefix of EGL_EXT_device_drm_render_node).
-bool has_extension(const char* extensions, std::string_view extension) {
-    if (!extensions) return false;
-    std::string_view rest(extensions);
-    while (!rest.empty()) {
-        const std::size_t space = rest.find(' ');
-        if (rest.substr(0, space) == extension) return true;
-        if (space == std::string_view::npos) break;
-        rest.remove_prefix(space + 1);
-    }
-    return false;
-}
-
-// A context on an EGL display with no surface at all: frames go to
-// framebuffer objects. Two platforms give such a display: Mesa's surfaceless
-// platform, and the device platform (EGL_EXT_platform_device), which names a
-// GPU, or Mesa's software device, without a window system or a DRM master.
-class EglContext : public Context {
-public:
-    static Result<std::unique_ptr<Context>> create_surfaceless() {
-        const std::string kind = "EGL surfaceless";
-        if (auto loaded = load_egl(); !loaded) return error(kind + ": " + loaded.error().message);
-        EGLDisplay display = egl_lib()->GetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-        return create_on(display, kind, "no surfaceless display (needs Mesa's EGL_MESA_platform_surfaceless; install libegl-mesa0)");
-    }
-
-    // The first device that makes an OpenGL 4.5 core context; the error lists
-    // what each device said.
-    static Result<std::unique_ptr<Context>> create_on_device() {
-        const std::string kind = "EGL device";
-        if (auto loaded = load_egl(); !loaded) return error(kind + ": " + loaded.error().message);
-        EglLib& e = *egl_lib();
-        const char* client = e.QueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
-        for (const char* needed : {"EGL_EXT_platform_device", "EGL_EXT_device_enumeration", "EGL_EXT_device_query"})
-            if (!has_extension(client, needed))
-                return error(kind + ": this EGL lacks " + std::string(needed) + " (Mesa 19.2 or later has it)");
-        auto query_devices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(e.GetProcAddress("eglQueryDevicesEXT"));
-        auto query_device_string = reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(e.GetProcAddress("eglQueryDeviceStringEXT"));
-        if (!query_devices || !query_device_string) return error(kind + ": eglQueryDevicesEXT or eglQueryDeviceStringEXT is missing");
-        EGLDeviceEXT devices[16];
-        EGLint count = 0;
-        if (!query_devices(16, devices, &count) || count == 0) return error(kind + ": the device platform lists no devices (install libegl-mesa0 and libgl1-mesa-dri for "
-                                                                         "Mesa's software device, or try --gl-context egl or osmesa)");
-        std::string tried;
-        for (EGLint i = 0; i < count; ++i) {
-            // A name a person recognises: Mesa's software device (llvmpipe),
-            // or the DRM node of a GPU.
-            const char* extensions = query_device_string(devices[i], EGL_EXTENSIONS);
-            std::string name = "device " + std::to_string(i);
-            if (has_extension(extensions, "EGL_MESA_device_software")) {
-                name = "software";
-            } else if (has_extension(extensions, "EGL_EXT_device_drm")) {
-                if (const char* file = query_device_string(devices[i], EGL_DRM_DEVICE_FILE_EXT)) name = file;
-            }
-            EGLDisplay display = e.GetPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
-            auto made = create_on(display, kind + " (" + name + ")",
-                                  "cannot initialise the display (a GPU's needs read-write access to /dev/dri/renderD*: "
-                                  "add the user to the render group, or try --gl-context egl or osmesa)");
-            if (made) return made;
-            tried += (tried.empty() ? "" : "; ") + made.error().message;
-        }
-        return error(tried);
-    }
-
-    ~EglContext() override {
-        EglLib& e = *egl_lib();
-        // Another device's context, current now, stays current.
-        if (e.GetCurrentContext() == context_) e.MakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-        e.DestroyContext(display_, context_);
-    }
-    gl::GetProcAddress proc() const override { return &egl_proc; }
-    std::string kind() const override { return kind_; }
-    bool make_current() override {
-        EglLib& e = *egl_lib();
-        return e.GetCurrentContext() == context_ || e.MakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_);
-    }
-
-private:
-    EglContext(EGLDisplay d, EGLContext c, std::string kind) : display_(d), context_(c), kind_(std::move(kind)) {}
-
-    static Result<std::unique_ptr<Context>> create_on(EGLDisplay display, const std::string& kind, const char* no_display) {
-        EglLib& e = *egl_lib();
-        EGLint major = 0, minor = 0;
-        if (display == EGL_NO_DISPLAY || !e.Initialize(display, &major, &minor)) return error(kind + ": " + no_display);
-        if (!e.BindAPI(EGL_OPENGL_API)) return error(kind + ": desktop OpenGL is not supported by this EGL");
-        const EGLint attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5,
-                                     EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
-        EGLContext context = e.CreateContext(display, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attributes);
-        if (context == EGL_NO_CONTEXT)
-            return error(kind + ": cannot create an OpenGL 4.5 core context (install libgl1-mesa-dri for llvmpipe)");
-        if (!e.MakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) {
-            e.DestroyContext(display, context);
-            return error(kind + ": cannot make the context current without a surface (needs EGL_KHR_surfaceless_context)");
-        }
-        return std::unique_ptr<Context>(new EglContext(display, context, kind));
-    }
-
-    EGLDisplay display_;
-    EGLContext context_;
-    std::string kind_;
-};
-
-struct OsMesaLib {
-    void* handle = nullptr;
-    decltype(&OSMesaCreateContextAttribs) CreateContextAttribs = nullptr;
-    decltype(&OSMesaMakeCurrent) MakeCurrent = nullptr;
-    decltype(&OSMesaDestroyContext) DestroyContext = nullptr;
-    decltype(&OSMesaGetProcAddress) GetProcAddress = nullptr;
-    decltype(&OSMesaGetCurrentContext) GetCurrentContext = nullptr;
-};
-OsMesaLib* osmesa_lib() {
-    static OsMesaLib lib;
-    return &lib;
-}
-void* osmesa_proc(const char* name) { return reinterpret_cast<void*>(osmesa_lib()->GetProcAddress(name)); }
-
-class OsMesaContext : public Context {
-public:
-    static Result<std::unique_ptr<Context>> create() {
-        OsMesaLib& o = *osmesa_lib();
-        if (!o.handle) {
-            o.handle = dlopen("libOSMesa.so.8", RTLD_NOW | RTLD_LOCAL);
-            if (!o.handle) return error("OSMesa is not available (libOSMesa.so.8 not found; install libosmesa6, or use EGL)");
-            o.CreateContextAttribs = reinterpret_cast<decltype(o.CreateContextAttribs)>(dlsym(o.handle, "OSMesaCreateContextAttribs"));
-            o.MakeCurrent = reinterpret_cast<decltype(o.MakeCurrent)>(dlsym(o.handle, "OSMesaMakeCurrent"));
-            o.DestroyContext = reinterpret_cast<decltype(o.DestroyContext)>(dlsym(o.handle, "OSMesaDestroyContext"));
-            o.GetProcAddress = reinterpret_cast<decltype(o.GetProcAddress)>(dlsym(o.handle, "OSMesaGetProcAddress"));
-            o.GetCurrentContext = reinterpret_cast<decltype(o.GetCurrentContext)>(dlsym(o.handle, "OSMesaGetCurrentContext"));
-        }
-        if (!o.CreateContextAttribs || !o.MakeCurrent || !o.DestroyContext || !o.GetProcAddress || !o.GetCurrentContext)
-            return error("OSMesa: the library lacks OSMesaCreateContextAttribs (needs Mesa 12 or later)");
-        const int attributes[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                                  OSMESA_CONTEXT_MAJOR_VERSION, 4, OSMESA_CONTEXT_MINOR_VERSION, 5, 0};
-        OSMesaContext context = o.CreateContextAttribs(attributes, nullptr);
-        if (!context) return error("OSMesa: cannot create an OpenGL 4.5 core context");
-        auto self = std::unique_ptr<OsMesaContext>(new OsMesaContext(context));
-        // OSMesa needs a buffer to be current; frames go to framebuffer objects.
-        if (!self->make_current()) return error("OSMesa: cannot make the context current");
-        return std::unique_ptr<Context>(std::move(self));
-    }
-    ~OsMesaContext() override { osmesa_lib()->DestroyContext(context_); }
-    gl::GetProcAddress proc() const override { return &osmesa_proc; }
-    std::string kind() const override { return "OSMesa"; }
-    bool make_current() override {
-        OsMesaLib& o = *osmesa_lib();
-        return o.GetCurrentContext() == context_ || o.MakeCurrent(context_, backing_, GL_UNSIGNED_BYTE, 1, 1);
-    }
-
-private:
-    explicit OsMesaContext(OSMesaContext c) : context_(c) {}
-    OSMesaContext context_;
-    unsigned char backing_[4] = {};
-};
-
-// The viewer's window (render/window.hpp): GLFW made the context with the
-// window, for OpenGL 4.5 core. The window stays the caller's: it must outlive
-// the device.
-void* glfw_proc(const char* name) { return reinterpret_cast<void*>(glfwGetProcAddress(name)); }
-
-class GlfwContext : public Context {
-public:
-    static Result<std::unique_ptr<Context>> create(GLFWwindow* window, bool vsync) {
-        if (!window) return error("OpenGL window: no window (open one with open_window(WindowApi::OpenGL))");
-        if (glfwGetWindowAttrib(window, GLFW_CLIENT_API) == GLFW_NO_API)
-            return error("OpenGL window: the window has no OpenGL context (it was opened for Vulkan; open it with WindowApi::OpenGL)");
-        glfwMakeContextCurrent(window);
-        glfwSwapInterval(vsync ? 1 : 0);
-        return std::unique_ptr<Context>(new GlfwContext(window));
-    }
-    ~GlfwContext() override {
-        if (glfwGetCurrentContext() == window_) glfwMakeContextCurrent(nullptr);
-    }
-    gl::GetProcAddress proc() const override { return &glfw_proc; }
-    std::string kind() const override { return "GLFW window"; }
-    bool make_current() override {
-        if (glfwGetCurrentContext() != window_) glfwMakeContextCurrent(window_);
-        return glfwGetCurrentContext() == window_;
-    }
-    bool has_window() const override { return true; }
-    void window_framebuffer_size(int& width, int& height) const override { glfwGetFramebufferSize(window_, &width, &height); }
-    // GLFW on X11 reports an iconified window's old size, not 0 x 0.
-    bool window_hidden() const override { return glfwGetWindowAttrib(window_, GLFW_ICONIFIED) == GLFW_TRUE; }
-    void present() override { glfwSwapBuffers(window_); }
-
-private:
-    explicit GlfwContext(GLFWwindow* w) : window_(w) {}
-    GLFWwindow* window_;
-};
 
 // ---- the device ----------------------------------------------------------------
 
@@ -658,13 +387,11 @@ public:
         gl_.BufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(vertex_bytes), ui.vertices.data());
         gl_.BufferSubData(GL_ARRAY_BUFFER, static_cast<GLintptr>(vertex_bytes), static_cast<GLsizeiptr>(index_bytes), ui.indices.data());
 
-        // Pixels (top-left origin) to clip space: x_c = 2x/W - 1, y_c = 1 - 2y/H,
-        // the inverse of SPEC section 2's image-to-screen map; every other
-        // stage is the identity. Column-major, as the Draw block reads it.
-        const float w = static_cast<float>(width_), h = static_cast<float>(height_);
+        // Pixels to clip space (render/frame_checks.hpp); every other stage
+        // is the identity.
         DrawUniforms du;
         du.object_to_world = du.world_to_eye = du.normal_to_world = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
-        du.eye_to_clip = {2 / w, 0, 0, 0, 0, -2 / h, 0, 0, 0, 0, 1, 0, -1, 1, 0, 1};
+        du.eye_to_clip = pixel_to_clip(width_, height_);
         du.flags = {0, 0, kClipYSign, 1};
 
         gl_.UseProgram(ui_program_);
@@ -674,17 +401,12 @@ public:
         bool uploaded = false;
         for (const UiCommand& c : ui.commands) {
             // A command that reaches past the lists is the caller's mistake;
-            // skipping it keeps GL from reading outside the buffer.
-            if (c.index_count == 0 || c.first_index > ui.indices.size() || c.index_count > ui.indices.size() - c.first_index) continue;
-            const auto first = ui.indices.begin() + c.first_index;
-            const std::uint32_t largest = *std::max_element(first, first + c.index_count);
-            if (std::uint64_t{largest} + c.vertex_offset >= ui.vertices.size()) continue;
-            // The scissor, clamped to the frame (in 64 bits: x + width may
-            // not fit an int), from the top-left origin to GL's bottom-left one.
-            const int x0 = std::max(c.clip.x, 0), y0 = std::max(c.clip.y, 0);
-            const int x1 = static_cast<int>(std::min<std::int64_t>(std::int64_t{c.clip.x} + c.clip.width, width_));
-            const int y1 = static_cast<int>(std::min<std::int64_t>(std::int64_t{c.clip.y} + c.clip.height, height_));
-            if (x1 <= x0 || y1 <= y0) continue;
+            // skipping it keeps GL from reading outside the buffer. The
+            // scissor is clamped to the frame (render/frame_checks.hpp), then
+            // turned from the top-left origin to GL's bottom-left one.
+            const PixelBox clip = clamped_to_frame(c.clip, width_, height_);
+            if (clip.empty() || !ui_command_in_bounds(ui, c)) continue;
+            const int x0 = clip.x0, y0 = clip.y0, x1 = clip.x1, y1 = clip.y1;
             gl_.Scissor(x0, height_ - y1, x1 - x0, y1 - y0);
             const auto texture = textures_.find(c.texture);
             const float textured = texture != textures_.end() ? 1.0f : 0.0f;
@@ -1008,15 +730,15 @@ Result<std::unique_ptr<Device>> create_gl_headless(GlContextKind kind) {
         tried += (tried.empty() ? "" : "; ") + context_kind + ": " + d.error().message;
         return nullptr;
     };
-    if (auto d = attempt(GlContextKind::OsMesa, &OsMesaContext::create)) return d;
-    if (auto d = attempt(GlContextKind::Egl, &EglContext::create_surfaceless)) return d;
-    if (auto d = attempt(GlContextKind::EglDevice, &EglContext::create_on_device)) return d;
+    if (auto d = attempt(GlContextKind::OsMesa, &make_osmesa_context)) return d;
+    if (auto d = attempt(GlContextKind::Egl, &make_egl_surfaceless_context)) return d;
+    if (auto d = attempt(GlContextKind::EglDevice, &make_egl_device_context)) return d;
     if (kind != GlContextKind::Auto) return error(tried + " (try --gl-context auto, or --backend vulkan)");
     return error("no headless OpenGL: " + tried + ". Install Mesa (tools/setup.sh does), or try --backend vulkan");
 }
 
 Result<std::unique_ptr<Device>> create_gl_window(GLFWwindow* window, bool vsync) {
-    auto c = GlfwContext::create(window, vsync);
+    auto c = make_glfw_context(window, vsync);
     if (!c) return c.error();
     return GlDevice::create(std::move(c).value());
 }

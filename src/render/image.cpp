@@ -5,6 +5,8 @@
 // than stb's encoder, with smaller files. Input is read with stb_image.
 #include "render/image.hpp"
 
+#include "core/atomic_file.hpp"
+
 #include <unistd.h>
 #include <zlib.h>
 
@@ -165,21 +167,7 @@ Result<std::vector<std::uint8_t>> encode_png(const Image& image, int threads) {
 Result<bool> write_png(const Image& image, const std::string& path, int threads) {
     auto png = encode_png(image, threads);
     if (!png) return error(path + ": " + png.error().message);
-    const std::string tmp = path + ".tmp-" + std::to_string(getpid());
-    std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (!f) return error(path + ": cannot write (" + std::strerror(errno) + ")");
-    const bool written = std::fwrite(png->data(), 1, png->size(), f) == png->size();
-    const bool closed = std::fclose(f) == 0;
-    if (!written || !closed) {
-        std::remove(tmp.c_str());
-        return error(path + ": cannot write (disk full?)");
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-        const std::string why = std::strerror(errno);
-        std::remove(tmp.c_str());
-        return error(path + ": cannot write (" + why + ")");
-    }
-    return true;
+    return write_file_atomically(path, *png);
 }
 Result<Image> read_png(const std::string& path) {
     int w = 0, h = 0, c = 0;

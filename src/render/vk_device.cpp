@@ -59,6 +59,7 @@
 
 #include "render/depth_rects.hpp"
 #include "render/device.hpp"
+#include "render/frame_checks.hpp"
 #include "render/shaders.hpp"
 
 namespace attitude::render {
@@ -190,7 +191,7 @@ struct Vk {
 };
 
 // The loader stays open for the life of the process (as libEGL does in
-// gl_device.cpp): layers may register exit handlers.
+// gl_context_egl.cpp): layers may register exit handlers.
 struct Loader {
     PFN_vkGetInstanceProcAddr get_instance_proc_addr;
 };
@@ -250,9 +251,6 @@ std::string format_name(VkFormat f) {
 // What to try when the window's swapchain cannot be made or used.
 constexpr const char* kSwapchainAdvice = " (try another device with --vk-device, or --backend gl)";
 
-// A 64-bit pixel coordinate clamped to [lo, hi] (a Rect's x + width may not
-// fit an int).
-int clamp_coordinate(std::int64_t v, std::int64_t lo, std::int64_t hi) { return static_cast<int>(std::clamp(v, lo, hi)); }
 
 Error vk_error(const char* call, VkResult r) { return error(std::string("Vulkan: ") + call + " failed (" + result_name(r) + ")"); }
 
@@ -437,6 +435,11 @@ public:
         // hasvk here) costs about 16 ms of a 0.2 s shot. Not when the user
         // names a device or sets the loader's driver variables; and without
         // lavapipe there, the unrestricted search as before.
+        // VK_LUNARG_direct_driver_loading would name the driver without
+        // touching the environment, but Debian 12's loader (1.3.239) does not
+        // offer that extension, and Mesa 22.3's lavapipe negotiates loader
+        // interface 5 where direct loading needs 7 (both checked 2026-12-16):
+        // the variable is set for the one call and restored.
         const bool user_drivers = std::getenv("VK_DRIVER_FILES") || std::getenv("VK_ICD_FILENAMES") || std::getenv("VK_ADD_DRIVER_FILES");
         if (window || !options.device_name.empty() || user_drivers) return make();
         std::string lavapipe;
@@ -654,8 +657,8 @@ public:
         const auto [vy, vh] = fit(r.y, r.height, limits_.maxViewportDimensions[1], lo, hi);
         VkViewport vp{vx, vy, vw, vh, 0.0f, 1.0f};
         vk_.vkCmdSetViewport(frame_cmd_, 0, 1, &vp);
-        const int x0 = clamp_coordinate(r.x, 0, targets_.width), x1 = clamp_coordinate(std::int64_t{r.x} + r.width, 0, targets_.width);
-        const int y0 = clamp_coordinate(r.y, 0, targets_.height), y1 = clamp_coordinate(std::int64_t{r.y} + r.height, 0, targets_.height);
+        const PixelBox box = clamped_to_frame(r, targets_.width, targets_.height);
+        const int x0 = box.x0, y0 = box.y0, x1 = box.x1, y1 = box.y1;
         VkRect2D scissor{{x0, y0}, {static_cast<std::uint32_t>(x1 - x0), static_cast<std::uint32_t>(y1 - y0)}};
         vk_.vkCmdSetScissor(frame_cmd_, 0, 1, &scissor);
         // Cleared only where this frame wrote depth already (depth_rects.hpp).
@@ -713,14 +716,8 @@ public:
     void draw_ui(const UiDrawList& ui) override {
         if (!recording_ || ui.commands.empty() || ui.vertices.empty() || ui.indices.empty()) return;
         // A command whose indices or vertices lie past the lists is skipped
-        // (as gl_device.cpp does), never read out of bounds; the others still
-        // draw. An unknown texture draws colour only, as -1 does.
-        const auto drawable = [&](const UiCommand& c) {
-            if (c.index_count == 0 || std::uint64_t{c.first_index} + c.index_count > ui.indices.size()) return false;
-            for (std::uint32_t i = c.first_index; i < c.first_index + c.index_count; ++i)
-                if (std::uint64_t{ui.indices[i]} + c.vertex_offset >= ui.vertices.size()) return false;
-            return true;
-        };
+        // (render/frame_checks.hpp); the others still draw. An unknown
+        // texture draws colour only, as -1 does.
         const VkDeviceSize vbytes = ui.vertices.size() * sizeof(UiVertex), ibytes = ui.indices.size() * sizeof(std::uint32_t);
         auto vat = stream_alloc(vbytes, 16);
         if (!vat) return fail(vat.error().message);
@@ -729,14 +726,13 @@ public:
         if (!iat) return fail(iat.error().message);
         std::memcpy(chunks_[iat->first].mapped + iat->second, ui.indices.data(), ibytes);
 
-        // Pixels (top-left origin) to clip space: x_c = 2x/W - 1, y_c = 1 - 2y/H,
-        // the inverse of the image-to-screen map (SPEC section 2); flags.z
-        // then flips y for Vulkan as for every other draw.
+        // Pixels to clip space (render/frame_checks.hpp); flags.z then flips
+        // y for Vulkan as for every other draw.
         const float w = float(targets_.width), h = float(targets_.height);
         DrawUniforms u;
         const std::array<float, 16> identity{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
         u.object_to_world = u.world_to_eye = u.normal_to_world = identity;
-        u.eye_to_clip = {2.0f / w, 0, 0, 0, 0, -2.0f / h, 0, 0, 0, 0, 1, 0, -1, 1, 0, 1};
+        u.eye_to_clip = pixel_to_clip(targets_.width, targets_.height);
         u.flags = {0, 0, kClipYSign, 1};
         const DrawState state{false, false, false, true};  // no depth, no culling, straight alpha
 
@@ -746,12 +742,9 @@ public:
         vk_.vkCmdBindIndexBuffer(frame_cmd_, chunks_[iat->first].buffer, iat->second, VK_INDEX_TYPE_UINT32);
         int bound_texture = -2;  // none yet
         for (const UiCommand& c : ui.commands) {
-            // In 64 bits: x + width may not fit an int.
-            const int x0 = clamp_coordinate(c.clip.x, 0, targets_.width);
-            const int x1 = clamp_coordinate(std::int64_t{c.clip.x} + c.clip.width, 0, targets_.width);
-            const int y0 = clamp_coordinate(c.clip.y, 0, targets_.height);
-            const int y1 = clamp_coordinate(std::int64_t{c.clip.y} + c.clip.height, 0, targets_.height);
-            if (x1 <= x0 || y1 <= y0 || !drawable(c)) continue;
+            const PixelBox clip = clamped_to_frame(c.clip, targets_.width, targets_.height);
+            if (clip.empty() || !ui_command_in_bounds(ui, c)) continue;
+            const int x0 = clip.x0, y0 = clip.y0, x1 = clip.x1, y1 = clip.y1;
             const int texture = textures_.count(c.texture) ? c.texture : -1;
             if (texture != bound_texture) {
                 // Its own uniform slot: the stream keeps every draw's block.
@@ -966,7 +959,7 @@ private:
             if (VkResult r = glfwCreateWindowSurface(instance_, window_, nullptr, &surface_); r != VK_SUCCESS) {
                 surface_ = VK_NULL_HANDLE;
                 std::string m = "Vulkan: cannot make a surface for the window (" + result_name(r) + ")";
-                if (r == VK_ERROR_NATIVE_WINDOW_IN_USE_KHR) m += ": it was opened for OpenGL; open it with WindowApi::Vulkan";
+                if (r == VK_ERROR_NATIVE_WINDOW_IN_USE_KHR) m += ": it was opened for OpenGL; open it with Backend::Vulkan";
                 return error(m);
             }
         }
@@ -2464,7 +2457,7 @@ std::vector<std::string> vulkan_validation_messages(const Device& device) {
 
 namespace attitude::render {
 Result<std::unique_ptr<Device>> create_vulkan_window(GLFWwindow* window, const VulkanOptions& options, bool vsync) {
-    if (!window) return error("Vulkan: no window to draw into (open one with open_window(WindowApi::Vulkan))");
+    if (!window) return error("Vulkan: no window to draw into (open one with open_window(Backend::Vulkan))");
     return VulkanDevice::create(options, window, vsync);
 }
 }  // namespace attitude::render

@@ -26,7 +26,7 @@ void Window::framebuffer_size(int& width, int& height) const { glfwGetFramebuffe
 void Window::window_size(int& width, int& height) const { glfwGetWindowSize(window_, &width, &height); }
 bool Window::should_close() const { return glfwWindowShouldClose(window_) != 0; }
 
-Result<std::unique_ptr<Window>> open_window(WindowApi api, const WindowOptions& options) {
+Result<std::unique_ptr<Window>> open_window(Backend api, const WindowOptions& options) {
     glfwSetErrorCallback(&remember_glfw_error);
     if (g_open_windows == 0) {
         g_last_glfw_error.clear();
@@ -43,7 +43,7 @@ Result<std::unique_ptr<Window>> open_window(WindowApi api, const WindowOptions& 
     glfwDefaultWindowHints();
     glfwWindowHint(GLFW_VISIBLE, options.visible ? GLFW_TRUE : GLFW_FALSE);
     glfwWindowHint(GLFW_SCALE_TO_MONITOR, GLFW_TRUE);  // high DPI: the window grows with the monitor's scale
-    if (api == WindowApi::OpenGL) {
+    if (api == Backend::Gl) {
         glfwWindowHint(GLFW_CLIENT_API, GLFW_OPENGL_API);
         glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
         glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
@@ -67,9 +67,9 @@ Result<std::unique_ptr<Window>> open_window(WindowApi api, const WindowOptions& 
     GLFWwindow* w = glfwCreateWindow(options.width, options.height, options.title.c_str(), nullptr, nullptr);
     if (!w) {
         if (g_open_windows == 0) glfwTerminate();
-        std::string m = std::string("cannot open a window for ") + (api == WindowApi::OpenGL ? "OpenGL 4.5 core" : "Vulkan") +
+        std::string m = std::string("cannot open a window for ") + (api == Backend::Gl ? "OpenGL 4.5 core" : "Vulkan") +
                         ": " + (g_last_glfw_error.empty() ? "GLFW gave no reason" : g_last_glfw_error);
-        m += api == WindowApi::OpenGL ? " (try --backend vulkan, or check the driver with glxinfo)" : " (try --backend gl)";
+        m += api == Backend::Gl ? " (try --backend vulkan, or check the driver with glxinfo)" : " (try --backend gl)";
         return error(m);
     }
     ++g_open_windows;

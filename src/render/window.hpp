@@ -7,12 +7,11 @@
 #include <string>
 
 #include "core/result.hpp"
+#include "render/backend.hpp"
 
 struct GLFWwindow;
 
 namespace attitude::render {
-
-enum class WindowApi { OpenGL, Vulkan };
 
 struct WindowOptions {
     std::string title = "attitude";
@@ -28,7 +27,7 @@ public:
     Window& operator=(const Window&) = delete;
 
     GLFWwindow* handle() const { return window_; }
-    WindowApi api() const { return api_; }
+    Backend api() const { return api_; }
     // The size in pixels (what a frame should be drawn at), and in screen
     // coordinates (what the mouse reports).
     void framebuffer_size(int& width, int& height) const;
@@ -36,16 +35,16 @@ public:
     bool should_close() const;
 
 private:
-    friend Result<std::unique_ptr<Window>> open_window(WindowApi, const WindowOptions&);
-    Window(GLFWwindow* w, WindowApi api) : window_(w), api_(api) {}
+    friend Result<std::unique_ptr<Window>> open_window(Backend, const WindowOptions&);
+    Window(GLFWwindow* w, Backend api) : window_(w), api_(api) {}
     GLFWwindow* window_;
-    WindowApi api_;
+    Backend api_;
 };
 
 // OpenGL: a 4.5 core context (the GL device makes it current). Vulkan: no
 // client API, and GLFW must find a Vulkan loader. No display, or no GLFW
 // support for the API: an error that says so and what to try (attitude shot
 // renders headless), for an exit status of 1.
-Result<std::unique_ptr<Window>> open_window(WindowApi api, const WindowOptions& options = {});
+Result<std::unique_ptr<Window>> open_window(Backend api, const WindowOptions& options = {});
 
 }  // namespace attitude::render

@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "core/atomic_file.hpp"
 #include "core/orientation_spec.hpp"
 #include "model/gltf_loader.hpp"
 #include "render/image.hpp"
@@ -141,28 +142,6 @@ constexpr MouseBinding kMouseBindings[] = {
 };
 
 // ---- small helpers -------------------------------------------------------------
-
-// Writes the whole text or nothing: a temporary file renamed into place.
-Result<bool> write_text_file(const std::string& path, const std::string& text) {
-    const std::string temporary = path + ".tmp";
-    {
-        std::ofstream f(temporary, std::ios::binary | std::ios::trunc);
-        if (!f) return error(path + ": cannot write (" + std::strerror(errno) + ")");
-        f << text;
-        f.flush();
-        if (!f) {
-            std::filesystem::remove(temporary);
-            return error(path + ": write failed");
-        }
-    }
-    std::error_code ec;
-    std::filesystem::rename(temporary, path, ec);
-    if (ec) {
-        std::filesystem::remove(temporary);
-        return error(path + ": " + ec.message());
-    }
-    return true;
-}
 
 // dir/attitude-view-NNNN.png with the first number not taken.
 std::string next_screenshot_path(const std::string& dir) {
@@ -418,23 +397,20 @@ void Viewer::handle_keys() {
 }
 
 void Viewer::handle_drops() {
-    std::vector<std::string> drops;
-    drops.swap(input_.drops);
-    for (const std::string& path : drops) {
-        // The message (stdout and the status line) names the file and the
-        // problem; a file that does not load leaves the previous model.
-        auto requested = state_.request_model(path);
-        if (!requested) {
-            say(state_.message().text);
-            continue;
-        }
-        auto loaded = load_model(path, false);
-        if (loaded) {
-            state_.accept_pending_model();
-        } else {
-            state_.reject_pending_model(loaded.error().message);
-            say(state_.message().text);
-        }
+    // One file a frame: each dropped model is drawn (and a replaced one
+    // leaves the device at the next draw) before the next one opens.
+    if (input_.drops.empty()) return;
+    const std::string path = input_.drops.front();
+    input_.drops.erase(input_.drops.begin());
+    if (!input_.drops.empty()) input_.activity = true;  // come back for the rest
+    // The message (stdout and the status line) names the file and the
+    // problem; a file that does not load leaves the previous model.
+    if (auto requested = state_.request_model(path); !requested) return say(state_.message().text);
+    if (auto loaded = load_model(path, false); loaded) {
+        state_.accept_pending_model();
+    } else {
+        state_.reject_pending_model(loaded.error().message);
+        say(state_.message().text);
     }
 }
 
@@ -1000,7 +976,7 @@ void Viewer::build_panels() {
 
 void Viewer::export_scenario(const std::string& path) {
     if (path.empty()) return say("export: give a file name");
-    auto written = write_text_file(path, state_.exported_json());
+    auto written = write_file_atomically(path, state_.exported_json());
     say(written ? "exported the setup to " + path + " (attitude shot " + path + " -o OUT.png renders this frame)"
                 : "export: " + written.error().message);
 }
@@ -1015,7 +991,7 @@ int Viewer::run() {
     glfwSetFramebufferSizeCallback(window_.handle(), on_size);
     glfwSetDropCallback(window_.handle(), on_drop);
 
-    auto device = options_.vulkan ? render::create_vulkan_window(window_.handle(), options_.vulkan_options, options_.vsync)
+    auto device = options_.backend == render::Backend::Vulkan ? render::create_vulkan_window(window_.handle(), options_.vulkan_options, options_.vsync)
                                   : render::create_gl_window(window_.handle(), options_.vsync);
     if (!device) return err_ << "attitude: error: " << device.error().message << "\n", 1;
     device_ = std::move(device).value();
@@ -1053,7 +1029,7 @@ int Viewer::run() {
     font.SizePixels = 13.0f * ui_scale_ * std::max(fb_scale, 1.0f);
     io.Fonts->AddFontDefault(&font);
     io.FontGlobalScale = 1.0f / std::max(fb_scale, 1.0f);
-    const bool backend_ok = options_.vulkan ? ImGui_ImplGlfw_InitForVulkan(window_.handle(), true)
+    const bool backend_ok = options_.backend == render::Backend::Vulkan ? ImGui_ImplGlfw_InitForVulkan(window_.handle(), true)
                                             : ImGui_ImplGlfw_InitForOpenGL(window_.handle(), true);
     int status = 0;
     if (!backend_ok) {
@@ -1173,7 +1149,7 @@ int Viewer::run() {
     }
 
     if (!options_.export_on_exit.empty()) {
-        auto written = write_text_file(options_.export_on_exit, state_.exported_json());
+        auto written = write_file_atomically(options_.export_on_exit, state_.exported_json());
         if (!written) err_ << "attitude: error: --export-on-exit: " << written.error().message << "\n", status = 1;
         else out_ << "attitude view: exported the setup to " << options_.export_on_exit << "\n";
     }
@@ -1181,6 +1157,13 @@ int Viewer::run() {
     ImGui::DestroyContext();
     const auto messages = render::vulkan_validation_messages(*device_);
     for (const auto& m : messages) err_ << "attitude: vulkan validation: " << m << "\n";
+    if (options_.print_device_objects) {
+        // What the last frame needed: the model's mesh and textures, the
+        // overlay buffers, the panels' font; nothing of a model replaced.
+        const render::LiveObjects live = device_->live_objects();
+        out_ << "attitude view: device objects at exit: " << live.meshes << " meshes, " << live.textures
+             << " textures, " << live.geometries << " geometries\n";
+    }
     painter_.reset();
     device_.reset();
     return status;

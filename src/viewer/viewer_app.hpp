@@ -17,7 +17,7 @@ struct ViewerOptions {
     Scenario scenario;            // complete (check_complete passed)
     std::string preset;           // the preset it came from, if any (the presets menu marks it)
     bool overridden = false;      // --set changed the scenario: start from `scenario`, not the preset
-    bool vulkan = false;
+    render::Backend backend = render::Backend::Gl;
     render::VulkanOptions vulkan_options;
     bool vsync = true;
     std::string data_folder;      // the bundled aircraft and the presets
@@ -30,6 +30,9 @@ struct ViewerOptions {
     // models as if they had been dropped on the window, through the drop
     // callback itself.
     std::vector<std::string> drop_after_first_frame;
+    // For tests: when quitting, print the device's live objects (a model
+    // replaced by another must leave the device).
+    bool print_device_objects = false;
 };
 
 // Runs the viewer in an open window until it is closed (Esc, the window's

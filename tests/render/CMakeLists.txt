@@ -1,4 +1,19 @@
-# Headless OpenGL tests on Mesa's llvmpipe (label "gl").
+# Headless rendering on both backends: one GoogleTest suite parameterised
+# by the backend (test_render.cpp, backends.hpp), its tests named
+# Backends/Render.<check>/gl and Backends/Render.<check>/vulkan. One
+# executable, discovered twice: the /gl instances with label "gl", the
+# /vulkan ones with label "vulkan" (each test a process of its own, so each
+# opens only its own backend's device). NO_PRETTY_VALUES: the names end in
+# the name generator's /gl or /vulkan, not in "# GetParam() = ...".
+add_executable(attitude_render_tests test_render.cpp)
+target_link_libraries(attitude_render_tests PRIVATE attitude_render attitude_core GTest::gtest_main attitude_warnings)
+target_compile_definitions(attitude_render_tests PRIVATE ATTITUDE_AIRCRAFT="${PROJECT_SOURCE_DIR}/assets/aircraft.glb"
+  ATTITUDE_TEXTURED_MODEL="${PROJECT_SOURCE_DIR}/tests/model/fixtures/textured.gltf")
+gtest_discover_tests(attitude_render_tests TEST_FILTER "Backends/*/gl" NO_PRETTY_VALUES
+  PROPERTIES LABELS gl DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(attitude_render_tests TEST_FILTER "Backends/*/vulkan" NO_PRETTY_VALUES
+  PROPERTIES LABELS vulkan DISCOVERY_TIMEOUT 60)
+# Headless OpenGL tests on Mesa's llvmpipe that only OpenGL has (label "gl").
 add_executable(attitude_gl_tests test_gl_render.cpp)
 target_link_libraries(attitude_gl_tests PRIVATE attitude_render attitude_core GTest::gtest_main attitude_warnings)
 target_compile_definitions(attitude_gl_tests PRIVATE ATTITUDE_AIRCRAFT="${PROJECT_SOURCE_DIR}/assets/aircraft.glb")
@@ -41,8 +56,9 @@ function(attitude_add_window_test backend on_vulkan labels)
 endfunction()
 # OpenGL in a GLFW window (labels "gl;viewer").
 attitude_add_window_test(gl 0 "gl;viewer")
-# Headless Vulkan tests on Mesa's lavapipe (label "vulkan"), including the
-# validation layer run and the agreement with the OpenGL backend.
+# Headless Vulkan tests on Mesa's lavapipe that only Vulkan has (label
+# "vulkan"): device selection, textures, the validation layer run and the
+# agreement with the OpenGL backend.
 add_executable(attitude_vk_tests test_vk_render.cpp)
 target_link_libraries(attitude_vk_tests PRIVATE attitude_render attitude_core GTest::gtest_main attitude_warnings)
 target_compile_definitions(attitude_vk_tests PRIVATE ATTITUDE_AIRCRAFT="${PROJECT_SOURCE_DIR}/assets/aircraft.glb")

@@ -1,110 +1,45 @@
-// Headless Vulkan on Mesa (lavapipe): the same ground as test_gl_render.cpp
-// (the GPU runs the library's pipeline, the frame shows the keys where they
-// belong, winding, depth, MSAA, transparency, determinism), plus a run under
-// the validation layer and agreement with the OpenGL backend. ctest label
-// "vulkan".
+// Headless Vulkan on Mesa (lavapipe), what only Vulkan has: the device is
+// lavapipe and is chosen by name, the loader opens no other driver, sRGB
+// textures with glTF's texcoord origin, a frame under the validation layer,
+// and agreement with the OpenGL backend (both devices at once). ctest label
+// "vulkan". The checks both backends share (the GPU runs the library's
+// pipeline, the y convention, the keys where they belong, winding, depth,
+// MSAA, transparency, determinism) are test_render.cpp's, run on Vulkan as
+// Backends/Render.<check>/vulkan.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
+#include <memory>
 #include <set>
 #include <string>
 
-#include "core/orientation_spec.hpp"
-#include "model/gltf_loader.hpp"
-#include "frame_painter.hpp"
+#include "backends.hpp"
 
 namespace attitude::render {
 namespace {
 
-model::Model load_aircraft() {
-    model::LoadOptions o;
-    o.placement = model::Placement::FitUnitCube;
-    auto m = model::load_gltf(ATTITUDE_AIRCRAFT, o);
-    EXPECT_TRUE(m.ok()) << m.error().message;
-    return m.ok() ? std::move(m).value() : model::Model{};
-}
-
-FrameSpec make_spec(const char* from, const char* to) {
-    FrameSpec s;
-    s.from = *parse_orientation_spec(from);
-    s.to = *parse_orientation_spec(to);
-    s.methods.assign(kFiveMethods.begin(), kFiveMethods.end());
-    s.width = 320;
-    s.height = 180;
-    return s;
-}
-
-int differing(const Image& a, const Image& b, int threshold = 0) {
-    int n = 0;
-    for (std::size_t i = 0; i < a.rgba.size(); i += 4)
-        for (int c = 0; c < 4; ++c)
-            if (std::abs(int(a.rgba[i + std::size_t(c)]) - int(b.rgba[i + std::size_t(c)])) > threshold) {
-                ++n;
-                break;
-            }
-    return n;
-}
-
-int max_difference(const Image& a, const Image& b) {
-    int worst = 0;
-    for (std::size_t i = 0; i < a.rgba.size(); ++i) worst = std::max(worst, std::abs(int(a.rgba[i]) - int(b.rgba[i])));
-    return worst;
-}
-
-MeshUpload triangle(std::array<float, 9> xyz, bool double_sided = true) {
-    MeshUpload up;
-    for (int v = 0; v < 3; ++v)
-        up.vertices.push_back({{xyz[std::size_t(3 * v)], xyz[std::size_t(3 * v + 1)], xyz[std::size_t(3 * v + 2)]},
-                               {0, 0, -1}, {1, 1, 1, 1}, {0, 0}});
-    up.indices = {0, 1, 2};
-    up.parts = {MeshPart{0, 3, {1, 1, 1, 1}, -1, false, double_sided}};
-    return up;
-}
-
 class Vk : public ::testing::Test {
-protected:
-    static void SetUpTestSuite() {
-        auto d = create_vulkan_headless();
-        ASSERT_TRUE(d.ok()) << d.error().message;
-        device_ = std::move(d).value().release();
-        model_ = new model::Model(load_aircraft());
-        auto f = FramePainter::create(*device_, *model_);
-        ASSERT_TRUE(f.ok()) << f.error().message;
-        frame_ = new FramePainter(std::move(f).value());
+  protected:
+    static void TearDownTestSuite() { headless_.reset(); }
+    void SetUp() override {
+        if (!headless_) headless_ = Headless::open(Backend::Vulkan);
+        ASSERT_NE(headless_, nullptr) << "no Vulkan device";
     }
-    static void TearDownTestSuite() {
-        // Debug builds run every test here under the validation layer.
-        if (device_)
-            for (const auto& m : vulkan_validation_messages(*device_)) ADD_FAILURE() << m;
-        delete frame_;
-        delete model_;
-        delete device_;
+    // Debug builds run every test here under the validation layer: a message
+    // fails the test that caused it.
+    void TearDown() override {
+        if (headless_) headless_->report_validation_messages();
     }
-    static FrameSpec spec(const char* from, const char* to) { return make_spec(from, to); }
-    static Image render(const FrameSpec& s) {
-        auto image = frame_->render(s);
-        EXPECT_TRUE(image.ok()) << image.error().message;
-        return image.ok() ? std::move(image).value() : Image{};
-    }
-    static Image draw_one(MeshId mesh, const DrawUniforms& u, const DrawState& state, int w, int h, int samples = 1,
-                          Rect viewport = {}) {
-        EXPECT_TRUE(device_->begin_frame(w, h, samples, {0, 0, 0, 1}).ok());
-        device_->set_viewport(viewport.width ? viewport : Rect{0, 0, w, h});
-        device_->draw_mesh(mesh, u, state);
-        auto image = device_->end_frame();
-        EXPECT_TRUE(image.ok()) << image.error().message;
-        return image.ok() ? std::move(image).value() : Image{};
-    }
-    static inline Device* device_ = nullptr;
-    static inline model::Model* model_ = nullptr;
-    static inline FramePainter* frame_ = nullptr;
+    static Device& device() { return *headless_->device; }
+    static inline std::unique_ptr<Headless> headless_;
 };
 
 TEST_F(Vk, DeviceIsLavapipe) {
-    const DeviceInfo& i = device_->info();
+    const DeviceInfo& i = device().info();
     EXPECT_EQ(i.api, "Vulkan");
     EXPECT_NE(i.renderer.find("llvmpipe"), std::string::npos) << i.renderer;
     std::cout << "renderer: " << i.renderer << " | " << i.version << " | " << i.context << "\n";
@@ -160,268 +95,6 @@ TEST(VkCreate, AUsersDriverVariableIsObeyed) {
     EXPECT_NE(d.error().message.find("VK_DRIVER_FILES=/nonexistent/no_icd.json"), std::string::npos) << d.error().message;
 }
 
-// The vertex shader's clip-space output, written to a storage buffer by
-// shaders/capture.vert, equals the library's double-precision chain to float
-// precision. Vulkan's draws run with flags.z = -1 (the one place the y
-// direction is handled), so the GPU's clip y is the library's negated.
-TEST_F(Vk, VertexShaderRunsTheLibrarysPipeline) {
-    MeshUpload up;
-    for (const auto& p : model_->primitives)
-        for (std::size_t v = 0; v < p.positions.size(); ++v) {
-            MeshVertex mv{};
-            mv.position[0] = p.positions[v].x, mv.position[1] = p.positions[v].y, mv.position[2] = p.positions[v].z;
-            mv.normal[1] = 1;
-            up.vertices.push_back(mv);
-        }
-    up.indices = {0, 1, 2};
-    up.parts = {MeshPart{}};
-    auto mesh = device_->create_mesh(up);
-    ASSERT_TRUE(mesh.ok());
-    FrameSpec s = spec("fixed:xyz:0,90,0", "fixed:xyz:90,45,90");
-    const Rect vp{0, 0, 640, 360};
-    for (Method m : kAllMethods) {
-        for (double t : {0.0, 0.37, 1.0}) {
-            const Mat3 r = interpolate(m, s.from, s.to, t, s.options).matrix;
-            const StageMatrices st = stage_matrices(s, vp, r);
-            auto clip = device_->capture_clip_positions(*mesh, draw_uniforms(st, s));
-            ASSERT_TRUE(clip.ok()) << clip.error().message;
-            ASSERT_EQ(clip->size(), up.vertices.size());
-            double worst = 0;
-            for (std::size_t v = 0; v < up.vertices.size(); ++v) {
-                const MeshVertex& mv = up.vertices[v];
-                const PipelinePoint cpu = run_pipeline(st, {640, 360}, {static_cast<double>(mv.position[0]), static_cast<double>(mv.position[1]), static_cast<double>(mv.position[2])});
-                const auto& g = (*clip)[v];
-                const double scale = std::max(1.0, std::fabs(cpu.clip.w));
-                const double expected[4] = {cpu.clip.x, -cpu.clip.y, cpu.clip.z, cpu.clip.w};
-                for (int k = 0; k < 4; ++k) worst = std::max(worst, std::fabs(double(g[std::size_t(k)]) - expected[k]) / scale);
-            }
-            EXPECT_LT(worst, 2e-6) << method_id(m) << " t=" << t;
-        }
-    }
-}
-
-// NDC y up is the image's top, and a viewport rect (top-left origin) lands
-// where it says: the y convention end to end.
-TEST_F(Vk, NdcUpIsTheTopOfTheImageAndViewportsAreTopLeftBased) {
-    FrameSpec s = spec("quat:1,0,0,0", "quat:1,0,0,0");
-    s.ambient = 1.0;
-    StageMatrices identity;
-    // Everything above y_ndc = 0.2, across the whole width.
-    auto upper = device_->create_mesh(triangle({-3, 0.2f, 0.5f, 3, 0.2f, 0.5f, 0, 3, 0.5f}));
-    ASSERT_TRUE(upper.ok());
-    const auto lit_rows = [](const Image& im, int x0, int x1) {
-        int top = im.height, bottom = -1;
-        for (int y = 0; y < im.height; ++y)
-            for (int x = x0; x < x1; ++x)
-                if (im.pixel(x, y)[0] > 0) top = std::min(top, y), bottom = std::max(bottom, y);
-        return std::pair{top, bottom};
-    };
-    const Image whole = draw_one(*upper, draw_uniforms(identity, s), DrawState{false, false, false, false}, 64, 64);
-    const auto [top, bottom] = lit_rows(whole, 0, 64);
-    EXPECT_EQ(top, 0);
-    EXPECT_LE(bottom, 26);  // y_ndc >= 0.2 is y_s <= 25.6
-    // The same triangle in the top-left quarter of a 64x64 frame.
-    const Image quarter = draw_one(*upper, draw_uniforms(identity, s), DrawState{false, false, false, false}, 64, 64, 1, {0, 0, 32, 32});
-    const auto [qtop, qbottom] = lit_rows(quarter, 0, 64);
-    EXPECT_EQ(qtop, 0);
-    EXPECT_LE(qbottom, 13);
-    for (int y = 0; y < 64; ++y)
-        for (int x = 0; x < 64; ++x)
-            if (x >= 32 || y >= 32) {
-                ASSERT_EQ(quarter.pixel(x, y)[0], 0) << x << "," << y;
-            }
-}
-
-TEST_F(Vk, EveryMethodShowsTheKeysAtZeroAndOne) {
-    for (const auto& [from, to] : std::vector<std::pair<const char*, const char*>>{
-             {"fixed:xyz:0,90,0", "fixed:xyz:90,45,90"}, {"axis:0,1,0:90", "axis:0,1,0:-90"}, {"quat:1,0,0,0", "look:3,-4,5"}}) {
-        for (double t : {0.0, 1.0}) {
-            FrameSpec s = spec(from, to);
-            s.ts = {t};
-            s.overlays = Scenario::Overlays{false, false, false, false, false, false, false};
-            const Image row = render(s);
-            FrameSpec reference = s;
-            reference.methods.assign(5, Method::Slerp);
-            const Image keys = render(reference);
-            EXPECT_LE(differing(row, keys, 2), 0) << from << " -> " << to << " t=" << t;
-        }
-    }
-}
-
-TEST_F(Vk, NoseMarkerIsWhereThePipelinePredicts) {
-    for (const char* key : {"quat:1,0,0,0", "axis:0,1,0:90", "fixed:xyz:-30,200,10"}) {
-        FrameSpec s = spec(key, key);
-        s.methods = {Method::Slerp};
-        s.layout = Layout::Single;
-        s.width = 400;
-        s.height = 300;
-        s.overlays = Scenario::Overlays{false, false, false, false, false, false, false};
-        const Mat3 r = s.from.matrix();
-        const Vec3 nose_dir = r * Vec3{0, 0, 1};
-        s.observer = {{0, 0.4, 0}, {0, 0, 0}};
-        // A wide angle: the nose tip is close to the eye.
-        s.angle_of_view = Radians(Degrees(40));
-        s.fov_axis = FovAxis::Vertical;
-        s.observer.eye = 3.0 * nose_dir + 0.6 * (r * Vec3{0, 1, 0});
-        const Image image = render(s);
-        Vec3 tip{0, 0, 0};
-        for (const auto& p : model_->primitives)
-            for (const auto& v : p.positions) if (static_cast<double>(v.z) > tip.z) tip = {static_cast<double>(v.x), static_cast<double>(v.y), static_cast<double>(v.z)};
-        const StageMatrices st = stage_matrices(s, {0, 0, s.width, s.height}, r);
-        const PipelinePoint pt = run_pipeline(st, {s.width, s.height}, tip - Vec3{0, 0, 0.02});
-        ASSERT_TRUE(pt.inside);
-        const int x = int(pt.screen->x), y = int(pt.screen->y);
-        const std::uint8_t* px = image.pixel(x, y);
-        EXPECT_GT(px[0], 150) << key << " at (" << x << ", " << y << ")";
-        EXPECT_GT(px[0], px[1] + 30) << key;
-        EXPECT_LT(px[2], 80) << key;
-    }
-}
-
-TEST_F(Vk, BackFaceCullingKeepsTheClosedModelWhole) {
-    // The world-to-eye transform has determinant -1 and Vulkan's clip y is
-    // negated; with VK_FRONT_FACE_COUNTER_CLOCKWISE right, culling back faces
-    // changes nothing visible on a closed model, and mirroring the model
-    // (reversing its winding) shows it inside out.
-    FrameSpec s = spec("fixed:xyz:20,30,0", "fixed:xyz:20,30,0");
-    const StageMatrices st = stage_matrices(s, {0, 0, s.width, s.height}, s.from.matrix());
-    MeshUpload up;
-    for (const auto& p : model_->primitives) {
-        const auto base = std::uint32_t(up.vertices.size());
-        for (std::size_t v = 0; v < p.positions.size(); ++v) {
-            MeshVertex mv{};
-            mv.position[0] = p.positions[v].x, mv.position[1] = p.positions[v].y, mv.position[2] = p.positions[v].z;
-            mv.normal[0] = p.normals[v].x, mv.normal[1] = p.normals[v].y, mv.normal[2] = p.normals[v].z;
-            up.vertices.push_back(mv);
-        }
-        for (auto i : p.indices) up.indices.push_back(base + i);
-    }
-    up.parts = {MeshPart{0, std::uint32_t(up.indices.size()), {0.8f, 0.8f, 0.8f, 1}, -1, false, false}};
-    auto mesh = device_->create_mesh(up);
-    ASSERT_TRUE(mesh.ok());
-    DrawState cull, no_cull;
-    no_cull.cull_back_faces = false;
-    const Image culled = draw_one(*mesh, draw_uniforms(st, s), cull, s.width, s.height);
-    const Image all = draw_one(*mesh, draw_uniforms(st, s), no_cull, s.width, s.height);
-    int covered = 0;
-    for (std::size_t i = 0; i < culled.rgba.size(); i += 4) covered += culled.rgba[i] > 0;
-    EXPECT_GT(covered, 2000);
-    EXPECT_LE(differing(culled, all), covered / 200);
-    StageMatrices mirrored = st;
-    Mat4 flip = Mat4::identity();
-    flip(0, 0) = -1;
-    mirrored.object_to_world = st.object_to_world * flip;
-    const Image inside_out = draw_one(*mesh, draw_uniforms(mirrored, s), cull, s.width, s.height);
-    EXPECT_GT(differing(inside_out, all), covered / 4);
-}
-
-TEST_F(Vk, MultisamplingSoftensEdges) {
-    auto mesh = device_->create_mesh(triangle({-0.9f, -0.7f, 0, 0.8f, -0.9f, 0, 0.1f, 0.85f, 0}));
-    ASSERT_TRUE(mesh.ok());
-    FrameSpec s = spec("quat:1,0,0,0", "quat:1,0,0,0");
-    s.ambient = 1.0;  // flat white: any grey pixel is partial coverage
-    StageMatrices identity;
-    const auto levels = [&](int samples) {
-        const Image image = draw_one(*mesh, draw_uniforms(identity, s), DrawState{false, false, false, false}, 200, 200, samples);
-        std::set<int> seen;
-        for (std::size_t i = 0; i < image.rgba.size(); i += 4) seen.insert(image.rgba[i]);
-        return seen.size();
-    };
-    EXPECT_EQ(levels(1), 2u);  // black and white only
-    EXPECT_GT(levels(4), 3u);  // coverage shades along the edges
-}
-
-TEST_F(Vk, DepthRunsFromZeroAtNearToOneAtFar) {
-    FrameSpec s = spec("quat:1,0,0,0", "quat:1,0,0,0");
-    s.ambient = 1.0;
-    const double n = 0.5, f = 10.0;
-    const auto coverage = [&](double z) {
-        const float zf = float(z), k = float(3 * z);
-        auto mesh = device_->create_mesh(triangle({-k, -k, zf, k, -k, zf, 0, k, zf}));
-        StageMatrices st;
-        st.eye_to_clip = eye_to_clip({Degrees(60), FovAxis::Vertical, 1.0, n, f});
-        const Image image = draw_one(*mesh, draw_uniforms(st, s), DrawState{true, true, false, false}, 64, 64);
-        int lit = 0;
-        for (std::size_t i = 0; i < image.rgba.size(); i += 4) lit += image.rgba[i] > 0;
-        return lit;
-    };
-    EXPECT_GT(coverage(1.1 * n), 1000);
-    EXPECT_EQ(coverage(0.9 * n), 0);
-    EXPECT_GT(coverage(0.99 * f), 1000);
-    EXPECT_EQ(coverage(1.01 * f), 0);
-}
-
-TEST_F(Vk, DepthTestKeepsTheNearerOfTwoTriangles) {
-    FrameSpec s = spec("quat:1,0,0,0", "quat:1,0,0,0");
-    s.ambient = 1.0;
-    MeshUpload up = triangle({-3, -3, 2, 3, -3, 2, 0, 3, 2});         // near, white, drawn first
-    const MeshUpload far = triangle({-6, -6, 4, 6, -6, 4, 0, 6, 4});  // far, red, drawn second
-    up.vertices.insert(up.vertices.end(), far.vertices.begin(), far.vertices.end());
-    up.indices = {0, 1, 2, 3, 4, 5};
-    up.parts = {MeshPart{0, 3, {1, 1, 1, 1}, -1, false, true}, MeshPart{3, 3, {1, 0, 0, 1}, -1, false, true}};
-    auto mesh = device_->create_mesh(up);
-    ASSERT_TRUE(mesh.ok());
-    StageMatrices st;
-    st.eye_to_clip = eye_to_clip({Degrees(60), FovAxis::Vertical, 1.0, 0.5, 10.0});
-    const Image image = draw_one(*mesh, draw_uniforms(st, s), DrawState{}, 64, 64);
-    const std::uint8_t* centre = image.pixel(32, 32);
-    EXPECT_EQ(centre[1], 255) << "the far red triangle drew over the near white one";
-    const Image no_test = draw_one(*mesh, draw_uniforms(st, s), DrawState{false, false, false, false}, 64, 64);
-    EXPECT_EQ(no_test.pixel(32, 32)[1], 0) << "without the depth test the last drawn wins";
-}
-
-TEST_F(Vk, TransparentBackgroundHasZeroAlphaAroundAnOpaqueModel) {
-    FrameSpec s = spec("fixed:xyz:10,20,30", "fixed:xyz:10,20,30");
-    s.layout = Layout::Single;
-    s.methods = {Method::Slerp};
-    s.transparent = true;
-    s.overlays = Scenario::Overlays{false, false, false, false, false, false, false};
-    const Image image = render(s);
-    EXPECT_EQ(image.pixel(0, 0)[3], 0);
-    EXPECT_EQ(image.pixel(s.width - 1, s.height - 1)[3], 0);
-    EXPECT_EQ(image.pixel(s.width / 2, s.height / 2)[3], 255);
-}
-
-TEST_F(Vk, ClearColourIsLinearAndStoredAsSrgb) {
-    ASSERT_TRUE(device_->begin_frame(8, 8, 4, srgb_to_linear({0.5f, 0.25f, 0.75f, 1})).ok());
-    auto image = device_->end_frame();
-    ASSERT_TRUE(image.ok()) << image.error().message;
-    EXPECT_NEAR(image->pixel(3, 3)[0], 128, 1);
-    EXPECT_NEAR(image->pixel(3, 3)[1], 64, 1);
-    EXPECT_NEAR(image->pixel(3, 3)[2], 191, 1);
-}
-
-TEST_F(Vk, RenderingTwiceGivesTheSameBytes) {
-    FrameSpec s = spec("fixed:xyz:0,90,0", "fixed:xyz:90,45,90");
-    const Image a = render(s), b = render(s);
-    ASSERT_EQ(a.rgba.size(), b.rgba.size());
-    EXPECT_EQ(a.rgba, b.rgba);
-}
-
-TEST_F(Vk, MatrixLerpAtItsSingularPointStaysFinite) {
-    FrameSpec s = spec("axis:0,1,0:90", "axis:0,1,0:-90");
-    const Image image = render(s);
-    int lit = 0;
-    for (std::size_t i = 0; i < image.rgba.size(); i += 4) lit += image.rgba[i] > 200;
-    EXPECT_GT(lit, 100);
-}
-
-TEST_F(Vk, AFilmstripGridDrawsEveryCell) {
-    FrameSpec s = spec("fixed:xyz:0,90,0", "fixed:xyz:90,45,90");
-    s.layout = Layout::Grid;
-    s.ts = {0, 0.25, 0.5, 0.75, 1};
-    s.width = 500;
-    s.height = 500;
-    const Image image = render(s);
-    ASSERT_EQ(image.width, 500);
-    for (const scene::Cell& plan : layout_cells(s)) {
-        int lit = 0;
-        for (int y = plan.rect.y; y < plan.rect.y + plan.rect.height; ++y)
-            for (int x = plan.rect.x; x < plan.rect.x + plan.rect.width; ++x) lit += image.pixel(x, y)[0] > 150;
-        EXPECT_GT(lit, 50) << method_id(plan.method) << " t=" << plan.t;
-    }
-}
-
 // A 2x2 sRGB texture, nearest and clamped, on a screen-filling quad: the
 // texels come back as they went in (sRGB decode on sampling, encode on store).
 MeshUpload textured_quad(TextureId texture) {
@@ -452,7 +125,7 @@ Image draw_textured(Device& d, bool nearest) {
 }
 
 TEST_F(Vk, TexturesAreSrgbAndTexcoordZeroIsTheTopRow) {
-    const Image image = draw_textured(*device_, true);
+    const Image image = draw_textured(device(), true);
     const auto expect_texel = [&](int x, int y, int texel) {
         for (int c = 0; c < 3; ++c)
             EXPECT_NEAR(image.pixel(x, y)[c], kTexels[4 * texel + c], 1) << x << "," << y << " channel " << c;
@@ -461,7 +134,7 @@ TEST_F(Vk, TexturesAreSrgbAndTexcoordZeroIsTheTopRow) {
     expect_texel(48, 16, 1);
     expect_texel(16, 48, 2);
     expect_texel(48, 48, 3);
-    const Image smooth = draw_textured(*device_, false);
+    const Image smooth = draw_textured(device(), false);
     EXPECT_GT(differing(image, smooth, 8), 100) << "linear filtering blends the texels";
 }
 

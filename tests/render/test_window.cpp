@@ -48,7 +48,7 @@ namespace {
 // ---- The backend ----------------------------------------------------------
 #if ATTITUDE_TEST_ON_VULKAN
 #define WINDOW_SUITE VkWindow
-constexpr WindowApi kApi = WindowApi::Vulkan;
+constexpr Backend kApi = Backend::Vulkan;
 constexpr const char* kName = "vk";  // the ctest test is vk_window; grabs vk_window_*.png
 constexpr const char* kTitle = "attitude vulkan window test";
 
@@ -91,14 +91,14 @@ void expect_vsync_device_info(const Device& device) {
 }
 
 // Without a window, or with a window that has an OpenGL context.
-constexpr WindowApi kOtherApi = WindowApi::OpenGL;
+constexpr Backend kOtherApi = Backend::Gl;
 Result<std::unique_ptr<Device>> create_window_device_for_any(GLFWwindow* window) {
     return create_vulkan_window(window);
 }
 constexpr const char* kRefusalOfTheOtherApi = "OpenGL";
 #else
 #define WINDOW_SUITE GlWindow
-constexpr WindowApi kApi = WindowApi::OpenGL;
+constexpr Backend kApi = Backend::Gl;
 constexpr const char* kName = "gl";  // the ctest test is gl_window; grabs gl_window_*.png
 constexpr const char* kTitle = "attitude gl window test";
 
@@ -123,7 +123,7 @@ Result<std::unique_ptr<Device>> create_vsync_window_device(GLFWwindow* window) {
 void expect_vsync_device_info(const Device&) {}
 
 // A window opened for Vulkan has no GL context.
-constexpr WindowApi kOtherApi = WindowApi::Vulkan;
+constexpr Backend kOtherApi = Backend::Vulkan;
 Result<std::unique_ptr<Device>> create_window_device_for_any(GLFWwindow* window) {
     return create_gl_window(window);
 }
@@ -475,7 +475,7 @@ TEST_F(WINDOW_SUITE, NoDisplayIsAClearError) {
 
 // The device chosen by name must be one that exists; the message lists them.
 TEST_F(WINDOW_SUITE, AnUnknownDeviceNameListsTheDevices) {
-    auto window = open_window(WindowApi::Vulkan, {"unknown device", 64, 64, false});
+    auto window = open_window(Backend::Vulkan, {"unknown device", 64, 64, false});
     ASSERT_TRUE(window.ok()) << window.error().message;
     VulkanOptions options;
     options.device_name = "no-such-gpu";

@@ -14,7 +14,8 @@ Cases (--case):
             the same distance from the COI), the wheel zooms (distance x
             0.9), Ctrl+click picks a vertex (stdout line), --drop of a good
             .glb replaces the model and of a bad one keeps it (message, F12
-            unchanged, still running), and --preset round-off shows the
+            unchanged, still running), fifty drops leave the device holding
+            what one did, and --preset round-off shows the
             moon as `attitude shot` of its export draws it, with the plots.
   fallback  no display: exit 1 with a message naming the problem; with
             --fallback PATH exit 0 and PATH written by the headless renderer.
@@ -479,6 +480,27 @@ class ViewerDrop(ViewerHelpers, unittest.TestCase):
         finally:
             shutil.rmtree(reference, ignore_errors=True)
         self.assert_quits_cleanly()
+
+
+    def test_fifty_models_leave_the_device_as_one_did(self):
+        """Each --drop opens one model a frame; a replaced model's mesh and
+        textures leave the device, so after fifty, alternately textured and
+        not, the device holds what it held after one."""
+        aircraft = os.path.join(REPO, "assets", "aircraft.glb")
+        textured = os.path.join(REPO, "tests", "model", "fixtures", "textured.glb")
+        held = []
+        for drops in ([aircraft], [textured, aircraft] * 25):
+            args = [a for d in drops for a in ("--drop", d)]
+            self.start(*args, "--print-device-objects")
+            for _ in drops:
+                self.viewer.wait_for("attitude view: opened ", ARGS.timeout)
+            self.screenshot_path()  # a frame drawn after the last one opened
+            self.assert_quits_cleanly()
+            line = self.viewer.wait_for("attitude view: device objects at exit: ", ARGS.timeout)
+            held.append(line.strip())
+            self.stop()
+        self.assertEqual(held[0], held[1])
+        self.assertIn(" 1 meshes", held[0])
 
 
 class ViewerRoundoff(ViewerHelpers, unittest.TestCase):

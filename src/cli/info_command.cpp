@@ -34,7 +34,7 @@ int run_info(const InfoArgs& a, std::ostream& out, std::ostream& err) {
         if (a.scene < 0) return print_error(err, "--scene " + std::to_string(a.scene) + ": must be 0 or more"), kExitBadInput;
         options.scene = a.scene;
     }
-    options.placement = a.fit ? model::Placement::FitUnitCube : model::Placement::AsAuthored;
+    options.placement = a.fit ? ModelPlacement::Fit : ModelPlacement::AsAuthored;
     auto loaded = model::load_gltf(a.model, options);
     if (!loaded) return print_error(err, loaded.error().message), kExitBadInput;
     const model::Model& m = *loaded;

@@ -1,7 +1,7 @@
 // attitude shot: a scenario (a file, a preset, or defaults) plus command-line
 // overrides, rendered headless to one PNG, or to a numbered sequence when the
 // scenario has several frames (SPEC sections 6 and 7). A scenario with a
-// roundoff section is the moon-orbit experiment (render/frame_roundoff.hpp).
+// roundoff section is the moon-orbit experiment (scene/roundoff.hpp).
 // In a sequence, frame i is encoded and written on a worker thread while
 // frame i + 1 renders.
 #include <unistd.h>
@@ -118,12 +118,7 @@ Result<Scenario> starting_scenario(const std::string& scenario_file, const std::
         if (!loaded) return error("--preset " + preset + ": " + loaded.error().message);
         return loaded;
     }
-    // The bundled comparison: the chapter's gimbal-lock keys, five methods.
-    Scenario s;
-    const bool keys_set = apply_override(s, "keys.from", "fixed:xyz:0,90,0") && apply_override(s, "keys.to", "fixed:xyz:90,45,90");
-    assert(keys_set && "the default keys are valid specs");
-    (void)keys_set;
-    return s;
+    return bundled_comparison();
 }
 
 CLI::App* add_shot_command(CLI::App& app, ShotArgs& a) {

@@ -1265,6 +1265,13 @@ std::vector<std::string> override_keys() {
     return keys;
 }
 
+Scenario bundled_comparison() {
+    Scenario s;
+    s.keys.from = Orientation(FixedAngles{AxisOrder::xyz(), Degrees(0), Degrees(90), Degrees(0)});
+    s.keys.to = Orientation(FixedAngles{AxisOrder::xyz(), Degrees(90), Degrees(45), Degrees(90)});
+    return s;
+}
+
 Result<bool> check_complete(const Scenario& s) {
     for (const char* which : {"from", "to"}) {
         if (s.roundoff) break;  // the experiment draws no keys

@@ -23,6 +23,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/model_placement.hpp"
 #include "core/result.hpp"
 #include "math/interpolate.hpp"
 #include "math/orientation.hpp"
@@ -34,11 +35,6 @@ namespace attitude {
 // The model path that names the bundled aircraft (assets/aircraft.glb); the
 // renderer resolves it against the installation or the repository.
 inline constexpr std::string_view kBuiltinAircraft = "builtin:aircraft";
-
-enum class ModelPlacement {
-    Fit,         // "fit": centred and scaled uniformly into [-1, 1], the chapter's object space
-    AsAuthored,  // "as-authored": the file's own coordinates
-};
 
 enum class Layout {
     Single,  // "single": one viewport, one method; each t is a frame of its own
@@ -56,7 +52,10 @@ enum class RoundoffPrecision {
     Double,  // "double"
 };
 
-// Linear colour components in [0, 1].
+// A colour as a scenario file gives it: sRGB-encoded components in [0, 1]
+// (as "#rrggbb" writes them; the frame decodes them to linear for the
+// clear, scene/frame.cpp), kept in double so that a file's numbers and hex
+// digits read back exactly. The draw colour is attitude::Color (float).
 struct Rgba {
     double r = 0, g = 0, b = 0, a = 1;
     friend bool operator==(const Rgba&, const Rgba&) = default;
@@ -221,6 +220,11 @@ std::vector<std::string> override_keys();
 Result<bool> check_complete(const Scenario& scenario);
 
 // ---- presets ----------------------------------------------------------------
+
+// What attitude shot and attitude view show when given no scenario: the
+// default Scenario with the chapter's gimbal-lock keys, fixed xyz (0, 90, 0)
+// to (90, 45, 90), and the five methods.
+Scenario bundled_comparison();
 
 // The chapter's examples, each a file NAME.json in assets/scenarios/.
 std::vector<std::string> preset_names();

@@ -1166,7 +1166,7 @@ Result<Model> extract(const tinygltf::Model& g, const LoadOptions& o, Model m) {
     if (!any) m.warnings.push_back("the scene has no triangles to draw");
     m.authored_bounds = b;
     m.bounds = b;
-    if (o.placement == Placement::FitUnitCube && any) {
+    if (o.placement == ModelPlacement::Fit && any) {
         const Vec3 c = b.centre(), size = b.size();
         const double half = 0.5 * std::max({size.x, size.y, size.z});
         const double s = half > 0 ? 1.0 / half : 1.0;

@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 
+#include "core/model_placement.hpp"
 #include "core/result.hpp"
 #include "model/mesh.hpp"
 
@@ -36,14 +37,9 @@ struct LoaderLimits {
 // "max_"). The message names the setting at fault.
 Result<bool> set_limit(LoaderLimits& limits, const std::string& assignment);
 
-enum class Placement {
-    FitUnitCube,  // centred at the bounds' centre and scaled uniformly into [-1, 1]: the chapter's object space
-    AsAuthored,
-};
-
 struct LoadOptions {
     std::optional<int> scene;  // default: the file's default scene, else scene 0
-    Placement placement = Placement::AsAuthored;
+    ModelPlacement placement = ModelPlacement::AsAuthored;
     bool decode_images = true;
     LoaderLimits limits;
 };

@@ -26,18 +26,6 @@ void add_line(std::vector<LineVertex>& out, Vec3 a, Vec3 b, Color c) {
     out.push_back({{float(b.x), float(b.y), float(b.z)}, {c.r, c.g, c.b, c.a}});
 }
 
-std::string_view approach_words(OrbitApproach a) {
-    switch (a) {
-        case OrbitApproach::TransformPoints:
-            return "transform points";
-        case OrbitApproach::UpdateMatrix:
-            return "update matrix";
-        case OrbitApproach::RebuildFromAngle:
-            return "rebuild from angle";
-    }
-    return "";
-}
-
 // 100000 -> "1e5", 250000 -> "2.5e5"; others as they are.
 std::string frames_text(long frames) {
     if (frames >= 10000) {
@@ -85,6 +73,18 @@ void add_lit_triangles(std::vector<LineVertex>& out, const MoonModel& moon,
 }
 
 }  // namespace
+
+std::string_view approach_words(OrbitApproach a) {
+    switch (a) {
+        case OrbitApproach::TransformPoints:
+            return "transform points";
+        case OrbitApproach::UpdateMatrix:
+            return "update matrix";
+        case OrbitApproach::RebuildFromAngle:
+            return "rebuild from angle";
+    }
+    return "";
+}
 
 OrbitSetup roundoff_setup(const Scenario::Roundoff& r, long frames) {
     OrbitSetup s;

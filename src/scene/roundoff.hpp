@@ -21,6 +21,7 @@
 
 #include <cstddef>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/scenario.hpp"
@@ -30,6 +31,10 @@
 #include "scene/plan.hpp"
 
 namespace attitude::scene {
+
+// An approach in words, for labels and plots: "transform points",
+// "update matrix", "rebuild from angle".
+std::string_view approach_words(OrbitApproach approach);
 
 // The experiment's setup for a scenario's roundoff section, run up to
 // `frames` simulated frames.

@@ -13,8 +13,7 @@ ModelRef share_model(model::Model model) {
 
 Result<model::Model> load_scenario_model(const Scenario& s, const std::string& data_folder) {
     model::LoadOptions load;
-    load.placement = s.model.placement == ModelPlacement::Fit ? model::Placement::FitUnitCube
-                                                              : model::Placement::AsAuthored;
+    load.placement = s.model.placement;
     load.scene = s.model.scene;
     const std::string path =
         s.model.path == kBuiltinAircraft ? data_folder + "/aircraft.glb" : s.model.path;

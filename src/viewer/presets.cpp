@@ -2,6 +2,7 @@
 // moon round-off experiment (chapter section 2.1.8) as plot data.
 #include <algorithm>
 
+#include "scene/roundoff.hpp"
 #include "viewer/viewer_state.hpp"
 
 namespace attitude::viewer {
@@ -97,22 +98,6 @@ const PresetGuide* find_preset_guide(std::string_view name) {
     return it == guides.end() ? nullptr : &*it;
 }
 
-namespace {
-
-std::string approach_label(OrbitApproach a) {
-    switch (a) {
-        case OrbitApproach::TransformPoints:
-            return "transform points";
-        case OrbitApproach::UpdateMatrix:
-            return "update matrix";
-        case OrbitApproach::RebuildFromAngle:
-            return "rebuild from angle";
-    }
-    return "?";
-}
-
-}  // namespace
-
 OrbitSetup orbit_setup_for(const Scenario::Roundoff& roundoff) {
     OrbitSetup setup;
     setup.frames = std::max(1L, roundoff.frames);
@@ -132,7 +117,7 @@ RoundoffExperiment run_roundoff_experiment(const OrbitSetup& setup) {
         series.approach = approach;
         series.single_precision = single;
         series.orthonormalized = orthonormalize;
-        series.label = approach_label(approach) + (single ? ", float" : ", double") +
+        series.label = std::string(scene::approach_words(approach)) + (single ? ", float" : ", double") +
                        (orthonormalize ? ", orthonormalised" : "");
         series.samples = single ? run_orbit<float>(approach, s) : run_orbit<double>(approach, s);
         out.series.push_back(std::move(series));

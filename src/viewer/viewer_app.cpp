@@ -1,7 +1,8 @@
 // The viewer's window loop and panels (docs/viewer.md). ViewerState
 // (viewer_state.hpp) holds everything that is not UI; this file turns GLFW
-// input into its commands, draws its scenario with render::FrameRenderer, and
-// lays the Dear ImGui panels over the frame through Device::draw_ui.
+// input into its commands, draws the plan scene::Shot makes of its scenario
+// with render::Painter, and lays the Dear ImGui panels over the frame through
+// Device::draw_ui.
 //
 // Map of this file:
 //   Input, callbacks     GLFW events queued for the frame (keys, drops, wheel)

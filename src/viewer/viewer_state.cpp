@@ -487,12 +487,7 @@ std::span<const MenuOnlyCommand> menu_only_commands() {
 
 // ---- the state ------------------------------------------------------------------
 
-ViewerState::ViewerState() {
-    Scenario s;
-    s.keys.from = Orientation(FixedAngles{AxisOrder::xyz(), Degrees(0), Degrees(0), Degrees(0)});
-    s.keys.to = Orientation(FixedAngles{AxisOrder::xyz(), Degrees(90), Degrees(45), Degrees(90)});
-    adopt(s);
-}
+ViewerState::ViewerState() { adopt(bundled_comparison()); }
 
 Result<ViewerState> ViewerState::from_scenario(const Scenario& scenario) {
     if (auto complete = check_complete(scenario); !complete) return complete.error();

@@ -15,7 +15,7 @@ namespace {
 
 attitude::model::LoadOptions fuzz_options() {
     attitude::model::LoadOptions o;
-    o.placement = attitude::model::Placement::FitUnitCube;  // the renderers' default
+    o.placement = attitude::ModelPlacement::Fit;  // the renderers' default
     auto& l = o.limits;
     l.max_file_bytes = 1u << 20;
     l.max_buffer_bytes = 1u << 20;

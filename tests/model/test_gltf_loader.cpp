@@ -443,7 +443,7 @@ TEST(GltfFeatures, BoundsAsAuthored) {
 // Centre (4, 4, 4.5), largest side 4: scaled by 0.5 about the centre.
 TEST(GltfFeatures, FitIntoUnitCubeCentred) {
     LoadOptions o;
-    o.placement = Placement::FitUnitCube;
+    o.placement = ModelPlacement::Fit;
     ASSERT_LOADS(m, fixture("bounds.gltf"), o);
     EXPECT_EQ(m.authored_bounds.min, (Vec3{2, 3, 4}));
     EXPECT_EQ(m.authored_bounds.max, (Vec3{6, 5, 5}));

@@ -37,7 +37,7 @@ inline void PrintTo(Backend backend, std::ostream* os) {
 
 inline model::Model load_aircraft() {
     model::LoadOptions o;
-    o.placement = model::Placement::FitUnitCube;
+    o.placement = ModelPlacement::Fit;
     auto m = model::load_gltf(ATTITUDE_AIRCRAFT, o);
     EXPECT_TRUE(m.ok()) << m.error().message;
     return m.ok() ? std::move(m).value() : model::Model{};

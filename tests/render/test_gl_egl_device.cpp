@@ -70,7 +70,7 @@ TEST(GlEglDevice, MakesAContextAndDrawsWhatSurfacelessDraws) {
     if (const std::string missing = device_platform_missing(); !missing.empty())
         GTEST_SKIP() << "the EGL device platform is not available here: " << missing;
     model::LoadOptions o;
-    o.placement = model::Placement::FitUnitCube;
+    o.placement = ModelPlacement::Fit;
     auto model = model::load_gltf(ATTITUDE_AIRCRAFT, o);
     ASSERT_TRUE(model.ok()) << model.error().message;
 

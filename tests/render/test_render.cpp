@@ -380,7 +380,7 @@ TEST_P(Render, AFilmstripGridDrawsEveryCell) {
 // and the painter's end leaves what was there before it, on both backends.
 TEST_P(Render, SwitchingModelsFiftyTimesLeavesTheLiveObjectsWhereTheyStarted) {
     model::LoadOptions o;
-    o.placement = model::Placement::FitUnitCube;
+    o.placement = ModelPlacement::Fit;
     auto textured = model::load_gltf(std::string(ATTITUDE_TEXTURED_MODEL), o);
     ASSERT_TRUE(textured.ok()) << textured.error().message;
     ASSERT_FALSE(textured->textures.empty());

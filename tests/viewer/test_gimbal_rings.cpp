@@ -58,10 +58,12 @@ TEST(GimbalRings, ProperEulerOrdersLockAtZero) {
 }
 
 TEST(GimbalRings, TheStateShowsTheFixedMethodsAnglesAtT) {
-    ViewerState state;  // fixed xyz (0, 0, 0) to (90, 45, 90)
+    ViewerState state;  // the bundled comparison: fixed xyz (0, 90, 0) to (90, 45, 90)
     state.playback().set_t(0.5);
+    // Fixed-angle lerp at t = 0.5: (45, 67.5, 45); the middle angle sets how
+    // near the outer and inner rings are to one plane.
     const GimbalRings g = state.current_gimbal_rings();
-    EXPECT_NEAR(g.lock_alignment, std::sin(to_radians(22.5)), 1e-12);
+    EXPECT_NEAR(g.lock_alignment, std::sin(to_radians(67.5)), 1e-12);
 }
 
 }  // namespace

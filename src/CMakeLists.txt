@@ -67,7 +67,13 @@ add_library(attitude_render STATIC
   render/gl_context_glfw.cpp
   render/gl_context_osmesa.cpp
   render/gl_device.cpp
+  render/vk_context.cpp
   render/vk_device.cpp
+  render/vk_loader.cpp
+  render/vk_passes.cpp
+  render/vk_pipelines.cpp
+  render/vk_resources.cpp
+  render/vk_swapchain.cpp
   render/window.cpp
   render/heap_tuning.cpp)
 target_link_libraries(attitude_render PUBLIC attitude_device PRIVATE glfw attitude_warnings ${CMAKE_DL_LIBS})

@@ -252,16 +252,17 @@ private:
     Drag drag_ = Drag::None;
     Rect drag_viewport_;
     ImVec2 last_mouse_{};
-    std::optional<RoundoffExperiment> roundoff_;  // the plots, for roundoff_of_
-    // A round-off scenario is drawn as attitude shot draws it (the moon, not
-    // the interpolation row): its shot, made (and run) once for roundoff_of_.
-    std::optional<scene::Shot> roundoff_shot_;
-    std::optional<Scenario> roundoff_of_;
+    std::optional<RoundoffExperiment> roundoff_;  // the plots of the round-off scenario on screen
+    // What is on screen, as attitude shot draws it: the round-off
+    // experiment while one is open (made, and run, once for its scenario),
+    // else the interpolation row of exported_scenario() (made again when
+    // anything in it changes: a copy of the scenario, cheap).
+    std::optional<scene::Shot> shot_;
     bool show_roundoff_ = true;
     int shown_tab_ = -1;
 
     Result<bool> load_model(const std::string& path, bool first);
-    Result<bool> prepare_roundoff();
+    Result<bool> prepare_shot();
     Result<bool> open_dropped_model(const std::string& path);
     void handle_keys();
     void handle_drops();
@@ -307,25 +308,28 @@ Result<bool> Viewer::load_model(const std::string& path, bool first) {
     return true;
 }
 
-Result<bool> Viewer::prepare_roundoff() {
-    const Scenario* wanted = state_.roundoff_scenario();
-    if (!wanted) {
-        roundoff_shot_.reset();
-        roundoff_of_.reset();
-        roundoff_.reset();
-        return true;
+Result<bool> Viewer::prepare_shot() {
+    const Scenario* roundoff = state_.roundoff_scenario();
+    if (!roundoff) roundoff_.reset();
+    const Scenario wanted = roundoff ? *roundoff : state_.exported_scenario();
+    // The row's model is model_ (a file opened again is a new model); the
+    // experiment's is its scenario's, loaded when the shot is made.
+    if (shot_ && shot_->scenario() == wanted && (roundoff || shot_->model().id == model_.id)) return true;
+    scene::ModelRef model = model_;
+    if (roundoff) {
+        auto loaded = scene::load_scenario_model(*roundoff, options_.data_folder);
+        if (!loaded) return loaded.error();
+        model = scene::share_model(std::move(loaded).value());
     }
-    if (roundoff_of_ && *roundoff_of_ == *wanted) return true;
-    auto model = scene::load_scenario_model(*wanted, options_.data_folder);
-    if (!model) return model.error();
-    auto shot = scene::Shot::create(*wanted, scene::share_model(std::move(model).value()));
+    auto shot = scene::Shot::create(wanted, std::move(model));
     if (!shot) return shot.error();
-    roundoff_shot_.emplace(std::move(shot).value());
-    roundoff_of_ = *wanted;
-    roundoff_ = state_.roundoff_experiment();
-    show_roundoff_ = true;
-    say("round-off plots: " + std::to_string(roundoff_->series.size()) +
-        " series (three approaches, float and double, orthonormalisation on and off)");
+    shot_.emplace(std::move(shot).value());
+    if (roundoff) {
+        roundoff_ = state_.roundoff_experiment();
+        show_roundoff_ = true;
+        say("round-off plots: " + std::to_string(roundoff_->series.size()) +
+            " series (three approaches, float and double, orthonormalisation on and off)");
+    }
     return true;
 }
 
@@ -1070,11 +1074,19 @@ int Viewer::run() {
         window_.framebuffer_size(fb_w, fb_h);
         if (fb_w <= 0 || fb_h <= 0) continue;  // minimised where the size says so
         state_.set_frame_size(fb_w, fb_h);
-        if (auto ready = prepare_roundoff(); !ready) {
+        // Before the panels, so that a round-off experiment's plots show in
+        // its first frame; again after them, for what they changed.
+        const auto prepare = [&]() -> Result<bool> {
+            auto ready = prepare_shot();
+            if (ready || !state_.roundoff_active()) return ready;
             say("round-off: " + ready.error().message);
             state_.close_roundoff();
-            roundoff_shot_.reset();
-            roundoff_of_.reset();
+            return prepare_shot();
+        };
+        if (auto ready = prepare(); !ready) {
+            err_ << "attitude: error: " << ready.error().message << "\n";
+            status = 1;
+            break;
         }
 
         ImGui_ImplGlfw_NewFrame();
@@ -1087,21 +1099,14 @@ int Viewer::run() {
         ImGui::Render();
         const render::UiDrawList ui = to_ui_draw_list(*ImGui::GetDrawData());
 
-        // What attitude shot draws for exported_scenario(): the interpolation
-        // row, or the round-off experiment (its last frame count, the only
-        // one of the bundled preset).
-        std::optional<scene::Shot> row;
-        if (!roundoff_shot_) {
-            auto made = scene::Shot::create(state_.exported_scenario(), model_);
-            if (!made) {
-                err_ << "attitude: error: " << made.error().message << "\n";
-                status = 1;
-                break;
-            }
-            row.emplace(std::move(made).value());
+        if (auto ready = prepare(); !ready) {
+            err_ << "attitude: error: " << ready.error().message << "\n";
+            status = 1;
+            break;
         }
-        const scene::Plan plan = roundoff_shot_ ? roundoff_shot_->plan(roundoff_shot_->image_count() - 1, fb_w, fb_h)
-                                                : row->plan(0, fb_w, fb_h);
+        // A round-off scenario's last frame count (the only one of the
+        // bundled preset); the row has one image.
+        const scene::Plan plan = shot_->plan(shot_->image_count() - 1, fb_w, fb_h);
         const auto draw = [&](const render::UiDrawList* panels, bool capture) {
             return painter_->draw(plan, panels, capture);
         };

@@ -33,7 +33,8 @@ struct MeshPart {
     Color base_color;
     int texture = -1;            // a TextureId from create_texture, or -1
     bool vertex_colors = false;
-    bool double_sided = false;
+    bool double_sided = false;  // not culled
+    bool blend = false;         // glTF alphaMode BLEND: blended, no depth writes (part_state); uploaded last
 };
 struct MeshUpload {
     std::vector<MeshVertex> vertices;

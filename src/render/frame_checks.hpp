@@ -35,6 +35,19 @@ inline bool ui_command_in_bounds(const UiDrawList& ui, const UiCommand& c) {
     return true;
 }
 
+// The state a mesh part is drawn with: the draw's, with a double-sided
+// part's back faces kept, and a blended part (glTF alphaMode BLEND) blended
+// over what is drawn and writing no depth, so that what lies behind it stays
+// visible. render::mesh_upload puts blended parts after the opaque ones.
+inline DrawState part_state(DrawState s, const MeshPart& part) {
+    if (part.double_sided) s.cull_back_faces = false;
+    if (part.blend) {
+        s.blend = true;
+        s.depth_write = false;
+    }
+    return s;
+}
+
 // Pixels (top-left origin) to clip space, x_c = 2x/W - 1 and y_c = 1 - 2y/H:
 // the inverse of SPEC section 2's image-to-screen map, column-major as the
 // Draw block reads it (eye_to_clip, with every other stage the identity).

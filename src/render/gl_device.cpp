@@ -346,9 +346,7 @@ public:
                 gl_.ActiveTexture(GL_TEXTURE1);
                 gl_.BindTexture(GL_TEXTURE_2D, textures_.at(p.texture));
             }
-            DrawState ps = s;
-            if (p.double_sided) ps.cull_back_faces = false;
-            apply(ps);
+            apply(part_state(s, p));
             upload(pu);
             gl_.DrawElements(GL_TRIANGLES, static_cast<GLsizei>(p.index_count), GL_UNSIGNED_INT,
                              reinterpret_cast<const void*>(static_cast<std::size_t>(p.first_index) * sizeof(std::uint32_t)));

@@ -31,6 +31,7 @@ MeshUpload mesh_upload(const model::Model& model, const std::vector<TextureId>& 
                                ? textures.at(static_cast<std::size_t>(m.base_color_texture))
                                : -1;
             part.double_sided = m.double_sided;
+            part.blend = m.blend;
         } else {
             part.base_color = {0.8f, 0.8f, 0.8f, 1.0f};
         }
@@ -51,6 +52,9 @@ MeshUpload mesh_upload(const model::Model& model, const std::vector<TextureId>& 
             up.indices.push_back(base + i);
         up.parts.push_back(part);
     }
+    // Blended parts last, so that the opaque ones behind them are drawn
+    // first (part_state, render/frame_checks.hpp).
+    std::stable_partition(up.parts.begin(), up.parts.end(), [](const MeshPart& p) { return !p.blend; });
     return up;
 }
 

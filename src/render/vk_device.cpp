@@ -333,9 +333,7 @@ public:
             pu.flags[1] = p.texture >= 0 ? 1.0f : 0.0f;
             pu.flags[2] = kClipYSign;
             pu.flags[3] = opacity;
-            DrawState ps = s;
-            if (p.double_sided) ps.cull_back_faces = false;
-            if (!bind(Program::Mesh, ps, pu, p.texture)) return;
+            if (!bind(Program::Mesh, part_state(s, p), pu, p.texture)) return;
             vk_.vkCmdDrawIndexed(frame_cmd_, p.index_count, 1, p.first_index, 0, 0);
         }
     }

@@ -318,6 +318,44 @@ TEST_P(Render, DepthTestKeepsTheNearerOfTwoTriangles) {
     EXPECT_EQ(no_test.pixel(32, 32)[1], 0) << "without the depth test the last drawn wins";
 }
 
+// A part of a glTF alphaMode BLEND material is blended over what is behind
+// it and writes no depth: half-transparent red over white is pink, and a far
+// opaque part drawn after it still shows through where it passes the depth
+// test (an opaque part there would have hidden it).
+TEST_P(Render, BlendedPartsBlendAndWriteNoDepth) {
+    FrameSpec s = spec("quat:1,0,0,0", "quat:1,0,0,0");
+    s.ambient = 1.0;
+    const MeshUpload near = triangle({-3, -3, 2, 3, -3, 2, 0, 3, 2});
+    const MeshUpload far = triangle({-6, -6, 4, 6, -6, 4, 0, 6, 4});
+    StageMatrices st;
+    st.eye_to_clip = eye_to_clip({Degrees(60), FovAxis::Vertical, 1.0, 0.5, 10.0});
+    const auto draw = [&](bool far_first, bool blend) {
+        MeshUpload up = far_first ? far : near;
+        const MeshUpload& second = far_first ? near : far;
+        up.vertices.insert(up.vertices.end(), second.vertices.begin(), second.vertices.end());
+        up.indices = {0, 1, 2, 3, 4, 5};
+        MeshPart white{0, 3, {1, 1, 1, 1}, -1, false, true, false};
+        MeshPart red{0, 3, {1, 0, 0, 0.5f}, -1, false, true, blend};
+        (far_first ? white : red).first_index = 0;
+        (far_first ? red : white).first_index = 3;
+        up.parts = far_first ? std::vector<MeshPart>{white, red} : std::vector<MeshPart>{red, white};
+        auto mesh = device().create_mesh(up);
+        EXPECT_TRUE(mesh.ok());
+        const Image image = draw_one(*mesh, draw_uniforms(st, s), DrawState{}, 64, 64);
+        device().destroy_mesh(*mesh);
+        const std::uint8_t* c = image.pixel(32, 32);
+        return std::array<int, 3>{c[0], c[1], c[2]};
+    };
+    // Linear (1, 0.5, 0.5) is sRGB (255, 188, 188).
+    const auto pink = draw(true, true);
+    EXPECT_EQ(pink[0], 255);
+    EXPECT_NEAR(pink[1], 188, 1);
+    EXPECT_NEAR(pink[2], 188, 1);
+    EXPECT_EQ(draw(true, false), (std::array<int, 3>{255, 0, 0})) << "an opaque part replaces what is behind";
+    EXPECT_EQ(draw(false, true), (std::array<int, 3>{255, 255, 255})) << "the blended part wrote depth";
+    EXPECT_EQ(draw(false, false), (std::array<int, 3>{255, 0, 0})) << "the opaque near part hides the far one";
+}
+
 TEST_P(Render, TransparentBackgroundHasZeroAlphaAroundAnOpaqueModel) {
     FrameSpec s = spec("fixed:xyz:10,20,30", "fixed:xyz:10,20,30");
     s.layout = Layout::Single;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/orientation_spec.hpp"
+#include "render/frame_checks.hpp"
 #include "render/painter.hpp"
 #include "render/recording_device.hpp"
 #include "scene/shot.hpp"
@@ -265,6 +266,24 @@ TEST(Painter, SwitchingModelsFiftyTimesLeavesTheLiveObjectsWhereTheyStarted) {
         EXPECT_EQ(painter.release_unused(), 0u);
     }
     EXPECT_EQ(device.live_objects(), at_start) << "the painter frees all it made";
+}
+
+TEST(Painter, BlendedMaterialsReachTheDeviceLastAndMarked) {
+    model::Model m = *aircraft().model;
+    ASSERT_GE(m.primitives.size(), 2u);
+    model::Material glass;
+    glass.base_color = {0.6f, 0.8f, 1.0f, 0.4f};
+    glass.blend = true;
+    m.materials.push_back(glass);
+    m.primitives.front().material = static_cast<int>(m.materials.size() - 1);  // the first primitive
+    const MeshUpload up = mesh_upload(m, {});
+    ASSERT_EQ(up.parts.size(), m.primitives.size());
+    EXPECT_TRUE(up.parts.back().blend) << "the blended part is drawn after the opaque ones";
+    EXPECT_EQ(up.parts.back().first_index, 0u) << "it is the first primitive's indices";
+    EXPECT_FLOAT_EQ(up.parts.back().base_color.a, 0.4f);
+    for (std::size_t i = 0; i + 1 < up.parts.size(); ++i) EXPECT_FALSE(up.parts[i].blend) << i;
+    EXPECT_EQ(part_state(DrawState{}, up.parts.back()), (DrawState{true, false, true, true}));
+    EXPECT_EQ(part_state(DrawState{}, up.parts.front()), DrawState{});
 }
 
 TEST(Painter, AFailedUploadBeginsNoFrame) {

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Two attitude binaries, A and B, timed interleaved: A, B, A, B, ... so that
-the machine's drift touches both alike. Prints each case's medians, the ratio
+"""Two attitude binaries, A and B, timed interleaved: A, B, B, A, A, B, ...
+so that the machine's drift, and going first, touch both alike. Prints each case's medians, the ratio
 B / A and the spread; it is a benchmark, not a test (exit 0 unless a command
 fails).
 
@@ -44,8 +44,10 @@ def main():
         times = {"A": [], "B": []}
         for binary in (args.a, args.b):  # warm Mesa's shader cache first
             timed([binary, *argv, os.path.join(out, file)])
-        for _ in range(runs):
-            for label, binary in (("A", args.a), ("B", args.b)):
+        for i in range(runs):
+            # A then B, then B then A: neither always goes first.
+            pair = (("A", args.a), ("B", args.b))
+            for label, binary in pair if i % 2 == 0 else pair[::-1]:
                 times[label].append(timed([binary, *argv, os.path.join(out, label + file)]))
         ma, mb = statistics.median(times["A"]), statistics.median(times["B"])
         spread = lambda t: (max(t) - min(t)) / statistics.median(t) * 100

@@ -75,8 +75,9 @@ std::vector<LineVertex> overlay_lines(const FrameSpec& spec, Method method, doub
 
 }  // namespace
 
-FrameSpec::FrameSpec() {
-    const Scenario& s = default_scenario();
+FrameSpec::FrameSpec() : FrameSpec(default_scenario()) {}
+
+FrameSpec::FrameSpec(const Scenario& s) {
     observer = observer_for_frame(s, 0);
     angle_of_view = Radians(Degrees(s.observer.fov_deg));
     fov_axis = s.observer.fov_axis;

@@ -19,6 +19,11 @@ namespace attitude::scene {
 // declares none of its own.
 struct FrameSpec {
     FrameSpec();
+    // The settings of `scenario` that do not change from frame to frame: the
+    // observer of its first frame, its view volume, image, overlays,
+    // lighting, layout and methods (frame_spec adds keys, t and the
+    // frame's observer).
+    explicit FrameSpec(const Scenario& scenario);
 
     Orientation from, to;
     std::vector<Method> methods;

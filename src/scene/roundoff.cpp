@@ -210,16 +210,10 @@ Plan plan_roundoff(const Scenario& s, const RoundoffRun& run, const MoonModel& m
     const Scenario::Roundoff& ro = *s.roundoff;
     const OrbitSetup setup = roundoff_setup(ro, run.at_frames.at(image));
 
-    FrameSpec spec;  // what draw_uniforms and stage_matrices read
+    // The scenario's image and lighting; its own cameras (aim, below).
+    FrameSpec spec(s);
     spec.width = width;
     spec.height = height;
-    spec.samples = s.image.samples;
-    const auto& b = s.image.background;
-    spec.background = {static_cast<float>(b.r), static_cast<float>(b.g), static_cast<float>(b.b),
-                       static_cast<float>(b.a)};
-    spec.transparent = s.image.transparent;
-    spec.light_direction = s.lighting.direction;
-    spec.ambient = s.lighting.ambient;
     spec.angle_of_view = Radians(Degrees(kFovDeg));
     spec.fov_on_smaller_side = true;
     // The camera stands `half_extent / tan(fov / 2)` from what it frames.

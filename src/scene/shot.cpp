@@ -23,30 +23,13 @@ Result<model::Model> load_scenario_model(const Scenario& s, const std::string& d
 FrameSpec frame_spec(const Scenario& s, std::size_t frame) {
     const std::vector<double> ts = t_values(s);
     const bool grid = s.layout == Layout::Grid;
-    FrameSpec f;
+    FrameSpec f(s);  // the scenario says which side the angle spans: not fov_on_smaller_side
     // A round-off scenario has no keys (its frame shows none).
     f.from = s.keys.from.value_or(Orientation{});
     f.to = s.keys.to.value_or(Orientation{});
-    f.methods = s.methods;
     f.options = interpolation_options(s);
-    f.layout = s.layout;
     f.ts = grid ? ts : std::vector<double>{ts.at(frame)};
     f.observer = observer_for_frame(s, grid ? 0 : frame);
-    f.angle_of_view = Radians(Degrees(s.observer.fov_deg));
-    f.fov_axis = s.observer.fov_axis;
-    f.fov_on_smaller_side = false;  // the scenario says which side the angle spans
-    f.near = s.observer.near;
-    f.far = s.observer.far;
-    f.width = s.image.width;
-    f.height = s.image.height;
-    f.samples = s.image.samples;
-    const auto& b = s.image.background;
-    f.background = {static_cast<float>(b.r), static_cast<float>(b.g), static_cast<float>(b.b),
-                    static_cast<float>(b.a)};
-    f.transparent = s.image.transparent;
-    f.overlays = s.overlays;
-    f.light_direction = s.lighting.direction;
-    f.ambient = s.lighting.ambient;
     return f;
 }
 

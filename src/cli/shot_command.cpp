@@ -198,7 +198,7 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
     // once. A sequence: the next frame renders meanwhile, on the other cores.
     PngWriter writer(count == 1 ? 2 : 1);
     for (std::size_t i = 0; i < count; ++i) {
-        auto image = painter.draw(shot->plan(i));
+        auto image = painter.draw_image(shot->plan(i));
         if (!image) return print_error(err, image.error().message), kExitFailure;
         auto queued = writer.push(std::move(image).value(), frame_path(a.output, i, count));
         if (!queued) return print_error(err, queued.error().message), kExitFailure;

@@ -293,7 +293,7 @@ BackendReport run_backend(Backend backend, const std::vector<Case>& cases, const
         std::vector<render::Image> images;
         std::string render_error;
         for (std::size_t f = 0; f < frames; ++f) {
-            auto image = painter.draw(shot->plan(f));
+            auto image = painter.draw_image(shot->plan(f));
             if (!image) {
                 render_error = "frame " + std::to_string(f) + ": " + image.error().message;
                 break;

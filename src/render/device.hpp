@@ -132,14 +132,16 @@ public:
     // list is drawn over the ones before. A command whose indices or vertices
     // lie past the lists is skipped; clip rects may hold any int.
     virtual void draw_ui(const UiDrawList& ui) = 0;
-    // Resolves the samples and returns the frame, top row first. A window
-    // device also shows the frame in its window (and presents it); it returns
-    // the pixels only when request_capture() was called during the frame, and
-    // an empty Image (width 0) otherwise. Headless devices always return them.
-    virtual Result<Image> end_frame() = 0;
-    // Window devices: return the pixels of the frame being drawn at
-    // end_frame (the viewer's F12 screenshot, the tests). No-op headless.
-    virtual void request_capture() {}
+    // Resolves the samples and ends the frame; a window device also shows
+    // it in its window (and presents it).
+    virtual Result<bool> end_frame() = 0;
+    // The pixels of the frame end_frame ended last, top row first, sRGB
+    // RGBA8; they stay readable until the next begin_frame. An error during
+    // a frame or before any has ended. Headless devices have the pixels on
+    // the host by then (the read-back is part of the frame's work); a window
+    // device copies them from its resolved target now, a GPU wait that only
+    // the frames read pay (the viewer's F12 screenshot, the tests).
+    virtual Result<Image> read_pixels() = 0;
 
     // The vertex shader's clip-space output for every vertex of a mesh, read
     // back from the GPU (transform feedback in OpenGL): the proof that the GPU

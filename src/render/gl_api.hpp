@@ -86,7 +86,10 @@ using PFNGLDELETETEXTURESPROC = void(APIENTRYP)(GLsizei n, const GLuint* texture
     X(PFNGLACTIVETEXTUREPROC, ActiveTexture)                                  \
     X(PFNGLGENERATEMIPMAPPROC, GenerateMipmap)                                \
     X(PFNGLDELETETEXTURESPROC, DeleteTextures)                                \
-    X(PFNGLFINISHPROC, Finish)
+    X(PFNGLFINISHPROC, Finish)                                                \
+    X(PFNGLTEXSTORAGE2DPROC, TexStorage2D)                                    \
+    X(PFNGLCOPYIMAGESUBDATAPROC, CopyImageSubData)                            \
+    X(PFNGLGETTEXTUREIMAGEPROC, GetTextureImage)
 
 struct Api {
 #define ATTITUDE_GL_MEMBER(type, name) type name = nullptr;

@@ -5,8 +5,8 @@
 // (GLFW): the same targets, the same pixels, and the resolved frame copied
 // into the window and swapped.
 //
-// Map: GlDevice (resources, frames, the UI, end_frame's read-back and window
-// copy); the factories at the bottom. The contexts it draws through are
+// Map: GlDevice (resources, frames, the UI, end_frame's window copy,
+// read_pixels); the factories at the bottom. The contexts it draws through are
 // render/gl_context.hpp's, one kind a file: gl_context_egl.cpp,
 // gl_context_osmesa.cpp, gl_context_glfw.cpp.
 //
@@ -218,6 +218,7 @@ public:
     Result<bool> begin_frame(int width, int height, int samples, Color clear) override {
         if (!context_->make_current())
             return error("OpenGL: cannot make the " + context_->kind() + " context current on this thread (one thread per device)");
+        frame_ = Frame::None;  // the last frame's pixels are drawn over from here
         if (width <= 0 || height <= 0)
             return error("OpenGL: a frame needs a positive size, not " + std::to_string(width) + "x" + std::to_string(height));
         // Larger than the driver's targets: refused here, with the limit, not
@@ -293,6 +294,7 @@ public:
         gl_.DepthMask(GL_TRUE);
         gl_.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
         depth_written_.begin_frame(width, height);
+        frame_ = Frame::Drawing;
         return true;
     }
 
@@ -428,22 +430,29 @@ public:
         gl_.BindVertexArray(0);
     }
 
-    void request_capture() override { capture_requested_ = true; }
-
-    Result<Image> end_frame() override {
+    Result<bool> end_frame() override {
         if (!context_->make_current())
             return error("OpenGL: cannot make the " + context_->kind() + " context current on this thread (one thread per device)");
-        if (!msaa_fbo_) return error("OpenGL: end_frame without a begun frame");
+        if (frame_ != Frame::Drawing) return error("OpenGL: end_frame without a begun frame");
+        frame_ = Frame::None;
         // Off for the resolve and for a window's copy (a blit is scissored).
         gl_.Disable(GL_SCISSOR_TEST);
         if (samples_ > 1) resolve();
-        // A window shows every frame and returns the pixels only when asked
-        // (a read-back costs a GPU wait); a headless device always returns them.
-        Image image;
-        if (!context_->has_window() || capture_requested_) image = read_resolved();
-        capture_requested_ = false;
         if (context_->has_window()) show_in_window();
         if (const GLenum e = gl_.GetError(); e != GL_NO_ERROR) return error("OpenGL error " + gl_error_name(e) + " while drawing the frame");
+        frame_ = Frame::Ended;
+        return true;
+    }
+
+    // resolve_fbo_ keeps the ended frame (a window's copy reads it, never
+    // writes it) until begin_frame draws the next.
+    Result<Image> read_pixels() override {
+        if (frame_ == Frame::Drawing) return error("OpenGL: read_pixels during a frame (end it first)");
+        if (frame_ != Frame::Ended) return error("OpenGL: read_pixels before a frame has ended");
+        if (!context_->make_current())
+            return error("OpenGL: cannot make the " + context_->kind() + " context current on this thread (one thread per device)");
+        Image image = context_->has_window() ? read_resolved_without_framebuffers() : read_resolved();
+        if (const GLenum e = gl_.GetError(); e != GL_NO_ERROR) return error("OpenGL error " + gl_error_name(e) + " while reading the frame");
         return image;
     }
 
@@ -455,6 +464,7 @@ public:
         if (!msaa_fbo_) {
             auto made = begin_frame(16, 16, 1, {});
             if (!made) return made.error();
+            frame_ = Frame::None;  // targets for the draw, not a frame of the caller's
         }
         if (!capture_program_) {
             auto capture = program("aircraft.vert", "aircraft.frag", true);
@@ -627,17 +637,43 @@ private:
         gl_.PixelStorei(GL_PACK_ALIGNMENT, 1);
         Image image{width_, height_, std::vector<std::uint8_t>(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_) * 4)};
         gl_.ReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, image.rgba.data());
-        // GL's row 0 is the bottom; images are top row first: swap rows in place.
-        const std::size_t stride = static_cast<std::size_t>(width_) * 4;
+        flip_rows(image);
+        return image;
+    }
+
+    // The same pixels read without touching a framebuffer, for a window
+    // frame read after its swap: the renderbuffer copied into a texture
+    // and the texture read. glReadPixels would have the driver look at the
+    // window's buffers, and Mesa's software rasteriser under X, which hears
+    // of a resize only at a swap, would keep the size it saw then: after a
+    // read followed by a resize, the next frame would be shown cropped to
+    // the old size. Copies and texture reads leave the window alone.
+    Image read_resolved_without_framebuffers() {
+        GLuint texture = 0;
+        gl_.GenTextures(1, &texture);
+        gl_.BindTexture(GL_TEXTURE_2D, texture);
+        gl_.TexStorage2D(GL_TEXTURE_2D, 1, GL_SRGB8_ALPHA8, width_, height_);
+        gl_.BindTexture(GL_TEXTURE_2D, 0);
+        gl_.CopyImageSubData(resolve_color_, GL_RENDERBUFFER, 0, 0, 0, 0, texture, GL_TEXTURE_2D, 0, 0, 0, 0, width_, height_, 1);
+        gl_.PixelStorei(GL_PACK_ALIGNMENT, 1);
+        Image image{width_, height_, std::vector<std::uint8_t>(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_) * 4)};
+        gl_.GetTextureImage(texture, 0, GL_RGBA, GL_UNSIGNED_BYTE, static_cast<GLsizei>(image.rgba.size()), image.rgba.data());
+        gl_.DeleteTextures(1, &texture);
+        flip_rows(image);
+        return image;
+    }
+
+    // GL's row 0 is the bottom; images are top row first: swap rows in place.
+    static void flip_rows(Image& image) {
+        const std::size_t stride = static_cast<std::size_t>(image.width) * 4;
         std::vector<std::uint8_t> row(stride);
-        for (int y = 0; y < height_ / 2; ++y) {
+        for (int y = 0; y < image.height / 2; ++y) {
             std::uint8_t* top = &image.rgba[static_cast<std::size_t>(y) * stride];
-            std::uint8_t* bottom = &image.rgba[static_cast<std::size_t>(height_ - 1 - y) * stride];
+            std::uint8_t* bottom = &image.rgba[static_cast<std::size_t>(image.height - 1 - y) * stride];
             std::memcpy(row.data(), top, stride);
             std::memcpy(top, bottom, stride);
             std::memcpy(bottom, row.data(), stride);
         }
-        return image;
     }
 
     // Copies the resolved frame into the window's default framebuffer and
@@ -691,7 +727,8 @@ private:
     GLuint empty_vao_ = 0;  // the resolve triangle's: a core context draws only with a vertex array bound
     GLuint ui_vao_ = 0, ui_buffer_ = 0;
     std::size_t ui_capacity_ = 0;  // bytes of ui_buffer_'s storage
-    bool capture_requested_ = false;
+    // Where the frame is: read_pixels reads an ended one only.
+    enum class Frame { None, Drawing, Ended } frame_ = Frame::None;
     // msaa_color_ is a multisample texture, made only when samples_ > 1.
     GLuint msaa_fbo_ = 0, msaa_color_ = 0, msaa_depth_ = 0, resolve_fbo_ = 0, resolve_color_ = 0;
     int width_ = 0, height_ = 0, samples_ = 0;

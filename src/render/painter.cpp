@@ -173,7 +173,7 @@ GeometryId Painter::geometry(Topology topology, std::size_t index) {
     return pool[index];
 }
 
-Result<Image> Painter::draw(const scene::Plan& plan, const UiDrawList* ui, bool capture) {
+Result<bool> Painter::draw(const scene::Plan& plan, const UiDrawList* ui) {
     release_unused();
     // The mesh before the frame: an upload that fails leaves no frame begun.
     MeshId mesh = -1;
@@ -191,7 +191,6 @@ Result<Image> Painter::draw(const scene::Plan& plan, const UiDrawList* ui, bool 
 
     auto begun = device_->begin_frame(plan.width, plan.height, plan.samples, plan.clear);
     if (!begun) return begun.error();
-    if (capture) device_->request_capture();
 
     std::size_t used_lines = 0, used_triangles = 0;
     const auto draw_geometry = [&](Topology topology, const std::vector<LineVertex>& vertices,
@@ -223,6 +222,11 @@ Result<Image> Painter::draw(const scene::Plan& plan, const UiDrawList* ui, bool 
                       DrawState{false, false, false, true});
     if (ui) device_->draw_ui(*ui);
     return device_->end_frame();
+}
+
+Result<Image> Painter::draw_image(const scene::Plan& plan, const UiDrawList* ui) {
+    if (auto drawn = draw(plan, ui); !drawn) return drawn.error();
+    return device_->read_pixels();
 }
 
 }  // namespace attitude::render

@@ -34,11 +34,12 @@ class Painter {
     Painter(Painter&& other) noexcept;
     Painter& operator=(Painter&& other) noexcept;
 
-    // `ui`, when given, is drawn over the frame (Device::draw_ui); `capture`
-    // asks a window device for the pixels (Device::request_capture;
-    // headless devices always return them).
-    Result<Image> draw(const scene::Plan& plan, const UiDrawList* ui = nullptr,
-                       bool capture = false);
+    // Draws the plan as one frame, begin_frame to end_frame; `ui`, when
+    // given, over it (Device::draw_ui). The pixels are then the device's
+    // read_pixels.
+    Result<bool> draw(const scene::Plan& plan, const UiDrawList* ui = nullptr);
+    // draw, then read_pixels: what shot and golden write.
+    Result<Image> draw_image(const scene::Plan& plan, const UiDrawList* ui = nullptr);
 
     // Models whose meshes are on the device now.
     std::size_t cached_models() const { return cache_.size(); }

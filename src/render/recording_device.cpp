@@ -72,6 +72,7 @@ LiveObjects RecordingDevice::live_objects() const {
 }
 
 Result<bool> RecordingDevice::begin_frame(int width, int height, int samples, Color clear) {
+    frame_ended_ = false;
     if (width <= 0 || height <= 0)
         return error("recording device: a frame needs a positive size, not " +
                      std::to_string(width) + "x" + std::to_string(height));
@@ -115,19 +116,23 @@ void RecordingDevice::draw_ui(const UiDrawList&) {
     calls_.push_back(call(RecordedCall::Verb::DrawUi));
 }
 
-Result<Image> RecordingDevice::end_frame() {
+Result<bool> RecordingDevice::end_frame() {
     if (!in_frame_) return error("recording device: end_frame without begin_frame");
     in_frame_ = false;
     calls_.push_back(call(RecordedCall::Verb::EndFrame));
+    frame_ended_ = true;
+    return true;
+}
+
+Result<Image> RecordingDevice::read_pixels() {
+    calls_.push_back(call(RecordedCall::Verb::ReadPixels));
+    if (in_frame_) return error("recording device: read_pixels during a frame");
+    if (!frame_ended_) return error("recording device: read_pixels before a frame has ended");
     Image image;
     image.width = width_;
     image.height = height_;
     image.rgba.assign(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_) * 4, 0);
     return image;
-}
-
-void RecordingDevice::request_capture() {
-    calls_.push_back(call(RecordedCall::Verb::RequestCapture));
 }
 
 Result<std::vector<std::array<float, 4>>> RecordingDevice::capture_clip_positions(
@@ -174,8 +179,8 @@ std::string verb_name(RecordedCall::Verb verb) {
             return "draw_ui";
         case V::EndFrame:
             return "end_frame";
-        case V::RequestCapture:
-            return "request_capture";
+        case V::ReadPixels:
+            return "read_pixels";
     }
     return "?";
 }

@@ -28,7 +28,7 @@ struct RecordedCall {
         DrawGeometry,
         DrawUi,
         EndFrame,
-        RequestCapture,
+        ReadPixels,
     };
     Verb verb = Verb::BeginFrame;
     int id = -1;                          // the mesh, texture or geometry
@@ -63,9 +63,10 @@ class RecordingDevice final : public Device {
                    float opacity = 1.0f) override;
     void draw_geometry(GeometryId g, const DrawUniforms& u, const DrawState& s) override;
     void draw_ui(const UiDrawList& ui) override;
-    // A width x height image of zeros.
-    Result<Image> end_frame() override;
-    void request_capture() override;
+    Result<bool> end_frame() override;
+    // A width x height image of zeros, once a frame has ended (as the real
+    // devices: an error during a frame or before any).
+    Result<Image> read_pixels() override;
     Result<std::vector<std::array<float, 4>>> capture_clip_positions(
         MeshId mesh, const DrawUniforms& u) override;
 
@@ -84,7 +85,7 @@ class RecordingDevice final : public Device {
     std::map<GeometryId, std::pair<Topology, std::vector<LineVertex>>> geometry_;
     int next_id_ = 1;
     int width_ = 0, height_ = 0;
-    bool in_frame_ = false;
+    bool in_frame_ = false, frame_ended_ = false;
 };
 
 // "draw_mesh", "set_viewport", ...: for test messages.

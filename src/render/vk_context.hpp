@@ -47,20 +47,23 @@ class ValidationLog {
 
 // ---- resources --------------------------------------------------------------------
 
+// Each owns its objects (VkOwned): they go with it, in reverse order of
+// declaration (the view before the image before its memory). Whoever drops
+// one makes sure no submitted frame still reads it (VulkanDevice::retire).
 struct Buffer {
-    VkBuffer buffer = VK_NULL_HANDLE;
-    VkDeviceMemory memory = VK_NULL_HANDLE;
+    OwnedMemory memory;
+    OwnedBuffer buffer;
     std::uint8_t* mapped = nullptr;  // host-visible, coherent, mapped for life
     VkDeviceSize size = 0;
 };
 struct ImageRes {
-    VkImage image = VK_NULL_HANDLE;
-    VkDeviceMemory memory = VK_NULL_HANDLE;
-    VkImageView view = VK_NULL_HANDLE;
+    OwnedMemory memory;
+    OwnedImage image;
+    OwnedImageView view;
 };
 struct VulkanTexture {
     ImageRes image;
-    VkSampler sampler = VK_NULL_HANDLE;
+    OwnedSampler sampler;
 };
 
 // ---- the context ------------------------------------------------------------------
@@ -91,8 +94,6 @@ struct Context {
     Result<ImageRes> create_image(int width, int height, VkFormat format, VkImageUsageFlags usage,
                                   int samples, std::uint32_t levels,
                                   VkImageAspectFlags aspect) const;
-    void destroy(Buffer& b) const;
-    void destroy(ImageRes& im) const;
     Result<VulkanTexture> make_texture(const TextureDesc& desc) const;
 
     // ---- commands (vk_resources.cpp) ----

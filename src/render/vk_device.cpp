@@ -12,7 +12,8 @@
 // the sizes differ), submits waiting on the acquire and signalling the
 // image's own semaphore, and presents. A resized window (or the driver's
 // SUBOPTIMAL / OUT_OF_DATE) gets a new swapchain; a window with no area
-// (minimised) skips the present. Pixels come back only after request_capture.
+// (minimised) skips the present. read_pixels copies a window frame's pixels
+// on demand; a headless frame's copy is part of the frame.
 //
 // Conventions (SPEC section 1):
 //   - y: Vulkan's framebuffer y points down, so every draw runs the shaders
@@ -40,7 +41,8 @@
 // what it holds):
 //   - vk_loader.hpp/.cpp: the entry points (the X-macro lists and the Vk
 //     table), opening libvulkan, the driver manifests, Vulkan's error names,
-//     and VkOwned, the owner of a handle that lives until the device goes;
+//     and VkOwned, the owner of a handle (every object the backend makes is
+//     held by one, so what goes frees itself);
 //   - vk_context.hpp/.cpp: the instance, debug messenger and validation log,
 //     the window's surface, the physical device's choice, the logical device
 //     with its queue, command buffers and fences (Context);
@@ -59,7 +61,6 @@
 #include <array>
 #include <cstdlib>
 #include <cstring>
-#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -139,29 +140,13 @@ public:
         return make();
     }
 
-    // vkDeviceWaitIdle first; then what is made and freed as frames go
-    // (meshes, textures, the targets, the stream) here, and the rest with
-    // the members, in reverse order: the passes, pipelines and descriptor
-    // pools, the window's swapchains, and last the Context (the device, the
-    // surface, the instance; see Context).
+    // vkDeviceWaitIdle first; then the members, each owning its objects, in
+    // reverse order: textures, meshes, the stream, the targets, the passes,
+    // pipelines and descriptor pools, the window's swapchains, and last the
+    // Context (the device, the surface, the instance; see Context).
     ~VulkanDevice() override {
         ctx_.log.mark_teardown();
-        if (!ctx_.device_loaded) return;  // nothing was made from the device
-        vk_.vkDeviceWaitIdle(ctx_.device);
-        for (auto& release : retired_objects_) release();
-        retired_objects_.clear();
-        for (auto& [id, m] : meshes_) {
-            ctx_.destroy(m.vertices);
-            ctx_.destroy(m.indices);
-        }
-        for (auto& [id, t] : textures_) {
-            ctx_.destroy(t.image);
-            vk_.vkDestroySampler(ctx_.device, t.sampler, nullptr);
-        }
-        ctx_.destroy(white_.image);
-        vk_.vkDestroySampler(ctx_.device, white_.sampler, nullptr);
-        passes_.release_targets(targets_);
-        for (auto& c : chunks_) ctx_.destroy(c);
+        if (ctx_.device_loaded) vk_.vkDeviceWaitIdle(ctx_.device);
     }
 
     const DeviceInfo& info() const override { return ctx_.info; }
@@ -176,13 +161,10 @@ public:
         const VkDeviceSize ibytes = mesh.indices.size() * sizeof(std::uint32_t);
         auto vb = ctx_.create_buffer(std::max<VkDeviceSize>(vbytes, 16), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
         if (!vb) return vb.error();
-        m.vertices = *vb;
+        m.vertices = std::move(vb).value();
         auto ib = ctx_.create_buffer(std::max<VkDeviceSize>(ibytes, 16), VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
-        if (!ib) {
-            ctx_.destroy(m.vertices);
-            return ib.error();
-        }
-        m.indices = *ib;
+        if (!ib) return ib.error();
+        m.indices = std::move(ib).value();
         if (vbytes) std::memcpy(m.vertices.mapped, mesh.vertices.data(), vbytes);
         if (ibytes) std::memcpy(m.indices.mapped, mesh.indices.data(), ibytes);
         const MeshId id = next_id_++;
@@ -195,20 +177,14 @@ public:
     void destroy_mesh(MeshId id) override {
         auto node = meshes_.extract(id);
         if (node.empty()) return;
-        retire([this, m = node.mapped()]() mutable {
-            ctx_.destroy(m.vertices);
-            ctx_.destroy(m.indices);
-        });
+        retire(retired_meshes_, std::move(node.mapped()));
     }
 
     void destroy_texture(TextureId id) override {
         auto node = textures_.extract(id);
         if (node.empty()) return;
         passes_.forget_texture(id);
-        retire([this, t = node.mapped()]() mutable {
-            ctx_.destroy(t.image);
-            vk_.vkDestroySampler(ctx_.device, t.sampler, nullptr);
-        });
+        retire(retired_textures_, std::move(node.mapped()));
     }
 
     void destroy_geometry(GeometryId id) override { geometry_.erase(id); }  // its copies live in the frame's stream
@@ -219,7 +195,7 @@ public:
         auto t = ctx_.make_texture(desc);
         if (!t) return t.error();
         const TextureId id = next_id_++;
-        textures_[id] = *t;
+        textures_[id] = std::move(t).value();
         return id;
     }
 
@@ -238,17 +214,16 @@ public:
     }
 
     Result<bool> begin_frame(int width, int height, int samples, Color clear) override {
+        frame_read_back_ = frame_ended_ = false;  // the last frame's pixels are drawn over from here
         if (width <= 0 || height <= 0) return error("Vulkan: a frame needs a positive size, not " + std::to_string(width) + "x" + std::to_string(height));
         if (recording_) abandon_frame();
         release_retired();
         samples = passes_.clamp_samples(samples);
         if (width != targets_.width || height != targets_.height || samples != targets_.samples) {
-            passes_.release_targets(targets_);
-            auto made = passes_.make_targets(targets_, width, height, samples, white_.sampler);
-            if (!made) {
-                passes_.release_targets(targets_);
-                return made.error();
-            }
+            targets_ = {};  // the frame before has finished (end_frame waits for it)
+            auto made = passes_.make_targets(width, height, samples, white_.sampler);
+            if (!made) return made.error();
+            targets_ = std::move(made).value();
         }
         deferred_.clear();
         ++epoch_;
@@ -324,7 +299,7 @@ public:
         const VulkanMesh& m = meshes_.at(id);
         if (s.depth_test && s.depth_write) depth_written_.wrote_depth();
         const VkDeviceSize zero = 0;
-        vk_.vkCmdBindVertexBuffers(frame_cmd_, 0, 1, &m.vertices.buffer, &zero);
+        vk_.vkCmdBindVertexBuffers(frame_cmd_, 0, 1, m.vertices.buffer.address(), &zero);
         vk_.vkCmdBindIndexBuffer(frame_cmd_, m.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
         for (const MeshPart& p : m.parts) {
             DrawUniforms pu = u;
@@ -355,7 +330,7 @@ public:
         DrawUniforms gu = u;
         gu.flags[2] = kClipYSign;
         if (!bind(g.topology == Topology::Lines ? Program::Lines : Program::Triangles, s, gu, -1)) return;
-        vk_.vkCmdBindVertexBuffers(frame_cmd_, 0, 1, &chunks_[g.chunk].buffer, &g.offset);
+        vk_.vkCmdBindVertexBuffers(frame_cmd_, 0, 1, chunks_[g.chunk].buffer.address(), &g.offset);
         vk_.vkCmdDraw(frame_cmd_, static_cast<std::uint32_t>(g.vertices.size()), 1, 0, 0);
     }
 
@@ -384,7 +359,7 @@ public:
 
         VkViewport vp{0, 0, w, h, 0.0f, 1.0f};
         vk_.vkCmdSetViewport(frame_cmd_, 0, 1, &vp);
-        vk_.vkCmdBindVertexBuffers(frame_cmd_, 0, 1, &chunks_[vat->first].buffer, &vat->second);
+        vk_.vkCmdBindVertexBuffers(frame_cmd_, 0, 1, chunks_[vat->first].buffer.address(), &vat->second);
         vk_.vkCmdBindIndexBuffer(frame_cmd_, chunks_[iat->first].buffer, iat->second, VK_INDEX_TYPE_UINT32);
         int bound_texture = -2;  // none yet
         for (const UiCommand& c : ui.commands) {
@@ -408,9 +383,7 @@ public:
         depth_written_.set_scissor({0, 0, targets_.width, targets_.height});
     }
 
-    void request_capture() override { capture_requested_ = true; }
-
-    Result<Image> end_frame() override {
+    Result<bool> end_frame() override {
         if (!recording_) return error("Vulkan: end_frame without begin_frame");
         recording_ = false;
         vk_.vkCmdEndRenderPass(frame_cmd_);
@@ -418,18 +391,10 @@ public:
             passes_.record_resolve(frame_cmd_, targets_);
             bound_pipeline_ = VK_NULL_HANDLE;
         }
-        // Headless frames are always read back; window frames when asked.
-        const bool read_back = !presenter_ || capture_requested_;
-        capture_requested_ = false;
-        if (read_back) {
-            // The render pass left the single-sampled image in TRANSFER_SRC.
-            VkBufferImageCopy copy{};
-            copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-            copy.imageExtent = {static_cast<std::uint32_t>(targets_.width), static_cast<std::uint32_t>(targets_.height), 1};
-            vk_.vkCmdCopyImageToBuffer(frame_cmd_, targets_.color.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                                       targets_.readback.buffer, 1, &copy);
-            ctx_.host_read_barrier(frame_cmd_, targets_.readback.buffer, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT);
-        }
+        // A headless frame is read (that is what it is for): the copy is
+        // part of its commands. A window frame's waits for read_pixels.
+        const bool read_back = !presenter_;
+        if (read_back) record_read_back(frame_cmd_);
         std::optional<std::uint32_t> shown;  // the swapchain image this frame goes to
         if (presenter_) {
             auto acquired = presenter_->acquire_and_blit(targets_.color.image, targets_.width, targets_.height);
@@ -449,7 +414,21 @@ public:
             return ok.error();
         }
         if (!deferred_.empty()) return error(deferred_);
-        if (!read_back) return Image{};
+        frame_ended_ = true;
+        frame_read_back_ = read_back;
+        return true;
+    }
+
+    // The resolved target stays in TRANSFER_SRC after the frame (the render
+    // or resolve pass leaves it there; the window's blit only reads it) until
+    // begin_frame draws the next.
+    Result<Image> read_pixels() override {
+        if (recording_) return error("Vulkan: read_pixels during a frame (end it first)");
+        if (!frame_ended_) return error("Vulkan: read_pixels before a frame has ended");
+        if (!frame_read_back_) {
+            if (auto ok = ctx_.once([&](VkCommandBuffer cmd) { record_read_back(cmd); }); !ok) return ok.error();
+            frame_read_back_ = true;
+        }
         // Vulkan's row 0 is the top: the rows are already in image order.
         Image image{targets_.width, targets_.height, {}};
         image.rgba.assign(targets_.readback.mapped, targets_.readback.mapped + targets_.readback.size);
@@ -469,9 +448,8 @@ public:
         DrawUniforms cu = u;
         cu.flags[2] = kClipYSign;
         auto done = passes_.capture(cu, m.vertices.buffer, m.vertex_count, out->buffer, bytes);
-        if (done) std::memcpy(clip.data(), out->mapped, bytes);
-        ctx_.destroy(out.value());
         if (!done) return done.error();
+        std::memcpy(clip.data(), out->mapped, bytes);
         return clip;
     }
 
@@ -490,7 +468,7 @@ private:
         const std::uint8_t white[4] = {255, 255, 255, 255};
         auto w = ctx_.make_texture({1, 1, white, Wrap::ClampToEdge, Wrap::ClampToEdge, true});
         if (!w) return w.error();
-        white_ = *w;
+        white_ = std::move(w).value();
         if (auto ok = passes_.init_resolve(); !ok) return ok.error();
 
         if (ctx_.vertex_stores) {
@@ -519,24 +497,36 @@ private:
         if (deferred_.empty()) deferred_ = message;
     }
 
+    // The copy of the resolved target (in TRANSFER_SRC) into the read-back
+    // buffer, made visible to the host.
+    void record_read_back(VkCommandBuffer cmd) {
+        VkBufferImageCopy copy{};
+        copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        copy.imageExtent = {static_cast<std::uint32_t>(targets_.width), static_cast<std::uint32_t>(targets_.height), 1};
+        vk_.vkCmdCopyImageToBuffer(cmd, targets_.color.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                                   targets_.readback.buffer, 1, &copy);
+        ctx_.host_read_barrier(cmd, targets_.readback.buffer, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT);
+    }
+
     // ---- destroying what a frame may still read --------------------------------
 
-    // Outside a frame the GPU is waited for and `release` runs now; during
-    // one it runs when the next frame begins or the device goes, after the
-    // GPU has finished with the frame that may have drawn the object.
-    void retire(std::function<void()> release) {
+    // Outside a frame the GPU is waited for and `object` goes now; during
+    // one it is kept in `retired` until the next frame begins or the device
+    // goes, after the GPU has finished with the frame that may have drawn it.
+    template <class Object>
+    void retire(std::vector<Object>& retired, Object&& object) {
         if (!recording_) {
             vk_.vkDeviceWaitIdle(ctx_.device);
-            release();
+            [[maybe_unused]] const Object gone = std::move(object);  // freed here
             return;
         }
-        retired_objects_.push_back(std::move(release));
+        retired.push_back(std::move(object));
     }
     void release_retired() {
-        if (retired_objects_.empty()) return;
+        if (retired_meshes_.empty() && retired_textures_.empty()) return;
         vk_.vkDeviceWaitIdle(ctx_.device);
-        for (auto& release : retired_objects_) release();
-        retired_objects_.clear();
+        retired_meshes_.clear();
+        retired_textures_.clear();
     }
 
     // ---- per-draw state ---------------------------------------------------------
@@ -558,7 +548,7 @@ private:
             auto chunk = ctx_.create_buffer(std::max(kStreamChunk, size), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT |
                                                                              VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
             if (!chunk) return chunk.error();
-            chunks_.push_back(*chunk);
+            chunks_.push_back(std::move(chunk).value());
         }
     }
 
@@ -591,13 +581,14 @@ private:
     const VkCommandBuffer& frame_cmd_ = ctx_.frame_cmd;
 
     std::unique_ptr<Presenter> presenter_;  // the window device's (null headless)
-    bool capture_requested_ = false;
 
     Passes passes_{ctx_};
     VulkanTexture white_;
 
     Targets targets_;
     bool recording_ = false, viewport_empty_ = false;
+    bool frame_ended_ = false;      // targets_ hold a frame end_frame ended
+    bool frame_read_back_ = false;  // ... and targets_.readback holds its pixels
     DepthWrittenRects depth_written_;  // where set_viewport must clear depth
     VkPipeline bound_pipeline_ = VK_NULL_HANDLE;
     std::string deferred_;  // the first error inside a frame, returned by end_frame
@@ -607,7 +598,9 @@ private:
     std::uint64_t epoch_ = 0;
 
     int next_id_ = 1;
-    std::vector<std::function<void()>> retired_objects_;  // retire(): released at the next frame
+    // retire(): destroyed during a frame, freed when the next begins.
+    std::vector<VulkanMesh> retired_meshes_;
+    std::vector<VulkanTexture> retired_textures_;
     std::map<MeshId, VulkanMesh> meshes_;
     std::map<GeometryId, VulkanGeometry> geometry_;
     std::map<TextureId, VulkanTexture> textures_;

@@ -1,7 +1,8 @@
 // The base of the Vulkan backend (vk_*.cpp; the backend's map is at the top
 // of vk_device.cpp): the entry points it loads (the X-macro lists and the Vk
 // table), opening the loader, the driver manifests, the error names, and
-// VkOwned, the owner of a handle that lives until the device goes.
+// VkOwned, the owner of one handle (every object the backend makes is held
+// by one: what goes frees itself).
 #pragma once
 
 #define VK_NO_PROTOTYPES
@@ -224,5 +225,11 @@ using OwnedShaderModule = VkOwned<VkShaderModule, &Vk::vkDestroyShaderModule>;
 using OwnedRenderPass = VkOwned<VkRenderPass, &Vk::vkDestroyRenderPass>;
 using OwnedFramebuffer = VkOwned<VkFramebuffer, &Vk::vkDestroyFramebuffer>;
 using OwnedPipeline = VkOwned<VkPipeline, &Vk::vkDestroyPipeline>;
+using OwnedMemory = VkOwned<VkDeviceMemory, &Vk::vkFreeMemory>;  // unmaps too
+using OwnedBuffer = VkOwned<VkBuffer, &Vk::vkDestroyBuffer>;
+using OwnedImage = VkOwned<VkImage, &Vk::vkDestroyImage>;
+using OwnedImageView = VkOwned<VkImageView, &Vk::vkDestroyImageView>;
+using OwnedSampler = VkOwned<VkSampler, &Vk::vkDestroySampler>;
+using OwnedSwapchain = VkOwned<VkSwapchainKHR, &Vk::vkDestroySwapchainKHR>;
 
 }  // namespace attitude::render::vk

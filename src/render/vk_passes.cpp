@@ -11,10 +11,6 @@
 
 namespace attitude::render::vk {
 
-Passes::~Passes() {
-    ctx_.destroy(capture_.ubo);
-}
-
 // ---- set-up -----------------------------------------------------------------------
 
 // The multisample resolve as a draw of ours (shaders/resolve.*), as on
@@ -178,7 +174,7 @@ Result<bool> Passes::init_capture() {
     capture_.vs = std::move(vs).value();
     auto ubo = ctx_.create_buffer(sizeof(DrawUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
     if (!ubo) return ubo.error();
-    capture_.ubo = *ubo;
+    capture_.ubo = std::move(ubo).value();
     VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
                                      {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1}};
     VkDescriptorPoolCreateInfo dp{};
@@ -360,8 +356,8 @@ Result<VkRenderPass> Passes::render_pass(int samples) {
     return pass;
 }
 
-Result<bool> Passes::make_targets(Targets& t, int width, int height, int samples,
-                                  VkSampler sampler) {
+Result<Targets> Passes::make_targets(int width, int height, int samples, VkSampler sampler) {
+    Targets t;
     const Vk& vk = ctx_.vk;
     const VkPhysicalDeviceLimits& limits = ctx_.limits;
     // Larger than the device's images or framebuffers: refused with the
@@ -389,19 +385,19 @@ Result<bool> Passes::make_targets(Targets& t, int width, int height, int samples
                                    VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT,
                                    samples, 1, VK_IMAGE_ASPECT_COLOR_BIT);
         if (!c) return error(c.error().message + where());
-        t.msaa_color = *c;
+        t.msaa_color = std::move(c).value();
     }
     auto d =
         ctx_.create_image(width, height, kDepthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
                           samples, 1, VK_IMAGE_ASPECT_DEPTH_BIT);
     if (!d) return error(d.error().message + where());
-    t.depth = *d;
+    t.depth = std::move(d).value();
     auto c =
         ctx_.create_image(width, height, kColorFormat,
                           VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, 1,
                           1, VK_IMAGE_ASPECT_COLOR_BIT);
     if (!c) return error(c.error().message + where());
-    t.color = *c;
+    t.color = std::move(c).value();
     VkImageView views[2] = {samples > 1 ? t.msaa_color.view : t.color.view, t.depth.view};
     VkFramebufferCreateInfo fb{};
     fb.sType = VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO;
@@ -411,20 +407,19 @@ Result<bool> Passes::make_targets(Targets& t, int width, int height, int samples
     fb.width = static_cast<std::uint32_t>(width);
     fb.height = static_cast<std::uint32_t>(height);
     fb.layers = 1;
-    if (VkResult r = vk.vkCreateFramebuffer(ctx_.device, &fb, nullptr, &t.framebuffer);
-        r != VK_SUCCESS) {
-        t.framebuffer = VK_NULL_HANDLE;
+    VkFramebuffer framebuffer = VK_NULL_HANDLE;
+    if (VkResult r = vk.vkCreateFramebuffer(ctx_.device, &fb, nullptr, &framebuffer);
+        r != VK_SUCCESS)
         return error(vk_error("vkCreateFramebuffer", r).message + where());
-    }
+    t.framebuffer = OwnedFramebuffer(vk, ctx_.device, framebuffer);
     if (samples > 1) {
         fb.renderPass = resolve_.pass;
         fb.attachmentCount = 1;
-        fb.pAttachments = &t.color.view;
-        if (VkResult r = vk.vkCreateFramebuffer(ctx_.device, &fb, nullptr, &t.resolve_framebuffer);
-            r != VK_SUCCESS) {
-            t.resolve_framebuffer = VK_NULL_HANDLE;
+        fb.pAttachments = t.color.view.address();
+        if (VkResult r = vk.vkCreateFramebuffer(ctx_.device, &fb, nullptr, &framebuffer);
+            r != VK_SUCCESS)
             return error(vk_error("vkCreateFramebuffer", r).message + where());
-        }
+        t.resolve_framebuffer = OwnedFramebuffer(vk, ctx_.device, framebuffer);
         // No frame is in flight here (begin_frame), so the set may change.
         VkDescriptorImageInfo image{sampler, t.msaa_color.view,
                                     VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
@@ -440,22 +435,11 @@ Result<bool> Passes::make_targets(Targets& t, int width, int height, int samples
     auto rb = ctx_.create_buffer(VkDeviceSize(width) * VkDeviceSize(height) * 4,
                                  VK_BUFFER_USAGE_TRANSFER_DST_BIT);
     if (!rb) return rb.error();
-    t.readback = *rb;
+    t.readback = std::move(rb).value();
     t.width = width;
     t.height = height;
     t.samples = samples;
-    return true;
-}
-
-void Passes::release_targets(Targets& t) const {
-    if (t.framebuffer) ctx_.vk.vkDestroyFramebuffer(ctx_.device, t.framebuffer, nullptr);
-    if (t.resolve_framebuffer)
-        ctx_.vk.vkDestroyFramebuffer(ctx_.device, t.resolve_framebuffer, nullptr);
-    ctx_.destroy(t.msaa_color);
-    ctx_.destroy(t.depth);
-    ctx_.destroy(t.color);
-    ctx_.destroy(t.readback);
-    t = {};  // the render pass stays cached in passes_
+    return t;
 }
 
 // ---- the capture, run ------------------------------------------------------------

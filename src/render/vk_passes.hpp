@@ -16,14 +16,15 @@ namespace attitude::render::vk {
 
 enum class Program { Mesh = 0, Lines = 1, Triangles = 2, Ui = 3 };
 
-// The frame's targets, made for a size and sample count (make_targets).
+// The frame's targets, made for a size and sample count (make_targets),
+// owning their objects (the framebuffers go before the images they view);
+// assigning {} frees them.
 struct Targets {
     int width = 0, height = 0, samples = 0;
     ImageRes msaa_color, depth, color;  // color: the resolve target, or the only one with 1 sample
-    VkFramebuffer framebuffer = VK_NULL_HANDLE;
-    VkFramebuffer resolve_framebuffer =
-        VK_NULL_HANDLE;  // with several samples: color, for the resolve pass
-    VkRenderPass pass = VK_NULL_HANDLE;
+    OwnedFramebuffer framebuffer;
+    OwnedFramebuffer resolve_framebuffer;  // with several samples: color, for the resolve pass
+    VkRenderPass pass = VK_NULL_HANDLE;    // cached in Passes (render_pass)
     Buffer readback;
 };
 
@@ -32,7 +33,7 @@ class Passes {
     explicit Passes(const Context& ctx) : ctx_(ctx) {}
     Passes(const Passes&) = delete;
     Passes& operator=(const Passes&) = delete;
-    ~Passes();  // the capture's uniform buffer; the owners do the rest
+    ~Passes() = default;  // everything here is owned (VkOwned, Buffer)
 
     // ---- set-up, in this order: the draw programs (vk_pipelines.cpp), the
     // resolve pass, and where the device stores from vertex shaders the
@@ -46,11 +47,10 @@ class Passes {
     // As GL does: at most the device's maximum, and a count the device has
     // (GL allocates at least the samples asked for).
     int clamp_samples(int samples) const;
-    // The targets of a width x height frame with `samples`; on an error
-    // release_targets frees what was made. `sampler`: bound with the
-    // multisampled colour in the resolve pass's set.
-    Result<bool> make_targets(Targets& t, int width, int height, int samples, VkSampler sampler);
-    void release_targets(Targets& t) const;
+    // The targets of a width x height frame with `samples`, or an error
+    // (what was made goes with it). `sampler`: bound with the multisampled
+    // colour in the resolve pass's set.
+    Result<Targets> make_targets(int width, int height, int samples, VkSampler sampler);
     // Records the resolve pass (init_resolve) into the frame's commands.
     void record_resolve(VkCommandBuffer cmd, const Targets& t) const;
 

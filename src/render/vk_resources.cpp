@@ -4,6 +4,7 @@
 // submits and barriers every part records.
 #include <algorithm>
 #include <cstring>
+#include <utility>
 
 #include "render/vk_context.hpp"
 
@@ -31,30 +32,28 @@ Result<Buffer> Context::create_buffer(VkDeviceSize size, VkBufferUsageFlags usag
     ci.size = size;
     ci.usage = usage;
     ci.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
-    if (VkResult r = vk.vkCreateBuffer(device, &ci, nullptr, &b.buffer); r != VK_SUCCESS)
+    VkBuffer buffer = VK_NULL_HANDLE;
+    if (VkResult r = vk.vkCreateBuffer(device, &ci, nullptr, &buffer); r != VK_SUCCESS)
         return vk_error("vkCreateBuffer", r);
+    b.buffer = OwnedBuffer(vk, device, buffer);
     VkMemoryRequirements req{};
-    vk.vkGetBufferMemoryRequirements(device, b.buffer, &req);
+    vk.vkGetBufferMemoryRequirements(device, buffer, &req);
     auto type =
         memory_type(req.memoryTypeBits,
                     VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
                     VK_MEMORY_PROPERTY_HOST_CACHED_BIT);
-    if (!type) {
-        destroy(b);
-        return type.error();
-    }
+    if (!type) return type.error();
     VkMemoryAllocateInfo ai{};
     ai.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
     ai.allocationSize = req.size;
     ai.memoryTypeIndex = *type;
-    VkResult r = vk.vkAllocateMemory(device, &ai, nullptr, &b.memory);
-    if (r == VK_SUCCESS) r = vk.vkBindBufferMemory(device, b.buffer, b.memory, 0);
+    VkDeviceMemory allocated = VK_NULL_HANDLE;
+    VkResult r = vk.vkAllocateMemory(device, &ai, nullptr, &allocated);
+    if (r == VK_SUCCESS) b.memory = OwnedMemory(vk, device, allocated);
+    if (r == VK_SUCCESS) r = vk.vkBindBufferMemory(device, buffer, allocated, 0);
     void* mapped = nullptr;
-    if (r == VK_SUCCESS) r = vk.vkMapMemory(device, b.memory, 0, VK_WHOLE_SIZE, 0, &mapped);
-    if (r != VK_SUCCESS) {
-        destroy(b);
-        return vk_error("allocating a buffer", r);
-    }
+    if (r == VK_SUCCESS) r = vk.vkMapMemory(device, allocated, 0, VK_WHOLE_SIZE, 0, &mapped);
+    if (r != VK_SUCCESS) return vk_error("allocating a buffer", r);
     b.mapped = static_cast<std::uint8_t*>(mapped);
     return b;
 }
@@ -75,47 +74,35 @@ Result<ImageRes> Context::create_image(int width, int height, VkFormat format,
     ci.usage = usage;
     ci.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
     ci.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-    if (VkResult r = vk.vkCreateImage(device, &ci, nullptr, &im.image); r != VK_SUCCESS)
+    VkImage image = VK_NULL_HANDLE;
+    if (VkResult r = vk.vkCreateImage(device, &ci, nullptr, &image); r != VK_SUCCESS)
         return vk_error("vkCreateImage", r);
+    im.image = OwnedImage(vk, device, image);
     VkMemoryRequirements req{};
-    vk.vkGetImageMemoryRequirements(device, im.image, &req);
+    vk.vkGetImageMemoryRequirements(device, image, &req);
     auto type = memory_type(req.memoryTypeBits, 0, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-    if (!type) {
-        destroy(im);
-        return type.error();
-    }
+    if (!type) return type.error();
     VkMemoryAllocateInfo ai{};
     ai.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
     ai.allocationSize = req.size;
     ai.memoryTypeIndex = *type;
-    VkResult r = vk.vkAllocateMemory(device, &ai, nullptr, &im.memory);
-    if (r == VK_SUCCESS) r = vk.vkBindImageMemory(device, im.image, im.memory, 0);
+    VkDeviceMemory allocated = VK_NULL_HANDLE;
+    VkResult r = vk.vkAllocateMemory(device, &ai, nullptr, &allocated);
+    if (r == VK_SUCCESS) im.memory = OwnedMemory(vk, device, allocated);
+    if (r == VK_SUCCESS) r = vk.vkBindImageMemory(device, image, allocated, 0);
     if (r == VK_SUCCESS) {
         VkImageViewCreateInfo vi{};
         vi.sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO;
-        vi.image = im.image;
+        vi.image = image;
         vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
         vi.format = format;
         vi.subresourceRange = {aspect, 0, levels, 0, 1};
-        r = vk.vkCreateImageView(device, &vi, nullptr, &im.view);
+        VkImageView view = VK_NULL_HANDLE;
+        r = vk.vkCreateImageView(device, &vi, nullptr, &view);
+        if (r == VK_SUCCESS) im.view = OwnedImageView(vk, device, view);
     }
-    if (r != VK_SUCCESS) {
-        destroy(im);
-        return vk_error("allocating an image", r);
-    }
+    if (r != VK_SUCCESS) return vk_error("allocating an image", r);
     return im;
-}
-
-void Context::destroy(Buffer& b) const {
-    if (b.buffer) vk.vkDestroyBuffer(device, b.buffer, nullptr);
-    if (b.memory) vk.vkFreeMemory(device, b.memory, nullptr);  // unmaps
-    b = {};
-}
-void Context::destroy(ImageRes& im) const {
-    if (im.view) vk.vkDestroyImageView(device, im.view, nullptr);
-    if (im.image) vk.vkDestroyImage(device, im.image, nullptr);
-    if (im.memory) vk.vkFreeMemory(device, im.memory, nullptr);
-    im = {};
 }
 
 // ---- commands ---------------------------------------------------------------
@@ -182,13 +169,10 @@ Result<VulkanTexture> Context::make_texture(const TextureDesc& desc) const {
                                VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
                            1, levels, VK_IMAGE_ASPECT_COLOR_BIT);
     if (!im) return im.error();
-    t.image = *im;
+    t.image = std::move(im).value();
     const VkDeviceSize bytes = VkDeviceSize(width) * VkDeviceSize(height) * 4;
     auto staging = create_buffer(bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
-    if (!staging) {
-        destroy(t.image);
-        return staging.error();
-    }
+    if (!staging) return staging.error();
     std::memcpy(staging->mapped, rgba, bytes);
     const VkImage image = t.image.image;
     auto done = once([&](VkCommandBuffer cmd) {
@@ -229,11 +213,7 @@ Result<VulkanTexture> Context::make_texture(const TextureDesc& desc) const {
                       VK_ACCESS_SHADER_READ_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
                       VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT);
     });
-    destroy(staging.value());
-    if (!done) {
-        destroy(t.image);
-        return done.error();
-    }
+    if (!done) return done.error();  // the staging buffer goes once the commands are done
     VkSamplerCreateInfo si{};
     si.sType = VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO;
     si.magFilter = nearest ? VK_FILTER_NEAREST : VK_FILTER_LINEAR;
@@ -255,10 +235,10 @@ Result<VulkanTexture> Context::make_texture(const TextureDesc& desc) const {
     si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
     si.minLod = 0.0f;
     si.maxLod = nearest ? 0.0f : VK_LOD_CLAMP_NONE;  // GL_NEAREST samples the base level only
-    if (VkResult r = vk.vkCreateSampler(device, &si, nullptr, &t.sampler); r != VK_SUCCESS) {
-        destroy(t.image);
+    VkSampler sampler = VK_NULL_HANDLE;
+    if (VkResult r = vk.vkCreateSampler(device, &si, nullptr, &sampler); r != VK_SUCCESS)
         return vk_error("vkCreateSampler", r);
-    }
+    t.sampler = OwnedSampler(vk, device, sampler);
     return t;
 }
 

@@ -56,15 +56,6 @@ std::string format_name(VkFormat f) {
 
 }  // namespace
 
-Presenter::~Presenter() {
-    // At teardown there is no later present to wait for: after the idle
-    // wait the swapchains go with the device.
-    for (auto& r : retired_)
-        release_swapchain(r.swapchain);
-    retired_.clear();
-    release_swapchain(swapchain_);
-}
-
 Result<bool> Presenter::init() {
     VkSemaphoreCreateInfo si{};
     si.sType = VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO;
@@ -180,36 +171,28 @@ Result<bool> Presenter::remake_swapchain() {
     Swapchain made;
     made.format = format.format;
     made.extent = extent;
-    VkResult r = vk.vkCreateSwapchainKHR(device, &ci, nullptr, &made.swapchain);
+    VkSwapchainKHR swapchain = VK_NULL_HANDLE;
+    VkResult r = vk.vkCreateSwapchainKHR(device, &ci, nullptr, &swapchain);
     retire_swapchain(swapchain_);  // retired either way
     if (r != VK_SUCCESS) {
-        made.swapchain = VK_NULL_HANDLE;
         return error(vk_error("vkCreateSwapchainKHR", r).message + " for a " +
                      std::to_string(extent.width) + "x" + std::to_string(extent.height) + " " +
                      format_name(format.format) + " window" + kSwapchainAdvice);
     }
-    vk.vkGetSwapchainImagesKHR(device, made.swapchain, &n, nullptr);
+    made.swapchain = OwnedSwapchain(vk, device, swapchain);
+    vk.vkGetSwapchainImagesKHR(device, swapchain, &n, nullptr);
     made.images.resize(n);
-    vk.vkGetSwapchainImagesKHR(device, made.swapchain, &n, made.images.data());
+    vk.vkGetSwapchainImagesKHR(device, swapchain, &n, made.images.data());
     VkSemaphoreCreateInfo si{};
     si.sType = VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO;
     for (std::uint32_t i = 0; i < n; ++i) {
         VkSemaphore sem = VK_NULL_HANDLE;
-        if (VkResult sr = vk.vkCreateSemaphore(device, &si, nullptr, &sem); sr != VK_SUCCESS) {
-            release_swapchain(made);
-            return vk_error("vkCreateSemaphore", sr);
-        }
-        made.blitted.push_back(sem);
+        if (VkResult sr = vk.vkCreateSemaphore(device, &si, nullptr, &sem); sr != VK_SUCCESS)
+            return vk_error("vkCreateSemaphore", sr);  // `made` goes with what it holds
+        made.blitted.emplace_back(vk, device, sem);
     }
     swapchain_ = std::move(made);
     return true;
-}
-
-void Presenter::release_swapchain(Swapchain& s) {
-    for (VkSemaphore sem : s.blitted)
-        ctx_.vk.vkDestroySemaphore(ctx_.device, sem, nullptr);
-    if (s.swapchain) ctx_.vk.vkDestroySwapchainKHR(ctx_.device, s.swapchain, nullptr);
-    s = {};
 }
 
 Result<std::optional<std::uint32_t>> Presenter::acquire_and_blit(VkImage frame, int width,
@@ -291,7 +274,7 @@ Result<bool> Presenter::submit_and_present(std::uint32_t index) {
     si.commandBufferCount = 1;
     si.pCommandBuffers = &ctx_.frame_cmd;
     si.signalSemaphoreCount = 1;
-    si.pSignalSemaphores = &swapchain_.blitted[index];
+    si.pSignalSemaphores = swapchain_.blitted[index].address();
     if (VkResult r = vk.vkQueueSubmit(ctx_.queue, 1, &si, ctx_.frame_fence); r != VK_SUCCESS) {
         forget_acquire();
         return vk_error("vkQueueSubmit", r);
@@ -299,9 +282,9 @@ Result<bool> Presenter::submit_and_present(std::uint32_t index) {
     VkPresentInfoKHR pi{};
     pi.sType = VK_STRUCTURE_TYPE_PRESENT_INFO_KHR;
     pi.waitSemaphoreCount = 1;
-    pi.pWaitSemaphores = &swapchain_.blitted[index];
+    pi.pWaitSemaphores = swapchain_.blitted[index].address();
     pi.swapchainCount = 1;
-    pi.pSwapchains = &swapchain_.swapchain;
+    pi.pSwapchains = swapchain_.swapchain.address();
     pi.pImageIndices = &index;
     const VkResult presented = vk.vkQueuePresentKHR(ctx_.queue, &pi);
     const VkResult waited =
@@ -338,8 +321,7 @@ void Presenter::retire_swapchain(Swapchain& s) {
 void Presenter::free_retired_swapchains() {
     for (auto it = retired_.begin(); it != retired_.end();)
         if (presents_ >= it->free_after) {
-            release_swapchain(it->swapchain);
-            it = retired_.erase(it);
+            it = retired_.erase(it);  // its swapchain and semaphores go with it
         } else {
             ++it;
         }

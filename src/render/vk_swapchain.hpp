@@ -15,12 +15,13 @@ namespace attitude::render::vk {
 // The window's swapchain. Its images are written by a blit from the frame's
 // resolved target only; each has its own "blit done" semaphore, since an
 // image is acquired again only after its last present has consumed it.
+// Owns the swapchain and the semaphores; assigning {} frees them.
 struct Swapchain {
-    VkSwapchainKHR swapchain = VK_NULL_HANDLE;
+    OwnedSwapchain swapchain;
     VkFormat format = VK_FORMAT_UNDEFINED;
     VkExtent2D extent{0, 0};
-    std::vector<VkImage> images;
-    std::vector<VkSemaphore> blitted;
+    std::vector<VkImage> images;  // the swapchain's own: they go with it
+    std::vector<OwnedSemaphore> blitted;
 };
 
 // A swapchain replaced (or dropped while minimised) with its semaphores,
@@ -44,7 +45,9 @@ class Presenter {
     Presenter(const Context& ctx, bool vsync) : ctx_(ctx), vsync_(vsync) {}
     Presenter(const Presenter&) = delete;
     Presenter& operator=(const Presenter&) = delete;
-    ~Presenter();  // the swapchains, retired ones too
+    // The swapchains, retired ones too, go with it: at teardown no later
+    // present comes to wait for, and the device has been waited idle.
+    ~Presenter() = default;
 
     // The acquire semaphore and the first swapchain.
     Result<bool> init();
@@ -66,7 +69,6 @@ class Presenter {
 
   private:
     Result<bool> remake_swapchain();
-    void release_swapchain(Swapchain& s);
     void retire_swapchain(Swapchain& s);
     void free_retired_swapchains();
 

@@ -1107,29 +1107,25 @@ int Viewer::run() {
         // A round-off scenario's last frame count (the only one of the
         // bundled preset); the row has one image.
         const scene::Plan plan = shot_->plan(shot_->image_count() - 1, fb_w, fb_h);
-        const auto draw = [&](const render::UiDrawList* panels, bool capture) {
-            return painter_->draw(plan, panels, capture);
-        };
         if (screenshot_) {
             screenshot_ = false;
             const std::string path = next_screenshot_path(options_.screenshot_dir);
             // Without panels: exactly what `attitude shot` of the exported
             // scenario draws. This frame is also shown, for one frame.
-            auto image = draw(screenshot_with_panels_ ? &ui : nullptr, true);
+            auto image = painter_->draw_image(plan, screenshot_with_panels_ ? &ui : nullptr);
             if (!image) {
                 err_ << "attitude: error: " << image.error().message << "\n";
                 status = 1;
                 break;
             }
-            if (image->width == 0) say("screenshot: the device returned no pixels");
-            else if (auto written = render::write_png(*image, path); !written) say("screenshot: " + written.error().message);
+            if (auto written = render::write_png(*image, path); !written) say("screenshot: " + written.error().message);
             else say("screenshot " + path);
             if (screenshot_with_panels_) {
                 ++frames_drawn_;
                 continue;
             }
         }
-        auto shown = draw(&ui, false);
+        auto shown = painter_->draw(plan, &ui);
         if (!shown) {
             err_ << "attitude: error: " << shown.error().message << "\n";
             status = 1;

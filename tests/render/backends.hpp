@@ -136,7 +136,9 @@ struct Headless {
         EXPECT_TRUE(device->begin_frame(w, h, samples, {0, 0, 0, 1}).ok());
         device->set_viewport(viewport.width ? viewport : Rect{0, 0, w, h});
         device->draw_mesh(mesh, u, state);
-        auto image = device->end_frame();
+        auto ended = device->end_frame();
+        EXPECT_TRUE(ended.ok()) << ended.error().message;
+        auto image = device->read_pixels();
         EXPECT_TRUE(image.ok()) << image.error().message;
         return image.ok() ? std::move(image).value() : Image{};
     }

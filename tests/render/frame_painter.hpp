@@ -20,9 +20,8 @@ class FramePainter {
     static Result<FramePainter> create(Device& device, const model::Model& model) {
         return FramePainter(device, scene::share_model(model));
     }
-    Result<Image> render(const FrameSpec& spec, const UiDrawList* ui = nullptr,
-                         bool capture = false) {
-        return painter_.draw(scene::plan_frame(spec, model_), ui, capture);
+    Result<Image> render(const FrameSpec& spec, const UiDrawList* ui = nullptr) {
+        return painter_.draw_image(scene::plan_frame(spec, model_), ui);
     }
 
   private:

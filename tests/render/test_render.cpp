@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "backends.hpp"
+#include "read_frame.hpp"
 
 namespace attitude::render {
 namespace {
@@ -370,11 +371,46 @@ TEST_P(Render, TransparentBackgroundHasZeroAlphaAroundAnOpaqueModel) {
 
 TEST_P(Render, ClearColourIsLinearAndStoredAsSrgb) {
     ASSERT_TRUE(device().begin_frame(8, 8, 4, srgb_to_linear({0.5f, 0.25f, 0.75f, 1})).ok());
-    auto image = device().end_frame();
+    auto image = end_and_read(device());
     ASSERT_TRUE(image.ok()) << image.error().message;
     EXPECT_NEAR(image->pixel(3, 3)[0], 128, 1);
     EXPECT_NEAR(image->pixel(3, 3)[1], 64, 1);
     EXPECT_NEAR(image->pixel(3, 3)[2], 191, 1);
+}
+
+// read_pixels is its own verb: the frame end_frame ended, as often as asked,
+// until the next begin_frame (even one that fails); never during a frame.
+TEST_P(Render, PixelsAreReadAfterTheFrameUntilTheNextBegins) {
+    auto fresh = create_headless(GetParam());
+    ASSERT_TRUE(fresh.ok()) << fresh.error().message;
+    Device& d = **fresh;
+    const auto refused = [&](const char* because) {
+        auto image = d.read_pixels();
+        ASSERT_FALSE(image.ok()) << "read_pixels " << because << " gave an image";
+        EXPECT_NE(image.error().message.find(because), std::string::npos) << image.error().message;
+    };
+    refused("before a frame has ended");
+    ASSERT_TRUE(d.begin_frame(8, 6, 4, srgb_to_linear({1, 0, 0, 1})).ok());
+    refused("during a frame");
+    ASSERT_TRUE(d.end_frame().ok());
+    auto red = d.read_pixels();
+    ASSERT_TRUE(red.ok()) << red.error().message;
+    EXPECT_EQ(red->width, 8);
+    EXPECT_EQ(red->height, 6);
+    EXPECT_EQ(red->pixel(7, 5)[0], 255);
+    EXPECT_EQ(red->pixel(7, 5)[2], 0);
+    auto again = d.read_pixels();
+    ASSERT_TRUE(again.ok()) << again.error().message;
+    EXPECT_EQ(again->rgba, red->rgba);
+    ASSERT_FALSE(d.begin_frame(1 << 30, 8, 1, {}).ok());
+    refused("before a frame has ended");
+    ASSERT_TRUE(d.begin_frame(4, 4, 1, srgb_to_linear({0, 0, 1, 1})).ok());
+    ASSERT_TRUE(d.end_frame().ok());
+    auto blue = d.read_pixels();
+    ASSERT_TRUE(blue.ok()) << blue.error().message;
+    EXPECT_EQ(blue->width, 4);
+    EXPECT_EQ(blue->pixel(3, 3)[2], 255);
+    EXPECT_EQ(blue->pixel(3, 3)[0], 0);
 }
 
 TEST_P(Render, RenderingTwiceGivesTheSameBytes) {
@@ -433,7 +469,7 @@ TEST_P(Render, SwitchingModelsFiftyTimesLeavesTheLiveObjectsWhereTheyStarted) {
         EXPECT_EQ(one_model.meshes, before.meshes + 1);
         for (int i = 0; i < 50; ++i) {
             current = scene::share_model(i % 2 ? model() : *textured);
-            auto image = painter.draw(scene::plan_frame(s, current));
+            auto image = painter.draw_image(scene::plan_frame(s, current));
             ASSERT_TRUE(image.ok()) << image.error().message;
             if (i % 2) {
                 EXPECT_EQ(device().live_objects(), one_model) << "after switch " << i;
@@ -443,7 +479,7 @@ TEST_P(Render, SwitchingModelsFiftyTimesLeavesTheLiveObjectsWhereTheyStarted) {
         }
         // The last frame drew the aircraft after a textured model: what it
         // drew still comes out right.
-        const Image after = painter.draw(scene::plan_frame(s, current)).value();
+        const Image after = painter.draw_image(scene::plan_frame(s, current)).value();
         EXPECT_EQ(after.rgba, expected.rgba);
     }
     EXPECT_EQ(device().live_objects(), before);

@@ -28,6 +28,7 @@
 
 #include "render/device.hpp"
 #include "frame_painter.hpp"
+#include "read_frame.hpp"
 
 #ifndef ATTITUDE_TEST_ON_VULKAN
 #error "ATTITUDE_TEST_ON_VULKAN must be 0 (OpenGL) or 1 (Vulkan): see tests/render/CMakeLists.txt"
@@ -127,7 +128,7 @@ class UI_SUITE : public ::testing::Test {
         auto begun = device_->begin_frame(kWidth, kHeight, samples, background_linear());
         EXPECT_TRUE(begun.ok()) << begun.error().message;
         device_->draw_ui(ui);
-        auto image = device_->end_frame();
+        auto image = end_and_read(*device_);
         EXPECT_TRUE(image.ok()) << image.error().message;
         return image.ok() ? std::move(image).value() : Image{};
     }
@@ -173,7 +174,7 @@ class UI_SUITE : public ::testing::Test {
         if (!begun.ok()) return Image{};
         device_->draw_ui(first.list);
         device_->draw_ui(second.list);
-        auto image = device_->end_frame();
+        auto image = end_and_read(*device_);
         EXPECT_TRUE(image.ok()) << image.error().message;
         return image.ok() ? std::move(image).value() : Image{};
     }
@@ -303,7 +304,7 @@ TEST_F(UI_SUITE, UiAfterViewportsLeavesThemAlone) {
         colour_fill({0.1f, 0.6f, 0.1f, 1});
         device_->draw_geometry(fill, u, DrawState{});
         if (ui) device_->draw_ui(*ui);
-        auto image = device_->end_frame();
+        auto image = end_and_read(*device_);
         EXPECT_TRUE(image.ok()) << image.error().message;
         return image.ok() ? std::move(image).value() : Image{};
     };
@@ -358,7 +359,7 @@ TEST_F(UI_SUITE, SetViewportClearsDepthWhereTheFrameDrewBefore) {
     device_->set_viewport(Rect{32, 0, 64, kHeight});  // overlaps x 32..63
     quad({0.1f, 0.6f, 0.1f, 1}, 0.8f);  // far
     device_->draw_geometry(fill, u, DrawState{});
-    auto image = device_->end_frame();
+    auto image = end_and_read(*device_);
     ASSERT_TRUE(image.ok()) << image.error().message;
     const std::uint8_t* only_red = image->pixel(16, 32);
     const std::uint8_t* overlap = image->pixel(48, 32);
@@ -492,7 +493,7 @@ TEST_F(UI_SUITE, HugeAndNegativeRectsDrawNothingOutside) {
         device_->set_viewport(r);
         device_->draw_geometry(fill, u, DrawState{});
     }
-    auto framed = device_->end_frame();
+    auto framed = end_and_read(*device_);
     ASSERT_TRUE(framed.ok()) << framed.error().message;
     int red = 0;
     for (int y = 0; y < kHeight; ++y)
@@ -541,7 +542,7 @@ Image textured_frame(Device& device) {
     auto begun = device.begin_frame(kWidth, kHeight, 4, background_linear());
     EXPECT_TRUE(begun.ok()) << begun.error().message;
     device.draw_ui(ui.list);
-    auto image = device.end_frame();
+    auto image = end_and_read(device);
     EXPECT_TRUE(image.ok()) << image.error().message;
     return image.ok() ? std::move(image).value() : Image{};
 }
@@ -652,7 +653,7 @@ TEST_F(UI_SUITE, DrawsWhatOpenGLDraws) {
         auto begun = d.begin_frame(kWidth, kHeight, 1, background_linear());
         EXPECT_TRUE(begun.ok()) << begun.error().message;
         d.draw_ui(ui);
-        auto image = d.end_frame();
+        auto image = end_and_read(d);
         EXPECT_TRUE(image.ok()) << image.error().message;
         return image.ok() ? std::move(image).value() : Image{};
     };

@@ -18,6 +18,7 @@
 #include <string>
 
 #include "backends.hpp"
+#include "read_frame.hpp"
 
 namespace attitude::render {
 namespace {
@@ -119,7 +120,7 @@ Image draw_textured(Device& d, bool nearest) {
     EXPECT_TRUE(d.begin_frame(64, 64, 1, {0, 0, 0, 1}).ok());
     d.set_viewport({0, 0, 64, 64});
     d.draw_mesh(*mesh, draw_uniforms(StageMatrices{}, s), DrawState{false, false, false, false});
-    auto image = d.end_frame();
+    auto image = end_and_read(d);
     EXPECT_TRUE(image.ok()) << image.error().message;
     return image.ok() ? std::move(image).value() : Image{};
 }

@@ -37,6 +37,7 @@
 #include "model/gltf_loader.hpp"
 #include "frame_painter.hpp"
 #include "render/window.hpp"
+#include "read_frame.hpp"
 
 #ifndef ATTITUDE_TEST_ON_VULKAN
 #error "ATTITUDE_TEST_ON_VULKAN must be 0 (OpenGL) or 1 (Vulkan): see tests/render/CMakeLists.txt"
@@ -291,21 +292,30 @@ TEST_F(WINDOW_SUITE, ShowsTheHeadlessFrameBeforeAndAfterAResize) {
         ASSERT_TRUE(wait_for_framebuffer_size(**window, 640, 360))
             << "the window did not get 640 x 360 pixels";
 
-        // Without request_capture a window frame returns no pixels.
-        auto uncaptured = frames->render(aircraft_frame(640, 360));
-        ASSERT_TRUE(uncaptured.ok()) << uncaptured.error().message;
-        EXPECT_EQ(uncaptured->width, 0);
-        EXPECT_TRUE(uncaptured->rgba.empty());
-
-        (*device)->request_capture();
+        // Pixels are read on demand (read_pixels): an error before any frame
+        // has ended and during one; after a frame, that frame, as often as
+        // asked, until the next begins.
+        auto too_early = (*device)->read_pixels();
+        ASSERT_FALSE(too_early.ok());
+        EXPECT_NE(too_early.error().message.find("before a frame has ended"), std::string::npos)
+            << too_early.error().message;
         auto captured = frames->render(aircraft_frame(640, 360));
         ASSERT_TRUE(captured.ok()) << captured.error().message;
         const Difference d = difference(*captured, expected[0]);
         EXPECT_EQ(d.pixels, 0) << "largest channel difference " << d.largest;
-        // The request is for one frame only.
+        auto read_again = (*device)->read_pixels();
+        ASSERT_TRUE(read_again.ok()) << read_again.error().message;
+        EXPECT_EQ(read_again->rgba, captured->rgba);
+        ASSERT_TRUE((*device)->begin_frame(640, 360, 4, {0, 0, 0, 1}).ok());
+        auto during = (*device)->read_pixels();
+        ASSERT_FALSE(during.ok());
+        EXPECT_NE(during.error().message.find("during a frame"), std::string::npos)
+            << during.error().message;
+        ASSERT_TRUE((*device)->end_frame().ok());
+        // Shown again for the screen grab below, and read again the same.
         auto next = frames->render(aircraft_frame(640, 360));
         ASSERT_TRUE(next.ok()) << next.error().message;
-        EXPECT_EQ(next->width, 0);
+        EXPECT_EQ(next->rgba, captured->rgba);
         expect_no_validation_messages(**device, "first frames");
 
         // The screen shows it: the window's area of the X screen, grabbed.
@@ -327,7 +337,6 @@ TEST_F(WINDOW_SUITE, ShowsTheHeadlessFrameBeforeAndAfterAResize) {
         glfwSetWindowSize((*window)->handle(), 800, 500);
         ASSERT_TRUE(wait_for_framebuffer_size(**window, 800, 500))
             << "the window did not grow to 800 x 500 pixels";
-        (*device)->request_capture();
         auto resized = frames->render(aircraft_frame(800, 500));
         ASSERT_TRUE(resized.ok()) << resized.error().message;
         EXPECT_EQ(resized->width, 800);
@@ -348,7 +357,6 @@ TEST_F(WINDOW_SUITE, ShowsTheHeadlessFrameBeforeAndAfterAResize) {
         // A frame smaller than the window is scaled up to fill it (linear
         // filtering): the screen shows it on average, and the capture is the
         // frame itself, at its own size.
-        (*device)->request_capture();
         auto small = frames->render(aircraft_frame(320, 180));
         ASSERT_TRUE(small.ok()) << small.error().message;
         EXPECT_EQ(difference(*small, expected[2]).pixels, 0);
@@ -380,7 +388,6 @@ TEST_F(WINDOW_SUITE, ShowsTheHeadlessFrameBeforeAndAfterAResize) {
         glfwSetWindowSize((*window)->handle(), 400, 300);
         ASSERT_TRUE(wait_for_framebuffer_size(**window, 400, 300))
             << "the window did not shrink to 400 x 300 pixels";
-        (*device)->request_capture();
         auto shrunk = frames->render(aircraft_frame(400, 300));
         ASSERT_TRUE(shrunk.ok()) << shrunk.error().message;
         EXPECT_EQ(shrunk->width, 400);
@@ -400,8 +407,7 @@ TEST_F(WINDOW_SUITE, ShowsTheHeadlessFrameBeforeAndAfterAResize) {
             ui.commands.push_back(UiCommand{Rect{0, 0, 400, 300}, -1, 0, 6, 0});
             ASSERT_TRUE((*device)->begin_frame(400, 300, 4, {0.05f, 0.05f, 0.05f, 1}).ok());
             (*device)->draw_ui(ui);
-            (*device)->request_capture();
-            auto with_ui = (*device)->end_frame();
+                auto with_ui = end_and_read(**device);
             ASSERT_TRUE(with_ui.ok()) << with_ui.error().message;
             ASSERT_EQ(with_ui->width, 400);
             for (auto [px, py] : {std::pair{100, 50}, {200, 100}, {299, 149}}) {
@@ -422,8 +428,7 @@ TEST_F(WINDOW_SUITE, ShowsTheHeadlessFrameBeforeAndAfterAResize) {
     ASSERT_TRUE(device.ok()) << device.error().message;
     expect_vsync_device_info(**device);
     ASSERT_TRUE((*device)->begin_frame(64, 48, 1, {0.2f, 0.4f, 0.6f, 1}).ok());
-    (*device)->request_capture();
-    auto image = (*device)->end_frame();
+    auto image = end_and_read(**device);
     ASSERT_TRUE(image.ok()) << image.error().message;
     EXPECT_EQ(image->width, 64);
     expect_no_validation_messages(**device, "vsync device");

@@ -115,11 +115,15 @@ TEST(Painter, DrawsTheRowPlanExactly) {
     RecordingDevice device;
     Painter painter(device);
     const scene::Plan plan = plan_of(gimbal_lock_row(), aircraft());
-    auto image = painter.draw(plan);
+    auto image = painter.draw_image(plan);
     ASSERT_TRUE(image) << image.error().message;
     EXPECT_EQ(image->width, 640);
     EXPECT_EQ(image->height, 360);
-    expect_drawn_exactly(plan, device.last_frame(), false);
+    std::vector<RecordedCall> frame = device.last_frame();
+    ASSERT_FALSE(frame.empty());
+    EXPECT_EQ(frame.back().verb, Verb::ReadPixels);  // after the frame, its own verb
+    frame.pop_back();
+    expect_drawn_exactly(plan, frame, false);
 }
 
 TEST(Painter, DrawsGridsSingleViewportsAndBareFrames) {
@@ -157,17 +161,13 @@ TEST(Painter, DrawsTheRoundoffPlanExactly) {
     EXPECT_EQ(device.live_objects().meshes, 0u);
 }
 
-TEST(Painter, TheUiGoesLastAndCaptureIsAsked) {
+TEST(Painter, TheUiGoesLastAndDrawReadsNoPixels) {
     RecordingDevice device;
     Painter painter(device);
     const scene::Plan plan = plan_of(gimbal_lock_row(), aircraft());
     const UiDrawList ui;
-    ASSERT_TRUE(painter.draw(plan, &ui, true));
-    std::vector<RecordedCall> frame = device.last_frame();
-    ASSERT_GE(frame.size(), 2u);
-    EXPECT_EQ(frame[1].verb, Verb::RequestCapture);
-    frame.erase(frame.begin() + 1);
-    expect_drawn_exactly(plan, frame, true);
+    ASSERT_TRUE(painter.draw(plan, &ui));
+    expect_drawn_exactly(plan, device.last_frame(), true);  // no read_pixels in it
 }
 
 TEST(Painter, LabelsBecomeGlyphTrianglesWhereTheRunSays) {

@@ -11,7 +11,10 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 
-option(ATTITUDE_WERROR "Treat warnings as errors" ON)
+# Warnings as errors are for this project's own builds (tools/setup.sh, which
+# the README and CI run, and the sanitizer build), not for a user's or a
+# packager's: a newer compiler's new warning must not stop their build.
+option(ATTITUDE_WERROR "Treat warnings as errors" OFF)
 option(ATTITUDE_BUILD_TESTS "Build the tests" ON)
 option(ATTITUDE_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(ATTITUDE_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
@@ -39,7 +42,20 @@ target_compile_options(attitude_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
   -Wcast-align -Woverloaded-virtual -Wdouble-promotion
   -Wimplicit-fallthrough -Wformat=2
+  # GCC 12 at -O3 (CMake's Release) reports std::string code inlined from
+  # libstdc++ that is fine: -Wrestrict in operator+(const char*, string&&)
+  # (GCC bug 105329) and -Wmaybe-uninitialized on the SSO buffer of a
+  # temporary's string (GCC bug 105616). Both stay on at -O2 (RelWithDebInfo,
+  # the build CI makes with -Werror), where GCC 12 reports neither falsely.
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<CONFIG:Release>>:-Wno-restrict -Wno-maybe-uninitialized>
   $<$<BOOL:${ATTITUDE_WERROR}>:-Werror>)
+
+include(GNUInstallDirs)
+# Where an installed copy finds its data, relative to its executable
+# (cli/data_folder.cpp): PREFIX/share/attitude from PREFIX/bin, whatever PREFIX.
+set(ATTITUDE_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/attitude)
+file(RELATIVE_PATH ATTITUDE_DATA_FROM_BIN
+     ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR} ${CMAKE_INSTALL_PREFIX}/${ATTITUDE_INSTALL_DATADIR})
 
 add_subdirectory(src)
 
@@ -54,3 +70,40 @@ add_subdirectory(tools/aircraft)
 if(ATTITUDE_BUILD_BENCHMARKS)
   add_subdirectory(tools/bench)
 endif()
+
+# ---- install and package ----
+# cmake --install BUILD [--prefix P]: P/bin/attitude; P/share/attitude (the
+# aircraft, the presets, an example golden suite copied from tests/golden);
+# P/share/doc/attitude (the README, docs/). Shaders are compiled into the
+# program. cpack -G DEB (in BUILD) makes attitude_VERSION_ARCH.deb, its
+# dependencies found by dpkg-shlibdeps; tests/package checks both.
+install(TARGETS attitude RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES assets/aircraft.glb DESTINATION ${ATTITUDE_INSTALL_DATADIR})
+install(DIRECTORY assets/scenarios DESTINATION ${ATTITUDE_INSTALL_DATADIR} FILES_MATCHING PATTERN "*.json")
+set(ATTITUDE_EXAMPLE_GOLDENS gimbal-lock all-methods filmstrip)
+foreach(name IN LISTS ATTITUDE_EXAMPLE_GOLDENS)
+  foreach(backend gl vulkan)
+    install(FILES tests/golden/${name}.${backend}.png tests/golden/${name}.${backend}.driver.json
+            DESTINATION ${ATTITUDE_INSTALL_DATADIR}/examples/golden)
+  endforeach()
+  install(FILES tests/golden/${name}.json DESTINATION ${ATTITUDE_INSTALL_DATADIR}/examples/golden)
+endforeach()
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+set(CPACK_PACKAGE_NAME attitude)
+set(CPACK_PACKAGE_VENDOR "the attitude project")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
+set(CPACK_PACKAGE_CONTACT "attitude maintainers <attitude@localhost>")
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_STRIP_FILES ON)  # the RelWithDebInfo program is ~65 MB with its debug info
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION graphics)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# The program opens these with dlopen (no link-time dependency for
+# dpkg-shlibdeps to see): the Vulkan loader and lavapipe, OSMesa, EGL.
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libvulkan1, mesa-vulkan-drivers, libosmesa6, libegl1")
+set(CPACK_DEBIAN_PACKAGE_DESCRIPTION
+    "Loads a glTF aircraft and shows the orientations between two keys\n interpolated five ways, in a window or headless, with golden-image tests.")
+include(CPack)

@@ -98,12 +98,13 @@ add_library(attitude_cli STATIC
   cli/info_command.cpp
   cli/shot_command.cpp
   cli/format.cpp
-  cli/device_options.cpp)
+  cli/device_options.cpp
+  cli/data_folder.cpp)
 target_link_libraries(attitude_cli
   PUBLIC attitude_core attitude_model attitude_scene attitude_render CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE attitude_warnings)
 target_compile_definitions(attitude_cli PUBLIC ATTITUDE_VERSION="${PROJECT_VERSION}"
-  ATTITUDE_DATA_DIR="${PROJECT_SOURCE_DIR}/assets")
+  ATTITUDE_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/assets" ATTITUDE_DATA_FROM_BIN="${ATTITUDE_DATA_FROM_BIN}")
 
 add_executable(attitude cli/main.cpp)
 target_link_libraries(attitude PRIVATE attitude_cli attitude_warnings)

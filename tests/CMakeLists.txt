@@ -48,3 +48,10 @@ add_subdirectory(fuzz)
 add_subdirectory(golden)
 # The viewer's state and commands, without a window (label viewer).
 add_subdirectory(viewer)
+
+# The .deb (cpack) and cmake --install, each installed into a scratch folder
+# and used from outside the checkout (label package).
+add_test(NAME package_installs_and_runs
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/package/test_package.py
+          --build ${CMAKE_BINARY_DIR} --source ${PROJECT_SOURCE_DIR})
+set_tests_properties(package_installs_and_runs PROPERTIES LABELS package TIMEOUT 600)

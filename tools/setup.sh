@@ -65,7 +65,9 @@ fi
 
 jobs=$(nproc 2>/dev/null || echo 2)
 if [ ! -f "$build_dir/CMakeCache.txt" ]; then
-  cmake -S "$repo" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo
+  # Warnings are errors in the project's own builds (a plain cmake configure,
+  # a packager's, leaves them warnings).
+  cmake -S "$repo" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DATTITUDE_WERROR=ON
 fi
 cmake --build "$build_dir" --parallel "$jobs"
 echo "setup.sh: built into $build_dir"

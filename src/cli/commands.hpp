@@ -85,7 +85,9 @@ struct GoldenArgs {
     DeviceArgs device{"all", "auto", "", false};  // --backend (gl, vulkan or all), --gl-context
     std::string results;       // run: default DIR/../golden-results
     std::vector<std::string> only;
-    int jobs = 0;              // 0: one process per backend, at most one per core
+    int jobs = 0;              // not given: one process per backend, at most one per core
+    bool jobs_given = false;   // --jobs was given (0 is then refused)
+    std::string junit;         // run: also write JUnit XML here
     bool quiet = false;
     bool keep_passing = false;  // run: write actual images of passes too
     std::string variant;       // test-only (hidden): a deliberately wrong render
@@ -94,7 +96,9 @@ struct GoldenArgs {
 CLI::App* add_golden_command(CLI::App& app, GoldenArgs& args);
 int run_golden(const GoldenArgs& args, std::ostream& out, std::ostream& err);
 
-// Where the bundled aircraft and the preset scenarios live.
+// Where the bundled aircraft and the preset scenarios live: $ATTITUDE_DATA_DIR,
+// else an installed copy's PREFIX/share/attitude, else the checkout's assets/
+// (cli/data_folder.cpp).
 std::string data_folder();
 
 // --gl-context's values (shot, golden): auto, egl, egl-device, osmesa. The

@@ -12,6 +12,16 @@ int main(int argc, char** argv) {
                  "Keys are orientation specs such as fixed:xyz:0,90,0 or axis:0,1,0:90 (docs/cli.md).",
                  "attitude"};
     app.set_version_flag("--version", std::string("attitude ") + ATTITUDE_VERSION);
+    // Where the data is read from (an installed copy's own share/attitude,
+    // $ATTITUDE_DATA_DIR, or the checkout's assets/): for bug reports and
+    // packagers.
+    app.add_flag_callback(
+        "--data-folder",
+        [] {
+            std::cout << data_folder() << "\n";
+            throw CLI::Success();
+        },
+        "print the folder the bundled aircraft and presets are read from, and exit");
     app.require_subcommand(1);
     app.failure_message([](const CLI::App* a, const CLI::Error& e) {
         std::string m = e.what();
@@ -37,7 +47,11 @@ int main(int argc, char** argv) {
     if (argc > 1) {
         const std::string first = argv[1];
         const bool known = first == "interp" || first == "pipeline" || first == "info" || first == "shot" || first == "view" || first == "golden" || first == "--help" ||
-                           first == "-h" || first == "--version";
+                           first == "-h" || first == "--version" || first == "--data-folder";
+        if (first == "--data-folder" && argc > 2) {
+            print_error(std::cerr, std::string("--data-folder takes nothing after it (got '") + argv[2] + "')");
+            return kExitBadInput;
+        }
         if (!known) {
             print_error(std::cerr, (first.starts_with("-") ? "unknown option '" : "unknown subcommand '") + first +
                                        "' (subcommands: interp, pipeline, info, shot, view, golden)");
@@ -54,6 +68,8 @@ int main(int argc, char** argv) {
         return app.exit(e);
     } catch (const CLI::CallForVersion& e) {
         return app.exit(e);
+    } catch (const CLI::Success&) {  // --data-folder printed it
+        return kExitOk;
     } catch (const CLI::ParseError& e) {
         print_error(std::cerr, e.what());
         std::cerr << "Run 'attitude --help' or 'attitude SUBCOMMAND --help' for usage.\n";

@@ -108,8 +108,6 @@ private:
 
 }  // namespace
 
-std::string data_folder() { return ATTITUDE_DATA_DIR; }
-
 Result<Scenario> starting_scenario(const std::string& scenario_file, const std::string& preset) {
     if (!scenario_file.empty() && !preset.empty()) return error("SCENARIO and --preset: give one or the other");
     if (!scenario_file.empty()) return load_scenario_file(scenario_file);

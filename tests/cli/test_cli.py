@@ -616,6 +616,19 @@ class HelpAndVersion(CliTestCase):
                    "--version should print 'attitude X.Y.Z'")
         self.check(r.err == "", r, "--version should print nothing on stderr")
 
+    def test_data_folder(self):
+        # The build tree's program reads the checkout's assets/; the variable
+        # overrides it (installed copies: tests/package).
+        r = self.run_ok("--data-folder")
+        folder = r.out.rstrip("\n")
+        self.check(os.path.isfile(os.path.join(folder, "aircraft.glb")), r,
+                   "--data-folder should print a folder holding aircraft.glb")
+        self.check(os.path.isdir(os.path.join(folder, "scenarios")), r, "... and scenarios/")
+        env = dict(os.environ, ATTITUDE_DATA_DIR="/somewhere/else")
+        p = subprocess.run([ATTITUDE, "--data-folder"], capture_output=True, text=True, env=env, timeout=TIMEOUT_S)
+        self.assertEqual(p.stdout, "/somewhere/else\n")
+        self.assert_bad_input(["--data-folder", "extra"], "--data-folder")
+
 
 class InterpSuccess(CliTestCase):
     def test_default_table(self):

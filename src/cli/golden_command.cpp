@@ -4,11 +4,14 @@
 // one job the command runs itself again as a worker per backend (--worker
 // FILE, hidden), each worker draws its scenarios in sequence on one device,
 // and this process merges their reports into the results folder.
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cstring>
 #include <cstdlib>
@@ -37,7 +40,13 @@ void add_shared_options(CLI::App* sub, GoldenArgs& a) {
     sub->add_option("DIR", a.dir, "the folder of scenarios (NAME.json) and their goldens (default: the current folder)");
     add_device_options(sub, a.device, kGoldenDevices);
     sub->add_option("--only", a.only, "just this scenario, by name (repeat for more)");
-    sub->add_option("--jobs", a.jobs, "backend processes at once (default: one per backend, at most one per core)");
+    sub->add_option_function<int>(
+        "--jobs",
+        [&a](int n) {
+            a.jobs = n;
+            a.jobs_given = true;
+        },
+        "backend processes at once, at least 1 (default: one per backend, at most one per core)");
     sub->add_flag("--quiet", a.quiet, "print only failures and the summary");
     // Test-only: render a deliberately wrong variant (docs/golden.md).
     sub->add_option("--variant", a.variant, "test-only: render a deliberately wrong variant")->group("");
@@ -45,8 +54,35 @@ void add_shared_options(CLI::App* sub, GoldenArgs& a) {
     sub->add_option("--worker", a.worker, "internal")->group("");
 }
 
+// ---- interruption ----
+// SIGINT and SIGTERM stop the run after the case being drawn: the cases not
+// begun are reported as not run, and the report is written. A worker stops
+// the same way; the parent passes a SIGTERM on to its workers (a terminal's
+// SIGINT reaches them itself, being sent to the whole process group).
+std::atomic<bool> g_stop{false};
+volatile sig_atomic_t g_signal = 0;
+
+extern "C" void on_stop_signal(int signo) {
+    g_signal = signo;
+    g_stop.store(true);
+}
+
+void catch_stop_signals() {
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = 0;  // no SA_RESTART: waitpid returns, and the parent passes the signal on
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+}
+
+std::string signal_name(int signo) {
+    return signo == SIGINT ? "SIGINT" : signo == SIGTERM ? "SIGTERM" : "signal " + std::to_string(signo);
+}
+
 // The results folder is ours when it is new, empty, or holds a results.json
-// from an earlier run: then the files of that run go. Anything else is the
+// from an earlier run (finished, interrupted or killed: the run writes one
+// before it starts): then the files of that run go. Anything else is the
 // user's, and untouched.
 Result<bool> prepare_results(const std::string& results, bool explicitly_given, const std::string& dir) {
     std::error_code ec;
@@ -69,6 +105,36 @@ Result<bool> prepare_results(const std::string& results, bool explicitly_given, 
             fs::remove(entry.path(), ec);
     }
     return true;
+}
+
+// --junit FILE: a file of ours (JUnit written by an earlier run) or a new
+// one; never a folder, and never someone else's file.
+Result<bool> check_junit_path(const std::string& path) {
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) return error("--junit " + path + ": a folder, not a file");
+    if (fs::exists(path, ec)) {
+        if (!fs::is_regular_file(path, ec)) return error("--junit " + path + ": not a regular file");
+        std::ifstream in(path);
+        std::string head(512, '\0');
+        in.read(head.data(), static_cast<std::streamsize>(head.size()));
+        head.resize(static_cast<std::size_t>(in.gcount()));
+        if (head.find("<testsuites name=\"attitude golden\"") == std::string::npos)
+            return error("--junit " + path + ": the file exists and is not JUnit of an earlier golden run; give another");
+    }
+    const fs::path parent = fs::absolute(path).parent_path();
+    if (!fs::is_directory(parent, ec)) return error("--junit " + path + ": no folder " + parent.string());
+    return true;
+}
+
+// What --junit holds until the run ends: one error, so that a run killed
+// outright fails in CI rather than passing with no tests.
+Result<bool> write_unfinished_junit(const std::string& path) {
+    return write_file_atomically(
+        path,
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"attitude golden\" tests=\"1\" errors=\"1\">\n"
+        "  <testsuite name=\"golden.run\" tests=\"1\" errors=\"1\">\n"
+        "    <testcase classname=\"golden.run\" name=\"finished\"><error message=\"the golden run did not finish "
+        "(it was killed, or is still running)\"/></testcase>\n  </testsuite>\n</testsuites>\n");
 }
 
 std::string self_executable() {
@@ -117,8 +183,19 @@ Result<Worker> start_worker(render::Backend backend, const GoldenArgs& a, const 
 }
 
 golden::BackendReport finish_worker(const Worker& w) {
+    // Polled, so that a signal that comes just before a blocking wait is
+    // still passed on: the worker stops after its case and reports.
     int status = 0;
-    waitpid(w.pid, &status, 0);
+    bool passed_on = false;
+    for (;;) {
+        if (g_stop.load() && !passed_on) {
+            kill(w.pid, g_signal ? int(g_signal) : SIGTERM);
+            passed_on = true;
+        }
+        const pid_t done = waitpid(w.pid, &status, WNOHANG);
+        if (done == w.pid || (done < 0 && errno != EINTR)) break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
     golden::BackendReport failed;
     failed.backend = w.backend;
     std::ifstream in(w.report_file);
@@ -144,12 +221,16 @@ CLI::App* add_golden_command(CLI::App& app, GoldenArgs& a) {
     sub->require_subcommand(1);
     CLI::App* run = sub->add_subcommand(
         "run", "Render every scenario in DIR on each backend and compare with its goldens (exit 0 all pass, 1 any "
-               "mismatch or missing golden, 2 bad input).");
+               "mismatch, missing golden or render failure, 2 bad input or a scenario file that is not usable; "
+               "interrupted: 128 + the signal, with the report of what ran).");
     add_shared_options(run, a);
     run->add_option("--results", a.results,
                     "where the report goes: index.html, results.json and the images of failures (default: "
                     "DIR/../golden-results)");
     run->add_flag("--keep-passing", a.keep_passing, "write the actual image of passing comparisons too");
+    run->add_option("--junit", a.junit,
+                    "also write JUnit XML to FILE: a testcase per image and backend, failures with their figures, "
+                    "the images as attachments");
     run->callback([&a] { a.mode = "run"; });
     CLI::App* bless = sub->add_subcommand("bless", "Render the scenarios in DIR and write their goldens and driver records.");
     add_shared_options(bless, a);
@@ -165,7 +246,7 @@ int run_golden(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
     const auto devices = parse_device_args(a.device, kGoldenDevices);
     if (!devices) return bad(devices.error().message);
     const std::vector<render::Backend>& backends = devices->backends;
-    if (a.jobs < 0) return bad("--jobs " + std::to_string(a.jobs) + ": must be at least 1");
+    if (a.jobs_given && a.jobs < 1) return bad("--jobs " + std::to_string(a.jobs) + ": must be at least 1");
     if (!a.worker.empty() && backends.size() != 1) return bad("--worker: needs one --backend");
     if (!a.variant.empty()) {
         const auto names = golden::variant_names();
@@ -184,9 +265,21 @@ int run_golden(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
     if (!bless) {
         results = !a.results.empty() ? a.results
                                      : (fs::absolute(a.dir).lexically_normal().parent_path() / "golden-results").string();
-        if (a.worker.empty())
+        if (!a.junit.empty() && a.worker.empty())
+            if (auto j = check_junit_path(a.junit); !j) return bad(j.error().message);
+        if (a.worker.empty()) {
             if (auto p = prepare_results(results, !a.results.empty(), a.dir); !p) return bad(p.error().message);
+            // A report before anything runs: a run killed outright still
+            // leaves a results folder that says so (and that the next run
+            // may reuse), and JUnit that fails.
+            golden::RunState stub;
+            stub.finished = false;
+            if (auto w = golden::write_report({}, a.dir, results, stub); !w) return print_error(err, w.error().message), kExitFailure;
+            if (!a.junit.empty())
+                if (auto w = write_unfinished_junit(a.junit); !w) return print_error(err, w.error().message), kExitFailure;
+        }
     }
+    catch_stop_signals();
 
     golden::RunOptions options;
     options.dir = a.dir;
@@ -197,6 +290,7 @@ int run_golden(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
     options.bless = bless;
     options.write_all = a.keep_passing;
     options.quiet = a.quiet;
+    options.stop = &g_stop;
 
     if (!a.worker.empty()) {
         // A worker: one backend, its report to the file the parent named.
@@ -220,6 +314,13 @@ int run_golden(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
         for (std::size_t first = 0; first < backends.size(); first += at_once) {
             std::vector<Worker> workers;
             for (std::size_t i = first; i < std::min(backends.size(), first + at_once); ++i) {
+                if (g_stop.load()) {  // interrupted before this backend began
+                    golden::BackendReport skipped;
+                    skipped.backend = backends[i];
+                    skipped.device_error = "not started: the run was interrupted";
+                    reports.push_back(skipped);
+                    continue;
+                }
                 auto w = start_worker(backends[i], a, a.mode, results, lp_threads);
                 if (!w) {
                     golden::BackendReport failed;
@@ -243,7 +344,11 @@ int run_golden(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
             device_failed = true;
         }
     const golden::Totals t = golden::totals(reports);
-    const int status = device_failed || t.failed || t.missing || t.errors ? kExitFailure : kExitOk;
+    const std::string interrupted = g_stop.load() ? signal_name(g_signal) : "";
+    const int status = !interrupted.empty()                                      ? 128 + int(g_signal)
+                       : t.bad_scenarios                                         ? kExitBadInput
+                       : device_failed || t.failed || t.missing || t.errors || t.not_run ? kExitFailure
+                                                                                 : kExitOk;
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     if (bless) {
         out << "golden bless: " << t.passed << " images written, " << t.errors << " not (";
@@ -254,11 +359,22 @@ int run_golden(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
         return status;
     }
     const std::string index = (fs::path(results) / "index.html").string();
-    if (auto w = golden::write_report(reports, a.dir, results, seconds, status); !w) {
+    golden::RunState state;
+    state.seconds = seconds;
+    state.exit_status = status;
+    state.interrupted = interrupted;
+    if (auto w = golden::write_report(reports, a.dir, results, state); !w) {
         print_error(err, w.error().message);
         return kExitFailure;
     }
+    if (!a.junit.empty())
+        if (auto w = golden::write_junit(reports, a.dir, results, a.junit, state); !w) {
+            print_error(err, w.error().message);
+            return kExitFailure;
+        }
     out << golden::summary_line(reports, seconds, index) << "\n";
+    if (!interrupted.empty()) print_error(err, "interrupted by " + interrupted + ": the cases not begun were not run (see the report)");
+    if (t.bad_scenarios) print_error(err, std::to_string(t.bad_scenarios) + " image(s) of scenario files that are not usable (the messages above name each file and field)");
     return status;
 }
 

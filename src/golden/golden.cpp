@@ -112,12 +112,15 @@ Result<std::vector<Case>> find_cases(const std::string& dir, const std::vector<s
         Case c;
         c.name = name;
         c.scenario_path = (fs::path(dir) / (name + ".json")).string();
-        auto s = load_scenario_file(c.scenario_path);
-        if (!s) return s.error();
-        c.scenario = std::move(s).value();
-        auto model = scene::load_scenario_model(c.scenario, data_folder);
-        if (!model) return error(c.scenario_path + ": $.model.path: " + model.error().message);
-        c.frames = scene::image_count(c.scenario);
+        if (auto s = load_scenario_file(c.scenario_path); !s) {
+            c.error = s.error().message;
+        } else {
+            c.scenario = std::move(s).value();
+            if (auto model = scene::load_scenario_model(c.scenario, data_folder); !model)
+                c.error = c.scenario_path + ": $.model.path: " + model.error().message;
+            else
+                c.frames = scene::image_count(c.scenario);
+        }
         cases.push_back(std::move(c));
     }
     if (cases.empty()) return error(dir + ": no scenario files (NAME.json) to test");
@@ -210,6 +213,7 @@ std::string_view status_name(Status s) {
         case Status::Missing: return "missing";
         case Status::Error: return "error";
         case Status::Blessed: return "blessed";
+        case Status::NotRun: return "not-run";
     }
     return "error";
 }
@@ -250,20 +254,38 @@ BackendReport run_backend(Backend backend, const std::vector<Case>& cases, const
     // model (culling-reversed) gets a copy of its own.
     render::Painter painter(**device);
     std::map<std::string, scene::ModelRef> models;
+    const auto stopped = [&] { return o.stop && o.stop->load(); };
     for (const Case& c : cases) {
         Scenario s = c.scenario;
         ImageResult base;
         base.name = c.name;
         base.backend = backend;
         base.tolerance = tolerance_of(s);
+        base.description = s.description;
         const auto fail_case = [&](const std::string& message) {
             ImageResult r = base;
             r.frames = c.frames;
             r.status = Status::Error;
             r.message = message;
+            r.bad_scenario = !c.error.empty();
             progress << tag << c.name << ": error: " << message << "\n" << std::flush;
             report.images.push_back(r);
         };
+        if (!c.error.empty()) {
+            fail_case(c.error);
+            continue;
+        }
+        if (stopped()) {  // interrupted: every frame of what is left is not run
+            for (std::size_t f = 0; f < c.frames; ++f) {
+                ImageResult r = base;
+                r.frame = f, r.frames = c.frames;
+                r.status = Status::NotRun;
+                r.message = "not run: the run was interrupted";
+                report.images.push_back(r);
+            }
+            continue;
+        }
+        const auto case_started = std::chrono::steady_clock::now();
         const std::string key = s.model.path + "|" + std::to_string(int(s.model.placement)) + "|" +
                                 std::to_string(s.model.scene.value_or(-1));
         auto cached = models.find(key);
@@ -291,7 +313,9 @@ BackendReport run_backend(Backend backend, const std::vector<Case>& cases, const
         }
         const std::size_t frames = shot->image_count();
         std::vector<render::Image> images;
+        std::vector<double> render_seconds;  // each frame's, the case's set-up in the first
         std::string render_error;
+        auto frame_started = case_started;
         for (std::size_t f = 0; f < frames; ++f) {
             auto image = painter.draw_image(shot->plan(f));
             if (!image) {
@@ -299,6 +323,9 @@ BackendReport run_backend(Backend backend, const std::vector<Case>& cases, const
                 break;
             }
             images.push_back(std::move(image).value());
+            const auto now = std::chrono::steady_clock::now();
+            render_seconds.push_back(std::chrono::duration<double>(now - frame_started).count());
+            frame_started = now;
         }
         if (!render_error.empty()) {
             fail_case(render_error);  // and nothing blessed: every frame or none
@@ -351,6 +378,7 @@ BackendReport run_backend(Backend backend, const std::vector<Case>& cases, const
 
         const std::optional<DriverRecord> blessed = read_driver_record(record_path);
         for (std::size_t f = 0; f < frames; ++f) {
+            const auto compare_started = std::chrono::steady_clock::now();
             ImageResult r = base;
             r.frame = f, r.frames = frames;
             r.golden = (fs::path(o.dir) / golden_file_name(c.name, f, frames, backend)).string();
@@ -380,10 +408,21 @@ BackendReport run_backend(Backend backend, const std::vector<Case>& cases, const
                     if (r.comparison->same_size) write_result("diff", diff_heat_map(*expected, actual, r.tolerance.per_pixel_threshold), r.diff);
                 }
             }
-            if (r.status != Status::Passed) {
-                if (!blessed) r.driver_note = "no driver record " + record_path;
-                else r.driver_note = driver_change(*blessed, report.device);
+            // Said on a pass too: a driver that changed and still matches
+            // is worth knowing before it stops matching.
+            // (On a pass, a change of context alone, EGL for OSMesa, is no
+            // news: the same driver drew.)
+            if (blessed && r.status == Status::Passed) {
+                DriverRecord same_context = *blessed;
+                same_context.context = report.device.context;
+                r.driver_note = driver_change(same_context, report.device);
+            } else if (blessed) {
+                r.driver_note = driver_change(*blessed, report.device);
+            } else if (r.status != Status::Passed) {
+                r.driver_note = "no driver record " + record_path;
             }
+            r.seconds = render_seconds[f] +
+                        std::chrono::duration<double>(std::chrono::steady_clock::now() - compare_started).count();
             if (!o.quiet || r.status != Status::Passed) {
                 progress << tag << golden_file_name(c.name, f, frames, backend) << ": " << status_name(r.status) << ": "
                          << r.message;
@@ -431,7 +470,10 @@ std::string to_json(const BackendReport& report) {
                   {"golden", r.golden},
                   {"files", {{"expected", r.expected}, {"actual", r.actual}, {"diff", r.diff}}},
                   {"blessed_with", r.blessed_with ? driver_json(*r.blessed_with) : json(nullptr)},
-                  {"driver_note", r.driver_note}};
+                  {"driver_note", r.driver_note},
+                  {"bad_scenario", r.bad_scenario},
+                  {"description", r.description},
+                  {"seconds", r.seconds}};
         images.push_back(std::move(j));
     }
     const json j = {{"backend", render::backend_id(report.backend)},
@@ -465,7 +507,7 @@ Result<BackendReport> backend_report_from_json(const std::string& text) {
             x.frame = i.at("frame").get<std::size_t>();
             x.frames = i.at("frames").get<std::size_t>();
             const std::string status = i.at("status").get<std::string>();
-            for (Status s : {Status::Passed, Status::Failed, Status::Missing, Status::Error, Status::Blessed})
+            for (Status s : {Status::Passed, Status::Failed, Status::Missing, Status::Error, Status::Blessed, Status::NotRun})
                 if (status_name(s) == status) x.status = s;
             x.message = i.at("message").get<std::string>();
             const json& t = i.at("tolerance");
@@ -492,6 +534,9 @@ Result<BackendReport> backend_report_from_json(const std::string& text) {
             x.diff = i.at("files").at("diff").get<std::string>();
             if (const json& b = i.at("blessed_with"); !b.is_null()) x.blessed_with = driver_from(b);
             x.driver_note = i.at("driver_note").get<std::string>();
+            x.bad_scenario = i.at("bad_scenario").get<bool>();
+            x.description = i.at("description").get<std::string>();
+            x.seconds = i.at("seconds").get<double>();
             r.images.push_back(std::move(x));
         }
         return r;

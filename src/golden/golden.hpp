@@ -10,6 +10,7 @@
 //   JSON                    a BackendReport to JSON and back (a worker process hands its report over)
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <iosfwd>
 #include <optional>
@@ -51,11 +52,18 @@ struct Case {
     std::string scenario_path;  // DIR/NAME.json
     Scenario scenario;
     std::size_t frames = 1;     // scene::image_count: one golden per frame
+    // Why the file is not a usable scenario (it does not parse, names no
+    // valid field, or its model does not load): the message names the file
+    // and the JSON path. Such a case is reported, never rendered.
+    std::string error;
 };
 
 // Every NAME.json in `dir` (not the NAME.BACKEND.driver.json records), in
 // name order, parsed, with its model loaded once to check it. `only`: just
-// these names, each of which must exist. Errors are bad input (exit 2).
+// these names, each of which must exist. A file that is not a usable
+// scenario is a case with an error, so that the others still run; the
+// errors here (no folder, an unknown --only, no scenario at all) are bad
+// input (exit 2) before anything runs.
 Result<std::vector<Case>> find_cases(const std::string& dir, const std::vector<std::string>& only,
                                      const std::string& data_folder);
 
@@ -74,8 +82,10 @@ Result<bool> apply_variant(const std::string& variant, Scenario& scenario, model
 
 // ---- rendering and comparing --------------------------------------------------
 
-enum class Status { Passed, Failed, Missing, Error, Blessed };
-std::string_view status_name(Status s);  // "passed", "failed", "missing", "error", "blessed"
+// NotRun: the run was interrupted (SIGINT, SIGTERM) before this image.
+enum class Status { Passed, Failed, Missing, Error, Blessed, NotRun };
+// "passed", "failed", "missing", "error", "blessed", "not-run"
+std::string_view status_name(Status s);
 
 struct ImageResult {
     std::string name;  // the scenario
@@ -88,7 +98,10 @@ struct ImageResult {
     std::string golden;                         // the golden's path
     std::string expected, actual, diff;         // files written into the results folder (names), or ""
     std::optional<DriverRecord> blessed_with;   // the golden's driver record, when there is one
-    std::string driver_note;                    // driver_change(...), or ""
+    std::string driver_note;                    // driver_change(...) (passed or not), or ""
+    bool bad_scenario = false;  // Error because the scenario file is not usable (exit 2)
+    std::string description;    // the scenario's own
+    double seconds = 0;         // rendering and comparing this image
 };
 
 struct BackendReport {
@@ -109,6 +122,8 @@ struct RunOptions {
     bool bless = false;
     bool write_all = false;   // write the actual image of passing comparisons too
     bool quiet = false;
+    // Set (by a signal handler) to stop: the cases not begun are NotRun.
+    const std::atomic<bool>* stop = nullptr;
 };
 
 // Makes the backend's device, then renders every case in order on it; for a

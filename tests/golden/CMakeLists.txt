@@ -30,7 +30,9 @@ add_test(NAME golden_report_in_chromium
 add_test(NAME golden_cli
   COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_golden.py cli --attitude $<TARGET_FILE:attitude>
           --fake-gl-dir ${CMAKE_BINARY_DIR}/tests/shot/fake-gl)
+add_test(NAME golden_interrupted
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_golden.py interrupt --attitude $<TARGET_FILE:attitude>)
 set_tests_properties(golden_run_gl golden_run_vulkan golden_must_fail_gl golden_must_fail_vulkan golden_deterministic
-  golden_report_in_chromium golden_cli PROPERTIES LABELS golden)
+  golden_report_in_chromium golden_cli golden_interrupted PROPERTIES LABELS golden)
 set_tests_properties(golden_run_gl golden_run_gl_egl PROPERTIES LABELS "golden;gl")
 set_tests_properties(golden_run_vulkan PROPERTIES LABELS "golden;vulkan")

@@ -6,16 +6,22 @@
   report         a failing run's index.html references files that exist, and
                  headless Chromium shows it (a screenshot that is not blank)
   cli            exit statuses, the summary line, results.json, missing goldens,
-                 both backends in worker processes, no device
+                 both backends in worker processes, no device, scenario files
+                 that are not usable, JUnit, driver warnings on a pass
+  interrupt      SIGTERM and SIGKILL in the middle of a run: a report of what
+                 ran, and a results folder the next run takes
 """
 import argparse
 import json
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
+import time
+import xml.etree.ElementTree as ET
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import pngs  # noqa: E402
@@ -121,15 +127,39 @@ def cli(a, tmp):
         (["golden", "run", HERE, "--backend", "metal"], "--backend"),
         (["golden", "run", HERE, "--variant", "nonsense"], "--variant"),
         (["golden", "run", HERE, "--jobs", "-1"], "--jobs"),
+        (["golden", "run", HERE, "--jobs", "0"], "--jobs 0"),
+        (["golden", "run", HERE, "--junit", tmp], "--junit"),
         (["golden"], ""),
     ]:
         p = run(a.attitude, *args, check_status=2)
         assert words in p.stderr, (args, p.stderr)
+    # Scenario files that are not usable (one that does not parse, a stray
+    # notes.json) are error rows; the others still run; exit 2; the report is
+    # written all the same.
     bad = os.path.join(tmp, "bad")
     os.makedirs(bad)
     open(os.path.join(bad, "broken.json"), "w").write('{"keys": {"from": "fixed:xyz:0,0,0"}, "image": {"width": 3}}')
-    p = run(a.attitude, "golden", "run", bad, check_status=2)
-    assert "broken.json" in p.stderr and "$." in p.stderr, p.stderr
+    open(os.path.join(bad, "notes.json"), "w").write('{"todo": "bless the new ones"}')
+    for f in os.listdir(HERE):
+        if f.startswith("identical-keys."):
+            shutil.copy(os.path.join(HERE, f), bad)
+    bad_results = os.path.join(tmp, "bad-results")
+    bad_junit = os.path.join(tmp, "bad.xml")
+    p = run(a.attitude, "golden", "run", bad, "--results", bad_results, "--junit", bad_junit, check_status=2)
+    assert "broken.json" in p.stdout and "$." in p.stdout and "notes.json" in p.stdout, p.stdout
+    assert "not usable" in p.stderr, p.stderr
+    r = results(bad_results)
+    assert r["exit_status"] == 2 and r["finished"] and r["bad_scenarios"] == 4 and r["passed"] == 2, r
+    rows = {(i["scenario"], i["backend"]): i for i in r["images"]}
+    for name in ("broken", "notes"):
+        for backend in ("gl", "vulkan"):
+            row = rows[(name, backend)]
+            assert row["status"] == "error" and row["bad_scenario"] and name + ".json" in row["message"], row
+    assert rows[("identical-keys", "gl")]["status"] == "passed"
+    assert os.path.isfile(os.path.join(bad_results, "index.html"))
+    errors = [c for c in ET.parse(bad_junit).getroot().iter("testcase") if c.find("error") is not None]
+    assert sorted(c.get("name") for c in errors) == ["broken", "broken", "notes", "notes"], [c.get("name") for c in errors]
+    assert all(c.find("error").get("type") == "scenario" for c in errors)
     # A folder that is not a results folder is left alone.
     mine = os.path.join(tmp, "mine")
     os.makedirs(mine)
@@ -144,7 +174,7 @@ def cli(a, tmp):
     out = os.path.join(tmp, "fresh-results")
     p = run(a.attitude, "golden", "run", fresh, "--results", out, check_status=1)
     line = p.stdout.strip().splitlines()[-1]
-    assert re.fullmatch(r"golden: 0 passed, 0 failed, 2 missing \(gl 0/1, vulkan 0/1\) in \d+ s; report: .*index\.html",
+    assert re.fullmatch(r"golden: 0 passed, 0 failed, 2 missing \(gl 0/1, vulkan 0/1\) in \d+\.\d s; report: .*index\.html",
                         line), line
     r = results(out)
     assert r["missing"] == 2 and r["exit_status"] == 1
@@ -161,16 +191,34 @@ def cli(a, tmp):
     assert "2 passed, 0 failed, 0 missing (gl 1/1, vulkan 1/1)" in p.stdout, p.stdout
     # One process and one at a time give the same.
     run(a.attitude, "golden", "run", fresh, "--results", out, "--jobs", "1", check_status=0)
-    # A changed driver record is named in the failure message.
+    # A changed driver record: a pass says so (summary, results.json, JUnit),
+    # and a failure names it in its message.
     rec_path = os.path.join(fresh, "identical-keys.gl.driver.json")
     record["driver"]["version"] = "4.5 (Core Profile) Mesa 1.0.0"
     record["driver"]["mesa"] = "1.0.0"
     json.dump(record, open(rec_path, "w"))
-    run(a.attitude, "golden", "run", fresh, "--results", out, "--backend", "gl", check_status=0)
+    junit = os.path.join(tmp, "fresh.xml")
+    p = run(a.attitude, "golden", "run", fresh, "--results", out, "--backend", "gl", "--junit", junit, check_status=0)
+    assert "warning: 1 image blessed with another driver" in p.stdout, p.stdout
+    assert results(out)["driver_changed"] == 1
+    case = next(ET.parse(junit).getroot().iter("testcase"))
+    assert case.find("failure") is None and "driver changed" in case.find("system-out").text, ET.tostring(case)
     p = run(a.attitude, "golden", "run", fresh, "--results", out, "--backend", "gl", "--variant", "fov-off-1-degree",
-            check_status=1)
+            "--junit", junit, check_status=1)
     blessed_with = "Mesa 1.0.0, " + record["driver"]["context"] + " -> "
     assert "driver changed since the golden was blessed" in p.stdout and blessed_with in p.stdout, p.stdout
+    # JUnit of a failure: its figures, the bless command, the images attached.
+    root = ET.parse(junit).getroot()
+    assert root.get("tests") == "1" and root.get("failures") == "1", ET.tostring(root)
+    case = next(root.iter("testcase"))
+    assert case.get("classname") == "golden.gl" and case.get("name") == "identical-keys", case.attrib
+    assert float(case.get("time")) > 0, case.attrib
+    failure = case.find("failure")
+    assert "SSIM" in failure.get("message") and "attitude golden bless" in failure.text, failure.text
+    attached = re.findall(r"\[\[ATTACHMENT\|([^\]]+)\]\]", case.find("system-out").text)
+    assert len(attached) == 3 and all(os.path.isfile(f) for f in attached), attached
+    # Per-image seconds in results.json.
+    assert all(i["seconds"] > 0 for i in results(out)["images"]), results(out)["images"]
     # Blessed and run through another context: the record names both.
     run(a.attitude, "golden", "bless", fresh, "--backend", "gl", "--only", "identical-keys", "--gl-context", "egl",
         check_status=0)
@@ -200,9 +248,62 @@ def cli(a, tmp):
     print("cli: ok")
 
 
+def interrupt(a, tmp):
+    # A suite that takes a few seconds: 40 copies of a sequence scenario, no
+    # goldens (each image is 'missing', its progress line printed).
+    suite = os.path.join(tmp, "slow")
+    os.makedirs(suite)
+    s = json.load(open(os.path.join(HERE, "identical-keys.json")))
+    s["image"] = {"width": 960, "height": 540}
+    for i in range(40):
+        json.dump(s, open(os.path.join(suite, f"case-{i:02d}.json"), "w"))
+    out = os.path.join(tmp, "slow-results")
+    junit = os.path.join(tmp, "slow.xml")
+
+    def start():
+        return subprocess.Popen([a.attitude, "golden", "run", suite, "--results", out, "--junit", junit],
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+
+    def wait_for_progress(p):
+        line = p.stdout.readline()
+        assert line.startswith("["), line
+        # The stub is there once anything has run.
+        r = results(out)
+        assert r["finished"] is False and r["exit_status"] is None, r
+
+    # SIGTERM to the parent alone: it passes it on, and reports what ran.
+    p = start()
+    wait_for_progress(p)
+    p.send_signal(signal.SIGTERM)
+    stdout, stderr = p.communicate(timeout=120)
+    assert p.returncode == 128 + signal.SIGTERM, (p.returncode, stdout, stderr)
+    assert "interrupted by SIGTERM" in stderr, stderr
+    r = results(out)
+    assert r["finished"] and r["interrupted"] == "SIGTERM" and r["exit_status"] == 143, r
+    assert r["not_run"] > 0 and r["missing"] > 0 and r["missing"] + r["not_run"] == 80, r
+    assert "not run" in r["summary"], r["summary"]
+    root = ET.parse(junit).getroot()
+    assert int(root.get("skipped")) == r["not_run"], root.attrib
+
+    # SIGKILL, parent and workers: the stub written first stays, says the run
+    # did not finish, its JUnit fails, and the next run takes the folder.
+    p = start()
+    wait_for_progress(p)
+    os.killpg(p.pid, signal.SIGKILL)
+    p.communicate(timeout=60)
+    r = results(out)
+    assert r["finished"] is False, r
+    assert ET.parse(junit).getroot().find(".//error") is not None
+    assert "not finished" in open(os.path.join(out, "index.html")).read()
+    q = run(a.attitude, "golden", "run", suite, "--results", out, "--junit", junit, "--quiet", check_status=1)
+    r = results(out)
+    assert r["finished"] and r["missing"] == 80 and r["not_run"] == 0, (r, q.stdout, q.stderr)
+    print("interrupt: ok")
+
+
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("check", choices=["must-fail-gl", "must-fail-vulkan", "deterministic", "report", "cli"])
+    ap.add_argument("check", choices=["must-fail-gl", "must-fail-vulkan", "deterministic", "report", "cli", "interrupt"])
     ap.add_argument("--attitude", required=True)
     ap.add_argument("--chromium", default="chromium")
     ap.add_argument("--screenshot", help="where to keep the report's screenshot")
@@ -215,6 +316,8 @@ def main():
             deterministic(a, tmp)
         elif a.check == "report":
             report(a, tmp)
+        elif a.check == "interrupt":
+            interrupt(a, tmp)
         else:
             cli(a, tmp)
 

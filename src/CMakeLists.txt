@@ -99,7 +99,8 @@ add_library(attitude_cli STATIC
   cli/shot_command.cpp
   cli/format.cpp
   cli/device_options.cpp
-  cli/data_folder.cpp)
+  cli/data_folder.cpp
+  cli/output_path.cpp)
 target_link_libraries(attitude_cli
   PUBLIC attitude_core attitude_model attitude_scene attitude_render CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE attitude_warnings)

@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include <cassert>
+#include <cerrno>
+#include <cstring>
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
@@ -17,6 +19,7 @@
 #include <thread>
 
 #include "cli/commands.hpp"
+#include "cli/output_path.hpp"
 #include "core/scenario.hpp"
 #include "model/gltf_loader.hpp"
 #include "render/heap_tuning.hpp"
@@ -27,14 +30,18 @@ namespace attitude::cli {
 
 namespace {
 
-std::string frame_path(const std::string& out, std::size_t index, std::size_t count) {
-    if (count == 1) return out;
-    char number[16];
-    std::snprintf(number, sizeof number, "-%04zu", index);
-    const std::size_t dot = out.rfind('.');
-    const std::size_t slash = out.rfind('/');
-    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return out + number;
-    return out.substr(0, dot) + number + out.substr(dot);
+// One PNG to standard output, whole (a pipe may take it in pieces).
+Result<bool> write_to_standard_output(const render::Image& image) {
+    auto png = render::encode_png(image, 2);
+    if (!png) return png.error();
+    std::size_t done = 0;
+    while (done < png->size()) {
+        const ssize_t n = ::write(STDOUT_FILENO, png->data() + done, png->size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) return error(std::string("standard output: cannot write (") + std::strerror(errno) + ")");
+        done += static_cast<std::size_t>(n);
+    }
+    return true;
 }
 
 // Writes PNGs on a thread of its own, in the order given. At most kDepth
@@ -127,7 +134,10 @@ CLI::App* add_shot_command(CLI::App& app, ShotArgs& a) {
         for (const auto& n : preset_names()) names += (names.empty() ? "" : ", ") + n;
         return names;
     }());
-    sub->add_option("-o,--output", a.output, "the PNG to write (several frames: OUT-0000.png, OUT-0001.png, ...)")->required();
+    sub->add_option("-o,--output", a.output,
+                    "the PNG to write: a new name or a regular file (several frames: OUT-0000.png, ..., or a "
+                    "pattern such as frame-%04d.png); - for standard output")
+        ->required();
     sub->add_option("--set", a.sets, "override a scenario field, KEY=VALUE (repeat), e.g. --set observer.eye=0,1,-5");
     sub->add_option("--from", a.from, "key K0 (same as --set keys.from=SPEC)");
     sub->add_option("--to", a.to, "key K1 (same as --set keys.to=SPEC)");
@@ -149,27 +159,35 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
     // allocations then come from a huge-page heap (render/heap_tuning.hpp).
     render::tune_heap_for_rendering();
     const auto bad = [&](const std::string& m) { return print_error(err, m), kExitBadInput; };
+    auto target = parse_output(a.output);
+    if (!target) return bad(target.error().message);
     auto start = starting_scenario(a.scenario, a.preset);
     if (!start) return bad(start.error().message);
     Scenario s = std::move(start).value();
-    std::vector<std::pair<std::string, std::string>> overrides;
-    const auto add = [&](const char* key, const std::string& value) {
-        if (!value.empty()) overrides.emplace_back(key, value);
+    // The options that are --set shorthands: an error names the option and
+    // the value as typed ("--size 100000x100000: width: ..."), not the
+    // --set KEY it stands for.
+    struct Shorthand {
+        const char* option;
+        const char* key;
+        const std::string& value;
     };
-    add("keys.from", a.from);
-    add("keys.to", a.to);
-    add("methods", a.methods);
-    add("t", a.t);
-    add("frames", a.frames);
-    add("layout", a.layout);
-    add("size", a.size);
-    add("model.path", a.model);
-    add("background", a.background);
-    if (a.transparent) overrides.emplace_back("image.transparent", "true");
-    for (const auto& [key, value] : overrides) {
-        auto r = apply_override(s, key, value);
-        if (!r) return bad(r.error().message);
+    const Shorthand shorthands[] = {{"--from", "keys.from", a.from},    {"--to", "keys.to", a.to},
+                                    {"--methods", "methods", a.methods}, {"--t", "t", a.t},
+                                    {"--frames", "frames", a.frames},    {"--layout", "layout", a.layout},
+                                    {"--size", "size", a.size},          {"--model", "model.path", a.model},
+                                    {"--background", "background", a.background}};
+    for (const Shorthand& o : shorthands) {
+        if (o.value.empty()) continue;
+        if (auto r = apply_override(s, o.key, o.value); !r) {
+            std::string message = r.error().message;
+            const std::size_t colon = message.find(": ");
+            if (message.starts_with("--set ") && colon != std::string::npos) message = message.substr(colon + 2);
+            return bad(std::string(o.option) + " " + o.value + ": " + message);
+        }
     }
+    if (a.transparent)
+        if (auto r = apply_override(s, "image.transparent", "true"); !r) return bad("--transparent: " + r.error().message);
     for (const std::string& assignment : a.sets) {
         auto r = apply_override(s, assignment);
         if (!r) return bad(r.error().message);
@@ -185,12 +203,13 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
     // CPU's alone.
     auto shot = scene::Shot::create(s, scene::share_model(std::move(model).value()));
     if (!shot) return bad(shot.error().message);
+    const std::size_t count = shot->image_count();
+    if (auto ok = check_output(*target, count, isatty(STDOUT_FILENO) != 0); !ok) return bad(ok.error().message);
 
     auto device = render::create_headless(devices->backends.front(), devices->headless);
     if (!device) return print_error(err, device.error().message), kExitFailure;
     render::Painter painter(**device);
 
-    const std::size_t count = shot->image_count();
     const bool progress = !a.quiet && count > 1 && isatty(STDERR_FILENO);
     // One image: nothing else runs while it is compressed, so both halves at
     // once. A sequence: the next frame renders meanwhile, on the other cores.
@@ -198,7 +217,12 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
     for (std::size_t i = 0; i < count; ++i) {
         auto image = painter.draw_image(shot->plan(i));
         if (!image) return print_error(err, image.error().message), kExitFailure;
-        auto queued = writer.push(std::move(image).value(), frame_path(a.output, i, count));
+        if (target->standard_output) {  // one image (check_output)
+            if (auto written = write_to_standard_output(*image); !written)
+                return print_error(err, written.error().message), kExitFailure;
+            continue;
+        }
+        auto queued = writer.push(std::move(image).value(), output_file(*target, i, count));
         if (!queued) return print_error(err, queued.error().message), kExitFailure;
         if (progress) err << "\rattitude shot: frame " << (i + 1) << "/" << count << std::flush;
     }
@@ -215,11 +239,16 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
                                     " message(s)"),
                kExitFailure;
     if (!a.quiet) {
+        // With the PNG on standard output, what is said goes to standard error.
+        std::ostream& said = target->standard_output ? err : out;
         const auto& info = (*device)->info();
-        out << "wrote " << (count == 1 ? a.output : frame_path(a.output, 0, count) + " .. " + frame_path(a.output, count - 1, count))
-            << " (" << s.image.width << "x" << s.image.height << ", " << info.api << " on " << info.renderer << ", "
-            << info.context << ")\n";
-        for (const std::string& line : shot->report_lines()) out << line << "\n";
+        said << "wrote "
+             << (target->standard_output ? std::string("standard output")
+                 : count == 1            ? output_file(*target, 0, 1)
+                                         : output_file(*target, 0, count) + " .. " + output_file(*target, count - 1, count))
+             << " (" << s.image.width << "x" << s.image.height << ", " << info.api << " on " << info.renderer << ", "
+             << info.context << ")\n";
+        for (const std::string& line : shot->report_lines()) said << line << "\n";
     }
     return kExitOk;
 }

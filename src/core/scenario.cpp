@@ -42,8 +42,15 @@ using Json = nlohmann::ordered_json;
 
 // ---- [1] numbers and names in messages ---------------------------------------
 
+// Shortest round trip, but whole numbers below a million written out:
+// "100000", not the shorter "1e+05", which is not what anyone typed (the
+// bounds past that, 1e+07 or 1e+12, read better as they are).
 std::string fmt(double v) {
     char buf[40];
+    if (std::isfinite(v) && v == std::floor(v) && std::fabs(v) < 1e6) {
+        const auto r = std::to_chars(buf, buf + sizeof buf, static_cast<long long>(v));
+        return v == 0 && std::signbit(v) ? "-0" : std::string(buf, r.ptr);
+    }
     const auto r = std::to_chars(buf, buf + sizeof buf, v);
     return std::string(buf, r.ptr);
 }

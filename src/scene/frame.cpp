@@ -171,9 +171,16 @@ std::string label_text(const FrameSpec& spec, Method m, double t) {
         std::snprintf(line, sizeof line, "%s  t=%.2f\ndet %.3f err %.3f", id.c_str(), t,
                       r.matrix.determinant(), orthonormality_error(r.matrix));
     } else if (m == Method::Slerp) {
-        std::snprintf(line, sizeof line, "%s  t=%.2f\n%.1f of %.1f deg", id.c_str(), t,
-                      Degrees(rotation_angle_between(spec.from.quat(), r.quat)).value,
-                      Degrees(rotation_angle_between(spec.from.quat(), spec.to.quat())).value);
+        // The short way turns through theta, the angle between the keys (at
+        // most 180), and the angle covered is the one between K0 and q(t).
+        // The long way turns through 360 - theta: past half-way that angle
+        // would wrap (157.5 at t = 0.5 and 123.75, not 236.25, at t = 0.75
+        // for keys 45 apart), so it is t of the whole turn.
+        const double theta = Degrees(rotation_angle_between(spec.from.quat(), spec.to.quat())).value;
+        const bool long_way = spec.options.path == QuatPath::LongWay;
+        const double total = long_way ? 360.0 - theta : theta;
+        const double covered = long_way ? t * total : Degrees(rotation_angle_between(spec.from.quat(), r.quat)).value;
+        std::snprintf(line, sizeof line, "%s  t=%.2f\n%.1f of %.1f deg", id.c_str(), t, covered, total);
     } else {
         const Interpolated slerp = interpolate(Method::Slerp, spec.from, spec.to, t, spec.options);
         const double from_slerp = Degrees(rotation_angle_between(r.quat, slerp.quat)).value;

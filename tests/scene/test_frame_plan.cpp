@@ -221,6 +221,26 @@ TEST(FramePlan, LabelsAreTextRunsInsideTheirViewports) {
     EXPECT_EQ(plan.labels[1].text, "fixed  t=0.50\n17.1 deg from slerp");
 }
 
+// The long way turns through 360 - 45 = 315 degrees between keys 45 apart:
+// its label counts along that turn, past 180 after half-way (where the angle
+// between two orientations would wrap back to 123.75 at t = 0.75).
+TEST(FramePlan, TheLongWaySlerpLabelCountsAlongTheWholeTurn) {
+    Scenario s = two_keys();
+    s.methods = {Method::Slerp};
+    s.layout = Layout::Grid;  // one image: the t values across
+    s.t = {0.25, 0.5, 0.75, 1.0};
+    s.long_way = true;
+    const Plan plan = plan_of(s);
+    ASSERT_EQ(plan.labels.size(), 4u);
+    EXPECT_EQ(plan.labels[0].text, "slerp  t=0.25\n78.8 of 315.0 deg");
+    EXPECT_EQ(plan.labels[1].text, "slerp  t=0.50\n157.5 of 315.0 deg");
+    EXPECT_EQ(plan.labels[2].text, "slerp  t=0.75\n236.2 of 315.0 deg");  // 236.25, printed to one place
+    EXPECT_EQ(plan.labels[3].text, "slerp  t=1.00\n315.0 of 315.0 deg");
+    s.long_way = false;
+    // The short way's covered angle is measured from q(t): 33.7499... here.
+    EXPECT_EQ(plan_of(s).labels[2].text, "slerp  t=0.75\n33.7 of 45.0 deg");
+}
+
 TEST(FramePlan, ClearColourIsTheLinearBackgroundOrTransparent) {
     Scenario s = two_keys();
     s.image.background = {0.5, 0.25, 1.0, 1.0};

@@ -114,7 +114,7 @@ TEST_F(PngWriter, AnInconsistentImageOrAMissingFolderWritesNothing) {
     const Image good = random_image(8, 8, true, 3);
     auto r = write_png(good, (dir / "no-such-folder" / "x.png").string());
     ASSERT_FALSE(r.ok());
-    EXPECT_NE(r.error().message.find("cannot write"), std::string::npos) << r.error().message;
+    EXPECT_NE(r.error().message.find("there is no folder"), std::string::npos) << r.error().message;
     EXPECT_TRUE(fs::is_empty(dir));
 }
 

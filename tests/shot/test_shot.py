@@ -8,6 +8,9 @@ usage: test_shot.py --attitude BIN --fake-gl-dir DIR
 import json
 import os
 import re
+import resource
+import signal
+import stat
 import struct
 import subprocess
 import sys
@@ -165,11 +168,107 @@ class Shot(unittest.TestCase):
             self.assertEqual(r.returncode, 2, r.stderr)
             self.assertIn("--backend vulkan", r.stderr)
 
-    def test_unwritable_output_is_a_runtime_error_and_leaves_nothing(self):
+    def test_an_output_in_no_folder_is_refused_before_rendering(self):
         out = os.path.join(self.tmp, "no-such-dir", "x.png")
         r = run("shot", "-o", out, "--size", "64x64")
-        self.assertEqual(r.returncode, 1, r.stderr)
-        self.assertIn("cannot write", r.stderr)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("there is no folder " + os.path.join(self.tmp, "no-such-dir"), r.stderr)
+        self.assertEqual(os.listdir(self.tmp), [])
+
+
+class OutputPaths(unittest.TestCase):
+    """-o writes a new name or over a regular file, and nothing else: what is
+    at the path otherwise is someone else's (the tests run as root, where no
+    permission would stop a rename over a device)."""
+
+    def setUp(self):
+        self.dir = tempfile.TemporaryDirectory()
+        self.tmp = self.dir.name
+
+    def tearDown(self):
+        self.dir.cleanup()
+
+    def path(self, name):
+        return os.path.join(self.tmp, name)
+
+    def refused(self, output, words, *extra):
+        r = run("shot", "-o", output, "--size", "64x64", *extra)
+        self.assertEqual(r.returncode, 2, "%s: %s" % (output, r.stderr))
+        self.assertTrue(r.stderr.startswith("attitude: error: -o " + output + ": "), r.stderr)
+        self.assertIn(words, r.stderr)
+        self.assertEqual(r.stdout, "")
+        return r
+
+    def test_links_folders_devices_and_fifos_are_refused_and_left_alone(self):
+        target = self.path("target.png")
+        with open(target, "w") as f:
+            f.write("keep me")
+        os.symlink(target, self.path("link.png"))
+        os.mkdir(self.path("folder.png"))
+        os.mkfifo(self.path("fifo.png"))
+        os.mknod(self.path("null.png"), 0o600 | stat.S_IFCHR, os.makedev(1, 3))
+        before = sorted(os.listdir(self.tmp))
+        self.refused(self.path("link.png"), "is a symbolic link (to %s)" % target)
+        self.refused(self.path("folder.png"), "is a folder")
+        self.refused(self.path("fifo.png"), "is a FIFO")
+        self.refused(self.path("null.png"), "is a device")
+        self.refused("/dev/null", "no extension")
+        # A sequence: every frame's name is checked before the first renders.
+        os.symlink(target, self.path("seq-0002.png"))
+        before.append("seq-0002.png")
+        self.refused(self.path("seq.png"), "seq-0002.png: is a symbolic link", "--frames", "3")
+        self.assertEqual(sorted(os.listdir(self.tmp)), sorted(before))
+        with open(target) as f:
+            self.assertEqual(f.read(), "keep me")
+        self.assertTrue(os.path.islink(self.path("link.png")))
+        self.assertTrue(stat.S_ISFIFO(os.lstat(self.path("fifo.png")).st_mode))
+        self.assertTrue(stat.S_ISCHR(os.lstat(self.path("null.png")).st_mode))
+        self.assertTrue(stat.S_ISCHR(os.lstat("/dev/null").st_mode))
+
+    def test_a_regular_file_is_replaced_whole(self):
+        out = self.path("old.png")
+        with open(out, "w") as f:
+            f.write("an older render")
+        r = run("shot", "-o", out, "--size", "64x64")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(out, "rb") as f:
+            self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+
+    def test_unknown_and_missing_extensions_are_refused_listing_the_known(self):
+        self.refused(self.path("x.jpg"), "unknown image type '.jpg' (attitude writes .png)")
+        self.refused(self.path("x"), "no extension (attitude writes .png")
+        self.refused(self.path("a%s.png"), "not %d, %Nd, %0Nd or %%")
+        self.refused(self.path("a%d-%d.png"), "more than one frame number")
+        self.assertEqual(os.listdir(self.tmp), [])
+        r = run("shot", "-o", self.path("UPPER.PNG"), "--size", "64x64")
+        self.assertEqual(r.returncode, 0, r.stderr)
+
+    def test_standard_output_takes_one_png(self):
+        r = subprocess.run([ATTITUDE, "shot", "-o", "-", "--size", "96x64"], capture_output=True, timeout=120)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn(b"wrote standard output", r.stderr)
+        out = self.path("same.png")
+        self.assertEqual(run("shot", "-o", out, "--size", "96x64").returncode, 0)
+        with open(out, "rb") as f:
+            self.assertEqual(r.stdout, f.read())
+        self.refused("-", "standard output takes one image, and this shot has 3 frames", "--frames", "3")
+
+    def test_sequences_take_a_pattern(self):
+        r = run("shot", "-o", self.path("f-%03d.png"), "--frames", "3", "--layout", "single", "--methods", "slerp",
+                "--size", "64x64", "--quiet")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        r = run("shot", "-o", self.path("100%%-%d.png"), "--frames", "2", "--layout", "single", "--methods", "slerp",
+                "--size", "64x64", "--quiet")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(sorted(os.listdir(self.tmp)),
+                         ["100%-0.png", "100%-1.png", "f-000.png", "f-001.png", "f-002.png"])
+
+    def test_shorthand_options_are_named_as_typed(self):
+        r = run("shot", "-o", self.path("x.png"), "--size", "100000x100000")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("attitude: error: --size 100000x100000: width: 100000 is out of range", r.stderr)
+        r = run("shot", "-o", self.path("x.png"), "--from", "fixed:xyz:1,2")
+        self.assertTrue(r.stderr.startswith("attitude: error: --from fixed:xyz:1,2: "), r.stderr)
 
 
 def png_pixels(path):
@@ -354,17 +453,30 @@ class PngWriting(unittest.TestCase):
                 self.skipTest("ImageMagick's convert is not installed")
             self.assertEqual(magick, pixels, "ImageMagick decodes other pixels %s" % extra)
 
-    def test_a_sequence_whose_frames_cannot_be_written_exits_1_and_leaves_no_file(self):
+    def test_a_folder_in_the_way_of_a_frame_is_refused_before_rendering(self):
         blocker = os.path.join(self.tmp, "seq-0001.png")
-        os.mkdir(blocker)  # frame 1 cannot be renamed over a folder
+        os.mkdir(blocker)
         out = os.path.join(self.tmp, "seq.png")
         r = run("shot", "-o", out, "--frames", "30", "--layout", "single", "--methods", "slerp", "--size", "64x64")
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("seq-0001.png: is a folder", r.stderr)
+        self.assertEqual(sorted(os.listdir(self.tmp)), ["seq-0001.png"])
+
+    def test_a_sequence_whose_frames_cannot_be_written_exits_1_and_leaves_no_file(self):
+        # Files may grow to 1000 bytes at most (RLIMIT_FSIZE; SIGXFSZ
+        # ignored, so a write past it fails with EFBIG): every PNG fails to
+        # write, at run time.
+        def small_files():
+            resource.setrlimit(resource.RLIMIT_FSIZE, (1000, 1000))
+            signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+
+        out = os.path.join(self.tmp, "seq.png")
+        r = subprocess.run([ATTITUDE, "shot", "-o", out, "--frames", "30", "--layout", "single", "--methods", "slerp",
+                            "--size", "64x64"], capture_output=True, text=True, timeout=120, preexec_fn=small_files)
         self.assertEqual(r.returncode, 1, r.stderr)
         self.assertTrue(r.stderr.startswith("attitude: error: "), r.stderr)
-        self.assertIn("seq-0001.png: cannot write", r.stderr)
-        left = sorted(os.listdir(self.tmp))
-        self.assertNotIn("seq-0029.png", left, "the run stopped")
-        self.assertFalse([n for n in left if ".tmp-" in n], left)
+        self.assertIn("seq-0000.png: cannot write (File too large)", r.stderr)
+        self.assertEqual(os.listdir(self.tmp), [], "no frame, no temporary")
 
 
 if __name__ == "__main__":

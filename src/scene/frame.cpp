@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
+#include <variant>
 
 namespace attitude {
 
@@ -163,6 +165,36 @@ DrawUniforms draw_uniforms(const StageMatrices& st, const FrameSpec& spec) {
     return u;
 }
 
+namespace {
+
+// For the angle methods: a key written as fixed or Euler angles in another
+// kind or order than the method's is re-read in the method's (its matrix
+// turned into those angles, section 2.2.1), which the numbers of the key
+// do not show. The third line of the label says so, naming the first such
+// key: "K1 fixed zyx -> xyz", or "K0 fixed xyz -> euler xyz" across kinds
+// (short: a row's cells are narrow). Empty when nothing is re-read.
+std::string reread_note(const FrameSpec& spec, Method m) {
+    if (m != Method::FixedLerp && m != Method::EulerLerp) return "";
+    const bool fixed = m == Method::FixedLerp;
+    const auto keyed = [&](const Orientation& key) -> std::string {
+        if (const auto* f = std::get_if<FixedAngles>(&key.form()))
+            return fixed && f->order == spec.options.order ? "" : "fixed " + f->order.name();
+        if (const auto* e = std::get_if<EulerAngles>(&key.form()))
+            return !fixed && e->order == spec.options.order ? "" : "euler " + e->order.name();
+        return "";  // another representation: converted, as every method converts it
+    };
+    const std::string kind = fixed ? "fixed" : "euler";
+    const auto note = [&](const char* which, const std::string& k) {
+        const bool same_kind = k.starts_with(kind);
+        return std::string("\n") + which + " " + k + " -> " + (same_kind ? "" : kind + " ") + spec.options.order.name();
+    };
+    if (const std::string k0 = keyed(spec.from); !k0.empty()) return note("K0", k0);
+    if (const std::string k1 = keyed(spec.to); !k1.empty()) return note("K1", k1);
+    return "";
+}
+
+}  // namespace
+
 std::string label_text(const FrameSpec& spec, Method m, double t) {
     const Interpolated r = interpolate(m, spec.from, spec.to, t, spec.options);
     char line[160];
@@ -187,7 +219,7 @@ std::string label_text(const FrameSpec& spec, Method m, double t) {
         std::snprintf(line, sizeof line, "%s  t=%.2f\n%.1f deg from slerp", id.c_str(), t,
                       from_slerp < 0.05 ? 0.0 : from_slerp);
     }
-    return line;
+    return line + reread_note(spec, m);
 }
 
 Plan plan_frame(const FrameSpec& spec, const ModelRef& model) {

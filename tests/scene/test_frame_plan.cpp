@@ -241,6 +241,30 @@ TEST(FramePlan, TheLongWaySlerpLabelCountsAlongTheWholeTurn) {
     EXPECT_EQ(plan_of(s).labels[2].text, "slerp  t=0.75\n33.7 of 45.0 deg");
 }
 
+// A key written in another order (or kind) than the angle method's is
+// re-read in the method's, and the label says so; keys in the method's own
+// order, or in another representation, say nothing more.
+TEST(FramePlan, AKeyReReadInAnotherOrderIsNamedInTheLabel) {
+    Scenario s = two_keys("fixed:zyx:30,40,50", "fixed:xyz:90,45,90");
+    s.methods = {Method::FixedLerp, Method::EulerLerp, Method::Slerp};
+    s.layout = Layout::Row;
+    Plan plan = plan_of(s);
+    ASSERT_EQ(plan.labels.size(), 3u);
+    EXPECT_EQ(plan.labels[0].text.substr(plan.labels[0].text.rfind('\n') + 1), "K0 fixed zyx -> xyz");
+    EXPECT_EQ(plan.labels[1].text.substr(plan.labels[1].text.rfind('\n') + 1), "K0 fixed zyx -> euler xyz");
+    EXPECT_EQ(std::count(plan.labels[2].text.begin(), plan.labels[2].text.end(), '\n'), 1);  // slerp: quaternions
+    s = two_keys("quat:1,0,0,0", "euler:zxz:10,20,30");
+    s.methods = {Method::FixedLerp};
+    s.layout = Layout::Row;
+    plan = plan_of(s);
+    EXPECT_EQ(plan.labels[0].text.substr(plan.labels[0].text.rfind('\n') + 1), "K1 euler zxz -> fixed xyz");
+    s = two_keys();  // the chapter's keys, fixed xyz, as the method runs
+    s.methods = {Method::FixedLerp};
+    s.layout = Layout::Row;
+    const std::string plain = plan_of(s).labels[0].text;
+    EXPECT_EQ(std::count(plain.begin(), plain.end(), '\n'), 1) << plain;
+}
+
 TEST(FramePlan, ClearColourIsTheLinearBackgroundOrTransparent) {
     Scenario s = two_keys();
     s.image.background = {0.5, 0.25, 1.0, 1.0};

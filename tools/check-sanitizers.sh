@@ -9,8 +9,9 @@
 #      LeakSanitizer (tests/viewer/lsan.supp);
 #   2. configure $FUZZ_BUILD_DIR (default build-fuzz) with -DATTITUDE_FUZZ=ON,
 #      build tests/fuzz/fuzz_gltf_loader and run it for $FUZZ_SECONDS
-#      (default 60) on a copy of tests/fuzz/corpus/ (the committed seeds stay
-#      as they are), failing on any crash, leak, timeout (-timeout=10) or
+#      (default 60) on a copy of tests/fuzz/corpus/ and tests/fuzz/found/
+#      (the inputs earlier fuzz runs found, replayed first; the committed
+#      files stay as they are), failing on any crash, leak, timeout (-timeout=10) or
 #      memory blow-up (-rss_limit_mb=2048), inputs up to 64 KiB;
 #   3. print a summary. Exit status 0 only if every step passed.
 #
@@ -120,11 +121,12 @@ if cmake -S "$root" -B "$fuzz_build" -G Ninja \
       -DATTITUDE_WERROR="$werror" -DATTITUDE_FUZZ=ON -DATTITUDE_BUILD_BENCHMARKS=OFF -DATTITUDE_BUILD_TESTS=ON >/dev/null &&
    cmake --build "$fuzz_build" -j "$jobs" --target fuzz_gltf_loader; then
   pass "fuzzer build ($((SECONDS - t0)) s)"
-  banner "2/2 fuzzer: $fuzz_seconds s on a copy of tests/fuzz/corpus"
+  banner "2/2 fuzzer: $fuzz_seconds s on a copy of tests/fuzz/corpus and tests/fuzz/found"
   work=$(mktemp -d "${TMPDIR:-/tmp}/attitude-fuzz.XXXXXX")
   [[ ${KEEP_FUZZ_WORK:-0} == 1 ]] || trap 'rm -rf "$work"' EXIT
   mkdir -p "$work/corpus" "$work/artifacts"
   cp "$root"/tests/fuzz/corpus/* "$work/corpus/"
+  find "$root/tests/fuzz/found" -type f ! -name '*.md' -exec cp {} "$work/corpus/" \;
   seeds=$(ls "$work/corpus" | wc -l)
   t0=$SECONDS
   set +e

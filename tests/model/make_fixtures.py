@@ -62,8 +62,10 @@ SMALL = [[(255, 0, 0), (0, 255, 0)],
 # PNG
 # ---------------------------------------------------------------------------
 
-def png(rows):
-    """An 8-bit RGB or RGBA PNG of `rows` (top to bottom), filter 0, zlib level 9."""
+def png(rows, empty_first_idat=False):
+    """An 8-bit RGB or RGBA PNG of `rows` (top to bottom), filter 0, zlib level 9;
+    with `empty_first_idat`, an IDAT chunk of no bytes before the one with the data
+    (valid PNG, which stb_image cannot be given: gltf_loader.cpp, png_problem)."""
     height, width, channels = len(rows), len(rows[0]), len(rows[0][0])
     raw = b"".join(b"\x00" + bytes(v for px in row for v in px) for row in rows)
 
@@ -71,8 +73,8 @@ def png(rows):
         return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
 
     ihdr = struct.pack(">IIBBBBB", width, height, 8, 6 if channels == 4 else 2, 0, 0, 0)
-    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + chunk(b"IDAT", zlib.compress(raw, 9)) +
-            chunk(b"IEND", b""))
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + (chunk(b"IDAT", b"") if empty_first_idat else b"") +
+            chunk(b"IDAT", zlib.compress(raw, 9)) + chunk(b"IEND", b""))
 
 
 # ---------------------------------------------------------------------------
@@ -645,6 +647,14 @@ def defect_fixtures():
     blank = png([[(0, 0, 0, 0)] * side] * side)
     g.doc["images"] = [{"uri": data_uri("image/png", blank)} for _ in range(4)]
     out["defects/unused_images.gltf"] = g.gltf_datauri()
+    # A texture whose PNG starts its image data with an empty IDAT chunk: the
+    # null memcpy in stb_image that the fuzzer found (tests/fuzz/found/).
+    g = triangle()
+    g.doc["meshes"][0]["primitives"][0]["material"] = 0
+    g.doc["materials"] = [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}]
+    g.doc["textures"] = [{"source": 0}]
+    g.doc["images"] = [{"uri": data_uri("image/png", png(SMALL, empty_first_idat=True))}]
+    out["defects/png_empty_first_idat.gltf"] = g.gltf_datauri()
     return out
 
 

@@ -740,6 +740,29 @@ INSTANTIATE_TEST_SUITE_P(
         Unclear{"accessor_mat4.gltf", "meshes[0].primitives[0].attributes.POSITION (accessors[0])", "MAT4"}),
     [](const ::testing::TestParamInfo<Unclear>& param) { return test_name(param.param.file); });
 
+// A PNG whose first IDAT chunk is empty reached stb_image, which copied it
+// into a buffer it had not made yet (memcpy to null, stbi__getn: UBSan's
+// first finding, by the fuzzer). The loader now refuses such an image
+// itself, before stb_image sees it, and draws without it; under the
+// sanitizers (tools/check-sanitizers.sh runs this label) any return of the
+// fault aborts the test.
+TEST(GltfDefects, APngWithAnEmptyFirstIdatIsDrawnWithoutAndNamed) {
+    ASSERT_LOADS(m, fixture("defects/png_empty_first_idat.gltf"));
+    EXPECT_EQ(m.warnings, (std::vector<std::string>{
+                              "images[0]: a PNG whose first IDAT chunk is empty; drawn without it",
+                              "materials[0]: its base colour texture has no decodable image; drawn without it"}));
+}
+
+// The fuzzer's input itself (tests/fuzz/found/, kept beside the seeds): the
+// mutated textured fixture stops at its broken indices, as the release
+// build always said, and no longer passes through the fault on the way.
+TEST(GltfDefects, TheFuzzersStbInputEndsAtItsIndices) {
+    const std::string path = kFixtures + "/../../fuzz/found/loader-ubsan-stb-getn.glb";
+    EXPECT_EQ(load_error(path), path +
+                                    ": meshes[0].primitives[0].indices (accessors[3]): index 16256 at position 3 is "
+                                    "out of range (the primitive has 4 vertices)");
+}
+
 // An empty BIN chunk is allowed (the specification says it SHOULD be omitted,
 // not that it must); tinygltf refuses it with "Insufficient storage space for
 // Chunk1(BIN data). ... but got 4." Either load it or refuse it in our words.

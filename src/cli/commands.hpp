@@ -88,6 +88,7 @@ struct GoldenArgs {
     int jobs = 0;              // not given: one process per backend, at most one per core
     bool jobs_given = false;   // --jobs was given (0 is then refused)
     std::string junit;         // run: also write JUnit XML here
+    bool strict = false;       // run: golden files no scenario accounts for fail the run
     bool quiet = false;
     bool keep_passing = false;  // run: write actual images of passes too
     std::string variant;       // test-only (hidden): a deliberately wrong render

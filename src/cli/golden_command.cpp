@@ -228,6 +228,9 @@ CLI::App* add_golden_command(CLI::App& app, GoldenArgs& a) {
                     "where the report goes: index.html, results.json and the images of failures (default: "
                     "DIR/../golden-results)");
     run->add_flag("--keep-passing", a.keep_passing, "write the actual image of passing comparisons too");
+    run->add_flag("--strict", a.strict,
+                  "fail when a golden file has no scenario, or is a frame its scenario no longer has (always "
+                  "reported)");
     run->add_option("--junit", a.junit,
                     "also write JUnit XML to FILE: a testcase per image and backend, failures with their figures, "
                     "the images as attachments");
@@ -344,10 +347,16 @@ int run_golden(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
             device_failed = true;
         }
     const golden::Totals t = golden::totals(reports);
+    // Orphans only over the whole folder: with --only, the others' goldens
+    // are not this run's to judge.
+    const std::vector<std::string> orphans =
+        bless || !a.only.empty() ? std::vector<std::string>{} : golden::orphaned_goldens(a.dir, *cases);
     const std::string interrupted = g_stop.load() ? signal_name(g_signal) : "";
     const int status = !interrupted.empty()                                      ? 128 + int(g_signal)
                        : t.bad_scenarios                                         ? kExitBadInput
-                       : device_failed || t.failed || t.missing || t.errors || t.not_run ? kExitFailure
+                       : device_failed || t.failed || t.missing || t.errors || t.not_run ||
+                                 (a.strict && !orphans.empty())
+                           ? kExitFailure
                                                                                  : kExitOk;
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     if (bless) {
@@ -363,6 +372,8 @@ int run_golden(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
     state.seconds = seconds;
     state.exit_status = status;
     state.interrupted = interrupted;
+    state.orphans = orphans;
+    state.strict = a.strict;
     if (auto w = golden::write_report(reports, a.dir, results, state); !w) {
         print_error(err, w.error().message);
         return kExitFailure;
@@ -373,6 +384,13 @@ int run_golden(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
             return kExitFailure;
         }
     out << golden::summary_line(reports, seconds, index) << "\n";
+    if (!orphans.empty()) {
+        (a.strict ? err : out) << (a.strict ? "attitude: error: " : "golden: warning: ") << orphans.size()
+                               << " golden file(s) that no scenario accounts for (its scenario is gone, or a frame it "
+                                  "no longer has)"
+                               << (a.strict ? "" : "; --strict fails on them") << ":\n";
+        for (const auto& o : orphans) (a.strict ? err : out) << "  " << o << "\n";
+    }
     if (!interrupted.empty()) print_error(err, "interrupted by " + interrupted + ": the cases not begun were not run (see the report)");
     if (t.bad_scenarios) print_error(err, std::to_string(t.bad_scenarios) + " image(s) of scenario files that are not usable (the messages above name each file and field)");
     return status;

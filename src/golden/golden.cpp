@@ -127,6 +127,47 @@ Result<std::vector<Case>> find_cases(const std::string& dir, const std::vector<s
     return cases;
 }
 
+std::vector<std::string> orphaned_goldens(const std::string& dir, const std::vector<Case>& cases) {
+    std::map<std::string, std::size_t> frames;  // scenario -> its frame count (0: not usable, any golden goes)
+    for (const Case& c : cases) frames[c.name] = c.error.empty() ? c.frames : 0;
+    std::vector<std::string> orphans;
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(dir, ec)) {
+        if (!entry.is_regular_file()) continue;
+        const std::string file = entry.path().filename().string();
+        // NAME.BACKEND.driver.json or NAME[-NNNN].BACKEND.png, BACKEND gl or vulkan.
+        std::string stem;
+        bool record = false;
+        for (const char* backend : {"gl", "vulkan"}) {
+            for (const bool is_record : {true, false}) {
+                const std::string tail = std::string(".") + backend + (is_record ? ".driver.json" : ".png");
+                if (file.size() > tail.size() && file.ends_with(tail)) {
+                    stem = file.substr(0, file.size() - tail.size());
+                    record = is_record;
+                }
+            }
+        }
+        if (stem.empty()) continue;
+        std::string name = stem;
+        std::optional<std::size_t> frame;
+        if (!record && stem.size() > 5 && stem[stem.size() - 5] == '-' &&
+            std::all_of(stem.end() - 4, stem.end(), [](char ch) { return ch >= '0' && ch <= '9'; })) {
+            const std::string number = stem.substr(stem.size() - 4);
+            if (!frames.count(stem)) {  // "NAME-0001" could itself be a scenario's name
+                name = stem.substr(0, stem.size() - 5);
+                frame = std::stoul(number);
+            }
+        }
+        const auto it = frames.find(name);
+        bool orphan = it == frames.end();
+        if (!orphan && !record && it->second > 0)
+            orphan = it->second == 1 ? frame.has_value() : !frame.has_value() || *frame >= it->second;
+        if (orphan) orphans.push_back((fs::path(dir) / file).string());
+    }
+    std::sort(orphans.begin(), orphans.end());
+    return orphans;
+}
+
 // ---- variants ----------------------------------------------------------------------
 
 std::vector<std::string> variant_names() {

@@ -67,6 +67,13 @@ struct Case {
 Result<std::vector<Case>> find_cases(const std::string& dir, const std::vector<std::string>& only,
                                      const std::string& data_folder);
 
+// The golden files in `dir` (NAME[-NNNN].BACKEND.png, NAME.BACKEND.driver.json)
+// that no case accounts for: their scenario is gone, or the file is a frame
+// the scenario no longer has (past a shortened sequence; numbered for a
+// single image, or the other way round). `cases` must be every scenario of
+// the folder (no --only). Sorted paths.
+std::vector<std::string> orphaned_goldens(const std::string& dir, const std::vector<Case>& cases);
+
 // NAME.BACKEND.png, or NAME-NNNN.BACKEND.png when the scenario has several frames.
 std::string golden_file_name(const std::string& name, std::size_t frame, std::size_t frames, Backend b);
 std::string driver_file_name(const std::string& name, Backend b);  // NAME.BACKEND.driver.json

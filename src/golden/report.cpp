@@ -1,5 +1,6 @@
 #include "golden/report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -51,6 +52,11 @@ std::string xml_escaped(const std::string& s) {
     return out;
 }
 
+// An image that opens alone, at its own size, when clicked.
+std::string linked_image(const std::string& file, const char* alt) {
+    return "<a href=\"" + xml_escaped(file) + "\"><img src=\"" + xml_escaped(file) + "\" alt=\"" + alt + "\"></a>";
+}
+
 std::string image_name(const ImageResult& r) {
     if (r.frames <= 1) return r.name;
     char number[16];
@@ -89,6 +95,10 @@ img { display: block; max-width: 420px; border: 1px solid #d0d7de;
 .flick { position: relative; }
 .flick img.actual { position: absolute; top: 0; left: 0; visibility: hidden; }
 .flick:hover img.actual { visibility: visible; }
+#one-to-one:checked ~ main img { max-width: none; }
+.toggle { display: inline-block; margin: 0.3em 0 0.6em; font-size: 13px; }
+table.passed-list img { max-width: 160px; }
+#one-to-one:checked ~ main table.passed-list img { max-width: none; }
 table.passed-list { border-collapse: collapse; background: #fff; }
 table.passed-list td, table.passed-list th { padding: 2px 8px; border-bottom: 1px solid #eee; text-align: left; font-size: 12px; }
 )";
@@ -164,6 +174,8 @@ Result<bool> write_report(const std::vector<BackendReport>& reports, const std::
                           {"bad_scenarios", t.bad_scenarios},
                           {"not_run", t.not_run},
                           {"driver_changed", t.driver_changed},
+                          {"orphans", state.orphans},
+                          {"strict", state.strict},
                           {"seconds", seconds},
                           {"summary", summary_line(reports, seconds, "")},
                           {"backends", backends},
@@ -181,9 +193,21 @@ Result<bool> write_report(const std::vector<BackendReport>& reports, const std::
     if (!state.interrupted.empty())
         h << "<p class=\"summary\"><b>Interrupted by " << xml_escaped(state.interrupted)
           << "</b>: the images not run are listed at the end.</p>\n";
+    if (!state.orphans.empty()) {
+        h << "<div class=\"case " << (state.strict ? "failed" : "missing") << "\"><div><span class=\"status\">"
+          << (state.strict ? "failed" : "warning") << "</span> " << state.orphans.size()
+          << " golden file(s) that no scenario accounts for (its scenario is gone, or a frame it no longer has)"
+          << (state.strict ? "; --strict fails the run" : "") << ":</div>\n<div class=\"numbers\">";
+        for (const auto& o : state.orphans) h << xml_escaped(o) << "<br>\n";
+        h << "</div></div>\n";
+    }
     h << "<p>Goldens: <code>"
       << xml_escaped(fs::absolute(goldens).lexically_normal().string())
-      << "</code>. Hover over an expected image to see the actual one in its place.</p>\n";
+      << "</code>. Hover over an expected image to see the actual one in its place; click an image to open "
+         "it alone.</p>\n"
+      // Pure CSS, no script: the box shows every image at its own size.
+      << "<input type=\"checkbox\" id=\"one-to-one\"><label class=\"toggle\" for=\"one-to-one\"> images at 1:1 "
+         "(their own pixels, not scaled to fit)</label>\n<main>\n";
     for (const auto& b : reports) {
         h << "<p class=\"driver\">" << render::backend_id(b.backend) << ": "
           << xml_escaped(b.device_ok ? describe(b.device) : "no device: " + b.device_error) << "</p>\n";
@@ -219,25 +243,30 @@ Result<bool> write_report(const std::vector<BackendReport>& reports, const std::
                   << "</code></div>\n";
             h << "<div class=\"images\">\n";
             if (!r.expected.empty()) {
-                h << "<figure><div class=\"flick\"><img class=\"expected\" src=\"" << xml_escaped(r.expected)
-                  << "\" alt=\"expected\">";
+                h << "<figure><a href=\"" << xml_escaped(r.expected) << "\"><div class=\"flick\"><img class=\"expected\" src=\""
+                  << xml_escaped(r.expected) << "\" alt=\"expected\">";
                 if (!r.actual.empty()) h << "<img class=\"actual\" src=\"" << xml_escaped(r.actual) << "\" alt=\"actual\">";
-                h << "</div><figcaption>expected (hover: actual)</figcaption></figure>\n";
+                h << "</div></a><figcaption>expected (hover: actual)</figcaption></figure>\n";
             }
             if (!r.actual.empty())
-                h << "<figure><img src=\"" << xml_escaped(r.actual) << "\" alt=\"actual\"><figcaption>actual</figcaption></figure>\n";
+                h << "<figure>" << linked_image(r.actual, "actual") << "<figcaption>actual</figcaption></figure>\n";
             if (!r.diff.empty())
-                h << "<figure><img src=\"" << xml_escaped(r.diff)
-                  << "\" alt=\"difference\"><figcaption>difference: blue within the threshold, yellow to red past it</figcaption></figure>\n";
+                h << "<figure>" << linked_image(r.diff, "difference")
+                  << "<figcaption>difference: blue within the threshold, yellow to red past it</figcaption></figure>\n";
             h << "</div></div>\n";
         }
     if (!passed.empty()) {
-        h << "<h2>Passed</h2>\n<table class=\"passed-list\"><tr><th>scenario</th><th>frame</th><th>backend</th><th>numbers</th><th>seconds</th></tr>\n";
+        // The actual images are there with --keep-passing: then a column of them.
+        const bool kept = std::any_of(passed.begin(), passed.end(), [](const ImageResult* r) { return !r->actual.empty(); });
+        h << "<h2>Passed</h2>\n<table class=\"passed-list\"><tr><th>scenario</th><th>frame</th><th>backend</th><th>numbers</th><th>seconds</th>"
+          << (kept ? "<th>actual</th>" : "") << "</tr>\n";
         for (const ImageResult* r : passed) {
             h << "<tr><td>" << xml_escaped(r->name) << "</td><td>" << (r->frames > 1 ? std::to_string(r->frame) : "")
               << "</td><td>" << render::backend_id(r->backend) << "</td><td>" << xml_escaped(r->message);
             if (!r->driver_note.empty()) h << "<div class=\"driver\">" << xml_escaped(r->driver_note) << "</div>";
-            h << "</td><td>" << number(3, r->seconds) << "</td></tr>\n";
+            h << "</td><td>" << number(3, r->seconds) << "</td>";
+            if (kept) h << "<td>" << (r->actual.empty() ? "" : linked_image(r->actual, "actual")) << "</td>";
+            h << "</tr>\n";
         }
         h << "</table>\n";
     }
@@ -248,7 +277,7 @@ Result<bool> write_report(const std::vector<BackendReport>& reports, const std::
               << "</td><td>" << render::backend_id(r->backend) << "</td></tr>\n";
         h << "</table>\n";
     }
-    h << "</body></html>\n";
+    h << "</main></body></html>\n";
     return write_file_atomically((fs::path(results) / "index.html").string(), h.str());
 }
 
@@ -302,6 +331,14 @@ Result<bool> write_junit(const std::vector<BackendReport>& reports, const std::s
             x << "    </testcase>\n";
         }
         x << "  </testsuite>\n";
+    }
+    if (state.strict && !state.orphans.empty()) {
+        std::string list;
+        for (const auto& o : state.orphans) list += o + "\n";
+        x << "  <testsuite name=\"golden.files\" tests=\"1\" failures=\"1\">\n    <testcase classname=\"golden.files\" "
+             "name=\"orphaned goldens\" time=\"0\"><failure type=\"orphans\" message=\""
+          << state.orphans.size() << " golden file(s) that no scenario accounts for\">" << xml_escaped(list)
+          << "</failure></testcase>\n  </testsuite>\n";
     }
     x << "</testsuites>\n";
     return write_file_atomically(path, x.str());

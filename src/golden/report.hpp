@@ -30,6 +30,8 @@ struct RunState {
     int exit_status = 0;
     bool finished = true;     // false: the run is still going (the stub written first)
     std::string interrupted;  // "SIGINT" or "SIGTERM" when a signal stopped it, else ""
+    std::vector<std::string> orphans;  // golden files no scenario accounts for (orphaned_goldens)
+    bool strict = false;               // --strict: the orphans fail the run
 };
 
 // Writes results.json and index.html into `results`, each atomically.

@@ -9,7 +9,7 @@ set(golden_dir ${CMAKE_CURRENT_SOURCE_DIR})
 set(golden_results ${CMAKE_CURRENT_BINARY_DIR}/results)
 foreach(backend gl vulkan)
   add_test(NAME golden_run_${backend}
-    COMMAND $<TARGET_FILE:attitude> golden run ${golden_dir} --backend ${backend} --quiet
+    COMMAND $<TARGET_FILE:attitude> golden run ${golden_dir} --backend ${backend} --quiet --strict
             --results ${golden_results}-${backend})
   add_test(NAME golden_must_fail_${backend}
     COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_golden.py must-fail-${backend}

@@ -104,6 +104,18 @@ def report(a, tmp):
     for ref in refs:
         assert os.path.isfile(os.path.join(out, ref)), f"index.html references {ref}, which is not there"
     assert "failed" in html and "hover" in html.lower()
+    # Every image opens alone (a link to itself), and a box shows them all at 1:1.
+    hrefs = re.findall(r'href="([^"]+)"', html)
+    assert set(refs) <= set(hrefs), set(refs) - set(hrefs)
+    assert 'id="one-to-one"' in html and "#one-to-one:checked ~ main img { max-width: none; }" in html
+    # With --keep-passing the passing images are written and shown.
+    kept = os.path.join(tmp, "kept")
+    run(a.attitude, "golden", "run", HERE, "--backend", "gl", "--results", kept, "--only", "gimbal-lock",
+        "--only", "identical-keys", "--keep-passing", "--quiet", check_status=0)
+    kept_html = open(os.path.join(kept, "index.html")).read()
+    for name in ("gimbal-lock.gl.actual.png", "identical-keys.gl.actual.png"):
+        assert os.path.isfile(os.path.join(kept, name)), name
+        assert f'src="{name}"' in kept_html, f"--keep-passing wrote {name} but the report does not show it"
     shot = a.screenshot or os.path.join(tmp, "report.png")
     p = subprocess.run([a.chromium, "--headless=new", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
                         f"--screenshot={shot}", "--window-size=1400,900", "file://" + os.path.join(out, "index.html")],
@@ -189,6 +201,26 @@ def cli(a, tmp):
     assert record["driver"]["renderer"] and record["driver"]["version"], record
     p = run(a.attitude, "golden", "run", fresh, "--results", out, check_status=0)
     assert "2 passed, 0 failed, 0 missing (gl 1/1, vulkan 1/1)" in p.stdout, p.stdout
+    assert "no scenario accounts for" not in p.stdout, p.stdout
+    # Golden files no scenario accounts for: a deleted scenario's, a frame
+    # number on a single image. Reported always; --strict fails on them.
+    shutil.copy(os.path.join(fresh, "identical-keys.gl.png"), os.path.join(fresh, "gone.gl.png"))
+    shutil.copy(os.path.join(fresh, "identical-keys.gl.driver.json"), os.path.join(fresh, "gone.gl.driver.json"))
+    shutil.copy(os.path.join(fresh, "identical-keys.gl.png"), os.path.join(fresh, "identical-keys-0003.gl.png"))
+    orphans = sorted(os.path.join(fresh, f) for f in ("gone.gl.png", "gone.gl.driver.json", "identical-keys-0003.gl.png"))
+    p = run(a.attitude, "golden", "run", fresh, "--results", out, check_status=0)
+    assert "golden: warning: 3 golden file(s) that no scenario accounts for" in p.stdout, p.stdout
+    assert results(out)["orphans"] == orphans, results(out)["orphans"]
+    strict_junit = os.path.join(tmp, "strict.xml")
+    p = run(a.attitude, "golden", "run", fresh, "--results", out, "--strict", "--junit", strict_junit, check_status=1)
+    assert all(o in p.stderr for o in orphans), p.stderr
+    failure = ET.parse(strict_junit).getroot().find(".//testcase[@name='orphaned goldens']/failure")
+    assert failure is not None and all(o in failure.text for o in orphans), ET.tostring(ET.parse(strict_junit).getroot())
+    assert "no scenario accounts for" in open(os.path.join(out, "index.html")).read()
+    # With --only the other scenarios' files are not judged.
+    run(a.attitude, "golden", "run", fresh, "--results", out, "--strict", "--only", "identical-keys", check_status=0)
+    for f in orphans:
+        os.remove(f)
     # One process and one at a time give the same.
     run(a.attitude, "golden", "run", fresh, "--results", out, "--jobs", "1", check_status=0)
     # A changed driver record: a pass says so (summary, results.json, JUnit),

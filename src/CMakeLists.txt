@@ -142,6 +142,7 @@ target_link_libraries(attitude_cli PRIVATE attitude_viewer)
 add_library(attitude_golden STATIC
   golden/compare.cpp
   golden/golden.cpp
+  golden/bless_from.cpp
   golden/report.cpp)
 target_link_libraries(attitude_golden
   PUBLIC attitude_core attitude_model attitude_scene attitude_render

@@ -89,6 +89,7 @@ struct GoldenArgs {
     bool jobs_given = false;   // --jobs was given (0 is then refused)
     std::string junit;         // run: also write JUnit XML here
     bool strict = false;       // run: golden files no scenario accounts for fail the run
+    std::string from;          // bless: take the images of this results folder instead of rendering
     bool quiet = false;
     bool keep_passing = false;  // run: write actual images of passes too
     std::string variant;       // test-only (hidden): a deliberately wrong render

@@ -237,6 +237,9 @@ CLI::App* add_golden_command(CLI::App& app, GoldenArgs& a) {
     run->callback([&a] { a.mode = "run"; });
     CLI::App* bless = sub->add_subcommand("bless", "Render the scenarios in DIR and write their goldens and driver records.");
     add_shared_options(bless, a);
+    bless->add_option("--from", a.from,
+                      "take the actual images of a run's results folder (the failed and missing ones, as CI kept "
+                      "them) instead of rendering again");
     bless->callback([&a] { a.mode = "bless"; });
     return sub;
 }
@@ -263,6 +266,17 @@ int run_golden(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
 
     auto cases = golden::find_cases(a.dir, a.only, data_folder());
     if (!cases) return bad(cases.error().message);
+
+    if (bless && !a.from.empty()) {
+        // What a run wrote, byte for byte: nothing renders.
+        auto blessed = golden::bless_from_results(a.from, a.dir, *cases, backends);
+        if (!blessed) return print_error(err, blessed.error().message), blessed.error().message.starts_with("--from") ? kExitBadInput : kExitFailure;
+        for (const auto& w : blessed->written) out << "wrote " << w << "\n";
+        for (const auto& s : blessed->skipped) out << "skipped " << s << "\n";
+        out << "golden bless --from " << a.from << ": " << blessed->written.size() << " files written, "
+            << blessed->skipped.size() << " images skipped; look at each before committing\n";
+        return kExitOk;
+    }
 
     std::string results;
     if (!bless) {

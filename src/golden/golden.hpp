@@ -140,6 +140,18 @@ struct RunOptions {
 BackendReport run_backend(Backend backend, const std::vector<Case>& cases, const RunOptions& options,
                           std::ostream& progress);
 
+// golden bless --from RESULTS (bless_from.cpp): the actual image of every
+// failed or missing golden in a run's results folder becomes that golden,
+// byte for byte, with the run's device as its driver record; only for the
+// scenarios in `cases` and the backends given. Errors: no report there, an
+// image that does not read, a write that fails.
+struct BlessedFrom {
+    std::vector<std::string> written;  // each golden (with its size and source) and record
+    std::vector<std::string> skipped;  // why an image of the report was not taken
+};
+Result<BlessedFrom> bless_from_results(const std::string& results, const std::string& dir,
+                                       const std::vector<Case>& cases, const std::vector<Backend>& backends);
+
 std::string to_json(const BackendReport& report);
 Result<BackendReport> backend_report_from_json(const std::string& text);
 

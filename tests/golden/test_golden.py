@@ -251,6 +251,20 @@ def cli(a, tmp):
     assert len(attached) == 3 and all(os.path.isfile(f) for f in attached), attached
     # Per-image seconds in results.json.
     assert all(i["seconds"] > 0 for i in results(out)["images"]), results(out)["images"]
+    # bless --from: the run's actual image becomes the golden byte for byte
+    # (nothing renders), with the run's device as its record; the same
+    # variant then passes, and an ordinary bless puts things back.
+    actual = os.path.join(out, results(out)["images"][0]["files"]["actual"])
+    p = run(a.attitude, "golden", "bless", fresh, "--from", out, check_status=0)
+    assert "1 files written" not in p.stdout and "2 files written" in p.stdout, p.stdout  # the golden and its record
+    assert open(os.path.join(fresh, "identical-keys.gl.png"), "rb").read() == open(actual, "rb").read()
+    assert "(from " in json.load(open(rec_path))["blessed_by"]
+    run(a.attitude, "golden", "run", fresh, "--results", out, "--backend", "gl", "--variant", "fov-off-1-degree",
+        check_status=0)
+    p = run(a.attitude, "golden", "bless", fresh, "--from", os.path.join(tmp, "nowhere"), check_status=2)
+    assert "--from" in p.stderr and "results.json" in p.stderr, p.stderr
+    run(a.attitude, "golden", "bless", fresh, "--backend", "gl", "--only", "identical-keys", check_status=0)
+    run(a.attitude, "golden", "run", fresh, "--results", out, "--backend", "gl", check_status=0)
     # Blessed and run through another context: the record names both.
     run(a.attitude, "golden", "bless", fresh, "--backend", "gl", "--only", "identical-keys", "--gl-context", "egl",
         check_status=0)

@@ -127,6 +127,11 @@ Result<std::vector<Case>> find_cases(const std::string& dir, const std::vector<s
     return cases;
 }
 
+std::string alternate_golden(const std::string& golden, int k) {
+    // NAME[-NNNN].BACKEND.png -> NAME[-NNNN].BACKEND.K.png
+    return golden.substr(0, golden.size() - 4) + "." + std::to_string(k) + ".png";
+}
+
 std::vector<std::string> orphaned_goldens(const std::string& dir, const std::vector<Case>& cases) {
     std::map<std::string, std::size_t> frames;  // scenario -> its frame count (0: not usable, any golden goes)
     for (const Case& c : cases) frames[c.name] = c.error.empty() ? c.frames : 0;
@@ -138,11 +143,18 @@ std::vector<std::string> orphaned_goldens(const std::string& dir, const std::vec
         // NAME.BACKEND.driver.json or NAME[-NNNN].BACKEND.png, BACKEND gl or vulkan.
         std::string stem;
         bool record = false;
+        // An accepted alternate, NAME[-NNNN].BACKEND.K.png, counts as its golden.
+        std::string base = file;
+        if (const std::size_t dot = file.size() >= 6 ? file.rfind('.', file.size() - 5) : std::string::npos;
+            dot != std::string::npos && file.ends_with(".png") && dot + 1 < file.size() - 4 &&
+            std::all_of(file.begin() + static_cast<std::ptrdiff_t>(dot) + 1, file.end() - 4,
+                        [](char ch) { return ch >= '0' && ch <= '9'; }))
+            base = file.substr(0, dot) + ".png";
         for (const char* backend : {"gl", "vulkan"}) {
             for (const bool is_record : {true, false}) {
                 const std::string tail = std::string(".") + backend + (is_record ? ".driver.json" : ".png");
-                if (file.size() > tail.size() && file.ends_with(tail)) {
-                    stem = file.substr(0, file.size() - tail.size());
+                if (base.size() > tail.size() && base.ends_with(tail)) {
+                    stem = base.substr(0, base.size() - tail.size());
                     record = is_record;
                 }
             }
@@ -443,6 +455,22 @@ BackendReport run_backend(Backend backend, const std::vector<Case>& cases, const
                 r.comparison = compare_images(*expected, actual, r.tolerance);
                 r.status = r.comparison->passed ? Status::Passed : Status::Failed;
                 r.message = r.comparison->summary;
+                // Other accepted renders (NAME.BACKEND.2.png, .3.png, ...: a
+                // second driver's, say): any one that matches passes. The
+                // report keeps the primary golden's figures on a failure.
+                for (int k = 2; !r.comparison->passed; ++k) {
+                    const std::string alternate = alternate_golden(r.golden, k);
+                    if (!fs::exists(alternate, ec)) break;
+                    auto other = render::read_png(alternate);
+                    if (!other) continue;
+                    const Comparison matched = compare_images(*other, actual, r.tolerance);
+                    if (!matched.passed) continue;
+                    r.comparison = matched;
+                    r.status = Status::Passed;
+                    r.message = matched.summary + " (against accepted render " + std::to_string(k) + ", " +
+                                fs::path(alternate).filename().string() + ")";
+                    break;
+                }
                 if (!r.comparison->passed || o.write_all) write_result("actual", actual, r.actual);
                 if (!r.comparison->passed) {
                     write_result("expected", *expected, r.expected);

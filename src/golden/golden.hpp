@@ -74,6 +74,10 @@ Result<std::vector<Case>> find_cases(const std::string& dir, const std::vector<s
 // the folder (no --only). Sorted paths.
 std::vector<std::string> orphaned_goldens(const std::string& dir, const std::vector<Case>& cases);
 
+// The K-th accepted render of a golden (K >= 2): NAME[-NNNN].BACKEND.K.png.
+// A run passes an image that matches the golden or any of these.
+std::string alternate_golden(const std::string& golden, int k);
+
 // NAME.BACKEND.png, or NAME-NNNN.BACKEND.png when the scenario has several frames.
 std::string golden_file_name(const std::string& name, std::size_t frame, std::size_t frames, Backend b);
 std::string driver_file_name(const std::string& name, Backend b);  // NAME.BACKEND.driver.json

@@ -261,6 +261,18 @@ def cli(a, tmp):
     assert "(from " in json.load(open(rec_path))["blessed_by"]
     run(a.attitude, "golden", "run", fresh, "--results", out, "--backend", "gl", "--variant", "fov-off-1-degree",
         check_status=0)
+    # A second accepted render (NAME.BACKEND.2.png): the image passes when it
+    # matches the golden or that one, and the message says which; it is no orphan.
+    second = os.path.join(fresh, "identical-keys.gl.2.png")
+    shutil.copy(os.path.join(fresh, "identical-keys.gl.png"), second)  # the variant's, blessed --from above
+    run(a.attitude, "golden", "bless", fresh, "--backend", "gl", "--only", "identical-keys", check_status=0)
+    p = run(a.attitude, "golden", "run", fresh, "--results", out, "--backend", "gl", "--variant", "fov-off-1-degree",
+            "--strict", check_status=0)
+    assert "against accepted render 2, identical-keys.gl.2.png" in p.stdout, p.stdout
+    run(a.attitude, "golden", "run", fresh, "--results", out, "--backend", "gl", "--strict", check_status=0)
+    os.remove(second)
+    run(a.attitude, "golden", "run", fresh, "--results", out, "--backend", "gl", "--variant", "fov-off-1-degree",
+        check_status=1)
     p = run(a.attitude, "golden", "bless", fresh, "--from", os.path.join(tmp, "nowhere"), check_status=2)
     assert "--from" in p.stderr and "results.json" in p.stderr, p.stderr
     run(a.attitude, "golden", "bless", fresh, "--backend", "gl", "--only", "identical-keys", check_status=0)

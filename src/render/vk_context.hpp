@@ -90,6 +90,9 @@ struct Context {
 
     Result<std::uint32_t> memory_type(std::uint32_t bits, VkMemoryPropertyFlags need,
                                       VkMemoryPropertyFlags prefer) const;
+    // Memory for `req` of a type with `need` (and `prefer` where there is one).
+    Result<OwnedMemory> allocate_memory(const VkMemoryRequirements& req, VkMemoryPropertyFlags need,
+                                        VkMemoryPropertyFlags prefer) const;
     Result<Buffer> create_buffer(VkDeviceSize size, VkBufferUsageFlags usage) const;
     Result<ImageRes> create_image(int width, int height, VkFormat format, VkImageUsageFlags usage,
                                   int samples, std::uint32_t levels,

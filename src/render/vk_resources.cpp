@@ -21,6 +21,20 @@ Result<std::uint32_t> Context::memory_type(std::uint32_t bits, VkMemoryPropertyF
     return error("Vulkan: no suitable memory type on " + info.renderer);
 }
 
+Result<OwnedMemory> Context::allocate_memory(const VkMemoryRequirements& req, VkMemoryPropertyFlags need,
+                                             VkMemoryPropertyFlags prefer) const {
+    auto type = memory_type(req.memoryTypeBits, need, prefer);
+    if (!type) return type.error();
+    VkMemoryAllocateInfo ai{};
+    ai.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
+    ai.allocationSize = req.size;
+    ai.memoryTypeIndex = *type;
+    VkDeviceMemory allocated = VK_NULL_HANDLE;
+    if (VkResult r = vk.vkAllocateMemory(device, &ai, nullptr, &allocated); r != VK_SUCCESS)
+        return vk_error("vkAllocateMemory", r);
+    return OwnedMemory(vk, device, allocated);
+}
+
 // Host-visible, coherent and mapped: uploads are memcpy (lavapipe's memory
 // is all of one kind; a discrete GPU reads it over the bus, which is fine
 // for models of this size).
@@ -38,21 +52,13 @@ Result<Buffer> Context::create_buffer(VkDeviceSize size, VkBufferUsageFlags usag
     b.buffer = OwnedBuffer(vk, device, buffer);
     VkMemoryRequirements req{};
     vk.vkGetBufferMemoryRequirements(device, buffer, &req);
-    auto type =
-        memory_type(req.memoryTypeBits,
-                    VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
-                    VK_MEMORY_PROPERTY_HOST_CACHED_BIT);
-    if (!type) return type.error();
-    VkMemoryAllocateInfo ai{};
-    ai.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
-    ai.allocationSize = req.size;
-    ai.memoryTypeIndex = *type;
-    VkDeviceMemory allocated = VK_NULL_HANDLE;
-    VkResult r = vk.vkAllocateMemory(device, &ai, nullptr, &allocated);
-    if (r == VK_SUCCESS) b.memory = OwnedMemory(vk, device, allocated);
-    if (r == VK_SUCCESS) r = vk.vkBindBufferMemory(device, buffer, allocated, 0);
+    auto allocated = allocate_memory(req, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
+                                  VK_MEMORY_PROPERTY_HOST_CACHED_BIT);
+    if (!allocated) return allocated.error();
+    b.memory = std::move(allocated).value();
+    VkResult r = vk.vkBindBufferMemory(device, buffer, b.memory, 0);
     void* mapped = nullptr;
-    if (r == VK_SUCCESS) r = vk.vkMapMemory(device, allocated, 0, VK_WHOLE_SIZE, 0, &mapped);
+    if (r == VK_SUCCESS) r = vk.vkMapMemory(device, b.memory, 0, VK_WHOLE_SIZE, 0, &mapped);
     if (r != VK_SUCCESS) return vk_error("allocating a buffer", r);
     b.mapped = static_cast<std::uint8_t*>(mapped);
     return b;
@@ -80,16 +86,10 @@ Result<ImageRes> Context::create_image(int width, int height, VkFormat format,
     im.image = OwnedImage(vk, device, image);
     VkMemoryRequirements req{};
     vk.vkGetImageMemoryRequirements(device, image, &req);
-    auto type = memory_type(req.memoryTypeBits, 0, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-    if (!type) return type.error();
-    VkMemoryAllocateInfo ai{};
-    ai.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
-    ai.allocationSize = req.size;
-    ai.memoryTypeIndex = *type;
-    VkDeviceMemory allocated = VK_NULL_HANDLE;
-    VkResult r = vk.vkAllocateMemory(device, &ai, nullptr, &allocated);
-    if (r == VK_SUCCESS) im.memory = OwnedMemory(vk, device, allocated);
-    if (r == VK_SUCCESS) r = vk.vkBindImageMemory(device, image, allocated, 0);
+    auto allocated = allocate_memory(req, 0, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+    if (!allocated) return allocated.error();
+    im.memory = std::move(allocated).value();
+    VkResult r = vk.vkBindImageMemory(device, image, im.memory, 0);
     if (r == VK_SUCCESS) {
         VkImageViewCreateInfo vi{};
         vi.sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO;

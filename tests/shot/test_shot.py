@@ -29,7 +29,9 @@ def run(*args, env=None):
     return subprocess.run([ATTITUDE, *args], capture_output=True, text=True, timeout=120, env=env)
 
 
-class Shot(unittest.TestCase):
+class InScratchFolder(unittest.TestCase):
+    """Each test in a folder of its own, removed afterwards."""
+
     def setUp(self):
         self.dir = tempfile.TemporaryDirectory()
         self.tmp = self.dir.name
@@ -39,6 +41,9 @@ class Shot(unittest.TestCase):
 
     def path(self, name):
         return os.path.join(self.tmp, name)
+
+
+class Shot(InScratchFolder):
 
     def test_default_comparison_writes_one_png_and_says_where(self):
         out = self.path("row.png")
@@ -176,20 +181,10 @@ class Shot(unittest.TestCase):
         self.assertEqual(os.listdir(self.tmp), [])
 
 
-class OutputPaths(unittest.TestCase):
+class OutputPaths(InScratchFolder):
     """-o writes a new name or over a regular file, and nothing else: what is
     at the path otherwise is someone else's (the tests run as root, where no
     permission would stop a rename over a device)."""
-
-    def setUp(self):
-        self.dir = tempfile.TemporaryDirectory()
-        self.tmp = self.dir.name
-
-    def tearDown(self):
-        self.dir.cleanup()
-
-    def path(self, name):
-        return os.path.join(self.tmp, name)
 
     def refused(self, output, words, *extra):
         r = run("shot", "-o", output, "--size", "64x64", *extra)
@@ -332,17 +327,10 @@ REPORT = re.compile(r"^round-off (\S+) (float|double)( orthonormalized)? frame (
                     r"coplanarity (\S+) orthonormality (\S+)$")
 
 
-class RoundOff(unittest.TestCase):
+class RoundOff(InScratchFolder):
     """The moon-orbit preset (section 2.1.8): it renders on both backends, the
     same bytes every time, and the numbers it reports (the ones its labels
     show) are those of an independent re-run of the experiment."""
-
-    def setUp(self):
-        self.dir = tempfile.TemporaryDirectory()
-        self.tmp = self.dir.name
-
-    def tearDown(self):
-        self.dir.cleanup()
 
     def reports(self, stdout):
         return [REPORT.match(line).groups() for line in stdout.splitlines() if line.startswith("round-off ")]
@@ -418,17 +406,10 @@ class RoundOff(unittest.TestCase):
             self.assertEqual(os.listdir(self.tmp), [])
 
 
-class PngWriting(unittest.TestCase):
+class PngWriting(InScratchFolder):
     """The PNG writer: three decoders agree on the pixels of a real render, an
     opaque one and a transparent one; a failing writer in a sequence stops the
     run with exit 1."""
-
-    def setUp(self):
-        self.dir = tempfile.TemporaryDirectory()
-        self.tmp = self.dir.name
-
-    def tearDown(self):
-        self.dir.cleanup()
 
     def test_three_readers_agree_on_opaque_and_transparent_renders(self):
         for extra in ([], ["--transparent"]):

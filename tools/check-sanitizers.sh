@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The glTF loader under the sanitizers and the fuzzer.
+# The loader under the sanitizers, and every parser of untrusted input under the fuzzer.
 #
 #   1. configure $BUILD_DIR (default build-asan) with clang and
 #      -DATTITUDE_SANITIZE=ON (AddressSanitizer + UndefinedBehaviorSanitizer,
@@ -8,11 +8,13 @@
 #      xdotool are installed, open and close `attitude view` under
 #      LeakSanitizer (tests/viewer/lsan.supp);
 #   2. configure $FUZZ_BUILD_DIR (default build-fuzz) with -DATTITUDE_FUZZ=ON,
-#      build tests/fuzz/fuzz_gltf_loader and run it for $FUZZ_SECONDS
-#      (default 60) on a copy of tests/fuzz/corpus/ and tests/fuzz/found/
-#      (the inputs earlier fuzz runs found, replayed first; the committed
-#      files stay as they are), failing on any crash, leak, timeout (-timeout=10) or
-#      memory blow-up (-rss_limit_mb=2048), inputs up to 64 KiB;
+#      build every target of tests/fuzz/ (the glTF loader, orientation
+#      specs, scenario files with --set overrides, PNGs read back) and run
+#      each for $FUZZ_SECONDS (default 60) through tools/fuzz.sh: on its
+#      committed seeds and the inputs earlier runs found (replayed first),
+#      into a fresh work corpus (the committed files stay as they are),
+#      failing on any crash, sanitizer report, broken property, leak, timeout
+#      (-timeout=10) or memory blow-up (-rss_limit_mb=2048);
 #   3. print a summary. Exit status 0 only if every step passed.
 #
 # Both steps always run, so that one report covers both. Environment:
@@ -115,46 +117,36 @@ fi
 # ---- 2. libFuzzer ------------------------------------------------------------------
 banner "2/2 fuzzer: configure and build $fuzz_build"
 t0=$SECONDS
-fuzzer=$fuzz_build/tests/fuzz/fuzz_gltf_loader
 if cmake -S "$root" -B "$fuzz_build" -G Ninja \
       -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo --no-warn-unused-cli \
       -DATTITUDE_WERROR="$werror" -DATTITUDE_FUZZ=ON -DATTITUDE_BUILD_BENCHMARKS=OFF -DATTITUDE_BUILD_TESTS=ON >/dev/null &&
-   cmake --build "$fuzz_build" -j "$jobs" --target fuzz_gltf_loader; then
+   cmake --build "$fuzz_build" -j "$jobs" --target fuzz_targets; then
   pass "fuzzer build ($((SECONDS - t0)) s)"
-  banner "2/2 fuzzer: $fuzz_seconds s on a copy of tests/fuzz/corpus and tests/fuzz/found"
+  # Each target on a fresh work corpus of its own (tools/fuzz.sh reads the
+  # committed seeds and found inputs and never writes them).
   work=$(mktemp -d "${TMPDIR:-/tmp}/attitude-fuzz.XXXXXX")
   [[ ${KEEP_FUZZ_WORK:-0} == 1 ]] || trap 'rm -rf "$work"' EXIT
-  mkdir -p "$work/corpus" "$work/artifacts"
-  cp "$root"/tests/fuzz/corpus/* "$work/corpus/"
-  find "$root/tests/fuzz/found" -type f ! -name '*.md' -exec cp {} "$work/corpus/" \;
-  seeds=$(ls "$work/corpus" | wc -l)
-  t0=$SECONDS
-  set +e
-  "$fuzzer" -max_total_time="$fuzz_seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
-    -dict="$root/tests/fuzz/gltf.dict" -print_final_stats=1 -artifact_prefix="$work/artifacts/" \
-    "$work/corpus" >"$work/fuzz.log" 2>&1
-  fuzz_status=$?
-  set -e
-  tail -n 25 "$work/fuzz.log"
-  execs=$(sed -nE 's/^stat::number_of_executed_units: *([0-9]+).*/\1/p' "$work/fuzz.log" | tail -1)
-  rate=$(sed -nE 's/^stat::average_exec_per_sec: *([0-9]+).*/\1/p' "$work/fuzz.log" | tail -1)
-  last=$(grep -E '^#[0-9]+' "$work/fuzz.log" | tail -1 || true)
-  cov=$(sed -nE 's/.* cov: ([0-9]+).*/\1/p' <<<"$last")
-  ft=$(sed -nE 's/.* ft: ([0-9]+).*/\1/p' <<<"$last")
-  corp=$(sed -nE 's/.* corp: ([0-9]+\/[0-9]+[a-zA-Z]*).*/\1/p' <<<"$last")
-  artifacts=$(ls "$work/artifacts" | wc -l)
-  if [[ $fuzz_status -eq 0 && $artifacts -eq 0 ]]; then
-    pass "fuzzer: ${execs:-?} runs in $((SECONDS - t0)) s, ${rate:-?} exec/s, cov ${cov:-?}, ft ${ft:-?}, corpus ${seeds} seeds -> ${corp:-?}"
-  else
-    fail "fuzzer exited $fuzz_status with $artifacts artifact(s): ${execs:-?} runs, ${rate:-?} exec/s, cov ${cov:-?}"
-    grep -E '^==[0-9]+==ERROR|SUMMARY:|runtime error:|ALARM|out-of-memory|Test unit written' "$work/fuzz.log" | head -20 || true
-    if [[ ${KEEP_FUZZ_WORK:-0} != 1 ]]; then
-      keep=$fuzz_build/fuzz-artifacts
-      mkdir -p "$keep"
-      cp "$work"/artifacts/* "$work/fuzz.log" "$keep/" 2>/dev/null || true
-      note "      artifacts and log kept in $keep"
+  for target in $("$root/tools/fuzz.sh" --list); do
+    banner "2/2 fuzzer: fuzz_$target for $fuzz_seconds s"
+    set +e
+    FUZZ_BUILD_DIR="$fuzz_build" "$root/tools/fuzz.sh" "$target" "$fuzz_seconds" --no-build --work "$work/$target" \
+      >"$work/$target.out" 2>&1
+    fuzz_status=$?
+    set -e
+    tail -n 25 "$work/$target.out"
+    line=$(grep -E '^(ok|FAIL)  fuzz_' "$work/$target.out" | tail -1 | sed -E 's/^(ok|FAIL)  //')
+    if [[ $fuzz_status -eq 0 ]]; then
+      pass "${line:-fuzz_$target}"
+    else
+      fail "${line:-fuzz_$target: tools/fuzz.sh exited $fuzz_status}"
+      if [[ ${KEEP_FUZZ_WORK:-0} != 1 ]]; then
+        keep=$fuzz_build/fuzz-artifacts/$target
+        mkdir -p "$keep"
+        cp "$work/$target"/artifacts/* "$work/$target/fuzz.log" "$keep/" 2>/dev/null || true
+        note "      artifacts and log kept in $keep"
+      fi
     fi
-  fi
+  done
 else
   fail "fuzzer configure or build ($((SECONDS - t0)) s)"
 fi

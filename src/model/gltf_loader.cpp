@@ -31,6 +31,7 @@
 #include "math/mat.hpp"
 #include "math/quat.hpp"
 #include "math/rotation.hpp"
+#include "model/png_guard.hpp"
 #include "model/tinygltf.hpp"
 
 namespace attitude::model {
@@ -525,33 +526,6 @@ struct ImageContext {
     std::uint64_t decoded_bytes = 0;  // counted against total_bytes
     std::vector<std::string> warnings;
 };
-
-// What stb_image cannot be given safely: a PNG whose first IDAT chunk is
-// empty. stb_image grows its buffer for the compressed data only when a
-// chunk needs room, so an empty first IDAT is copied into a buffer that does
-// not exist yet (memcpy from stbi__getn with a null destination: undefined
-// behaviour that UBSan reports; a fuzzer found it). The chunks are walked
-// with every length checked against the bytes there; a truncated file is
-// left to stb_image, which refuses it cleanly. "" when nothing is wrong.
-std::string png_problem(const unsigned char* bytes, std::size_t size) {
-    static constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-    if (size < 8 || std::memcmp(bytes, kSignature, 8) != 0) return "";  // not a PNG
-    std::size_t at = 8;
-    bool image_data = false;
-    while (at + 8 <= size) {
-        const std::uint32_t length = (std::uint32_t{bytes[at]} << 24) | (std::uint32_t{bytes[at + 1]} << 16) |
-                                     (std::uint32_t{bytes[at + 2]} << 8) | std::uint32_t{bytes[at + 3]};
-        const std::string type(reinterpret_cast<const char*>(bytes + at + 4), 4);
-        if (type == "IDAT") {
-            if (length == 0 && !image_data) return "a PNG whose first IDAT chunk is empty";
-            image_data = true;
-        }
-        if (type == "IEND") break;
-        if (length > size - at - 8 || size - at - 8 - length < 4) break;  // truncated: stb_image refuses it
-        at += 12 + std::size_t{length};
-    }
-    return "";
-}
 
 bool load_image(tinygltf::Image* image, const int index, std::string* err, std::string*, int, int,
                 const unsigned char* bytes, int size, void* user) {

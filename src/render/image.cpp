@@ -6,6 +6,10 @@
 #include "render/image.hpp"
 
 #include "core/atomic_file.hpp"
+#include "model/png_guard.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
 
 #include <unistd.h>
 #include <zlib.h>
@@ -14,6 +18,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <system_error>
 #include <thread>
 
@@ -169,20 +174,71 @@ Result<bool> write_png(const Image& image, const std::string& path, int threads)
     if (!png) return error(path + ": " + png.error().message);
     return write_file_atomically(path, *png);
 }
-Result<Image> read_png(const std::string& path) {
-    int w = 0, h = 0, c = 0;
-    std::FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f) return error(path + ": cannot be opened (" + std::strerror(errno) + ")");
-    std::vector<std::uint8_t> bytes;
-    std::uint8_t buf[65536];
-    std::size_t n;
-    while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) bytes.insert(bytes.end(), buf, buf + n);
-    std::fclose(f);
-    unsigned char* pixels = stbi_load_from_memory(bytes.data(), static_cast<int>(bytes.size()), &w, &h, &c, 4);
-    if (!pixels) return error(path + ": not a PNG image (" + std::string(stbi_failure_reason()) + ")");
-    Image image{w, h, std::vector<std::uint8_t>(pixels, pixels + static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4)};
+Result<Image> decode_png(const std::uint8_t* bytes, std::size_t size, const std::string& name,
+                         const PngLimits& limits) {
+    if (!model::has_png_signature(bytes, size))
+        return error(name + ": not a PNG file (it does not start with the PNG signature)");
+    if (const std::string problem = model::png_problem(bytes, size); !problem.empty())
+        return error(name + ": " + problem);
+    if (size > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+        return error(name + ": " + std::to_string(size) + " bytes is more than a PNG read back may have");
+    const int length = static_cast<int>(size);
+    // The size from the IHDR chunk, which the PNG specification puts first,
+    // checked here: stb_image's own cap (16384) would be reported as
+    // "unknown image type", and below it a header alone can make it
+    // allocate gigabytes.
+    const auto be32 = [&](std::size_t at) {
+        return (std::uint32_t{bytes[at]} << 24) | (std::uint32_t{bytes[at + 1]} << 16) | (std::uint32_t{bytes[at + 2]} << 8) |
+               std::uint32_t{bytes[at + 3]};
+    };
+    if (size < 33 || be32(8) != 13 || std::memcmp(bytes + 12, "IHDR", 4) != 0)
+        return error(name + ": not a PNG image that can be decoded (its first chunk is not a 13-byte IHDR)");
+    const std::uint64_t uw = be32(16), uh = be32(20);
+    if (uw == 0 || uh == 0 || uw > limits.max_side || uh > limits.max_side || uw * uh > limits.max_pixels)
+        return error(name + ": " + std::to_string(uw) + "x" + std::to_string(uh) + " is " +
+                     (uw == 0 || uh == 0 ? std::string("not an image size") : "larger than attitude reads") + " (at most " +
+                     std::to_string(limits.max_side) + " on a side and " + std::to_string(limits.max_pixels) + " pixels)");
+    const int w = static_cast<int>(uw), h = static_cast<int>(uh);
+    int dw = 0, dh = 0, dc = 0;
+    unsigned char* pixels = stbi_load_from_memory(bytes, length, &dw, &dh, &dc, 4);
+    if (!pixels) return error(name + ": not a PNG image that can be decoded (" + std::string(stbi_failure_reason()) + ")");
+    if (dw != w || dh != h) {  // stb_image's header pass and its decode disagree: not a PNG to trust
+        stbi_image_free(pixels);
+        return error(name + ": its header and its image data disagree on the size");
+    }
+    Image image{w, h, std::vector<std::uint8_t>(pixels, pixels + static_cast<std::size_t>(uw * uh * 4))};
     stbi_image_free(pixels);
     return image;
+}
+
+Result<Image> read_png(const std::string& path, const PngLimits& limits) {
+    // O_NONBLOCK: a FIFO at the path must not hang the read; fstat then says
+    // it is not a regular file.
+    const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0) return error(path + ": cannot be opened (" + std::strerror(errno) + ")");
+    struct FdCloser {
+        int fd;
+        ~FdCloser() { ::close(fd); }
+    } closer{fd};
+    struct stat st {};
+    if (::fstat(fd, &st) != 0) return error(path + ": cannot be read (" + std::strerror(errno) + ")");
+    if (!S_ISREG(st.st_mode)) return error(path + ": is not a regular file");
+    if (static_cast<std::uint64_t>(st.st_size) > limits.max_file_bytes)
+        return error(path + ": " + std::to_string(st.st_size) + " bytes, over the limit of " +
+                     (limits.max_file_bytes % (1u << 20) == 0 ? std::to_string(limits.max_file_bytes >> 20) + " MiB"
+                                                               : std::to_string(limits.max_file_bytes) + " bytes") +
+                     " for a PNG read back");
+    std::vector<std::uint8_t> bytes(static_cast<std::size_t>(st.st_size));
+    std::size_t have = 0;
+    while (have < bytes.size()) {
+        const ssize_t n = ::read(fd, bytes.data() + have, bytes.size() - have);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) return error(path + ": cannot be read (" + std::strerror(errno) + ")");
+        if (n == 0) break;  // the file shrank while it was read: decode what is there
+        have += static_cast<std::size_t>(n);
+    }
+    bytes.resize(have);
+    return decode_png(bytes.data(), bytes.size(), path, limits);
 }
 
 }  // namespace attitude::render

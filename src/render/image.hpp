@@ -31,6 +31,26 @@ Result<std::vector<std::uint8_t>> encode_png(const Image& image, int threads = 1
 // encode_png to PATH.tmp-PID, then a rename over PATH: readers see the old
 // file or the whole new one. Safe to call from any thread.
 Result<bool> write_png(const Image& image, const std::string& path, int threads = 1);
-Result<Image> read_png(const std::string& path);
+
+// What a PNG read back may ask for. The defaults admit anything a scenario
+// can render (image.width and image.height at most 8192) with room to spare;
+// the fuzzer sets smaller ones.
+struct PngLimits {
+    std::uint64_t max_file_bytes = std::uint64_t{512} << 20;
+    std::uint32_t max_side = 16384;
+    std::uint64_t max_pixels = std::uint64_t{8192} * 8192;
+};
+
+// PNG bytes -> RGBA8 (any bit depth, palette, grey or interlace that the PNG
+// specification allows; stb_image decodes). Refuses, with `name` first in the
+// message: bytes that are not a PNG (other formats stb_image knows too), a
+// PNG stb_image must not be given (model/png_guard.hpp), one whose IHDR asks
+// for more than `limits`, and one that does not decode.
+Result<Image> decode_png(const std::uint8_t* bytes, std::size_t size, const std::string& name,
+                         const PngLimits& limits = {});
+
+// decode_png of a regular file of at most limits.max_file_bytes; messages
+// start with `path`.
+Result<Image> read_png(const std::string& path, const PngLimits& limits = {});
 
 }  // namespace attitude::render

@@ -10,7 +10,7 @@ committed files differ from what it writes.
 usage: python3 tests/model/make_fixtures.py [--out DIR] [--corpus DIR] [--check]
 
   --out DIR     where the fixtures go (default: tests/model/fixtures)
-  --corpus DIR  where the fuzzer's seed corpus goes (default: tests/fuzz/corpus)
+  --corpus DIR  where the fuzzer's seed corpus goes (default: tests/fuzz/corpus/gltf_loader)
   --check       write both into a temporary folder and compare them with DIR
                 and the corpus folder; exit 1 listing every difference
 
@@ -648,7 +648,7 @@ def defect_fixtures():
     g.doc["images"] = [{"uri": data_uri("image/png", blank)} for _ in range(4)]
     out["defects/unused_images.gltf"] = g.gltf_datauri()
     # A texture whose PNG starts its image data with an empty IDAT chunk: the
-    # null memcpy in stb_image that the fuzzer found (tests/fuzz/found/).
+    # null memcpy in stb_image that the fuzzer found (tests/fuzz/found/gltf_loader/).
     g = triangle()
     g.doc["meshes"][0]["primitives"][0]["material"] = 0
     g.doc["materials"] = [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}]
@@ -759,7 +759,7 @@ def main():
     here = os.path.dirname(os.path.abspath(__file__))
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--out", default=os.path.join(here, "fixtures"))
-    ap.add_argument("--corpus", default=os.path.join(here, "..", "fuzz", "corpus"))
+    ap.add_argument("--corpus", default=os.path.join(here, "..", "fuzz", "corpus", "gltf_loader"))
     ap.add_argument("--check", action="store_true")
     args = ap.parse_args()
     fx, corpus = all_fixtures()

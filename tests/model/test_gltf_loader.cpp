@@ -753,11 +753,11 @@ TEST(GltfDefects, APngWithAnEmptyFirstIdatIsDrawnWithoutAndNamed) {
                               "materials[0]: its base colour texture has no decodable image; drawn without it"}));
 }
 
-// The fuzzer's input itself (tests/fuzz/found/, kept beside the seeds): the
+// The fuzzer's input itself (tests/fuzz/found/gltf_loader/, kept beside the seeds): the
 // mutated textured fixture stops at its broken indices, as the release
 // build always said, and no longer passes through the fault on the way.
 TEST(GltfDefects, TheFuzzersStbInputEndsAtItsIndices) {
-    const std::string path = kFixtures + "/../../fuzz/found/loader-ubsan-stb-getn.glb";
+    const std::string path = kFixtures + "/../../fuzz/found/gltf_loader/loader-ubsan-stb-getn.glb";
     EXPECT_EQ(load_error(path), path +
                                     ": meshes[0].primitives[0].indices (accessors[3]): index 16256 at position 3 is "
                                     "out of range (the primitive has 4 vertices)");

@@ -17,9 +17,9 @@ set_tests_properties(shot_command PROPERTIES LABELS "gl;vulkan")
 # The fakes must exist before the test runs.
 add_custom_target(fake_gl_libraries ALL DEPENDS fake_EGL fake_OSMesa fake_vulkan)
 
-# The PNG writer on synthetic images with every byte value (no GPU).
+# The PNG writer and reader on synthetic images with every byte value (no GPU).
 # zlib: the test inflates the IDAT stream itself (zlib checks its Adler-32).
 find_package(ZLIB REQUIRED)
-add_executable(attitude_png_tests test_png_writer.cpp)
+add_executable(attitude_png_tests test_png_writer.cpp test_png_reader.cpp)
 target_link_libraries(attitude_png_tests PRIVATE attitude_render GTest::gtest_main attitude_warnings ZLIB::ZLIB)
 gtest_discover_tests(attitude_png_tests PROPERTIES LABELS cpu DISCOVERY_TIMEOUT 60)

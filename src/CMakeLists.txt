@@ -143,6 +143,7 @@ add_library(attitude_golden STATIC
   golden/compare.cpp
   golden/golden.cpp
   golden/bless_from.cpp
+  golden/shards.cpp
   golden/report.cpp)
 target_link_libraries(attitude_golden
   PUBLIC attitude_core attitude_model attitude_scene attitude_render

@@ -80,7 +80,7 @@ int run_view(const ViewArgs& args, std::ostream& out, std::ostream& err);
 
 // attitude golden run|bless (docs/golden.md).
 struct GoldenArgs {
-    std::string mode;          // "run" or "bless": which subcommand was given
+    std::string mode;          // "run", "bless" or "merge": which subcommand was given
     std::string dir = ".";     // the scenarios and their goldens
     DeviceArgs device{"all", "auto", "", false};  // --backend (gl, vulkan or all), --gl-context
     std::string results;       // run: default DIR/../golden-results
@@ -94,6 +94,8 @@ struct GoldenArgs {
     bool keep_passing = false;  // run: write actual images of passes too
     std::string variant;       // test-only (hidden): a deliberately wrong render
     std::string worker;        // internal (hidden): one backend, report to this file
+    std::string shard;         // run: "K/N", only shard K of N of the cases
+    std::vector<std::string> inputs;  // merge: the results folders to join
 };
 CLI::App* add_golden_command(CLI::App& app, GoldenArgs& args);
 int run_golden(const GoldenArgs& args, std::ostream& out, std::ostream& err);

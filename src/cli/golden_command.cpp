@@ -1,9 +1,18 @@
-// attitude golden run|bless [DIR]: render the scenarios of a goldens folder
-// and compare them with their committed images, or bless new ones
-// (docs/golden.md). One process per backend: with both backends and more than
-// one job the command runs itself again as a worker per backend (--worker
-// FILE, hidden), each worker draws its scenarios in sequence on one device,
-// and this process merges their reports into the results folder.
+// attitude golden run|bless|merge [DIR]: render the scenarios of a goldens
+// folder and compare them with their committed images, bless new ones, or
+// join the results of shards (docs/golden.md). With more than one job the
+// command runs itself again as workers (--worker FILE, hidden): at least one
+// per backend, more with --jobs N (each then draws a cost-balanced part of
+// the cases, golden/shards.hpp), and this process joins their reports into
+// the results folder.
+//
+// Map of this file:
+//   options            add_shared_options, add_golden_command
+//   interruption       SIGINT and SIGTERM stop after the case being drawn
+//   results folders    prepare_results, check_junit_path (what may be written)
+//   workers            start_worker, finish_worker
+//   run_golden         run and bless
+//   run_golden_merge   merge
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -17,6 +26,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <iostream>
 #include <ostream>
 #include <sstream>
@@ -26,6 +36,7 @@
 #include "core/atomic_file.hpp"
 #include "golden/golden.hpp"
 #include "golden/report.hpp"
+#include "golden/shards.hpp"
 #include "render/heap_tuning.hpp"
 
 extern char** environ;
@@ -46,7 +57,8 @@ void add_shared_options(CLI::App* sub, GoldenArgs& a) {
             a.jobs = n;
             a.jobs_given = true;
         },
-        "backend processes at once, at least 1 (default: one per backend, at most one per core)");
+        "worker processes at once, at least 1: one per backend, and with more than the backends the cases of "
+        "each backend are split among its workers by cost (default: one per backend, at most one per core)");
     sub->add_flag("--quiet", a.quiet, "print only failures and the summary");
     // Test-only: render a deliberately wrong variant (docs/golden.md).
     sub->add_option("--variant", a.variant, "test-only: render a deliberately wrong variant")->group("");
@@ -149,17 +161,20 @@ struct Worker {
     std::string report_file;
 };
 
-Result<Worker> start_worker(render::Backend backend, const GoldenArgs& a, const std::string& mode,
-                            const std::string& results, int lp_threads) {
+// One worker: `backend`, the cases named (by --only), `index` to tell the
+// workers of one backend apart.
+Result<Worker> start_worker(render::Backend backend, const std::vector<std::string>& case_names, std::size_t index,
+                            const GoldenArgs& a, const std::string& mode, const std::string& results, int lp_threads) {
     Worker w;
     w.backend = backend;
     w.report_file = (fs::temp_directory_path() / ("attitude-golden-" + std::to_string(getpid()) + "-" +
-                                                  std::string(render::backend_id(backend)) + ".json"))
+                                                  std::string(render::backend_id(backend)) + "-" +
+                                                  std::to_string(index) + ".json"))
                         .string();
     std::vector<std::string> args = {self_executable(), "golden", mode, a.dir, "--backend",
                                      std::string(render::backend_id(backend)), "--worker", w.report_file};
     if (!results.empty()) args.insert(args.end(), {"--results", results});
-    for (const auto& n : a.only) args.insert(args.end(), {"--only", n});
+    for (const auto& n : case_names) args.insert(args.end(), {"--only", n});
     if (!a.variant.empty()) args.insert(args.end(), {"--variant", a.variant});
     args.insert(args.end(), {"--gl-context", a.device.gl_context});
     if (a.quiet) args.emplace_back("--quiet");
@@ -234,6 +249,9 @@ CLI::App* add_golden_command(CLI::App& app, GoldenArgs& a) {
     run->add_option("--junit", a.junit,
                     "also write JUnit XML to FILE: a testcase per image and backend, failures with their figures, "
                     "the images as attachments");
+    run->add_option("--shard", a.shard,
+                    "run only shard K of N (K/N, 1 <= K <= N): the cases split by cost, the same split on every "
+                    "machine; join the shards' results with golden merge");
     run->callback([&a] { a.mode = "run"; });
     CLI::App* bless = sub->add_subcommand("bless", "Render the scenarios in DIR and write their goldens and driver records.");
     add_shared_options(bless, a);
@@ -241,10 +259,23 @@ CLI::App* add_golden_command(CLI::App& app, GoldenArgs& a) {
                       "take the actual images of a run's results folder (the failed and missing ones, as CI kept "
                       "them) instead of rendering again");
     bless->callback([&a] { a.mode = "bless"; });
+    CLI::App* merge = sub->add_subcommand(
+        "merge", "Join the results folders of golden runs (the shards of one suite, or runs on other machines) into "
+                 "one report and one exit status (0 all pass, 1 any failure or a shard missing, 2 bad input).");
+    merge->add_option("RESULTS", a.inputs, "the results folders to join")->required();
+    merge->add_option("--results", a.results, "where the joined report goes (index.html, results.json, the images)")
+        ->required();
+    merge->add_option("--junit", a.junit, "also write JUnit XML of the joined run to FILE");
+    merge->add_flag("--strict", a.strict, "fail on golden files no scenario accounts for (as golden run --strict)");
+    merge->add_flag("--quiet", a.quiet, "print only problems and the summary");
+    merge->callback([&a] { a.mode = "merge"; });
     return sub;
 }
 
+int run_golden_merge(const GoldenArgs& a, std::ostream& out, std::ostream& err);
+
 int run_golden(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
+    if (a.mode == "merge") return run_golden_merge(a, out, err);
     const auto started = std::chrono::steady_clock::now();
     render::tune_heap_for_rendering();  // render/heap_tuning.hpp: fewer page faults per frame
     const auto bad = [&](const std::string& m) { return print_error(err, m), kExitBadInput; };
@@ -264,12 +295,27 @@ int run_golden(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
         if (bless) return bad("--variant: only with golden run; a wrong variant is never blessed");
     }
 
-    auto cases = golden::find_cases(a.dir, a.only, data_folder());
-    if (!cases) return bad(cases.error().message);
+    std::optional<golden::ShardSpec> shard;
+    if (!a.shard.empty()) {
+        if (bless) return bad("--shard: only with golden run");
+        auto spec = golden::parse_shard(a.shard);
+        if (!spec) return bad(spec.error().message);
+        shard = *spec;
+    }
+
+    auto all_cases = golden::find_cases(a.dir, a.only, data_folder());
+    if (!all_cases) return bad(all_cases.error().message);
+    // The cases this process (and its workers) draw: all, or the shard's.
+    std::vector<golden::Case> cases;
+    if (shard) {
+        for (std::size_t i : golden::shard_of(*all_cases, *shard)) cases.push_back((*all_cases)[i]);
+    } else {
+        cases = *all_cases;
+    }
 
     if (bless && !a.from.empty()) {
         // What a run wrote, byte for byte: nothing renders.
-        auto blessed = golden::bless_from_results(a.from, a.dir, *cases, backends);
+        auto blessed = golden::bless_from_results(a.from, a.dir, cases, backends);
         if (!blessed) return print_error(err, blessed.error().message), blessed.error().message.starts_with("--from") ? kExitBadInput : kExitFailure;
         for (const auto& w : blessed->written) out << "wrote " << w << "\n";
         for (const auto& s : blessed->skipped) out << "skipped " << s << "\n";
@@ -311,7 +357,7 @@ int run_golden(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
 
     if (!a.worker.empty()) {
         // A worker: one backend, its report to the file the parent named.
-        const auto report = golden::run_backend(backends.front(), *cases, options, out);
+        const auto report = golden::run_backend(backends.front(), cases, options, out);
         // Whole or not at all: the parent reads it once this process ends.
         if (auto written = write_file_atomically(a.worker, golden::to_json(report)); !written)
             return print_error(err, written.error().message), kExitFailure;
@@ -322,36 +368,55 @@ int run_golden(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
     const std::size_t jobs =
         a.jobs > 0 ? static_cast<std::size_t>(a.jobs) : std::min<std::size_t>(backends.size(), cores);
     std::vector<golden::BackendReport> reports;
-    if (backends.size() == 1 || jobs <= 1) {
-        for (const auto b : backends) reports.push_back(golden::run_backend(b, *cases, options, out));
+    if (jobs <= 1) {
+        for (const auto b : backends) reports.push_back(golden::run_backend(b, cases, options, out));
     } else {
-        const bool user_threads = std::getenv("LP_NUM_THREADS") != nullptr;
-        const std::size_t at_once = std::min(jobs, backends.size());
-        const int lp_threads = user_threads ? 0 : static_cast<int>(std::max<std::size_t>(1, cores / at_once));
-        for (std::size_t first = 0; first < backends.size(); first += at_once) {
-            std::vector<Worker> workers;
-            for (std::size_t i = first; i < std::min(backends.size(), first + at_once); ++i) {
-                if (g_stop.load()) {  // interrupted before this backend began
-                    golden::BackendReport skipped;
-                    skipped.backend = backends[i];
-                    skipped.device_error = "not started: the run was interrupted";
-                    reports.push_back(skipped);
-                    continue;
-                }
-                auto w = start_worker(backends[i], a, a.mode, results, lp_threads);
-                if (!w) {
-                    golden::BackendReport failed;
-                    failed.backend = backends[i];
-                    failed.device_error = w.error().message;
-                    reports.push_back(failed);
-                    continue;
-                }
-                workers.push_back(*w);
+        // The workers, all at once: each backend gets jobs / backends of them
+        // (the first ones one more when it does not divide), and its cases
+        // are split among them by cost as shards are. A worker with no case
+        // is not started; with fewer jobs than backends, one each.
+        struct Plan {
+            render::Backend backend;
+            std::vector<std::string> names;
+        };
+        std::vector<Plan> plans;
+        for (std::size_t b = 0; b < backends.size(); ++b) {
+            const std::size_t per_backend =
+                std::max<std::size_t>(1, jobs / backends.size() + (b < jobs % backends.size() ? 1 : 0));
+            for (std::size_t k = 0; k < per_backend; ++k) {
+                Plan plan{backends[b], {}};
+                const golden::ShardSpec part{static_cast<int>(k + 1), static_cast<int>(per_backend)};
+                for (std::size_t i : golden::shard_of(cases, part)) plan.names.push_back(cases[i].name);
+                if (!plan.names.empty() || k == 0) plans.push_back(std::move(plan));
             }
-            for (const auto& w : workers) reports.push_back(finish_worker(w));
         }
-        std::sort(reports.begin(), reports.end(),
-                  [](const auto& x, const auto& y) { return int(x.backend) < int(y.backend); });
+        const bool user_threads = std::getenv("LP_NUM_THREADS") != nullptr;
+        const int lp_threads = user_threads ? 0 : static_cast<int>(std::max<std::size_t>(1, cores / plans.size()));
+        std::vector<Worker> workers;
+        std::vector<golden::BackendReport> parts;
+        for (std::size_t i = 0; i < plans.size(); ++i) {
+            golden::BackendReport failed;
+            failed.backend = plans[i].backend;
+            if (g_stop.load()) {  // interrupted before this worker began
+                failed.device_error = "not started: the run was interrupted";
+                parts.push_back(failed);
+                continue;
+            }
+            if (plans[i].names.empty()) {  // no case at all (a shard can be empty): an empty report
+                failed.device_ok = true;
+                parts.push_back(failed);
+                continue;
+            }
+            auto w = start_worker(plans[i].backend, plans[i].names, i, a, a.mode, results, lp_threads);
+            if (!w) {
+                failed.device_error = w.error().message;
+                parts.push_back(failed);
+                continue;
+            }
+            workers.push_back(*w);
+        }
+        for (const auto& w : workers) parts.push_back(finish_worker(w));
+        reports = golden::join_reports(std::move(parts));
     }
 
     bool device_failed = false;
@@ -364,7 +429,7 @@ int run_golden(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
     // Orphans only over the whole folder: with --only, the others' goldens
     // are not this run's to judge.
     const std::vector<std::string> orphans =
-        bless || !a.only.empty() ? std::vector<std::string>{} : golden::orphaned_goldens(a.dir, *cases);
+        bless || !a.only.empty() ? std::vector<std::string>{} : golden::orphaned_goldens(a.dir, *all_cases);
     const std::string interrupted = g_stop.load() ? signal_name(g_signal) : "";
     const int status = !interrupted.empty()                                      ? 128 + int(g_signal)
                        : t.bad_scenarios                                         ? kExitBadInput
@@ -388,6 +453,9 @@ int run_golden(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
     state.interrupted = interrupted;
     state.orphans = orphans;
     state.strict = a.strict;
+    state.shard = shard;
+    state.shard_cases = cases.size();
+    state.all_cases = all_cases->size();
     if (auto w = golden::write_report(reports, a.dir, results, state); !w) {
         print_error(err, w.error().message);
         return kExitFailure;
@@ -398,6 +466,9 @@ int run_golden(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
             return kExitFailure;
         }
     out << golden::summary_line(reports, seconds, index) << "\n";
+    if (shard)
+        out << "golden: shard " << shard->index << "/" << shard->count << ": " << cases.size() << " of "
+            << all_cases->size() << " scenarios; golden merge joins the shards' results\n";
     if (!orphans.empty()) {
         (a.strict ? err : out) << (a.strict ? "attitude: error: " : "golden: warning: ") << orphans.size()
                                << " golden file(s) that no scenario accounts for (its scenario is gone, or a frame it "
@@ -408,6 +479,126 @@ int run_golden(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
     if (!interrupted.empty()) print_error(err, "interrupted by " + interrupted + ": the cases not begun were not run (see the report)");
     if (t.bad_scenarios) print_error(err, std::to_string(t.bad_scenarios) + " image(s) of scenario files that are not usable (the messages above name each file and field)");
     return status;
+}
+
+// ---- golden merge ----------------------------------------------------------------
+
+int run_golden_merge(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
+    const auto bad = [&](const std::string& m) { return print_error(err, m), kExitBadInput; };
+    std::vector<golden::ResultsFolder> inputs;
+    const fs::path target = fs::absolute(a.results).lexically_normal();
+    for (const auto& folder : a.inputs) {
+        auto r = golden::read_results(folder);
+        if (!r) return bad("golden merge: " + r.error().message);
+        if (fs::absolute(folder).lexically_normal() == target)
+            return bad("--results " + a.results + ": is one of the folders to join; give another");
+        inputs.push_back(std::move(r).value());
+    }
+    // One suite: the same goldens folder; shards of one split, each once.
+    const std::string goldens = inputs.front().goldens;
+    for (const auto& r : inputs)
+        if (r.goldens != goldens)
+            return bad("golden merge: " + r.folder + " compared against " + r.goldens + ", " + inputs.front().folder +
+                       " against " + goldens + "; join runs of one goldens folder");
+    std::vector<std::string> problems;
+    const bool sharded = inputs.front().shard.has_value();
+    for (const auto& r : inputs)
+        if (r.shard.has_value() != sharded)
+            return bad("golden merge: " + r.folder + (r.shard ? " is" : " is not") + " a shard and " +
+                       inputs.front().folder + (sharded ? " is" : " is not") + "; join the shards of one run");
+    if (sharded) {
+        const int count = inputs.front().shard->count;
+        std::vector<std::string> seen(static_cast<std::size_t>(count));
+        for (const auto& r : inputs) {
+            if (r.shard->count != count)
+                return bad("golden merge: " + r.folder + " is shard " + std::to_string(r.shard->index) + "/" +
+                           std::to_string(r.shard->count) + ", " + inputs.front().folder + " one of " +
+                           std::to_string(count));
+            auto& slot = seen[static_cast<std::size_t>(r.shard->index - 1)];
+            if (!slot.empty())
+                return bad("golden merge: " + slot + " and " + r.folder + " are both shard " +
+                           std::to_string(r.shard->index) + "/" + std::to_string(count));
+            slot = r.folder;
+        }
+        for (int k = 1; k <= count; ++k)
+            if (seen[static_cast<std::size_t>(k - 1)].empty())
+                problems.push_back("shard " + std::to_string(k) + "/" + std::to_string(count) +
+                                   ": no results given, so its cases are not in this report");
+    }
+    std::set<std::string> images;  // (scenario, backend, frame): each once
+    for (const auto& r : inputs)
+        for (const auto& b : r.reports)
+            for (const auto& i : b.images) {
+                const std::string key = i.name + " frame " + std::to_string(i.frame) + " on " +
+                                        std::string(render::backend_id(i.backend));
+                if (!images.insert(key).second)
+                    return bad("golden merge: " + key + " is in more than one of the folders; join runs of "
+                               "different cases (shards) or backends");
+            }
+    for (const auto& r : inputs) {
+        if (!r.finished) problems.push_back(r.folder + ": the run did not finish (it was killed, or is still running)");
+        else if (!r.interrupted.empty()) problems.push_back(r.folder + ": the run was interrupted by " + r.interrupted);
+    }
+
+    if (!a.junit.empty())
+        if (auto j = check_junit_path(a.junit); !j) return bad(j.error().message);
+    if (auto p = prepare_results(a.results, true, goldens); !p) return bad(p.error().message);
+
+    // The images each run kept, copied beside the joined report (their names
+    // are unique: one scenario, frame and backend each).
+    std::vector<golden::BackendReport> parts;
+    std::set<std::string> orphans;
+    bool strict = a.strict;
+    double seconds = 0;
+    std::vector<std::string> merged_from;
+    for (auto& r : inputs) {
+        for (const auto& b : r.reports)
+            for (const auto& i : b.images)
+                for (const std::string* file : {&i.expected, &i.actual, &i.diff}) {
+                    if (file->empty() || file->find('/') != std::string::npos) continue;
+                    std::error_code ec;
+                    fs::copy_file(fs::path(r.folder) / *file, target / *file, fs::copy_options::overwrite_existing, ec);
+                    if (ec) return print_error(err, "golden merge: cannot copy " + (fs::path(r.folder) / *file).string() +
+                                                        " (" + ec.message() + ")"),
+                                   kExitFailure;
+                }
+        orphans.insert(r.orphans.begin(), r.orphans.end());
+        strict = strict || r.strict;
+        seconds = std::max(seconds, r.seconds);
+        merged_from.push_back(fs::absolute(r.folder).lexically_normal().string());
+        for (auto& b : r.reports) parts.push_back(std::move(b));
+    }
+    const auto reports = golden::join_reports(std::move(parts));
+    const golden::Totals t = golden::totals(reports);
+    bool device_failed = false;
+    for (const auto& r : reports)
+        if (!r.device_ok) {
+            print_error(err, std::string(render::backend_id(r.backend)) + ": " + r.device_error);
+            device_failed = true;
+        }
+    golden::RunState state;
+    state.seconds = seconds;
+    state.orphans.assign(orphans.begin(), orphans.end());
+    state.strict = strict;
+    state.problems = problems;
+    state.merged_from = merged_from;
+    state.exit_status = t.bad_scenarios ? kExitBadInput
+                        : device_failed || t.failed || t.missing || t.errors || t.not_run || !problems.empty() ||
+                                  (strict && !orphans.empty())
+                            ? kExitFailure
+                            : kExitOk;
+    if (auto w = golden::write_report(reports, goldens, a.results, state); !w)
+        return print_error(err, w.error().message), kExitFailure;
+    if (!a.junit.empty())
+        if (auto w = golden::write_junit(reports, goldens, a.results, a.junit, state); !w)
+            return print_error(err, w.error().message), kExitFailure;
+    out << golden::summary_line(reports, seconds, (target / "index.html").string()) << " (merged from "
+        << inputs.size() << " results folders)\n";
+    for (const auto& p : problems) print_error(err, "golden merge: " + p);
+    if (!orphans.empty())
+        (strict ? err : out) << (strict ? "attitude: error: " : "golden: warning: ") << orphans.size()
+                             << " golden file(s) that no scenario accounts for; see the report\n";
+    return state.exit_status;
 }
 
 }  // namespace attitude::cli

@@ -176,6 +176,13 @@ Result<bool> write_report(const std::vector<BackendReport>& reports, const std::
                           {"driver_changed", t.driver_changed},
                           {"orphans", state.orphans},
                           {"strict", state.strict},
+                          {"shard", state.shard ? json{{"index", state.shard->index},
+                                                       {"count", state.shard->count},
+                                                       {"cases", state.shard_cases},
+                                                       {"all_cases", state.all_cases}}
+                                                : json(nullptr)},
+                          {"problems", state.problems},
+                          {"merged_from", state.merged_from},
                           {"seconds", seconds},
                           {"summary", summary_line(reports, seconds, "")},
                           {"backends", backends},
@@ -193,6 +200,18 @@ Result<bool> write_report(const std::vector<BackendReport>& reports, const std::
     if (!state.interrupted.empty())
         h << "<p class=\"summary\"><b>Interrupted by " << xml_escaped(state.interrupted)
           << "</b>: the images not run are listed at the end.</p>\n";
+    if (state.shard)
+        h << "<p class=\"summary\">Shard " << state.shard->index << " of " << state.shard->count << ": "
+          << state.shard_cases << " of the folder's " << state.all_cases
+          << " scenarios (attitude golden merge joins the shards' results).</p>\n";
+    if (!state.merged_from.empty()) {
+        h << "<p class=\"summary\">Merged from " << state.merged_from.size() << " results folders:";
+        for (const auto& f : state.merged_from) h << " <code>" << xml_escaped(f) << "</code>";
+        h << "</p>\n";
+    }
+    for (const auto& problem : state.problems)
+        h << "<div class=\"case failed\"><div><span class=\"status\">failed</span> " << xml_escaped(problem)
+          << "</div></div>\n";
     if (!state.orphans.empty()) {
         h << "<div class=\"case " << (state.strict ? "failed" : "missing") << "\"><div><span class=\"status\">"
           << (state.strict ? "failed" : "warning") << "</span> " << state.orphans.size()
@@ -286,8 +305,10 @@ Result<bool> write_junit(const std::vector<BackendReport>& reports, const std::s
     const Totals t = totals(reports);
     const std::string folder = fs::absolute(results).lexically_normal().string();
     std::ostringstream x;
-    x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"attitude golden\" tests=\"" << t.images()
-      << "\" failures=\"" << t.failed + t.missing << "\" errors=\"" << t.errors << "\" skipped=\"" << t.not_run
+    // The merge's problems and --strict's orphans are testcases of their own.
+    const std::size_t extra = state.problems.size() + (state.strict && !state.orphans.empty() ? 1 : 0);
+    x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"attitude golden\" tests=\"" << t.images() + extra
+      << "\" failures=\"" << t.failed + t.missing + extra << "\" errors=\"" << t.errors << "\" skipped=\"" << t.not_run
       << "\" time=\"" << number(3, state.seconds) << "\">\n";
     for (const auto& b : reports) {
         const Totals bt = totals(b);
@@ -330,6 +351,15 @@ Result<bool> write_junit(const std::vector<BackendReport>& reports, const std::s
             if (!out.empty()) x << "      <system-out>" << xml_escaped(out) << "</system-out>\n";
             x << "    </testcase>\n";
         }
+        x << "  </testsuite>\n";
+    }
+    if (!state.problems.empty()) {
+        x << "  <testsuite name=\"golden.merge\" tests=\"" << state.problems.size() << "\" failures=\""
+          << state.problems.size() << "\">\n";
+        for (std::size_t i = 0; i < state.problems.size(); ++i)
+            x << "    <testcase classname=\"golden.merge\" name=\"input " << i + 1
+              << "\" time=\"0\"><failure type=\"merge\" message=\"" << xml_escaped(state.problems[i])
+              << "\"/></testcase>\n";
         x << "  </testsuite>\n";
     }
     if (state.strict && !state.orphans.empty()) {

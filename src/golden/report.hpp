@@ -8,6 +8,7 @@
 
 #include "core/result.hpp"
 #include "golden/golden.hpp"
+#include "golden/shards.hpp"
 
 namespace attitude::golden {
 
@@ -32,6 +33,13 @@ struct RunState {
     std::string interrupted;  // "SIGINT" or "SIGTERM" when a signal stopped it, else ""
     std::vector<std::string> orphans;  // golden files no scenario accounts for (orphaned_goldens)
     bool strict = false;               // --strict: the orphans fail the run
+    // --shard K/N: this run drew `shard_cases` of the folder's `all_cases`.
+    std::optional<ShardSpec> shard;
+    std::size_t shard_cases = 0, all_cases = 0;
+    // What golden merge found wrong with its inputs (a shard missing, one
+    // that did not finish); each fails the run.
+    std::vector<std::string> problems;
+    std::vector<std::string> merged_from;  // golden merge: the results folders joined
 };
 
 // Writes results.json and index.html into `results`, each atomically.

@@ -1,7 +1,7 @@
 # Golden-image tests (label golden, docs/golden.md). The comparison's unit
 # tests need no GPU; the rest run attitude golden on Mesa's llvmpipe and
 # lavapipe against the goldens in this folder.
-add_executable(attitude_golden_unit_tests test_compare.cpp)
+add_executable(attitude_golden_unit_tests test_compare.cpp test_shards.cpp)
 target_link_libraries(attitude_golden_unit_tests PRIVATE attitude_golden GTest::gtest_main attitude_warnings)
 gtest_discover_tests(attitude_golden_unit_tests PROPERTIES LABELS "golden;cpu" DISCOVERY_TIMEOUT 60)
 
@@ -32,7 +32,9 @@ add_test(NAME golden_cli
           --fake-gl-dir ${CMAKE_BINARY_DIR}/tests/shot/fake-gl)
 add_test(NAME golden_interrupted
   COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_golden.py interrupt --attitude $<TARGET_FILE:attitude>)
+add_test(NAME golden_shards
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_golden.py shards --attitude $<TARGET_FILE:attitude>)
 set_tests_properties(golden_run_gl golden_run_vulkan golden_must_fail_gl golden_must_fail_vulkan golden_deterministic
-  golden_report_in_chromium golden_cli golden_interrupted PROPERTIES LABELS golden)
+  golden_report_in_chromium golden_cli golden_interrupted golden_shards PROPERTIES LABELS golden)
 set_tests_properties(golden_run_gl golden_run_gl_egl PROPERTIES LABELS "golden;gl")
 set_tests_properties(golden_run_vulkan PROPERTIES LABELS "golden;vulkan")

@@ -10,6 +10,10 @@
                  that are not usable, JUnit, driver warnings on a pass
   interrupt      SIGTERM and SIGKILL in the middle of a run: a report of what
                  ran, and a results folder the next run takes
+  shards         --shard K/N runs of the suite merge (golden merge) to the
+                 verdict of one run, a failure in one shard fails the merge,
+                 a missing or repeated shard is named; --jobs N inside a
+                 backend gives the images of --jobs 1
 """
 import argparse
 import json
@@ -359,9 +363,94 @@ def interrupt(a, tmp):
     print("interrupt: ok")
 
 
+def image_rows(r):
+    return sorted((i["scenario"], i["backend"], i["frame"], i["status"]) for i in r["images"])
+
+
+def shards(a, tmp):
+    one = os.path.join(tmp, "one")
+    run(a.attitude, "golden", "run", HERE, "--results", one, "--quiet", "--jobs", "1", check_status=0)
+    whole = results(one)
+    # Three shards: every scenario in exactly one, each shard a proper part.
+    parts = []
+    seen = []
+    for k in (1, 2, 3):
+        out = os.path.join(tmp, f"shard{k}")
+        p = run(a.attitude, "golden", "run", HERE, "--results", out, "--quiet", "--shard", f"{k}/3", check_status=0)
+        assert f"shard {k}/3:" in p.stdout, p.stdout
+        r = results(out)
+        assert r["shard"]["index"] == k and r["shard"]["count"] == 3 and r["shard"]["all_cases"] == 17, r["shard"]
+        names = sorted({i["scenario"] for i in r["images"]})
+        assert 0 < len(names) < 17 and len(names) == r["shard"]["cases"], names
+        seen += names
+        parts.append(out)
+    assert sorted(seen) == sorted({i["scenario"] for i in whole["images"]}), seen
+    # The same split on a second run (another machine of a CI matrix).
+    again = os.path.join(tmp, "again")
+    run(a.attitude, "golden", "run", HERE, "--results", again, "--quiet", "--shard", "2/3", check_status=0)
+    assert image_rows(results(again)) == image_rows(results(parts[1]))
+    merged = os.path.join(tmp, "merged")
+    junit = os.path.join(tmp, "merged.xml")
+    p = run(a.attitude, "golden", "merge", *parts, "--results", merged, "--junit", junit, check_status=0)
+    assert "50 passed" in p.stdout and "merged from 3" in p.stdout, p.stdout
+    m = results(merged)
+    assert image_rows(m) == image_rows(whole) and m["exit_status"] == 0 and m["problems"] == [], m["problems"]
+    assert len(m["merged_from"]) == 3 and os.path.isfile(os.path.join(merged, "index.html"))
+    assert ET.parse(junit).getroot().get("tests") == "50"
+
+    # A failure in one shard fails the merge, with its images copied over.
+    bad = os.path.join(tmp, "bad-shard")
+    run(a.attitude, "golden", "run", HERE, "--results", bad, "--quiet", "--shard", "1/3", "--variant",
+        "light-changed", check_status=1)
+    failing = os.path.join(tmp, "merged-failing")
+    run(a.attitude, "golden", "merge", bad, parts[1], parts[2], "--results", failing, check_status=1)
+    f = results(failing)
+    assert f["failed"] > 0 and f["exit_status"] == 1, f["summary"]
+    for i in f["images"]:
+        if i["status"] == "failed":
+            assert os.path.isfile(os.path.join(failing, i["files"]["actual"])), i
+            assert os.path.isfile(os.path.join(failing, i["files"]["diff"])), i
+    # A shard missing: named, exit 1, and a JUnit failure that says so.
+    partial = os.path.join(tmp, "partial")
+    partial_junit = os.path.join(tmp, "partial.xml")
+    p = run(a.attitude, "golden", "merge", parts[0], parts[2], "--results", partial, "--junit", partial_junit,
+            check_status=1)
+    assert "shard 2/3: no results given" in p.stderr, p.stderr
+    assert any(c.find("failure") is not None and "shard 2/3" in c.find("failure").get("message")
+               for c in ET.parse(partial_junit).getroot().iter("testcase"))
+    # Bad input: the same shard twice, shards of different splits, an output
+    # that is an input, a folder that holds no results.
+    other = os.path.join(tmp, "other-split")
+    run(a.attitude, "golden", "run", HERE, "--results", other, "--quiet", "--shard", "1/2", check_status=0)
+    for args, words in [
+        ([parts[0], parts[0], "--results", os.path.join(tmp, "m1")], "both shard 1/3"),
+        ([parts[0], other, "--results", os.path.join(tmp, "m2")], "one of 3"),
+        ([parts[0], parts[1], "--results", parts[1]], "is one of the folders to join"),
+        ([parts[0], tmp, "--results", os.path.join(tmp, "m3")], "no results.json"),
+        ([one, parts[0], "--results", os.path.join(tmp, "m4")], "is a shard and"),
+    ]:
+        p = run(a.attitude, "golden", "merge", *args, check_status=2)
+        assert words in p.stderr, (args, p.stderr)
+    for value, words in [("0/3", "K must be in 1..3"), ("4/3", "K must be in 1..3"), ("1/0", "N must be"),
+                         ("x", "expected K/N"), ("1/2/3", "expected K/N with whole numbers")]:
+        p = run(a.attitude, "golden", "run", HERE, "--results", os.path.join(tmp, "never"), "--shard", value,
+                check_status=2)
+        assert f"--shard {value}: {words}" in p.stderr, (value, p.stderr)
+
+    # --jobs 3 on one backend: its cases split among three workers, the same
+    # images and verdicts as one process.
+    for jobs in ("1", "3"):
+        out = os.path.join(tmp, f"jobs{jobs}")
+        run(a.attitude, "golden", "run", HERE, "--results", out, "--quiet", "--backend", "vulkan", "--jobs", jobs,
+            check_status=0)
+    assert image_rows(results(os.path.join(tmp, "jobs1"))) == image_rows(results(os.path.join(tmp, "jobs3")))
+    print("shards: ok")
+
+
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("check", choices=["must-fail-gl", "must-fail-vulkan", "deterministic", "report", "cli", "interrupt"])
+    ap.add_argument("check", choices=["must-fail-gl", "must-fail-vulkan", "deterministic", "report", "cli", "interrupt",
+                                       "shards"])
     ap.add_argument("--attitude", required=True)
     ap.add_argument("--chromium", default="chromium")
     ap.add_argument("--screenshot", help="where to keep the report's screenshot")
@@ -376,6 +465,8 @@ def main():
             report(a, tmp)
         elif a.check == "interrupt":
             interrupt(a, tmp)
+        elif a.check == "shards":
+            shards(a, tmp)
         else:
             cli(a, tmp)
 

@@ -946,8 +946,36 @@ std::vector<std::string> split_list(const std::string& text) {
     }
 }
 
+// The position of the first byte that is not part of well-formed UTF-8
+// (RFC 3629: no overlong forms, no surrogates, at most U+10FFFF), or npos.
+// A scenario file is JSON, so its text is UTF-8; a --set value must be too,
+// or the scenario it makes could not be written out and read back.
+size_t invalid_utf8_at(const std::string& text) {
+    const auto byte = [&](size_t i) { return static_cast<unsigned char>(text[i]); };
+    for (size_t i = 0; i < text.size();) {
+        const unsigned char c = byte(i);
+        size_t length = 0;
+        unsigned char low = 0x80, high = 0xbf;  // the range of the second byte
+        if (c < 0x80) length = 1;
+        else if (c >= 0xc2 && c <= 0xdf) length = 2;
+        else if (c >= 0xe0 && c <= 0xef) length = 3, low = c == 0xe0 ? 0xa0 : 0x80, high = c == 0xed ? 0x9f : 0xbf;
+        else if (c >= 0xf0 && c <= 0xf4) length = 4, low = c == 0xf0 ? 0x90 : 0x80, high = c == 0xf4 ? 0x8f : 0xbf;
+        else return i;
+        if (i + length > text.size()) return i;
+        for (size_t k = 1; k < length; ++k) {
+            const unsigned char b = byte(i + k);
+            if (k == 1 ? (b < low || b > high) : (b < 0x80 || b > 0xbf)) return i;
+        }
+        i += length;
+    }
+    return std::string::npos;
+}
+
 // A --set string as the kind asks, or the problem.
 std::variant<Value, Problem> from_text(const std::string& text, Kind kind) {
+    if (const size_t at = invalid_utf8_at(text); at != std::string::npos)
+        return Problem{"not UTF-8 text (byte " + std::to_string(at + 1) + " of the value cannot start or continue a "
+                       "character there)", {}};
     Value v;
     const auto list = [&](size_t count) -> std::optional<Problem> {
         auto numbers = parse_number_list(text, count);

@@ -738,6 +738,27 @@ TEST(ScenarioOverrides, BadValuesUseTheFilesRulesAndNameTheKey) {
               "--set size: height: 9000 is out of range (must be in [16, 8192])");
 }
 
+// Found by fuzz_scenario (tests/fuzz/found/scenario/): a description with a
+// byte that is not UTF-8 was taken, and the scenario then did not read back
+// from its own JSON (the byte was written as U+FFFD). A scenario file is
+// UTF-8 JSON, so an override must be UTF-8 too; well-formed text of any
+// script is taken as it is.
+TEST(ScenarioOverrides, TextMustBeUtf8) {
+    EXPECT_EQ(override_fails("description", "sel\xf6" "aient"),
+              "--set description: not UTF-8 text (byte 4 of the value cannot start or continue a character there)");
+    EXPECT_EQ(override_fails("name", "\xc0\xaf"),  // an overlong '/'
+              "--set name: not UTF-8 text (byte 1 of the value cannot start or continue a character there)");
+    EXPECT_EQ(override_fails("model.path", "a\xed\xa0\x80.glb"),  // a UTF-16 surrogate
+              "--set model.path: not UTF-8 text (byte 2 of the value cannot start or continue a character there)");
+    EXPECT_EQ(override_fails("layout", "row\xe2\x82"),  // cut short
+              "--set layout: not UTF-8 text (byte 4 of the value cannot start or continue a character there)");
+    const Scenario s = overridden(bundled_comparison(), "description", "Gimbal lock \xe2\x80\x94 Kardanische Sperre, \xe4\xb8\x87\xe5\x90\x91\xe9\x94\x81 \xf0\x9f\x9b\xa9");
+    auto back = parse_scenario(to_json(s), "written.json", "");
+    ASSERT_TRUE(back.ok()) << back.error().message;
+    EXPECT_EQ(back->description, s.description);
+    EXPECT_TRUE(*back == s);
+}
+
 TEST(ScenarioOverrides, UnknownKeysListTheValidOnes) {
     EXPECT_EQ(override_fails("observer.fov", "30"),
               "--set observer.fov: unknown key (valid: observer.eye, observer.coi, observer.up, "

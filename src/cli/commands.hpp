@@ -95,6 +95,7 @@ struct GoldenArgs {
     std::string variant;       // test-only (hidden): a deliberately wrong render
     std::string worker;        // internal (hidden): one backend, report to this file
     std::string shard;         // run: "K/N", only shard K of N of the cases
+    std::string set;           // bless: into DIR/drivers/SET/, a golden set for another driver
     std::vector<std::string> inputs;  // merge: the results folders to join
 };
 CLI::App* add_golden_command(CLI::App& app, GoldenArgs& args);

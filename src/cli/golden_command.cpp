@@ -110,12 +110,23 @@ Result<bool> prepare_results(const std::string& results, bool explicitly_given, 
                      ": a folder that is not empty and holds no results.json from an earlier run; give another");
     fs::create_directories(r, ec);
     if (ec) return error("--results " + results + ": cannot create the folder (" + ec.message() + ")");
-    for (const auto& entry : fs::directory_iterator(r, ec)) {
-        const std::string f = entry.path().filename().string();
-        if (f == "results.json" || f == "index.html" || f.ends_with(".actual.png") || f.ends_with(".expected.png") ||
-            f.ends_with(".diff.png"))
-            fs::remove(entry.path(), ec);
+    // The earlier run's files, in subfolders too (scenarios in subfolders of
+    // the goldens); then the subfolders that this leaves empty.
+    std::vector<fs::path> folders;
+    for (auto it = fs::recursive_directory_iterator(r, ec); !ec && it != fs::recursive_directory_iterator();
+         it.increment(ec)) {
+        const std::string f = it->path().filename().string();
+        if (it->is_directory(ec)) {
+            folders.push_back(it->path());
+            continue;
+        }
+        if ((it.depth() == 0 && (f == "results.json" || f == "index.html")) || f.ends_with(".actual.png") ||
+            f.ends_with(".expected.png") || f.ends_with(".diff.png"))
+            fs::remove(it->path(), ec);
     }
+    ec.clear();
+    for (auto f = folders.rbegin(); f != folders.rend(); ++f)
+        if (fs::is_empty(*f, ec)) fs::remove(*f, ec);
     return true;
 }
 
@@ -176,6 +187,7 @@ Result<Worker> start_worker(render::Backend backend, const std::vector<std::stri
     if (!results.empty()) args.insert(args.end(), {"--results", results});
     for (const auto& n : case_names) args.insert(args.end(), {"--only", n});
     if (!a.variant.empty()) args.insert(args.end(), {"--variant", a.variant});
+    if (!a.set.empty()) args.insert(args.end(), {"--set", a.set});
     args.insert(args.end(), {"--gl-context", a.device.gl_context});
     if (a.quiet) args.emplace_back("--quiet");
     std::vector<char*> argv;
@@ -258,6 +270,9 @@ CLI::App* add_golden_command(CLI::App& app, GoldenArgs& a) {
     bless->add_option("--from", a.from,
                       "take the actual images of a run's results folder (the failed and missing ones, as CI kept "
                       "them) instead of rendering again");
+    bless->add_option("--set", a.set,
+                      "write into DIR/drivers/SET/, the golden set for another driver or platform; a run takes a "
+                      "case's goldens from the set whose driver record names its device's renderer");
     bless->callback([&a] { a.mode = "bless"; });
     CLI::App* merge = sub->add_subcommand(
         "merge", "Join the results folders of golden runs (the shards of one suite, or runs on other machines) into "
@@ -295,6 +310,9 @@ int run_golden(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
         if (bless) return bad("--variant: only with golden run; a wrong variant is never blessed");
     }
 
+    if (!a.set.empty() && !golden::is_set_name(a.set))
+        return bad("--set " + a.set + ": a set name is letters, digits, '-', '_' and '.', at most 64, not starting "
+                   "with '.'");
     std::optional<golden::ShardSpec> shard;
     if (!a.shard.empty()) {
         if (bless) return bad("--shard: only with golden run");
@@ -315,7 +333,7 @@ int run_golden(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
 
     if (bless && !a.from.empty()) {
         // What a run wrote, byte for byte: nothing renders.
-        auto blessed = golden::bless_from_results(a.from, a.dir, cases, backends);
+        auto blessed = golden::bless_from_results(a.from, a.dir, cases, backends, a.set);
         if (!blessed) return print_error(err, blessed.error().message), blessed.error().message.starts_with("--from") ? kExitBadInput : kExitFailure;
         for (const auto& w : blessed->written) out << "wrote " << w << "\n";
         for (const auto& s : blessed->skipped) out << "skipped " << s << "\n";
@@ -351,6 +369,7 @@ int run_golden(const GoldenArgs& a, std::ostream& out, std::ostream& err) {
     options.variant = a.variant;
     options.gl_context = devices->headless.gl_context;
     options.bless = bless;
+    options.set = a.set;
     options.write_all = a.keep_passing;
     options.quiet = a.quiet;
     options.stop = &g_stop;
@@ -555,8 +574,9 @@ int run_golden_merge(const GoldenArgs& a, std::ostream& out, std::ostream& err) 
         for (const auto& b : r.reports)
             for (const auto& i : b.images)
                 for (const std::string* file : {&i.expected, &i.actual, &i.diff}) {
-                    if (file->empty() || file->find('/') != std::string::npos) continue;
+                    if (file->empty() || !golden::is_plain_relative(*file)) continue;
                     std::error_code ec;
+                    fs::create_directories((target / *file).parent_path(), ec);
                     fs::copy_file(fs::path(r.folder) / *file, target / *file, fs::copy_options::overwrite_existing, ec);
                     if (ec) return print_error(err, "golden merge: cannot copy " + (fs::path(r.folder) / *file).string() +
                                                         " (" + ec.message() + ")"),

@@ -34,8 +34,10 @@ Result<std::string> read_text(const fs::path& path) {
 }  // namespace
 
 Result<BlessedFrom> bless_from_results(const std::string& results, const std::string& dir,
-                                       const std::vector<Case>& cases, const std::vector<Backend>& backends) {
+                                       const std::vector<Case>& cases, const std::vector<Backend>& backends,
+                                       const std::string& set) {
     const fs::path folder = results;
+    const fs::path root = set.empty() ? fs::path(dir) : fs::path(dir) / kDriverSetsFolder / set;
     auto text = read_text(folder / "results.json");
     if (!text) return error("--from " + results + ": no results.json of a golden run there");
     const json j = json::parse(*text, nullptr, false);
@@ -65,7 +67,7 @@ Result<BlessedFrom> bless_from_results(const std::string& results, const std::st
             continue;
         }
         const std::string actual = i.contains("files") ? i["files"].value("actual", "") : "";
-        if (actual.empty() || actual.find('/') != std::string::npos) {
+        if (actual.empty() || !is_plain_relative(actual)) {  // nothing kept, or a path out of the folder
             done.skipped.push_back(scenario + " on " + backend_id + ": the run kept no actual image");
             continue;
         }
@@ -75,7 +77,9 @@ Result<BlessedFrom> bless_from_results(const std::string& results, const std::st
         if (!image) return error("--from " + results + ": " + image.error().message);
         auto bytes = read_text(source);
         if (!bytes) return bytes.error();
-        const std::string golden = (fs::path(dir) / golden_file_name(scenario, frame, frames, *backend)).string();
+        const std::string golden = (root / golden_file_name(scenario, frame, frames, *backend)).string();
+        std::error_code ec;
+        fs::create_directories(fs::path(golden).parent_path(), ec);
         if (auto w = write_file_atomically(golden, *bytes); !w) return w.error();
         done.written.push_back(golden + " (" + std::to_string(image->width) + "x" + std::to_string(image->height) +
                                ", from " + source.string() + ")");
@@ -90,7 +94,7 @@ Result<BlessedFrom> bless_from_results(const std::string& results, const std::st
                                                 fs::absolute(folder).lexically_normal().string() + ")"},
                              {"driver", device->second}};
         const auto backend = render::parse_backend(backend_id);
-        const std::string path = (fs::path(dir) / driver_file_name(scenario, *backend)).string();
+        const std::string path = (root / driver_file_name(scenario, *backend)).string();
         if (auto w = write_file_atomically(path, record.dump(2) + "\n"); !w) return w.error();
         done.written.push_back(path);
     }

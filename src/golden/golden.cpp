@@ -91,17 +91,86 @@ std::string driver_file_name(const std::string& name, Backend b) {
     return name + "." + std::string(render::backend_id(b)) + ".driver.json";
 }
 
+bool is_plain_relative(const std::string& path) {
+    if (path.empty()) return false;
+    const fs::path p(path);
+    if (p.is_absolute() || p.has_root_name()) return false;
+    for (const auto& part : p)
+        if (part == ".." || part == "." || part.empty()) return false;
+    return true;
+}
+
+namespace {
+
+// The files of a goldens folder, its subfolders included, as paths relative
+// to it with '/' between folders. Left out: hidden folders (.git), the golden
+// sets of other drivers (drivers/ at the top, read apart) and results folders
+// (a folder with both a results.json and an index.html: a run's --results
+// inside the goldens).
+std::vector<std::string> golden_folder_files(const fs::path& dir, std::error_code& ec) {
+    std::vector<std::string> files;
+    fs::recursive_directory_iterator it(dir, fs::directory_options::skip_permission_denied, ec), end;
+    for (; !ec && it != end; it.increment(ec)) {
+        const fs::directory_entry& entry = *it;
+        const std::string leaf = entry.path().filename().string();
+        std::error_code type_ec;
+        if (entry.is_directory(type_ec)) {
+            const bool results = fs::exists(entry.path() / "results.json", type_ec) &&
+                                 fs::exists(entry.path() / "index.html", type_ec);
+            if (leaf.starts_with('.') || (it.depth() == 0 && leaf == kDriverSetsFolder) || results)
+                it.disable_recursion_pending();
+            continue;
+        }
+        if (entry.is_regular_file(type_ec)) files.push_back(entry.path().lexically_relative(dir).generic_string());
+    }
+    std::sort(files.begin(), files.end());
+    return files;
+}
+
+}  // namespace
+
+std::vector<std::string> driver_sets(const std::string& dir) {
+    std::vector<std::string> sets;
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(fs::path(dir) / kDriverSetsFolder, ec))
+        if (entry.is_directory(ec) && is_set_name(entry.path().filename().string()))
+            sets.push_back(entry.path().filename().string());
+    std::sort(sets.begin(), sets.end());
+    return sets;
+}
+
+bool is_set_name(const std::string& name) {
+    return !name.empty() && name.size() <= 64 && name.front() != '.' &&
+           std::all_of(name.begin(), name.end(), [](char ch) {
+               return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '-' ||
+                      ch == '_' || ch == '.';
+           });
+}
+
+std::string golden_root(const std::string& dir, const std::string& name, Backend b, const DriverRecord& device,
+                        std::string* set) {
+    for (const std::string& candidate : driver_sets(dir)) {
+        const fs::path root = fs::path(dir) / kDriverSetsFolder / candidate;
+        const auto record = read_driver_record((root / driver_file_name(name, b)).string());
+        if (record && record->api == device.api && record->renderer == device.renderer) {
+            if (set) *set = candidate;
+            return root.string();
+        }
+    }
+    if (set) set->clear();
+    return dir;
+}
+
 Result<std::vector<Case>> find_cases(const std::string& dir, const std::vector<std::string>& only,
                                      const std::string& data_folder) {
     std::error_code ec;
     if (!fs::is_directory(dir, ec)) return error(dir + ": not a folder of golden scenarios");
     std::vector<std::string> names;
-    for (const auto& entry : fs::directory_iterator(dir, ec)) {
-        const std::string file = entry.path().filename().string();
-        if (!file.ends_with(".json") || file.ends_with(".driver.json") || !entry.is_regular_file()) continue;
+    for (const std::string& file : golden_folder_files(dir, ec)) {
+        if (!file.ends_with(".json") || file.ends_with(".driver.json")) continue;
         names.push_back(file.substr(0, file.size() - 5));
     }
-    if (ec) return error(dir + ": cannot list the folder");
+    if (ec) return error(dir + ": cannot list the folder (" + ec.message() + ")");
     std::sort(names.begin(), names.end());
     for (const auto& wanted : only)
         if (std::find(names.begin(), names.end(), wanted) == names.end())
@@ -137,9 +206,11 @@ std::vector<std::string> orphaned_goldens(const std::string& dir, const std::vec
     for (const Case& c : cases) frames[c.name] = c.error.empty() ? c.frames : 0;
     std::vector<std::string> orphans;
     std::error_code ec;
-    for (const auto& entry : fs::directory_iterator(dir, ec)) {
-        if (!entry.is_regular_file()) continue;
-        const std::string file = entry.path().filename().string();
+    // DIR itself, then each golden set of DIR/drivers/: the same names.
+    std::vector<fs::path> roots{fs::path(dir)};
+    for (const std::string& set : driver_sets(dir)) roots.push_back(fs::path(dir) / kDriverSetsFolder / set);
+    for (const fs::path& root : roots)
+    for (const std::string& file : golden_folder_files(root, ec)) {
         // NAME.BACKEND.driver.json or NAME[-NNNN].BACKEND.png, BACKEND gl or vulkan.
         std::string stem;
         bool record = false;
@@ -174,7 +245,7 @@ std::vector<std::string> orphaned_goldens(const std::string& dir, const std::vec
         bool orphan = it == frames.end();
         if (!orphan && !record && it->second > 0)
             orphan = it->second == 1 ? frame.has_value() : !frame.has_value() || *frame >= it->second;
-        if (orphan) orphans.push_back((fs::path(dir) / file).string());
+        if (orphan) orphans.push_back((root / file).string());
     }
     std::sort(orphans.begin(), orphans.end());
     return orphans;
@@ -385,14 +456,22 @@ BackendReport run_backend(Backend backend, const std::vector<Case>& cases, const
             continue;
         }
 
-        const std::string record_path = (fs::path(o.dir) / driver_file_name(c.name, backend)).string();
+        // Where this case's goldens are: the set named for bless, else the
+        // set whose record of the case names this device's renderer, else DIR.
+        std::string set = o.set;
+        const std::string root = o.bless ? (o.set.empty() ? o.dir : (fs::path(o.dir) / kDriverSetsFolder / o.set).string())
+                                         : golden_root(o.dir, c.name, backend, report.device, &set);
+        base.golden_set = set;
+        const std::string record_path = (fs::path(root) / driver_file_name(c.name, backend)).string();
         if (o.bless) {
             std::string written;
             bool ok = true;
             for (std::size_t f = 0; f < frames && ok; ++f) {
                 ImageResult r = base;
                 r.frame = f, r.frames = frames;
-                r.golden = (fs::path(o.dir) / golden_file_name(c.name, f, frames, backend)).string();
+                r.golden = (fs::path(root) / golden_file_name(c.name, f, frames, backend)).string();
+                std::error_code ec;
+                fs::create_directories(fs::path(r.golden).parent_path(), ec);
                 if (auto w = render::write_png(images[f], r.golden); !w) {
                     r.status = Status::Error;
                     r.message = w.error().message;
@@ -421,10 +500,10 @@ BackendReport run_backend(Backend backend, const std::vector<Case>& cases, const
                 // A scenario that now has fewer frames leaves no stale goldens behind.
                 std::error_code ec;
                 for (std::size_t f = frames > 1 ? frames : 0;; ++f) {
-                    const fs::path stale = fs::path(o.dir) / golden_file_name(c.name, f, 2, backend);
+                    const fs::path stale = fs::path(root) / golden_file_name(c.name, f, 2, backend);
                     if (!fs::remove(stale, ec)) break;
                 }
-                if (frames > 1) fs::remove(fs::path(o.dir) / golden_file_name(c.name, 0, 1, backend), ec);
+                if (frames > 1) fs::remove(fs::path(root) / golden_file_name(c.name, 0, 1, backend), ec);
             }
             continue;
         }
@@ -434,12 +513,15 @@ BackendReport run_backend(Backend backend, const std::vector<Case>& cases, const
             const auto compare_started = std::chrono::steady_clock::now();
             ImageResult r = base;
             r.frame = f, r.frames = frames;
-            r.golden = (fs::path(o.dir) / golden_file_name(c.name, f, frames, backend)).string();
+            r.golden = (fs::path(root) / golden_file_name(c.name, f, frames, backend)).string();
             r.blessed_with = blessed;
             const render::Image& actual = images[f];
             std::error_code ec;
             const auto write_result = [&](const char* kind, const render::Image& image, std::string& field) {
                 const std::string file = result_file(r, kind);
+                // A scenario in a subfolder of the goldens has its results in
+                // the same subfolder of the results.
+                fs::create_directories((fs::path(o.results) / file).parent_path(), ec);
                 if (auto w = render::write_png(image, (fs::path(o.results) / file).string()); w) field = file;
                 else r.message += "; " + w.error().message;
             };
@@ -490,6 +572,7 @@ BackendReport run_backend(Backend backend, const std::vector<Case>& cases, const
             } else if (r.status != Status::Passed) {
                 r.driver_note = "no driver record " + record_path;
             }
+            if (!set.empty()) r.message += " (golden set " + set + ", whose driver record names this renderer)";
             r.seconds = render_seconds[f] +
                         std::chrono::duration<double>(std::chrono::steady_clock::now() - compare_started).count();
             if (!o.quiet || r.status != Status::Passed) {
@@ -542,6 +625,7 @@ std::string to_json(const BackendReport& report) {
                   {"driver_note", r.driver_note},
                   {"bad_scenario", r.bad_scenario},
                   {"description", r.description},
+                  {"golden_set", r.golden_set},
                   {"seconds", r.seconds}};
         images.push_back(std::move(j));
     }
@@ -605,6 +689,7 @@ Result<BackendReport> backend_report_from_json(const std::string& text) {
             x.driver_note = i.at("driver_note").get<std::string>();
             x.bad_scenario = i.at("bad_scenario").get<bool>();
             x.description = i.at("description").get<std::string>();
+            x.golden_set = i.value("golden_set", std::string());
             x.seconds = i.at("seconds").get<double>();
             r.images.push_back(std::move(x));
         }

@@ -58,8 +58,10 @@ struct Case {
     std::string error;
 };
 
-// Every NAME.json in `dir` (not the NAME.BACKEND.driver.json records), in
-// name order, parsed, with its model loaded once to check it. `only`: just
+// Every NAME.json in `dir` and its subfolders (not the NAME.BACKEND.driver.json
+// records; not hidden folders, the drivers/ folder of golden sets, or a
+// results folder inside), named by its path relative to `dir` without .json
+// ("gimbal-lock", "figures/gimbal-lock"), in name order, parsed, with its model loaded once to check it. `only`: just
 // these names, each of which must exist. A file that is not a usable
 // scenario is a case with an error, so that the others still run; the
 // errors here (no folder, an unknown --only, no scenario at all) are bad
@@ -67,8 +69,23 @@ struct Case {
 Result<std::vector<Case>> find_cases(const std::string& dir, const std::vector<std::string>& only,
                                      const std::string& data_folder);
 
-// The golden files in `dir` (NAME[-NNNN].BACKEND.png, NAME.BACKEND.driver.json)
-// that no case accounts for: their scenario is gone, or the file is a frame
+// A path that stays inside the folder it is relative to: not absolute, no
+// "..", "." or empty part (names from files that may come from anywhere).
+bool is_plain_relative(const std::string& path);
+
+// Golden sets for other drivers or platforms: DIR/drivers/SET/ holds goldens
+// and driver records laid out as DIR's own (subfolders too). A run takes a
+// case's goldens from the first set (in name order) whose driver record for
+// the case and backend names the device's API and renderer, else from DIR.
+inline constexpr const char* kDriverSetsFolder = "drivers";
+std::vector<std::string> driver_sets(const std::string& dir);  // the SET names, sorted
+bool is_set_name(const std::string& name);  // letters, digits, '-', '_', '.'; not starting with '.'; at most 64
+// The folder with this case's goldens for `device`; *set is the set's name or "".
+std::string golden_root(const std::string& dir, const std::string& name, Backend b, const DriverRecord& device,
+                        std::string* set);
+
+// The golden files in `dir` and its subfolders (NAME[-NNNN].BACKEND.png,
+// NAME.BACKEND.driver.json) that no case accounts for: their scenario is gone, or the file is a frame
 // the scenario no longer has (past a shortened sequence; numbered for a
 // single image, or the other way round). `cases` must be every scenario of
 // the folder (no --only). Sorted paths.
@@ -112,6 +129,7 @@ struct ImageResult {
     std::string driver_note;                    // driver_change(...) (passed or not), or ""
     bool bad_scenario = false;  // Error because the scenario file is not usable (exit 2)
     std::string description;    // the scenario's own
+    std::string golden_set;     // the driver set the golden came from (drivers/SET/), or "" for DIR's own
     double seconds = 0;         // rendering and comparing this image
 };
 
@@ -131,6 +149,7 @@ struct RunOptions {
     std::string variant;      // "" or one of variant_names(): test-only
     render::GlContextKind gl_context = render::GlContextKind::Auto;  // the OpenGL backend's
     bool bless = false;
+    std::string set;          // bless: write into DIR/drivers/SET/ instead of DIR
     bool write_all = false;   // write the actual image of passing comparisons too
     bool quiet = false;
     // Set (by a signal handler) to stop: the cases not begun are NotRun.
@@ -153,8 +172,10 @@ struct BlessedFrom {
     std::vector<std::string> written;  // each golden (with its size and source) and record
     std::vector<std::string> skipped;  // why an image of the report was not taken
 };
+// With `set`, into DIR/drivers/SET/ instead of DIR.
 Result<BlessedFrom> bless_from_results(const std::string& results, const std::string& dir,
-                                       const std::vector<Case>& cases, const std::vector<Backend>& backends);
+                                       const std::vector<Case>& cases, const std::vector<Backend>& backends,
+                                       const std::string& set = "");
 
 std::string to_json(const BackendReport& report);
 Result<BackendReport> backend_report_from_json(const std::string& text);

@@ -141,7 +141,8 @@ std::string summary_line(const std::vector<BackendReport>& reports, double secon
 
 std::string bless_command(const ImageResult& r, const std::string& goldens) {
     return "attitude golden bless " + fs::absolute(goldens).lexically_normal().string() + " --backend " +
-           std::string(render::backend_id(r.backend)) + " --only " + r.name;
+           std::string(render::backend_id(r.backend)) + " --only " + r.name +
+           (r.golden_set.empty() ? "" : " --set " + r.golden_set);
 }
 
 Result<bool> write_report(const std::vector<BackendReport>& reports, const std::string& goldens,

@@ -34,7 +34,9 @@ add_test(NAME golden_interrupted
   COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_golden.py interrupt --attitude $<TARGET_FILE:attitude>)
 add_test(NAME golden_shards
   COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_golden.py shards --attitude $<TARGET_FILE:attitude>)
+add_test(NAME golden_folders
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_golden.py folders --attitude $<TARGET_FILE:attitude>)
 set_tests_properties(golden_run_gl golden_run_vulkan golden_must_fail_gl golden_must_fail_vulkan golden_deterministic
-  golden_report_in_chromium golden_cli golden_interrupted golden_shards PROPERTIES LABELS golden)
+  golden_report_in_chromium golden_cli golden_interrupted golden_shards golden_folders PROPERTIES LABELS golden)
 set_tests_properties(golden_run_gl golden_run_gl_egl PROPERTIES LABELS "golden;gl")
 set_tests_properties(golden_run_vulkan PROPERTIES LABELS "golden;vulkan")

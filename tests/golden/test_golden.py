@@ -10,6 +10,10 @@
                  that are not usable, JUnit, driver warnings on a pass
   interrupt      SIGTERM and SIGKILL in the middle of a run: a report of what
                  ran, and a results folder the next run takes
+  folders        scenarios in subfolders (results and bless --from in the same
+                 subfolders, orphans found there), hidden and results folders
+                 ignored, golden sets of other drivers (drivers/SET/) chosen by
+                 the renderer their records name
   shards         --shard K/N runs of the suite merge (golden merge) to the
                  verdict of one run, a failure in one shard fails the merge,
                  a missing or repeated shard is named; --jobs N inside a
@@ -447,10 +451,84 @@ def shards(a, tmp):
     print("shards: ok")
 
 
+def folders(a, tmp):
+    suite = os.path.join(tmp, "suite")
+    os.makedirs(os.path.join(suite, "figs", "deep"))
+    os.makedirs(os.path.join(suite, ".git"))
+    for name, sub in [("gimbal-lock", ""), ("identical-keys", "figs"), ("matrix-nonsense", os.path.join("figs", "deep"))]:
+        for f in os.listdir(HERE):
+            if f.startswith(name + "."):
+                shutil.copy(os.path.join(HERE, f), os.path.join(suite, sub))
+    open(os.path.join(suite, ".git", "config.json"), "w").write("{}")  # not a scenario: hidden folder
+    out = os.path.join(tmp, "out")
+    p = run(a.attitude, "golden", "run", suite, "--results", out, "--strict", check_status=0)
+    names = sorted({i["scenario"] for i in results(out)["images"]})
+    assert names == ["figs/deep/matrix-nonsense", "figs/identical-keys", "gimbal-lock"], names
+    # A results folder inside the goldens is not read as scenarios.
+    inside = os.path.join(suite, "golden-results")
+    run(a.attitude, "golden", "run", suite, "--results", inside, "--strict", "--quiet", check_status=0)
+    run(a.attitude, "golden", "run", suite, "--results", inside, "--strict", "--quiet", check_status=0)
+    p = run(a.attitude, "golden", "run", suite, "--results", out, "--only", "figs/deep/matrix-nonsense", "--quiet",
+            check_status=0)
+    assert "2 passed" in p.stdout, p.stdout
+    # A failure: its images in the same subfolder of the results; bless --from
+    # puts the actual image back in the subfolder of the goldens.
+    run(a.attitude, "golden", "run", suite, "--results", out, "--quiet", "--variant", "light-changed", check_status=1)
+    r = results(out)
+    failed = {(i["scenario"], i["backend"]): i for i in r["images"]}
+    deep = failed[("figs/deep/matrix-nonsense", "gl")]
+    assert deep["status"] == "failed" and deep["files"]["actual"] == "figs/deep/matrix-nonsense.gl.actual.png", deep
+    for kind in ("actual", "expected", "diff"):
+        assert os.path.isfile(os.path.join(out, deep["files"][kind])), deep["files"]
+    copy = os.path.join(tmp, "suite-copy")
+    shutil.copytree(suite, copy, ignore=shutil.ignore_patterns("golden-results"))
+    run(a.attitude, "golden", "bless", copy, "--from", out, "--backend", "gl", check_status=0)
+    assert open(os.path.join(copy, "figs", "deep", "matrix-nonsense.gl.png"), "rb").read() == \
+        open(os.path.join(out, deep["files"]["actual"]), "rb").read()
+    # An orphan in a subfolder: found, and --strict fails on it.
+    shutil.copy(os.path.join(suite, "figs", "identical-keys.gl.png"), os.path.join(suite, "figs", "gone.gl.png"))
+    p = run(a.attitude, "golden", "run", suite, "--results", out, "--quiet", "--strict", check_status=1)
+    assert os.path.join(suite, "figs", "gone.gl.png") in p.stderr, p.stderr
+    os.remove(os.path.join(suite, "figs", "gone.gl.png"))
+
+    # Golden sets: bless into drivers/mine (this machine's renderer), then
+    # put a wrong image there. The run takes the set (its record names this
+    # renderer) and fails; with the record naming another renderer, DIR's
+    # own golden is taken and it passes.
+    p = run(a.attitude, "golden", "bless", suite, "--set", "mine", "--only", "gimbal-lock", "--backend", "gl",
+            check_status=0)
+    mine = os.path.join(suite, "drivers", "mine")
+    assert os.path.isfile(os.path.join(mine, "gimbal-lock.gl.png")), p.stdout
+    record_path = os.path.join(mine, "gimbal-lock.gl.driver.json")
+    shutil.copy(os.path.join(suite, "figs", "identical-keys.gl.png"), os.path.join(mine, "gimbal-lock.gl.png"))
+    run(a.attitude, "golden", "run", suite, "--results", out, "--quiet", "--only", "gimbal-lock", "--backend", "gl",
+        check_status=1)
+    image = results(out)["images"][0]
+    assert image["golden_set"] == "mine" and image["golden"] == os.path.join(mine, "gimbal-lock.gl.png"), image
+    assert "--set mine" in open(os.path.join(out, "index.html")).read()
+    record = json.load(open(record_path))
+    record["driver"]["renderer"] = "Some GPU 9000"
+    json.dump(record, open(record_path, "w"))
+    p = run(a.attitude, "golden", "run", suite, "--results", out, "--quiet", "--only", "gimbal-lock", "--backend", "gl",
+            check_status=0)
+    image = results(out)["images"][0]
+    assert image["golden_set"] == "" and image["golden"] == os.path.join(suite, "gimbal-lock.gl.png"), image
+    # A scenario file inside a set is not a case; a golden there that no
+    # scenario accounts for is an orphan.
+    open(os.path.join(mine, "stray.json"), "w").write("{}")
+    shutil.copy(os.path.join(suite, "gimbal-lock.gl.png"), os.path.join(mine, "nothing.gl.png"))
+    p = run(a.attitude, "golden", "run", suite, "--results", out, "--quiet", "--strict", check_status=1)
+    assert os.path.join(mine, "nothing.gl.png") in p.stderr and "stray" not in p.stdout, (p.stdout, p.stderr)
+    for bad_set in [".hidden", "a/b", "x" * 65]:
+        p = run(a.attitude, "golden", "bless", suite, "--set", bad_set, check_status=2)
+        assert f"--set {bad_set}:" in p.stderr, p.stderr
+    print("folders: ok")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("check", choices=["must-fail-gl", "must-fail-vulkan", "deterministic", "report", "cli", "interrupt",
-                                       "shards"])
+                                       "shards", "folders"])
     ap.add_argument("--attitude", required=True)
     ap.add_argument("--chromium", default="chromium")
     ap.add_argument("--screenshot", help="where to keep the report's screenshot")
@@ -467,6 +545,8 @@ def main():
             interrupt(a, tmp)
         elif a.check == "shards":
             shards(a, tmp)
+        elif a.check == "folders":
+            folders(a, tmp)
         else:
             cli(a, tmp)
 

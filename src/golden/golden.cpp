@@ -176,6 +176,9 @@ Result<std::vector<Case>> find_cases(const std::string& dir, const std::vector<s
         if (std::find(names.begin(), names.end(), wanted) == names.end())
             return error("--only " + wanted + ": no scenario " + wanted + ".json in " + dir);
     std::vector<Case> cases;
+    // Each model is loaded (to check it) once, however many scenarios draw
+    // it: a large suite of the bundled aircraft loads it once, not per case.
+    std::map<std::string, std::string> model_errors;  // model key -> "" or the loader's message
     for (const auto& name : names) {
         if (!only.empty() && std::find(only.begin(), only.end(), name) == only.end()) continue;
         Case c;
@@ -185,8 +188,15 @@ Result<std::vector<Case>> find_cases(const std::string& dir, const std::vector<s
             c.error = s.error().message;
         } else {
             c.scenario = std::move(s).value();
-            if (auto model = scene::load_scenario_model(c.scenario, data_folder); !model)
-                c.error = c.scenario_path + ": $.model.path: " + model.error().message;
+            const std::string key = c.scenario.model.path + "|" + std::to_string(int(c.scenario.model.placement)) + "|" +
+                                    std::to_string(c.scenario.model.scene.value_or(-1));
+            auto known = model_errors.find(key);
+            if (known == model_errors.end()) {
+                auto model = scene::load_scenario_model(c.scenario, data_folder);
+                known = model_errors.emplace(key, model ? std::string() : model.error().message).first;
+            }
+            if (!known->second.empty())
+                c.error = c.scenario_path + ": $.model.path: " + known->second;
             else
                 c.frames = scene::image_count(c.scenario);
         }

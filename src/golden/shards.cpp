@@ -18,10 +18,15 @@ namespace attitude::golden {
 double case_cost(const Case& c) {
     if (!c.error.empty()) return 0.1;  // reported, never rendered
     const Scenario& s = c.scenario;
-    // Per image on llvmpipe with 2 threads: about 8 ms fixed and 7 ns per
-    // pixel-sample (a 640x360 frame at 4 samples: 70 ms; 320x240: 18 ms).
+    // Per image, fitted to results.json of tools/bench/golden_suite.py (200
+    // images, llvmpipe and lavapipe, 2 cores): about 10 ms fixed, 42 ns per
+    // pixel-sample and 1.7 ms per viewport (its draws and overlays).
     const double pixel_samples = double(s.image.width) * double(s.image.height) * double(std::max(1, s.image.samples));
-    double per_image = 1.0 + pixel_samples / 115'000.0;  // in units of about 8 ms
+    const double viewports = s.roundoff ? double(s.roundoff->approaches.size())
+                             : s.layout == Layout::Single ? 1.0
+                             : s.layout == Layout::Row    ? double(s.methods.size())
+                                                          : double(s.methods.size()) * double(t_values(s).size());
+    double per_image = 1.0 + pixel_samples / 240'000.0 + 0.17 * viewports;  // in units of about 10 ms
     if (s.roundoff) per_image += double(s.roundoff->frames) * double(s.roundoff->approaches.size()) / 20'000.0;
     return double(c.frames) * per_image;
 }

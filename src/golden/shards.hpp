@@ -17,10 +17,10 @@
 namespace attitude::golden {
 
 // Relative cost of a case: per image a fixed part (device calls, the
-// comparison's setup) plus one proportional to the pixels times the MSAA
-// samples, plus the round-off experiment's simulated frames. Fitted to the
-// per-image seconds of results.json on llvmpipe and lavapipe (docs/golden.md
-// says how); only ratios matter.
+// comparison's setup), one proportional to the pixels times the MSAA samples
+// and one per viewport, plus the round-off experiment's simulated frames.
+// Fitted to the per-image seconds of results.json on llvmpipe and lavapipe
+// (shards.cpp gives the figures); only ratios matter.
 double case_cost(const Case& c);
 
 struct ShardSpec {

@@ -53,6 +53,9 @@ int run_info(const InfoArgs& args, std::ostream& out, std::ostream& err);
 
 struct ShotArgs {
     std::string scenario, preset, output;
+    std::string scenario_from;  // --scenario-from PNG: the scenario a PNG of attitude shot carries
+    std::string dpi;            // --dpi N: the PNG's pHYs chunk (print size)
+    bool no_embedded_scenario = false;  // leave the scenario out of the PNG
     std::vector<std::string> sets;
     std::string from, to, methods, t, frames, layout, size, model, background;
     bool transparent = false;
@@ -117,6 +120,11 @@ Result<render::GlContextKind> parse_gl_context(const std::string& value);
 // The scenario `shot` and `view` start from before their overrides: a file, a
 // preset, or the bundled comparison (the gimbal-lock keys, five methods).
 // Both given, or a bad file or preset name: the message for exit status 2.
-Result<Scenario> starting_scenario(const std::string& scenario_file, const std::string& preset);
+Result<Scenario> starting_scenario(const std::string& scenario_file, const std::string& preset,
+                                   const std::string& scenario_png = "");
+
+// The scenario that attitude shot embedded in a PNG it wrote (its iTXt chunk
+// attitude-scenario), parsed as a scenario file in the PNG's folder.
+Result<Scenario> scenario_from_png(const std::string& path);
 
 }  // namespace attitude::cli

@@ -12,6 +12,8 @@
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <mutex>
 #include <optional>
@@ -20,6 +22,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/output_path.hpp"
+#include "core/numbers.hpp"
 #include "core/scenario.hpp"
 #include "model/gltf_loader.hpp"
 #include "render/heap_tuning.hpp"
@@ -31,8 +34,8 @@ namespace attitude::cli {
 namespace {
 
 // One PNG to standard output, whole (a pipe may take it in pieces).
-Result<bool> write_to_standard_output(const render::Image& image) {
-    auto png = render::encode_png(image, 2);
+Result<bool> write_to_standard_output(const render::Image& image, const render::PngInfo& info) {
+    auto png = render::encode_png(image, 2, info);
     if (!png) return png.error();
     std::size_t done = 0;
     while (done < png->size()) {
@@ -50,8 +53,8 @@ Result<bool> write_to_standard_output(const render::Image& image) {
 // is written whole or not at all (render::write_png).
 class PngWriter {
 public:
-    // threads: encode_png's, per image.
-    explicit PngWriter(int threads) : threads_(threads), thread_([this] { work(); }) {}
+    // threads: encode_png's, per image; info: every PNG's chunks.
+    PngWriter(int threads, render::PngInfo info) : threads_(threads), info_(std::move(info)), thread_([this] { work(); }) {}
     ~PngWriter() { (void)finish(); }
     PngWriter(const PngWriter&) = delete;
     PngWriter& operator=(const PngWriter&) = delete;
@@ -92,7 +95,7 @@ private:
                 if (queue_.empty()) return;
                 job = std::move(queue_.front());
             }
-            auto written = render::write_png(job.image, job.path, threads_);
+            auto written = render::write_png(job.image, job.path, threads_, info_);
             std::lock_guard lock(mutex_);
             queue_.pop_front();
             if (!written) {
@@ -105,6 +108,7 @@ private:
     }
 
     const int threads_;
+    const render::PngInfo info_;
     std::mutex mutex_;
     std::condition_variable changed_;
     std::deque<Job> queue_;  // the front is being written while it is in the queue
@@ -115,9 +119,33 @@ private:
 
 }  // namespace
 
-Result<Scenario> starting_scenario(const std::string& scenario_file, const std::string& preset) {
-    if (!scenario_file.empty() && !preset.empty()) return error("SCENARIO and --preset: give one or the other");
+Result<Scenario> scenario_from_png(const std::string& path) {
+    // The PNG reader's rules for the file (regular, at most its size limit).
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) return error(path + ": not a regular file (--scenario-from takes a PNG)");
+    const auto size = std::filesystem::file_size(path, ec);
+    if (ec || size > render::PngLimits{}.max_file_bytes) return error(path + ": cannot be read, or too large for a PNG");
+    std::ifstream in(path, std::ios::binary);
+    std::vector<std::uint8_t> bytes(size);
+    if (!in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size)))
+        return error(path + ": cannot be read");
+    constexpr std::size_t kMaxScenario = std::size_t{1} << 20;  // a scenario file's own limit
+    auto text = render::png_text(bytes.data(), bytes.size(), render::kScenarioKeyword, path, kMaxScenario);
+    if (!text) return text.error();
+    if (!*text)
+        return error(path + ": holds no scenario (attitude shot embeds one in every PNG it writes, unless told "
+                            "--no-embedded-scenario; this one was not written by attitude shot)");
+    const std::string folder = std::filesystem::absolute(path).parent_path().string();
+    return parse_scenario(**text, path + " (its embedded scenario)", folder);
+}
+
+Result<Scenario> starting_scenario(const std::string& scenario_file, const std::string& preset,
+                                   const std::string& scenario_png) {
+    if (int(!scenario_file.empty()) + int(!preset.empty()) + int(!scenario_png.empty()) > 1)
+        return error(scenario_png.empty() ? "SCENARIO and --preset: give one or the other"
+                                          : "SCENARIO, --preset and --scenario-from: give one of them");
     if (!scenario_file.empty()) return load_scenario_file(scenario_file);
+    if (!scenario_png.empty()) return scenario_from_png(scenario_png);
     if (!preset.empty()) {
         auto loaded = load_preset(preset, data_folder() + "/scenarios");
         if (!loaded) return error("--preset " + preset + ": " + loaded.error().message);
@@ -150,6 +178,12 @@ CLI::App* add_shot_command(CLI::App& app, ShotArgs& a) {
     sub->add_option("--background", a.background, "#rrggbb or #rrggbbaa (same as --set background=...)");
     sub->add_flag("--transparent", a.transparent, "transparent background (PNG alpha)");
     add_device_options(sub, a.device, kShotDevices);
+    sub->add_option("--scenario-from", a.scenario_from,
+                    "the scenario embedded in a PNG that attitude shot wrote: re-render that figure (overrides apply "
+                    "on top)");
+    sub->add_option("--dpi", a.dpi, "the print resolution the PNG records (pHYs), in dots per inch, e.g. 300");
+    sub->add_flag("--no-embedded-scenario", a.no_embedded_scenario,
+                  "leave the scenario out of the PNG (it names the model's path)");
     sub->add_flag("--quiet", a.quiet, "print nothing but errors");
     return sub;
 }
@@ -161,7 +195,14 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
     const auto bad = [&](const std::string& m) { return print_error(err, m), kExitBadInput; };
     auto target = parse_output(a.output);
     if (!target) return bad(target.error().message);
-    auto start = starting_scenario(a.scenario, a.preset);
+    std::optional<double> dpi;
+    if (!a.dpi.empty()) {
+        auto value = parse_number(a.dpi);
+        if (!value || !(*value > 0) || *value > 100000)
+            return bad("--dpi " + a.dpi + ": expected dots per inch, a number in (0, 100000]");
+        dpi = *value;
+    }
+    auto start = starting_scenario(a.scenario, a.preset, a.scenario_from);
     if (!start) return bad(start.error().message);
     Scenario s = std::move(start).value();
     // The options that are --set shorthands: an error names the option and
@@ -211,14 +252,22 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
     render::Painter painter(**device);
 
     const bool progress = !a.quiet && count > 1 && isatty(STDERR_FILENO);
+    // What every PNG says beside its pixels: sRGB (the frame is drawn in
+    // sRGB), the print size, the program, and the scenario as it stands
+    // after the overrides, so that --scenario-from re-renders it.
+    render::PngInfo png_info;
+    png_info.srgb = true;
+    png_info.dpi = dpi;
+    png_info.software = std::string("attitude ") + ATTITUDE_VERSION;
+    if (!a.no_embedded_scenario) png_info.scenario = to_json(s);
     // One image: nothing else runs while it is compressed, so both halves at
     // once. A sequence: the next frame renders meanwhile, on the other cores.
-    PngWriter writer(count == 1 ? 2 : 1);
+    PngWriter writer(count == 1 ? 2 : 1, png_info);
     for (std::size_t i = 0; i < count; ++i) {
         auto image = painter.draw_image(shot->plan(i));
         if (!image) return print_error(err, image.error().message), kExitFailure;
         if (target->standard_output) {  // one image (check_output)
-            if (auto written = write_to_standard_output(*image); !written)
+            if (auto written = write_to_standard_output(*image, png_info); !written)
                 return print_error(err, written.error().message), kExitFailure;
             continue;
         }

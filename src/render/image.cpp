@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <system_error>
@@ -110,9 +111,122 @@ DeflatedRows deflate_rows(const Image& image, std::size_t channels, std::size_t 
     return out;
 }
 
+// Ancillary chunks (PNG specification, 11.3): sRGB with the gAMA and cHRM
+// values section 11.3.3.5 gives for it, pHYs, tEXt and iTXt (keyword,
+// compression flag and method, empty language and translated keyword, then
+// the text).
+void put_info_chunks(std::vector<std::uint8_t>& png, const PngInfo& info) {
+    if (info.srgb) {
+        const std::uint8_t intent = 0;  // perceptual
+        put_chunk(png, "sRGB", &intent, 1);
+        std::vector<std::uint8_t> gamma;
+        put_u32(gamma, 45455);
+        put_chunk(png, "gAMA", gamma.data(), gamma.size());
+        std::vector<std::uint8_t> chromaticities;
+        for (std::uint32_t v : {31270u, 32900u, 64000u, 33000u, 30000u, 60000u, 15000u, 6000u}) put_u32(chromaticities, v);
+        put_chunk(png, "cHRM", chromaticities.data(), chromaticities.size());
+    }
+    if (info.dpi) {
+        std::vector<std::uint8_t> phys;
+        const auto per_metre = static_cast<std::uint32_t>(std::lround(*info.dpi / 0.0254));
+        put_u32(phys, per_metre);
+        put_u32(phys, per_metre);
+        phys.push_back(1);  // unit: the metre
+        put_chunk(png, "pHYs", phys.data(), phys.size());
+    }
+    const auto put_itxt = [&](const char* keyword, const std::string& text, bool compress) {
+        std::vector<std::uint8_t> data(keyword, keyword + std::strlen(keyword));
+        data.insert(data.end(), {0, std::uint8_t(compress ? 1 : 0), 0, 0, 0});
+        if (compress) {
+            uLongf size = compressBound(static_cast<uLong>(text.size()));
+            std::vector<std::uint8_t> packed(size);
+            if (compress2(packed.data(), &size, reinterpret_cast<const Bytef*>(text.data()), static_cast<uLong>(text.size()),
+                          Z_BEST_COMPRESSION) != Z_OK)
+                return false;
+            data.insert(data.end(), packed.begin(), packed.begin() + static_cast<std::ptrdiff_t>(size));
+        } else {
+            data.insert(data.end(), text.begin(), text.end());
+        }
+        put_chunk(png, "iTXt", data.data(), data.size());
+        return true;
+    };
+    // Software as tEXt (Latin-1, which a version string is), which every
+    // reader shows; the scenario as iTXt, UTF-8 and compressed.
+    if (!info.software.empty()) {
+        std::vector<std::uint8_t> data{'S', 'o', 'f', 't', 'w', 'a', 'r', 'e', 0};
+        data.insert(data.end(), info.software.begin(), info.software.end());
+        put_chunk(png, "tEXt", data.data(), data.size());
+    }
+    if (!info.scenario.empty()) put_itxt(kScenarioKeyword, info.scenario, true);
+}
+
 }  // namespace
 
-Result<std::vector<std::uint8_t>> encode_png(const Image& image, int threads) {
+Result<std::optional<std::string>> png_text(const std::uint8_t* bytes, std::size_t size, const std::string& keyword,
+                                            const std::string& name, std::size_t max_bytes) {
+    if (!model::has_png_signature(bytes, size))
+        return error(name + ": not a PNG file (it does not start with the PNG signature)");
+    const auto be32 = [&](std::size_t at) {
+        return (std::uint32_t{bytes[at]} << 24) | (std::uint32_t{bytes[at + 1]} << 16) | (std::uint32_t{bytes[at + 2]} << 8) |
+               std::uint32_t{bytes[at + 3]};
+    };
+    for (std::size_t at = 8; at + 8 <= size;) {
+        const std::size_t length = be32(at);
+        if (length > size - at - 8 || size - at - 8 - length < 4)
+            return error(name + ": a PNG chunk at byte " + std::to_string(at) + " runs past the end of the file");
+        const std::uint8_t* data = bytes + at + 8;
+        if (std::memcmp(bytes + at + 4, "IEND", 4) == 0) break;
+        if (std::memcmp(bytes + at + 4, "iTXt", 4) == 0) {
+            const auto* end = data + length;
+            const auto* nul = std::find(data, end, std::uint8_t{0});
+            if (std::string(data, nul) == keyword) {
+                const auto bad = [&](const std::string& why) {
+                    return error(name + ": its iTXt chunk \"" + keyword + "\" " + why);
+                };
+                if (end - nul < 3) return bad("is cut short");
+                const bool compressed = nul[1] != 0;
+                if (nul[1] > 1 || nul[2] != 0) return bad("has an unknown compression");
+                const auto* language_end = std::find(nul + 3, end, std::uint8_t{0});
+                if (language_end == end) return bad("is cut short");
+                const auto* translated_end = std::find(language_end + 1, end, std::uint8_t{0});
+                if (translated_end == end) return bad("is cut short");
+                const auto* text = translated_end + 1;
+                const auto text_size = static_cast<std::size_t>(end - text);
+                if (!compressed) {
+                    if (text_size > max_bytes) return bad("holds more than " + std::to_string(max_bytes) + " bytes");
+                    return std::optional<std::string>(std::string(text, end));
+                }
+                // Inflated in steps, so that a small chunk cannot expand
+                // into gigabytes: at most max_bytes, else refused.
+                z_stream z{};
+                if (inflateInit(&z) != Z_OK) return bad("cannot be inflated (zlib)");
+                std::string out;
+                std::uint8_t buffer[16384];
+                z.next_in = const_cast<Bytef*>(text);
+                z.avail_in = static_cast<uInt>(text_size);
+                int status = Z_OK;
+                while (status == Z_OK) {
+                    z.next_out = buffer;
+                    z.avail_out = sizeof buffer;
+                    status = inflate(&z, Z_NO_FLUSH);
+                    out.append(reinterpret_cast<const char*>(buffer), sizeof buffer - z.avail_out);
+                    if (out.size() > max_bytes) {
+                        inflateEnd(&z);
+                        return bad("holds more than " + std::to_string(max_bytes) + " bytes");
+                    }
+                    if (status == Z_OK && z.avail_in == 0 && z.avail_out != 0) status = Z_BUF_ERROR;  // stream cut short
+                }
+                inflateEnd(&z);
+                if (status != Z_STREAM_END) return bad("is not a whole zlib stream");
+                return std::optional<std::string>(std::move(out));
+            }
+        }
+        at += 12 + length;
+    }
+    return std::optional<std::string>();
+}
+
+Result<std::vector<std::uint8_t>> encode_png(const Image& image, int threads, const PngInfo& info) {
     const auto w = static_cast<std::size_t>(image.width), h = static_cast<std::size_t>(image.height);
     if (image.width <= 0 || image.height <= 0 || image.rgba.size() != w * h * 4)
         return error("internal error: the image is empty or inconsistent");
@@ -164,13 +278,14 @@ Result<std::vector<std::uint8_t>> encode_png(const Image& image, int threads) {
     header[10] = header[11] = 0;    // deflate, adaptive filtering (one filter per row)
     header[12] = 0;                 // no interlace
     put_chunk(png, "IHDR", header, sizeof header);
+    put_info_chunks(png, info);
     put_chunk(png, "IDAT", compressed.data(), compressed.size());
     put_chunk(png, "IEND", nullptr, 0);
     return png;
 }
 
-Result<bool> write_png(const Image& image, const std::string& path, int threads) {
-    auto png = encode_png(image, threads);
+Result<bool> write_png(const Image& image, const std::string& path, int threads, const PngInfo& info) {
+    auto png = encode_png(image, threads, info);
     if (!png) return error(path + ": " + png.error().message);
     return write_file_atomically(path, *png);
 }

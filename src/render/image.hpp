@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,17 +21,36 @@ struct Image {
     }
 };
 
+// What a PNG says beside its pixels (attitude shot writes it all; goldens and
+// the golden results write none, so that their bytes depend on the pixels
+// alone). Written before the image data, in this order.
+struct PngInfo {
+    bool srgb = false;          // sRGB (perceptual), with the gAMA and cHRM it implies for older readers
+    std::optional<double> dpi;  // pHYs: pixels per metre, dpi / 0.0254 rounded (print size in layout programs)
+    std::string software;       // tEXt "Software": the program and version that wrote it (Latin-1)
+    std::string scenario;       // iTXt "attitude-scenario", zlib-compressed: the scenario that drew it, as JSON
+    friend bool operator==(const PngInfo&, const PngInfo&) = default;
+};
+inline constexpr const char* kScenarioKeyword = "attitude-scenario";
+
 // The PNG file's bytes: 8-bit RGB when every alpha is 255, else RGBA; filter
 // Sub on every row, deflate level 2 (image.cpp says why). The bytes depend
-// only on the pixels (no timestamp, no gamma or text chunks), not on
-// `threads`: with 2 or more, the two halves of the image are compressed at
-// once (a single frame waits for its PNG about half as long); with 1, one
-// after the other. A sequence's writer uses 1: its other cores are rendering.
-Result<std::vector<std::uint8_t>> encode_png(const Image& image, int threads = 1);
+// only on the pixels and `info` (no timestamp), not on `threads`: with 2 or
+// more, the two halves of the image are compressed at once (a single frame
+// waits for its PNG about half as long); with 1, one after the other. A
+// sequence's writer uses 1: its other cores are rendering.
+Result<std::vector<std::uint8_t>> encode_png(const Image& image, int threads = 1, const PngInfo& info = {});
 
 // encode_png to PATH.tmp-PID, then a rename over PATH: readers see the old
 // file or the whole new one. Safe to call from any thread.
-Result<bool> write_png(const Image& image, const std::string& path, int threads = 1);
+Result<bool> write_png(const Image& image, const std::string& path, int threads = 1, const PngInfo& info = {});
+
+// The text of the first iTXt chunk with this keyword in PNG bytes (inflated
+// when compressed, at most max_bytes of it), nullopt when there is none.
+// Refuses, with `name` first: bytes that are not a PNG, a chunk that runs
+// past the end, an iTXt that is malformed, text over max_bytes.
+Result<std::optional<std::string>> png_text(const std::uint8_t* bytes, std::size_t size, const std::string& keyword,
+                                            const std::string& name, std::size_t max_bytes);
 
 // What a PNG read back may ask for. The defaults admit anything a scenario
 // can render (image.width and image.height at most 8192) with room to spare;

@@ -5,7 +5,9 @@
 // for an image that decodes, what the comparison relies on is checked: the
 // size is inside the limits and the pixel buffer is exactly w * h * 4; our
 // writer's PNG of it decodes to the same pixels; the image compares equal to
-// itself (no differing pixel, SSIM 1).
+// itself (no differing pixel, SSIM 1). The same bytes go through png_text,
+// which attitude shot --scenario-from reads the embedded scenario with: a
+// refusal names the file, and no text is longer than its limit.
 //
 //   tools/fuzz.sh png 3600
 #include <cstddef>
@@ -19,6 +21,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     limits.max_file_bytes = 1u << 20;
     limits.max_side = 2048;
     limits.max_pixels = 512 * 512;
+    constexpr std::size_t kMaxText = 64 * 1024;
+    auto text = attitude::render::png_text(data, size, attitude::render::kScenarioKeyword, "fuzz.png", kMaxText);
+    if (!text && text.error().message.rfind("fuzz.png: ", 0) != 0) __builtin_trap();
+    if (text && *text && (*text)->size() > kMaxText) __builtin_trap();
+
     auto image = attitude::render::decode_png(data, size, "fuzz.png", limits);
     if (!image) {
         if (image.error().message.rfind("fuzz.png: ", 0) != 0) __builtin_trap();

@@ -124,6 +124,79 @@ TEST(PngReader, RefusesTruncatedAndCorruptData) {
     }
 }
 
+// The chunks beside the pixels (PngInfo) and the text read back (png_text).
+TEST(PngText, WhatIsWrittenIsReadBack) {
+    Image image{4, 3, std::vector<std::uint8_t>(48, 200)};
+    PngInfo info;
+    info.srgb = true;
+    info.dpi = 300;
+    info.software = "attitude test";
+    info.scenario = std::string("{\"description\": \"Kardanische Sperre \xe2\x80\x94\"}") + std::string(5000, ' ');
+    auto png = encode_png(image, 1, info);
+    ASSERT_TRUE(png.ok());
+    auto text = png_text(png->data(), png->size(), kScenarioKeyword, "fig.png", 1 << 20);
+    ASSERT_TRUE(text.ok()) << text.error().message;
+    ASSERT_TRUE(text->has_value());
+    EXPECT_EQ(**text, info.scenario);
+    EXPECT_LT(png->size(), 1000u) << "the scenario is compressed";
+    auto none = png_text(png->data(), png->size(), "Title", "fig.png", 1 << 20);
+    ASSERT_TRUE(none.ok());
+    EXPECT_FALSE(none->has_value());
+    // The pixels are the same with or without the chunks.
+    auto back = decode(*png);
+    ASSERT_TRUE(back.ok()) << back.error().message;
+    EXPECT_EQ(back->rgba, image.rgba);
+    auto plain = encode_png(image);
+    ASSERT_TRUE(plain.ok());
+    EXPECT_LT(plain->size(), png->size());
+    auto nothing = png_text(plain->data(), plain->size(), kScenarioKeyword, "plain.png", 1 << 20);
+    ASSERT_TRUE(nothing.ok());
+    EXPECT_FALSE(nothing->has_value());
+}
+
+Bytes itxt_png(const Bytes& chunk_data) {
+    Bytes png = signature();
+    put_chunk(png, "IHDR", ihdr(1, 1));
+    put_chunk(png, "iTXt", chunk_data);
+    put_chunk(png, "IEND", {});
+    return png;
+}
+
+Bytes itxt_data(std::uint8_t compressed, std::uint8_t method, const Bytes& text) {
+    const std::string keyword = kScenarioKeyword;
+    Bytes d(keyword.begin(), keyword.end());
+    d.insert(d.end(), {0, compressed, method, 0, 0});
+    d.insert(d.end(), text.begin(), text.end());
+    return d;
+}
+
+TEST(PngText, RefusesMalformedTextAndBombs) {
+    const auto message = [](const Bytes& png, std::size_t max_bytes = 1 << 20) {
+        auto r = png_text(png.data(), png.size(), kScenarioKeyword, "fig.png", max_bytes);
+        return r.ok() ? std::string("ok") : r.error().message;
+    };
+    EXPECT_EQ(message(itxt_png(itxt_data(2, 0, {'x'}))), "fig.png: its iTXt chunk \"attitude-scenario\" has an unknown compression");
+    EXPECT_EQ(message(itxt_png(itxt_data(1, 0, {'n', 'o', 't', ' ', 'z'}))),
+              "fig.png: its iTXt chunk \"attitude-scenario\" is not a whole zlib stream");
+    Bytes cut = zlib_of(Bytes(100, 'a'));
+    cut.resize(cut.size() / 2);
+    EXPECT_EQ(message(itxt_png(itxt_data(1, 0, cut))),
+              "fig.png: its iTXt chunk \"attitude-scenario\" is not a whole zlib stream");
+    // 64 MiB of zeros in a few kilobytes: refused at the limit, never inflated whole.
+    EXPECT_EQ(message(itxt_png(itxt_data(1, 0, zlib_of(Bytes(64u << 20, 0)))), 1 << 20),
+              "fig.png: its iTXt chunk \"attitude-scenario\" holds more than 1048576 bytes");
+    const std::string keyword = kScenarioKeyword;
+    Bytes no_language(keyword.begin(), keyword.end());
+    no_language.insert(no_language.end(), {0, 0, 0});
+    EXPECT_EQ(message(itxt_png(no_language)), "fig.png: its iTXt chunk \"attitude-scenario\" is cut short");
+    Bytes truncated = itxt_png(itxt_data(0, 0, {'{', '}'}));
+    truncated.resize(truncated.size() - 20);
+    EXPECT_EQ(message(truncated), "fig.png: a PNG chunk at byte 33 runs past the end of the file");
+    EXPECT_EQ(message({'G', 'I', 'F', '8', '9', 'a', 0, 0, 0}),
+              "fig.png: not a PNG file (it does not start with the PNG signature)");
+    EXPECT_EQ(message(itxt_png(itxt_data(0, 0, {'{', '}'}))), "ok");
+}
+
 struct PngFile : ::testing::Test {
     fs::path dir = fs::temp_directory_path() / ("attitude-png-read-" + std::to_string(::getpid()));
     void SetUp() override { fs::create_directories(dir); }

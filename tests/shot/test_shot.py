@@ -460,6 +460,116 @@ class PngWriting(InScratchFolder):
         self.assertEqual(os.listdir(self.tmp), [], "no frame, no temporary")
 
 
+def png_chunks(path):
+    """[(type, data)] of a PNG, every CRC checked."""
+    data = open(path, "rb").read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
+    pos, chunks = 8, []
+    while pos < len(data):
+        (length,) = struct.unpack(">I", data[pos:pos + 4])
+        kind, body = data[pos + 4:pos + 8], data[pos + 8:pos + 8 + length]
+        (crc,) = struct.unpack(">I", data[pos + 8 + length:pos + 12 + length])
+        assert zlib.crc32(kind + body) == crc, "bad CRC in %s" % kind
+        chunks.append((kind.decode("latin-1"), body))
+        pos += 12 + length
+    return chunks
+
+
+def itxt(body):
+    """(keyword, text) of an iTXt chunk, read by the PNG specification's layout."""
+    keyword, rest = body.split(b"\0", 1)
+    compressed, method, rest = rest[0], rest[1], rest[2:]
+    assert method == 0
+    _language, rest = rest.split(b"\0", 1)
+    _translated, text = rest.split(b"\0", 1)
+    return keyword.decode("latin-1"), (zlib.decompress(text) if compressed else text).decode("utf-8")
+
+
+class PngMetadata(InScratchFolder):
+    """What a figure says beside its pixels: sRGB, its print size, the program,
+    and the scenario, from which --scenario-from renders it again."""
+
+    def test_a_shot_records_colour_space_print_size_program_and_scenario(self):
+        out = self.path("fig.png")
+        r = run("shot", "--preset", "gimbal-lock", "--size", "320x180", "--dpi", "300", "--set",
+                "description=Kardanische Sperre \u2014 \u4e07\u5411\u9501", "-o", out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        chunks = png_chunks(out)
+        kinds = [k for k, _ in chunks]
+        self.assertEqual(kinds[0], "IHDR")
+        self.assertLess(kinds.index("iTXt"), kinds.index("IDAT"), "the text before the image data")
+        body = dict(chunks)
+        self.assertEqual(body["sRGB"], b"\0", "perceptual")
+        self.assertEqual(struct.unpack(">I", body["gAMA"])[0], 45455)
+        self.assertEqual(struct.unpack(">IIB", body["pHYs"]), (11811, 11811, 1), "300 dpi in pixels per metre")
+        self.assertTrue(body["tEXt"].startswith(b"Software\0attitude "), body["tEXt"])
+        texts = dict(itxt(b) for k, b in chunks if k == "iTXt")
+        scenario = json.loads(texts["attitude-scenario"])
+        self.assertEqual(scenario["name"], "gimbal-lock")
+        self.assertEqual(scenario["description"], "Kardanische Sperre \u2014 \u4e07\u5411\u9501")
+        self.assertEqual((scenario["image"]["width"], scenario["image"]["height"]), (320, 180))
+        # Without --dpi, no pHYs; without the scenario when asked.
+        plain = self.path("plain.png")
+        self.assertEqual(run("shot", "--size", "64x64", "--no-embedded-scenario", "-o", plain).returncode, 0)
+        kinds = [k for k, _ in png_chunks(plain)]
+        self.assertNotIn("pHYs", kinds)
+        self.assertNotIn("iTXt", kinds)
+        self.assertIn("sRGB", kinds)
+
+    def test_scenario_from_renders_the_figure_again_byte_for_byte(self):
+        for backend in ("gl", "vulkan"):
+            first, again = self.path(backend + "-1.png"), self.path(backend + "-2.png")
+            r = run("shot", "--backend", backend, "--preset", "matrix-nonsense", "--size", "400x240",
+                    "--from", "axis:0,1,0:80", "--set", "overlays.ground_grid=true", "-o", first)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            r = run("shot", "--backend", backend, "--scenario-from", first, "-o", again)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertEqual(open(first, "rb").read(), open(again, "rb").read(), backend)
+        # Overrides apply on top of the embedded scenario.
+        smaller = self.path("smaller.png")
+        r = run("shot", "--scenario-from", self.path("gl-1.png"), "--size", "200x120", "-o", smaller)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(struct.unpack(">II", dict(png_chunks(smaller))["IHDR"][:8]), (200, 120))
+        scenario = json.loads(dict(itxt(b) for k, b in png_chunks(smaller) if k == "iTXt")["attitude-scenario"])
+        self.assertEqual(scenario["keys"]["from"], "axis:0,1,0:80")
+        self.assertTrue(scenario["overlays"]["ground_grid"])
+
+    def test_scenario_from_refuses_what_holds_no_scenario(self):
+        bare = self.path("bare.png")
+        self.assertEqual(run("shot", "--size", "64x64", "--no-embedded-scenario", "-o", bare).returncode, 0)
+        notes = self.path("notes.txt")
+        open(notes, "w").write("not a png")
+        for args, words in [
+            (["--scenario-from", bare], bare + ": holds no scenario"),
+            (["--scenario-from", notes], notes + ": not a PNG file"),
+            (["--scenario-from", self.tmp], self.tmp + ": not a regular file"),
+            (["--scenario-from", self.path("none.png")], "none.png: not a regular file"),
+            (["--scenario-from", bare, "--preset", "gimbal-lock"], "give one of them"),
+            (["--dpi", "0"], "--dpi 0: expected dots per inch"),
+            (["--dpi", "lots"], "--dpi lots: expected dots per inch"),
+        ]:
+            r = run("shot", *args, "-o", self.path("out.png"))
+            self.assertEqual(r.returncode, 2, (args, r.stderr))
+            self.assertIn(words, r.stderr, args)
+            self.assertFalse(os.path.exists(self.path("out.png")))
+        # A scenario that was tampered with is refused as a scenario file would be.
+        fig = self.path("fig.png")
+        self.assertEqual(run("shot", "--size", "64x64", "-o", fig).returncode, 0)
+        data = open(fig, "rb").read()
+        chunks = png_chunks(fig)
+        out = bytearray(data[:8])
+        for kind, body in chunks:
+            if kind == "iTXt" and body.startswith(b"attitude-scenario\0"):
+                text = json.loads(itxt(body)[1])
+                text["observer"]["fov_deg"] = 200
+                body = b"attitude-scenario\0\0\0\0\0" + json.dumps(text).encode()
+            out += struct.pack(">I", len(body)) + kind.encode() + body + struct.pack(">I", zlib.crc32(kind.encode() + body))
+        open(fig, "wb").write(bytes(out))
+        r = run("shot", "--scenario-from", fig, "-o", self.path("out.png"))
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn(fig + " (its embedded scenario): $.observer.fov_deg: 200 is out of range", r.stderr)
+
+
 if __name__ == "__main__":
     args = sys.argv[1:]
     ATTITUDE = args[args.index("--attitude") + 1]

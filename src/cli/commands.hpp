@@ -4,6 +4,8 @@
 #pragma once
 
 #include <iosfwd>
+#include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -56,6 +58,8 @@ struct ShotArgs {
     std::string scenario_from;  // --scenario-from PNG: the scenario a PNG of attitude shot carries
     std::string dpi;            // --dpi N: the PNG's pHYs chunk (print size)
     bool no_embedded_scenario = false;  // leave the scenario out of the PNG
+    bool crop = false;          // --crop: trim to the drawn content plus a margin
+    std::string crop_margin;    // --crop-margin PX (default: the image height / 45)
     std::vector<std::string> sets;
     std::string from, to, methods, t, frames, layout, size, model, background;
     bool transparent = false;
@@ -124,7 +128,12 @@ Result<Scenario> starting_scenario(const std::string& scenario_file, const std::
                                    const std::string& scenario_png = "");
 
 // The scenario that attitude shot embedded in a PNG it wrote (its iTXt chunk
-// attitude-scenario), parsed as a scenario file in the PNG's folder.
-Result<Scenario> scenario_from_png(const std::string& path);
+// attitude-scenario), parsed as a scenario file in the PNG's folder, and the
+// crop it applied (attitude-crop), if any.
+struct EmbeddedFigure {
+    Scenario scenario;
+    std::optional<std::array<int, 4>> crop;  // x, y, width, height in the scenario's image
+};
+Result<EmbeddedFigure> scenario_from_png(const std::string& path);
 
 }  // namespace attitude::cli

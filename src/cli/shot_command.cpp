@@ -6,7 +6,9 @@
 // frame i + 1 renders.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cassert>
+#include <cmath>
 #include <cerrno>
 #include <cstring>
 #include <condition_variable>
@@ -119,7 +121,7 @@ private:
 
 }  // namespace
 
-Result<Scenario> scenario_from_png(const std::string& path) {
+Result<EmbeddedFigure> scenario_from_png(const std::string& path) {
     // The PNG reader's rules for the file (regular, at most its size limit).
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) return error(path + ": not a regular file (--scenario-from takes a PNG)");
@@ -136,7 +138,27 @@ Result<Scenario> scenario_from_png(const std::string& path) {
         return error(path + ": holds no scenario (attitude shot embeds one in every PNG it writes, unless told "
                             "--no-embedded-scenario; this one was not written by attitude shot)");
     const std::string folder = std::filesystem::absolute(path).parent_path().string();
-    return parse_scenario(**text, path + " (its embedded scenario)", folder);
+    auto scenario = parse_scenario(**text, path + " (its embedded scenario)", folder);
+    if (!scenario) return scenario.error();
+    EmbeddedFigure figure{std::move(scenario).value(), std::nullopt};
+    auto crop = render::png_text(bytes.data(), bytes.size(), render::kCropKeyword, path, 64);
+    if (!crop) return crop.error();
+    if (*crop) {
+        auto numbers = parse_number_list(**crop, 4);
+        const auto& im = figure.scenario.image;
+        bool ok = numbers.ok();
+        std::array<int, 4> r{};
+        for (std::size_t i = 0; ok && i < 4; ++i) {
+            const double v = (*numbers)[i];
+            ok = v >= 0 && v <= 8192 && v == std::floor(v);
+            if (ok) r[i] = static_cast<int>(v);
+        }
+        ok = ok && r[2] > 0 && r[3] > 0 && r[0] + r[2] <= im.width && r[1] + r[3] <= im.height;
+        if (!ok) return error(path + ": its attitude-crop '" + **crop + "' is not x,y,width,height inside its " +
+                              std::to_string(im.width) + "x" + std::to_string(im.height) + " image");
+        figure.crop = r;
+    }
+    return figure;
 }
 
 Result<Scenario> starting_scenario(const std::string& scenario_file, const std::string& preset,
@@ -145,7 +167,11 @@ Result<Scenario> starting_scenario(const std::string& scenario_file, const std::
         return error(scenario_png.empty() ? "SCENARIO and --preset: give one or the other"
                                           : "SCENARIO, --preset and --scenario-from: give one of them");
     if (!scenario_file.empty()) return load_scenario_file(scenario_file);
-    if (!scenario_png.empty()) return scenario_from_png(scenario_png);
+    if (!scenario_png.empty()) {
+        auto figure = scenario_from_png(scenario_png);
+        if (!figure) return figure.error();
+        return std::move(figure).value().scenario;
+    }
     if (!preset.empty()) {
         auto loaded = load_preset(preset, data_folder() + "/scenarios");
         if (!loaded) return error("--preset " + preset + ": " + loaded.error().message);
@@ -184,6 +210,10 @@ CLI::App* add_shot_command(CLI::App& app, ShotArgs& a) {
     sub->add_option("--dpi", a.dpi, "the print resolution the PNG records (pHYs), in dots per inch, e.g. 300");
     sub->add_flag("--no-embedded-scenario", a.no_embedded_scenario,
                   "leave the scenario out of the PNG (it names the model's path)");
+    sub->add_flag("--crop", a.crop,
+                  "trim the image to what was drawn plus a margin (a sequence: to what any frame drew, so that "
+                  "every frame has one size; it is rendered twice)");
+    sub->add_option("--crop-margin", a.crop_margin, "the margin --crop leaves, in pixels (default: the image height / 45)");
     sub->add_flag("--quiet", a.quiet, "print nothing but errors");
     return sub;
 }
@@ -202,9 +232,26 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
             return bad("--dpi " + a.dpi + ": expected dots per inch, a number in (0, 100000]");
         dpi = *value;
     }
+    std::optional<int> crop_margin;
+    if (!a.crop_margin.empty()) {
+        auto value = parse_number(a.crop_margin);
+        if (!a.crop) return bad("--crop-margin: only with --crop");
+        if (!value || !(*value >= 0) || *value > 8192 || *value != std::floor(*value))
+            return bad("--crop-margin " + a.crop_margin + ": expected a whole number of pixels in [0, 8192]");
+        crop_margin = static_cast<int>(*value);
+    }
+    // A figure's own crop, when it is rendered again from its PNG as it was
+    // (no --crop, and the image size not overridden: checked below).
+    std::optional<std::array<int, 4>> embedded_crop;
+    if (!a.scenario_from.empty() && a.scenario.empty() && a.preset.empty()) {
+        auto figure = scenario_from_png(a.scenario_from);
+        if (!figure) return bad(figure.error().message);
+        embedded_crop = figure->crop;
+    }
     auto start = starting_scenario(a.scenario, a.preset, a.scenario_from);
     if (!start) return bad(start.error().message);
     Scenario s = std::move(start).value();
+    const Scenario::Image embedded_image = s.image;
     // The options that are --set shorthands: an error names the option and
     // the value as typed ("--size 100000x100000: width: ..."), not the
     // --set KEY it stands for.
@@ -260,12 +307,48 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
     png_info.dpi = dpi;
     png_info.software = std::string("attitude ") + ATTITUDE_VERSION;
     if (!a.no_embedded_scenario) png_info.scenario = to_json(s);
+
+    // --crop: the content of every frame, found in a first pass (one image
+    // is kept from it, not drawn again); the margin added; every frame cut
+    // to that one rectangle. A figure rendered again from its PNG gets the
+    // crop it had, as long as its image size is the same.
+    std::optional<render::PixelRect> crop;
+    std::optional<render::Image> kept;
+    if (a.crop) {
+        const auto channel = [](double v) { return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0, 1.0) * 255)); };
+        const std::uint8_t background[3] = {channel(s.image.background.r), channel(s.image.background.g),
+                                            channel(s.image.background.b)};
+        std::optional<render::PixelRect> drawn;
+        for (std::size_t i = 0; i < count; ++i) {
+            auto image = painter.draw_image(shot->plan(i));
+            if (!image) return print_error(err, image.error().message), kExitFailure;
+            if (const auto b = render::content_bounds(*image, background, s.image.transparent)) {
+                if (!drawn) drawn = *b;
+                const int x1 = std::max(drawn->x + drawn->width, b->x + b->width);
+                const int y1 = std::max(drawn->y + drawn->height, b->y + b->height);
+                drawn->x = std::min(drawn->x, b->x), drawn->y = std::min(drawn->y, b->y);
+                drawn->width = x1 - drawn->x, drawn->height = y1 - drawn->y;
+            }
+            if (count == 1) kept = std::move(image).value();
+        }
+        const int margin = crop_margin.value_or(std::max(2, static_cast<int>(std::lround(s.image.height / 45.0))));
+        crop = drawn ? render::with_margin(*drawn, margin, s.image.width, s.image.height)
+                     : render::PixelRect{0, 0, s.image.width, s.image.height};
+    } else if (embedded_crop && s.image.width == embedded_image.width && s.image.height == embedded_image.height) {
+        crop = render::PixelRect{(*embedded_crop)[0], (*embedded_crop)[1], (*embedded_crop)[2], (*embedded_crop)[3]};
+    }
+    if (crop)
+        png_info.crop = std::to_string(crop->x) + "," + std::to_string(crop->y) + "," + std::to_string(crop->width) +
+                        "," + std::to_string(crop->height);
+
     // One image: nothing else runs while it is compressed, so both halves at
     // once. A sequence: the next frame renders meanwhile, on the other cores.
     PngWriter writer(count == 1 ? 2 : 1, png_info);
     for (std::size_t i = 0; i < count; ++i) {
-        auto image = painter.draw_image(shot->plan(i));
+        auto image = kept ? Result<render::Image>(std::move(*kept)) : painter.draw_image(shot->plan(i));
+        kept.reset();
         if (!image) return print_error(err, image.error().message), kExitFailure;
+        if (crop) image = render::cropped(*image, *crop);
         if (target->standard_output) {  // one image (check_output)
             if (auto written = write_to_standard_output(*image, png_info); !written)
                 return print_error(err, written.error().message), kExitFailure;
@@ -295,7 +378,9 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
              << (target->standard_output ? std::string("standard output")
                  : count == 1            ? output_file(*target, 0, 1)
                                          : output_file(*target, 0, count) + " .. " + output_file(*target, count - 1, count))
-             << " (" << s.image.width << "x" << s.image.height << ", " << info.api << " on " << info.renderer << ", "
+             << " (" << (crop ? crop->width : s.image.width) << "x" << (crop ? crop->height : s.image.height)
+             << (crop ? " cropped from " + std::to_string(s.image.width) + "x" + std::to_string(s.image.height) : "")
+             << ", " << info.api << " on " << info.renderer << ", "
              << info.context << ")\n";
         for (const std::string& line : shot->report_lines()) said << line << "\n";
     }

@@ -18,6 +18,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <system_error>
@@ -158,9 +159,42 @@ void put_info_chunks(std::vector<std::uint8_t>& png, const PngInfo& info) {
         put_chunk(png, "tEXt", data.data(), data.size());
     }
     if (!info.scenario.empty()) put_itxt(kScenarioKeyword, info.scenario, true);
+    if (!info.crop.empty()) put_itxt(kCropKeyword, info.crop, false);
 }
 
 }  // namespace
+
+std::optional<PixelRect> content_bounds(const Image& image, const std::uint8_t background[3], bool transparent,
+                                        int tolerance) {
+    int left = image.width, right = -1, top = image.height, bottom = -1;
+    for (int y = 0; y < image.height; ++y) {
+        const std::uint8_t* p = image.pixel(0, y);
+        for (int x = 0; x < image.width; ++x, p += 4) {
+            const bool content = transparent ? p[3] != 0
+                                             : std::abs(int(p[0]) - int(background[0])) > tolerance ||
+                                                   std::abs(int(p[1]) - int(background[1])) > tolerance ||
+                                                   std::abs(int(p[2]) - int(background[2])) > tolerance;
+            if (!content) continue;
+            left = std::min(left, x), right = std::max(right, x);
+            top = std::min(top, y), bottom = std::max(bottom, y);
+        }
+    }
+    if (right < 0) return std::nullopt;
+    return PixelRect{left, top, right - left + 1, bottom - top + 1};
+}
+
+PixelRect with_margin(const PixelRect& rect, int margin, int width, int height) {
+    const int x0 = std::max(0, rect.x - margin), y0 = std::max(0, rect.y - margin);
+    const int x1 = std::min(width, rect.x + rect.width + margin), y1 = std::min(height, rect.y + rect.height + margin);
+    return {x0, y0, x1 - x0, y1 - y0};
+}
+
+Image cropped(const Image& image, const PixelRect& rect) {
+    Image out{rect.width, rect.height, std::vector<std::uint8_t>(static_cast<std::size_t>(rect.width) * static_cast<std::size_t>(rect.height) * 4)};
+    for (int y = 0; y < rect.height; ++y)
+        std::memcpy(out.pixel(0, y), image.pixel(rect.x, rect.y + y), static_cast<std::size_t>(rect.width) * 4);
+    return out;
+}
 
 Result<std::optional<std::string>> png_text(const std::uint8_t* bytes, std::size_t size, const std::string& keyword,
                                             const std::string& name, std::size_t max_bytes) {

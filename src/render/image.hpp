@@ -21,6 +21,25 @@ struct Image {
     }
 };
 
+// A rectangle of pixels, x and y from the top left.
+struct PixelRect {
+    int x = 0, y = 0, width = 0, height = 0;
+    friend bool operator==(const PixelRect&, const PixelRect&) = default;
+};
+
+// The smallest rectangle holding every pixel that is not background: with
+// `transparent`, every pixel whose alpha is not 0; else every pixel whose
+// colour differs from `background` (8-bit sRGB) by more than `tolerance` in a
+// channel. nullopt when the image is all background.
+std::optional<PixelRect> content_bounds(const Image& image, const std::uint8_t background[3], bool transparent,
+                                        int tolerance = 1);
+
+// `rect` grown by `margin` on every side, clipped to a width x height image.
+PixelRect with_margin(const PixelRect& rect, int margin, int width, int height);
+
+// The pixels of `rect` (which must lie inside the image) as an image of their own.
+Image cropped(const Image& image, const PixelRect& rect);
+
 // What a PNG says beside its pixels (attitude shot writes it all; goldens and
 // the golden results write none, so that their bytes depend on the pixels
 // alone). Written before the image data, in this order.
@@ -29,9 +48,11 @@ struct PngInfo {
     std::optional<double> dpi;  // pHYs: pixels per metre, dpi / 0.0254 rounded (print size in layout programs)
     std::string software;       // tEXt "Software": the program and version that wrote it (Latin-1)
     std::string scenario;       // iTXt "attitude-scenario", zlib-compressed: the scenario that drew it, as JSON
+    std::string crop;           // iTXt "attitude-crop": "x,y,width,height" of the scenario's image it shows, or ""
     friend bool operator==(const PngInfo&, const PngInfo&) = default;
 };
 inline constexpr const char* kScenarioKeyword = "attitude-scenario";
+inline constexpr const char* kCropKeyword = "attitude-crop";
 
 // The PNG file's bytes: 8-bit RGB when every alpha is 255, else RGBA; filter
 // Sub on every row, deflate level 2 (image.cpp says why). The bytes depend

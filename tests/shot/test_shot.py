@@ -570,6 +570,68 @@ class PngMetadata(InScratchFolder):
         self.assertIn(fig + " (its embedded scenario): $.observer.fov_deg: 200 is out of range", r.stderr)
 
 
+class Crop(InScratchFolder):
+    """--crop: the drawn content plus a margin, the same rectangle for every
+    frame of a sequence, recorded so that --scenario-from cuts it again."""
+
+    def test_a_crop_is_the_drawn_part_of_the_full_render_plus_the_margin(self):
+        full, cut = self.path("full.png"), self.path("cut.png")
+        args = ["--preset", "matrix-nonsense", "--size", "640x480", "--background", "#ffffff"]
+        self.assertEqual(run("shot", *args, "-o", full).returncode, 0)
+        r = run("shot", *args, "--crop", "--crop-margin", "5", "-o", cut)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("cropped from 640x480", r.stdout)
+        fw, fh, fp = png_pixels(full)
+        cw, ch, cp = png_pixels(cut)
+        x, y, w, h = (int(v) for v in dict(itxt(b) for k, b in png_chunks(cut) if k == "iTXt")["attitude-crop"].split(","))
+        self.assertEqual((w, h), (cw, ch))
+        self.assertLess(ch, fh, "a 4:3 image of a row of five has empty rows")
+        for row in range(ch):  # the crop is exactly that part of the full render
+            self.assertEqual(cp[4 * cw * row:4 * cw * (row + 1)], fp[4 * (fw * (y + row) + x):4 * (fw * (y + row) + x + cw)])
+        # Everything outside the rectangle is background, and the content
+        # comes within the margin of each side the image did not stop it at.
+        white = b"\xff\xff\xff\xff"
+        def is_background(px, py):
+            i = 4 * (fw * py + px)
+            return all(abs(a - b) <= 1 for a, b in zip(fp[i:i + 4], white))
+        outside = [(px, py) for py in range(0, fh, 3) for px in range(0, fw, 3) if not (x <= px < x + w and y <= py < y + h)]
+        self.assertTrue(all(is_background(px, py) for px, py in outside))
+        if y > 0:
+            self.assertFalse(all(is_background(px, y + 5) for px in range(fw)), "content on the row past the top margin")
+        if y + h < fh:
+            self.assertFalse(all(is_background(px, y + h - 6) for px in range(fw)), "and before the bottom margin")
+        # Rendered again from the figure: the same crop, byte for byte.
+        again = self.path("again.png")
+        self.assertEqual(run("shot", "--scenario-from", cut, "-o", again).returncode, 0)
+        self.assertEqual(open(cut, "rb").read(), open(again, "rb").read())
+        # At another size the old rectangle means nothing: not cropped.
+        bigger = self.path("bigger.png")
+        self.assertEqual(run("shot", "--scenario-from", cut, "--size", "800x600", "-o", bigger).returncode, 0)
+        self.assertEqual(png_pixels(bigger)[:2], (800, 600))
+
+    def test_a_cropped_sequence_has_one_size_and_transparent_crops_by_alpha(self):
+        out = self.path("seq.png")
+        r = run("shot", "--preset", "matrix-nonsense", "--size", "320x240", "--layout", "single", "--methods", "slerp",
+                "--frames", "4", "--transparent", "--crop", "-o", out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        sizes = {png_pixels(self.path("seq-%04d.png" % i))[:2] for i in range(4)}
+        self.assertEqual(len(sizes), 1, sizes)
+        (w, h), = sizes
+        self.assertLess(w * h, 320 * 240)
+        for i in range(4):
+            _, _, px = png_pixels(self.path("seq-%04d.png" % i))
+            self.assertEqual(px[3::4][0], 0, "a transparent margin")
+
+    def test_bad_crop_options_exit_2(self):
+        for args, words in [(["--crop-margin", "4"], "--crop-margin: only with --crop"),
+                            (["--crop", "--crop-margin", "-1"], "--crop-margin -1: expected a whole number"),
+                            (["--crop", "--crop-margin", "2.5"], "--crop-margin 2.5: expected a whole number")]:
+            r = run("shot", *args, "-o", self.path("x.png"))
+            self.assertEqual(r.returncode, 2, (args, r.stderr))
+            self.assertIn(words, r.stderr)
+            self.assertFalse(os.path.exists(self.path("x.png")))
+
+
 if __name__ == "__main__":
     args = sys.argv[1:]
     ATTITUDE = args[args.index("--attitude") + 1]

@@ -99,6 +99,7 @@ img { display: block; max-width: 420px; border: 1px solid #d0d7de;
 .toggle { display: inline-block; margin: 0.3em 0 0.6em; font-size: 13px; }
 table.passed-list img { max-width: 160px; }
 #one-to-one:checked ~ main table.passed-list img { max-width: none; }
+#zoom-4:checked ~ main .images img { max-width: none; zoom: 4; image-rendering: pixelated; }
 table.passed-list { border-collapse: collapse; background: #fff; }
 table.passed-list td, table.passed-list th { padding: 2px 8px; border-bottom: 1px solid #eee; text-align: left; font-size: 12px; }
 )";
@@ -225,9 +226,12 @@ Result<bool> write_report(const std::vector<BackendReport>& reports, const std::
       << xml_escaped(fs::absolute(goldens).lexically_normal().string())
       << "</code>. Hover over an expected image to see the actual one in its place; click an image to open "
          "it alone.</p>\n"
-      // Pure CSS, no script: the box shows every image at its own size.
+      // Pure CSS, no script: one box shows every image at its own size,
+      // the other the failures' at 4:1 with pixels kept square.
       << "<input type=\"checkbox\" id=\"one-to-one\"><label class=\"toggle\" for=\"one-to-one\"> images at 1:1 "
-         "(their own pixels, not scaled to fit)</label>\n<main>\n";
+         "(their own pixels, not scaled to fit)</label>\n"
+      << "<input type=\"checkbox\" id=\"zoom-4\"><label class=\"toggle\" for=\"zoom-4\"> the failures' images "
+         "magnified 4 times, each pixel a square (to see a difference of a few pixels)</label>\n<main>\n";
     for (const auto& b : reports) {
         h << "<p class=\"driver\">" << render::backend_id(b.backend) << ": "
           << xml_escaped(b.device_ok ? describe(b.device) : "no device: " + b.device_error) << "</p>\n";

@@ -137,6 +137,23 @@ def report(a, tmp):
             colours.add(row[4 * x:4 * x + 3])
     print(f"screenshot {shot}: {w}x{h}, {len(colours)} distinct colours in a 1/49 sample")
     assert len(colours) > 50, "the screenshot of the report looks blank"
+    # The 4:1 box, ticked: the failures' images fill far more of the window,
+    # with their pixels as squares (so fewer distinct colours per area).
+    assert 'id="zoom-4"' in html and "zoom: 4; image-rendering: pixelated;" in html
+    zoomed_html = os.path.join(out, "zoomed.html")
+    open(zoomed_html, "w").write(html.replace('id="zoom-4">', 'id="zoom-4" checked>'))
+    zoomed_shot = os.path.join(tmp, "zoomed.png")
+    subprocess.run([a.chromium, "--headless=new", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
+                    f"--screenshot={zoomed_shot}", "--window-size=1400,900", "file://" + zoomed_html],
+                   capture_output=True, text=True, timeout=120)
+
+    def scene_background(path):  # the renders' own background, #20242a: how much of the window they fill
+        w, h, rows = pngs.read_png(path)
+        hits = sum(1 for y in range(0, h, 5) for x in range(0, w, 5) if rows[y][4 * x:4 * x + 3] == b"\x20\x24\x2a")
+        return hits / ((h // 5 + 1) * (w // 5 + 1))
+    plain_fill, zoomed_fill = scene_background(shot), scene_background(zoomed_shot)
+    print(f"the renders fill {plain_fill:.2f} of the window, {zoomed_fill:.2f} with the 4:1 box ticked")
+    assert zoomed_fill > plain_fill + 0.2, (plain_fill, zoomed_fill)
 
 
 def cli(a, tmp):

@@ -133,6 +133,7 @@ add_library(attitude_viewer STATIC
 target_link_libraries(attitude_viewer
   PUBLIC attitude_viewer_state attitude_core attitude_model attitude_scene attitude_render
   PRIVATE attitude_imgui_glfw glfw attitude_warnings)
+target_compile_definitions(attitude_viewer PRIVATE ATTITUDE_VERSION_TEXT="${PROJECT_VERSION}")
 target_sources(attitude_cli PRIVATE cli/view_command.cpp)
 target_link_libraries(attitude_cli PRIVATE attitude_viewer)
 

@@ -1118,7 +1118,14 @@ int Viewer::run() {
                 status = 1;
                 break;
             }
-            if (auto written = render::write_png(*image, path); !written) say("screenshot: " + written.error().message);
+            // Without panels it carries the setup, as attitude shot's PNGs
+            // do: `attitude shot --scenario-from` renders it again.
+            render::PngInfo png_info;
+            png_info.srgb = true;
+            png_info.software = std::string("attitude ") + ATTITUDE_VERSION_TEXT + " view";
+            if (!screenshot_with_panels_) png_info.scenario = state_.exported_json();
+            if (auto written = render::write_png(*image, path, 1, png_info); !written)
+                say("screenshot: " + written.error().message);
             else say("screenshot " + path);
             if (screenshot_with_panels_) {
                 ++frames_drawn_;

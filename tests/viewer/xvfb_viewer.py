@@ -292,6 +292,12 @@ class ViewerSession(ViewerHelpers, unittest.TestCase):
         self.assertEqual((scenario["image"]["width"], scenario["image"]["height"]), (1500, 860))
         status, output = golden_run(ARGS.attitude, ARGS.backend, exported, path0)
         self.assertEqual(status, 0, f"attitude golden run: the export's render is not the viewer's F12:\n{output}")
+        # The F12 image carries that setup itself: attitude shot --scenario-from renders it again.
+        again = os.path.join(self.dir, "again.png")
+        subprocess.run([ARGS.attitude, "shot", "--backend", ARGS.backend, "--scenario-from", path0, "-o", again, "--quiet"],
+                       check=True, timeout=ARGS.timeout)
+        self.assertLess(differing_fraction(rgb_pixels(again), shot0, 2), 0.0002,
+                        "attitude shot --scenario-from the F12 image does not draw it")
 
         # Right: one frame forward; the labels' t and the poses move.
         self.key("Right")

@@ -21,6 +21,28 @@ namespace attitude::scene {
 
 namespace {
 
+double contrast(double a, double b) { return (std::max(a, b) + 0.05) / (std::min(a, b) + 0.05); }
+
+}  // namespace
+
+double relative_luminance(Color srgb) {
+    const Color c = srgb_to_linear(srgb);
+    return 0.2126 * double(c.r) + 0.7152 * double(c.g) + 0.0722 * double(c.b);
+}
+
+LabelInks label_inks(Color background) {
+    // The light ink is what the labels always were (0.92 linear); the dark
+    // one is #1d2125 (the report's text).
+    const LabelInks light{{0.92f, 0.92f, 0.92f, 1}, {0.6f, 0.6f, 0.65f, 1}, {0.7f, 0.7f, 0.7f, 1}};
+    const Color grey = srgb_to_linear({0x57 / 255.0f, 0x60 / 255.0f, 0x6a / 255.0f, 1});
+    const LabelInks dark{srgb_to_linear({0x1d / 255.0f, 0x21 / 255.0f, 0x25 / 255.0f, 1}), grey, grey};
+    const double bg = relative_luminance(background);
+    const auto lum = [](Color linear) { return 0.2126 * double(linear.r) + 0.7152 * double(linear.g) + 0.0722 * double(linear.b); };
+    return contrast(lum(light.main), bg) >= contrast(lum(dark.main), bg) ? light : dark;
+}
+
+namespace {
+
 // The one place the frame's defaults come from.
 const Scenario& default_scenario() {
     static const Scenario s;
@@ -270,7 +292,7 @@ Plan plan_frame(const FrameSpec& spec, const ModelRef& model) {
                                    float(cell.rect.x) + 4 * s,
                                    float(cell.rect.y) + 4 * s,
                                    s,
-                                   {0.92f, 0.92f, 0.92f, 1}});
+                                   label_inks(spec.background).main});
         }
         plan.viewports.push_back(std::move(vp));
     }

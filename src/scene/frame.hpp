@@ -81,6 +81,19 @@ DrawUniforms draw_uniforms(const StageMatrices& stages, const FrameSpec& spec);
 // it is from slerp (the others).
 std::string label_text(const FrameSpec& spec, Method method, double t);
 
+// The label inks for a background (sRGB-encoded): light on a dark one, dark
+// on a light one, whichever contrasts more by WCAG 2's contrast ratio
+// ((L1 + 0.05) / (L2 + 0.05) of the relative luminances). `main` for the
+// labels, `quiet` for a caption inside a viewport, `note` for a line under
+// the whole image. Linear colours. With a transparent
+// image the background's own colour still decides: it is what the figure
+// was meant to sit on.
+struct LabelInks {
+    Color main, quiet, note;
+};
+LabelInks label_inks(Color background);
+double relative_luminance(Color srgb);  // WCAG 2: of the linear r, g, b, 0.2126 r + 0.7152 g + 0.0722 b
+
 // The whole frame: per cell, the model at the interpolated orientation, the
 // world overlays, the key ghosts; then the labels (each as large as fits
 // its viewport, up to one size per image height).

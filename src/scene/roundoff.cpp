@@ -330,13 +330,12 @@ Plan plan_roundoff(const Scenario& s, const RoundoffRun& run, const MoonModel& m
             const float fit =
                 float(x1 - x0 - 8) / (6.0f * float(std::max<std::size_t>(longest, 1)));
             const float sc = std::max(1.0f, std::min(scale, fit));
-            plan.labels.push_back(
-                {label, float(x0) + 4 * sc, 4 * sc, sc, {0.92f, 0.92f, 0.92f, 1}});
+            plan.labels.push_back({label, float(x0) + 4 * sc, 4 * sc, sc, label_inks(spec.background).main});
             plan.labels.push_back({"the moon, close up",
                                    float(inset.x) + 4 * sc,
                                    float(inset.y) + 4 * sc,
                                    sc,
-                                   {0.6f, 0.6f, 0.65f, 1}});
+                                   label_inks(spec.background).quiet});
         }
     }
     if (s.overlays.labels && ro.magnify != 1) {
@@ -346,8 +345,7 @@ Plan plan_roundoff(const Scenario& s, const RoundoffRun& run, const MoonModel& m
                       ro.magnify);
         const float fit = float(spec.width - 8) / (6.0f * float(std::string(note).size()));
         const float sc = std::max(1.0f, std::min(scale, fit));
-        plan.labels.push_back(
-            {note, 4 * sc, float(spec.height) - 14 * sc, sc, {0.7f, 0.7f, 0.7f, 1}});
+        plan.labels.push_back({note, 4 * sc, float(spec.height) - 14 * sc, sc, label_inks(spec.background).note});
     }
     return plan;
 }

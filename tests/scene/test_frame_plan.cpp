@@ -265,6 +265,37 @@ TEST(FramePlan, AKeyReReadInAnotherOrderIsNamedInTheLabel) {
     EXPECT_EQ(std::count(plain.begin(), plain.end(), '\n'), 1) << plain;
 }
 
+// Labels that read on any background: the ink that contrasts more with it
+// (WCAG 2 contrast ratio). On black and on white at least 12:1; over every
+// grey in between at least 3.8:1: the worst is mid grey, where the two inks
+// tie (sqrt of their own ratio); a halo behind the text is what will lift it.
+TEST(FramePlan, LabelInksContrastWithTheBackground) {
+    const auto luminance_of_linear = [](Color c) { return 0.2126 * double(c.r) + 0.7152 * double(c.g) + 0.0722 * double(c.b); };
+    const auto contrast = [&](Color ink, Color background) {
+        const double a = luminance_of_linear(ink), b = relative_luminance(background);
+        return (std::max(a, b) + 0.05) / (std::min(a, b) + 0.05);
+    };
+    double worst = 100;
+    for (int level = 0; level <= 255; ++level) {
+        const float v = float(level) / 255.0f;
+        const Color grey{v, v, v, 1};
+        const LabelInks inks = label_inks(grey);
+        worst = std::min(worst, contrast(inks.main, grey));
+        if (level == 0 || level == 255) {
+            EXPECT_GT(contrast(inks.main, grey), 12.0) << level;
+        }
+    }
+    EXPECT_GT(worst, 3.8);
+    // The default background keeps the light ink the labels always had; white takes the dark one.
+    EXPECT_EQ(label_inks({0x20 / 255.0f, 0x24 / 255.0f, 0x2a / 255.0f, 1}).main.r, 0.92f);
+    EXPECT_LT(label_inks({1, 1, 1, 1}).main.r, 0.05f);
+    // And the plan's labels use it.
+    Scenario white = two_keys();
+    white.image.background = {1, 1, 1, 1};
+    for (const TextRun& run : plan_of(white).labels) EXPECT_LT(run.color.r, 0.05f) << run.text;
+    for (const TextRun& run : plan_of(two_keys()).labels) EXPECT_EQ(run.color.r, 0.92f) << run.text;
+}
+
 TEST(FramePlan, ClearColourIsTheLinearBackgroundOrTransparent) {
     Scenario s = two_keys();
     s.image.background = {0.5, 0.25, 1.0, 1.0};

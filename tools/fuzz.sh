@@ -32,7 +32,7 @@ jobs=${JOBS:-$(nproc)}
 targets=(gltf_loader orientation_spec scenario png)
 
 usage() {
-  sed -n '2,27p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2
+  sed -n '2,26p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2
   exit 2
 }
 

@@ -65,12 +65,24 @@ std::string fmt(double v) {
 // An angle in degrees, as short as it can be while it still converts to the
 // same radians: 30 degrees is stored as 0.5235987755982988 rad, whose exact
 // degrees are 29.999999999999996, and "30" gives that double back.
+// The degrees-to-radians map is not onto: at large angles r * 180 / pi
+// rounds to a degree value that maps back to a neighbour of r, and no
+// shorter string does better (fuzz_orientation_spec found 9e8 degrees). The
+// angle came from some degrees value, within a few ulps of that one, so the
+// neighbours are tried too, at full precision, before giving up.
 std::string fmt_degrees(Radians r) {
     char buf[40];
     const double degrees = Degrees(r).value;
     for (int precision = 1; precision <= 17; ++precision)
         if (plain_g(buf, sizeof buf, precision, degrees) && Radians(Degrees(std::strtod(buf, nullptr))).value == r.value)
             return buf;
+    double below = degrees, above = degrees;
+    for (int step = 0; step < 16; ++step) {
+        below = std::nextafter(below, -HUGE_VAL);
+        above = std::nextafter(above, HUGE_VAL);
+        for (double candidate : {below, above})
+            if (Radians(Degrees(candidate)).value == r.value) return fmt(candidate);
+    }
     return fmt(degrees);
 }
 

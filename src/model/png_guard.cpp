@@ -23,6 +23,12 @@ std::string png_problem(const unsigned char* bytes, std::size_t size) {
         const unsigned char* type = bytes + at + 4;
         if (std::memcmp(type, "IDAT", 4) == 0) {
             if (length == 0 && !image_data) return "a PNG whose first IDAT chunk is empty";
+            // stb_image grows its buffer to the length an IDAT claims before
+            // it reads a byte: a few hundred bytes that claim 2 GiB make it
+            // allocate 2 GiB (fuzz_png found it).
+            if (length > size - at - 8)
+                return "a PNG whose IDAT chunk at byte " + std::to_string(at) + " claims " + std::to_string(length) +
+                       " bytes, more than the " + std::to_string(size - at - 8) + " after it";
             image_data = true;
         }
         if (std::memcmp(type, "IEND", 4) == 0) break;

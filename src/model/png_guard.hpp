@@ -14,10 +14,13 @@ bool has_png_signature(const unsigned char* bytes, std::size_t size);
 // compressed data only when a chunk needs room, so an empty first IDAT is
 // copied into a buffer that does not exist yet (memcpy from stbi__getn with a
 // null destination: undefined behaviour that UBSan reports; a fuzzer found
-// it, tests/fuzz/found/). The chunks are walked with every length checked
-// against the bytes there; a truncated file is left to stb_image, which
-// refuses it cleanly. Returns the problem in words, "" when there is none
-// (and for bytes that are not a PNG at all: other formats are not walked).
+// it, tests/fuzz/found/); and an IDAT chunk that claims more bytes than
+// follow it: stb_image allocates what it claims before reading (up to 2 GiB
+// from a file of a few hundred bytes; found by fuzz_png). The chunks are
+// walked with every length checked against the bytes there; another chunk
+// cut short is left to stb_image, which refuses it cleanly. Returns the
+// problem in words, "" when there is none (and for bytes that are not a PNG
+// at all: other formats are not walked).
 std::string png_problem(const unsigned char* bytes, std::size_t size);
 
 }  // namespace attitude::model

@@ -22,4 +22,5 @@ add_custom_target(fake_gl_libraries ALL DEPENDS fake_EGL fake_OSMesa fake_vulkan
 find_package(ZLIB REQUIRED)
 add_executable(attitude_png_tests test_png_writer.cpp test_png_reader.cpp)
 target_link_libraries(attitude_png_tests PRIVATE attitude_render GTest::gtest_main attitude_warnings ZLIB::ZLIB)
+target_compile_definitions(attitude_png_tests PRIVATE ATTITUDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(attitude_png_tests PROPERTIES LABELS cpu DISCOVERY_TIMEOUT 60)

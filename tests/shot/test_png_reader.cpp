@@ -97,6 +97,25 @@ TEST(PngReader, RefusesAnEmptyFirstIdatBeforeStbImageSeesIt) {
     EXPECT_EQ(image.error().message, "golden/x.png: a PNG whose first IDAT chunk is empty");
 }
 
+// fuzz_png's out-of-memory input (tests/fuzz/found/png/): an IDAT claiming
+// 1.4 GB in a file of 341 bytes, for which stb_image would allocate 2 GiB
+// before reading; and one made here claiming 2 GiB.
+TEST(PngReader, RefusesAnIdatThatClaimsMoreThanTheFileHas) {
+    Bytes png = signature();
+    put_chunk(png, "IHDR", ihdr(2, 2));
+    const std::size_t at = png.size();
+    put_u32(png, 0x80000000u);
+    png.insert(png.end(), {'I', 'D', 'A', 'T', 1, 2, 3, 4});
+    auto image = decode(png);
+    ASSERT_FALSE(image.ok());
+    EXPECT_EQ(image.error().message, "golden/x.png: a PNG whose IDAT chunk at byte " + std::to_string(at) +
+                                         " claims 2147483648 bytes, more than the 4 after it");
+    const std::string found = std::string(ATTITUDE_SOURCE_DIR) + "/tests/fuzz/found/png/idat-claims-2-gib.png";
+    auto from_fuzzer = read_png(found);
+    ASSERT_FALSE(from_fuzzer.ok());
+    EXPECT_EQ(from_fuzzer.error().message, found + ": a PNG whose IDAT chunk at byte 130 claims 1493172224 bytes, more than the 203 after it");
+}
+
 TEST(PngReader, RefusesAHeaderThatAsksForMoreThanTheLimits) {
     // 20000 x 20000 in the header and a few bytes of data: without the limit
     // stb_image would allocate 1.6 GB before finding the data short.
@@ -119,8 +138,12 @@ TEST(PngReader, RefusesTruncatedAndCorruptData) {
     for (std::size_t cut : {std::size_t{8}, std::size_t{20}, std::size_t{40}, png.size() - 20}) {
         auto image = decode(Bytes(png.begin(), png.begin() + static_cast<std::ptrdiff_t>(cut)));
         ASSERT_FALSE(image.ok()) << "cut at " << cut;
-        EXPECT_EQ(image.error().message.rfind("golden/x.png: not a PNG image that can be decoded (", 0), 0u)
-            << image.error().message;
+        // Cut before the image data: stb_image's refusal; inside it: the
+        // guard's, before stb_image would allocate what the chunk claims.
+        const std::string& m = image.error().message;
+        EXPECT_TRUE(m.rfind("golden/x.png: not a PNG image that can be decoded (", 0) == 0 ||
+                    m.rfind("golden/x.png: a PNG whose IDAT chunk at byte 33 claims ", 0) == 0)
+            << m;
     }
 }
 

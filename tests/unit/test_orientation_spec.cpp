@@ -80,6 +80,31 @@ TEST(OrientationSpec, WritingASpecBackParsesToTheSameKey) {
     }
 }
 
+// Found by fuzz_orientation_spec (tests/fuzz/found/orientation_spec/): at
+// 9e8 degrees the angle's radians have no degree string that maps back to
+// them at any precision of r * 180 / pi, so the spec written back was an ulp
+// off (2e-9 in the matrix). Every angle a spec gives is written so that it
+// reads back to the very same radians, however large (up to the 1e9 limit).
+TEST(OrientationSpec, LargeAnglesAreWrittenBackExactly) {
+    const auto same_radians = [](const std::string& spec) {
+        const auto o = parse_orientation_spec(spec);
+        EXPECT_TRUE(o.ok()) << spec;
+        const auto back = parse_orientation_spec(to_spec(*o));
+        EXPECT_TRUE(back.ok()) << to_spec(*o);
+        return o->matrix() == back->matrix() && to_spec(*back) == to_spec(*o);
+    };
+    EXPECT_TRUE(same_radians("fixed:yzx:899999999.9999999,1e-7,-180"));
+    test::Random rnd(77);
+    for (int k = 0; k < 2000; ++k) {
+        const double a = rnd.uniform(-1e9, 1e9), b = rnd.uniform(-1e6, 1e6), c = rnd.uniform(-1e3, 1e3);
+        char spec[160];
+        std::snprintf(spec, sizeof spec, "euler:zxz:%.17g,%.17g,%.17g", a, b, c);
+        ASSERT_TRUE(same_radians(spec)) << spec;
+        std::snprintf(spec, sizeof spec, "axis:1,2,3:%.17g", a);
+        ASSERT_TRUE(same_radians(spec)) << spec;
+    }
+}
+
 TEST(Numbers, StrictParsing) {
     EXPECT_EQ(*parse_number(" 2.5 "), 2.5);
     EXPECT_EQ(*parse_number("+3"), 3.0);

@@ -134,7 +134,7 @@ if cmake -S "$root" -B "$fuzz_build" -G Ninja \
     fuzz_status=$?
     set -e
     tail -n 25 "$work/$target.out"
-    line=$(grep -E '^(ok|FAIL)  fuzz_' "$work/$target.out" | tail -1 | sed -E 's/^(ok|FAIL)  //')
+    line=$( (grep -E '^(ok|FAIL) +fuzz_' "$work/$target.out" || true) | tail -1 | sed -E 's/^(ok|FAIL) +//')
     if [[ $fuzz_status -eq 0 ]]; then
       pass "${line:-fuzz_$target}"
     else

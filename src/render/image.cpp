@@ -200,18 +200,14 @@ Result<std::optional<std::string>> png_text(const std::uint8_t* bytes, std::size
                                             const std::string& name, std::size_t max_bytes) {
     if (!model::has_png_signature(bytes, size))
         return error(name + ": not a PNG file (it does not start with the PNG signature)");
-    const auto be32 = [&](std::size_t at) {
-        return (std::uint32_t{bytes[at]} << 24) | (std::uint32_t{bytes[at + 1]} << 16) | (std::uint32_t{bytes[at + 2]} << 8) |
-               std::uint32_t{bytes[at + 3]};
-    };
-    for (std::size_t at = 8; at + 8 <= size;) {
-        const std::size_t length = be32(at);
-        if (length > size - at - 8 || size - at - 8 - length < 4)
-            return error(name + ": a PNG chunk at byte " + std::to_string(at) + " runs past the end of the file");
-        const std::uint8_t* data = bytes + at + 8;
-        if (std::memcmp(bytes + at + 4, "IEND", 4) == 0) break;
-        if (std::memcmp(bytes + at + 4, "iTXt", 4) == 0) {
-            const auto* end = data + length;
+    for (auto chunk = model::png_chunk_at(bytes, size, 8); chunk;
+         chunk = model::png_chunk_at(bytes, size, chunk->next_offset())) {
+        if (!chunk->whole)
+            return error(name + ": a PNG chunk at byte " + std::to_string(chunk->offset) + " runs past the end of the file");
+        if (chunk->is("IEND")) break;
+        if (chunk->is("iTXt")) {
+            const std::uint8_t* data = chunk->data;
+            const auto* end = data + chunk->length;
             const auto* nul = std::find(data, end, std::uint8_t{0});
             if (std::string(data, nul) == keyword) {
                 const auto bad = [&](const std::string& why) {
@@ -255,7 +251,6 @@ Result<std::optional<std::string>> png_text(const std::uint8_t* bytes, std::size
                 return std::optional<std::string>(std::move(out));
             }
         }
-        at += 12 + length;
     }
     return std::optional<std::string>();
 }
@@ -336,13 +331,10 @@ Result<Image> decode_png(const std::uint8_t* bytes, std::size_t size, const std:
     // checked here: stb_image's own cap (16384) would be reported as
     // "unknown image type", and below it a header alone can make it
     // allocate gigabytes.
-    const auto be32 = [&](std::size_t at) {
-        return (std::uint32_t{bytes[at]} << 24) | (std::uint32_t{bytes[at + 1]} << 16) | (std::uint32_t{bytes[at + 2]} << 8) |
-               std::uint32_t{bytes[at + 3]};
-    };
-    if (size < 33 || be32(8) != 13 || std::memcmp(bytes + 12, "IHDR", 4) != 0)
+    const auto header = model::png_chunk_at(bytes, size, 8);
+    if (!header || !header->whole || header->length != 13 || !header->is("IHDR"))
         return error(name + ": not a PNG image that can be decoded (its first chunk is not a 13-byte IHDR)");
-    const std::uint64_t uw = be32(16), uh = be32(20);
+    const std::uint64_t uw = model::read_be32(header->data), uh = model::read_be32(header->data + 4);
     if (uw == 0 || uh == 0 || uw > limits.max_side || uh > limits.max_side || uw * uh > limits.max_pixels)
         return error(name + ": " + std::to_string(uw) + "x" + std::to_string(uh) + " is " +
                      (uw == 0 || uh == 0 ? std::string("not an image size") : "larger than attitude reads") + " (at most " +

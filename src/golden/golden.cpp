@@ -59,6 +59,20 @@ json driver_json(const DriverRecord& d) {
     return {{"api", d.api}, {"renderer", d.renderer}, {"version", d.version}, {"context", d.context}, {"mesa", d.mesa}};
 }
 
+}  // namespace
+
+std::string driver_record_text(const std::string& scenario, Backend backend, std::size_t frames,
+                               const std::string& blessed_by, const DriverRecord& device) {
+    const json record = {{"scenario", scenario + ".json"},
+                         {"backend", render::backend_id(backend)},
+                         {"frames", frames},
+                         {"blessed_by", blessed_by},
+                         {"driver", driver_json(device)}};
+    return record.dump(2) + "\n";
+}
+
+namespace {
+
 DriverRecord driver_from(const json& j) {
     const auto str = [&](const char* k) { return j.contains(k) && j[k].is_string() ? j[k].get<std::string>() : ""; };
     return {str("api"), str("renderer"), str("version"), str("context"), str("mesa")};
@@ -495,12 +509,10 @@ BackendReport run_backend(Backend backend, const std::vector<Case>& cases, const
                 report.images.push_back(r);
             }
             if (ok) {
-                const json record = {{"scenario", c.name + ".json"},
-                                     {"backend", render::backend_id(backend)},
-                                     {"frames", frames},
-                                     {"blessed_by", std::string("attitude ") + ATTITUDE_GOLDEN_VERSION},
-                                     {"driver", driver_json(report.device)}};
-                if (auto w = write_file_atomically(record_path, record.dump(2) + "\n"); !w) {
+                const std::string record = driver_record_text(c.name, backend, frames,
+                                                              std::string("attitude ") + ATTITUDE_GOLDEN_VERSION,
+                                                              report.device);
+                if (auto w = write_file_atomically(record_path, record); !w) {
                     report.images.back().status = Status::Error;
                     report.images.back().message = w.error().message;
                     progress << tag << w.error().message << "\n" << std::flush;

@@ -177,6 +177,11 @@ Result<BlessedFrom> bless_from_results(const std::string& results, const std::st
                                        const std::vector<Case>& cases, const std::vector<Backend>& backends,
                                        const std::string& set = "");
 
+// The driver record written beside a case's goldens by bless (and bless
+// --from): the scenario, backend, frame count, what blessed it and the device.
+std::string driver_record_text(const std::string& scenario, Backend backend, std::size_t frames,
+                               const std::string& blessed_by, const DriverRecord& device);
+
 std::string to_json(const BackendReport& report);
 Result<BackendReport> backend_report_from_json(const std::string& text);
 

@@ -17,7 +17,10 @@
 # Options: --no-build uses build-fuzz as it is (default: configure it with
 # clang and build the target); --fork N runs N fuzzing processes (libFuzzer's
 # -fork) instead of one. Environment: FUZZ_BUILD_DIR (default build-fuzz),
-# JOBS (build parallelism, default nproc).
+# JOBS (build parallelism, default nproc), FUZZ_TIMEOUT (seconds one input
+# may take, default 10: libFuzzer measures wall-clock time, so a fuzzer run
+# at a low priority beside a build needs more, or it stops on a "timeout"
+# that was only a wait for the CPU).
 #
 # Prints a summary line per target (executions, rate, coverage, corpus).
 # Exit status: 0 every run clean; 1 a finding (a crash, a sanitizer report, a
@@ -29,10 +32,12 @@ set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 fuzz_build=${FUZZ_BUILD_DIR:-$root/build-fuzz}
 jobs=${JOBS:-$(nproc)}
+timeout=${FUZZ_TIMEOUT:-10}
+[[ $timeout =~ ^[1-9][0-9]*$ ]] || { echo "fuzz.sh: FUZZ_TIMEOUT: '$timeout' is not a whole number of seconds above 0" >&2; exit 2; }
 targets=(gltf_loader orientation_spec scenario png)
 
 usage() {
-  sed -n '2,26p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2
+  sed -n '2,29p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2
   exit 2
 }
 
@@ -113,7 +118,7 @@ for t in "${run_targets[@]}"; do
   [[ $fork -gt 0 ]] && fork_args=(-fork="$fork" -ignore_crashes=0)
   started=$SECONDS
   set +e
-  "$fuzzer" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len="$(max_len_of "$t")" \
+  "$fuzzer" -max_total_time="$seconds" -timeout="$timeout" -rss_limit_mb=2048 -max_len="$(max_len_of "$t")" \
     -dict="$root/tests/fuzz/$t.dict" -print_final_stats=1 -artifact_prefix="$work/artifacts/" \
     "${fork_args[@]}" "${corpora[@]}" >"$work/fuzz.log" 2>&1
   fuzz_status=$?

@@ -4,6 +4,7 @@ add_library(attitude_math STATIC
   math/rotation.cpp
   math/orientation.cpp
   math/interpolate.cpp
+  math/sequence.cpp
   math/pipeline.cpp
   math/decompose.cpp
   math/arcball.cpp)
@@ -94,6 +95,7 @@ target_link_libraries(attitude_model PUBLIC attitude_core PRIVATE attitude_tinyg
 
 add_library(attitude_cli STATIC
   cli/interp_command.cpp
+  cli/interp_sequence.cpp
   cli/pipeline_command.cpp
   cli/info_command.cpp
   cli/shot_command.cpp

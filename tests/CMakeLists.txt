@@ -11,6 +11,7 @@ add_executable(attitude_unit_tests
   unit/test_quaternion.cpp
   unit/test_conversions.cpp
   unit/test_interpolation.cpp
+  unit/test_sequences.cpp
   unit/test_properties.cpp
   unit/test_glm_agreement.cpp
   unit/test_pipeline.cpp

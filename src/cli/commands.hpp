@@ -21,6 +21,9 @@ namespace attitude::cli {
 
 struct InterpArgs {
     std::string from, to;
+    std::vector<std::string> keys;  // --key TIME:SPEC, a sequence (SPEC section 9)
+    std::string at;                 // --at T,T,...: sample times of a sequence
+    bool t_given = false;
     std::vector<std::string> methods;
     std::string t_values = "0,0.25,0.5,0.75,1";
     std::string order = "xyz";
@@ -29,6 +32,8 @@ struct InterpArgs {
 };
 CLI::App* add_interp_command(CLI::App& app, InterpArgs& args);
 int run_interp(const InterpArgs& args, std::ostream& out, std::ostream& err);
+// The sequence form, --key TIME:SPEC repeated (interp_sequence.cpp).
+int run_interp_sequence(const InterpArgs& args, std::ostream& out, std::ostream& err);
 
 struct PipelineArgs {
     std::string eye, coi, up;

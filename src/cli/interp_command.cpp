@@ -97,14 +97,24 @@ void print_table(std::ostream& out, const InterpArgs& args, AxisOrder order, Qua
 CLI::App* add_interp_command(CLI::App& app, InterpArgs& a) {
     CLI::App* sub = app.add_subcommand(
         "interp", "Interpolate between two key orientations by each method (no GPU needed).");
-    sub->add_option("--from", a.from, "key K0, an orientation spec: " + std::string(orientation_spec_help()))
-        ->required();
-    sub->add_option("--to", a.to, "key K1, an orientation spec")->required();
+    sub->add_option("--from", a.from, "key K0, an orientation spec: " + std::string(orientation_spec_help()));
+    sub->add_option("--to", a.to, "key K1, an orientation spec");
+    sub->add_option("--key", a.keys,
+                    "TIME:SPEC, one key of a sequence (repeat, times strictly increasing; instead of --from "
+                    "and --to)")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    sub->add_option("--at", a.at,
+                    "comma-separated sample times of a sequence (default: every key and every segment's middle)");
     sub->add_option("--method", a.methods,
                     "method id (repeat or comma list): matrix, fixed, axis-angle, slerp, expmap; extras "
-                    "matrix-ortho, euler, nlerp; 'all' for all eight. Default: the five")
+                    "matrix-ortho, euler, nlerp; 'all' for all eight. Default: the five. A sequence also takes "
+                    "the curves bezier-slerp, squad, rotation-spline, fixed-catmull-rom, gltf-step, gltf-linear "
+                    "('curves' for the four smooth ones; default the five and those four)")
         ->delimiter(',');
-    sub->add_option("--t", a.t_values, "comma-separated t values in [0, 1]")->capture_default_str();
+    sub->add_option("--t", a.t_values, "comma-separated t values in [0, 1]")
+        ->capture_default_str()
+        ->each([&a](const std::string&) { a.t_given = true; });
     sub->add_option("--order", a.order, "angle order for fixed and euler lerp and for the readout")
         ->capture_default_str();
     sub->add_flag("--long-way", a.long_way, "slerp and nlerp take the path longer than 180 degrees");
@@ -113,6 +123,15 @@ CLI::App* add_interp_command(CLI::App& app, InterpArgs& a) {
 }
 
 int run_interp(const InterpArgs& a, std::ostream& out, std::ostream& err) {
+    if (!a.keys.empty()) return run_interp_sequence(a, out, err);
+    if (a.from.empty() && a.to.empty())
+        return print_error(err, "give the keys: --from SPEC --to SPEC, or --key TIME:SPEC for each key of a sequence"),
+               kExitBadInput;
+    if (a.from.empty()) return print_error(err, "--from is required with --to (key K0, an orientation spec)"), kExitBadInput;
+    if (a.to.empty()) return print_error(err, "--to is required with --from (key K1, an orientation spec)"), kExitBadInput;
+    if (!a.at.empty())
+        return print_error(err, "--at '" + a.at + "': sample times are for a sequence (--key TIME:SPEC); two keys take --t"),
+               kExitBadInput;
     auto k0 = parse_orientation_spec(a.from);
     if (!k0) return print_error(err, "--from '" + a.from + "': " + k0.error().message), kExitBadInput;
     auto k1 = parse_orientation_spec(a.to);

@@ -105,6 +105,7 @@ AxisAngle axis_angle_lerp(const AxisAngle& k0, const AxisAngle& k1, double t) {
 
 ExpMap expmap_lerp(const ExpMap& k0, const ExpMap& k1, double t) { return {lerp(k0.v, k1.v, t)}; }
 
+Quat slerp_as_given(Quat q0, Quat q1, double t) { return slerp_oriented(q0, q1, t); }
 Quat slerp(Quat q0, Quat q1, double t) { return slerp_oriented(q0, oriented(q0, q1, QuatPath::Shortest), t); }
 Quat slerp_long_way(Quat q0, Quat q1, double t) {
     return slerp_oriented(q0, oriented(q0, q1, QuatPath::LongWay), t);

@@ -63,6 +63,10 @@ ExpMap expmap_lerp(const ExpMap& k0, const ExpMap& k1, double t);
 // along the longer one. Unit inputs; unit output.
 Quat slerp(Quat q0, Quat q1, double t);
 Quat slerp_long_way(Quat q0, Quat q1, double t);
+// Slerp along the arc from q0 to q1 as their signs are, without choosing a
+// path (the keyframe curves of SPEC section 9 take their signs from the
+// sequence). Unit inputs; unit output.
+Quat slerp_as_given(Quat q0, Quat q1, double t);
 Quat nlerp(Quat q0, Quat q1, double t);
 Quat nlerp_long_way(Quat q0, Quat q1, double t);
 

@@ -421,13 +421,35 @@ class BadInput(CliTestCase):
                 self.assert_bad_input(args, "--method")
 
     def test_interp_missing_required(self):
-        self.assert_bad_input(["interp"], ["--from", "--to"])
+        self.assert_bad_input(["interp"], ["--from", "--to", "--key"])
         self.assert_bad_input(["interp", "--to", GOOD_KEY], "--from")
         self.assert_bad_input(["interp", "--from", GOOD_KEY], "--to")
         self.assert_bad_input(["interp", "--from", GOOD_KEY, "--json"], "--to")
         self.assert_bad_input(["interp", "--from", GOOD_KEY, "--to"], "--to")
         self.assert_bad_input(["interp", "--from", GOOD_KEY, "--to", GOOD_KEY, "--t"], "--t")
         self.assert_bad_input(["interp", "--from", GOOD_KEY, "--to", GOOD_KEY, "--method"], "--method")
+
+    def test_sequence_bad_keys(self):
+        """SPEC section 6: equal or decreasing times are refused, naming the key."""
+        k0, k1 = "0:axis:0,0,1:0", "1:axis:0,0,1:90"
+        self.assert_bad_input(["interp", "--key", k0], ["--key '0:axis:0,0,1:0'"])
+        r = self.assert_bad_input(["interp", "--key", k0, "--key", "0:axis:0,1,0:10"],
+                                  ["--key '0:axis:0,1,0:10'"])
+        self.check("not after" in r.err, r, "the message should say the time is not after the last")
+        self.assert_bad_input(["interp", "--key", k0, "--key", k1, "--key", "0.5:quat:1,0,0,0"],
+                              ["--key '0.5:quat:1,0,0,0'"])
+        self.assert_bad_input(["interp", "--key", k0, "--key", "nan:quat:1,0,0,0"], ["--key 'nan:quat:1,0,0,0'"])
+        self.assert_bad_input(["interp", "--key", k0, "--key", "2"], ["--key '2'"])
+        self.assert_bad_input(["interp", "--key", k0, "--key", "2:quat:0,0,0,0"], ["--key '2:quat:0,0,0,0'"])
+        self.assert_bad_input(["interp", "--key", k0, "--key", "x:quat:1,0,0,0"], ["--key 'x:quat:1,0,0,0'"])
+        self.assert_bad_input(["interp", "--key", k0, "--key", k1, "--at", "1.5"], ["--at '1.5'"])
+        self.assert_bad_input(["interp", "--key", k0, "--key", k1, "--at", "0,nan"], ["--at '0,nan'"])
+        self.assert_bad_input(["interp", "--key", k0, "--key", k1, "--t", "0.5"], ["--t '0.5'"])
+        self.assert_bad_input(["interp", "--key", k0, "--key", k1, "--from", GOOD_KEY], ["--from"])
+        self.assert_bad_input(["interp", "--key", k0, "--key", k1, "--method", "squid"], ["--method 'squid'"])
+        self.assert_bad_input(["interp", "--key", k0, "--key", k1, "--method", "gltf-cubicspline"],
+                              ["--method 'gltf-cubicspline'"])
+        self.assert_bad_input(["interp", "--from", GOOD_KEY, "--to", GOOD_KEY, "--at", "0.5"], ["--at '0.5'"])
 
     def test_interp_unknown_options(self):
         base = ["interp", "--from", GOOD_KEY, "--to", GOOD_KEY]
@@ -631,6 +653,42 @@ class HelpAndVersion(CliTestCase):
 
 
 class InterpSuccess(CliTestCase):
+    def test_sequence_json(self):
+        """A sequence's samples carry time, segment and angular velocity (SPEC section 6);
+        piecewise slerp turns at a constant rate, here 90 degrees about z in 2 s and then
+        90 degrees in 1 s about Rz(90) x = y (fixed xyz (90, 0, 90) is Rz(90) Rx(90): the
+        world-frame turn from Rz(90) is Rz(90) Rx(90) Rz(-90)), and each curve passes
+        through the keys."""
+        keys = ["10:axis:0,0,1:0", "12:axis:0,0,1:90", "13:fixed:xyz:90,0,90"]
+        args = ["interp"]
+        for k in keys:
+            args += ["--key", k]
+        r, j = self.run_json(*(args + ["--method", "slerp,squad,rotation-spline,gltf-step",
+                                       "--at", "10,11,12,12.5,13", "--json"]))
+        self.check([k["time"] for k in j["keys"]] == [10, 12, 13], r, "keys[*].time")
+        self.check(len(j["samples"]) == 20, r, "one sample per (method, time)")
+        for s in j["samples"]:
+            for f in ("method", "time", "segment", "u", "quat", "matrix", "angular_velocity",
+                      "angular_acceleration", "derivative"):
+                self.check(f in s, r, "a sample lacks %r" % f)
+        slerp = [s for s in j["samples"] if s["method"] == "slerp"]
+        self.assertEqual([s["segment"] for s in slerp], [0, 0, 1, 1, 1])
+        q = math.pi / 4
+        self.assert_close(r, slerp[1]["angular_velocity"], [0, 0, q], 1e-12, "slerp at 11")
+        self.assert_close(r, slerp[3]["angular_velocity"], [0, 2 * q, 0], 1e-12, "slerp at 12.5")
+        self.check(all(s["derivative"] == "analytic" for s in slerp), r, "slerp's rate is analytic")
+        half = math.sqrt(0.5)
+        for m in ("squad", "rotation-spline"):
+            at12 = [s for s in j["samples"] if s["method"] == m][2]
+            self.assert_close(r, [abs(c) for c in at12["quat"]], [half, 0, 0, half], 1e-12, m + " at key 1")
+        step = [s for s in j["samples"] if s["method"] == "gltf-step"]
+        self.assert_close(r, step[1]["quat"], [1, 0, 0, 0], 1e-15, "gltf-step holds key 0 until 12")
+        self.assert_close(r, step[1]["angular_velocity"], [0, 0, 0], 0, "gltf-step does not turn")
+        # The table names every curve and each key.
+        t = self.run_ok(*args)
+        for m in ("slerp", "bezier-slerp", "squad", "rotation-spline", "fixed-catmull-rom"):
+            self.check("[%s]" % m in t.out, t, "the table should list %r" % m)
+
     def test_default_table(self):
         r = self.run_ok("interp", "--from", "fixed:xyz:0,90,0", "--to", "fixed:xyz:90,45,90")
         for m in FIVE:

@@ -29,6 +29,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import spec_reference as ref  # noqa: E402
+import sequence_reference as seqref  # noqa: E402
 
 TOL = 1e-9
 
@@ -131,6 +132,15 @@ def rand_interp_case(rng):
     return interp_case(s0, s1, methods, ts, order, long_way, comma)
 
 
+def finish_interp_args(argv, order, long_way):
+    """The options both interp forms end with: --order, --long-way, --json."""
+    if order is not None:
+        opt(argv, "--order", order)
+    if long_way:
+        argv.append("--long-way")
+    argv.append("--json")
+
+
 def interp_case(s0, s1, methods=None, ts=None, order=None, long_way=False, comma=True):
     argv = ["interp"]
     opt(argv, "--from", s0)
@@ -143,14 +153,70 @@ def interp_case(s0, s1, methods=None, ts=None, order=None, long_way=False, comma
                 opt(argv, "--method", m)
     if ts is not None:
         opt(argv, "--t", nums(ts))
-    if order is not None:
-        opt(argv, "--order", order)
-    if long_way:
-        argv.append("--long-way")
-    argv.append("--json")
+    finish_interp_args(argv, order, long_way)
 
     def expected():
         return ref.interp_json(s0, s1, methods, ts, order or "xyz", long_way)
+    return argv, expected
+
+
+def rand_sequence_case(rng):
+    """A keyframe sequence (SPEC section 9): 2 to 5 keys, each a random step of at most
+    2 radians from the one before (so that no segment sits at 180 degrees, where the
+    curves are ambiguous), written in random representations at random times."""
+    n = rng.randint(2, 5)
+    q = ref.quat_normalized(rand_quat(rng))
+    t = rng.uniform(-5.0, 5.0)
+    keys = []
+    for i in range(n):
+        kind = rng.choice(["fixed", "euler", "axis", "quat", "exp", "matrix"])
+        m = ref.quat_to_matrix(q)
+        if kind in ("fixed", "euler"):
+            order = rng.choice(ref.ORDERS)
+            ang = (ref.matrix_to_fixed if kind == "fixed" else ref.matrix_to_euler)(order, m)
+            spec = "%s:%s:%s" % (kind, order, nums(ang))
+        elif kind == "axis":
+            axis, th = ref.axis_angle_from_quat(ref.quat_canonical_sign(q))
+            spec = "axis:%s:%s" % (nums(axis), num(math.degrees(th)))
+        elif kind == "quat":
+            spec = "quat:" + nums(q if rng.random() < 0.5 else [-c for c in q])
+        elif kind == "exp":
+            spec = "exp:" + nums(ref.exp_from_quat(ref.quat_canonical_sign(q)))
+        else:
+            spec = "matrix:" + ",".join("%.17g" % x for r in m for x in r)
+        keys.append((t, spec))
+        t += rng.uniform(0.2, 2.0)
+        step = ref.quat_from_axis_angle(rand_unit(rng), rng.uniform(0.05, 2.0))
+        q = ref.quat_normalized(ref.quat_mul(step, q))
+    r = rng.random()
+    if r < 0.2:
+        methods = None
+    elif r < 0.35:
+        methods = ["all"]
+    else:
+        methods = rng.sample(ref.METHODS_ALL + seqref.CURVES, rng.randint(1, 6))
+    times = None
+    if rng.random() < 0.7:
+        t0, t1 = keys[0][0], keys[-1][0]
+        times = [rng.uniform(t0, t1) for _ in range(rng.randint(1, 4))] + [t0, t1]
+        rng.shuffle(times)
+    order = None if rng.random() < 0.3 else rng.choice(ref.ORDERS)
+    long_way = rng.random() < 0.15
+    return sequence_case(keys, methods, times, order, long_way)
+
+
+def sequence_case(keys, methods=None, times=None, order=None, long_way=False):
+    argv = ["interp"]
+    for t, spec in keys:
+        opt(argv, "--key", "%s:%s" % (num(t), spec))
+    if methods is not None:
+        opt(argv, "--method", ",".join(methods))
+    if times is not None:
+        opt(argv, "--at", nums(times))
+    finish_interp_args(argv, order, long_way)
+
+    def expected():
+        return seqref.sequence_json(keys, methods, times, order or "xyz", long_way)
     return argv, expected
 
 
@@ -279,8 +345,18 @@ def structured_cases():
 # comparison
 # ---------------------------------------------------------------------------
 
+# Methods whose reported quaternion is the curve's own, its sign showing the path
+# (docs/conventions.md); every other method reports the canonical one (w >= 0).
+SIGNED_QUAT_METHODS = ("slerp", "nlerp", "bezier-slerp", "squad", "rotation-spline",
+                       "gltf-step", "gltf-linear", "gltf-cubicspline")
+
+
 def is_num(x):
     return isinstance(x, (int, float)) and not isinstance(x, bool)
+
+
+def is_vec3(x):
+    return isinstance(x, list) and len(x) == 3 and all(is_num(c) for c in x)
 
 
 def close(a, b):
@@ -300,7 +376,7 @@ def compare(exp, got, path, out, extra, sign_free=False):
                 continue
             sf = sign_free
             if k == "quat":
-                sf = exp.get("method") not in ("slerp", "nlerp")
+                sf = exp.get("method") not in SIGNED_QUAT_METHODS
             if k in ("axis", "exp") and is_num(exp.get("angle_deg")) and \
                     exp["angle_deg"] > 180.0 - 1e-7:
                 sf = True       # (A, 180) and (-A, 180) are the same rotation
@@ -312,6 +388,15 @@ def compare(exp, got, path, out, extra, sign_free=False):
                             and (v[idx] > 0) != (g[idx] > 0):
                         g[idx] += 360.0 if v[idx] > 0 else -360.0
                 compare(v, g, p, out, extra, False)
+                continue
+            if k in ("angular_velocity", "angular_acceleration") and is_vec3(v) and is_vec3(got[k]):
+                # Differences (both sides, SPEC section 9): the error scales with
+                # the sample's own rates, |w| for w and max(|w|^2, |alpha|) for alpha.
+                w = exp.get("angular_velocity")
+                wn = ref.norm(w) if is_vec3(w) else 0.0
+                scale = max(1.0, wn) if k == "angular_velocity" else max(1.0, wn * wn, ref.norm(v))
+                if ref.norm([a - b for a, b in zip(v, got[k])]) > TOL * scale:
+                    out.append((p, v, got[k]))
                 continue
             compare(v, got[k], p, out, extra, sf)
         for k in got:
@@ -353,7 +438,7 @@ def check_contract(got):
     for i, smp in enumerate(got["samples"]):
         p = "$.samples[%d]" % i
         try:
-            if smp["method"] not in ("slerp", "nlerp") and smp["quat"][0] < 0:
+            if smp["method"] not in SIGNED_QUAT_METHODS and smp["quat"][0] < 0:
                 bad.append((p + ".quat", "canonical w >= 0", smp["quat"]))
             a, b, c = smp["fixed_deg"]
             okb = (0 <= b <= 180) if order[0] == order[2] else (-90 <= b <= 90)
@@ -445,7 +530,9 @@ def main():
     rng = random.Random(args.seed)
     cases = [] if args.no_structured else structured_cases()
     for _ in range(args.cases):
-        cases.append(rand_interp_case(rng) if rng.random() < 0.7 else rand_pipeline_case(rng))
+        r = rng.random()
+        cases.append(rand_interp_case(rng) if r < 0.55 else
+                     rand_sequence_case(rng) if r < 0.75 else rand_pipeline_case(rng))
 
     passed = failed = 0
     skipped = collections.Counter()

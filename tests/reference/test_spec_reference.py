@@ -11,6 +11,7 @@ import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import spec_reference as R  # noqa: E402
+import sequence_reference as SR  # noqa: E402
 
 S2 = math.sqrt(0.5)
 
@@ -332,6 +333,52 @@ class Pipeline(Case):
         # looking down +z: u = (-1,0,0), v = (0,1,0); tilt 90 ccw: v' = -u, u' = v
         self.assertVecClose(out["v"], [1, 0, 0])
         self.assertVecClose(out["u"], [0, 1, 0])
+
+
+
+class SequenceReference(Case):
+    """sequence_reference.py against facts of SPEC section 9 that need no program."""
+
+    KEYS = [(0.0, "axis:0,0,1:0"), (1.0, "axis:0,0,1:90"), (3.0, "fixed:xyz:90,0,90"),
+            (3.5, "axis:1,0,0:30")]
+
+    def test_two_keys_are_slerp(self):
+        keys = [(2.0, "axis:1,2,3:20"), (5.0, "fixed:zyx:30,-40,70")]
+        out = SR.sequence_json(keys, ["slerp", "bezier-slerp", "squad", "rotation-spline"],
+                               [2.0, 3.1, 4.4, 5.0])
+        slerp = [s for s in out["samples"] if s["method"] == "slerp"]
+        for s in out["samples"]:
+            ref = slerp[[2.0, 3.1, 4.4, 5.0].index(s["time"])]
+            self.assertSameRotation(s["quat"], ref["quat"], 1e-9)
+            self.assertVecClose(s["angular_velocity"], ref["angular_velocity"], 1e-8)
+
+    def test_curves_pass_through_keys(self):
+        times = [t for t, _ in self.KEYS]
+        out = SR.sequence_json(self.KEYS, ["all"], times)
+        for s in out["samples"]:
+            spec = dict(self.KEYS)[s["time"]]
+            want = R.quat_from_matrix(R.parse_spec(spec)["matrix"])
+            if s["method"] != "matrix":
+                self.assertSameRotation(s["quat"], want, 1e-12)
+
+    def test_rotation_spline_is_c2_and_slerp_is_not(self):
+        seq = SR.Sequence(self.KEYS)
+        SR.prepare_spline(seq)
+        for k in (1, 2):
+            h0, h1 = seq.h(k - 1), seq.h(k)
+            wl, al = SR.derivatives(lambda u: seq.spline_matrix(k - 1, u), 1.0, h0)
+            wr, ar = SR.derivatives(lambda u: seq.spline_matrix(k, u), 0.0, h1)
+            self.assertVecClose(wl, wr, 1e-9)
+            self.assertVecClose(al, ar, 1e-8)
+            sl, _ = SR.derivatives(lambda u: seq.value("slerp", k - 1, u)[2], 1.0, h0)
+            sr, _ = SR.derivatives(lambda u: seq.value("slerp", k, u)[2], 0.0, h1)
+            self.assertGreater(R.norm([a - b for a, b in zip(sl, sr)]), 0.1)
+
+    def test_slerp_rate_by_differences(self):
+        # 90 degrees about z in 1 s: (0, 0, pi/2) rad/s, and no acceleration.
+        out = SR.sequence_json(self.KEYS[:2], ["slerp"], [0.5])
+        self.assertVecClose(out["samples"][0]["angular_velocity"], [0, 0, math.pi / 2], 1e-11)
+        self.assertVecClose(out["samples"][0]["angular_acceleration"], [0, 0, 0], 1e-8)
 
 
 if __name__ == "__main__":

@@ -19,7 +19,7 @@ CLI::App* add_info_command(CLI::App& app, InfoArgs& a) {
     sub->add_flag("--fit", a.fit, "report the bounds after fitting into [-1, 1] around the centre (the chapter's object space)");
     sub->add_option("--limit", a.limits,
                     "override a loader limit, NAME=VALUE (repeat): file_bytes buffer_bytes total_bytes vertices "
-                    "indices image_pixels image_side json_depth node_depth instances (docs/models.md)");
+                    "indices image_pixels image_side json_depth node_depth instances animation_keys (docs/models.md)");
     sub->add_flag("--json", a.json, "print one JSON object");
     return sub;
 }
@@ -66,6 +66,17 @@ int run_info(const InfoArgs& a, std::ostream& out, std::ostream& err) {
                              {"vertices", p.positions.size()}, {"triangles", p.indices.size() / 3},
                              {"colors", !p.colors.empty()}, {"texcoords", !p.texcoords.empty()}});
         j["primitive_list"] = std::move(prims);
+        Json anims = Json::array();
+        for (const auto& an : m.animations) {
+            Json rotations = Json::array();
+            for (const auto& r : an.rotations)
+                rotations.push_back({{"source", r.source}, {"node", r.node}, {"node_name", r.node_name},
+                                     {"interpolation", r.interpolation}, {"keys", r.times.size()},
+                                     {"start", r.times.front()}, {"end", r.times.back()}});
+            anims.push_back({{"name", an.name}, {"rotation_channels", std::move(rotations)},
+                             {"other_channels", an.other_channels}});
+        }
+        j["animations"] = std::move(anims);
         j["warnings"] = m.warnings;
         if (!write_json(out, std::move(j)))
             return print_error(err, "internal error: a result is not a finite number"), kExitFailure;
@@ -91,6 +102,21 @@ int run_info(const InfoArgs& a, std::ostream& out, std::ostream& err) {
     for (std::size_t i = 0; i < m.textures.size(); ++i)
         out << "    [" << i << "] " << (m.textures[i].name.empty() ? "(unnamed)" : m.textures[i].name) << "  "
             << m.textures[i].width << "x" << m.textures[i].height << "\n";
+    out << "  animations: " << m.animations.size() << "\n";
+    for (std::size_t i = 0; i < m.animations.size(); ++i) {
+        const auto& an = m.animations[i];
+        out << "    [" << i << "] " << (an.name.empty() ? "(unnamed)" : an.name) << "  " << an.rotations.size()
+            << " rotation channel" << (an.rotations.size() == 1 ? "" : "s");
+        if (an.other_channels > 0) out << ", " << an.other_channels << " other (translation, scale, weights: not read)";
+        out << "\n";
+        for (std::size_t k = 0; k < an.rotations.size(); ++k) {
+            const auto& r = an.rotations[k];
+            out << "      rotation " << k << ": node " << r.node << (r.node_name.empty() ? "" : " \"" + r.node_name + "\"")
+                << ", " << r.interpolation << ", " << r.times.size() << " key" << (r.times.size() == 1 ? "" : "s")
+                << " from " << shortest(r.times.front()) << " to " << shortest(r.times.back()) << " s  ("
+                << r.source << "; attitude interp --model " << m.path << " --animation " << i << ":" << r.node << ")\n";
+        }
+    }
     out << "  warnings: " << (m.warnings.empty() ? "none" : std::to_string(m.warnings.size())) << "\n";
     for (const auto& w : m.warnings) out << "    " << w << "\n";
     return kExitOk;

@@ -104,6 +104,10 @@ CLI::App* add_interp_command(CLI::App& app, InterpArgs& a) {
                     "and --to)")
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    sub->add_option("--model", a.model, "a glTF file (.gltf, .glb) whose animation gives the keys (with --animation)");
+    sub->add_option("--animation", a.animation,
+                    "N[:NODE]: the rotation channel of animation N (of node NODE, an index or a name; default the "
+                    "first) as the sequence, its own sampler shown as one more method (attitude info lists them)");
     sub->add_option("--at", a.at,
                     "comma-separated sample times of a sequence (default: every key and every segment's middle)");
     sub->add_option("--method", a.methods,
@@ -123,7 +127,7 @@ CLI::App* add_interp_command(CLI::App& app, InterpArgs& a) {
 }
 
 int run_interp(const InterpArgs& a, std::ostream& out, std::ostream& err) {
-    if (!a.keys.empty()) return run_interp_sequence(a, out, err);
+    if (!a.keys.empty() || !a.model.empty() || !a.animation.empty()) return run_interp_sequence(a, out, err);
     if (a.from.empty() && a.to.empty())
         return print_error(err, "give the keys: --from SPEC --to SPEC, or --key TIME:SPEC for each key of a sequence"),
                kExitBadInput;

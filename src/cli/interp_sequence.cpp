@@ -2,6 +2,8 @@
 // the piecewise methods and the curves of SPEC section 9, with each sample's
 // segment and angular velocity (docs/cli.md, docs/curves/).
 #include <algorithm>
+#include <cmath>
+#include <optional>
 #include <iomanip>
 #include <ostream>
 
@@ -9,6 +11,7 @@
 #include "core/numbers.hpp"
 #include "core/orientation_spec.hpp"
 #include "math/sequence.hpp"
+#include "model/gltf_loader.hpp"
 
 namespace attitude::cli {
 
@@ -62,36 +65,117 @@ std::string title(SequenceMethod m) {
     return "";
 }
 
-}  // namespace
-
-int run_interp_sequence(const InterpArgs& a, std::ostream& out, std::ostream& err) {
-    if (!a.from.empty() || !a.to.empty())
-        return print_error(err, std::string(a.from.empty() ? "--to" : "--from") +
-                                    ": give the keys either as --from and --to or as --key TIME:SPEC, not both"),
-               kExitBadInput;
-    if (a.t_given)
-        return print_error(err, "--t '" + a.t_values + "': t is for two keys; a sequence is sampled at times (--at)"),
-               kExitBadInput;
-
+// The keys of a sequence, from --key or from a glTF animation channel.
+struct SequenceInput {
     std::vector<Keyframe> keys;
+    std::vector<std::string> specs;         // as typed, or quat: for a file's keys
+    std::vector<CubicTangents> tangents;    // a CUBICSPLINE channel's
+    std::optional<SequenceMethod> own_sampler;  // the file's sampler, shown as one more method
+    Json animation;                         // what the keys came from, for --json
+    std::string title;                      // and for the table
+};
+
+Result<SequenceInput> keys_from_arguments(const InterpArgs& a) {
+    SequenceInput in;
     for (const std::string& text : a.keys) {
-        const auto bad = [&](const std::string& why) {
-            return print_error(err, "--key '" + text + "': " + why), kExitBadInput;
-        };
+        const auto bad = [&](const std::string& why) { return error("--key '" + text + "': " + why); };
         const auto colon = text.find(':');
         if (colon == std::string::npos) return bad("not TIME:SPEC (a time, a colon, an orientation spec)");
         auto time = parse_number(std::string_view(text).substr(0, colon));
         if (!time) return bad("its time '" + text.substr(0, colon) + "': " + time.error().message);
         auto key = parse_orientation_spec(text.substr(colon + 1));
         if (!key) return bad(key.error().message);
-        if (!keys.empty() && !(*time > keys.back().time))
-            return bad("its time " + shortest(*time) + " is not after the previous key's " + shortest(keys.back().time) +
+        if (!in.keys.empty() && !(*time > in.keys.back().time))
+            return bad("its time " + shortest(*time) + " is not after the previous key's " + shortest(in.keys.back().time) +
                        " (times must increase strictly)");
-        keys.push_back({*time, *key});
+        in.keys.push_back({*time, *key});
+        in.specs.push_back(text.substr(colon + 1));
     }
-    if (keys.size() < 2)
-        return print_error(err, "--key '" + a.keys.front() + "': a sequence needs at least two keys (--key TIME:SPEC again)"),
+    if (in.keys.size() < 2)
+        return error("--key '" + a.keys.front() + "': a sequence needs at least two keys (--key TIME:SPEC again)");
+    return in;
+}
+
+Result<SequenceInput> keys_from_animation(const InterpArgs& a) {
+    if (a.model.empty()) return error("--animation '" + a.animation + "': needs --model FILE, the glTF file it is in");
+    if (a.animation.empty())
+        return error("--model '" + a.model + "': give --animation N[:NODE] (attitude info " + a.model + " lists them)");
+    if (!a.keys.empty()) return error("--key: give the keys either as --key TIME:SPEC or by --animation, not both");
+    const auto bad = [&](const std::string& why) { return error("--animation '" + a.animation + "': " + why); };
+    const auto colon = a.animation.find(':');
+    const std::string index_text = a.animation.substr(0, colon);
+    const std::string node_text = colon == std::string::npos ? "" : a.animation.substr(colon + 1);
+    auto index = parse_number(index_text);
+    if (!index || *index < 0 || *index != std::floor(*index) || *index > 1e9)
+        return bad("'" + index_text + "' is not an animation index (0, 1, ...)");
+    model::LoadOptions options;
+    options.decode_images = false;
+    auto loaded = model::load_gltf(a.model, options);
+    if (!loaded) return loaded.error();
+    const auto& animations = loaded->animations;
+    const auto n = static_cast<std::size_t>(*index);
+    if (n >= animations.size())
+        return bad(a.model + " has " + std::to_string(animations.size()) + " animation" +
+                   (animations.size() == 1 ? "" : "s"));
+    const model::Animation& anim = animations[n];
+    if (anim.rotations.empty()) return bad("animation " + index_text + " has no rotation channel");
+    const model::RotationChannel* channel = nullptr;
+    for (const auto& r : anim.rotations) {
+        if (node_text.empty() || node_text == std::to_string(r.node) || node_text == r.node_name) {
+            channel = &r;
+            break;
+        }
+    }
+    if (!channel) {
+        std::string nodes;
+        for (const auto& r : anim.rotations)
+            nodes += (nodes.empty() ? "" : ", ") + std::to_string(r.node) + (r.node_name.empty() ? "" : " \"" + r.node_name + "\"");
+        return bad("animation " + index_text + " turns no node '" + node_text + "' (its rotation channels turn " + nodes + ")");
+    }
+    if (channel->times.size() < 2)
+        return bad(channel->source + " has one key: a constant rotation, not a sequence");
+    SequenceInput in;
+    for (std::size_t i = 0; i < channel->times.size(); ++i) {
+        const auto& v = channel->values[i];
+        const Quat q{v[0], v[1], v[2], v[3]};
+        in.keys.push_back({channel->times[i], Orientation(q)});
+        in.specs.push_back("quat:" + shortest(q.w) + "," + shortest(q.x) + "," + shortest(q.y) + "," + shortest(q.z));
+        if (channel->interpolation == "CUBICSPLINE") {
+            const auto& ti = channel->in_tangents[i];
+            const auto& to = channel->out_tangents[i];
+            in.tangents.push_back({Quat{ti[0], ti[1], ti[2], ti[3]}, Quat{to[0], to[1], to[2], to[3]}});
+        }
+    }
+    in.own_sampler = SequenceMethod{channel->interpolation == "STEP"     ? Curve::GltfStep
+                                    : channel->interpolation == "LINEAR" ? Curve::GltfLinear
+                                                                         : Curve::GltfCubicSpline};
+    in.animation = {{"model", a.model},
+                    {"animation", n},
+                    {"name", anim.name},
+                    {"source", channel->source},
+                    {"node", channel->node},
+                    {"node_name", channel->node_name},
+                    {"interpolation", channel->interpolation}};
+    in.title = a.model + ": " + channel->source + " (animation " + std::to_string(n) +
+               (anim.name.empty() ? "" : " \"" + anim.name + "\"") + ", node " + std::to_string(channel->node) +
+               (channel->node_name.empty() ? "" : " \"" + channel->node_name + "\"") + ", " + channel->interpolation + ")";
+    return in;
+}
+
+}  // namespace
+
+int run_interp_sequence(const InterpArgs& a, std::ostream& out, std::ostream& err) {
+    if (!a.from.empty() || !a.to.empty())
+        return print_error(err, std::string(a.from.empty() ? "--to" : "--from") +
+                                    ": give the keys either as --from and --to or as a sequence (--key or --animation), "
+                                    "not both"),
                kExitBadInput;
+    if (a.t_given)
+        return print_error(err, "--t '" + a.t_values + "': t is for two keys; a sequence is sampled at times (--at)"),
+               kExitBadInput;
+    auto input = a.keys.empty() ? keys_from_animation(a) : keys_from_arguments(a);
+    if (!input) return print_error(err, input.error().message), kExitBadInput;
+    const std::vector<Keyframe>& keys = input->keys;
     if (const std::string problem = sequence_problem(keys); !problem.empty())
         return print_error(err, "--key: " + problem), kExitBadInput;
 
@@ -108,7 +192,7 @@ int run_interp_sequence(const InterpArgs& a, std::ostream& out, std::ostream& er
         if (id == "all") {
             for (Method m : kAllMethods) methods.push_back({Curve::Piecewise, m});
             for (Curve c : kCurves)
-                if (c != Curve::GltfCubicSpline) methods.push_back({c});
+                if (c != Curve::GltfCubicSpline || !input->tangents.empty()) methods.push_back({c});
             continue;
         }
         if (id == "curves") {
@@ -117,16 +201,17 @@ int run_interp_sequence(const InterpArgs& a, std::ostream& out, std::ostream& er
         }
         const auto m = parse_sequence_method(id);
         if (!m) return print_error(err, "--method '" + id + "': unknown method (valid: " + kMethodList + ")"), kExitBadInput;
-        if (m->curve == Curve::GltfCubicSpline)
+        if (m->curve == Curve::GltfCubicSpline && input->tangents.empty())
             return print_error(err, "--method '" + id +
                                         "': needs the in- and out-tangents of a glTF file's CUBICSPLINE sampler, "
-                                        "which --key does not give"),
+                                        "which --key does not give (--model FILE --animation N takes a file's)"),
                    kExitBadInput;
         methods.push_back(*m);
     }
     if (methods.empty()) {
         for (Method m : kFiveMethods) methods.push_back({Curve::Piecewise, m});
         methods.insert(methods.end(), curves.begin(), curves.end());
+        if (input->own_sampler) methods.push_back(*input->own_sampler);
     }
 
     std::vector<double> times;
@@ -147,7 +232,7 @@ int run_interp_sequence(const InterpArgs& a, std::ostream& out, std::ostream& er
     }
 
     const InterpolationOptions options{*order, a.long_way ? QuatPath::LongWay : QuatPath::Shortest};
-    const Sequence sequence(keys, options);
+    const Sequence sequence(keys, options, input->tangents);
     const SequenceMethod slerp{Curve::Piecewise, Method::Slerp};
 
     if (a.json) {
@@ -156,13 +241,14 @@ int run_interp_sequence(const InterpArgs& a, std::ostream& out, std::ostream& er
         for (std::size_t i = 0; i < keys.size(); ++i) {
             Json k;
             k["time"] = keys[i].time;
-            k["spec"] = a.keys[i].substr(a.keys[i].find(':') + 1);
+            k["spec"] = input->specs[i];
             k["representation"] = std::string(representation_name(keys[i].key.representation()));
             k["matrix"] = to_json(keys[i].key.matrix());
             k["quat"] = to_json(canonical(keys[i].key.quat()));
             key_list.push_back(std::move(k));
         }
         j["keys"] = std::move(key_list);
+        if (!input->animation.is_null()) j["animation"] = input->animation;
         j["order"] = order->name();
         j["long_way"] = a.long_way;
         Json list = Json::array();
@@ -174,10 +260,11 @@ int run_interp_sequence(const InterpArgs& a, std::ostream& out, std::ostream& er
         return kExitOk;
     }
 
+    if (!input->title.empty()) out << "attitude interp: " << input->title << "\n";
     out << "attitude interp: a sequence of " << keys.size() << " keys from time " << shortest(keys.front().time)
         << " to " << shortest(keys.back().time) << "\n";
     for (std::size_t i = 0; i < keys.size(); ++i)
-        out << "  key " << i << " at " << shortest(keys[i].time) << ": " << a.keys[i].substr(a.keys[i].find(':') + 1) << "\n";
+        out << "  key " << i << " at " << shortest(keys[i].time) << ": " << input->specs[i] << "\n";
     out << "fixed angles in order " << order->name() << ", quaternion curves "
         << (a.long_way ? "the long way" : "the shortest way") << "; angular velocity in the world frame, rad per unit "
         << "of the keys' time\n";

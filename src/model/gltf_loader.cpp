@@ -9,7 +9,8 @@
 //                  sizes, bufferView ranges, image sources
 //   [4] tinygltf   parses into tinygltf::Model through our file callbacks
 //   [5] extract    accessors, indices, nodes, materials and textures, each
-//                  range checked before it is read, into model::Model
+//                  range checked before it is read, into model::Model; the
+//                  animations' rotation channels (gltf_animations.cpp)
 //
 // Every error is "<file>: <glTF element>: <what is wrong>".
 #include "model/gltf_loader.hpp"
@@ -31,6 +32,7 @@
 #include "math/mat.hpp"
 #include "math/quat.hpp"
 #include "math/rotation.hpp"
+#include "model/gltf_animations.hpp"
 #include "model/png_guard.hpp"
 #include "model/tinygltf.hpp"
 
@@ -68,12 +70,13 @@ Result<bool> set_limit(LoaderLimits& limits, const std::string& assignment) {
         {"json_depth", [&] { limits.max_json_depth = static_cast<std::uint32_t>(std::min<unsigned long long>(value, 100000)); }},
         {"node_depth", [&] { limits.max_node_depth = static_cast<std::uint32_t>(std::min<unsigned long long>(value, 100000)); }},
         {"instances", [&] { limits.max_instances = value; }},
+        {"animation_keys", [&] { limits.max_animation_keys = value; }},
     };
     const auto it = setters.find(name);
     if (it == setters.end())
         return error("'" + name +
                      "': unknown limit (file_bytes buffer_bytes total_bytes vertices indices image_pixels "
-                     "image_side json_depth node_depth instances)");
+                     "image_side json_depth node_depth instances animation_keys)");
     it->second();
     return true;
 }
@@ -278,6 +281,11 @@ Result<Container> split_container(const std::uint8_t* data, std::size_t size) {
 struct Declared {
     std::vector<std::uint64_t> buffer_bytes;
     std::vector<bool> image_used;  // as a material's base colour texture
+    // Per animation, the index in the file of each channel tinygltf keeps (it
+    // drops a channel without a sampler, target node or path, and the rest
+    // move up): so that messages name the file's own channel.
+    std::vector<std::vector<std::size_t>> animation_channels;
+    std::vector<std::string> warnings;
 };
 
 std::optional<std::uint64_t> uint_field(const Json& o, const char* key) {
@@ -513,6 +521,36 @@ Result<Declared> precheck_json(const Json& root, const Container& c, FileGate& g
             if (!ti || *ti >= textures->size() || !(*textures)[*ti].is_object()) continue;
             const auto source = uint_field((*textures)[*ti], "source");
             if (source && *source < d.image_used.size()) d.image_used[*source] = true;
+        }
+    }
+    // Animations: a sampler without input or output would make tinygltf
+    // refuse the whole file in its own words; a channel it would drop is
+    // named here.
+    if (const auto animations = root.find("animations"); animations != root.end() && animations->is_array()) {
+        for (std::size_t a = 0; a < animations->size(); ++a) {
+            const Json& anim = (*animations)[a];
+            d.animation_channels.emplace_back();
+            if (!anim.is_object()) return error(idx("animations", a) + ": is not an object");
+            if (const auto samplers = anim.find("samplers"); samplers != anim.end() && samplers->is_array())
+                for (std::size_t k = 0; k < samplers->size(); ++k) {
+                    const Json& smp = (*samplers)[k];
+                    const std::string what = idx("animations", a) + "." + idx("samplers", k);
+                    if (!smp.is_object()) return error(what + ": is not an object");
+                    for (const char* field : {"input", "output"})
+                        if (!uint_field(smp, field)) return error(what + ": has no " + field + " accessor");
+                }
+            if (const auto channels = anim.find("channels"); channels != anim.end() && channels->is_array())
+                for (std::size_t k = 0; k < channels->size(); ++k) {
+                    const Json& ch = (*channels)[k];
+                    const bool kept = ch.is_object() && uint_field(ch, "sampler") && ch.contains("target") &&
+                                      ch["target"].is_object() && uint_field(ch["target"], "node") &&
+                                      ch["target"].contains("path") && ch["target"]["path"].is_string();
+                    if (kept)
+                        d.animation_channels.back().push_back(k);
+                    else
+                        d.warnings.push_back(idx("animations", a) + "." + idx("channels", k) +
+                                             ": has no sampler, target node or target path; ignored");
+                }
         }
     }
     return d;
@@ -850,7 +888,7 @@ struct Instance {
     Mat4 transform;
 };
 
-Result<Model> extract(const tinygltf::Model& g, const LoadOptions& o, Model m) {
+Result<Model> extract(const tinygltf::Model& g, const LoadOptions& o, const Declared& declared, Model m) {
     const Extractor ex(g, o);
 
     // Scene and nodes: an explicit stack, a depth limit, and a check that the
@@ -1183,6 +1221,13 @@ Result<Model> extract(const tinygltf::Model& g, const LoadOptions& o, Model m) {
                      static_cast<float>((static_cast<double>(v.z) - c.z) * s)};
         m.bounds = {s * (b.min - c), s * (b.max - c)};
     }
+
+    const AccessorReader read = [&](int accessor, int components, const std::string& what) {
+        return ex.floats(accessor, components, components, what);
+    };
+    auto animations = extract_animations(g, declared.animation_channels, read, o.limits.max_animation_keys, m.warnings);
+    if (!animations) return animations.error();
+    m.animations = std::move(animations).value();
     return m;
 }
 
@@ -1257,7 +1302,8 @@ Result<Model> load_gltf_from_memory(const std::uint8_t* data, std::size_t size, 
     m.path = name;
     add_warnings(m, warn);
     for (auto& w : images.warnings) m.warnings.push_back(std::move(w));
-    auto out = extract(g, options, std::move(m));
+    for (const auto& w : declared->warnings) m.warnings.push_back(w);
+    auto out = extract(g, options, *declared, std::move(m));
     if (!out) return fail(out.error());
     return out;
 }

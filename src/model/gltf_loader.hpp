@@ -31,6 +31,7 @@ struct LoaderLimits {
     std::uint32_t max_json_depth = 64;
     std::uint32_t max_node_depth = 256;
     std::uint64_t max_instances = 100'000;            // mesh instances in the scene
+    std::uint64_t max_animation_keys = 1'000'000;     // keys of each animation sampler
 };
 
 // Set a limit from "NAME=VALUE" (the names are the field names above without

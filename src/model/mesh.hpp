@@ -50,6 +50,27 @@ struct Bounds {
     Vec3 size() const { return max - min; }
 };
 
+// One rotation channel of a glTF animation (glTF 2.0, 3.11 and Appendix C):
+// the keys its sampler holds for one node's rotation, checked (times
+// strictly increasing, one value per key or three for CUBICSPLINE, values
+// non-zero and normalised) and in attitude's quaternion order w, x, y, z.
+struct RotationChannel {
+    std::string source;                 // "animations[0].channels[2]"
+    int node = -1;
+    std::string node_name;              // "" when the node has none
+    std::string interpolation = "LINEAR";  // STEP, LINEAR or CUBICSPLINE
+    std::vector<double> times;          // seconds, strictly increasing
+    std::vector<std::array<double, 4>> values;  // unit quaternions [w, x, y, z]
+    // CUBICSPLINE only: each key's in- and out-tangent, [w, x, y, z], as stored.
+    std::vector<std::array<double, 4>> in_tangents, out_tangents;
+};
+
+struct Animation {
+    std::string name;
+    std::vector<RotationChannel> rotations;
+    int other_channels = 0;             // translation, scale and weights: not read
+};
+
 struct Model {
     std::string path;
     std::vector<Primitive> primitives;
@@ -60,6 +81,7 @@ struct Model {
     int mesh_count = 0;             // meshes drawn (each instance counted once per mesh)
     int node_count = 0;             // nodes visited in the scene
     int scene = -1;                 // the scene drawn, -1 when the file has none
+    std::vector<Animation> animations;  // every animation of the file, its rotation channels read
     std::vector<std::string> warnings;
 
     std::size_t vertex_count() const;

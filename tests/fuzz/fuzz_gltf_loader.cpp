@@ -6,6 +6,7 @@
 //
 //   build-fuzz/tests/fuzz/fuzz_gltf_loader -dict=tests/fuzz/gltf.dict CORPUS_COPY
 //   (tools/check-sanitizers.sh does this on a copy of tests/fuzz/corpus/)
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 
@@ -25,6 +26,7 @@ attitude::model::LoadOptions fuzz_options() {
     l.max_image_pixels = 1024 * 1024;
     l.max_image_side = 4096;
     l.max_instances = 10'000;
+    l.max_animation_keys = 100'000;
     return o;
 }
 
@@ -54,5 +56,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (t.width <= 0 || t.height <= 0 ||
             t.rgba.size() != static_cast<std::size_t>(t.width) * static_cast<std::size_t>(t.height) * 4)
             __builtin_trap();
+    // And what it promises of an animation's rotation channels.
+    for (const auto& a : m.animations)
+        for (const auto& r : a.rotations) {
+            const std::size_t n = r.times.size();
+            if (n == 0 || r.values.size() != n) __builtin_trap();
+            if (r.node < 0) __builtin_trap();
+            const bool cubic = r.interpolation == "CUBICSPLINE";
+            if (!cubic && r.interpolation != "LINEAR" && r.interpolation != "STEP") __builtin_trap();
+            if ((cubic ? n : 0) != r.in_tangents.size() || r.in_tangents.size() != r.out_tangents.size()) __builtin_trap();
+            for (std::size_t i = 0; i < n; ++i) {
+                if (!std::isfinite(r.times[i]) || (i > 0 && !(r.times[i] > r.times[i - 1]))) __builtin_trap();
+                const auto& q = r.values[i];
+                const double len2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+                if (!(std::fabs(len2 - 1.0) < 1e-9)) __builtin_trap();
+            }
+        }
     return 0;
 }

@@ -366,6 +366,87 @@ def sparse():
     return g
 
 
+def qz(deg):
+    """glTF's (x, y, z, w) of a turn of `deg` degrees about z."""
+    h = math.radians(deg) / 2
+    return (0.0, 0.0, math.sin(h), math.cos(h))
+
+
+def animated():
+    """T on node 0 "wing"; three animations of its rotation (glTF 2.0, 3.11).
+
+    animations[0] "turn": LINEAR, times 0, 1, 2.5 s, rotations about z of 0, 90,
+        180 degrees (float); and a translation channel (not read)
+    animations[1] "flip": STEP, times 0, 2 s, normalised shorts: about z 0 and
+        -90 degrees, stored as (0, 0, 0, 32767) and (0, 0, -23170, 23170)
+    animations[2] "cubic": CUBICSPLINE, times 0, 1 s, about z 0 and 90 degrees,
+        in-tangents 0, out-tangent of key 0 (0, 0, 0.5, 0), of key 1 0
+    """
+    g = triangle(True)
+    g.doc["nodes"][0]["name"] = "wing"
+    t0 = g.data(FLOAT, "SCALAR", [0.0, 1.0, 2.5])
+    r0 = g.data(FLOAT, "VEC4", [qz(0), qz(90), qz(180)])
+    tr = g.data(FLOAT, "VEC3", [(0, 0, 0), (1, 0, 0), (2, 0, 0)])
+    t1 = g.data(FLOAT, "SCALAR", [0.0, 2.0])
+    r1 = g.data(SHORT, "VEC4", [(0, 0, 0, 32767), (0, 0, -23170, 23170)], normalized=True)
+    t2 = g.data(FLOAT, "SCALAR", [0.0, 1.0])
+    r2 = g.data(FLOAT, "VEC4", [(0, 0, 0, 0), qz(0), (0, 0, 0.5, 0), (0, 0, 0, 0), qz(90), (0, 0, 0, 0)])
+    g.add("animations", {"name": "turn",
+                         "samplers": [{"input": t0, "output": r0, "interpolation": "LINEAR"},
+                                      {"input": t0, "output": tr}],
+                         "channels": [{"sampler": 0, "target": {"node": 0, "path": "rotation"}},
+                                      {"sampler": 1, "target": {"node": 0, "path": "translation"}}]})
+    g.add("animations", {"name": "flip", "samplers": [{"input": t1, "output": r1, "interpolation": "STEP"}],
+                         "channels": [{"sampler": 0, "target": {"node": 0, "path": "rotation"}}]})
+    g.add("animations", {"name": "cubic", "samplers": [{"input": t2, "output": r2, "interpolation": "CUBICSPLINE"}],
+                         "channels": [{"sampler": 0, "target": {"node": 0, "path": "rotation"}}]})
+    return g
+
+
+def animated_sparse():
+    """T on node 0; one LINEAR rotation channel whose times accessor has no
+    bufferView (all zeros, as glTF allows) and a sparse part setting elements 1
+    and 2 to 1 and 2: times 0, 1, 2 s; rotations about z of 0, 45, 90 degrees."""
+    g = triangle(True)
+    si = g.view(pack(UBYTE, [1, 2]))
+    sv = g.view(pack(FLOAT, [1.0, 2.0]))
+    times = g.accessor(None, FLOAT, 3, "SCALAR", bounds=([0.0], [2.0]),
+                       sparse={"count": 2, "indices": {"bufferView": si, "componentType": UBYTE},
+                               "values": {"bufferView": sv}})
+    rot = g.data(FLOAT, "VEC4", [qz(0), qz(45), qz(90)])
+    g.add("animations", {"samplers": [{"input": times, "output": rot}],
+                         "channels": [{"sampler": 0, "target": {"node": 0, "path": "rotation"}}]})
+    return g
+
+
+def animation_defects():
+    """One fixture per malformed animation, each a small edit of animated()."""
+    out = {}
+
+    def anim(fn):
+        return edit(animated(), fn)
+
+    out["defects/anim_times_not_increasing.gltf"] = anim(
+        lambda d, b: set_float(b, d["bufferViews"][d["accessors"][2]["bufferView"]]["byteOffset"] + 8, 1.0))
+    out["defects/anim_cubic_count.gltf"] = anim(lambda d, b: d["accessors"][8].update(count=5))
+    out["defects/anim_zero_rotation.gltf"] = anim(
+        lambda d, b: [set_float(b, d["bufferViews"][d["accessors"][3]["bufferView"]]["byteOffset"] + 16 + 4 * k, 0.0)
+                      for k in range(4)])
+    out["defects/anim_integer_not_normalized.gltf"] = anim(lambda d, b: d["accessors"][6].pop("normalized"))
+    out["defects/anim_bad_interpolation.gltf"] = anim(
+        lambda d, b: d["animations"][1]["samplers"][0].update(interpolation="SMOOTH"))
+    out["defects/anim_sampler_without_input.gltf"] = anim(lambda d, b: d["animations"][0]["samplers"][0].pop("input"))
+    out["defects/anim_bad_path.gltf"] = anim(lambda d, b: d["animations"][0]["channels"][1]["target"].update(path="rotate"))
+    out["defects/anim_node_missing.gltf"] = anim(lambda d, b: d["animations"][1]["channels"][0]["target"].update(node=7))
+    out["defects/anim_sampler_missing.gltf"] = anim(lambda d, b: d["animations"][1]["channels"][0].update(sampler=3))
+    out["defects/anim_times_not_float.gltf"] = anim(lambda d, b: d["accessors"][5].update(componentType=UINT))
+    # A channel without a target node (valid with extensions; tinygltf drops it):
+    # loads, with a warning naming the file's own channel index.
+    out["defects/anim_channel_without_node.gltf"] = anim(
+        lambda d, b: d["animations"][0]["channels"][0]["target"].pop("node"))
+    return out
+
+
 def quantized():
     """KHR_mesh_quantization, required.
 
@@ -717,6 +798,10 @@ def all_fixtures():
     fx["bounds.gltf"] = bounds().gltf_datauri()
     fx["mirrored.glb"] = mirrored().glb()
     fx["dot_slash.gltf"] = dot_slash()
+    fx["animated.gltf"] = animated().gltf_datauri()
+    fx["animated.glb"] = animated().glb()
+    fx["animated_sparse.gltf"] = animated_sparse().gltf_datauri()
+    fx.update(animation_defects())
     fx.update(bad_fixtures(fx["textured.glb"]))
     fx.update(defect_fixtures())
     fx["cube.obj"] = CUBE_OBJ
@@ -726,7 +811,7 @@ def all_fixtures():
     corpus = {}
     for name in ["datauri.gltf", "textured.glb", "hierarchy.gltf", "indices.gltf", "strip_fan.gltf",
                  "interleaved.gltf", "sparse.gltf", "quantized.gltf", "colors.gltf", "mirrored.glb",
-                 "points_lines.gltf"]:
+                 "points_lines.gltf", "animated.glb", "animated_sparse.gltf"]:
         corpus[name] = fx[name]
     return fx, corpus
 

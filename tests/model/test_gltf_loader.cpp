@@ -11,7 +11,9 @@
 #include <unistd.h>
 
 #include <cctype>
+#include <array>
 #include <cmath>
+#include <numbers>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -478,7 +480,7 @@ TEST(GltfFeatures, LimitsFromText) {
     ASSERT_FALSE(unknown.ok());
     EXPECT_EQ(unknown.error().message,
               "'bogus': unknown limit (file_bytes buffer_bytes total_bytes vertices indices image_pixels image_side "
-              "json_depth node_depth instances)");
+              "json_depth node_depth instances animation_keys)");
     auto negative = set_limit(l, "vertices=-1");
     ASSERT_FALSE(negative.ok());
     EXPECT_EQ(negative.error().message, "'vertices=-1': the value must be a whole number");
@@ -775,3 +777,111 @@ TEST(GltfDefects, EmptyBinChunkLoadsOrIsNamed) {
 }
 
 }  // namespace
+
+// ---- animations (glTF 2.0, 3.11): the rotation channels, checked ------------
+
+namespace {
+std::array<double, 4> about_z(double degrees) {  // [w, x, y, z]
+    const double h = degrees * std::numbers::pi / 360.0;
+    return {std::cos(h), 0.0, 0.0, std::sin(h)};
+}
+void expect_quats(const std::vector<std::array<double, 4>>& got, const std::vector<std::array<double, 4>>& want,
+                  double tol) {
+    ASSERT_EQ(got.size(), want.size());
+    for (std::size_t i = 0; i < got.size(); ++i)
+        for (std::size_t c = 0; c < 4; ++c) EXPECT_NEAR(got[i][c], want[i][c], tol) << "key " << i << " component " << c;
+}
+}  // namespace
+
+TEST(GltfAnimations, RotationChannelsOfEachSamplerLoad) {
+    for (const char* file : {"animated.gltf", "animated.glb"}) {
+        ASSERT_LOADS(m, fixture(file));
+        ASSERT_EQ(m.animations.size(), 3u) << file;
+        const Animation& turn = m.animations[0];
+        EXPECT_EQ(turn.name, "turn");
+        EXPECT_EQ(turn.other_channels, 1);  // the translation channel
+        ASSERT_EQ(turn.rotations.size(), 1u);
+        const RotationChannel& r = turn.rotations[0];
+        EXPECT_EQ(r.source, "animations[0].channels[0]");
+        EXPECT_EQ(r.node, 0);
+        EXPECT_EQ(r.node_name, "wing");
+        EXPECT_EQ(r.interpolation, "LINEAR");
+        EXPECT_EQ(r.times, (std::vector<double>{0.0, 1.0, 2.5}));
+        expect_quats(r.values, {about_z(0), about_z(90), about_z(180)}, 1e-7);  // stored as floats
+        EXPECT_TRUE(r.in_tangents.empty());
+        // Normalised shorts: 23170 / 32767 = 0.70711 to 5 digits, renormalised.
+        const RotationChannel& flip = m.animations[1].rotations[0];
+        EXPECT_EQ(flip.interpolation, "STEP");
+        expect_quats(flip.values, {about_z(0), about_z(-90)}, 1e-9);
+        // CUBICSPLINE: value, in- and out-tangent of each key, reordered to w, x, y, z.
+        const RotationChannel& cubic = m.animations[2].rotations[0];
+        EXPECT_EQ(cubic.interpolation, "CUBICSPLINE");
+        expect_quats(cubic.values, {about_z(0), about_z(90)}, 1e-7);
+        expect_quats(cubic.out_tangents, {{0, 0, 0, 0.5}, {0, 0, 0, 0}}, 0);
+        expect_quats(cubic.in_tangents, {{0, 0, 0, 0}, {0, 0, 0, 0}}, 0);
+        EXPECT_TRUE(m.warnings.empty());
+    }
+}
+
+// An accessor without a bufferView is all zeros unless sparse, as glTF
+// allows: the times 0, 1, 2 of this channel come from its sparse part.
+TEST(GltfAnimations, TimesFromASparseAccessorWithoutABufferView) {
+    ASSERT_LOADS(m, fixture("animated_sparse.gltf"));
+    ASSERT_EQ(m.animations.size(), 1u);
+    EXPECT_EQ(m.animations[0].rotations[0].times, (std::vector<double>{0.0, 1.0, 2.0}));
+    expect_quats(m.animations[0].rotations[0].values, {about_z(0), about_z(45), about_z(90)}, 1e-7);
+}
+
+TEST(GltfAnimations, AChannelWithoutATargetNodeIsIgnoredByItsOwnIndex) {
+    ASSERT_LOADS(m, fixture("defects/anim_channel_without_node.gltf"));
+    EXPECT_EQ(m.animations[0].rotations.size(), 0u);
+    EXPECT_EQ(m.animations[0].other_channels, 1);
+    EXPECT_EQ(m.warnings,
+              std::vector<std::string>{"animations[0].channels[0]: has no sampler, target node or target path; ignored"});
+}
+
+TEST(GltfAnimations, TheKeyLimitIsNamed) {
+    LoadOptions o;
+    ASSERT_TRUE(set_limit(o.limits, "animation_keys=2"));
+    const std::string path = fixture("animated.gltf");
+    EXPECT_EQ(load_error(path, o),
+              path + ": animations[0].samplers[0].input (accessors[2]): count 3 is over the limit of 2 (animation_keys)");
+}
+
+struct AnimationDefect {
+    const char* file;  // under fixtures/defects/
+    const char* message;
+};
+void PrintTo(const AnimationDefect& d, std::ostream* os) { *os << d.file; }
+class GltfAnimationDefects : public ::testing::TestWithParam<AnimationDefect> {};
+
+TEST_P(GltfAnimationDefects, AreRefusedNamingTheElement) {
+    const std::string path = fixture(std::string("defects/") + GetParam().file);
+    EXPECT_EQ(load_error(path), path + ": " + GetParam().message);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Animations, GltfAnimationDefects,
+    ::testing::Values(
+        AnimationDefect{"anim_times_not_increasing.gltf",
+                        "animations[0].samplers[0].input (accessors[2]): its times must increase strictly: element 2 (1) "
+                        "is not after element 1 (1)"},
+        AnimationDefect{"anim_cubic_count.gltf",
+                        "animations[2].samplers[0].output (accessors[8]): has 5 elements; CUBICSPLINE with 2 keys needs 6 "
+                        "(an in-tangent, a value and an out-tangent per key)"},
+        AnimationDefect{"anim_zero_rotation.gltf",
+                        "animations[0].samplers[0].output (accessors[3]): element 1 is not a rotation (its length is 0)"},
+        AnimationDefect{"anim_integer_not_normalized.gltf",
+                        "animations[1].samplers[0].output (accessors[6]): rotations must be VEC4 floats or normalised "
+                        "bytes or shorts"},
+        AnimationDefect{"anim_bad_interpolation.gltf",
+                        "animations[1].samplers[0].interpolation: 'SMOOTH' is not STEP, LINEAR or CUBICSPLINE"},
+        AnimationDefect{"anim_sampler_without_input.gltf", "animations[0].samplers[0]: has no input accessor"},
+        AnimationDefect{"anim_bad_path.gltf",
+                        "animations[0].channels[1].target.path: 'rotate' is not translation, rotation, scale or weights"},
+        AnimationDefect{"anim_node_missing.gltf", "animations[1].channels[0].target.node: 7 does not exist"},
+        AnimationDefect{"anim_sampler_missing.gltf",
+                        "animations[1].channels[0].sampler: 3 does not exist in animations[1].samplers"},
+        AnimationDefect{"anim_times_not_float.gltf",
+                        "animations[1].samplers[0].input (accessors[5]): key times must be SCALAR floats"}),
+    [](const ::testing::TestParamInfo<AnimationDefect>& param) { return test_name(param.param.file); });

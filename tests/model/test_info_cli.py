@@ -14,6 +14,7 @@ Standard library only.
 
 import argparse
 import json
+import math
 import os
 import shutil
 import subprocess
@@ -196,6 +197,68 @@ class Loads(unittest.TestCase):
         self.assertEqual(r.rc, 0, r.describe())
         self.assertEqual(r.err, "", r.describe())
         self.assertIn("1 nodes, 1 meshes, 1 primitives, 4 vertices, 2 triangles", r.out, r.describe())
+
+
+class Animations(unittest.TestCase):
+    """`attitude info` lists a file's rotation channels; `attitude interp --model FILE
+    --animation N[:NODE]` takes one as its keyframe sequence with the file's own sampler
+    as one more method (docs/curves/gltf-samplers.md)."""
+
+    def interp(self, *args):
+        argv = [ATTITUDE, "interp"] + [str(a) for a in args]
+        p = subprocess.run(argv, stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=TIMEOUT_S)
+        return Run(argv, p)
+
+    def test_info_lists_the_channels(self):
+        path = os.path.join(FIXTURES, "animated.gltf")
+        r = run(path, "--json")
+        self.assertEqual(r.rc, 0, r.describe())
+        a = json.loads(r.out)["animations"]
+        self.assertEqual([x["name"] for x in a], ["turn", "flip", "cubic"])
+        self.assertEqual(a[0]["other_channels"], 1)
+        self.assertEqual(a[0]["rotation_channels"], [
+            {"source": "animations[0].channels[0]", "node": 0, "node_name": "wing", "interpolation": "LINEAR",
+             "keys": 3, "start": 0.0, "end": 2.5}])
+        t = run(path)
+        self.assertIn('rotation 0: node 0 "wing", CUBICSPLINE, 2 keys from 0 to 1 s', t.out, t.describe())
+        self.assertIn("attitude interp --model %s --animation 2:0" % path, t.out, t.describe())
+
+    def test_interp_takes_a_channel_and_its_own_sampler(self):
+        path = os.path.join(FIXTURES, "animated.gltf")
+        r = self.interp("--model", path, "--animation", "2:wing", "--at", "0,0.5,1", "--json")
+        self.assertEqual(r.rc, 0, r.describe())
+        j = json.loads(r.out)
+        self.assertEqual(j["animation"]["interpolation"], "CUBICSPLINE")
+        self.assertEqual([k["time"] for k in j["keys"]], [0.0, 1.0])
+        cubic = [s for s in j["samples"] if s["method"] == "gltf-cubicspline"]
+        self.assertEqual(len(cubic), 3, "the default methods add the file's own sampler")
+        # At t = 0.5 of the 1 s segment, by the Hermite formula of glTF's Appendix C on the
+        # stored (x, y, z, w): 0.5 q0 + 0.125 * 1 * out0 + 0.5 q1, normalised.
+        s2 = math.sqrt(0.5)
+        v = [0.5 * 1 + 0.5 * s2, 0.0, 0.0, 0.125 * 0.5 + 0.5 * s2]  # w, x, y, z
+        n = math.sqrt(sum(c * c for c in v))
+        for got, want in zip(cubic[1]["quat"], [c / n for c in v]):
+            self.assertAlmostEqual(got, want, delta=1e-12, msg=r.describe())
+        # At key 0 the rate is the out-tangent less its part along the key: 2 * 0.5 about z.
+        for got, want in zip(cubic[0]["angular_velocity"], [0.0, 0.0, 1.0]):
+            self.assertAlmostEqual(got, want, delta=1e-8, msg=r.describe())
+
+    def test_interp_refusals_name_the_argument(self):
+        path = os.path.join(FIXTURES, "animated.gltf")
+        for args, message in [
+                (["--model", path, "--animation", "7"], "--animation '7': %s has 3 animations" % path),
+                (["--model", path, "--animation", "0:tail"],
+                 "--animation '0:tail': animation 0 turns no node 'tail' (its rotation channels turn 0 \"wing\")"),
+                (["--model", path, "--animation", "-1"], "--animation '-1': '-1' is not an animation index (0, 1, ...)"),
+                (["--animation", "0"], "--animation '0': needs --model FILE, the glTF file it is in"),
+                (["--model", os.path.join(FIXTURES, "defects", "anim_zero_rotation.gltf"), "--animation", "0"],
+                 os.path.join(FIXTURES, "defects", "anim_zero_rotation.gltf") +
+                 ": animations[0].samplers[0].output (accessors[3]): element 1 is not a rotation (its length is 0)")]:
+            with self.subTest(args=args):
+                r = self.interp(*args)
+                self.assertEqual(r.rc, 2, r.describe())
+                self.assertEqual(r.out, "", r.describe())
+                self.assertEqual(r.err, "attitude: error: %s\n" % message, r.describe())
 
 
 def main():

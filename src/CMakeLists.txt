@@ -96,6 +96,7 @@ target_link_libraries(attitude_model PUBLIC attitude_core PRIVATE attitude_tinyg
 add_library(attitude_cli STATIC
   cli/interp_command.cpp
   cli/interp_sequence.cpp
+  cli/export_command.cpp
   cli/pipeline_command.cpp
   cli/info_command.cpp
   cli/shot_command.cpp

@@ -31,6 +31,14 @@ add_test(NAME cli_contract
 add_test(NAME cli_agrees_with_reference
   COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/reference/compare_cli.py
           --attitude $<TARGET_FILE:attitude> --cases 400 --seed 20261213)
+# attitude export: every file passes the Khronos glTF-Validator and reads back
+# through attitude's loader to within the printed bound of the method.
+find_program(ATTITUDE_NODE NAMES node nodejs DOC "Node.js, for the Khronos glTF-Validator")
+add_test(NAME export_glb
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_export.py
+          --attitude $<TARGET_FILE:attitude> --node ${ATTITUDE_NODE}
+          --validator ${PROJECT_SOURCE_DIR}/tools/gltf-validator/validate.mjs)
+set_tests_properties(export_glb PROPERTIES LABELS cpu)
 add_test(NAME reference_self_test
   COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/reference/test_spec_reference.py)
 # Each module includes only what it may (tools/check-module-deps.py), and the

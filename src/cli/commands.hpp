@@ -36,6 +36,17 @@ int run_interp(const InterpArgs& args, std::ostream& out, std::ostream& err);
 // The sequence form, --key TIME:SPEC repeated (interp_sequence.cpp).
 int run_interp_sequence(const InterpArgs& args, std::ostream& out, std::ostream& err);
 
+struct ExportArgs {
+    InterpArgs keys;                  // --from/--to, --key or --model/--animation; --order, --long-way
+    std::string duration = "1";       // seconds from K0 to K1 (two keys)
+    std::string method;
+    std::string tolerance = "0.01";   // degrees
+    std::string aircraft;             // the .glb to animate; default the bundled aircraft
+    std::string output;
+};
+CLI::App* add_export_command(CLI::App& app, ExportArgs& args);
+int run_export(const ExportArgs& args, std::ostream& out, std::ostream& err);
+
 struct PipelineArgs {
     std::string eye, coi, up;
     std::string tilt;

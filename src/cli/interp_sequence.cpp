@@ -8,6 +8,7 @@
 #include <ostream>
 
 #include "cli/commands.hpp"
+#include "cli/sequence_input.hpp"
 #include "core/numbers.hpp"
 #include "core/orientation_spec.hpp"
 #include "math/sequence.hpp"
@@ -64,16 +65,6 @@ std::string title(SequenceMethod m) {
     }
     return "";
 }
-
-// The keys of a sequence, from --key or from a glTF animation channel.
-struct SequenceInput {
-    std::vector<Keyframe> keys;
-    std::vector<std::string> specs;         // as typed, or quat: for a file's keys
-    std::vector<CubicTangents> tangents;    // a CUBICSPLINE channel's
-    std::optional<SequenceMethod> own_sampler;  // the file's sampler, shown as one more method
-    Json animation;                         // what the keys came from, for --json
-    std::string title;                      // and for the table
-};
 
 Result<SequenceInput> keys_from_arguments(const InterpArgs& a) {
     SequenceInput in;
@@ -164,6 +155,10 @@ Result<SequenceInput> keys_from_animation(const InterpArgs& a) {
 
 }  // namespace
 
+Result<SequenceInput> read_sequence_input(const InterpArgs& a) {
+    return a.keys.empty() ? keys_from_animation(a) : keys_from_arguments(a);
+}
+
 int run_interp_sequence(const InterpArgs& a, std::ostream& out, std::ostream& err) {
     if (!a.from.empty() || !a.to.empty())
         return print_error(err, std::string(a.from.empty() ? "--to" : "--from") +
@@ -173,7 +168,7 @@ int run_interp_sequence(const InterpArgs& a, std::ostream& out, std::ostream& er
     if (a.t_given)
         return print_error(err, "--t '" + a.t_values + "': t is for two keys; a sequence is sampled at times (--at)"),
                kExitBadInput;
-    auto input = a.keys.empty() ? keys_from_animation(a) : keys_from_arguments(a);
+    auto input = read_sequence_input(a);
     if (!input) return print_error(err, input.error().message), kExitBadInput;
     const std::vector<Keyframe>& keys = input->keys;
     if (const std::string problem = sequence_problem(keys); !problem.empty())

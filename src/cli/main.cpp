@@ -35,18 +35,20 @@ int main(int argc, char** argv) {
     ShotArgs shot;
     ViewArgs view;
     GoldenArgs golden;
+    ExportArgs export_args;
     CLI::App* interp_cmd = add_interp_command(app, interp);
     CLI::App* pipeline_cmd = add_pipeline_command(app, pipeline);
     CLI::App* info_cmd = add_info_command(app, info);
     CLI::App* shot_cmd = add_shot_command(app, shot);
     CLI::App* view_cmd = add_view_command(app, view);
     CLI::App* golden_cmd = add_golden_command(app, golden);
+    CLI::App* export_cmd = add_export_command(app, export_args);
 
     // CLI11 reports a misspelt subcommand or a stray option before the
     // subcommand as "A subcommand is required"; name the culprit instead.
     if (argc > 1) {
         const std::string first = argv[1];
-        const bool known = first == "interp" || first == "pipeline" || first == "info" || first == "shot" || first == "view" || first == "golden" || first == "--help" ||
+        const bool known = first == "interp" || first == "pipeline" || first == "info" || first == "shot" || first == "view" || first == "golden" || first == "export" || first == "--help" ||
                            first == "-h" || first == "--version" || first == "--data-folder";
         if (first == "--data-folder" && argc > 2) {
             print_error(std::cerr, std::string("--data-folder takes nothing after it (got '") + argv[2] + "')");
@@ -54,7 +56,7 @@ int main(int argc, char** argv) {
         }
         if (!known) {
             print_error(std::cerr, (first.starts_with("-") ? "unknown option '" : "unknown subcommand '") + first +
-                                       "' (subcommands: interp, pipeline, info, shot, view, golden)");
+                                       "' (subcommands: interp, pipeline, info, shot, view, golden, export)");
             std::cerr << "Run 'attitude --help' for usage.\n";
             return kExitBadInput;
         }
@@ -82,6 +84,7 @@ int main(int argc, char** argv) {
         if (info_cmd->parsed()) return run_info(info, std::cout, std::cerr);
         if (shot_cmd->parsed()) return run_shot(shot, std::cout, std::cerr);
         if (golden_cmd->parsed()) return run_golden(golden, std::cout, std::cerr);
+        if (export_cmd->parsed()) return run_export(export_args, std::cout, std::cerr);
         if (view_cmd->parsed()) return run_view(view, std::cout, std::cerr);
     } catch (const std::exception& e) {
         // Nothing should get here; if something does, say so rather than abort.

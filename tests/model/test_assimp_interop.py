@@ -107,6 +107,36 @@ def check(attitude, assimp, exported):
     return got
 
 
+def check_animation(attitude, assimp, tmp):
+    """An animated file written by assimp: attitude's own export (LINEAR, a rotation
+    spline through four keys) re-exported by assimp loads, with its one rotation
+    channel, the same number of keys and the same motion to float precision."""
+    ours = os.path.join(tmp, "exported.glb")
+    sh([attitude, "export", "--key", "0:axis:0,0,1:0", "--key", "1:axis:0,0,1:90", "--key", "3:fixed:xyz:90,0,90",
+        "--key", "3.5:axis:1,0,0:30", "--method", "rotation-spline", "-o", ours])
+    results = []
+    for ext in ("glb", "gltf"):
+        theirs = os.path.join(tmp, "exported-assimp." + ext)
+        sh([assimp, "export", ours, theirs])
+        info = json.loads(sh([attitude, "info", "--json", theirs]))
+        channels = [c for a in info["animations"] for c in a["rotation_channels"]]
+        mine = json.loads(sh([attitude, "info", "--json", ours]))["animations"][0]["rotation_channels"][0]
+        if len(channels) != 1 or channels[0]["keys"] != mine["keys"] or channels[0]["interpolation"] != "LINEAR":
+            raise AssertionError("%s: rotation channels %r, expected one like %r" % (theirs, channels, mine))
+        times = "0,0.4,1.7,2.9,3.5"
+        a = json.loads(sh([attitude, "interp", "--model", ours, "--animation", "0", "--method", "gltf-linear",
+                           "--at", times, "--json"]))["samples"]
+        node = str(channels[0]["node"])
+        b = json.loads(sh([attitude, "interp", "--model", theirs, "--animation", "0:" + node, "--method",
+                           "gltf-linear", "--at", times, "--json"]))["samples"]
+        for x, y in zip(a, b):
+            d = abs(sum(p * q for p, q in zip(x["quat"], y["quat"])))
+            if d < 1 - 1e-10:
+                raise AssertionError("%s: at %s the motion differs from attitude's file (dot %r)" % (theirs, x["time"], d))
+        results.append(theirs)
+    return results
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--attitude", required=True)
@@ -132,6 +162,13 @@ def main():
                 except (AssertionError, subprocess.TimeoutExpired) as e:
                     failures += 1
                     print("FAIL %s -> %s: %s" % (name, os.path.basename(out), e))
+        try:
+            for out in check_animation(args.attitude, assimp, tmp):
+                print("ok   exported.glb (attitude export) -> %s: the rotation channel and its motion" %
+                      os.path.basename(out))
+        except (AssertionError, subprocess.TimeoutExpired) as e:
+            failures += 1
+            print("FAIL animation through assimp: %s" % e)
     print("%d failures" % failures)
     return 1 if failures else 0
 

@@ -153,5 +153,5 @@ target_link_libraries(attitude_golden
   PUBLIC attitude_core attitude_model attitude_scene attitude_render
   PRIVATE nlohmann_json::nlohmann_json attitude_warnings)
 target_compile_definitions(attitude_golden PRIVATE ATTITUDE_GOLDEN_VERSION="${PROJECT_VERSION}")
-target_sources(attitude_cli PRIVATE cli/golden_command.cpp)
+target_sources(attitude_cli PRIVATE cli/golden_command.cpp cli/golden_merge_command.cpp)
 target_link_libraries(attitude_cli PRIVATE attitude_golden)

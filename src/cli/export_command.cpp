@@ -25,6 +25,7 @@
 #include "core/atomic_file.hpp"
 #include "core/numbers.hpp"
 #include "core/orientation_spec.hpp"
+#include "model/gltf_loader.hpp"
 
 namespace attitude::cli {
 
@@ -289,9 +290,19 @@ int run_export(const ExportArgs& a, std::ostream& out, std::ostream& err) {
                    kExitFailure;
 
     const std::string aircraft = a.aircraft.empty() ? data_folder() + "/aircraft.glb" : a.aircraft;
+    // The model passes the loader's checks first, so that what is extended
+    // below is a glTF file attitude reads.
+    model::LoadOptions load;
+    load.decode_images = false;
+    if (auto loaded = model::load_gltf(aircraft, load); !loaded) return bad("--aircraft: " + loaded.error().message);
     auto model = read_bytes(aircraft);
     if (!model) return bad("--aircraft: " + model.error().message);
-    auto glb = write_glb(*model, aircraft, keys, step ? "STEP" : "LINEAR", std::string(sequence_method_id(*method)));
+    Result<std::vector<std::uint8_t>> glb = error("");
+    try {
+        glb = write_glb(*model, aircraft, keys, step ? "STEP" : "LINEAR", std::string(sequence_method_id(*method)));
+    } catch (const Json::exception& e) {
+        glb = error(aircraft + ": its JSON is not laid out as export extends it (" + e.what() + ")");
+    }
     if (!glb) return bad("--aircraft: " + glb.error().message);
     if (auto w = write_file_atomically(a.output, std::span<const std::uint8_t>(*glb)); !w)
         return print_error(err, w.error().message), kExitFailure;

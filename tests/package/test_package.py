@@ -58,6 +58,16 @@ def use_installed(program: Path, data: Path, reference: Path, work: Path, what: 
                   f"{what}: the installed program's {name} differs from the build tree's")
             check(ours.stat().st_size > 10000, f"{what}: {name} is only {ours.stat().st_size} bytes")
 
+    # export animates the installed aircraft: the same file as the build tree's.
+    ours, theirs = work / "turn.glb", work / "turn.reference.glb"
+    spec = ["export", "--from", "fixed:xyz:0,90,0", "--to", "fixed:xyz:90,45,90", "--method", "fixed"]
+    e = run([str(program), *spec, "-o", str(ours)], cwd=work, env=env)
+    check(e.returncode == 0, f"{what}: export exits {e.returncode}: {e.stderr}")
+    f = run([str(reference), *spec, "-o", str(theirs)], cwd=work, env=env)
+    check(f.returncode == 0, f"build tree: export exits {f.returncode}: {f.stderr}")
+    if ours.exists() and theirs.exists():
+        check(ours.read_bytes() == theirs.read_bytes(), f"{what}: the installed program's export differs")
+
     suite = data / "examples" / "golden"
     check((suite / "gimbal-lock.json").is_file(), f"{what}: no example suite at {suite}")
     results = work / "golden-results"

@@ -91,7 +91,6 @@ Result<SequenceInput> keys_from_animation(const InterpArgs& a) {
     if (a.model.empty()) return error("--animation '" + a.animation + "': needs --model FILE, the glTF file it is in");
     if (a.animation.empty())
         return error("--model '" + a.model + "': give --animation N[:NODE] (attitude info " + a.model + " lists them)");
-    if (!a.keys.empty()) return error("--key: give the keys either as --key TIME:SPEC or by --animation, not both");
     const auto bad = [&](const std::string& why) { return error("--animation '" + a.animation + "': " + why); };
     const auto colon = a.animation.find(':');
     const std::string index_text = a.animation.substr(0, colon);
@@ -156,6 +155,9 @@ Result<SequenceInput> keys_from_animation(const InterpArgs& a) {
 }  // namespace
 
 Result<SequenceInput> read_sequence_input(const InterpArgs& a) {
+    if (!a.keys.empty() && (!a.animation.empty() || !a.model.empty()))
+        return error(std::string(a.animation.empty() ? "--model" : "--animation") +
+                     ": give the keys either as --key TIME:SPEC or by --model and --animation, not both");
     return a.keys.empty() ? keys_from_animation(a) : keys_from_arguments(a);
 }
 

@@ -251,6 +251,8 @@ class Animations(unittest.TestCase):
                  "--animation '0:tail': animation 0 turns no node 'tail' (its rotation channels turn 0 \"wing\")"),
                 (["--model", path, "--animation", "-1"], "--animation '-1': '-1' is not an animation index (0, 1, ...)"),
                 (["--animation", "0"], "--animation '0': needs --model FILE, the glTF file it is in"),
+                (["--model", path, "--animation", "0", "--key", "0:quat:1,0,0,0", "--key", "1:quat:0,1,0,0"],
+                 "--animation: give the keys either as --key TIME:SPEC or by --model and --animation, not both"),
                 (["--model", os.path.join(FIXTURES, "defects", "anim_zero_rotation.gltf"), "--animation", "0"],
                  os.path.join(FIXTURES, "defects", "anim_zero_rotation.gltf") +
                  ": animations[0].samplers[0].output (accessors[3]): element 1 is not a rotation (its length is 0)")]:

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Compare `attitude interp --json` and `attitude pipeline --json` with the independent
-reference in spec_reference.py.
+"""Compare `attitude interp --json` (two keys and keyframe sequences) and `attitude pipeline
+--json` with the independent references in spec_reference.py and sequence_reference.py.
 
 usage: python3 compare_cli.py --attitude PATH_TO_BINARY [--cases N] [--seed S]
                               [--no-structured] [--verbose] [--max-report K]
@@ -9,8 +9,10 @@ A fixed list of structured cases (the chapter's presets and the documented edge 
 runs first, then N seeded random cases (random.Random(seed), deterministic).  Every field
 of the reference's JSON is compared with the program's: numbers to 1e-9 absolute, or
 relative for magnitudes above 1; strings, booleans and null exactly; list lengths exactly.
-Quaternions under "quat" are compared up to an overall sign, except in slerp and nlerp
-samples.  A case is skipped (and counted, with the reason) only when the reference lands
+Quaternions under "quat" are compared up to an overall sign, except in the samples of the
+methods whose quaternion's sign shows the path (SIGNED_QUAT_METHODS).  A sequence sample's
+angular_velocity and angular_acceleration, found by differences on both sides, are compared
+as vectors to 1e-9 times the sample's own scale (max(1, |w|) and max(1, |w|^2, |alpha|)).  A case is skipped (and counted, with the reason) only when the reference lands
 next to a documented threshold or tie where the answer is legitimately discontinuous or
 ill-conditioned (spec_reference.SENSITIVE).  Exit status 1 when any case fails (a mismatch,
 a non-zero exit, output that is not JSON), else 0.

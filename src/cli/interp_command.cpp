@@ -1,5 +1,6 @@
 // attitude interp: the five methods (and the extras) between two keys, as a
-// table or as JSON (SPEC section 6, docs/cli.md).
+// table or as JSON (SPEC section 6, docs/cli.md); a sequence (--key,
+// --animation) goes to interp_sequence.cpp.
 #include <iostream>
 #include <ostream>
 
@@ -95,8 +96,9 @@ void print_table(std::ostream& out, const InterpArgs& args, AxisOrder order, Qua
 }  // namespace
 
 CLI::App* add_interp_command(CLI::App& app, InterpArgs& a) {
-    CLI::App* sub = app.add_subcommand(
-        "interp", "Interpolate between two key orientations by each method (no GPU needed).");
+    CLI::App* sub = app.add_subcommand("interp",
+                                       "Interpolate between two key orientations, or through a keyframe sequence, "
+                                       "by each method and curve (no GPU needed).");
     sub->add_option("--from", a.from, "key K0, an orientation spec: " + std::string(orientation_spec_help()));
     sub->add_option("--to", a.to, "key K1, an orientation spec");
     sub->add_option("--key", a.keys,

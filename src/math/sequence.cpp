@@ -413,8 +413,10 @@ SequenceSample Sequence::sample_segment(SequenceMethod m, std::size_t segment, d
         const QuatPath path = m.curve == Curve::GltfLinear ? QuatPath::Shortest : options_.path;
         const double d = dot(q0, q1);
         if (path == QuatPath::Shortest ? d < 0 : d > 0) q1 = -q1;
-        const Vec3 rv = rotation_vector(q1 * conjugate(q0));
-        if (length(rv) < 2.0 * std::numbers::pi - 1e-6) {
+        const Quat relative = q1 * conjugate(q0);
+        const double angle = 2.0 * std::atan2(length(relative.vector()), relative.w);  // up to a full turn
+        if (angle < 2.0 * std::numbers::pi - 1e-6) {
+            const Vec3 rv = rotation_vector(relative);
             s.angular_velocity = (1.0 / h) * rv;
             s.derivative = Derivative::Analytic;
             return s;

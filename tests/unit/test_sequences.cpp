@@ -304,6 +304,17 @@ TEST(SequenceProperties, TheLongWayTurnsEverySegmentTheLongWay) {
     }
 }
 
+// The long way between equal keys is a full turn about the first key's
+// local x axis (docs/conventions.md): piecewise slerp turns at 2 pi per
+// segment's duration there, not 0.
+TEST(SequenceProperties, TheLongWayBetweenEqualKeysIsAFullTurn) {
+    const Quat q = to_quat(AxisAngle{normalized(Vec3{1, 2, 3}), Degrees(40.0)});
+    const Sequence s({{0.0, Orientation(q)}, {2.0, Orientation(q)}, {3.0, Orientation(to_quat(AxisAngle{{0, 1, 0}, Degrees(30.0)}))}},
+                     {AxisOrder::xyz(), QuatPath::LongWay});
+    const SequenceSample x = s.sample(kSlerp, 0.7);
+    EXPECT_TRUE(VecNear(x.angular_velocity, std::numbers::pi * rotate(q, {1, 0, 0}), 1e-9)) << test::str(x.angular_velocity);
+}
+
 // fixed-catmull-rom interpolates the unwrapped fixed angles: a key at 170
 // degrees and the next at -170 go 20 degrees through 180, not 340 back.
 TEST(SequenceCatmullRom, UnwrapsAnglesAndUsesCatmullRomTangents) {

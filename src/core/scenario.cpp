@@ -280,8 +280,7 @@ MaybeProblem to_methods(const Value& v, std::vector<Method>& out) {
         out.assign(kAllMethods.begin(), kAllMethods.end());
         return std::nullopt;
     }
-    if (v.texts.empty()) return problem("needs at least one method");
-    std::vector<Method> methods;
+    std::vector<Method> methods;  // may be empty when curves are shown (check_between_fields)
     for (size_t i = 0; i < v.texts.size(); ++i) {
         if (v.texts[i] == "all")
             return problem("\"all\" stands alone, not in a list with other ids", i);
@@ -295,6 +294,83 @@ MaybeProblem to_methods(const Value& v, std::vector<Method>& out) {
         methods.push_back(*m);
     }
     out = std::move(methods);
+    return std::nullopt;
+}
+
+// The curves a scenario shows: every curve but gltf-cubicspline, which needs
+// the tangents only a glTF file stores.
+constexpr Curve kScenarioCurves[] = {Curve::BezierSlerp,     Curve::Squad,    Curve::RotationSpline,
+                                     Curve::FixedCatmullRom, Curve::GltfStep, Curve::GltfLinear};
+
+MaybeProblem to_curves(const Value& v, std::vector<Curve>& out) {
+    std::vector<Curve> curves;
+    for (size_t i = 0; i < v.texts.size(); ++i) {
+        const auto m = parse_sequence_method(v.texts[i]);
+        const bool known =
+            m && std::find(std::begin(kScenarioCurves), std::end(kScenarioCurves), m->curve) != std::end(kScenarioCurves);
+        if (!known) {
+            std::string why = "unknown curve " + in_quotes(v.texts[i]);
+            if (m && m->curve == Curve::Piecewise) why = in_quotes(v.texts[i]) + " is a method: list it in methods";
+            if (m && m->curve == Curve::GltfCubicSpline)
+                why = "\"gltf-cubicspline\" needs the tangents a glTF file stores (attitude interp --animation)";
+            return problem(why + " (valid: " + curve_list_text() + ")", i);
+        }
+        if (std::find(curves.begin(), curves.end(), m->curve) != curves.end())
+            return problem(in_quotes(v.texts[i]) + " is listed twice", i);
+        curves.push_back(m->curve);
+    }
+    out = std::move(curves);
+    return std::nullopt;
+}
+
+// keys.from and keys.to: with a sequence, its first and last key.
+template <bool First>
+MaybeProblem set_end_key(Scenario& s, const Value& v, const Context&) {
+    std::optional<Orientation>& key = First ? s.keys.from : s.keys.to;
+    if (auto p = to_key(v, key)) return p;
+    if (!s.keys.sequence.empty()) (First ? s.keys.sequence.front() : s.keys.sequence.back()).key = *key;
+    return std::nullopt;
+}
+
+constexpr size_t kMaxSequenceKeys = 1000;
+constexpr double kMaxKeyTime = 1e9;
+
+// One key of the array form, {"time": T, "spec": SPEC}; the problem names
+// the field at fault under `path` ("$.keys[2]").
+std::optional<std::string> to_keyframe(const Json& j, const std::string& path, Keyframe& out) {
+    if (!j.is_object()) return path + ": expected an object {\"time\": T, \"spec\": SPEC}, got " + type_phrase(j);
+    for (const auto& item : j.items())
+        if (item.key() != "time" && item.key() != "spec")
+            return child_path(path, item.key()) + ": unknown field (valid: time, spec)";
+    if (!j.contains("time")) return path + ".time: required (the key's time)";
+    if (!j.contains("spec")) return path + ".spec: required (an orientation spec)";
+    const Json& t = j["time"];
+    if (!t.is_number() || !std::isfinite(t.get<double>()))
+        return path + ".time: expected a finite number, got " + type_phrase(t);
+    out.time = t.get<double>();
+    if (std::fabs(out.time) > kMaxKeyTime)
+        return path + ".time: " + fmt(out.time) + " is out of range (at most " + fmt(kMaxKeyTime) + " in magnitude)";
+    const Json& spec = j["spec"];
+    if (!spec.is_string()) return path + ".spec: expected a string, got " + type_phrase(spec);
+    auto o = parse_orientation_spec(spec.get<std::string>());
+    if (!o) return path + ".spec: " + o.error().message;
+    out.key = *o;
+    return std::nullopt;
+}
+
+// The array form of keys: two or more keys at strictly increasing times.
+std::optional<std::string> to_sequence(const Json& j, const std::string& path, Scenario& s) {
+    if (j.size() < 2) return path + ": a sequence needs at least two keys, got " + std::to_string(j.size());
+    if (j.size() > kMaxSequenceKeys)
+        return path + ": " + std::to_string(j.size()) + " keys, over the limit of " + std::to_string(kMaxSequenceKeys);
+    std::vector<Keyframe> keys(j.size());
+    for (size_t i = 0; i < j.size(); ++i) {
+        if (auto e = to_keyframe(j[i], index_path(path, i), keys[i])) return e;
+        if (i > 0 && !(keys[i].time > keys[i - 1].time))
+            return index_path(path, i) + ".time: " + fmt(keys[i].time) + " is not after key " + std::to_string(i - 1) +
+                   "'s " + fmt(keys[i - 1].time) + " (times must increase strictly)";
+    }
+    set_sequence(s, std::move(keys));
     return std::nullopt;
 }
 
@@ -492,12 +568,12 @@ const std::vector<Field>& fields() {
              return choose(kPlacements, "placement", v.text, s.model.placement);
          }},
         {"model.scene", Kind::NullableInteger, set_scene},
-        {"keys.from", Kind::Choice,
-         [](S& s, const Value& v, const Context&) { return to_key(v, s.keys.from); }},
-        {"keys.to", Kind::Choice,
-         [](S& s, const Value& v, const Context&) { return to_key(v, s.keys.to); }},
+        {"keys.from", Kind::Choice, set_end_key<true>},
+        {"keys.to", Kind::Choice, set_end_key<false>},
         {"methods", Kind::MethodList,
          [](S& s, const Value& v, const Context&) { return to_methods(v, s.methods); }},
+        {"curves", Kind::NameList,
+         [](S& s, const Value& v, const Context&) { return to_curves(v, s.curves); }},
         {"order", Kind::Choice, set_order},
         {"long_way", Kind::Boolean,
          [](S& s, const Value& v, const Context&) -> MaybeProblem {
@@ -629,9 +705,15 @@ std::optional<CrossProblem> check_between_fields(const Scenario& s) {
     if (s.observer_arc && !s.frames)
         return CrossProblem{"$.observer_arc",
                             "needs frames, not t (the observer moves across the frames)"};
-    if (s.layout == Layout::Single && s.methods.size() != 1)
-        return CrossProblem{"$.layout", "single shows one method, but methods lists " +
-                                            std::to_string(s.methods.size())};
+    if (s.methods.empty() && s.curves.empty())
+        return CrossProblem{"$.methods", "needs at least one method (or a curve in curves)"};
+    if (s.layout == Layout::Single && s.methods.size() + s.curves.size() != 1) {
+        if (s.curves.empty())
+            return CrossProblem{"$.layout", "single shows one method, but methods lists " +
+                                                std::to_string(s.methods.size())};
+        return CrossProblem{"$.layout", "single shows one method or curve, but methods and curves list " +
+                                            std::to_string(s.methods.size() + s.curves.size())};
+    }
     return std::nullopt;
 }
 
@@ -841,6 +923,11 @@ std::optional<std::string> walk(const Json& object, const std::string& prefix,
         const std::string key = prefix.empty() ? item.key() : prefix + "." + item.key();
         const std::string here = child_path(path, item.key());
         const Field* field = find_field(key);
+        if (key == "keys" && item.value().is_array()) {
+            if (auto e = to_sequence(item.value(), here, s)) return e;
+            continue;
+        }
+        if (key == "keys") s.keys.sequence.clear();  // the two-key form
         if (!field) {  // a group
             if (key == "observer_arc") {
                 if (item.value().is_null()) {
@@ -1059,6 +1146,16 @@ Result<bool> set_one(Scenario& scenario, const std::string& key, const std::stri
         scenario = std::move(changed);
         return true;
     }
+    if (key == "keys") {
+        // TIME:SPEC;TIME:SPEC;... (specs hold commas and colons, not semicolons).
+        auto keys = parse_keyframes(value);
+        if (!keys) return error(where + keys.error().message);
+        Scenario changed = scenario;
+        set_sequence(changed, std::move(keys).value());
+        if (auto c = check_between_fields(changed)) return error(where + c->message);
+        scenario = std::move(changed);
+        return true;
+    }
     if (key == "roundoff") {
         if (value != "none")
             return error(where + "expected none (to remove the round-off experiment); set it with " +
@@ -1128,6 +1225,9 @@ bool same_key(const std::optional<Orientation>& x, const std::optional<Orientati
 // ---- the public functions -------------------------------------------------------
 
 bool operator==(const Scenario::Keys& a, const Scenario::Keys& b) {
+    if (a.sequence.size() != b.sequence.size()) return false;
+    for (size_t i = 0; i < a.sequence.size(); ++i)
+        if (a.sequence[i].time != b.sequence[i].time || !same_key(a.sequence[i].key, b.sequence[i].key)) return false;
     return same_key(a.from, b.from) && same_key(a.to, b.to);
 }
 
@@ -1151,7 +1251,8 @@ Result<Scenario> parse_scenario(std::string_view json_text, const std::string& s
         s.keys.from = s.keys.to = Orientation(Quat::identity());
     }
     if (!s.keys.from || !s.keys.to) {
-        if (!doc.contains("keys")) return fail("$.keys: required ({\"from\": SPEC, \"to\": SPEC})");
+        if (!doc.contains("keys"))
+            return fail("$.keys: required ({\"from\": SPEC, \"to\": SPEC}, or [{\"time\": T, \"spec\": SPEC}, ...])");
         return fail(std::string("$.keys.") + (s.keys.from ? "to" : "from") +
                     ": required (an orientation spec)");
     }
@@ -1190,7 +1291,15 @@ std::string to_json(const Scenario& s) {
     j["model"]["path"] = s.model.path;
     j["model"]["placement"] = name_of(kPlacements, s.model.placement);
     j["model"]["scene"] = s.model.scene ? Json(*s.model.scene) : Json(nullptr);
-    if (s.keys.from || s.keys.to) {
+    if (!s.keys.sequence.empty()) {
+        j["keys"] = Json::array();
+        for (const Keyframe& k : s.keys.sequence) {
+            Json key;
+            key["time"] = k.time;
+            key["spec"] = to_spec(k.key);
+            j["keys"].push_back(key);
+        }
+    } else if (s.keys.from || s.keys.to) {
         j["keys"] = Json::object();
         if (s.keys.from) j["keys"]["from"] = to_spec(*s.keys.from);
         if (s.keys.to) j["keys"]["to"] = to_spec(*s.keys.to);
@@ -1198,6 +1307,10 @@ std::string to_json(const Scenario& s) {
     j["methods"] = Json::array();
     for (Method m : s.methods)
         j["methods"].push_back(std::string(method_id(m)));
+    if (!s.curves.empty()) {  // left out when empty, so that two-key files stay as they were
+        j["curves"] = Json::array();
+        for (Curve c : s.curves) j["curves"].push_back(std::string(sequence_method_id({c, Method::Slerp})));
+    }
     j["order"] = s.order.name();
     j["long_way"] = s.long_way;
     if (s.frames)
@@ -1293,6 +1406,7 @@ std::vector<std::string> override_keys() {
     std::vector<std::string> keys;
     for (const Field& f : fields())
         keys.emplace_back(f.key);
+    keys.emplace_back("keys");
     keys.emplace_back("observer_arc");
     keys.emplace_back("roundoff");
     keys.emplace_back("background");
@@ -1323,7 +1437,8 @@ Result<bool> check_complete(const Scenario& s) {
 // ---- [9] presets and helpers ------------------------------------------------------
 
 std::vector<std::string> preset_names() {
-    return {"gimbal-lock", "matrix-nonsense", "aircraft-placement", "up-vector-flip", "round-off"};
+    return {"gimbal-lock",   "matrix-nonsense", "aircraft-placement", "up-vector-flip",
+            "sequence-loop", "euler-wobble",    "hemisphere-flip",    "round-off"};
 }
 
 Result<Scenario> load_preset(const std::string& name, const std::string& presets_folder) {
@@ -1391,6 +1506,56 @@ std::vector<long> roundoff_frames(const Scenario& s) {
     std::vector<long> at;
     for (double t : t_values(s)) at.push_back(std::lround(t * static_cast<double>(total)));
     return at;
+}
+
+std::vector<Keyframe> keyframes(const Scenario& s) {
+    if (!s.keys.sequence.empty()) return s.keys.sequence;
+    if (!s.keys.from || !s.keys.to) return {};
+    return {{0.0, *s.keys.from}, {1.0, *s.keys.to}};
+}
+
+void set_sequence(Scenario& s, std::vector<Keyframe> keys) {
+    s.keys.sequence = std::move(keys);
+    s.keys.from = s.keys.sequence.front().key;
+    s.keys.to = s.keys.sequence.back().key;
+}
+
+double sequence_time(const Scenario& s, double t) {
+    if (s.keys.sequence.empty()) return t;
+    const double a = s.keys.sequence.front().time, b = s.keys.sequence.back().time;
+    return t >= 1.0 ? b : a + t * (b - a);
+}
+
+std::string curve_list_text() {
+    std::vector<std::string> ids;
+    for (Curve c : kScenarioCurves) ids.emplace_back(sequence_method_id({c, Method::Slerp}));
+    return join(ids);
+}
+
+Result<std::vector<Keyframe>> parse_keyframes(const std::string& text) {
+    std::vector<Keyframe> keys;
+    size_t start = 0;
+    while (true) {
+        const size_t semi = text.find(';', start);
+        const std::string part = text.substr(start, semi == std::string::npos ? std::string::npos : semi - start);
+        const std::string which = "key " + std::to_string(keys.size());
+        const size_t colon = part.find(':');
+        if (colon == std::string::npos)
+            return error(which + ": expected TIME:SPEC, got " + in_quotes(part) + " (keys are separated by ';')");
+        auto time = parse_number(part.substr(0, colon));
+        if (!time) return error(which + ": time " + in_quotes(part.substr(0, colon)) + ": " + time.error().message);
+        if (std::fabs(*time) > kMaxKeyTime)
+            return error(which + ": time " + fmt(*time) + " is out of range (at most " + fmt(kMaxKeyTime) + " in magnitude)");
+        auto key = parse_orientation_spec(part.substr(colon + 1));
+        if (!key) return error(which + ": " + key.error().message);
+        keys.push_back({*time, *key});
+        if (keys.size() > kMaxSequenceKeys)
+            return error(std::to_string(keys.size()) + " keys, over the limit of " + std::to_string(kMaxSequenceKeys));
+        if (semi == std::string::npos) break;
+        start = semi + 1;
+    }
+    if (const std::string p = sequence_problem(keys); !p.empty()) return error(p);
+    return keys;
 }
 
 InterpolationOptions interpolation_options(const Scenario& s) {

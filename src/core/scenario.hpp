@@ -29,6 +29,7 @@
 #include "math/orientation.hpp"
 #include "math/pipeline.hpp"
 #include "math/roundoff.hpp"
+#include "math/sequence.hpp"
 
 namespace attitude {
 
@@ -73,6 +74,12 @@ struct Scenario {
         // Required in a scenario file; empty in a default-constructed Scenario
         // until an override sets them (check_complete says so).
         std::optional<Orientation> from, to;
+        // A keyframe sequence (SPEC section 9), from the file's array form
+        // "keys": [{"time": 0, "spec": SPEC}, ...]: two or more keys at
+        // strictly increasing times. Empty for the two-key form. When set,
+        // from and to are its first and last keys (set_sequence keeps them
+        // so, and keys.from / keys.to overrides change those two keys).
+        std::vector<Keyframe> sequence;
         // Equal when both are in the same authored form with numbers that
         // agree to 1e-14 relative: writing a key as text and reading it back
         // is exact only up to rounding (degrees, renormalised axes).
@@ -157,6 +164,10 @@ struct Scenario {
     Model model;
     Keys keys;
     std::vector<Method> methods = std::vector<Method>(kFiveMethods.begin(), kFiveMethods.end());
+    // The orientation curves through the keys (SPEC section 9), shown after
+    // the methods: bezier-slerp, squad, rotation-spline, fixed-catmull-rom,
+    // gltf-step, gltf-linear. With two keys each is a curve through two keys.
+    std::vector<Curve> curves;
     AxisOrder order = AxisOrder::xyz();  // for fixed and euler lerp
     bool long_way = false;               // slerp and nlerp take the path longer than 180 degrees
     // Exactly one of t and frames is in effect: with frames, t is empty and the
@@ -231,6 +242,26 @@ std::vector<std::string> preset_names();
 Result<Scenario> load_preset(const std::string& name, const std::string& presets_folder);
 
 // ---- helpers for the renderers ------------------------------------------------
+
+// The keys as a sequence: keys.sequence, or the two keys at times 0 and 1
+// (where every piecewise method at time t is the two-key method at t).
+// Empty when a key is not set.
+std::vector<Keyframe> keyframes(const Scenario& scenario);
+
+// Sets keys.sequence (it must pass sequence_problem) and keys.from / keys.to
+// to its first and last keys.
+void set_sequence(Scenario& scenario, std::vector<Keyframe> keys);
+
+// The time a t value stands for: the first key's time + t (last - first);
+// t itself for two keys.
+double sequence_time(const Scenario& scenario, double t);
+
+// The ids a scenario's curves field accepts, for messages and --help.
+std::string curve_list_text();
+
+// "TIME:SPEC;TIME:SPEC;..." as --set keys= takes it (a spec holds commas and
+// colons but no semicolon); messages name the key by its index.
+Result<std::vector<Keyframe>> parse_keyframes(const std::string& text);
 
 // The t values in order: t, or i / (frames - 1) for i = 0 .. frames - 1.
 std::vector<double> t_values(const Scenario& scenario);

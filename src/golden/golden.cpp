@@ -279,7 +279,7 @@ std::vector<std::string> orphaned_goldens(const std::string& dir, const std::vec
 
 std::vector<std::string> variant_names() {
     return {"key-off-half-degree", "methods-swapped", "t-off-0.02", "fov-off-1-degree", "light-changed",
-            "culling-reversed"};
+            "culling-reversed", "key-times-shifted"};
 }
 
 namespace {
@@ -326,9 +326,15 @@ Orientation nudged(const Orientation& o, Radians d) {
 Result<bool> apply_variant(const std::string& variant, Scenario& s, model::Model& m) {
     if (variant == "key-off-half-degree") {
         s.keys.to = nudged(*s.keys.to, Radians(Degrees(0.5)));
+        if (!s.keys.sequence.empty()) s.keys.sequence.back().key = *s.keys.to;  // the last key of a sequence
     } else if (variant == "methods-swapped") {
-        if (s.methods.size() < 2) return error("--variant methods-swapped: the scenario shows fewer than two methods");
-        std::swap(s.methods[0], s.methods[1]);
+        // The first two methods trade places, else the first two curves.
+        if (s.methods.size() >= 2)
+            std::swap(s.methods[0], s.methods[1]);
+        else if (s.curves.size() >= 2)
+            std::swap(s.curves[0], s.curves[1]);
+        else
+            return error("--variant methods-swapped: the scenario shows fewer than two methods or two curves");
     } else if (variant == "t-off-0.02") {
         std::vector<double> ts = t_values(s);
         for (double& t : ts) t = t + 0.02 <= 1.0 ? t + 0.02 : t - 0.02;
@@ -344,6 +350,15 @@ Result<bool> apply_variant(const std::string& variant, Scenario& s, model::Model
         // every triangle wound the other way, so the back faces are drawn.
         for (auto& p : m.primitives)
             for (std::size_t i = 0; i + 2 < p.indices.size(); i += 3) std::swap(p.indices[i + 1], p.indices[i + 2]);
+    } else if (variant == "key-times-shifted") {
+        // Each interior key of a sequence a tenth of its shorter neighbouring
+        // segment later: the same keys, drawn at the wrong times.
+        auto& keys = s.keys.sequence;
+        if (keys.size() < 3) return error("--variant key-times-shifted: the scenario has no interior keys (it needs a sequence of three or more)");
+        std::vector<Keyframe> shifted = keys;
+        for (std::size_t i = 1; i + 1 < keys.size(); ++i)
+            shifted[i].time += 0.1 * std::min(keys[i].time - keys[i - 1].time, keys[i + 1].time - keys[i].time);
+        set_sequence(s, std::move(shifted));
     } else {
         std::string names;
         for (const auto& n : variant_names()) names += (names.empty() ? "" : ", ") + n;

@@ -54,9 +54,23 @@ void add_line(std::vector<LineVertex>& out, Vec3 a, Vec3 b, Color c) {
     out.push_back({{float(b.x), float(b.y), float(b.z)}, {c.r, c.g, c.b, c.a}});
 }
 
-// The world-space overlays of one viewport showing `method` at t, whose
-// interpolated rotation is `rotation`.
-std::vector<LineVertex> overlay_lines(const FrameSpec& spec, Method method, double t,
+// What a viewport shows: a method piecewise or a curve through the keys.
+SequenceMethod shown_by(const Cell& cell) {
+    return cell.curve ? SequenceMethod{*cell.curve, Method::Slerp} : SequenceMethod{Curve::Piecewise, cell.method};
+}
+
+// The keys' time a t value stands for: t itself for two keys (at 0 and 1).
+double time_at(const Sequence& seq, double t) {
+    return t >= 1.0 ? seq.end_time() : seq.start_time() + t * (seq.end_time() - seq.start_time());
+}
+
+// The point a nose direction is drawn at: pushed out onto a sphere of radius
+// 1.3 so that the path stays visible around the model.
+Vec3 nose_point(const Mat3& rotation) { return 1.3 * unit_vector(rotation * Vec3{0, 0, 1}).value_or(Vec3{0, 0, 1}); }
+
+// The world-space overlays of one viewport showing `shown` at t, whose
+// rotation is `rotation`.
+std::vector<LineVertex> overlay_lines(const FrameSpec& spec, const Sequence& seq, SequenceMethod shown, double t,
                                       const Mat3& rotation) {
     std::vector<LineVertex> lines;
     const Scenario::Overlays& o = spec.overlays;
@@ -77,20 +91,35 @@ std::vector<LineVertex> overlay_lines(const FrameSpec& spec, Method method, doub
         add_line(lines, {0, 0, 0}, 1.25 * rotation.column(2), {0.6f, 0.75f, 1.0f, 1});
     }
     if (o.nose_path) {
-        // The nose tip's path over t in [0, 1], pushed out onto a sphere of
-        // radius 1.3 so that it stays visible around the model.
+        // The nose tip's path over the whole motion: 64 steps a segment, at
+        // most 1024 in all.
+        const std::size_t segments = seq.keys().size() - 1;
+        const int steps = static_cast<int>(std::min<std::size_t>(1024, 64 * segments));
         Vec3 previous{};
-        for (int i = 0; i <= 64; ++i) {
-            const Interpolated s = interpolate(method, spec.from, spec.to, i / 64.0, spec.options);
-            const Vec3 nose = s.matrix * Vec3{0, 0, 1};
-            const Vec3 p = 1.3 * unit_vector(nose).value_or(Vec3{0, 0, 1});
+        for (int i = 0; i <= steps; ++i) {
+            const Vec3 p = nose_point(seq.value(shown, time_at(seq, double(i) / steps)).matrix);
             if (i > 0) add_line(lines, previous, p, {1.0f, 0.8f, 0.2f, 1});
             previous = p;
         }
+        if (!spec.sequence.empty()) {
+            // Each key's nose as a small cross on the path, where a C1 corner
+            // or the overshoot of a smooth curve can be read against it.
+            const Color mark{0.35f, 0.9f, 1.0f, 1};
+            for (const Keyframe& k : seq.keys()) {
+                const Vec3 p = nose_point(k.key.matrix());
+                for (const Vec3 d : {Vec3{0.07, 0, 0}, Vec3{0, 0.07, 0}, Vec3{0, 0, 0.07}})
+                    add_line(lines, p - d, p + d, mark);
+            }
+        }
     }
-    if (o.rotation_axis && method == Method::AxisAngleLerp) {
-        // Eq 2.25's axis, lerped as axis-angle interpolation lerps it.
-        const AxisAngle aa = axis_angle_lerp(spec.from.axis_angle(), spec.to.axis_angle(), t);
+    if (o.rotation_axis && shown.curve == Curve::Piecewise && shown.method == Method::AxisAngleLerp) {
+        // Eq 2.25's axis, lerped as axis-angle interpolation lerps it (on
+        // the segment shown).
+        const double time = time_at(seq, t);
+        const std::size_t i = seq.segment_at(time);
+        const auto& keys = seq.keys();
+        const double u = (time - keys[i].time) / (keys[i + 1].time - keys[i].time);
+        const AxisAngle aa = axis_angle_lerp(keys[i].key.axis_angle(), keys[i + 1].key.axis_angle(), u);
         const Vec3 a = unit_vector(aa.axis).value_or(Vec3{1, 0, 0});
         add_line(lines, -1.5 * a, 1.5 * a, {0.95f, 0.3f, 0.95f, 1});
     }
@@ -119,39 +148,47 @@ FrameSpec::FrameSpec(const Scenario& s) {
     ambient = s.lighting.ambient;
     layout = s.layout;
     methods = s.methods;
+    curves = s.curves;
 }
 
 std::vector<Cell> layout_cells(Layout layout, const std::vector<Method>& methods,
-                               const std::vector<double>& ts, int w, int h) {
+                               const std::vector<double>& ts, int w, int h, const std::vector<Curve>& curves) {
     std::vector<Cell> cells;
-    if (methods.empty() || ts.empty()) return cells;
+    // What each row (grid) or column (row) shows: the methods, then the curves.
+    std::vector<Cell> shown;
+    for (Method m : methods) shown.push_back({{}, m, 0, std::nullopt});
+    for (Curve c : curves) shown.push_back({{}, Method::Slerp, 0, c});
+    if (shown.empty() || ts.empty()) return cells;
     const auto cell = [&](int col, int cols, int row, int rows) {
         const int x0 = col * w / cols, x1 = (col + 1) * w / cols;
         const int y0 = row * h / rows, y1 = (row + 1) * h / rows;
         return Rect{x0, y0, x1 - x0, y1 - y0};
     };
-    const int nm = static_cast<int>(methods.size()), nt = static_cast<int>(ts.size());
+    const auto at = [&](std::size_t k, Rect r, double t) { return Cell{r, shown[k].method, t, shown[k].curve}; };
+    const int nm = static_cast<int>(shown.size()), nt = static_cast<int>(ts.size());
     switch (layout) {
         case Layout::Single:
-            cells.push_back({{0, 0, w, h}, methods.front(), ts.front()});
+            cells.push_back(at(0, {0, 0, w, h}, ts.front()));
             break;
         case Layout::Row:
-            for (int m = 0; m < nm; ++m)
-                cells.push_back(
-                    {cell(m, nm, 0, 1), methods[static_cast<std::size_t>(m)], ts.front()});
+            for (int m = 0; m < nm; ++m) cells.push_back(at(static_cast<std::size_t>(m), cell(m, nm, 0, 1), ts.front()));
             break;
         case Layout::Grid:  // methods down, t across: a filmstrip per method
             for (int m = 0; m < nm; ++m)
                 for (int t = 0; t < nt; ++t)
-                    cells.push_back({cell(t, nt, m, nm), methods[static_cast<std::size_t>(m)],
-                                     ts[static_cast<std::size_t>(t)]});
+                    cells.push_back(at(static_cast<std::size_t>(m), cell(t, nt, m, nm), ts[static_cast<std::size_t>(t)]));
             break;
     }
     return cells;
 }
 
 std::vector<Cell> layout_cells(const FrameSpec& spec) {
-    return layout_cells(spec.layout, spec.methods, spec.ts, spec.width, spec.height);
+    return layout_cells(spec.layout, spec.methods, spec.ts, spec.width, spec.height, spec.curves);
+}
+
+Sequence frame_sequence(const FrameSpec& spec) {
+    if (!spec.sequence.empty()) return Sequence(spec.sequence, spec.options);
+    return Sequence({{0.0, spec.from}, {1.0, spec.to}}, spec.options);
 }
 
 FovAxis smaller_side(const Rect& viewport) {
@@ -210,8 +247,14 @@ std::string reread_note(const FrameSpec& spec, Method m) {
         const bool same_kind = k.starts_with(kind);
         return std::string("\n") + which + " " + k + " -> " + (same_kind ? "" : kind + " ") + spec.options.order.name();
     };
-    if (const std::string k0 = keyed(spec.from); !k0.empty()) return note("K0", k0);
-    if (const std::string k1 = keyed(spec.to); !k1.empty()) return note("K1", k1);
+    const auto& keys = spec.sequence;
+    if (keys.empty()) {
+        if (const std::string k0 = keyed(spec.from); !k0.empty()) return note("K0", k0);
+        if (const std::string k1 = keyed(spec.to); !k1.empty()) return note("K1", k1);
+        return "";
+    }
+    for (std::size_t i = 0; i < keys.size(); ++i)
+        if (const std::string k = keyed(keys[i].key); !k.empty()) return note(("K" + std::to_string(i)).c_str(), k);
     return "";
 }
 
@@ -244,6 +287,24 @@ std::string label_text(const FrameSpec& spec, Method m, double t) {
     return line + reread_note(spec, m);
 }
 
+std::string label_text(const FrameSpec& spec, SequenceMethod shown, double t) {
+    if (spec.sequence.empty() && shown.curve == Curve::Piecewise) return label_text(spec, shown.method, t);
+    const Sequence seq = frame_sequence(spec);
+    const SequenceSample s = seq.sample(shown, time_at(seq, t));
+    char line[160];
+    const std::string id(sequence_method_id(shown));
+    const std::size_t k = s.segment;
+    if (shown.curve == Curve::Piecewise && shown.method == Method::MatrixLerp)
+        std::snprintf(line, sizeof line, "%s  time %.2f\nK%zu-K%zu  det %.3f", id.c_str(), s.time, k, k + 1,
+                      s.result.matrix.determinant());
+    else
+        std::snprintf(line, sizeof line, "%s  time %.2f\nK%zu-K%zu  %.1f deg/s", id.c_str(), s.time, k, k + 1,
+                      Degrees(Radians(length(s.angular_velocity))).value);
+    const bool angles = shown.curve == Curve::FixedCatmullRom ||
+                        (shown.curve == Curve::Piecewise && (shown.method == Method::FixedLerp || shown.method == Method::EulerLerp));
+    return line + (angles ? reread_note(spec, shown.curve == Curve::FixedCatmullRom ? Method::FixedLerp : shown.method) : "");
+}
+
 Plan plan_frame(const FrameSpec& spec, const ModelRef& model) {
     Plan plan;
     plan.width = spec.width;
@@ -254,33 +315,41 @@ Plan plan_frame(const FrameSpec& spec, const ModelRef& model) {
     plan.frame_uniforms = draw_uniforms(StageMatrices{}, spec);
 
     const float scale = std::max(1.0f, float(std::min(spec.width, spec.height)) / 300.0f);
+    const Sequence seq = frame_sequence(spec);
     for (const Cell& cell : layout_cells(spec)) {
         ViewportPlan vp;
         vp.rect = cell.rect;
-        vp.method = cell.method;
+        if (cell.curve)
+            vp.curve = cell.curve;
+        else
+            vp.method = cell.method;
         vp.t = cell.t;
-        const Interpolated r = interpolate(cell.method, spec.from, spec.to, cell.t, spec.options);
+        const SequenceMethod shown = shown_by(cell);
+        const double time = time_at(seq, cell.t);
+        const Interpolated r = seq.value(shown, time);
         vp.stages = stage_matrices(spec, cell.rect, r.matrix);
         vp.draws.push_back(MeshDraw{draw_uniforms(vp.stages, spec), DrawState{}, 1.0f});
 
         // World-space overlays: identity object-to-world, the view's stages.
         StageMatrices world = vp.stages;
         world.object_to_world = Mat4::identity();
-        std::vector<LineVertex> lines = overlay_lines(spec, cell.method, cell.t, r.matrix);
+        std::vector<LineVertex> lines = overlay_lines(spec, seq, shown, cell.t, r.matrix);
         if (!lines.empty())
             vp.draws.push_back(GeometryDraw{Topology::Lines, std::move(lines),
                                             draw_uniforms(world, spec),
                                             DrawState{true, true, false, false}});
         if (spec.overlays.key_ghosts) {
+            // The keys of the segment shown (the two keys, for two).
             const DrawState ghost{true, false, true, true};
-            for (const Orientation* k : {&spec.from, &spec.to})
+            const std::size_t i = seq.segment_at(time);
+            for (const Keyframe* k : {&seq.keys()[i], &seq.keys()[i + 1]})
                 vp.draws.push_back(
-                    MeshDraw{draw_uniforms(stage_matrices(spec, cell.rect, k->matrix()), spec),
+                    MeshDraw{draw_uniforms(stage_matrices(spec, cell.rect, k->key.matrix()), spec),
                              ghost, 0.22f});
         }
         if (spec.overlays.labels) {
             // Small enough that the longest line fits its viewport.
-            std::string label = label_text(spec, cell.method, cell.t);
+            std::string label = label_text(spec, shown, cell.t);
             std::size_t longest = 0, run = 0;
             for (char ch : label)
                 run = ch == '\n' ? (longest = std::max(longest, run), 0) : run + 1;

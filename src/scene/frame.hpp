@@ -4,12 +4,14 @@
 // into a Plan (scene/plan.hpp) on the CPU.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/scenario.hpp"
 #include "math/interpolate.hpp"
 #include "math/pipeline.hpp"
+#include "math/sequence.hpp"
 #include "scene/plan.hpp"
 
 namespace attitude::scene {
@@ -26,7 +28,13 @@ struct FrameSpec {
     explicit FrameSpec(const Scenario& scenario);
 
     Orientation from, to;
+    // A keyframe sequence (SPEC section 9) instead of from and to: each t
+    // then stands for the time first + t (last - first), the nose path runs
+    // over the whole sequence and marks the keys, and the ghosts are the
+    // keys of the segment shown. Empty: the two keys from and to.
+    std::vector<Keyframe> sequence;
     std::vector<Method> methods;
+    std::vector<Curve> curves;  // shown after the methods
     std::vector<double> ts{0.5};
     InterpolationOptions options;
     Layout layout = Layout::Row;
@@ -52,13 +60,17 @@ struct FrameSpec {
 // single, the whole frame (the first method at the first t); row, a column
 // per method; grid, methods down and t across (a filmstrip per method).
 // Cells split the frame at x0 = col * width / cols, so they tile it exactly.
+// The curves come after the methods, as more rows or columns; a curve's
+// cell has `curve` set (and `method` says nothing).
 struct Cell {
     Rect rect;
     Method method;
     double t;
+    std::optional<Curve> curve;
 };
 std::vector<Cell> layout_cells(Layout layout, const std::vector<Method>& methods,
-                               const std::vector<double>& ts, int width, int height);
+                               const std::vector<double>& ts, int width, int height,
+                               const std::vector<Curve>& curves = {});
 std::vector<Cell> layout_cells(const FrameSpec& spec);
 
 // The axis along a viewport's smaller side (horizontal for a tall or square
@@ -78,8 +90,14 @@ DrawUniforms draw_uniforms(const StageMatrices& stages, const FrameSpec& spec);
 
 // The label of one viewport: the method and t, then the determinant and
 // orthonormality error (matrix lerp), the angle covered (slerp), or how far
-// it is from slerp (the others).
+// it is from slerp (the others). For a sequence (or a curve) instead: the
+// method or curve and the time, then the segment's keys and the angular
+// speed there ("K1-K2  63.2 deg/s", per unit of the keys' time).
 std::string label_text(const FrameSpec& spec, Method method, double t);
+std::string label_text(const FrameSpec& spec, SequenceMethod shown, double t);
+
+// The spec's keys as a sequence: `sequence`, or from and to at times 0 and 1.
+Sequence frame_sequence(const FrameSpec& spec);
 
 // The label inks for a background (sRGB-encoded): light on a dark one, dark
 // on a light one, whichever contrasts more by WCAG 2's contrast ratio

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "math/interpolate.hpp"
+#include "math/sequence.hpp"
 #include "math/pipeline.hpp"
 #include "model/mesh.hpp"
 #include "scene/draw_types.hpp"
@@ -56,6 +57,7 @@ struct ViewportPlan {
     // What the viewport shows: a method at t with these stages (the
     // interpolation frame), or nothing of the kind (the round-off frame).
     std::optional<Method> method;
+    std::optional<Curve> curve;  // a curve through the keys instead of a method
     double t = 0;
     StageMatrices stages;
     std::vector<Draw> draws;

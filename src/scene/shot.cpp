@@ -27,6 +27,7 @@ FrameSpec frame_spec(const Scenario& s, std::size_t frame) {
     // A round-off scenario has no keys (its frame shows none).
     f.from = s.keys.from.value_or(Orientation{});
     f.to = s.keys.to.value_or(Orientation{});
+    f.sequence = s.keys.sequence;
     f.options = interpolation_options(s);
     f.ts = grid ? ts : std::vector<double>{ts.at(frame)};
     f.observer = observer_for_frame(s, grid ? 0 : frame);

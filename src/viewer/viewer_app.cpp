@@ -189,6 +189,10 @@ bool edit_vec3(const char* label, Vec3& v, bool enter_only) {
 }
 
 std::string method_label(Method m) { return std::string(method_id(m)); }
+// A method's or a curve's id, as the readouts, plots and pick name them.
+std::string shown_label(Method m, const std::optional<Curve>& curve) {
+    return curve ? std::string(sequence_method_id({*curve, Method::Slerp})) : method_label(m);
+}
 
 ImU32 colour(float r, float g, float b, float a = 1.0f) { return ImGui::GetColorU32(ImVec4(r, g, b, a)); }
 
@@ -274,6 +278,8 @@ private:
     void panel_methods();
     void panel_readouts();
     void panel_plots();
+    void timeline();
+    int timeline_key_ = -1;  // the key a press on the timeline landed on, or -1
     void panel_pipeline();
     void panel_observer();
     void panel_model_and_export();
@@ -337,7 +343,7 @@ std::optional<Rect> Viewer::viewport_at(double x, double y, Method* method) cons
     for (const auto& cell : state_.viewport_cells()) {
         const Rect& r = cell.rect;
         if (x >= r.x && y >= r.y && x < r.x + r.width && y < r.y + r.height) {
-            if (method) *method = cell.method;
+            if (method && !cell.curve) *method = cell.method;  // a curve's cell selects no method
             return Rect{r.x, r.y, r.width, r.height};
         }
     }
@@ -453,7 +459,7 @@ void Viewer::handle_mouse() {
             const PipelinePoint& p = picked->point;
             char text[240];
             std::snprintf(text, sizeof text, "picked vertex %zu in %s: object (%.4f, %.4f, %.4f) screen (%.1f, %.1f)",
-                          picked->vertex, std::string(method_id(picked->method)).c_str(), p.object.x, p.object.y,
+                          picked->vertex, shown_label(picked->method, picked->curve).c_str(), p.object.x, p.object.y,
                           p.object.z, p.screen ? p.screen->x : 0.0, p.screen ? p.screen->y : 0.0);
             say(text);
         } else {
@@ -519,13 +525,27 @@ void Viewer::panel_keys() {
         const int wanted = state_.selected_key();
         const bool force = wanted != shown_tab_;
         int open_tab = -1;
-        for (int index = 0; index < 2; ++index) {
-            const std::string tab = "K" + std::to_string(index) + (index == 0 ? " (t = 0)" : " (t = 1)");
+        for (int index = 0; index < state_.key_count(); ++index) {
+            char time_text[32];
+            std::snprintf(time_text, sizeof time_text, "%g", state_.key_time(index));
+            const std::string tab = "K" + std::to_string(index) +
+                                    (state_.is_sequence() ? std::string(" @ ") + time_text
+                                                          : (index == 0 ? " (t = 0)" : " (t = 1)"));
             if (!ImGui::BeginTabItem(tab.c_str(), nullptr, force && index == wanted ? ImGuiTabItemFlags_SetSelected : 0)) continue;
             open_tab = index;
             ImGui::PushID(index);
             const KeyForms f = state_.key_forms_of(index);
             ImGui::Text("authored: %s   spec: %s", std::string(representation_name(f.authored)).c_str(), f.spec.c_str());
+            if (state_.is_sequence()) {
+                double time = state_.key_time(index);
+                ImGui::SetNextItemWidth(120 * ui_scale_);
+                if (ImGui::InputDouble("time", &time, 0, 0, "%g", ImGuiInputTextFlags_EnterReturnsTrue))
+                    (void)state_.set_key_time(index, time);
+                ImGui::SameLine();
+                if (ImGui::Button("delete this key")) (void)state_.delete_key(index);
+                ImGui::SameLine();
+                ImGui::TextDisabled("(Enter applies; or drag it on the timeline)");
+            }
             Representation shown = state_.editor_representation(index);
             ImGui::SetNextItemWidth(160 * ui_scale_);
             if (ImGui::BeginCombo("edit as", representation_label(shown))) {
@@ -610,7 +630,9 @@ void Viewer::panel_keys() {
             ImGui::TextWrapped("Drag in the ball to turn K%d (Shift: 15-degree steps), or right-drag in a viewport.", index);
             const std::string copy = "copy " + method_label(state_.selected_method()) + " at t into K" + std::to_string(index);
             if (ImGui::Button(copy.c_str())) (void)state_.copy_interpolated_to_key(state_.selected_method(), index);
-            if (ImGui::Button("swap keys")) state_.swap_keys();
+            if (ImGui::Button(state_.is_sequence() ? "reverse keys" : "swap keys")) state_.swap_keys();
+            ImGui::SameLine();
+            if (ImGui::Button("add key at t")) (void)state_.add_key_at_t();
             ImGui::SameLine();
             if (ImGui::Button("reset all")) state_.reset();
             ImGui::EndGroup();
@@ -631,6 +653,7 @@ void Viewer::panel_time() {
     double t = p.t();
     const double zero = 0, one = 1;
     if (ImGui::SliderScalar("t", ImGuiDataType_Double, &t, &zero, &one, "%.3f")) p.set_t(t);
+    timeline();
     if (ImGui::Button(p.playing() ? "pause" : "play ")) p.toggle_play();
     ImGui::SameLine();
     if (ImGui::ArrowButton("back", ImGuiDir_Left)) p.step_frame(-1);
@@ -653,6 +676,65 @@ void Viewer::panel_time() {
     if (ImGui::InputInt("steps/s", &fps)) p.set_frames_per_second(fps);
 }
 
+void Viewer::timeline() {
+    // The keys' time from the first key to the last: each key a diamond
+    // (click selects it, drag moves it in time between its neighbours), t as
+    // a yellow line (click or drag on the strip scrubs). Two keys sit at 0
+    // and 1 and do not move.
+    const float width = ImGui::GetContentRegionAvail().x, height = 34 * ui_scale_;
+    const ImVec2 origin = ImGui::GetCursorScreenPos();
+    ImGui::InvisibleButton("timeline", ImVec2(std::max(width, 40.0f), height));
+    const bool hovered = ImGui::IsItemHovered(), active = ImGui::IsItemActive();
+    const float pad = 10 * ui_scale_, x0 = origin.x + pad, x1 = origin.x + std::max(width, 40.0f) - pad;
+    const float mid = origin.y + height * 0.45f;
+    const double start = state_.key_time(0), end = state_.key_time(state_.key_count() - 1);
+    const auto x_of = [&](double time) { return x0 + float((time - start) / (end - start)) * (x1 - x0); };
+    const auto time_of = [&](float x) { return start + double(std::clamp((x - x0) / (x1 - x0), 0.0f, 1.0f)) * (end - start); };
+    const ImVec2 mouse = ImGui::GetIO().MousePos;
+    // Which key the press landed on, kept while the button is held.
+    if (ImGui::IsItemActivated()) {
+        timeline_key_ = -1;
+        for (int k = 0; k < state_.key_count(); ++k)
+            if (std::fabs(mouse.x - x_of(state_.key_time(k))) <= 7 * ui_scale_) timeline_key_ = k;
+        if (timeline_key_ >= 0) state_.select_key(timeline_key_);
+    }
+    if (active) {
+        if (timeline_key_ < 0) {
+            state_.playback().set_t((time_of(mouse.x) - start) / (end - start));
+        } else if (state_.is_sequence() && ImGui::IsMouseDragging(ImGuiMouseButton_Left, 2.0f)) {
+            // Refused moves (past a neighbour) leave the key where it is.
+            const double wanted = time_of(mouse.x);
+            if (wanted != state_.key_time(timeline_key_)) (void)state_.set_key_time(timeline_key_, wanted);
+        }
+    }
+    ImDrawList* draw = ImGui::GetWindowDrawList();
+    draw->AddRectFilled(origin, ImVec2(origin.x + width, origin.y + height), colour(0.12f, 0.13f, 0.16f), 3.0f);
+    draw->AddLine(ImVec2(x0, mid), ImVec2(x1, mid), colour(0.5f, 0.5f, 0.55f), 1.5f);
+    for (int k = 0; k < state_.key_count(); ++k) {
+        const float x = x_of(state_.key_time(k)), r = 6 * ui_scale_;
+        const bool selected = k == state_.selected_key();
+        const ImU32 fill = selected ? colour(0.35f, 0.9f, 1.0f) : colour(0.25f, 0.6f, 0.7f);
+        draw->AddQuadFilled(ImVec2(x, mid - r), ImVec2(x + r, mid), ImVec2(x, mid + r), ImVec2(x - r, mid), fill);
+        char text[32];
+        std::snprintf(text, sizeof text, "K%d %g", k, state_.key_time(k));
+        const ImVec2 size = ImGui::CalcTextSize(text);
+        const float tx = std::clamp(x - size.x / 2, origin.x, origin.x + width - size.x);
+        draw->AddText(ImVec2(tx, mid + r + 1), selected ? colour(0.9f, 0.95f, 1.0f) : colour(0.6f, 0.65f, 0.7f), text);
+    }
+    const float xt = x0 + float(state_.t()) * (x1 - x0);
+    draw->AddLine(ImVec2(xt, origin.y + 2), ImVec2(xt, origin.y + height - 2), colour(1.0f, 0.8f, 0.2f), 2.0f);
+    if (hovered && !active) {
+        char tip[96];
+        std::snprintf(tip, sizeof tip, "time %.3f  (t = %.3f)", time_of(mouse.x), (time_of(mouse.x) - start) / (end - start));
+        ImGui::SetTooltip("%s", tip);
+    }
+    char now[96];
+    std::snprintf(now, sizeof now, "time %.3f of %g..%g", state_.current_time(), start, end);
+    ImGui::TextDisabled("%s%s", now,
+                        state_.is_sequence() ? "   drag a key to move it; click the strip to scrub"
+                                             : "   (\"add key at t\" in the Keys panel makes a sequence)");
+}
+
 void Viewer::panel_methods() {
     if (!ImGui::CollapsingHeader("Methods and overlays")) return;
     int column = 0;
@@ -660,6 +742,15 @@ void Viewer::panel_methods() {
         bool on = state_.method_enabled(m);
         if (ImGui::Checkbox(method_label(m).c_str(), &on)) (void)state_.set_method_enabled(m, on);
         if (++column % 4 != 0) ImGui::SameLine();
+    }
+    ImGui::NewLine();
+    ImGui::TextDisabled("curves through the keys (docs/curves/):");
+    column = 0;
+    for (Curve c : kCurves) {
+        if (c == Curve::GltfCubicSpline) continue;  // needs a file's tangents
+        bool on = state_.curve_enabled(c);
+        if (ImGui::Checkbox(shown_label(Method::Slerp, c).c_str(), &on)) state_.set_curve_enabled(c, on);
+        if (++column % 3 != 0) ImGui::SameLine();
     }
     ImGui::NewLine();
     AxisOrder order = state_.scenario().order;
@@ -698,11 +789,17 @@ void Viewer::panel_readouts() {
     if (!ImGui::CollapsingHeader("Readouts at t", ImGuiTreeNodeFlags_DefaultOpen)) return;
     const auto readouts = state_.readouts();
     for (const MethodReadout& r : readouts) {
-        const std::string id = method_label(r.method);
+        const std::string id = shown_label(r.method, r.curve);
         ImGui::PushID(id.c_str());
-        const bool open = ImGui::TreeNodeEx("r", r.method == state_.selected_method() ? ImGuiTreeNodeFlags_DefaultOpen : 0,
-                                            "%-12s det %.3f  |MtM-I| %.3f  %.1f deg from slerp", id.c_str(), r.determinant,
-                                            r.orthonormality_error, r.degrees_from_slerp);
+        const bool selected = !r.curve && r.method == state_.selected_method();
+        const bool open =
+            state_.is_sequence()
+                ? ImGui::TreeNodeEx("r", selected ? ImGuiTreeNodeFlags_DefaultOpen : 0,
+                                    "%-17s K%zu-K%zu  %.1f deg/s  %.1f deg from slerp  det %.3f", id.c_str(), r.segment,
+                                    r.segment + 1, r.angular_speed_deg, r.degrees_from_slerp, r.determinant)
+                : ImGui::TreeNodeEx("r", selected ? ImGuiTreeNodeFlags_DefaultOpen : 0,
+                                    "%-12s det %.3f  |MtM-I| %.3f  %.1f deg from slerp", id.c_str(), r.determinant,
+                                    r.orthonormality_error, r.degrees_from_slerp);
         if (open) {
             show_matrix("m", r.matrix);
             ImGui::Text("quat%s  %.4f %.4f %.4f %.4f", r.is_nearest_rotation ? " (nearest rotation)" : "", r.quat.w, r.quat.x,
@@ -722,7 +819,7 @@ void Viewer::panel_plots() {
     const auto plots = state_.plots(101);
     const float width = ImGui::GetContentRegionAvail().x;
     for (const MethodPlot& p : plots) {
-        const std::string id = method_label(p.method);
+        const std::string id = shown_label(p.method, p.curve);
         ImGui::PushID(id.c_str());
         ImGui::Text("%s", id.c_str());
         const auto plot = [&](const char* what, const std::vector<double>& values) {
@@ -733,13 +830,26 @@ void Viewer::panel_plots() {
             const float top = v.empty() ? 1.0f : std::max(*hi, *lo + 1e-3f);
             ImGui::PlotLines(what, v.data(), static_cast<int>(v.size()), 0, overlay, v.empty() ? 0.0f : *lo, top,
                              ImVec2(width, 36 * ui_scale_));
+            // The keys as faint ticks and the current t as a bright line, so
+            // a jump or a corner at a key is seen to be at the key.
+            const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+            ImDrawList* draw = ImGui::GetWindowDrawList();
+            for (double k : p.key_t) {
+                const float x = a.x + float(k) * (b.x - a.x);
+                draw->AddLine(ImVec2(x, a.y), ImVec2(x, b.y), colour(0.35f, 0.9f, 1.0f, 0.45f));
+            }
+            const float x = a.x + float(state_.t()) * (b.x - a.x);
+            draw->AddLine(ImVec2(x, a.y), ImVec2(x, b.y), colour(1.0f, 0.8f, 0.2f, 0.9f));
         };
         plot("##speed", p.angular_speed_deg);
         plot("##slerp", p.degrees_from_slerp);
         plot("##det", p.determinant);
         ImGui::PopID();
     }
-    ImGui::TextDisabled("per method: angular speed (deg per unit t), degrees from slerp, determinant");
+    ImGui::TextDisabled(state_.is_sequence()
+                            ? "per method: angular speed (deg per unit of the keys' time), degrees from piecewise slerp, "
+                              "determinant; cyan ticks: the keys, yellow: t"
+                            : "per method: angular speed (deg per unit t), degrees from slerp, determinant; yellow: t");
 }
 
 void Viewer::panel_pipeline() {
@@ -748,8 +858,8 @@ void Viewer::panel_pipeline() {
     const Method m = state_.selected_method();
     Rect rect{0, 0, s.image.width, s.image.height};
     for (const auto& cell : state_.viewport_cells())
-        if (cell.method == m) rect = cell.rect;
-    const Interpolated r = interpolate(m, state_.key(0), state_.key(1), state_.t(), state_.options());
+        if (!cell.curve && cell.method == m) rect = cell.rect;
+    const Interpolated r = state_.sequence().value({Curve::Piecewise, m}, state_.current_time());
     const StageMatrices st = state_.stages_for(rect, r.matrix);
     ImGui::Text("for %s's viewport (%dx%d)", method_label(m).c_str(), rect.width, rect.height);
     ImGui::TextDisabled("object to world");
@@ -770,7 +880,8 @@ void Viewer::panel_pipeline() {
         ImGui::TextDisabled("Ctrl+click near a vertex to follow it through the pipeline");
         return;
     }
-    ImGui::Text("vertex %zu in %s's viewport (%.1f px from the mouse)", pick->vertex, method_label(pick->method).c_str(),
+    ImGui::Text("vertex %zu in %s's viewport (%.1f px from the mouse)", pick->vertex,
+                shown_label(pick->method, pick->curve).c_str(),
                 pick->distance_px);
     const PipelinePoint& p = pick->point;
     show_vec("object", p.object);
@@ -906,7 +1017,7 @@ void Viewer::draw_gimbal_rings() {
     if (!state_.gimbal_rings_shown() || !state_.method_enabled(Method::FixedLerp) || state_.roundoff_active()) return;
     std::optional<Rect> rect;
     for (const auto& cell : state_.viewport_cells())
-        if (cell.method == Method::FixedLerp) rect = cell.rect;
+        if (!cell.curve && cell.method == Method::FixedLerp) rect = cell.rect;
     if (!rect) return;
     const StageMatrices world = state_.stages_for(*rect, Mat3::identity());
     const GimbalRings rings = state_.current_gimbal_rings();

@@ -58,6 +58,13 @@ std::string three_decimals(double value) {
     return text;
 }
 
+// Six significant digits, and never "-0".
+std::string format_number(double value) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%g", value == 0 ? 0.0 : value);
+    return text;
+}
+
 }  // namespace
 
 // ---- key editing ------------------------------------------------------------
@@ -245,6 +252,11 @@ void Playback::advance(double dt_seconds) {
     // and the tests check that, which a clamp would hide.
 }
 
+void Playback::set_seconds_per_pass(double seconds) {
+    if (std::isnan(seconds)) return;
+    seconds_per_pass_ = std::clamp(seconds, 0.25, 3600.0);
+}
+
 double Playback::frame_step() const {
     return speed_ / (seconds_per_pass_ * fps_);
 }
@@ -259,15 +271,22 @@ void Playback::step_frame(int direction) {
 
 MethodReadout method_readout(Method method, const Orientation& k0, const Orientation& k1, double t,
                              const InterpolationOptions& options) {
-    const Interpolated r = interpolate(method, k0, k1, t, options);
-    const Interpolated slerp = interpolate(Method::Slerp, k0, k1, t, options);
+    return sequence_readout({Curve::Piecewise, method}, Sequence({{0.0, k0}, {1.0, k1}}, options), t);
+}
+
+MethodReadout sequence_readout(SequenceMethod shown, const Sequence& sequence, double time) {
+    const SequenceSample sample = sequence.sample(shown, time);
+    const Interpolated& r = sample.result;
+    const Interpolated slerp = sequence.value({Curve::Piecewise, Method::Slerp}, time);
+    const InterpolationOptions& options = sequence.options();
     MethodReadout out;
-    out.method = method;
+    out.method = shown.method;
+    if (shown.curve != Curve::Piecewise) out.curve = shown.curve;
     out.matrix = r.matrix;
     out.determinant = r.matrix.determinant();
     out.orthonormality_error = orthonormality_error(r.matrix);
     out.quat = r.quat;  // matrix lerp: its nearest rotation (docs/conventions.md)
-    out.is_nearest_rotation = method == Method::MatrixLerp;
+    out.is_nearest_rotation = shown.curve == Curve::Piecewise && shown.method == Method::MatrixLerp;
     out.nearest_rotation_unique = r.nearest_rotation_unique;
     out.order = options.order;
     const FixedAngles f = fixed_from_matrix(to_matrix(r.quat), options.order);
@@ -277,20 +296,32 @@ MethodReadout method_readout(Method method, const Orientation& k0, const Orienta
     out.angle_deg = Degrees(aa.angle).value;
     out.exp_map = exp_from_quat(r.quat).v;
     out.degrees_from_slerp = Degrees(rotation_angle_between(r.quat, slerp.quat)).value;
+    out.segment = sample.segment;
+    out.angular_speed_deg = Degrees(Radians(length(sample.angular_velocity))).value;
     return out;
 }
 
 MethodPlot method_plot(Method method, const Orientation& k0, const Orientation& k1,
                        const InterpolationOptions& options, int samples) {
+    return sequence_plot({Curve::Piecewise, method}, Sequence({{0.0, k0}, {1.0, k1}}, options), samples);
+}
+
+MethodPlot sequence_plot(SequenceMethod shown, const Sequence& sequence, int samples) {
     samples = std::max(samples, 2);
     MethodPlot plot;
-    plot.method = method;
+    plot.method = shown.method;
+    if (shown.curve != Curve::Piecewise) plot.curve = shown.curve;
+    const double start = sequence.start_time(), span = sequence.end_time() - start;
+    for (const Keyframe& k : sequence.keys()) plot.key_t.push_back((k.time - start) / span);
+    const auto time_of = [&](double t) { return t >= 1.0 ? sequence.end_time() : start + t * span; };
     const double step = 1.0 / (samples - 1);
     Quat previous;
+    double previous_time = start;
     for (int i = 0; i < samples; ++i) {
         const double t = i == samples - 1 ? 1.0 : i * step;
-        const Interpolated r = interpolate(method, k0, k1, t, options);
-        const Interpolated slerp = interpolate(Method::Slerp, k0, k1, t, options);
+        const double time = time_of(t);
+        const Interpolated r = sequence.value(shown, time);
+        const Interpolated slerp = sequence.value({Curve::Piecewise, Method::Slerp}, time);
         plot.t.push_back(t);
         plot.determinant.push_back(r.matrix.determinant());
         plot.degrees_from_slerp.push_back(
@@ -299,9 +330,10 @@ MethodPlot method_plot(Method method, const Orientation& k0, const Orientation& 
             const double dt = t - plot.t[static_cast<std::size_t>(i - 1)];
             plot.speed_t.push_back(plot.t[static_cast<std::size_t>(i - 1)] + 0.5 * dt);
             plot.angular_speed_deg.push_back(
-                Degrees(rotation_angle_between(previous, r.quat)).value / dt);
+                Degrees(rotation_angle_between(previous, r.quat)).value / (time - previous_time));
         }
         previous = r.quat;
+        previous_time = time;
     }
     return plot;
 }
@@ -512,10 +544,8 @@ void ViewerState::adopt(const Scenario& scenario) {
     opened_ = s;
     playback_.pause();
     playback_.set_t(opened_t_);
-    for (int k = 0; k < 2; ++k) {
-        editor_representation_[static_cast<std::size_t>(k)] = key(k).representation();
-        editor_order_[static_cast<std::size_t>(k)] = order_of(key(k), scenario_.order);
-    }
+    selected_key_ = 0;
+    reset_editors();
     selected_method_ = scenario_.methods.empty() ? Method::Slerp : scenario_.methods.front();
     if (method_enabled(Method::Slerp)) selected_method_ = Method::Slerp;
     arcball_.reset();
@@ -581,7 +611,7 @@ Scenario ViewerState::exported_scenario() const {
     s.t = {t()};
     s.frames.reset();
     s.observer_arc.reset();
-    s.layout = s.layout == Layout::Single && s.methods.size() == 1 ? Layout::Single : Layout::Row;
+    s.layout = s.layout == Layout::Single && s.methods.size() + s.curves.size() == 1 ? Layout::Single : Layout::Row;
     s.observer.fov_axis = cell_fov_axis();
     return s;
 }
@@ -616,10 +646,13 @@ void ViewerState::set_frame_size(int width, int height) {
 std::vector<ViewerState::ViewportCell> ViewerState::viewport_cells() const {
     // The layout exported_scenario() has: single when it was single and one
     // method is on, else a row.
-    const Layout layout = scenario_.layout == Layout::Single && scenario_.methods.size() == 1 ? Layout::Single : Layout::Row;
+    const Layout layout = scenario_.layout == Layout::Single && scenario_.methods.size() + scenario_.curves.size() == 1
+                              ? Layout::Single
+                              : Layout::Row;
     std::vector<ViewportCell> cells;
-    for (const scene::Cell& c : scene::layout_cells(layout, scenario_.methods, {t()}, frame_width(), frame_height()))
-        cells.push_back({c.rect, c.method});
+    for (const scene::Cell& c :
+         scene::layout_cells(layout, scenario_.methods, {t()}, frame_width(), frame_height(), scenario_.curves))
+        cells.push_back({c.rect, c.method, c.curve});
     return cells;
 }
 
@@ -627,26 +660,142 @@ StageMatrices ViewerState::stages_for(const Rect& viewport, const Mat3& rotation
     return scene::stage_matrices(scene::frame_spec(exported_scenario(), 0), viewport, rotation);
 }
 
+int ViewerState::key_count() const {
+    return is_sequence() ? static_cast<int>(scenario_.keys.sequence.size()) : 2;
+}
+
 const Orientation& ViewerState::key(int index) const {
-    assert(index == 0 || index == 1);
-    return index == 0 ? *scenario_.keys.from : *scenario_.keys.to;
+    const int i = clamped_key(index);
+    if (is_sequence()) return scenario_.keys.sequence[static_cast<std::size_t>(i)].key;
+    return i == 0 ? *scenario_.keys.from : *scenario_.keys.to;
+}
+
+double ViewerState::key_time(int index) const {
+    const int i = clamped_key(index);
+    return is_sequence() ? scenario_.keys.sequence[static_cast<std::size_t>(i)].time : double(i);
+}
+
+double ViewerState::current_time() const { return sequence_time(scenario_, t()); }
+
+Sequence ViewerState::sequence() const { return Sequence(keyframes(scenario_), options()); }
+
+void ViewerState::write_key(int index, const Orientation& value) {
+    const int i = clamped_key(index);
+    if (is_sequence()) {
+        auto keys = scenario_.keys.sequence;
+        keys[static_cast<std::size_t>(i)].key = value;
+        set_sequence(scenario_, std::move(keys));
+    } else {
+        (i == 0 ? scenario_.keys.from : scenario_.keys.to) = value;
+    }
+}
+
+void ViewerState::reset_editors() {
+    playback_.set_seconds_per_pass(is_sequence() ? key_time(key_count() - 1) - key_time(0)
+                                                 : Playback::kDefaultSecondsPerPass);
+    const auto n = static_cast<std::size_t>(key_count());
+    editor_representation_.assign(n, Representation::Fixed);
+    editor_order_.assign(n, scenario_.order);
+    for (std::size_t k = 0; k < n; ++k) {
+        editor_representation_[k] = key(static_cast<int>(k)).representation();
+        editor_order_[k] = order_of(key(static_cast<int>(k)), scenario_.order);
+    }
+    selected_key_ = clamped_key(selected_key_);
 }
 
 void ViewerState::select_key(int index) {
-    selected_key_ = std::clamp(index, 0, 1);
+    selected_key_ = clamped_key(index);
+}
+
+Result<bool> ViewerState::add_key_at_t() {
+    const double time = current_time();
+    std::vector<Keyframe> keys = keyframes(scenario_);
+    const auto at = std::find_if(keys.begin(), keys.end(), [&](const Keyframe& k) { return k.time >= time; });
+    if (at != keys.end() && at->time == time) {
+        const std::string text = "add key: K" + std::to_string(at - keys.begin()) + " is already at time " +
+                                 format_number(time) + "; move t first";
+        set_error(text);
+        return error(text);
+    }
+    const Interpolated r = sequence().value({Curve::Piecewise, selected_method_}, time);
+    // Written in the form of the key before it, so a sequence of fixed-angle
+    // keys stays one.
+    // (time is after the first key's and before the last one's here.)
+    const Orientation& before = (at - 1)->key;
+    const Orientation added = key_in_representation(r.quat, before.representation(), order_of(before, scenario_.order));
+    const auto index = at - keys.begin();
+    keys.insert(at, Keyframe{time, added});
+    set_sequence(scenario_, std::move(keys));
+    reset_editors();
+    selected_key_ = static_cast<int>(index);
+    set_info("added K" + std::to_string(index) + " at time " + format_number(time) + " (" +
+             std::string(method_id(selected_method_)) + " there)");
+    return true;
+}
+
+Result<bool> ViewerState::delete_key(int index) {
+    if (key_count() <= 2) {
+        const std::string text = "delete key: a sequence keeps at least two keys";
+        set_error(text);
+        return error(text);
+    }
+    const int i = clamped_key(index);
+    auto keys = scenario_.keys.sequence;
+    keys.erase(keys.begin() + i);
+    set_sequence(scenario_, std::move(keys));
+    reset_editors();
+    selected_key_ = clamped_key(i);
+    set_info("deleted K" + std::to_string(i));
+    return true;
+}
+
+Result<bool> ViewerState::set_key_time(int index, double time) {
+    const int i = clamped_key(index);
+    const auto refuse = [&](const std::string& why) -> Result<bool> {
+        const std::string text = "K" + std::to_string(i) + " time: " + why;
+        set_error(text);
+        return error(text);
+    };
+    if (!std::isfinite(time)) return refuse("not a finite number");
+    std::vector<Keyframe> keys = keyframes(scenario_);
+    const auto n = static_cast<int>(keys.size());
+    if (i > 0 && !(time > keys[static_cast<std::size_t>(i - 1)].time))
+        return refuse(format_number(time) + " is not after K" + std::to_string(i - 1) + "'s " +
+                      format_number(keys[static_cast<std::size_t>(i - 1)].time));
+    if (i + 1 < n && !(time < keys[static_cast<std::size_t>(i + 1)].time))
+        return refuse(format_number(time) + " is not before K" + std::to_string(i + 1) + "'s " +
+                      format_number(keys[static_cast<std::size_t>(i + 1)].time));
+    if (std::fabs(time) > 1e9) return refuse(format_number(time) + " is out of range (at most 1e9 in magnitude)");
+    keys[static_cast<std::size_t>(i)].time = time;
+    set_sequence(scenario_, std::move(keys));
+    playback_.set_seconds_per_pass(key_time(key_count() - 1) - key_time(0));
+    return true;
+}
+
+bool ViewerState::curve_enabled(Curve c) const {
+    return std::find(scenario_.curves.begin(), scenario_.curves.end(), c) != scenario_.curves.end();
+}
+
+void ViewerState::set_curve_enabled(Curve c, bool on) {
+    if (on == curve_enabled(c) || c == Curve::GltfCubicSpline || c == Curve::Piecewise) return;
+    std::vector<Curve> curves;
+    for (Curve candidate : kCurves)
+        if (candidate == c ? on : curve_enabled(candidate)) curves.push_back(candidate);
+    scenario_.curves = curves;
+    if (scenario_.layout == Layout::Single && scenario_.methods.size() + curves.size() != 1) scenario_.layout = Layout::Row;
 }
 
 Representation ViewerState::editor_representation(int index) const {
-    return editor_representation_[static_cast<std::size_t>(std::clamp(index, 0, 1))];
+    return editor_representation_[static_cast<std::size_t>(clamped_key(index))];
 }
 void ViewerState::set_editor_representation(int index, Representation r) {
-    editor_representation_[static_cast<std::size_t>(std::clamp(index, 0, 1))] = r;
+    editor_representation_[static_cast<std::size_t>(clamped_key(index))] = r;
 }
 AxisOrder ViewerState::editor_order(int index) const {
-    return editor_order_[static_cast<std::size_t>(std::clamp(index, 0, 1))];
+    return editor_order_[static_cast<std::size_t>(clamped_key(index))];
 }
 void ViewerState::set_editor_order(int index, AxisOrder order) {
-    editor_order_[static_cast<std::size_t>(std::clamp(index, 0, 1))] = order;
+    editor_order_[static_cast<std::size_t>(clamped_key(index))] = order;
 }
 
 KeyForms ViewerState::key_forms_of(int index) const {
@@ -654,31 +803,38 @@ KeyForms ViewerState::key_forms_of(int index) const {
 }
 
 Result<bool> ViewerState::set_key(int index, const Result<Orientation>& value) {
-    assert(index == 0 || index == 1);
+    index = clamped_key(index);
     if (!value) {
         const std::string text = "key " + std::to_string(index) + ": " + value.error().message;
         set_error(text);
         return error(text);
     }
-    (index == 0 ? scenario_.keys.from : scenario_.keys.to) = *value;
+    write_key(index, *value);
     editor_representation_[static_cast<std::size_t>(index)] = value->representation();
     editor_order_[static_cast<std::size_t>(index)] = order_of(*value, editor_order(index));
     return true;
 }
 
 void ViewerState::swap_keys() {
-    std::swap(scenario_.keys.from, scenario_.keys.to);
-    std::swap(editor_representation_[0], editor_representation_[1]);
-    std::swap(editor_order_[0], editor_order_[1]);
+    // The orientations in reverse order; a sequence keeps its times.
+    if (is_sequence()) {
+        auto keys = scenario_.keys.sequence;
+        for (std::size_t i = 0, j = keys.size() - 1; i < j; ++i, --j) std::swap(keys[i].key, keys[j].key);
+        set_sequence(scenario_, std::move(keys));
+    } else {
+        std::swap(scenario_.keys.from, scenario_.keys.to);
+    }
+    std::reverse(editor_representation_.begin(), editor_representation_.end());
+    std::reverse(editor_order_.begin(), editor_order_.end());
 }
 
 Result<bool> ViewerState::copy_interpolated_to_key(Method m, int index) {
-    assert(index == 0 || index == 1);
-    const Interpolated r = interpolate(m, key(0), key(1), t(), options());
+    index = clamped_key(index);
+    const Interpolated r = sequence().value({Curve::Piecewise, m}, current_time());
     const Orientation& target = key(index);
     const Orientation copied = key_in_representation(r.quat, target.representation(),
                                                      order_of(target, editor_order(index)));
-    (index == 0 ? scenario_.keys.from : scenario_.keys.to) = copied;
+    write_key(index, copied);
     std::string text = std::string(method_id(m)) + " at t = " + three_decimals(t()) +
                        " copied into key " + std::to_string(index);
     if (m == Method::MatrixLerp && !is_rotation(r.matrix, 1e-9)) {
@@ -692,7 +848,7 @@ Result<bool> ViewerState::copy_interpolated_to_key(Method m, int index) {
 
 void ViewerState::begin_arcball(int key_index, const ArcballCircle& ball, const ViewBasis& basis,
                                 double mouse_x, double mouse_y) {
-    const int k = std::clamp(key_index, 0, 1);
+    const int k = clamped_key(key_index);
     arcball_ = ArcballDrag{k, key(k), ball, basis, arcball_point(ball, mouse_x, mouse_y)};
 }
 
@@ -706,9 +862,8 @@ void ViewerState::update_arcball(double mouse_x, double mouse_y, bool snap) {
     if (snap) q = snapped_to_step(q, Degrees(kArcballSnapDeg));
     // A world-space rotation applies after the key's own (Eq 2.32).
     const Quat turned = normalized(then(drag.start_key.quat(), q));
-    (drag.key_index == 0 ? scenario_.keys.from : scenario_.keys.to) =
-        key_in_representation(turned, drag.start_key.representation(),
-                              order_of(drag.start_key, editor_order(drag.key_index)));
+    write_key(drag.key_index, key_in_representation(turned, drag.start_key.representation(),
+                                                    order_of(drag.start_key, editor_order(drag.key_index))));
 }
 
 void ViewerState::end_arcball() {
@@ -717,7 +872,7 @@ void ViewerState::end_arcball() {
 
 void ViewerState::cancel_arcball() {
     if (!arcball_) return;
-    (arcball_->key_index == 0 ? scenario_.keys.from : scenario_.keys.to) = arcball_->start_key;
+    write_key(arcball_->key_index, arcball_->start_key);
     arcball_.reset();
 }
 
@@ -737,27 +892,35 @@ Result<bool> ViewerState::set_method_enabled(Method m, bool on) {
         return error(text);
     }
     scenario_.methods = methods;
-    if (scenario_.layout == Layout::Single && methods.size() != 1) scenario_.layout = Layout::Row;
+    if (scenario_.layout == Layout::Single && methods.size() + scenario_.curves.size() != 1) scenario_.layout = Layout::Row;
     if (!method_enabled(selected_method_)) selected_method_ = methods.front();
     return true;
 }
 
 GimbalRings ViewerState::current_gimbal_rings() const {
+    // Fixed-angle lerp on the segment the current time is in.
     const AxisOrder order = scenario_.order;
-    return gimbal_rings(fixed_lerp(key(0).fixed(order), key(1).fixed(order), t()));
+    const Sequence seq = sequence();
+    const double time = current_time();
+    const std::size_t i = seq.segment_at(time);
+    const auto& keys = seq.keys();
+    const double u = std::clamp((time - keys[i].time) / (keys[i + 1].time - keys[i].time), 0.0, 1.0);
+    return gimbal_rings(fixed_lerp(keys[i].key.fixed(order), keys[i + 1].key.fixed(order), u));
 }
 
 std::vector<MethodReadout> ViewerState::readouts() const {
     std::vector<MethodReadout> out;
-    for (Method m : scenario_.methods)
-        out.push_back(method_readout(m, key(0), key(1), t(), options()));
+    const Sequence seq = sequence();
+    for (Method m : scenario_.methods) out.push_back(sequence_readout({Curve::Piecewise, m}, seq, current_time()));
+    for (Curve c : scenario_.curves) out.push_back(sequence_readout({c, Method::Slerp}, seq, current_time()));
     return out;
 }
 
 std::vector<MethodPlot> ViewerState::plots(int samples) const {
     std::vector<MethodPlot> out;
-    for (Method m : scenario_.methods)
-        out.push_back(method_plot(m, key(0), key(1), options(), samples));
+    const Sequence seq = sequence();
+    for (Method m : scenario_.methods) out.push_back(sequence_plot({Curve::Piecewise, m}, seq, samples));
+    for (Curve c : scenario_.curves) out.push_back(sequence_plot({c, Method::Slerp}, seq, samples));
     return out;
 }
 
@@ -841,10 +1004,13 @@ std::optional<VertexPick> ViewerState::pick(std::span<const Vec3> object_vertice
         const Rect& r = cell.rect;
         if (mouse_x < r.x || mouse_x >= r.x + r.width || mouse_y < r.y || mouse_y >= r.y + r.height)
             continue;
-        const Interpolated orientation = interpolate(cell.method, key(0), key(1), t(), options());
+        const SequenceMethod shown = cell.curve ? SequenceMethod{*cell.curve, Method::Slerp}
+                                                : SequenceMethod{Curve::Piecewise, cell.method};
+        const Interpolated orientation = sequence().value(shown, current_time());
         auto found = pick_vertex(object_vertices, stages_for(r, orientation.matrix), r, mouse_x, mouse_y);
         if (found) {
             found->method = cell.method;
+            found->curve = cell.curve;
             picked_ = found;
         }
         break;
@@ -942,7 +1108,7 @@ Result<bool> ViewerState::run(Command command) {
             help_shown_ = !help_shown_;
             return true;
         case Command::SwitchKey:
-            select_key(1 - selected_key_);
+            select_key((selected_key_ + 1) % key_count());
             return true;
         case Command::Screenshot:
         case Command::ScreenshotWithPanels:

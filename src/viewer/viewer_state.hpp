@@ -45,6 +45,7 @@
 #include "math/orientation.hpp"
 #include "math/pipeline.hpp"
 #include "math/roundoff.hpp"
+#include "math/sequence.hpp"
 #include "scene/draw_types.hpp"
 
 namespace attitude::viewer {
@@ -128,6 +129,11 @@ class Playback {
     void set_loop_mode(LoopMode mode) { loop_ = mode; }
     void set_speed(double speed);         // clamped to [kMinSpeed, kMaxSpeed]; NaN ignored
     void set_frames_per_second(int fps);  // clamped to [1, 1000]
+    // How long one pass takes at speed 1: kDefaultSecondsPerPass for two
+    // keys, a sequence's own duration (its keys' times are seconds, as in
+    // glTF), clamped to [0.25, 3600]; NaN is ignored.
+    double seconds_per_pass() const { return seconds_per_pass_; }
+    void set_seconds_per_pass(double seconds);
 
     // Moves t by dt seconds of play (nothing while paused, for dt <= 0 or not
     // finite). Once stops at 1; Loop wraps; PingPong reflects at 0 and 1 any
@@ -151,9 +157,10 @@ class Playback {
 
 // ---- readouts and plots -----------------------------------------------------
 
-// What one method gives at the current t (the panel "per method").
+// What one method (or curve) gives at the current t (the panel "per method").
 struct MethodReadout {
     Method method = Method::Slerp;
+    std::optional<Curve> curve;  // a curve through the keys instead of `method`
     Mat3 matrix;  // the raw result: not a rotation for matrix lerp
     double determinant = 1;
     double orthonormality_error = 0;  // ‖MᵀM − I‖_F
@@ -169,17 +176,26 @@ struct MethodReadout {
     double angle_deg = 0;
     Vec3 exp_map;                   // radians
     double degrees_from_slerp = 0;  // rotation angle between this and slerp at the same t
+    std::size_t segment = 0;        // keys segment and segment + 1
+    double angular_speed_deg = 0;   // |angular velocity|, degrees per unit of the keys' time (Sequence::sample)
 };
 
 MethodReadout method_readout(Method method, const Orientation& k0, const Orientation& k1, double t,
                              const InterpolationOptions& options);
+// The same for a sequence at the keys' time `time`, "slerp" being piecewise
+// slerp; for two keys at times 0 and 1 it is method_readout at t = time.
+MethodReadout sequence_readout(SequenceMethod shown, const Sequence& sequence, double time);
 
 // A method sampled over t. t[i] = i / (samples - 1). Angular speed is in
 // DEGREES PER UNIT t, one value per interval [t[i], t[i+1]] (at speed_t[i],
 // the interval's midpoint): the rotation angle between consecutive samples
 // divided by the step. For slerp it is the constant angle between the keys.
+// For a sequence t runs over the whole of it (the keys' time first + t
+// (last - first)) and the speed is per unit of the keys' time.
 struct MethodPlot {
     Method method = Method::Slerp;
+    std::optional<Curve> curve;  // a curve through the keys instead of `method`
+    std::vector<double> key_t;   // where each key is, in t (0 and 1 for two keys)
     std::vector<double> t;
     std::vector<double> degrees_from_slerp;  // per t
     std::vector<double> determinant;         // per t
@@ -189,6 +205,7 @@ struct MethodPlot {
 
 MethodPlot method_plot(Method method, const Orientation& k0, const Orientation& k1,
                        const InterpolationOptions& options, int samples = 101);  // samples >= 2
+MethodPlot sequence_plot(SequenceMethod shown, const Sequence& sequence, int samples = 101);
 
 // ---- observer navigation ------------------------------------------------------
 // Pure functions of mouse deltas in pixels (x right, y down) and the viewport's
@@ -222,6 +239,7 @@ Scenario::ObserverSettings zoomed(const Scenario::ObserverSettings& observer, do
 struct VertexPick {
     std::size_t vertex = 0;         // index into the list given
     Method method = Method::Slerp;  // the viewport's method (ViewerState::pick)
+    std::optional<Curve> curve;     // or the viewport's curve
     double distance_px = 0;         // from the mouse, on screen
     PipelinePoint point;
 };
@@ -406,6 +424,7 @@ class ViewerState {
     struct ViewportCell {
         Rect rect;
         Method method;
+        std::optional<Curve> curve;  // the methods' cells first, then the curves'
     };
     std::vector<ViewportCell> viewport_cells() const;
     // The stages of a viewport of exported_scenario() showing `rotation`:
@@ -418,10 +437,25 @@ class ViewerState {
     // wide cells); a single viewport keeps the scenario's own axis.
     FovAxis cell_fov_axis() const;
 
-    // ---- keys
-    const Orientation& key(int index) const;  // 0 or 1
+    // ---- keys: two (K0 at t = 0, K1 at t = 1), or a keyframe sequence
+    // (Scenario::Keys::sequence) of key_count() keys at their times, where t
+    // runs over the whole sequence. Indices below are clamped to the keys.
+    int key_count() const;
+    bool is_sequence() const { return !scenario_.keys.sequence.empty(); }
+    const Orientation& key(int index) const;
+    double key_time(int index) const;  // 0 and 1 for two keys
+    double current_time() const;       // the keys' time the current t stands for
+    Sequence sequence() const;         // the keys with the scenario's options
     int selected_key() const { return selected_key_; }
-    void select_key(int index);  // clamped to 0 or 1
+    void select_key(int index);
+    // The timeline's edits. add_key_at_t: the selected method's result at t
+    // becomes a key there (two keys become a sequence at times 0 and 1);
+    // refused on a key's own time. delete_key: refused with two keys left.
+    // set_key_time: refused unless finite and strictly between the
+    // neighbours' times. Each says why in the message.
+    Result<bool> add_key_at_t();
+    Result<bool> delete_key(int index);
+    Result<bool> set_key_time(int index, double time);
     // The form each key's editor shows and the order its fixed/euler fields
     // use; the key's authored form is what counts for the methods.
     Representation editor_representation(int index) const;
@@ -458,7 +492,9 @@ class ViewerState {
     const Playback& playback() const { return playback_; }
     double t() const { return playback_.t(); }
 
-    // ---- methods and options
+    // ---- methods, curves and options
+    bool curve_enabled(Curve c) const;
+    void set_curve_enabled(Curve c, bool on);  // in kCurves order; a method must stay on, not a curve
     bool method_enabled(Method m) const;
     // Keeps the methods in kAllMethods order; refuses to turn off the last one.
     Result<bool> set_method_enabled(Method m, bool on);
@@ -533,9 +569,10 @@ class ViewerState {
     Playback playback_;
     double opened_t_ = 0.5;
     int selected_key_ = 0;
-    std::array<Representation, 2> editor_representation_{Representation::Fixed,
+    // One per key (key_count()).
+    std::vector<Representation> editor_representation_{Representation::Fixed,
                                                          Representation::Fixed};
-    std::array<AxisOrder, 2> editor_order_{AxisOrder::xyz(), AxisOrder::xyz()};
+    std::vector<AxisOrder> editor_order_{AxisOrder::xyz(), AxisOrder::xyz()};
     Method selected_method_ = Method::Slerp;
     bool gimbal_rings_shown_ = false;
     bool help_shown_ = false;
@@ -553,6 +590,9 @@ class ViewerState {
     Message message_;
 
     void adopt(const Scenario& scenario);  // a newly opened scenario becomes state and reset target
+    void write_key(int index, const Orientation& key);  // the key, the sequence's and from / to
+    void reset_editors();                  // one editor form and order per key, from the keys
+    int clamped_key(int index) const { return std::clamp(index, 0, key_count() - 1); }
     void leave_arc();                      // the camera off the arc, where it is now
     void set_error(std::string text);
     void set_info(std::string text);

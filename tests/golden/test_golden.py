@@ -40,9 +40,10 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 # t-off-0.02 on identical-keys and light-changed on textured-model change
 # (almost) nothing they could show.
 MUST_FAIL = {
-    "key-off-half-degree": ["gimbal-lock", "one-sample-no-lines", "matrix-nonsense"],
-    "methods-swapped": ["aircraft-placement", "antipodal-quat-short", "all-methods"],
-    "t-off-0.02": ["gimbal-lock", "up-vector-flip", "keys-180-apart"],
+    "key-off-half-degree": ["gimbal-lock", "one-sample-no-lines", "matrix-nonsense", "sequence-loop"],
+    "methods-swapped": ["aircraft-placement", "antipodal-quat-short", "all-methods", "euler-wobble"],
+    "t-off-0.02": ["gimbal-lock", "up-vector-flip", "keys-180-apart", "hemisphere-flip"],
+    "key-times-shifted": ["sequence-loop", "euler-wobble", "hemisphere-flip"],
     "fov-off-1-degree": ["matrix-lerp-singular", "textured-model", "filmstrip"],
     "light-changed": ["aircraft-placement", "degenerate-up", "matrix-nonsense"],
     "culling-reversed": ["identical-keys", "transparent-background", "textured-model"],
@@ -395,14 +396,15 @@ def shards(a, tmp):
     # Three shards: every scenario in exactly one, each shard a proper part.
     parts = []
     seen = []
+    cases = len([f for f in os.listdir(HERE) if f.endswith(".json") and not f.endswith(".driver.json")])
     for k in (1, 2, 3):
         out = os.path.join(tmp, f"shard{k}")
         p = run(a.attitude, "golden", "run", HERE, "--results", out, "--quiet", "--shard", f"{k}/3", check_status=0)
         assert f"shard {k}/3:" in p.stdout, p.stdout
         r = results(out)
-        assert r["shard"]["index"] == k and r["shard"]["count"] == 3 and r["shard"]["all_cases"] == 17, r["shard"]
+        assert r["shard"]["index"] == k and r["shard"]["count"] == 3 and r["shard"]["all_cases"] == cases, r["shard"]
         names = sorted({i["scenario"] for i in r["images"]})
-        assert 0 < len(names) < 17 and len(names) == r["shard"]["cases"], names
+        assert 0 < len(names) < cases and len(names) == r["shard"]["cases"], names
         seen += names
         parts.append(out)
     assert sorted(seen) == sorted({i["scenario"] for i in whole["images"]}), seen
@@ -413,11 +415,11 @@ def shards(a, tmp):
     merged = os.path.join(tmp, "merged")
     junit = os.path.join(tmp, "merged.xml")
     p = run(a.attitude, "golden", "merge", *parts, "--results", merged, "--junit", junit, check_status=0)
-    assert "50 passed" in p.stdout and "merged from 3" in p.stdout, p.stdout
+    assert f"{len(whole['images'])} passed" in p.stdout and "merged from 3" in p.stdout, p.stdout
     m = results(merged)
     assert image_rows(m) == image_rows(whole) and m["exit_status"] == 0 and m["problems"] == [], m["problems"]
     assert len(m["merged_from"]) == 3 and os.path.isfile(os.path.join(merged, "index.html"))
-    assert ET.parse(junit).getroot().get("tests") == "50"
+    assert ET.parse(junit).getroot().get("tests") == str(len(whole["images"]))
 
     # A failure in one shard fails the merge, with its images copied over.
     bad = os.path.join(tmp, "bad-shard")

@@ -264,7 +264,7 @@ TEST(ScenarioPresets, EachShowsWhatTheChapterShows) {
 TEST(ScenarioPresets, AnUnknownPresetListsTheKnownOnes) {
     EXPECT_EQ(load_preset("moon", kPresets).error().message,
               "unknown preset 'moon' (valid: gimbal-lock, matrix-nonsense, aircraft-placement, "
-              "up-vector-flip, round-off)");
+              "up-vector-flip, sequence-loop, euler-wobble, hemisphere-flip, round-off)");
 }
 
 TEST(ScenarioPresets, TheExampleInTheDocsParses) {
@@ -342,7 +342,7 @@ TEST(Scenario, TheExportedFileIsReadable) {
 
 TEST(ScenarioErrors, UnknownFieldsNameThePathAndTheValidFields) {
     EXPECT_EQ(fails(with_keys(R"("colour": 1)")),
-              "s.json: $.colour: unknown field (valid: name, description, model, keys, methods, "
+              "s.json: $.colour: unknown field (valid: name, description, model, keys, methods, curves, "
               "order, long_way, t, "
               "frames, layout, observer, observer_arc, image, overlays, lighting, golden, roundoff)");
     EXPECT_EQ(fails(with_keys(R"("observer": {"fov": 30})")),
@@ -437,7 +437,7 @@ TEST(ScenarioErrors, BadOrientationSpecsCarryTheSpecParsersMessage) {
 }
 
 TEST(ScenarioErrors, MissingKeys) {
-    EXPECT_EQ(fails("{}"), "s.json: $.keys: required ({\"from\": SPEC, \"to\": SPEC})");
+    EXPECT_EQ(fails("{}"), "s.json: $.keys: required ({\"from\": SPEC, \"to\": SPEC}, or [{\"time\": T, \"spec\": SPEC}, ...])");
     EXPECT_EQ(fails(R"({"keys": {"from": "quat:1,0,0,0"}})"),
               "s.json: $.keys.to: required (an orientation spec)");
     EXPECT_EQ(fails(R"({"keys": {"to": "quat:1,0,0,0"}})"),
@@ -501,7 +501,7 @@ TEST(ScenarioErrors, UnknownNamesListTheValidOnes) {
               "matrix-ortho, euler, nlerp)");
     EXPECT_EQ(fails(with_keys(R"("methods": ["slerp", "fixed", "slerp"])")),
               "s.json: $.methods[2]: 'slerp' is listed twice");
-    EXPECT_EQ(fails(with_keys(R"("methods": [])")), "s.json: $.methods: needs at least one method");
+    EXPECT_EQ(fails(with_keys(R"("methods": [])")), "s.json: $.methods: needs at least one method (or a curve in curves)");
     EXPECT_EQ(fails(with_keys(R"("methods": ["all"])")),
               "s.json: $.methods[0]: \"all\" stands alone, not in a list with other ids");
     EXPECT_EQ(
@@ -765,7 +765,7 @@ TEST(ScenarioOverrides, UnknownKeysListTheValidOnes) {
               "observer.tilt_deg, "
               "observer.fov_deg, observer.fov_axis, observer.near, observer.far)");
     EXPECT_EQ(override_fails("colour", "red"),
-              "--set colour: unknown key (valid: name, description, model.*, keys.*, methods, "
+              "--set colour: unknown key (valid: name, description, model.*, keys.*, methods, curves, "
               "order, long_way, t, "
               "frames, layout, observer.*, observer_arc.*, image.*, overlays.*, lighting.*, "
               "golden.*, roundoff.*, background, "

@@ -40,11 +40,17 @@ void expect_same_frame(const ViewerState& state) {
     for (std::size_t i = 0; i < cells.size(); ++i) {
         const scene::ViewportPlan& vp = plan.viewports[i];
         EXPECT_EQ(cells[i].rect, vp.rect) << i;
-        EXPECT_EQ(vp.method, cells[i].method) << i;
+        EXPECT_EQ(vp.curve, cells[i].curve) << i;
+        if (!cells[i].curve) {
+            EXPECT_EQ(vp.method, cells[i].method) << i;
+        }
         EXPECT_EQ(vp.t, state.t()) << i;
-        const Mat3 m =
-            interpolate(cells[i].method, state.key(0), state.key(1), state.t(), state.options())
-                .matrix;
+        const SequenceMethod shown = cells[i].curve ? SequenceMethod{*cells[i].curve, Method::Slerp}
+                                                    : SequenceMethod{Curve::Piecewise, cells[i].method};
+        const Mat3 m = state.sequence().value(shown, state.current_time()).matrix;
+        if (!state.is_sequence() && !cells[i].curve) {  // two keys: the two-key method itself
+            EXPECT_EQ(m, interpolate(cells[i].method, state.key(0), state.key(1), state.t(), state.options()).matrix);
+        }
         const StageMatrices ours = state.stages_for(cells[i].rect, m);
         EXPECT_EQ(ours.object_to_world, vp.stages.object_to_world);
         EXPECT_EQ(ours.world_to_eye, vp.stages.world_to_eye);
@@ -117,7 +123,8 @@ TEST(PlanAgreement, EveryPresetShowsTheWholeAircraftInEachCell) {
                 for (const scene::ViewportPlan& vp : plan_of(state).viewports) {
                     SCOPED_TRACE(name + " " + std::to_string(width) + "x" + std::to_string(height) +
                                  " t=" + std::to_string(t) + " " +
-                                 std::string(method_id(*vp.method)));
+                                 std::string(vp.curve ? sequence_method_id({*vp.curve, Method::Slerp})
+                                                                 : method_id(*vp.method)));
                     double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
                     bool all_inside = true;
                     for (const Vec3& v : vertices) {

@@ -18,6 +18,7 @@ add_executable(attitude_unit_tests
   unit/test_error_considerations.cpp
   unit/test_orientation_spec.cpp
   unit/test_scenario.cpp
+  unit/test_scenario_sequences.cpp
   unit/test_atomic_file.cpp)
 target_link_libraries(attitude_unit_tests PRIVATE attitude_core GTest::gtest_main attitude_warnings)
 target_include_directories(attitude_unit_tests SYSTEM PRIVATE /usr/include/glm)

@@ -24,7 +24,9 @@ struct InterpArgs {
     std::vector<std::string> keys;  // --key TIME:SPEC, a sequence (SPEC section 9)
     std::string at;                 // --at T,T,...: sample times of a sequence
     std::string model, animation;   // --model FILE --animation N[:NODE]: a glTF channel's keys
+    std::string scenario;           // --scenario FILE: a scenario's keys, methods, curves, order, long way, t
     bool t_given = false;
+    bool order_given = false;
     std::vector<std::string> methods;
     std::string t_values = "0,0.25,0.5,0.75,1";
     std::string order = "xyz";

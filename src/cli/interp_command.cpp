@@ -3,8 +3,10 @@
 // --animation) goes to interp_sequence.cpp.
 #include <iostream>
 #include <ostream>
+#include <utility>
 
 #include "cli/commands.hpp"
+#include "core/scenario.hpp"
 #include "core/numbers.hpp"
 #include "core/orientation_spec.hpp"
 #include "math/interpolate.hpp"
@@ -122,13 +124,65 @@ CLI::App* add_interp_command(CLI::App& app, InterpArgs& a) {
         ->capture_default_str()
         ->each([&a](const std::string&) { a.t_given = true; });
     sub->add_option("--order", a.order, "angle order for fixed and euler lerp and for the readout")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->each([&a](const std::string&) { a.order_given = true; });
+    sub->add_option("--scenario", a.scenario,
+                    "a scenario file (docs/scenarios.md): its keys (two, or a sequence), methods and curves, order, "
+                    "long way and t values (a sequence's t as times over its keys); --method, --order, --t and --at "
+                    "given as well replace the file's");
     sub->add_flag("--long-way", a.long_way, "slerp and nlerp take the path longer than 180 degrees");
     sub->add_flag("--json", a.json, "print one JSON object (docs/cli.md)");
     return sub;
 }
 
-int run_interp(const InterpArgs& a, std::ostream& out, std::ostream& err) {
+namespace {
+
+// --scenario FILE as the arguments it stands for: the file's keys as --from
+// and --to or as --key TIME:SPEC, its methods and curves, order, long way
+// and t values, each unless given on the command line too.
+Result<InterpArgs> args_from_scenario(const InterpArgs& a) {
+    for (const auto& [given, name] : {std::pair{!a.from.empty(), "--from"}, std::pair{!a.to.empty(), "--to"},
+                                      std::pair{!a.keys.empty(), "--key"}, std::pair{!a.model.empty(), "--model"},
+                                      std::pair{!a.animation.empty(), "--animation"}})
+        if (given) return error(std::string(name) + ": the keys come from --scenario '" + a.scenario + "'; give one or the other");
+    auto s = load_scenario_file(a.scenario);
+    if (!s) return error("--scenario: " + s.error().message);
+    if (s->roundoff) return error("--scenario: " + a.scenario + ": is the round-off experiment, which has no keys to interpolate");
+    InterpArgs out = a;
+    out.scenario.clear();
+    if (s->keys.sequence.empty()) {
+        out.from = to_spec(*s->keys.from);
+        out.to = to_spec(*s->keys.to);
+    } else {
+        for (const Keyframe& k : s->keys.sequence) out.keys.push_back(shortest(k.time) + ":" + to_spec(k.key));
+    }
+    if (a.methods.empty()) {
+        for (Method m : s->methods) out.methods.emplace_back(method_id(m));
+        if (!s->keys.sequence.empty())
+            for (Curve c : s->curves) out.methods.emplace_back(sequence_method_id({c, Method::Slerp}));
+        else if (!s->curves.empty())
+            return error("--scenario: " + a.scenario +
+                         ": shows curves, which attitude interp takes for a sequence (two keys: --key 0:SPEC --key 1:SPEC)");
+    }
+    if (!a.order_given) out.order = s->order.name();
+    out.long_way = a.long_way || s->long_way;
+    std::string ts;
+    for (double t : t_values(*s)) ts += (ts.empty() ? "" : ",") + shortest(s->keys.sequence.empty() ? t : sequence_time(*s, t));
+    if (s->keys.sequence.empty() && !a.t_given) out.t_values = ts;
+    if (!s->keys.sequence.empty() && a.at.empty()) out.at = ts;
+    return out;
+}
+
+}  // namespace
+
+int run_interp(const InterpArgs& given, std::ostream& out, std::ostream& err) {
+    InterpArgs from_file;
+    if (!given.scenario.empty()) {
+        auto args = args_from_scenario(given);
+        if (!args) return print_error(err, args.error().message), kExitBadInput;
+        from_file = std::move(args).value();
+    }
+    const InterpArgs& a = given.scenario.empty() ? given : from_file;
     if (!a.keys.empty() || !a.model.empty() || !a.animation.empty()) return run_interp_sequence(a, out, err);
     if (a.from.empty() && a.to.empty())
         return print_error(err, "give the keys: --from SPEC --to SPEC, or --key TIME:SPEC for each key of a sequence"),

@@ -689,6 +689,34 @@ class InterpSuccess(CliTestCase):
         for m in ("slerp", "bezier-slerp", "squad", "rotation-spline", "fixed-catmull-rom"):
             self.check("[%s]" % m in t.out, t, "the table should list %r" % m)
 
+    def test_scenario_file(self):
+        """interp --scenario takes a file's keys, methods and curves, order, long way and t: the
+        same samples as the arguments they stand for; a sequence's t are times over its keys."""
+        here = os.path.dirname(os.path.abspath(__file__))
+        presets = os.path.join(here, "..", "..", "assets", "scenarios")
+        loop = os.path.join(presets, "sequence-loop.json")
+        r, j = self.run_json("interp", "--scenario", loop, "--json")
+        self.assertEqual(sorted({s["method"] for s in j["samples"]}),
+                         sorted(["slerp", "bezier-slerp", "squad", "rotation-spline"]))
+        self.assertEqual({s["time"] for s in j["samples"]}, {1.5}, "t = 0.5 of keys at 0 to 3")
+        keys = ["--key", "0:fixed:xyz:0,0,0", "--key", "1:fixed:xyz:0,90,0", "--key", "2:fixed:xyz:-90,0,0",
+                "--key", "3:fixed:xyz:0,0,0"]
+        r2, j2 = self.run_json("interp", *keys, "--method", "slerp,bezier-slerp,squad,rotation-spline",
+                               "--at", "1.5", "--json")
+        self.assertEqual(j["samples"], j2["samples"])
+        # --at and --method given as well replace the file's.
+        r, j = self.run_json("interp", "--scenario", loop, "--at", "0,3", "--method", "squad", "--json")
+        self.assertEqual([(s["method"], s["time"]) for s in j["samples"]], [("squad", 0), ("squad", 3)])
+        # A two-key file: its t values and methods.
+        r, j = self.run_json("interp", "--scenario", os.path.join(presets, "matrix-nonsense.json"), "--json")
+        self.assertEqual({s["t"] for s in j["samples"]}, {0.5})
+        self.assertEqual(len(j["samples"]), 5)
+        self.assert_bad_input(["interp", "--scenario", loop, "--from", GOOD_KEY], ["--from", "--scenario"])
+        self.assert_bad_input(["interp", "--scenario", os.path.join(presets, "round-off.json")],
+                              ["--scenario", "round-off.json", "no keys"])
+        self.assert_bad_input(["interp", "--scenario", os.path.join(presets, "no-such.json")],
+                              ["--scenario", "no-such.json"])
+
     def test_default_table(self):
         r = self.run_ok("interp", "--from", "fixed:xyz:0,90,0", "--to", "fixed:xyz:90,45,90")
         for m in FIVE:

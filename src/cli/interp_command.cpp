@@ -7,6 +7,7 @@
 
 #include "cli/commands.hpp"
 #include "core/scenario.hpp"
+#include "scene/shot.hpp"
 #include "core/numbers.hpp"
 #include "core/orientation_spec.hpp"
 #include "math/interpolate.hpp"
@@ -147,10 +148,14 @@ Result<InterpArgs> args_from_scenario(const InterpArgs& a) {
         if (given) return error(std::string(name) + ": the keys come from --scenario '" + a.scenario + "'; give one or the other");
     auto s = load_scenario_file(a.scenario);
     if (!s) return error("--scenario: " + s.error().message);
+    if (auto keys = scene::read_animation_keys(s.value()); !keys) return error("--scenario: " + a.scenario + ": " + keys.error().message);
     if (s->roundoff) return error("--scenario: " + a.scenario + ": is the round-off experiment, which has no keys to interpolate");
     InterpArgs out = a;
     out.scenario.clear();
-    if (s->keys.sequence.empty()) {
+    if (!s->keys.animation.empty()) {  // the file's channel, with its tangents and sampler
+        out.model = s->model.path;
+        out.animation = s->keys.animation;
+    } else if (s->keys.sequence.empty()) {
         out.from = to_spec(*s->keys.from);
         out.to = to_spec(*s->keys.to);
     } else {

@@ -13,6 +13,7 @@
 #include "core/orientation_spec.hpp"
 #include "math/sequence.hpp"
 #include "model/gltf_loader.hpp"
+#include "model/rotation_channel.hpp"
 
 namespace attitude::cli {
 
@@ -92,53 +93,26 @@ Result<SequenceInput> keys_from_animation(const InterpArgs& a) {
     if (a.animation.empty())
         return error("--model '" + a.model + "': give --animation N[:NODE] (attitude info " + a.model + " lists them)");
     const auto bad = [&](const std::string& why) { return error("--animation '" + a.animation + "': " + why); };
-    const auto colon = a.animation.find(':');
-    const std::string index_text = a.animation.substr(0, colon);
-    const std::string node_text = colon == std::string::npos ? "" : a.animation.substr(colon + 1);
-    auto index = parse_number(index_text);
-    if (!index || *index < 0 || *index != std::floor(*index) || *index > 1e9)
-        return bad("'" + index_text + "' is not an animation index (0, 1, ...)");
+    auto selector = model::parse_channel_selector(a.animation);
+    if (!selector) return bad(selector.error().message);
     model::LoadOptions options;
     options.decode_images = false;
     auto loaded = model::load_gltf(a.model, options);
     if (!loaded) return loaded.error();
-    const auto& animations = loaded->animations;
-    const auto n = static_cast<std::size_t>(*index);
-    if (n >= animations.size())
-        return bad(a.model + " has " + std::to_string(animations.size()) + " animation" +
-                   (animations.size() == 1 ? "" : "s"));
-    const model::Animation& anim = animations[n];
-    if (anim.rotations.empty()) return bad("animation " + index_text + " has no rotation channel");
-    const model::RotationChannel* channel = nullptr;
-    for (const auto& r : anim.rotations) {
-        if (node_text.empty() || node_text == std::to_string(r.node) || node_text == r.node_name) {
-            channel = &r;
-            break;
-        }
-    }
-    if (!channel) {
-        std::string nodes;
-        for (const auto& r : anim.rotations)
-            nodes += (nodes.empty() ? "" : ", ") + std::to_string(r.node) + (r.node_name.empty() ? "" : " \"" + r.node_name + "\"");
-        return bad("animation " + index_text + " turns no node '" + node_text + "' (its rotation channels turn " + nodes + ")");
-    }
-    if (channel->times.size() < 2)
-        return bad(channel->source + " has one key: a constant rotation, not a sequence");
+    auto found = model::select_rotation_channel(*loaded, *selector, a.model);
+    if (!found) return bad(found.error().message);
+    const model::RotationChannel* channel = *found;
+    const std::size_t n = selector->animation;
+    const model::Animation& anim = loaded->animations[n];
+    model::ChannelKeys keys = model::channel_keys(*channel);
     SequenceInput in;
-    for (std::size_t i = 0; i < channel->times.size(); ++i) {
-        const auto& v = channel->values[i];
-        const Quat q{v[0], v[1], v[2], v[3]};
-        in.keys.push_back({channel->times[i], Orientation(q)});
+    for (const Keyframe& k : keys.keys) {
+        const Quat q = k.key.quat();
         in.specs.push_back("quat:" + shortest(q.w) + "," + shortest(q.x) + "," + shortest(q.y) + "," + shortest(q.z));
-        if (channel->interpolation == "CUBICSPLINE") {
-            const auto& ti = channel->in_tangents[i];
-            const auto& to = channel->out_tangents[i];
-            in.tangents.push_back({Quat{ti[0], ti[1], ti[2], ti[3]}, Quat{to[0], to[1], to[2], to[3]}});
-        }
     }
-    in.own_sampler = SequenceMethod{channel->interpolation == "STEP"     ? Curve::GltfStep
-                                    : channel->interpolation == "LINEAR" ? Curve::GltfLinear
-                                                                         : Curve::GltfCubicSpline};
+    in.keys = std::move(keys.keys);
+    in.tangents = std::move(keys.tangents);
+    in.own_sampler = SequenceMethod{keys.sampler};
     in.animation = {{"model", a.model},
                     {"animation", n},
                     {"name", anim.name},

@@ -280,6 +280,8 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
         auto r = apply_override(s, assignment);
         if (!r) return bad(r.error().message);
     }
+    // A scenario's keys may be a rotation channel of its model's (the file does not hold them).
+    if (auto keys = scene::read_animation_keys(s); !keys) return bad(keys.error().message);
     if (auto complete = check_complete(s); !complete) return bad(complete.error().message);
     const auto devices = parse_device_args(a.device, kShotDevices);
     if (!devices) return bad(devices.error().message);

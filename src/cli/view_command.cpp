@@ -8,6 +8,7 @@
 #include <ostream>
 
 #include "cli/commands.hpp"
+#include "scene/shot.hpp"
 #include "core/scenario.hpp"
 #include "render/window.hpp"
 #include "viewer/viewer_app.hpp"
@@ -66,6 +67,8 @@ int run_view(const ViewArgs& a, std::ostream& out, std::ostream& err) {
         auto r = apply_override(s, assignment);
         if (!r) return bad(r.error().message);
     }
+    // A scenario's keys may be a rotation channel of its model's (the file does not hold them).
+    if (auto keys = scene::read_animation_keys(s); !keys) return bad(keys.error().message);
     if (auto complete = check_complete(s); !complete) return bad(complete.error().message);
     const auto devices = parse_device_args(a.device, kViewDevices);
     if (!devices) return bad(devices.error().message);

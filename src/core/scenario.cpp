@@ -297,10 +297,10 @@ MaybeProblem to_methods(const Value& v, std::vector<Method>& out) {
     return std::nullopt;
 }
 
-// The curves a scenario shows: every curve but gltf-cubicspline, which needs
-// the tangents only a glTF file stores.
-constexpr Curve kScenarioCurves[] = {Curve::BezierSlerp,     Curve::Squad,    Curve::RotationSpline,
-                                     Curve::FixedCatmullRom, Curve::GltfStep, Curve::GltfLinear};
+// The curves a scenario shows; gltf-cubicspline only with keys from a glTF
+// file's animation, whose tangents it needs (check_between_fields).
+constexpr Curve kScenarioCurves[] = {Curve::BezierSlerp, Curve::Squad,    Curve::RotationSpline, Curve::FixedCatmullRom,
+                                     Curve::GltfStep,    Curve::GltfLinear, Curve::GltfCubicSpline};
 
 MaybeProblem to_curves(const Value& v, std::vector<Curve>& out) {
     std::vector<Curve> curves;
@@ -311,8 +311,6 @@ MaybeProblem to_curves(const Value& v, std::vector<Curve>& out) {
         if (!known) {
             std::string why = "unknown curve " + in_quotes(v.texts[i]);
             if (m && m->curve == Curve::Piecewise) why = in_quotes(v.texts[i]) + " is a method: list it in methods";
-            if (m && m->curve == Curve::GltfCubicSpline)
-                why = "\"gltf-cubicspline\" needs the tangents a glTF file stores (attitude interp --animation)";
             return problem(why + " (valid: " + curve_list_text() + ")", i);
         }
         if (std::find(curves.begin(), curves.end(), m->curve) != curves.end())
@@ -326,9 +324,32 @@ MaybeProblem to_curves(const Value& v, std::vector<Curve>& out) {
 // keys.from and keys.to: with a sequence, its first and last key.
 template <bool First>
 MaybeProblem set_end_key(Scenario& s, const Value& v, const Context&) {
-    std::optional<Orientation>& key = First ? s.keys.from : s.keys.to;
+    std::optional<Orientation> key;
     if (auto p = to_key(v, key)) return p;
-    if (!s.keys.sequence.empty()) (First ? s.keys.sequence.front() : s.keys.sequence.back()).key = *key;
+    if (!s.keys.sequence.empty()) {
+        auto keys = s.keys.sequence;
+        (First ? keys.front() : keys.back()).key = *key;
+        set_sequence(s, std::move(keys));
+    } else {
+        (First ? s.keys.from : s.keys.to) = key;
+        s.keys.animation.clear();
+    }
+    return std::nullopt;
+}
+
+// keys.animation: "N" or "N:NODE", checked here; the keys are read from the
+// model by scene::read_animation_keys.
+MaybeProblem set_animation(Scenario& s, const Value& v, const Context&) {
+    const std::string& text = v.text;
+    const auto colon = text.find(':');
+    const std::string index = text.substr(0, colon);
+    const bool digits = !index.empty() && index.size() <= 9 &&
+                        std::all_of(index.begin(), index.end(), [](char c) { return c >= '0' && c <= '9'; });
+    if (!digits) return problem(in_quotes(text) + ": expected N or N:NODE, N an animation index (0, 1, ...)");
+    if (colon != std::string::npos && colon + 1 == text.size())
+        return problem(in_quotes(text) + ": the node after ':' is empty (give its index or name, or leave out ':')");
+    s.keys = Scenario::Keys{};
+    s.keys.animation = text;
     return std::nullopt;
 }
 
@@ -570,6 +591,7 @@ const std::vector<Field>& fields() {
         {"model.scene", Kind::NullableInteger, set_scene},
         {"keys.from", Kind::Choice, set_end_key<true>},
         {"keys.to", Kind::Choice, set_end_key<false>},
+        {"keys.animation", Kind::Text, set_animation},
         {"methods", Kind::MethodList,
          [](S& s, const Value& v, const Context&) { return to_methods(v, s.methods); }},
         {"curves", Kind::NameList,
@@ -705,6 +727,10 @@ std::optional<CrossProblem> check_between_fields(const Scenario& s) {
     if (s.observer_arc && !s.frames)
         return CrossProblem{"$.observer_arc",
                             "needs frames, not t (the observer moves across the frames)"};
+    if (std::find(s.curves.begin(), s.curves.end(), Curve::GltfCubicSpline) != s.curves.end() &&
+        s.keys.animation.empty())
+        return CrossProblem{"$.curves", "gltf-cubicspline needs the tangents a glTF file stores: give the keys as "
+                                        "{\"animation\": \"N[:NODE]\"}, a rotation channel of the model's"};
     if (s.methods.empty() && s.curves.empty())
         return CrossProblem{"$.methods", "needs at least one method (or a curve in curves)"};
     if (s.layout == Layout::Single && s.methods.size() + s.curves.size() != 1) {
@@ -905,7 +931,8 @@ std::variant<Value, Problem> from_json(const Json& j, Kind kind) {
 struct Exclusive {
     std::string_view prefix, a, b;
 };
-constexpr Exclusive kExclusive[] = {{"", "t", "frames"}, {"observer", "up", "tilt_deg"}};
+constexpr Exclusive kExclusive[] = {{"", "t", "frames"}, {"observer", "up", "tilt_deg"}, {"keys", "animation", "from"},
+                                    {"keys", "animation", "to"}};
 
 std::optional<std::string> walk(const Json& object, const std::string& prefix,
                                 const std::string& path, Scenario& s, const Context& ctx) {
@@ -1225,7 +1252,7 @@ bool same_key(const std::optional<Orientation>& x, const std::optional<Orientati
 // ---- the public functions -------------------------------------------------------
 
 bool operator==(const Scenario::Keys& a, const Scenario::Keys& b) {
-    if (a.sequence.size() != b.sequence.size()) return false;
+    if (a.animation != b.animation || a.sequence.size() != b.sequence.size()) return false;
     for (size_t i = 0; i < a.sequence.size(); ++i)
         if (a.sequence[i].time != b.sequence[i].time || !same_key(a.sequence[i].key, b.sequence[i].key)) return false;
     return same_key(a.from, b.from) && same_key(a.to, b.to);
@@ -1250,7 +1277,7 @@ Result<Scenario> parse_scenario(std::string_view json_text, const std::string& s
         // frame well defined.
         s.keys.from = s.keys.to = Orientation(Quat::identity());
     }
-    if (!s.keys.from || !s.keys.to) {
+    if ((!s.keys.from || !s.keys.to) && s.keys.animation.empty()) {
         if (!doc.contains("keys"))
             return fail("$.keys: required ({\"from\": SPEC, \"to\": SPEC}, or [{\"time\": T, \"spec\": SPEC}, ...])");
         return fail(std::string("$.keys.") + (s.keys.from ? "to" : "from") +
@@ -1291,7 +1318,9 @@ std::string to_json(const Scenario& s) {
     j["model"]["path"] = s.model.path;
     j["model"]["placement"] = name_of(kPlacements, s.model.placement);
     j["model"]["scene"] = s.model.scene ? Json(*s.model.scene) : Json(nullptr);
-    if (!s.keys.sequence.empty()) {
+    if (!s.keys.animation.empty()) {
+        j["keys"] = {{"animation", s.keys.animation}};  // read from the model again, not written out
+    } else if (!s.keys.sequence.empty()) {
         j["keys"] = Json::array();
         for (const Keyframe& k : s.keys.sequence) {
             Json key;
@@ -1422,7 +1451,11 @@ Scenario bundled_comparison() {
 }
 
 Result<bool> check_complete(const Scenario& s) {
+    if (!s.roundoff && !s.keys.animation.empty() && s.keys.sequence.empty())
+        return error("keys.animation '" + s.keys.animation + "': the keys are not read from " + s.model.path +
+                     " yet (internal error: scene::read_animation_keys first)");
     for (const char* which : {"from", "to"}) {
+        if (!s.keys.animation.empty()) break;
         if (s.roundoff) break;  // the experiment draws no keys
         const auto& key = std::string(which) == "from" ? s.keys.from : s.keys.to;
         if (!key)
@@ -1518,6 +1551,9 @@ void set_sequence(Scenario& s, std::vector<Keyframe> keys) {
     s.keys.sequence = std::move(keys);
     s.keys.from = s.keys.sequence.front().key;
     s.keys.to = s.keys.sequence.back().key;
+    s.keys.animation.clear();
+    s.keys.tangents.clear();
+    std::erase(s.curves, Curve::GltfCubicSpline);
 }
 
 double sequence_time(const Scenario& s, double t) {

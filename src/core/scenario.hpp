@@ -80,6 +80,15 @@ struct Scenario {
         // from and to are its first and last keys (set_sequence keeps them
         // so, and keys.from / keys.to overrides change those two keys).
         std::vector<Keyframe> sequence;
+        // "N" or "N:NODE" ("keys": {"animation": "0:Tail"}): the keys are the
+        // rotation channel of the model's animation N that turns node NODE
+        // (an index or a name; without it the first rotation channel), read
+        // from the model file by scene::read_animation_keys into sequence and
+        // tangents, the channel's own sampler added to curves. Editing a key
+        // (set_sequence, keys.from, keys.to, keys=) makes the keys authored
+        // and clears it.
+        std::string animation;
+        std::vector<CubicTangents> tangents;  // a CUBICSPLINE channel's, once read
         // Equal when both are in the same authored form with numbers that
         // agree to 1e-14 relative: writing a key as text and reading it back
         // is exact only up to rounding (degrees, renormalised axes).
@@ -226,7 +235,7 @@ Result<bool> apply_override(Scenario& scenario, const std::string& assignment);
 std::vector<std::string> override_keys();
 
 // What a renderer checks before drawing: both keys set (a round-off scenario
-// needs none). A parsed file always passes; a default Scenario with overrides
+// needs none), and keys.animation read (scene::read_animation_keys). A parsed file always passes; a default Scenario with overrides
 // may not.
 Result<bool> check_complete(const Scenario& scenario);
 
@@ -249,7 +258,9 @@ Result<Scenario> load_preset(const std::string& name, const std::string& presets
 std::vector<Keyframe> keyframes(const Scenario& scenario);
 
 // Sets keys.sequence (it must pass sequence_problem) and keys.from / keys.to
-// to its first and last keys.
+// to its first and last keys; the keys are then authored: keys.animation and
+// keys.tangents are cleared, and gltf-cubicspline (which needs the tangents)
+// leaves curves.
 void set_sequence(Scenario& scenario, std::vector<Keyframe> keys);
 
 // The time a t value stands for: the first key's time + t (last - first);

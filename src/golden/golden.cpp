@@ -198,7 +198,11 @@ Result<std::vector<Case>> find_cases(const std::string& dir, const std::vector<s
         Case c;
         c.name = name;
         c.scenario_path = (fs::path(dir) / (name + ".json")).string();
-        if (auto s = load_scenario_file(c.scenario_path); !s) {
+        auto s = load_scenario_file(c.scenario_path);
+        if (s) {
+            if (auto keys = scene::read_animation_keys(s.value()); !keys) s = error(c.scenario_path + ": " + keys.error().message);
+        }
+        if (!s) {
             c.error = s.error().message;
         } else {
             c.scenario = std::move(s).value();

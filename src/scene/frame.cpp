@@ -187,7 +187,9 @@ std::vector<Cell> layout_cells(const FrameSpec& spec) {
 }
 
 Sequence frame_sequence(const FrameSpec& spec) {
-    if (!spec.sequence.empty()) return Sequence(spec.sequence, spec.options);
+    if (!spec.sequence.empty())
+        return Sequence(spec.sequence, spec.options,
+                        spec.tangents.size() == spec.sequence.size() ? spec.tangents : std::vector<CubicTangents>{});
     return Sequence({{0.0, spec.from}, {1.0, spec.to}}, spec.options);
 }
 

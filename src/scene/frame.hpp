@@ -33,6 +33,7 @@ struct FrameSpec {
     // over the whole sequence and marks the keys, and the ghosts are the
     // keys of the segment shown. Empty: the two keys from and to.
     std::vector<Keyframe> sequence;
+    std::vector<CubicTangents> tangents;  // a glTF CUBICSPLINE channel's, for gltf-cubicspline
     std::vector<Method> methods;
     std::vector<Curve> curves;  // shown after the methods
     std::vector<double> ts{0.5};

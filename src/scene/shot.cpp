@@ -2,7 +2,10 @@
 
 #include <atomic>
 
+#include <algorithm>
+
 #include "model/gltf_loader.hpp"
+#include "model/rotation_channel.hpp"
 
 namespace attitude::scene {
 
@@ -20,6 +23,37 @@ Result<model::Model> load_scenario_model(const Scenario& s, const std::string& d
     return model::load_gltf(path, load);
 }
 
+Result<bool> read_animation_keys(Scenario& s) {
+    if (s.keys.animation.empty() || s.roundoff) return true;
+    const std::string what = "keys.animation '" + s.keys.animation + "'";
+    if (s.model.path == kBuiltinAircraft) return error(what + ": the bundled aircraft has no animations (set model.path)");
+    auto selector = model::parse_channel_selector(s.keys.animation);
+    if (!selector) return error(what + ": " + selector.error().message);
+    model::LoadOptions load;
+    load.decode_images = false;
+    load.placement = s.model.placement;
+    load.scene = s.model.scene;
+    auto loaded = model::load_gltf(s.model.path, load);
+    if (!loaded) return error(what + ": " + loaded.error().message);
+    auto channel = model::select_rotation_channel(*loaded, *selector, s.model.path);
+    if (!channel) {
+        const std::string& why = channel.error().message;  // the loader's and the count's name the file
+        return error(what + ": " + (why.starts_with(s.model.path) ? why : s.model.path + ": " + why));
+    }
+    model::ChannelKeys keys = model::channel_keys(**channel);
+    const std::string animation = s.keys.animation;
+    std::vector<Curve> curves = s.curves;
+    if (std::find(curves.begin(), curves.end(), Curve::GltfCubicSpline) != curves.end() && keys.tangents.empty())
+        return error(what + ": curves lists gltf-cubicspline, but " + s.model.path + ": " + (**channel).source + " is " +
+                     (**channel).interpolation + ", without tangents");
+    set_sequence(s, std::move(keys.keys));  // clears animation, tangents and gltf-cubicspline
+    s.keys.animation = animation;
+    s.keys.tangents = std::move(keys.tangents);
+    if (std::find(curves.begin(), curves.end(), keys.sampler) == curves.end()) curves.push_back(keys.sampler);
+    s.curves = std::move(curves);
+    return true;
+}
+
 FrameSpec frame_spec(const Scenario& s, std::size_t frame) {
     const std::vector<double> ts = t_values(s);
     const bool grid = s.layout == Layout::Grid;
@@ -28,6 +62,7 @@ FrameSpec frame_spec(const Scenario& s, std::size_t frame) {
     f.from = s.keys.from.value_or(Orientation{});
     f.to = s.keys.to.value_or(Orientation{});
     f.sequence = s.keys.sequence;
+    f.tangents = s.keys.tangents;
     f.options = interpolation_options(s);
     f.ts = grid ? ts : std::vector<double>{ts.at(frame)};
     f.observer = observer_for_frame(s, grid ? 0 : frame);

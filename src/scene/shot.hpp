@@ -22,6 +22,16 @@ namespace attitude::scene {
 // The scenario's model, with "builtin:aircraft" read from data_folder.
 Result<model::Model> load_scenario_model(const Scenario& scenario, const std::string& data_folder);
 
+// With keys.animation set ("N[:NODE]"), reads that rotation channel from the
+// scenario's model file into keys.sequence and keys.tangents and adds the
+// channel's own sampler (gltf-step, gltf-linear or gltf-cubicspline) to
+// curves unless it is listed; without it, does nothing. Every command that
+// reads a scenario calls it before check_complete (the keys are not in the
+// file; the bundled aircraft has none). Errors name keys.animation and the
+// file: "keys.animation '0:Tail': plane.glb: animation 0 turns no node
+// 'Tail' (its rotation channels turn 1 "Fin")".
+Result<bool> read_animation_keys(Scenario& scenario);
+
 // The interpolation frame at index `frame` (< the shot's image_count): a
 // grid shows every t at once; single and row layouts show the frame's own t.
 FrameSpec frame_spec(const Scenario& scenario, std::size_t frame);

@@ -747,7 +747,7 @@ void Viewer::panel_methods() {
     ImGui::TextDisabled("curves through the keys (docs/curves/):");
     column = 0;
     for (Curve c : kCurves) {
-        if (c == Curve::GltfCubicSpline) continue;  // needs a file's tangents
+        if (c == Curve::GltfCubicSpline && state_.scenario().keys.tangents.empty()) continue;  // needs a file's tangents
         bool on = state_.curve_enabled(c);
         if (ImGui::Checkbox(shown_label(Method::Slerp, c).c_str(), &on)) state_.set_curve_enabled(c, on);
         if (++column % 3 != 0) ImGui::SameLine();

@@ -562,6 +562,8 @@ void ViewerState::set_info(std::string text) {
 
 Result<bool> ViewerState::open_scenario_file(const std::string& path) {
     auto loaded = load_scenario_file(path);
+    if (loaded)
+        if (auto keys = scene::read_animation_keys(loaded.value()); !keys) loaded = error(path + ": " + keys.error().message);
     if (!loaded) {
         set_error(loaded.error().message);
         return loaded.error();
@@ -574,6 +576,8 @@ Result<bool> ViewerState::open_scenario_file(const std::string& path) {
 
 Result<bool> ViewerState::open_preset(const std::string& name, const std::string& presets_folder) {
     auto loaded = load_preset(name, presets_folder);
+    if (loaded)
+        if (auto keys = scene::read_animation_keys(loaded.value()); !keys) loaded = error(name + ": " + keys.error().message);
     if (!loaded) {
         set_error("preset: " + loaded.error().message);
         return error("preset: " + loaded.error().message);
@@ -777,7 +781,9 @@ bool ViewerState::curve_enabled(Curve c) const {
 }
 
 void ViewerState::set_curve_enabled(Curve c, bool on) {
-    if (on == curve_enabled(c) || c == Curve::GltfCubicSpline || c == Curve::Piecewise) return;
+    // gltf-cubicspline needs the tangents of keys read from a file's channel.
+    if (on == curve_enabled(c) || c == Curve::Piecewise || (c == Curve::GltfCubicSpline && scenario_.keys.tangents.empty()))
+        return;
     std::vector<Curve> curves;
     for (Curve candidate : kCurves)
         if (candidate == c ? on : curve_enabled(candidate)) curves.push_back(candidate);

@@ -494,7 +494,7 @@ class ViewerState {
 
     // ---- methods, curves and options
     bool curve_enabled(Curve c) const;
-    void set_curve_enabled(Curve c, bool on);  // in kCurves order; a method must stay on, not a curve
+    void set_curve_enabled(Curve c, bool on);  // in kCurves order; gltf-cubicspline only with a file's tangents
     bool method_enabled(Method m) const;
     // Keeps the methods in kAllMethods order; refuses to turn off the last one.
     Result<bool> set_method_enabled(Method m, bool on);

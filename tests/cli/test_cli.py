@@ -711,6 +711,25 @@ class InterpSuccess(CliTestCase):
         r, j = self.run_json("interp", "--scenario", os.path.join(presets, "matrix-nonsense.json"), "--json")
         self.assertEqual({s["t"] for s in j["samples"]}, {0.5})
         self.assertEqual(len(j["samples"]), 5)
+        # A file's animation channel: the same as --model and --animation, the file's own
+        # CUBICSPLINE sampler (with its tangents) shown after the scenario's curves.
+        import tempfile
+        fixture = os.path.join(here, "..", "model", "fixtures", "animated.gltf")
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "anim.json")
+            with open(path, "w") as f:
+                json.dump({"model": {"path": os.path.abspath(fixture)}, "keys": {"animation": "2:wing"},
+                           "methods": ["slerp"], "curves": ["squad"], "t": [0, 0.25, 1]}, f)
+            r, j = self.run_json("interp", "--scenario", path, "--json")
+            r2, j2 = self.run_json("interp", "--model", os.path.abspath(fixture), "--animation", "2:wing",
+                                   "--method", "slerp,squad,gltf-cubicspline", "--at", "0,0.25,1", "--json")
+            self.assertEqual(j["samples"], j2["samples"])
+            self.assertEqual(j["animation"]["interpolation"], "CUBICSPLINE")
+            with open(path, "w") as f:
+                json.dump({"model": {"path": os.path.abspath(fixture)}, "keys": {"animation": "9"}}, f)
+            self.assert_bad_input(["interp", "--scenario", path], ["keys.animation '9'"])
+            self.assert_bad_input(["shot", path, "-o", os.path.join(tmp, "out.png")], ["keys.animation '9'"])
+            self.check(not os.path.exists(os.path.join(tmp, "out.png")), r, "a refused shot writes nothing")
         self.assert_bad_input(["interp", "--scenario", loop, "--from", GOOD_KEY], ["--from", "--scenario"])
         self.assert_bad_input(["interp", "--scenario", os.path.join(presets, "round-off.json")],
                               ["--scenario", "round-off.json", "no keys"])

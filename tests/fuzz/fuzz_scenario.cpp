@@ -9,7 +9,9 @@
 //     an equal scenario, and passes check_complete;
 //   - a refused override leaves the scenario exactly as it was; an accepted
 //     one leaves a scenario that still round-trips;
-//   - the t values and the observer of the first and last frame are finite.
+//   - the t values and the observer of the first and last frame are finite;
+//   - a keyframe sequence has strictly increasing finite times, its ends are
+//     keys.from and keys.to, and every t is a time inside it.
 // Any of these broken, a crash, a sanitizer report or a hang stops the run.
 //
 //   tools/fuzz.sh scenario 3600
@@ -32,11 +34,25 @@ void check_round_trip(const Scenario& s) {
     if (!(*back == s)) __builtin_trap();
 }
 
+// A sequence is one the curves take, its ends are from and to, and every t
+// stands for a finite time inside it.
+void check_sequence(const Scenario& s) {
+    const auto& keys = s.keys.sequence;
+    if (keys.empty()) return;
+    if (!attitude::sequence_problem(keys).empty()) __builtin_trap();
+    if (!s.keys.from || !s.keys.to) __builtin_trap();
+    for (double t : attitude::t_values(s)) {
+        const double time = attitude::sequence_time(s, t);
+        if (!std::isfinite(time) || time < keys.front().time || time > keys.back().time) __builtin_trap();
+    }
+}
+
 void check_frames(const Scenario& s) {
     const auto t = attitude::t_values(s);
     if (t.empty()) __builtin_trap();
     for (double v : t)
         if (!std::isfinite(v)) __builtin_trap();
+    check_sequence(s);
     for (std::size_t frame : {std::size_t{0}, t.size() - 1}) {
         const auto observer = attitude::observer_for_frame(s, frame);
         if (!is_finite(observer.eye) || !is_finite(observer.coi)) __builtin_trap();
@@ -66,7 +82,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             return 0;
         }
         s = std::move(parsed).value();
-        if (!attitude::check_complete(s)) __builtin_trap();  // a parsed file always passes
+        // A parsed file always passes, unless its keys name a model's
+        // animation channel (scene::read_animation_keys reads them).
+        if (!attitude::check_complete(s) && s.keys.animation.empty()) __builtin_trap();
     }
     check_round_trip(s);
     check_frames(s);

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <string>
 #include <variant>
 #include <vector>
@@ -187,6 +188,79 @@ TEST(SequencePlan, TwoKeysThroughASequenceAreTheTwoKeyFrameExactly) {
     const Plan with_curve = plan_of(s);
     ASSERT_EQ(with_curve.viewports.size(), 6u);
     EXPECT_EQ(with_curve.labels.back().text.substr(0, 24), "bezier-slerp  time 0.30\n");
+}
+
+const std::string kAnimated =
+    (std::filesystem::path(__FILE__).parent_path() / "../model/fixtures/animated.gltf").lexically_normal().string();
+
+Scenario from_animation(const std::string& channel) {
+    Scenario s;
+    s.model.path = kAnimated;
+    s.keys.animation = channel;
+    s.methods = {Method::Slerp};
+    return s;
+}
+
+TEST(SequencePlan, AScenarioTakesAFilesChannelWithItsOwnSampler) {
+    // animations[0] of the fixture: LINEAR, three keys from 0 to 2.5 s.
+    Scenario s = from_animation("0:wing");
+    ASSERT_TRUE(read_animation_keys(s).ok());
+    ASSERT_EQ(s.keys.sequence.size(), 3u);
+    EXPECT_EQ(s.keys.sequence.front().time, 0.0);
+    EXPECT_EQ(s.keys.sequence.back().time, 2.5);
+    EXPECT_EQ(s.keys.animation, "0:wing");  // kept, so that the file is written as it was
+    EXPECT_TRUE(s.keys.tangents.empty());
+    EXPECT_EQ(s.curves, (std::vector<Curve>{Curve::GltfLinear}));
+    EXPECT_TRUE(check_complete(s).ok());
+    // Reading again adds nothing twice.
+    ASSERT_TRUE(read_animation_keys(s).ok());
+    EXPECT_EQ(s.curves.size(), 1u);
+    const Plan plan = plan_of(s);
+    ASSERT_EQ(plan.viewports.size(), 2u);
+    EXPECT_EQ(plan.viewports[1].curve, Curve::GltfLinear);
+}
+
+TEST(SequencePlan, ACubicSplineChannelDrawsWithItsTangents) {
+    Scenario s = from_animation("2");
+    s.t = {0.5};
+    ASSERT_TRUE(read_animation_keys(s).ok());
+    ASSERT_EQ(s.keys.tangents.size(), 2u);
+    ASSERT_EQ(s.curves, (std::vector<Curve>{Curve::GltfCubicSpline}));
+    const Sequence with(s.keys.sequence, interpolation_options(s), s.keys.tangents);
+    const Sequence without(s.keys.sequence, interpolation_options(s));
+    const Plan plan = plan_of(s);
+    const Mat3 drawn = object_rotation(plan.viewports[1]);
+    const SequenceMethod cubic{Curve::GltfCubicSpline, Method::Slerp};
+    EXPECT_LE(largest_difference(drawn, with.value(cubic, 0.5).matrix), 1e-15);
+    // The fixture's tangents matter: without them the curve is elsewhere.
+    EXPECT_GT(largest_difference(drawn, without.value(cubic, 0.5).matrix), 0.01);
+}
+
+TEST(SequencePlan, BadChannelsAreNamed) {
+    Scenario s = from_animation("7");
+    auto r = read_animation_keys(s);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().message, "keys.animation '7': " + kAnimated + " has 3 animations");
+    s = from_animation("0:tail");
+    r = read_animation_keys(s);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().message, "keys.animation '0:tail': " + kAnimated +
+                                     ": animation 0 turns no node 'tail' (its rotation channels turn 0 \"wing\")");
+    s = from_animation("0");
+    s.curves = {Curve::GltfCubicSpline};
+    r = read_animation_keys(s);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().message, "keys.animation '0': curves lists gltf-cubicspline, but " + kAnimated +
+                                     ": animations[0].channels[0] is LINEAR, without tangents");
+    Scenario builtin;
+    builtin.keys.animation = "0";
+    r = read_animation_keys(builtin);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().message, "keys.animation '0': the bundled aircraft has no animations (set model.path)");
+    // Nothing to read: nothing done.
+    Scenario plain;
+    EXPECT_TRUE(read_animation_keys(plain).ok());
+    EXPECT_TRUE(plain.keys.sequence.empty());
 }
 
 }  // namespace

@@ -353,7 +353,7 @@ TEST(ScenarioErrors, UnknownFieldsNameThePathAndTheValidFields) {
               "transparent)");
     EXPECT_EQ(
         fails(R"({"keys": {"from": "quat:1,0,0,0", "to": "quat:1,0,0,0", "via": "quat:1,0,0,0"}})"),
-        "s.json: $.keys.via: unknown field (valid: from, to)");
+        "s.json: $.keys.via: unknown field (valid: from, to, animation)");
     EXPECT_EQ(fails(with_keys(R"("golden": {"max diff": 1})")),
               "s.json: $.golden[\"max diff\"]: unknown field (valid: per_pixel_threshold, "
               "max_differing_fraction, "

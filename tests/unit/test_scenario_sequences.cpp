@@ -113,12 +113,13 @@ TEST(ScenarioSequences, BadSequencesNameTheKeyAndField) {
 TEST(ScenarioSequences, BadCurvesAreNamed) {
     EXPECT_EQ(fails(sequence(R"("curves": ["spline"])")),
               "s.json: $.curves[0]: unknown curve 'spline' (valid: bezier-slerp, squad, rotation-spline, "
-              "fixed-catmull-rom, gltf-step, gltf-linear)");
+              "fixed-catmull-rom, gltf-step, gltf-linear, gltf-cubicspline)");
     EXPECT_EQ(fails(sequence(R"("curves": ["squad", "slerp"])")),
               "s.json: $.curves[1]: 'slerp' is a method: list it in methods (valid: bezier-slerp, squad, "
-              "rotation-spline, fixed-catmull-rom, gltf-step, gltf-linear)");
-    EXPECT_NE(fails(sequence(R"("curves": ["gltf-cubicspline"])")).find("needs the tangents a glTF file stores"),
-              std::string::npos);
+              "rotation-spline, fixed-catmull-rom, gltf-step, gltf-linear, gltf-cubicspline)");
+    EXPECT_EQ(fails(sequence(R"("curves": ["gltf-cubicspline"])")),
+              "s.json: $.curves: gltf-cubicspline needs the tangents a glTF file stores: give the keys as "
+              "{\"animation\": \"N[:NODE]\"}, a rotation channel of the model's");
     EXPECT_EQ(fails(sequence(R"("curves": ["squad", "squad"])")), "s.json: $.curves[1]: 'squad' is listed twice");
     // Curves alone are something to show; nothing at all is not.
     EXPECT_TRUE(parse_scenario(sequence(R"("methods": [], "curves": ["squad"])"), "s.json", "").ok());
@@ -172,7 +173,7 @@ TEST(ScenarioSequences, SetKeysReplacesTheKeys) {
               "--set keys: key 1: " + parse_orientation_spec("nonsense:1").error().message);
     EXPECT_EQ(override_fails(s, "curves", "squad,matrix"),
               "--set curves: 'matrix' is a method: list it in methods (valid: bezier-slerp, squad, rotation-spline, "
-              "fixed-catmull-rom, gltf-step, gltf-linear)");
+              "fixed-catmull-rom, gltf-step, gltf-linear, gltf-cubicspline)");
 }
 
 TEST(ScenarioSequences, KeysFromAndToEditTheEndsOfASequence) {
@@ -199,6 +200,55 @@ TEST(ScenarioSequences, EverySequencePresetParsesAndShowsItsCurves) {
         EXPECT_FALSE(s->curves.empty()) << name;
         EXPECT_TRUE(sequence_problem(s->keys.sequence).empty()) << name;
     }
+}
+
+TEST(ScenarioSequences, KeysFromAnAnimationAreNamedNotRead) {
+    // The file names the channel; scene::read_animation_keys reads it from
+    // the model (tests/scene/test_sequence_plan.cpp), and until then a
+    // renderer's check says so.
+    const Scenario s = parses(R"({"model": {"path": "plane.glb"}, "keys": {"animation": "2:Tail"}})");
+    EXPECT_EQ(s.keys.animation, "2:Tail");
+    EXPECT_TRUE(s.keys.sequence.empty());
+    EXPECT_FALSE(s.keys.from);
+    const auto complete = check_complete(s);
+    ASSERT_FALSE(complete.ok());
+    EXPECT_NE(complete.error().message.find("keys.animation '2:Tail': the keys are not read from"), std::string::npos);
+    // Written out as the reference, and read back equal.
+    const std::string text = to_json(s);
+    EXPECT_NE(text.find("\"animation\": \"2:Tail\""), std::string::npos) << text;
+    auto back = parse_scenario(text, "written.json", "");
+    ASSERT_TRUE(back.ok()) << back.error().message;
+    EXPECT_TRUE(*back == s);
+    // gltf-cubicspline is allowed here (the channel may have tangents).
+    EXPECT_TRUE(parse_scenario(R"({"keys": {"animation": "0"}, "curves": ["gltf-cubicspline"]})", "s.json", "").ok());
+}
+
+TEST(ScenarioSequences, BadAnimationReferencesAreRefused) {
+    EXPECT_EQ(fails(R"({"keys": {"animation": "first"}})"),
+              "s.json: $.keys.animation: 'first': expected N or N:NODE, N an animation index (0, 1, ...)");
+    EXPECT_EQ(fails(R"({"keys": {"animation": "-1"}})"),
+              "s.json: $.keys.animation: '-1': expected N or N:NODE, N an animation index (0, 1, ...)");
+    EXPECT_EQ(fails(R"({"keys": {"animation": "0:"}})"),
+              "s.json: $.keys.animation: '0:': the node after ':' is empty (give its index or name, or leave out ':')");
+    EXPECT_EQ(fails(R"({"keys": {"animation": 0}})"), "s.json: $.keys.animation: expected a string, got a number");
+    EXPECT_EQ(fails(R"({"keys": {"animation": "0", "from": "quat:1,0,0,0"}})"),
+              "s.json: $.keys: give animation or from, not both");
+}
+
+TEST(ScenarioSequences, EditingAKeyMakesTheKeysAuthored) {
+    Scenario s;
+    s.keys.animation = "0";
+    s.keys.tangents.resize(3);
+    s.curves = {Curve::Squad, Curve::GltfCubicSpline};
+    set_sequence(s, {{0, Orientation{}}, {1, *parse_orientation_spec("axis:0,0,1:90")}});
+    EXPECT_TRUE(s.keys.animation.empty());
+    EXPECT_TRUE(s.keys.tangents.empty());
+    EXPECT_EQ(s.curves, (std::vector<Curve>{Curve::Squad}));  // no tangents: no gltf-cubicspline
+    // keys.from on a two-key scenario named by an animation reference: authored too.
+    Scenario named;
+    named.keys.animation = "1";
+    ASSERT_TRUE(apply_override(named, "keys.from", "quat:1,0,0,0").ok());
+    EXPECT_TRUE(named.keys.animation.empty());
 }
 
 }  // namespace

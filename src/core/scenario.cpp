@@ -197,7 +197,7 @@ struct Name {
 constexpr Name<ModelPlacement> kPlacements[] = {{ModelPlacement::Fit, "fit"},
                                                 {ModelPlacement::AsAuthored, "as-authored"}};
 constexpr Name<Layout> kLayouts[] = {
-    {Layout::Single, "single"}, {Layout::Row, "row"}, {Layout::Grid, "grid"}};
+    {Layout::Single, "single"}, {Layout::Row, "row"}, {Layout::Grid, "grid"}, {Layout::Auto, "auto"}};
 constexpr Name<FovAxis> kFovAxes[] = {{FovAxis::Vertical, "vertical"},
                                       {FovAxis::Horizontal, "horizontal"}};
 constexpr Name<ArcPlane> kPlanes[] = {{ArcPlane::XY, "xy"}, {ArcPlane::YZ, "yz"}};

@@ -41,6 +41,8 @@ enum class Layout {
     Single,  // "single": one viewport, one method; each t is a frame of its own
     Row,     // "row": one viewport per method, side by side; each t is a frame of its own
     Grid,    // "grid": one image, a row per method, a column per t value (a filmstrip)
+    Auto,    // "auto": one viewport per method in the rows and columns that make the cells' smaller
+             // side largest for the image (a 2 x 3 arrangement in a tall image); each t a frame of its own
 };
 
 enum class ArcPlane {

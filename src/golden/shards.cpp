@@ -22,10 +22,11 @@ double case_cost(const Case& c) {
     // images, llvmpipe and lavapipe, 2 cores): about 10 ms fixed, 42 ns per
     // pixel-sample and 1.7 ms per viewport (its draws and overlays).
     const double pixel_samples = double(s.image.width) * double(s.image.height) * double(std::max(1, s.image.samples));
-    const double viewports = s.roundoff ? double(s.roundoff->approaches.size())
+    const double shown = double(s.methods.size() + s.curves.size());
+    const double viewports = s.roundoff                    ? double(s.roundoff->approaches.size())
                              : s.layout == Layout::Single ? 1.0
-                             : s.layout == Layout::Row    ? double(s.methods.size())
-                                                          : double(s.methods.size()) * double(t_values(s).size());
+                             : s.layout == Layout::Grid   ? shown * double(t_values(s).size())
+                                                          : shown;
     double per_image = 1.0 + pixel_samples / 240'000.0 + 0.17 * viewports;  // in units of about 10 ms
     if (s.roundoff) per_image += double(s.roundoff->frames) * double(s.roundoff->approaches.size()) / 20'000.0;
     return double(c.frames) * per_image;

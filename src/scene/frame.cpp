@@ -178,6 +178,22 @@ std::vector<Cell> layout_cells(Layout layout, const std::vector<Method>& methods
                 for (int t = 0; t < nt; ++t)
                     cells.push_back(at(static_cast<std::size_t>(m), cell(t, nt, m, nm), ts[static_cast<std::size_t>(t)]));
             break;
+        case Layout::Auto: {
+            // The columns that make the smaller side of a cell largest (the
+            // model is framed to it); on a tie, fewer rows. Row by row, the
+            // last row's cells as wide as the others'.
+            int best_cols = nm;
+            double best = -1;
+            for (int cols = 1; cols <= nm; ++cols) {
+                const int rows = (nm + cols - 1) / cols;
+                const double side = std::min(double(w) / cols, double(h) / rows);
+                if (side >= best - 1e-9) best = side, best_cols = cols;
+            }
+            const int rows = (nm + best_cols - 1) / best_cols;
+            for (int m = 0; m < nm; ++m)
+                cells.push_back(at(static_cast<std::size_t>(m), cell(m % best_cols, best_cols, m / best_cols, rows), ts.front()));
+            break;
+        }
     }
     return cells;
 }
@@ -305,6 +321,29 @@ std::string label_text(const FrameSpec& spec, SequenceMethod shown, double t) {
     const bool angles = shown.curve == Curve::FixedCatmullRom ||
                         (shown.curve == Curve::Piecewise && (shown.method == Method::FixedLerp || shown.method == Method::EulerLerp));
     return line + (angles ? reread_note(spec, shown.curve == Curve::FixedCatmullRom ? Method::FixedLerp : shown.method) : "");
+}
+
+Plan placed_in(Plan plan, int x, int y, int width, int height) {
+    const double w = plan.width, h = plan.height;
+    for (ViewportPlan& vp : plan.viewports) {
+        vp.rect.x += x;
+        vp.rect.y += y;
+    }
+    for (TextRun& run : plan.labels) {
+        run.x += float(x);
+        run.y += float(y);
+    }
+    // NDC x in [-1, 1] spans [x, x + w] of the larger frame; y points up,
+    // so the plan's top edge (NDC +1) sits at row y from the top.
+    for (LineVertex& v : plan.frame_lines) {
+        const double px = x + (double(v.position[0]) + 1) * 0.5 * w;
+        const double py = y + (1 - double(v.position[1])) * 0.5 * h;
+        v.position[0] = float(px / width * 2 - 1);
+        v.position[1] = float(1 - py / height * 2);
+    }
+    plan.width = width;
+    plan.height = height;
+    return plan;
 }
 
 Plan plan_frame(const FrameSpec& spec, const ModelRef& model) {

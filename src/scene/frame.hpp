@@ -113,6 +113,12 @@ struct LabelInks {
 LabelInks label_inks(Color background);
 double relative_luminance(Color srgb);  // WCAG 2: of the linear r, g, b, 0.2126 r + 0.7152 g + 0.0722 b
 
+// `plan` drawn at (x, y) of a larger frame of width x height (the viewer's
+// window, with the plan's frame between its panels): every viewport and
+// label moved by (x, y), the frame lines mapped into the larger frame's
+// normalised device coordinates. The plan's own size must fit at (x, y).
+Plan placed_in(Plan plan, int x, int y, int width, int height);
+
 // The whole frame: per cell, the model at the interpolated orientation, the
 // world overlays, the key ghosts; then the labels (each as large as fits
 // its viewport, up to one size per image height).

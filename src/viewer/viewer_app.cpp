@@ -262,7 +262,6 @@ private:
     // else the interpolation row of exported_scenario() (made again when
     // anything in it changes: a copy of the scenario, cheap).
     std::optional<scene::Shot> shot_;
-    bool show_roundoff_ = true;
     int shown_tab_ = -1;
 
     Result<bool> load_model(const std::string& path, bool first);
@@ -280,6 +279,10 @@ private:
     void panel_plots();
     void timeline();
     int timeline_key_ = -1;  // the key a press on the timeline landed on, or -1
+    DockLayout dock_;        // this frame's columns, status strip and frame, in framebuffer pixels
+    // A docked panel's window: at its rectangle (pixels -> points), opaque,
+    // not movable; its width may be dragged (read back after Begin).
+    void dock_next_window(const Rect& rect, bool resizable_width);
     void panel_pipeline();
     void panel_observer();
     void panel_model_and_export();
@@ -332,7 +335,6 @@ Result<bool> Viewer::prepare_shot() {
     shot_.emplace(std::move(shot).value());
     if (roundoff) {
         roundoff_ = state_.roundoff_experiment();
-        show_roundoff_ = true;
         say("round-off plots: " + std::to_string(roundoff_->series.size()) +
             " series (three approaches, float and double, orthonormalisation on and off)");
     }
@@ -429,7 +431,8 @@ void Viewer::handle_mouse() {
     ImGuiIO& io = ImGui::GetIO();
     const float scale = pixels_per_point();
     const ImVec2 mouse = io.MousePos;
-    const double fx = double(mouse.x) * double(scale), fy = double(mouse.y) * double(scale);
+    // In the frame's pixels (its top-left corner is where the left column ends).
+    const double fx = double(mouse.x) * double(scale) - dock_.frame.x, fy = double(mouse.y) * double(scale) - dock_.frame.y;
     const double dx = double(mouse.x - last_mouse_.x) * double(scale), dy = double(mouse.y - last_mouse_.y) * double(scale);
     last_mouse_ = mouse;
 
@@ -969,18 +972,17 @@ void Viewer::window_help() {
 }
 
 void Viewer::window_status() {
-    const ImGuiIO& io = ImGui::GetIO();
-    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 8, io.DisplaySize.y - 8), ImGuiCond_Always, ImVec2(1, 1));
-    ImGui::SetNextWindowBgAlpha(0.7f);
-    const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
-                                   ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav;
+    // Docked in the strip under the frame, between the columns.
+    dock_next_window(dock_.status, false);
+    const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoSavedSettings |
+                                   ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoMove;
     if (ImGui::Begin("status", nullptr, flags)) {
         const auto& info = device_->info();
         ImGui::Text("frame %.1f ms (up to %.0f fps)  %s on %s  t = %.3f %s  F1: help", frame_ms_,
                     frame_ms_ > 0 ? 1000.0 / frame_ms_ : 0.0,
                     info.api.c_str(), info.renderer.c_str(), state_.t(), state_.playback().playing() ? "playing" : "paused");
         ImGui::PlotLines("##frame-ms", frame_ms_history_.data(), static_cast<int>(frame_ms_history_.size()), 0, nullptr, 0.0f,
-                         std::numeric_limits<float>::max(), ImVec2(ImGui::GetContentRegionAvail().x, 24 * ui_scale_));
+                         std::numeric_limits<float>::max(), ImVec2(ImGui::GetContentRegionAvail().x, 12 * ui_scale_));
         const Message& m = state_.message();
         if (m.level == Message::Level::Error) ImGui::TextColored(ImVec4(1, 0.45f, 0.4f, 1), "%s", m.text.c_str());
         else if (m.level == Message::Level::Info) ImGui::TextColored(ImVec4(0.6f, 0.85f, 1, 1), "%s", m.text.c_str());
@@ -990,10 +992,9 @@ void Viewer::window_status() {
 }
 
 void Viewer::window_roundoff() {
-    if (!state_.roundoff_active() || !show_roundoff_ || !roundoff_) return;
-    ImGui::SetNextWindowSize(ImVec2(460 * ui_scale_, 420 * ui_scale_), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowPos(ImVec2(ImGui::GetIO().DisplaySize.x - 470 * ui_scale_, 10), ImGuiCond_FirstUseEver);
-    if (ImGui::Begin("Moon round-off (section 2.1.8)", &show_roundoff_)) {
+    // A section of the right column (docked: nothing over the frame).
+    if (!state_.roundoff_active() || !roundoff_) return;
+    if (ImGui::CollapsingHeader("Moon round-off (section 2.1.8)", ImGuiTreeNodeFlags_DefaultOpen)) {
         ImGui::TextWrapped("The moon orbits %ld frames, %d per orbit. Drift from the exact orbit, log10, per series "
                            "(float and double; matrix update with and without orthonormalisation):",
                            roundoff_->setup.frames, roundoff_->setup.frames_per_orbit);
@@ -1008,7 +1009,16 @@ void Viewer::window_roundoff() {
                              ImVec2(width, 38 * ui_scale_));
         }
     }
-    ImGui::End();
+}
+
+void Viewer::dock_next_window(const Rect& rect, bool resizable_width) {
+    const float ppp = std::max(pixels_per_point(), 1e-3f);
+    ImGui::SetNextWindowPos(ImVec2(float(rect.x) / ppp, float(rect.y) / ppp), ImGuiCond_Always);
+    ImGui::SetNextWindowSize(ImVec2(float(rect.width) / ppp, float(rect.height) / ppp), ImGuiCond_Always);
+    if (resizable_width)
+        ImGui::SetNextWindowSizeConstraints(ImVec2(float(kMinColumn) * ui_scale_, float(rect.height) / ppp),
+                                            ImVec2(float(kMaxColumnShare) * ImGui::GetIO().DisplaySize.x, float(rect.height) / ppp));
+    ImGui::SetNextWindowBgAlpha(1.0f);
 }
 
 void Viewer::draw_gimbal_rings() {
@@ -1029,24 +1039,27 @@ void Viewer::draw_gimbal_rings() {
         for (const Vec3& p : rings.rings[static_cast<std::size_t>(i)].points) {
             const PipelinePoint q = run_pipeline(world, {rect->width, rect->height}, p);
             if (!q.screen) continue;
-            points.emplace_back(float(rect->x + q.screen->x) / scale, float(rect->y + q.screen->y) / scale);
+            points.emplace_back(float(dock_.frame.x + rect->x + q.screen->x) / scale,
+                                float(dock_.frame.y + rect->y + q.screen->y) / scale);
         }
         if (points.size() > 1)
             draw->AddPolyline(points.data(), static_cast<int>(points.size()), ring_colours[i], ImDrawFlags_None,
                               rings.near_lock ? 3.0f : 2.0f);
     }
     if (rings.near_lock) {
-        const ImVec2 at(float(rect->x + 6) / scale, float(rect->y + rect->height) / scale - 24 * ui_scale_);
+        const ImVec2 at(float(dock_.frame.x + rect->x + 6) / scale,
+                        float(dock_.frame.y + rect->y + rect->height) / scale - 24 * ui_scale_);
         draw->AddText(at, colour(1.0f, 0.5f, 0.3f), "gimbal lock: two rings coincide");
     }
 }
 
 void Viewer::build_panels() {
-    const ImGuiIO& io = ImGui::GetIO();
-    ImGui::SetNextWindowPos(ImVec2(8, io.DisplaySize.y * 0.42f), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowSize(ImVec2(430 * ui_scale_, io.DisplaySize.y * 0.58f - 16), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowBgAlpha(0.88f);
-    if (ImGui::Begin("attitude", nullptr, ImGuiWindowFlags_MenuBar)) {
+    const ImGuiWindowFlags docked = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings;
+    double left_width = NAN, right_width = NAN;
+    if (state_.left_column_shown()) {
+    dock_next_window(dock_.left, true);
+    if (ImGui::Begin("attitude", nullptr, docked | ImGuiWindowFlags_MenuBar)) {
+        left_width = double(ImGui::GetWindowWidth()) / double(ui_scale_);
         if (ImGui::BeginMenuBar()) {
             if (ImGui::BeginMenu("File")) {
                 if (ImGui::MenuItem("Screenshot", "F12")) screenshot_ = true, screenshot_with_panels_ = false;
@@ -1065,26 +1078,31 @@ void Viewer::build_panels() {
         if (const PresetGuide* g = find_preset_guide(state_.preset_name())) {
             ImGui::TextColored(ImVec4(0.6f, 0.85f, 1, 1), "%s", g->title.c_str());
             ImGui::TextWrapped("%s", g->what_to_look_for.c_str());
-            if (g->is_roundoff && !show_roundoff_ && ImGui::Button("show the round-off plots")) show_roundoff_ = true;
+            if (g->is_roundoff) ImGui::TextDisabled("The plots are in the right column (F3 shows it).");
         }
         panel_time();
         panel_keys();
         panel_methods();
         panel_observer();
         panel_model_and_export();
+        ImGui::TextDisabled("F2 hides this column, F3 the right one");
     }
     ImGui::End();
+    }
 
-    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 8, io.DisplaySize.y * 0.42f), ImGuiCond_FirstUseEver, ImVec2(1, 0));
-    ImGui::SetNextWindowSize(ImVec2(440 * ui_scale_, io.DisplaySize.y * 0.58f - 110 * ui_scale_), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowBgAlpha(0.88f);
-    if (ImGui::Begin("Why")) {
-        panel_readouts();
-        panel_plots();
-        panel_pipeline();
+    if (state_.right_column_shown()) {
+        dock_next_window(dock_.right, true);
+        if (ImGui::Begin("Why", nullptr, docked)) {
+            right_width = double(ImGui::GetWindowWidth()) / double(ui_scale_);
+            window_roundoff();  // the moon's plots, while its experiment is open
+            panel_readouts();
+            panel_plots();
+            panel_pipeline();
+        }
+        ImGui::End();
     }
-    ImGui::End();
-    window_roundoff();
+    // The user's drag of a column's inner edge, for the next frame's layout.
+    state_.set_column_widths(left_width, right_width);
     window_status();
     window_help();
     draw_gimbal_rings();
@@ -1184,7 +1202,14 @@ int Viewer::run() {
         }
         window_.framebuffer_size(fb_w, fb_h);
         if (fb_w <= 0 || fb_h <= 0) continue;  // minimised where the size says so
-        state_.set_frame_size(fb_w, fb_h);
+        // The frame is what the docked columns and the status strip leave.
+        {
+            int ww = 0, wh = 0;
+            window_.window_size(ww, wh);
+            const double ppp = ww > 0 ? double(fb_w) / ww : 1.0;
+            dock_ = dock_layout(state_.dock_request(fb_w, fb_h, double(ui_scale_) * ppp));
+        }
+        state_.set_frame_size(dock_.frame.width, dock_.frame.height);
         // Before the panels, so that a round-off experiment's plots show in
         // its first frame; again after them, for what they changed.
         const auto prepare = [&]() -> Result<bool> {
@@ -1217,13 +1242,16 @@ int Viewer::run() {
         }
         // A round-off scenario's last frame count (the only one of the
         // bundled preset); the row has one image.
-        const scene::Plan plan = shot_->plan(shot_->image_count() - 1, fb_w, fb_h);
+        // The frame's own plan (what attitude shot of the export draws), and
+        // the same placed between the panels of the window.
+        const scene::Plan frame_plan = shot_->plan(shot_->image_count() - 1, dock_.frame.width, dock_.frame.height);
+        const scene::Plan plan = scene::placed_in(frame_plan, dock_.frame.x, dock_.frame.y, fb_w, fb_h);
         if (screenshot_) {
             screenshot_ = false;
             const std::string path = next_screenshot_path(options_.screenshot_dir);
             // Without panels: exactly what `attitude shot` of the exported
             // scenario draws. This frame is also shown, for one frame.
-            auto image = painter_->draw_image(plan, screenshot_with_panels_ ? &ui : nullptr);
+            auto image = screenshot_with_panels_ ? painter_->draw_image(plan, &ui) : painter_->draw_image(frame_plan, nullptr);
             if (!image) {
                 err_ << "attitude: error: " << image.error().message << "\n";
                 status = 1;
@@ -1256,8 +1284,12 @@ int Viewer::run() {
         if (++frames_drawn_ == 1) {
             // Tests wait for this line before they send keys.
             const auto& info = device_->info();
+            // The frame line says where the viewports are (between the
+            // docked columns): scripts and tests aim the mouse by it.
             out_ << "attitude view: first frame " << fb_w << "x" << fb_h << " (" << info.api << " on " << info.renderer << ", "
                  << info.context << ")\n"
+                 << "attitude view: frame " << dock_.frame.width << "x" << dock_.frame.height << " at " << dock_.frame.x << ","
+                 << dock_.frame.y << " of the window\n"
                  << std::flush;
             // --drop: after the first frame, as if each file had been dropped
             // on the window (XDND, which test tools cannot send).

@@ -338,6 +338,44 @@ MethodPlot sequence_plot(SequenceMethod shown, const Sequence& sequence, int sam
     return plot;
 }
 
+// ---- the window's layout -----------------------------------------------------------
+
+bool overlaps(const Rect& a, const Rect& b) {
+    return a.width > 0 && a.height > 0 && b.width > 0 && b.height > 0 && a.x < b.x + b.width && b.x < a.x + a.width &&
+           a.y < b.y + b.height && b.y < a.y + a.height;
+}
+
+DockLayout dock_layout(const DockRequest& r) {
+    const int w = std::max(r.window_width, 1), h = std::max(r.window_height, 1);
+    const double scale = std::clamp(r.ui_scale, 0.5, 4.0);
+    // A column: the user's width, at least kMinColumn points, at most
+    // kMaxColumnShare of the window (which wins on a small window).
+    const auto column = [&](bool shown, double points) {
+        if (!shown) return 0;
+        const double px = std::clamp(std::isfinite(points) ? points : kMinColumn, kMinColumn, 4000.0) * scale;
+        return static_cast<int>(std::min(px, kMaxColumnShare * w));
+    };
+    const int left = column(r.left_shown, r.left_width), right = column(r.right_shown, r.right_width);
+    const int status = std::min(static_cast<int>(kStatusHeight * scale), h / 4);
+    DockLayout out;
+    if (left > 0) out.left = {0, 0, left, h};
+    if (right > 0) out.right = {w - right, 0, right, h};
+    const int middle = std::max(w - left - right, 1);
+    out.status = {left, h - status, middle, status};
+    out.frame = {left, 0, middle, std::max(h - status, 1)};
+    return out;
+}
+
+void ViewerState::set_column_widths(double left_points, double right_points) {
+    if (std::isfinite(left_points)) left_column_width_ = std::clamp(left_points, kMinColumn, 4000.0);
+    if (std::isfinite(right_points)) right_column_width_ = std::clamp(right_points, kMinColumn, 4000.0);
+}
+
+DockRequest ViewerState::dock_request(int window_width, int window_height, double ui_scale) const {
+    return {window_width, window_height, ui_scale, left_column_shown_, right_column_shown_, left_column_width_,
+            right_column_width_};
+}
+
 // ---- observer navigation ------------------------------------------------------
 
 Scenario::ObserverSettings orbited(const Scenario::ObserverSettings& observer, double dx_px,
@@ -504,6 +542,8 @@ std::span<const Shortcut> shortcuts() {
         {Command::ExportScenario, "Ctrl+E", "export the current setup as a scenario file"},
         {Command::NextPreset, "P", "next preset"},
         {Command::PreviousPreset, "Shift+P", "previous preset"},
+        {Command::ToggleLeftColumn, "F2", "show or hide the left column (the attitude panel)"},
+        {Command::ToggleRightColumn, "F3", "show or hide the right column (readouts, plots, pipeline)"},
         {Command::Quit, "Escape", "quit (as does closing the window)"},
     };
     return kShortcuts;
@@ -615,7 +655,7 @@ Scenario ViewerState::exported_scenario() const {
     s.t = {t()};
     s.frames.reset();
     s.observer_arc.reset();
-    s.layout = s.layout == Layout::Single && s.methods.size() + s.curves.size() == 1 ? Layout::Single : Layout::Row;
+    s.layout = s.layout == Layout::Single && s.methods.size() + s.curves.size() == 1 ? Layout::Single : Layout::Auto;
     s.observer.fov_axis = cell_fov_axis();
     return s;
 }
@@ -652,7 +692,7 @@ std::vector<ViewerState::ViewportCell> ViewerState::viewport_cells() const {
     // method is on, else a row.
     const Layout layout = scenario_.layout == Layout::Single && scenario_.methods.size() + scenario_.curves.size() == 1
                               ? Layout::Single
-                              : Layout::Row;
+                              : Layout::Auto;
     std::vector<ViewportCell> cells;
     for (const scene::Cell& c :
          scene::layout_cells(layout, scenario_.methods, {t()}, frame_width(), frame_height(), scenario_.curves))
@@ -1115,6 +1155,12 @@ Result<bool> ViewerState::run(Command command) {
             return true;
         case Command::SwitchKey:
             select_key((selected_key_ + 1) % key_count());
+            return true;
+        case Command::ToggleLeftColumn:
+            left_column_shown_ = !left_column_shown_;
+            return true;
+        case Command::ToggleRightColumn:
+            right_column_shown_ = !right_column_shown_;
             return true;
         case Command::Screenshot:
         case Command::ScreenshotWithPanels:

@@ -354,6 +354,9 @@ enum class Command {
     ScreenshotWithPanels,
     NextPreset,
     PreviousPreset,
+    // The docked columns on and off (dock_layout): the frame takes the room.
+    ToggleLeftColumn,
+    ToggleRightColumn,
     Quit,  // keep last: kCommandCount counts up to here
 };
 inline constexpr int kCommandCount = static_cast<int>(Command::Quit) + 1;
@@ -375,6 +378,28 @@ struct MenuOnlyCommand {
     std::string_view where;
 };
 std::span<const MenuOnlyCommand> menu_only_commands();
+
+// ---- the window's layout -----------------------------------------------------------
+
+// The docked layout (issue 13): the left column (the attitude panel), the
+// right column (Why), the status strip under the frame between them, and
+// the frame itself, where the viewports go: nothing the frame shows is
+// under a panel. Column widths are the user's (dragging a column's inner
+// edge) clamped to [kMinColumn, kMaxColumnShare of the window] in points
+// times ui_scale; a hidden column takes no room. Rectangles in window
+// pixels, y down.
+struct DockLayout {
+    Rect left, right, status, frame;  // an empty rect for a hidden column
+};
+struct DockRequest {
+    int window_width = 1600, window_height = 900;  // pixels
+    double ui_scale = 1;                           // pixels per point of the panels
+    bool left_shown = true, right_shown = true;
+    double left_width = 430, right_width = 440;  // points, as the user left them
+};
+inline constexpr double kMinColumn = 240, kMaxColumnShare = 0.3, kStatusHeight = 64;
+DockLayout dock_layout(const DockRequest& request);
+bool overlaps(const Rect& a, const Rect& b);  // share an interior point
 
 // ---- the state ------------------------------------------------------------------
 
@@ -409,18 +434,21 @@ class ViewerState {
     void reset_view();  // only the observer back to it
 
     // The frame on screen as a scenario: t = [current t], no frames, no arc
-    // (its eye is the current one), layout row (single when it was single and
-    // one method is on), image size = frame size, fov_axis cell_fov_axis(). to_json of it parses back
-    // to an equal Scenario.
+    // (its eye is the current one), layout auto (the rows and columns that
+    // suit the frame's shape; single when it was single and one method or
+    // curve is on), image size = frame size, fov_axis cell_fov_axis().
+    // to_json of it parses back to an equal Scenario.
     Scenario exported_scenario() const;
     std::string exported_json() const;
 
-    // ---- the frame's size (the window's drawable), clamped to [16, 8192]
+    // ---- the frame's size (what the docked columns leave of the window:
+    // dock_layout), clamped to [16, 8192]
     void set_frame_size(int width, int height);
     int frame_width() const { return scenario_.image.width; }
     int frame_height() const { return scenario_.image.height; }
     // Each method's viewport in the frame: scene::layout_cells of
-    // exported_scenario() (row: side by side in the methods' order).
+    // exported_scenario() (auto: row by row in the methods' order, then the
+    // curves'), in the frame's pixels.
     struct ViewportCell {
         Rect rect;
         Method method;
@@ -514,6 +542,15 @@ class ViewerState {
     bool help_shown() const { return help_shown_; }
     void show_help(bool on) { help_shown_ = on; }
 
+    // ---- the docked columns (dock_layout): shown or not, and their widths
+    // in points as the user dragged them (the layout clamps them).
+    bool left_column_shown() const { return left_column_shown_; }
+    bool right_column_shown() const { return right_column_shown_; }
+    void show_left_column(bool on) { left_column_shown_ = on; }
+    void show_right_column(bool on) { right_column_shown_ = on; }
+    void set_column_widths(double left_points, double right_points);  // non-finite values ignored
+    DockRequest dock_request(int window_width, int window_height, double ui_scale) const;
+
     // ---- readouts and plots for every enabled method
     std::vector<MethodReadout> readouts() const;
     std::vector<MethodPlot> plots(int samples = 101) const;
@@ -576,6 +613,8 @@ class ViewerState {
     Method selected_method_ = Method::Slerp;
     bool gimbal_rings_shown_ = false;
     bool help_shown_ = false;
+    bool left_column_shown_ = true, right_column_shown_ = true;
+    double left_column_width_ = 430, right_column_width_ = 440;
     struct ArcballDrag {
         int key_index = 0;
         Orientation start_key;

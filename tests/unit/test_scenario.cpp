@@ -485,7 +485,7 @@ TEST(ScenarioErrors, BadBackgroundString) {
 
 TEST(ScenarioErrors, UnknownNamesListTheValidOnes) {
     EXPECT_EQ(fails(with_keys(R"("layout": "column")")),
-              "s.json: $.layout: unknown layout 'column' (valid: single, row, grid)");
+              "s.json: $.layout: unknown layout 'column' (valid: single, row, grid, auto)");
     EXPECT_EQ(fails(with_keys(R"("model": {"placement": "centre"})")),
               "s.json: $.model.placement: unknown placement 'centre' (valid: fit, as-authored)");
     EXPECT_EQ(
@@ -513,10 +513,10 @@ TEST(ScenarioErrors, UnknownNamesListTheValidOnes) {
 
 TEST(ScenarioErrors, ValuesInMessagesAreEscapedAndCutShort) {
     EXPECT_EQ(fails(with_keys(R"("layout": "a\u0001b")")),
-              "s.json: $.layout: unknown layout 'a\\x01b' (valid: single, row, grid)");
+              "s.json: $.layout: unknown layout 'a\\x01b' (valid: single, row, grid, auto)");
     EXPECT_EQ(fails(with_keys("\"layout\": \"" + std::string(100, 'w') + "\"")),
               "s.json: $.layout: unknown layout '" + std::string(64, 'w') +
-                  "...' (valid: single, row, grid)");
+                  "...' (valid: single, row, grid, auto)");
 }
 
 TEST(ScenarioErrors, RulesBetweenFields) {
@@ -591,7 +591,7 @@ TEST_F(ScenarioFiles, ARelativeModelPathIsFoundBesideTheFile) {
 TEST_F(ScenarioFiles, MessagesStartWithThePath) {
     const std::string path = write("bad.json", with_keys(R"("layout": "column")"));
     EXPECT_EQ(load_scenario_file(path).error().message,
-              path + ": $.layout: unknown layout 'column' (valid: single, row, grid)");
+              path + ": $.layout: unknown layout 'column' (valid: single, row, grid, auto)");
 }
 
 TEST_F(ScenarioFiles, MissingFilesFoldersAndHugeFilesAreRefused) {
@@ -709,7 +709,7 @@ TEST(ScenarioOverrides, BadValuesUseTheFilesRulesAndNameTheKey) {
               "expmap, matrix-ortho, "
               "euler, nlerp)");
     EXPECT_EQ(override_fails("layout", "column"),
-              "--set layout: unknown layout 'column' (valid: single, row, grid)");
+              "--set layout: unknown layout 'column' (valid: single, row, grid, auto)");
     EXPECT_EQ(override_fails("layout", "single"),
               "--set layout: single shows one method, but methods lists 5");
     EXPECT_EQ(override_fails("background", "#2020"),

@@ -15,7 +15,8 @@ add_executable(attitude_viewer_state_tests
   test_presets.cpp
   test_scenario_io.cpp
   test_plan_agreement.cpp
-  test_sequence_editing.cpp)
+  test_sequence_editing.cpp
+  test_dock_layout.cpp)
 target_link_libraries(attitude_viewer_state_tests PRIVATE
   attitude_viewer_state attitude_scene attitude_model GTest::gtest_main attitude_warnings)
 target_include_directories(attitude_viewer_state_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)

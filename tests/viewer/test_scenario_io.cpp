@@ -7,6 +7,7 @@
 
 #include "core/orientation_spec.hpp"
 #include "model/gltf_loader.hpp"
+#include "scene/frame.hpp"
 #include "viewer/viewer_state.hpp"
 
 namespace attitude::viewer {
@@ -58,7 +59,11 @@ TEST(Export, DescribesTheFrameOnScreen) {
     EXPECT_EQ(s.t, std::vector<double>{0.3125});
     EXPECT_FALSE(s.frames);
     EXPECT_FALSE(s.observer_arc);
-    EXPECT_EQ(s.observer, state.scenario().observer);
+    // The observer on screen; its angle of view spans each cell's smaller
+    // side (cell_fov_axis), which the auto layout's cells decide.
+    Scenario::ObserverSettings on_screen = state.scenario().observer;
+    on_screen.fov_axis = scene::smaller_side(state.viewport_cells().front().rect);
+    EXPECT_EQ(s.observer, on_screen);
     EXPECT_NE(s.observer.eye, Scenario{}.observer.eye);
     EXPECT_EQ(s.methods, state.scenario().methods);
     EXPECT_TRUE(std::find(s.methods.begin(), s.methods.end(), Method::Nlerp) != s.methods.end());
@@ -69,7 +74,7 @@ TEST(Export, DescribesTheFrameOnScreen) {
     EXPECT_EQ(s.image.width, 1100);
     EXPECT_EQ(s.image.height, 620);
     EXPECT_EQ(to_spec(*s.keys.from), "look:3,-4,5:0,1,0");
-    EXPECT_EQ(s.layout, Layout::Row);
+    EXPECT_EQ(s.layout, Layout::Auto);  // rows and columns for the frame's shape
 }
 
 TEST(Import, AFileBecomesTheStateAndExportsBackTheSame) {

@@ -27,6 +27,7 @@ import argparse
 import json
 import os
 import queue
+import re
 import shutil
 import subprocess
 import sys
@@ -85,6 +86,48 @@ def golden_run(attitude, backend, scenario_path, screenshot_path, name="viewer-e
     finally:
         if not (ARGS and ARGS.keep):
             shutil.rmtree(work, ignore_errors=True)
+
+
+def auto_cells(width, height, n):
+    """docs/scenarios.md's auto layout, from its rule: the number of columns
+    that makes a cell's smaller side largest (a tie: fewer rows), cells row
+    by row, split at col * width // cols and row * height // rows."""
+    best, best_cols = -1.0, n
+    for cols in range(1, n + 1):
+        rows = (n + cols - 1) // cols
+        side = min(width / cols, height / rows)
+        if side >= best - 1e-9:
+            best, best_cols = side, cols
+    rows = (n + best_cols - 1) // best_cols
+    cells = []
+    for m in range(n):
+        c, r = m % best_cols, m // best_cols
+        x0, x1 = c * width // best_cols, (c + 1) * width // best_cols
+        y0, y1 = r * height // rows, (r + 1) * height // rows
+        cells.append((x0, y0, x1 - x0, y1 - y0))
+    return cells
+
+
+def drawn_fraction_in(image, rect):
+    """The fraction of the pixels of rect (x, y, w, h) that are not background."""
+    width, _, data = image
+    x0, y0, w, h = rect
+    count = total = 0
+    for y in range(y0, y0 + h, 2):
+        for x in range(x0, x0 + w, 2):
+            i = (y * width + x) * 3
+            total += 1
+            if abs(data[i] - BACKGROUND[0]) + abs(data[i + 1] - BACKGROUND[1]) + abs(data[i + 2] - BACKGROUND[2]) > 24:
+                count += 1
+    return count / max(total, 1)
+
+
+def crop(image, rect):
+    """The (width, height, rgb bytes) of rect (x, y, w, h) of an image."""
+    width, _, data = image
+    x0, y0, w, h = rect
+    rows = [data[((y0 + y) * width + x0) * 3:((y0 + y) * width + x0 + w) * 3] for y in range(h)]
+    return w, h, b"".join(bytes(r) for r in rows)
 
 
 def drawn_fraction_per_column(image, columns):
@@ -194,7 +237,21 @@ class ViewerHelpers:
         self.viewer = Viewer([ARGS.attitude, "view", "--backend", ARGS.backend, "--size", size, "--screenshot-dir",
                               self.shots, *extra], cwd=self.dir)
         self.viewer.wait_for("attitude view: first frame ", ARGS.timeout)
+        self.read_frame()
         self.window = xdotool("search", "--sync", "--name", "^attitude view", timeout=ARGS.timeout).split()[0]
+
+    def read_frame(self):
+        """The frame between the docked columns: self.frame = (x, y, w, h) in the window."""
+        line = self.viewer.wait_for("attitude view: frame ", ARGS.timeout)
+        m = re.match(r"attitude view: frame (\d+)x(\d+) at (\d+),(\d+) of the window", line)
+        self.assertIsNotNone(m, line)
+        w, h, x, y = (int(v) for v in m.groups())
+        self.frame = (x, y, w, h)
+
+    def cell_centre(self, index, count=5):
+        """Window coordinates of the centre of viewport `index` of `count`."""
+        x, y, w, h = auto_cells(self.frame[2], self.frame[3], count)[index]
+        return self.frame[0] + x + w // 2, self.frame[1] + y + h // 2
 
     def stop(self):
         if not hasattr(self, "viewer"):
@@ -267,19 +324,23 @@ class ViewerSession(ViewerHelpers, unittest.TestCase):
             shutil.rmtree(self.dir, ignore_errors=True)
 
     def assert_five_viewports(self, image, what):
-        drawn = drawn_fraction_per_column(image, 5)
+        drawn = [drawn_fraction_in(image, cell) for cell in auto_cells(image[0], image[1], 5)]
         for i, fraction in enumerate(drawn):
             self.assertGreater(fraction, 0.01, f"{what}: viewport {i} shows nothing (drawn fractions {drawn})")
 
     def test_keys_screenshots_export_and_close(self):
         first = self.viewer.wait_for("attitude view: first frame ", ARGS.timeout)
         self.assertIn("OpenGL" if ARGS.backend == "gl" else "Vulkan", first)
+        self.read_frame()
         self.window = xdotool("search", "--sync", "--name", "^attitude view", timeout=ARGS.timeout).split()[0]
+        # Docked: the frame is what the columns and the status strip leave.
+        fx, fy, fw, fh = self.frame
+        self.assertTrue(0 < fx and fx + fw < 1500 and fy == 0 and fh < 860, self.frame)
 
-        # F12: the frame without panels, five methods side by side.
+        # F12: the frame without panels, the five methods in its rows and columns.
         path0, shot0 = self.screenshot()
         self.assertEqual(os.path.dirname(path0), self.shots)
-        self.assertEqual(shot0[:2], (1500, 860))
+        self.assertEqual(shot0[:2], (fw, fh))
         self.assert_five_viewports(shot0, "first screenshot")
 
         # Ctrl+E exports the setup; attitude shot renders it as the viewer drew it.
@@ -289,7 +350,8 @@ class ViewerSession(ViewerHelpers, unittest.TestCase):
         self.assertIn("attitude-view.json", exported_line)
         with open(exported) as f:
             scenario = json.load(f)
-        self.assertEqual((scenario["image"]["width"], scenario["image"]["height"]), (1500, 860))
+        self.assertEqual((scenario["image"]["width"], scenario["image"]["height"]), (fw, fh))
+        self.assertEqual(scenario["layout"], "auto")
         status, output = golden_run(ARGS.attitude, ARGS.backend, exported, path0)
         self.assertEqual(status, 0, f"attitude golden run: the export's render is not the viewer's F12:\n{output}")
         # The F12 image carries that setup itself: attitude shot --scenario-from renders it again.
@@ -322,7 +384,15 @@ class ViewerSession(ViewerHelpers, unittest.TestCase):
         line = self.viewer.wait_for("attitude view: screenshot ", ARGS.timeout)
         with_panels_path = line.split("attitude view: screenshot ", 1)[1].strip()
         with_panels = rgb_pixels(with_panels_path)
-        self.assertGreater(differing_fraction(shot3, with_panels, 8), 0.05, "Shift+F12 shows no panels")
+        self.assertEqual(with_panels[:2], (1500, 860))
+        # The panels are docked around the frame: the frame in the window is
+        # the F12 image, untouched by any panel, and the columns are drawn.
+        # Drawn at an offset in a larger target, edges and text land a few
+        # hundredths of a pixel elsewhere (measured: 0.02 to 0.13 % of the
+        # pixels differ by more than 2 levels); a panel would cover percents.
+        self.assertLess(differing_fraction(crop(with_panels, self.frame), shot3, 16), 0.003,
+                        "a panel covers part of the frame")
+        self.assertGreater(drawn_fraction_in(with_panels, (0, 0, self.frame[0], 860)), 0.3, "Shift+F12 shows no left column")
         grab = os.path.join(self.dir, "grab.png")
         geometry = xdotool("getwindowgeometry", "--shell", self.window)
         g = dict(line.split("=", 1) for line in geometry.splitlines())
@@ -368,9 +438,9 @@ class ViewerSession(ViewerHelpers, unittest.TestCase):
 
 
 class ViewerMouse(ViewerHelpers, unittest.TestCase):
-    """Orbit, zoom and pick with xdotool's mouse, at 1000x600: five cells of
-    200x600; the panels start at y = 0.42 * 600 on the left (x < 440) and the
-    right (x > 550), so the top of every cell and the middle cell are clear."""
+    """Orbit, zoom and pick with xdotool's mouse, at 1000x600: the five cells
+    between the docked columns, where the viewer's frame line says (no panel
+    covers any of them)."""
 
     def setUp(self):
         self.start()
@@ -379,11 +449,12 @@ class ViewerMouse(ViewerHelpers, unittest.TestCase):
         self.stop()
 
     def test_ctrl_click_picks_a_vertex_of_the_aircraft(self):
-        # The aircraft's origin is at the middle cell's centre (axis-angle, x
-        # 400 to 600): some vertex is within the pick's 6 pixels of a point near it.
+        # The aircraft's origin is at the centre of axis-angle's cell (the
+        # third): some vertex is within the pick's 6 pixels of a point near it.
         picked = None
+        cx, cy = self.cell_centre(2)
         for dx, dy in ((0, 0), (4, 0), (-4, 0), (0, 4), (0, -4), (8, 8), (-8, -8), (12, 0), (-12, 0)):
-            self.mouse_to(500 + dx, 300 + dy)
+            self.mouse_to(cx + dx, cy + dy)
             xdotool("keydown", "ctrl")
             time.sleep(0.2)
             xdotool("click", "1")
@@ -394,7 +465,7 @@ class ViewerMouse(ViewerHelpers, unittest.TestCase):
                 picked = line
                 break
             self.assertEqual(line, "attitude view: no vertex within reach of the mouse")
-        self.assertIsNotNone(picked, "no Ctrl+click near the middle cell's centre picked a vertex")
+        self.assertIsNotNone(picked, "no Ctrl+click near axis-angle's cell centre picked a vertex")
         self.assertIn(" in axis-angle: object (", picked)
 
     def test_left_drag_orbits_and_the_wheel_zooms(self):
@@ -403,12 +474,13 @@ class ViewerMouse(ViewerHelpers, unittest.TestCase):
         coi = before["observer"]["coi"]
         eye0 = before["observer"]["eye"]
 
-        # Left drag in empty space (the top of the middle cell), 120 pixels right.
-        self.mouse_to(500, 80)
+        # Left drag in empty space (near the top of the first cell), 120 pixels right.
+        x0, y0 = self.frame[0] + 20, self.frame[1] + 40
+        self.mouse_to(x0, y0)
         xdotool("mousedown", "1")
         time.sleep(0.3)
-        for x in range(510, 630, 10):
-            xdotool("mousemove", "--window", self.window, str(x), "80")
+        for x in range(x0 + 10, x0 + 130, 10):
+            xdotool("mousemove", "--window", self.window, str(x), str(y0))
             time.sleep(0.08)
         time.sleep(0.3)
         xdotool("mouseup", "1")
@@ -422,7 +494,7 @@ class ViewerMouse(ViewerHelpers, unittest.TestCase):
         self.assertGreater(differing_fraction(rgb_pixels(path0), rgb_pixels(path1), 8), 0.002, "the orbit changed nothing")
 
         # The wheel, one step up (button 4): 0.9 times the distance to the COI.
-        self.mouse_to(500, 80)
+        self.mouse_to(x0, y0)
         xdotool("click", "4")
         time.sleep(0.5)
         _, zoomed = self.export()
@@ -459,7 +531,10 @@ class ViewerDrop(ViewerHelpers, unittest.TestCase):
         reference = tempfile.mkdtemp(prefix="attitude-view-ref-")
         try:
             shot = os.path.join(reference, "shot.png")
-            subprocess.run([ARGS.attitude, "shot", "--set", "image.width=1000", "--set", "image.height=600", "-o",
+            # The default comparison at the frame's size in its layout, the angle
+            # of view along the cells' smaller side as the viewer's export says.
+            subprocess.run([ARGS.attitude, "shot", "--set", f"size={self.frame[2]}x{self.frame[3]}", "--set", "layout=auto",
+                            "--set", "observer.fov_axis=" + scenario["observer"]["fov_axis"], "-o",
                             shot, "--backend", ARGS.backend, "--quiet"], check=True, timeout=ARGS.timeout)
             self.assertLessEqual(differing_fraction(rgb_pixels(path), rgb_pixels(shot), 2), 0.0002)
         finally:
@@ -479,7 +554,10 @@ class ViewerDrop(ViewerHelpers, unittest.TestCase):
         reference = tempfile.mkdtemp(prefix="attitude-view-ref-")
         try:
             shot = os.path.join(reference, "shot.png")
-            subprocess.run([ARGS.attitude, "shot", "--set", "image.width=1000", "--set", "image.height=600", "-o",
+            # The default comparison at the frame's size in its layout, the angle
+            # of view along the cells' smaller side as the viewer's export says.
+            subprocess.run([ARGS.attitude, "shot", "--set", f"size={self.frame[2]}x{self.frame[3]}", "--set", "layout=auto",
+                            "--set", "observer.fov_axis=" + scenario["observer"]["fov_axis"], "-o",
                             shot, "--backend", ARGS.backend, "--quiet"], check=True, timeout=ARGS.timeout)
             self.assertGreater(differing_fraction(rgb_pixels(path), rgb_pixels(shot), 8), 0.01,
                                "the dropped model looks like the aircraft")
@@ -526,11 +604,14 @@ class ViewerRoundoff(ViewerHelpers, unittest.TestCase):
         with_panels = self.screenshot_path("shift+F12")
         exported, scenario = self.export()
         self.assertIn("roundoff", scenario)
-        self.assertEqual((scenario["image"]["width"], scenario["image"]["height"]), (1200, 700))
+        self.assertEqual((scenario["image"]["width"], scenario["image"]["height"]), self.frame[2:])
         status, output = golden_run(ARGS.attitude, ARGS.backend, exported, path, name="round-off-export")
         self.assertEqual(status, 0, output)
-        self.assertGreater(differing_fraction(rgb_pixels(path), rgb_pixels(with_panels), 8), 0.05,
-                           "Shift+F12 shows no panels")
+        with_panels_image = rgb_pixels(with_panels)
+        self.assertLess(differing_fraction(crop(with_panels_image, self.frame), rgb_pixels(path), 16), 0.003,
+                        "a panel covers part of the moon's frame")  # the same tolerance as above
+        self.assertGreater(drawn_fraction_in(with_panels_image, (0, 0, self.frame[0], with_panels_image[1])), 0.3,
+                           "Shift+F12 shows no left column")
         if ARGS.artifacts:
             os.makedirs(ARGS.artifacts, exist_ok=True)
             shutil.copy(path, os.path.join(ARGS.artifacts, f"round-off-f12-{ARGS.backend}.png"))

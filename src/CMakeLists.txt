@@ -131,9 +131,23 @@ add_library(attitude_imgui_glfw STATIC ${ATTITUDE_IMGUI_BACKENDS}/imgui_impl_glf
 target_include_directories(attitude_imgui_glfw SYSTEM PUBLIC ${IMGUI_INCLUDE_DIRS} ${ATTITUDE_IMGUI_BACKEND_HEADERS})
 target_link_libraries(attitude_imgui_glfw PUBLIC PkgConfig::IMGUI glfw)
 
+# The panels' TrueType face, embedded (viewer/ui_font.hpp).
+set(ATTITUDE_UI_FONT /usr/share/fonts/truetype/dejavu/DejaVuSansMono.ttf CACHE FILEPATH
+    "The viewer's panel font, embedded at build time (Debian: fonts-dejavu-core)")
+if(NOT EXISTS ${ATTITUDE_UI_FONT})
+  message(FATAL_ERROR "The viewer's font ${ATTITUDE_UI_FONT} is missing: install fonts-dejavu-core "
+                      "(tools/setup.sh does), or point -DATTITUDE_UI_FONT at DejaVuSansMono.ttf")
+endif()
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/ui_font.cpp
+  COMMAND ${CMAKE_COMMAND} -DIN=${ATTITUDE_UI_FONT} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/ui_font.cpp
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_font.cmake
+  DEPENDS ${ATTITUDE_UI_FONT} ${PROJECT_SOURCE_DIR}/cmake/embed_font.cmake
+  COMMENT "Embedding the viewer's font")
 add_library(attitude_viewer STATIC
   viewer/imgui_draw.cpp
-  viewer/viewer_app.cpp)
+  viewer/viewer_app.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/ui_font.cpp)
 target_link_libraries(attitude_viewer
   PUBLIC attitude_viewer_state attitude_core attitude_model attitude_scene attitude_render
   PRIVATE attitude_imgui_glfw glfw attitude_warnings)

@@ -100,6 +100,7 @@ struct ViewArgs {
     std::vector<std::string> drops;     // tests and scripts: models opened after the first frame, as if dropped
     bool print_device_objects = false;  // tests: the device's live objects at exit
     bool no_vsync = false;
+    std::string ui_scale;               // --ui-scale S: the panels' scale (default: the monitor's content scale)
 };
 CLI::App* add_view_command(CLI::App& app, ViewArgs& args);
 int run_view(const ViewArgs& args, std::ostream& out, std::ostream& err);

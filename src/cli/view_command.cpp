@@ -9,6 +9,7 @@
 
 #include "cli/commands.hpp"
 #include "scene/shot.hpp"
+#include "core/numbers.hpp"
 #include "core/scenario.hpp"
 #include "render/window.hpp"
 #include "viewer/viewer_app.hpp"
@@ -43,6 +44,9 @@ CLI::App* add_view_command(CLI::App& app, ViewArgs& a) {
     add_device_options(sub, a.device, kViewDevices);
     sub->add_option("--size", a.size, "window size WIDTHxHEIGHT in screen coordinates")->capture_default_str();
     sub->add_flag("--no-vsync", a.no_vsync, "draw as fast as possible instead of waiting for the display");
+    sub->add_option("--ui-scale", a.ui_scale,
+                    "the panels' size, 0.75 to 2.5 (a projector: 1.5 or 2; Ctrl+= and Ctrl+- step it while running); "
+                    "default: the monitor's content scale");
     sub->add_option("--fallback", a.fallback,
                     "when no window can be opened (no display), render the scenario headless to this PNG instead "
                     "(as attitude shot -o PATH would) and exit 0");
@@ -78,6 +82,13 @@ int run_view(const ViewArgs& a, std::ostream& out, std::ostream& err) {
         return bad("--size '" + a.size + "': expected WIDTHxHEIGHT, each 64 to 16384");
     if (a.exit_after_frames < 0) return bad("--exit-after-frames: must be 0 or more");
     if (a.screenshot_dir.empty()) return bad("--screenshot-dir: empty");
+    double ui_scale = 0;
+    if (!a.ui_scale.empty()) {
+        auto parsed = parse_number(a.ui_scale);
+        if (!parsed || *parsed < 0.75 || *parsed > 2.5)
+            return bad("--ui-scale '" + a.ui_scale + "': expected a number from 0.75 to 2.5 (1: the default size)");
+        ui_scale = *parsed;
+    }
     window_options.title = "attitude view" + (a.preset.empty() ? a.scenario.empty() ? "" : " - " + a.scenario : " - " + a.preset);
 
     auto window = render::open_window(backend, window_options);
@@ -109,6 +120,7 @@ int run_view(const ViewArgs& a, std::ostream& out, std::ostream& err) {
     options.export_on_exit = a.export_on_exit;
     options.drop_after_first_frame = a.drops;
     options.print_device_objects = a.print_device_objects;
+    options.ui_scale = ui_scale;
     return viewer::run_viewer(**window, options, out, err);
 }
 

@@ -37,6 +37,7 @@
 #include "render/painter.hpp"
 #include "scene/shot.hpp"
 #include "viewer/imgui_draw.hpp"
+#include "viewer/ui_font.hpp"
 #include "viewer/viewer_state.hpp"
 
 namespace attitude::viewer {
@@ -154,13 +155,19 @@ std::string next_screenshot_path(const std::string& dir) {
     }
 }
 
+// What "%.Nf" should print for v: 0 where it would print "-0.00" (a value
+// that rounds to zero is zero to the reader, whatever its sign).
+double tidy(double v, int decimals) {
+    return std::fabs(v) < 0.5 * std::pow(10.0, -decimals) ? 0.0 : v;
+}
+
 void matrix_table(const char* id, const double* values, int rows, int cols) {
     if (!ImGui::BeginTable(id, cols, ImGuiTableFlags_SizingFixedFit | ImGuiTableFlags_BordersInnerV)) return;
     for (int i = 0; i < rows; ++i) {
         ImGui::TableNextRow();
         for (int j = 0; j < cols; ++j) {
             ImGui::TableSetColumnIndex(j);
-            ImGui::Text("%9.4f", values[i * cols + j] == 0.0 ? 0.0 : values[i * cols + j]);
+            ImGui::Text("%9.4f", tidy(values[i * cols + j], 4));
         }
     }
     ImGui::EndTable();
@@ -177,7 +184,7 @@ void show_matrix(const char* id, const Mat4& m) {
         for (int j = 0; j < 4; ++j) v[i * 4 + j] = m(i, j);
     matrix_table(id, v, 4, 4);
 }
-void show_vec(const char* label, Vec3 v) { ImGui::Text("%-7s %9.4f %9.4f %9.4f", label, v.x, v.y, v.z); }
+void show_vec(const char* label, Vec3 v) { ImGui::Text("%-7s %9.4f %9.4f %9.4f", label, tidy(v.x, 4), tidy(v.y, 4), tidy(v.z, 4)); }
 
 bool edit_vec3(const char* label, Vec3& v, bool enter_only) {
     double a[3] = {v.x, v.y, v.z};
@@ -280,6 +287,12 @@ private:
     void timeline();
     int timeline_key_ = -1;  // the key a press on the timeline landed on, or -1
     DockLayout dock_;        // this frame's columns, status strip and frame, in framebuffer pixels
+    float fb_scale_ = 1;     // framebuffer pixels per screen coordinate
+    float wanted_ui_scale_ = 0;  // a new scale to apply before the next frame, or 0
+    std::optional<render::TextureId> font_texture_;
+    // The style and the font at ui_scale_ (DejaVu Sans Mono, embedded:
+    // viewer/ui_font.hpp), the atlas uploaded to the device again.
+    Result<bool> apply_ui_scale(float scale);
     // A docked panel's window: at its rectangle (pixels -> points), opaque,
     // not movable; its width may be dragged (read back after Begin).
     void dock_next_window(const Rect& rect, bool resizable_width);
@@ -402,6 +415,12 @@ void Viewer::handle_keys() {
                 break;
             case Command::Quit:
                 glfwSetWindowShouldClose(window_.handle(), GLFW_TRUE);
+                break;
+            case Command::LargerPanels:
+            case Command::SmallerPanels:
+                // Applied before the next frame: ImGui's font atlas may not
+                // change inside one.
+                wanted_ui_scale_ = std::clamp(ui_scale_ * (*request == Command::LargerPanels ? 1.25f : 0.8f), 0.75f, 2.5f);
                 break;
             default:
                 break;
@@ -622,11 +641,12 @@ void Viewer::panel_keys() {
             if (ImGui::InputText("spec", &spec, ImGuiInputTextFlags_EnterReturnsTrue))
                 (void)state_.set_key(index, key_from_spec(spec));
             ImGui::TextDisabled("every form, read from the authored one:");
-            ImGui::Text("fixed %s %.2f %.2f %.2f   euler %.2f %.2f %.2f", order.name().c_str(), f.fixed_deg[0], f.fixed_deg[1],
-                        f.fixed_deg[2], f.euler_deg[0], f.euler_deg[1], f.euler_deg[2]);
-            ImGui::Text("axis %.3f %.3f %.3f  angle %.2f   exp %.3f %.3f %.3f", f.axis.x, f.axis.y, f.axis.z, f.angle_deg,
-                        f.exp_map.x, f.exp_map.y, f.exp_map.z);
-            ImGui::Text("quat %.4f %.4f %.4f %.4f", f.quat.w, f.quat.x, f.quat.y, f.quat.z);
+            ImGui::Text("fixed %s %.2f %.2f %.2f   euler %.2f %.2f %.2f", order.name().c_str(), tidy(f.fixed_deg[0], 2),
+                        tidy(f.fixed_deg[1], 2), tidy(f.fixed_deg[2], 2), tidy(f.euler_deg[0], 2), tidy(f.euler_deg[1], 2),
+                        tidy(f.euler_deg[2], 2));
+            ImGui::Text("axis %.3f %.3f %.3f  angle %.2f   exp %.3f %.3f %.3f", tidy(f.axis.x, 3), tidy(f.axis.y, 3),
+                        tidy(f.axis.z, 3), tidy(f.angle_deg, 2), tidy(f.exp_map.x, 3), tidy(f.exp_map.y, 3), tidy(f.exp_map.z, 3));
+            ImGui::Text("quat %.4f %.4f %.4f %.4f", tidy(f.quat.w, 4), tidy(f.quat.x, 4), tidy(f.quat.y, 4), tidy(f.quat.z, 4));
             key_ball(index);
             ImGui::SameLine();
             ImGui::BeginGroup();
@@ -799,18 +819,20 @@ void Viewer::panel_readouts() {
             state_.is_sequence()
                 ? ImGui::TreeNodeEx("r", selected ? ImGuiTreeNodeFlags_DefaultOpen : 0,
                                     "%-17s K%zu-K%zu  %.1f deg/s  %.1f deg from slerp  det %.3f", id.c_str(), r.segment,
-                                    r.segment + 1, r.angular_speed_deg, r.degrees_from_slerp, r.determinant)
+                                    r.segment + 1, tidy(r.angular_speed_deg, 1), tidy(r.degrees_from_slerp, 1), tidy(r.determinant, 3))
                 : ImGui::TreeNodeEx("r", selected ? ImGuiTreeNodeFlags_DefaultOpen : 0,
-                                    "%-12s det %.3f  |MtM-I| %.3f  %.1f deg from slerp", id.c_str(), r.determinant,
-                                    r.orthonormality_error, r.degrees_from_slerp);
+                                    "%-12s det %.3f  |MtM-I| %.3f  %.1f deg from slerp", id.c_str(), tidy(r.determinant, 3),
+                                    tidy(r.orthonormality_error, 3), tidy(r.degrees_from_slerp, 1));
         if (open) {
             show_matrix("m", r.matrix);
-            ImGui::Text("quat%s  %.4f %.4f %.4f %.4f", r.is_nearest_rotation ? " (nearest rotation)" : "", r.quat.w, r.quat.x,
-                        r.quat.y, r.quat.z);
+            ImGui::Text("quat%s  %.4f %.4f %.4f %.4f", r.is_nearest_rotation ? " (nearest rotation)" : "", tidy(r.quat.w, 4),
+                        tidy(r.quat.x, 4), tidy(r.quat.y, 4), tidy(r.quat.z, 4));
             if (r.is_nearest_rotation && !r.nearest_rotation_unique) ImGui::TextColored(ImVec4(1, 0.6f, 0.3f, 1), "the nearest rotation is not unique");
-            ImGui::Text("fixed %s  %.2f %.2f %.2f", r.order.name().c_str(), r.fixed_deg[0], r.fixed_deg[1], r.fixed_deg[2]);
-            ImGui::Text("axis %.3f %.3f %.3f angle %.2f", r.axis.x, r.axis.y, r.axis.z, r.angle_deg);
-            ImGui::Text("exp map %.4f %.4f %.4f", r.exp_map.x, r.exp_map.y, r.exp_map.z);
+            ImGui::Text("fixed %s  %.2f %.2f %.2f", r.order.name().c_str(), tidy(r.fixed_deg[0], 2), tidy(r.fixed_deg[1], 2),
+                        tidy(r.fixed_deg[2], 2));
+            ImGui::Text("axis %.3f %.3f %.3f angle %.2f", tidy(r.axis.x, 3), tidy(r.axis.y, 3), tidy(r.axis.z, 3),
+                        tidy(r.angle_deg, 2));
+            ImGui::Text("exp map %.4f %.4f %.4f", tidy(r.exp_map.x, 4), tidy(r.exp_map.y, 4), tidy(r.exp_map.z, 4));
             ImGui::TreePop();
         }
         ImGui::PopID();
@@ -1108,6 +1130,40 @@ void Viewer::build_panels() {
     draw_gimbal_rings();
 }
 
+Result<bool> Viewer::apply_ui_scale(float scale) {
+    ui_scale_ = std::clamp(scale, 0.75f, 2.5f);
+    ImGuiStyle style;
+    ImGui::StyleColorsDark(&style);
+    style.ScaleAllSizes(ui_scale_);
+    style.WindowRounding = 0;  // docked columns meet the frame square
+    ImGui::GetStyle() = style;
+    ImGuiIO& io = ImGui::GetIO();
+    io.Fonts->Clear();
+    // Rasterised at the framebuffer's resolution, one sample across and
+    // snapped to whole pixels: crisp, an 8 never read as a 0.
+    ImFontConfig font;
+    font.FontDataOwnedByAtlas = false;  // the embedded bytes live as long as the program
+    font.OversampleH = 1;
+    font.OversampleV = 1;
+    font.PixelSnapH = true;
+    // Latin-1, Greek, the phonetic superscripts (the T of M^T), punctuation,
+    // super- and subscripts, arrows, mathematical operators (minus, norms):
+    // every glyph the panels print.
+    static const ImWchar kRanges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x1D00, 0x1DBF, 0x2000, 0x206F,
+                                      0x2070, 0x209F, 0x2190, 0x21FF, 0x2200, 0x22FF, 0};
+    const auto ttf = ui_font_ttf();
+    ImFont* added = io.Fonts->AddFontFromMemoryTTF(const_cast<unsigned char*>(ttf.data()), static_cast<int>(ttf.size()),
+                                                   std::round(14.0f * ui_scale_ * fb_scale_), &font, kRanges);
+    if (!added) return error(std::string(ui_font_name()) + ": ImGui could not read the embedded face");
+    io.FontGlobalScale = 1.0f / fb_scale_;
+    if (font_texture_) device_->destroy_texture(*font_texture_);
+    font_texture_.reset();
+    auto atlas = upload_font_atlas(*device_);
+    if (!atlas) return atlas.error();
+    font_texture_ = *atlas;
+    return true;
+}
+
 void Viewer::export_scenario(const std::string& path) {
     if (path.empty()) return say("export: give a file name");
     auto written = write_file_atomically(path, state_.exported_json());
@@ -1157,20 +1213,17 @@ int Viewer::run() {
     window_.framebuffer_size(fb_w, fb_h);
     window_.window_size(win_w, win_h);
     const float fb_scale = win_w > 0 ? float(fb_w) / float(win_w) : 1.0f;
-    ui_scale_ = std::max(1.0f, content_x / std::max(fb_scale, 1.0f));
-    ImGui::GetStyle().ScaleAllSizes(ui_scale_);
-    ImFontConfig font;
-    font.SizePixels = 13.0f * ui_scale_ * std::max(fb_scale, 1.0f);
-    io.Fonts->AddFontDefault(&font);
-    io.FontGlobalScale = 1.0f / std::max(fb_scale, 1.0f);
+    fb_scale_ = std::max(fb_scale, 1.0f);
+    const float start_scale = options_.ui_scale > 0 ? float(options_.ui_scale)
+                                                     : std::max(1.0f, content_x / std::max(fb_scale, 1.0f));
     const bool backend_ok = options_.backend == render::Backend::Vulkan ? ImGui_ImplGlfw_InitForVulkan(window_.handle(), true)
                                             : ImGui_ImplGlfw_InitForOpenGL(window_.handle(), true);
     int status = 0;
     if (!backend_ok) {
         err_ << "attitude: error: ImGui's GLFW backend did not start\n";
         status = 1;
-    } else if (auto atlas = upload_font_atlas(*device_); !atlas) {
-        err_ << "attitude: error: the panels' font: " << atlas.error().message << "\n";
+    } else if (auto applied = apply_ui_scale(start_scale); !applied) {
+        err_ << "attitude: error: the panels' font: " << applied.error().message << "\n";
         status = 1;
     }
 
@@ -1202,6 +1255,18 @@ int Viewer::run() {
         }
         window_.framebuffer_size(fb_w, fb_h);
         if (fb_w <= 0 || fb_h <= 0) continue;  // minimised where the size says so
+        if (wanted_ui_scale_ > 0) {
+            const float wanted = wanted_ui_scale_;
+            wanted_ui_scale_ = 0;
+            if (auto applied = apply_ui_scale(wanted); !applied) {
+                err_ << "attitude: error: the panels' font: " << applied.error().message << "\n";
+                status = 1;
+                break;
+            }
+            char text[64];
+            std::snprintf(text, sizeof text, "panels at %.2fx (Ctrl+= larger, Ctrl+- smaller)", double(ui_scale_));
+            say(text);
+        }
         // The frame is what the docked columns and the status strip leave.
         {
             int ww = 0, wh = 0;

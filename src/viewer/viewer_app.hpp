@@ -33,6 +33,9 @@ struct ViewerOptions {
     // For tests: when quitting, print the device's live objects (a model
     // replaced by another must leave the device).
     bool print_device_objects = false;
+    // The panels' scale, 0.75 to 2.5 (Ctrl+= and Ctrl+- step it); 0: the
+    // monitor's content scale.
+    double ui_scale = 0;
 };
 
 // Runs the viewer in an open window until it is closed (Esc, the window's

@@ -544,6 +544,8 @@ std::span<const Shortcut> shortcuts() {
         {Command::PreviousPreset, "Shift+P", "previous preset"},
         {Command::ToggleLeftColumn, "F2", "show or hide the left column (the attitude panel)"},
         {Command::ToggleRightColumn, "F3", "show or hide the right column (readouts, plots, pipeline)"},
+        {Command::LargerPanels, "Ctrl+=", "larger panels and text (for a projector; --ui-scale sets it at start)"},
+        {Command::SmallerPanels, "Ctrl+-", "smaller panels and text"},
         {Command::Quit, "Escape", "quit (as does closing the window)"},
     };
     return kShortcuts;
@@ -1167,6 +1169,8 @@ Result<bool> ViewerState::run(Command command) {
         case Command::ExportScenario:
         case Command::NextPreset:
         case Command::PreviousPreset:
+        case Command::LargerPanels:
+        case Command::SmallerPanels:
         case Command::Quit:
             requests_.push_back(command);
             return true;

@@ -357,6 +357,9 @@ enum class Command {
     // The docked columns on and off (dock_layout): the frame takes the room.
     ToggleLeftColumn,
     ToggleRightColumn,
+    // The panels' scale a step up and down (the window rebuilds its font).
+    LargerPanels,
+    SmallerPanels,
     Quit,  // keep last: kCommandCount counts up to here
 };
 inline constexpr int kCommandCount = static_cast<int>(Command::Quit) + 1;

@@ -468,6 +468,22 @@ class ViewerMouse(ViewerHelpers, unittest.TestCase):
         self.assertIsNotNone(picked, "no Ctrl+click near axis-angle's cell centre picked a vertex")
         self.assertIn(" in axis-angle: object (", picked)
 
+    def test_ctrl_plus_and_minus_scale_the_panels(self):
+        # Ctrl+= and Ctrl+-: the font and the style rebuilt between frames,
+        # the viewer still drawing (and the frame still clear of the panels).
+        self.key("ctrl+equal")
+        self.viewer.wait_for("attitude view: panels at 1.25x", ARGS.timeout)
+        self.key("ctrl+minus")
+        self.viewer.wait_for("attitude view: panels at 1.00x", ARGS.timeout)
+        self.key("ctrl+minus")
+        self.viewer.wait_for("attitude view: panels at 0.80x", ARGS.timeout)
+        # Smaller panels leave a larger frame (the columns are 240 points at
+        # least, fewer pixels at 0.8x), and F12 is that frame.
+        width, height = rgb_pixels(self.screenshot_path())[:2]
+        self.assertGreater(width, self.frame[2])
+        self.assertGreater(height, self.frame[3])
+        self.assert_quits_cleanly()
+
     def test_left_drag_orbits_and_the_wheel_zooms(self):
         path0 = self.screenshot_path()
         _, before = self.export()
@@ -648,6 +664,10 @@ class NoDisplay(unittest.TestCase):
             r = self.run_view("--fallback", "/nonexistent-dir/x.png", *extra)
             self.assertEqual(r.returncode, 2, (extra, r.stderr))
             self.assertIn("attitude: error:", r.stderr)
+        for extra in (["--ui-scale", "9"], ["--ui-scale", "big"], ["--ui-scale", "0.5"]):
+            r = self.run_view("--fallback", "/nonexistent-dir/x.png", *extra)
+            self.assertEqual(r.returncode, 2, (extra, r.stderr))
+            self.assertIn(f"attitude: error: --ui-scale '{extra[1]}': expected a number from 0.75 to 2.5", r.stderr)
 
 
 def main():

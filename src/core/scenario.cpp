@@ -1277,7 +1277,9 @@ Result<Scenario> parse_scenario(std::string_view json_text, const std::string& s
         // frame well defined.
         s.keys.from = s.keys.to = Orientation(Quat::identity());
     }
-    if ((!s.keys.from || !s.keys.to) && s.keys.animation.empty()) {
+    // A round-off scenario draws no keys: whatever it gives of them is kept
+    // as given (one key, as an override can leave it, reads back the same).
+    if ((!s.keys.from || !s.keys.to) && s.keys.animation.empty() && !s.roundoff) {
         if (!doc.contains("keys"))
             return fail("$.keys: required ({\"from\": SPEC, \"to\": SPEC}, or [{\"time\": T, \"spec\": SPEC}, ...])");
         return fail(std::string("$.keys.") + (s.keys.from ? "to" : "from") +

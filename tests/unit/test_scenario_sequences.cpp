@@ -4,6 +4,8 @@
 // renderers use (keyframes, sequence_time).
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "core/numbers.hpp"
@@ -249,6 +251,43 @@ TEST(ScenarioSequences, EditingAKeyMakesTheKeysAuthored) {
     named.keys.animation = "1";
     ASSERT_TRUE(apply_override(named, "keys.from", "quat:1,0,0,0").ok());
     EXPECT_TRUE(named.keys.animation.empty());
+}
+
+TEST(ScenarioSequences, ARoundOffScenarioKeepsWhatKeysItHas) {
+    // tests/fuzz/found/scenario/roundoff-with-one-key: an animation reference
+    // empties the keys, one key is set again, and a round-off section makes
+    // the scenario complete without keys; it must read back from its JSON.
+    Scenario s = bundled_comparison();
+    ASSERT_TRUE(apply_override(s, "keys.animation", "0:wing").ok());
+    ASSERT_TRUE(apply_override(s, "keys.from", "fixed:zyx:30,40,50").ok());
+    EXPECT_FALSE(check_complete(s).ok());  // an interpolation needs both keys
+    ASSERT_TRUE(apply_override(s, "roundoff.magnify", "1").ok());
+    ASSERT_TRUE(check_complete(s).ok());  // the experiment draws none
+    auto back = parse_scenario(to_json(s), "written.json", "");
+    ASSERT_TRUE(back.ok()) << back.error().message;
+    EXPECT_TRUE(*back == s);
+    // The kept input itself, replayed as the fuzz target reads it: every
+    // accepted override leaves a complete scenario that reads back equal.
+    const std::string found =
+        (std::filesystem::path(__FILE__).parent_path() / "../fuzz/found/scenario/roundoff-with-one-key").lexically_normal().string();
+    std::ifstream in(found, std::ios::binary);
+    ASSERT_TRUE(in) << found;
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_EQ(text.rfind("--set\n", 0), 0u);
+    Scenario replayed = bundled_comparison();
+    std::size_t start = 6, accepted = 0;
+    while (start < text.size()) {
+        const std::size_t end_of_line = text.find('\n', start);
+        const std::string line = text.substr(start, end_of_line == std::string::npos ? std::string::npos : end_of_line - start);
+        start = end_of_line == std::string::npos ? text.size() : end_of_line + 1;
+        if (!apply_override(replayed, line).ok()) continue;
+        ++accepted;
+        if (!check_complete(replayed).ok()) continue;
+        auto again = parse_scenario(to_json(replayed), "written.json", "");
+        ASSERT_TRUE(again.ok()) << line << ": " << again.error().message;
+        EXPECT_TRUE(*again == replayed) << line;
+    }
+    EXPECT_GE(accepted, 8u);
 }
 
 }  // namespace

@@ -1232,10 +1232,14 @@ int Viewer::run() {
     while (status == 0 && !window_.should_close()) {
         // Idle when nothing moves: wait for input instead of redrawing the
         // same frame (software rendering shares the CPU with everything).
-        if (state_.playback().playing() || drag_ != Drag::None || quiet_frames < 4 || options_.exit_after_frames > 0)
+        // No timeout: a paused frame changes only with an event (a key, the
+        // mouse, a resize, a drop); waking four times a second to redraw it
+        // cost a third of a core on llvmpipe at 1600x900.
+        if (state_.playback().playing() || drag_ != Drag::None || quiet_frames < 4 || options_.exit_after_frames > 0 ||
+            wanted_ui_scale_ > 0)
             glfwPollEvents();
         else
-            glfwWaitEventsTimeout(0.25);
+            glfwWaitEvents();
         quiet_frames = input_.activity ? 0 : quiet_frames + 1;
         input_.activity = false;
 

@@ -631,7 +631,10 @@ Result<bool> ViewerState::open_preset(const std::string& name, const std::string
 }
 
 void ViewerState::reset() {
-    if (roundoff_) return;  // nothing of the round-off scenario is edited
+    if (roundoff_) {  // nothing of the round-off scenario is edited
+        set_info("reset: the round-off experiment is drawn as it was opened; nothing to reset");
+        return;
+    }
     const Scenario::Image image =
         scenario_.image;  // the window's size is not the scenario's to reset
     adopt(opened_);
@@ -658,6 +661,17 @@ Scenario ViewerState::exported_scenario() const {
     s.frames.reset();
     s.observer_arc.reset();
     s.layout = s.layout == Layout::Single && s.methods.size() + s.curves.size() == 1 ? Layout::Single : Layout::Auto;
+    // Named after what it shows: once the keys, methods, curves, options or
+    // model are no longer the file's or preset's, neither are its name and
+    // its description of what to look for.
+    const bool edited = !(s.keys == opened_.keys) || s.methods != opened_.methods || s.curves != opened_.curves ||
+                        s.order != opened_.order || s.long_way != opened_.long_way || s.model.path != opened_.model.path;
+    if (edited) {
+        const std::string from = opened_.name.empty() ? std::string("the viewer's start") : opened_.name;
+        s.name = (opened_.name.empty() ? std::string("attitude-view") : opened_.name) + "-edited";
+        s.description = "Edited in attitude view from " + from +
+                        ": its keys, methods or options have changed since, so what it said to look for no longer applies.";
+    }
     s.observer.fov_axis = cell_fov_axis();
     return s;
 }

@@ -439,7 +439,9 @@ class ViewerState {
     // The frame on screen as a scenario: t = [current t], no frames, no arc
     // (its eye is the current one), layout auto (the rows and columns that
     // suit the frame's shape; single when it was single and one method or
-    // curve is on), image size = frame size, fov_axis cell_fov_axis().
+    // curve is on), image size = frame size, fov_axis cell_fov_axis(); once
+    // the keys, methods, curves, order, long way or model differ from what
+    // was opened, the name gets "-edited" and the description says so.
     // to_json of it parses back to an equal Scenario.
     Scenario exported_scenario() const;
     std::string exported_json() const;

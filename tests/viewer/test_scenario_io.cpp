@@ -156,5 +156,32 @@ TEST(Model, ABadModelKeepsThePreviousOne) {
     EXPECT_NE(state.message().text.find("broken.GLB"), std::string::npos) << state.message().text;
 }
 
+TEST(Export, AnEditedPresetIsNoLongerNamedAfterIt) {
+    ViewerState state;
+    ASSERT_TRUE(state.open_preset("gimbal-lock", std::string(ATTITUDE_DATA_DIR) + "/scenarios"));
+    state.orbit(30, 0, 800, 600);  // the view is not what a preset is about
+    EXPECT_EQ(state.exported_scenario().name, "gimbal-lock");
+    const std::string description = state.exported_scenario().description;
+    ASSERT_TRUE(state.set_key(1, key_from_spec("axis:0,0,1:30")));
+    const Scenario s = state.exported_scenario();
+    EXPECT_EQ(s.name, "gimbal-lock-edited");
+    EXPECT_NE(s.description, description);
+    EXPECT_NE(s.description.find("Edited in attitude view from gimbal-lock"), std::string::npos) << s.description;
+    // Back as it was: the preset's own name again.
+    state.reset();
+    EXPECT_EQ(state.exported_scenario().name, "gimbal-lock");
+    // A method turned on is an edit too.
+    ASSERT_TRUE(state.set_method_enabled(Method::Nlerp, true));
+    EXPECT_EQ(state.exported_scenario().name, "gimbal-lock-edited");
+}
+
+TEST(Export, ResetOnTheRoundOffExperimentSaysWhy) {
+    ViewerState state;
+    ASSERT_TRUE(state.open_preset("round-off", std::string(ATTITUDE_DATA_DIR) + "/scenarios"));
+    ASSERT_TRUE(state.run(Command::Reset));
+    EXPECT_EQ(state.message().level, Message::Level::Info);
+    EXPECT_NE(state.message().text.find("nothing to reset"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace attitude::viewer

@@ -1277,9 +1277,7 @@ Result<Scenario> parse_scenario(std::string_view json_text, const std::string& s
         // frame well defined.
         s.keys.from = s.keys.to = Orientation(Quat::identity());
     }
-    // A round-off scenario draws no keys: whatever it gives of them is kept
-    // as given (one key, as an override can leave it, reads back the same).
-    if ((!s.keys.from || !s.keys.to) && s.keys.animation.empty() && !s.roundoff) {
+    if ((!s.keys.from || !s.keys.to) && s.keys.animation.empty()) {
         if (!doc.contains("keys"))
             return fail("$.keys: required ({\"from\": SPEC, \"to\": SPEC}, or [{\"time\": T, \"spec\": SPEC}, ...])");
         return fail(std::string("$.keys.") + (s.keys.from ? "to" : "from") +
@@ -1456,9 +1454,12 @@ Result<bool> check_complete(const Scenario& s) {
     if (!s.roundoff && !s.keys.animation.empty() && s.keys.sequence.empty())
         return error("keys.animation '" + s.keys.animation + "': the keys are not read from " + s.model.path +
                      " yet (internal error: scene::read_animation_keys first)");
+    // The experiment draws no keys, but a file gives both or none (one
+    // key, as overrides can leave it, would not read back from its JSON).
+    const bool one_key = !s.keys.from != !s.keys.to;
     for (const char* which : {"from", "to"}) {
         if (!s.keys.animation.empty()) break;
-        if (s.roundoff) break;  // the experiment draws no keys
+        if (s.roundoff && !one_key) break;
         const auto& key = std::string(which) == "from" ? s.keys.from : s.keys.to;
         if (!key)
             return error(std::string("keys.") + which +

@@ -255,14 +255,19 @@ TEST(ScenarioSequences, EditingAKeyMakesTheKeysAuthored) {
 
 TEST(ScenarioSequences, ARoundOffScenarioKeepsWhatKeysItHas) {
     // tests/fuzz/found/scenario/roundoff-with-one-key: an animation reference
-    // empties the keys, one key is set again, and a round-off section makes
-    // the scenario complete without keys; it must read back from its JSON.
+    // empties the keys, one key is set again, and a round-off section is
+    // added. The experiment draws no keys, but a file gives both or none, so
+    // the scenario is not complete (and is never written to be read back).
     Scenario s = bundled_comparison();
     ASSERT_TRUE(apply_override(s, "keys.animation", "0:wing").ok());
     ASSERT_TRUE(apply_override(s, "keys.from", "fixed:zyx:30,40,50").ok());
     EXPECT_FALSE(check_complete(s).ok());  // an interpolation needs both keys
     ASSERT_TRUE(apply_override(s, "roundoff.magnify", "1").ok());
-    ASSERT_TRUE(check_complete(s).ok());  // the experiment draws none
+    const auto complete = check_complete(s);
+    ASSERT_FALSE(complete.ok());
+    EXPECT_EQ(complete.error().message, "keys.to is not set (give it in the scenario file or with --set keys.to=SPEC)");
+    ASSERT_TRUE(apply_override(s, "keys.to", "quat:1,0,0,0").ok());
+    ASSERT_TRUE(check_complete(s).ok());
     auto back = parse_scenario(to_json(s), "written.json", "");
     ASSERT_TRUE(back.ok()) << back.error().message;
     EXPECT_TRUE(*back == s);

@@ -1045,7 +1045,9 @@ void Viewer::dock_next_window(const Rect& rect, bool resizable_width) {
 
 void Viewer::draw_gimbal_rings() {
     // Drawn in 2D over the fixed-angle viewport (the frame code knows no
-    // rings): each ring's world points through that viewport's stages.
+    // rings): each ring's world points through that viewport's stages,
+    // clipped to the viewport, each labelled with its angle, and a banner
+    // across the viewport's foot at gimbal lock.
     if (!state_.gimbal_rings_shown() || !state_.method_enabled(Method::FixedLerp) || state_.roundoff_active()) return;
     std::optional<Rect> rect;
     for (const auto& cell : state_.viewport_cells())
@@ -1055,24 +1057,45 @@ void Viewer::draw_gimbal_rings() {
     const GimbalRings rings = state_.current_gimbal_rings();
     ImDrawList* draw = ImGui::GetBackgroundDrawList();
     const float scale = pixels_per_point();
+    const ImVec2 top_left(float(dock_.frame.x + rect->x) / scale, float(dock_.frame.y + rect->y) / scale);
+    const ImVec2 bottom_right(float(dock_.frame.x + rect->x + rect->width) / scale,
+                              float(dock_.frame.y + rect->y + rect->height) / scale);
+    draw->PushClipRect(top_left, bottom_right, true);
     const ImU32 ring_colours[3] = {colour(0.95f, 0.55f, 0.2f), colour(0.85f, 0.85f, 0.3f), colour(0.3f, 0.85f, 0.9f)};
+    const AxisOrder order = state_.scenario().order;
     for (int i = 0; i < 3; ++i) {
+        const GimbalRing& ring = rings.rings[static_cast<std::size_t>(i)];
         std::vector<ImVec2> points;
-        for (const Vec3& p : rings.rings[static_cast<std::size_t>(i)].points) {
+        for (const Vec3& p : ring.points) {
             const PipelinePoint q = run_pipeline(world, {rect->width, rect->height}, p);
             if (!q.screen) continue;
             points.emplace_back(float(dock_.frame.x + rect->x + q.screen->x) / scale,
                                 float(dock_.frame.y + rect->y + q.screen->y) / scale);
         }
-        if (points.size() > 1)
-            draw->AddPolyline(points.data(), static_cast<int>(points.size()), ring_colours[i], ImDrawFlags_None,
-                              rings.near_lock ? 3.0f : 2.0f);
+        if (points.size() < 2) continue;
+        draw->AddPolyline(points.data(), static_cast<int>(points.size()), ring_colours[i], ImDrawFlags_None,
+                          rings.near_lock ? 3.0f : 2.0f);
+        // The label at the ring's highest point on screen: which angle of
+        // the order turns it, about which axis ("c: z", outer first).
+        const ImVec2* top = &points.front();
+        for (const ImVec2& p : points)
+            if (p.y < top->y) top = &p;
+        const char axis_letter = ring.local_axis == Axis::X ? 'x' : ring.local_axis == Axis::Y ? 'y' : 'z';
+        char label[48];
+        std::snprintf(label, sizeof label, "%c (%s %c)", ring.angle_name, order.name().c_str(), axis_letter);
+        // Kept inside the viewport, one line apart when the ring's top is off it.
+        const ImVec2 size = ImGui::CalcTextSize(label);
+        const float x = std::clamp(top->x + 4, top_left.x + 2, bottom_right.x - size.x - 2);
+        const float y = std::max(top->y - size.y - 2, top_left.y + 2 + float(i) * size.y);
+        draw->AddText(ImVec2(x, y), ring_colours[i], label);
     }
     if (rings.near_lock) {
-        const ImVec2 at(float(dock_.frame.x + rect->x + 6) / scale,
-                        float(dock_.frame.y + rect->y + rect->height) / scale - 24 * ui_scale_);
-        draw->AddText(at, colour(1.0f, 0.5f, 0.3f), "gimbal lock: two rings coincide");
+        const float h = ImGui::GetFontSize() + 8;
+        draw->AddRectFilled(ImVec2(top_left.x, bottom_right.y - h), bottom_right, colour(0.35f, 0.08f, 0.05f, 0.85f));
+        draw->AddText(ImVec2(top_left.x + 6, bottom_right.y - h + 4), colour(1.0f, 0.75f, 0.6f),
+                      "GIMBAL LOCK: rings c and a turn about one line");
     }
+    draw->PopClipRect();
 }
 
 void Viewer::build_panels() {

@@ -1100,39 +1100,40 @@ void Viewer::draw_gimbal_rings() {
 
 void Viewer::build_panels() {
     const ImGuiWindowFlags docked = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings;
-    double left_width = NAN, right_width = NAN;
+    // The columns' widths as the user leaves them (NaN: not shown this frame).
+    double left_width = std::numeric_limits<double>::quiet_NaN(), right_width = left_width;
     if (state_.left_column_shown()) {
-    dock_next_window(dock_.left, true);
-    if (ImGui::Begin("attitude", nullptr, docked | ImGuiWindowFlags_MenuBar)) {
-        left_width = double(ImGui::GetWindowWidth()) / double(ui_scale_);
-        if (ImGui::BeginMenuBar()) {
-            if (ImGui::BeginMenu("File")) {
-                if (ImGui::MenuItem("Screenshot", "F12")) screenshot_ = true, screenshot_with_panels_ = false;
-                if (ImGui::MenuItem("Screenshot with panels", "Shift+F12")) screenshot_ = true, screenshot_with_panels_ = true;
-                if (ImGui::MenuItem("Export scenario")) export_scenario(export_path_text_);
-                if (ImGui::MenuItem("Quit", "Esc")) glfwSetWindowShouldClose(window_.handle(), GLFW_TRUE);
-                ImGui::EndMenu();
+        dock_next_window(dock_.left, true);
+        if (ImGui::Begin("attitude", nullptr, docked | ImGuiWindowFlags_MenuBar)) {
+            left_width = double(ImGui::GetWindowWidth()) / double(ui_scale_);
+            if (ImGui::BeginMenuBar()) {
+                if (ImGui::BeginMenu("File")) {
+                    if (ImGui::MenuItem("Screenshot", "F12")) screenshot_ = true, screenshot_with_panels_ = false;
+                    if (ImGui::MenuItem("Screenshot with panels", "Shift+F12")) screenshot_ = true, screenshot_with_panels_ = true;
+                    if (ImGui::MenuItem("Export scenario")) export_scenario(export_path_text_);
+                    if (ImGui::MenuItem("Quit", "Esc")) glfwSetWindowShouldClose(window_.handle(), GLFW_TRUE);
+                    ImGui::EndMenu();
+                }
+                menu_presets();
+                if (ImGui::BeginMenu("Help")) {
+                    if (ImGui::MenuItem("Shortcuts", "F1", state_.help_shown())) state_.show_help(!state_.help_shown());
+                    ImGui::EndMenu();
+                }
+                ImGui::EndMenuBar();
             }
-            menu_presets();
-            if (ImGui::BeginMenu("Help")) {
-                if (ImGui::MenuItem("Shortcuts", "F1", state_.help_shown())) state_.show_help(!state_.help_shown());
-                ImGui::EndMenu();
+            if (const PresetGuide* g = find_preset_guide(state_.preset_name())) {
+                ImGui::TextColored(ImVec4(0.6f, 0.85f, 1, 1), "%s", g->title.c_str());
+                ImGui::TextWrapped("%s", g->what_to_look_for.c_str());
+                if (g->is_roundoff) ImGui::TextDisabled("The plots are in the right column (F3 shows it).");
             }
-            ImGui::EndMenuBar();
+            panel_time();
+            panel_keys();
+            panel_methods();
+            panel_observer();
+            panel_model_and_export();
+            ImGui::TextDisabled("F2 hides this column, F3 the right one");
         }
-        if (const PresetGuide* g = find_preset_guide(state_.preset_name())) {
-            ImGui::TextColored(ImVec4(0.6f, 0.85f, 1, 1), "%s", g->title.c_str());
-            ImGui::TextWrapped("%s", g->what_to_look_for.c_str());
-            if (g->is_roundoff) ImGui::TextDisabled("The plots are in the right column (F3 shows it).");
-        }
-        panel_time();
-        panel_keys();
-        panel_methods();
-        panel_observer();
-        panel_model_and_export();
-        ImGui::TextDisabled("F2 hides this column, F3 the right one");
-    }
-    ImGui::End();
+        ImGui::End();
     }
 
     if (state_.right_column_shown()) {

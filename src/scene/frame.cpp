@@ -305,9 +305,12 @@ std::string label_text(const FrameSpec& spec, Method m, double t) {
     return line + reread_note(spec, m);
 }
 
-std::string label_text(const FrameSpec& spec, SequenceMethod shown, double t) {
+namespace {
+
+// label_text of a sequence (or a curve) with the frame's sequence, made once
+// per frame by plan_frame rather than once per label.
+std::string sequence_label(const FrameSpec& spec, const Sequence& seq, SequenceMethod shown, double t) {
     if (spec.sequence.empty() && shown.curve == Curve::Piecewise) return label_text(spec, shown.method, t);
-    const Sequence seq = frame_sequence(spec);
     const SequenceSample s = seq.sample(shown, time_at(seq, t));
     char line[160];
     const std::string id(sequence_method_id(shown));
@@ -321,6 +324,12 @@ std::string label_text(const FrameSpec& spec, SequenceMethod shown, double t) {
     const bool angles = shown.curve == Curve::FixedCatmullRom ||
                         (shown.curve == Curve::Piecewise && (shown.method == Method::FixedLerp || shown.method == Method::EulerLerp));
     return line + (angles ? reread_note(spec, shown.curve == Curve::FixedCatmullRom ? Method::FixedLerp : shown.method) : "");
+}
+
+}  // namespace
+
+std::string label_text(const FrameSpec& spec, SequenceMethod shown, double t) {
+    return sequence_label(spec, frame_sequence(spec), shown, t);
 }
 
 Plan placed_in(Plan plan, int x, int y, int width, int height) {
@@ -390,7 +399,7 @@ Plan plan_frame(const FrameSpec& spec, const ModelRef& model) {
         }
         if (spec.overlays.labels) {
             // Small enough that the longest line fits its viewport.
-            std::string label = label_text(spec, shown, cell.t);
+            std::string label = sequence_label(spec, seq, shown, cell.t);
             std::size_t longest = 0, run = 0;
             for (char ch : label)
                 run = ch == '\n' ? (longest = std::max(longest, run), 0) : run + 1;

@@ -56,6 +56,10 @@ include(GNUInstallDirs)
 set(ATTITUDE_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/attitude)
 file(RELATIVE_PATH ATTITUDE_DATA_FROM_BIN
      ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR} ${CMAKE_INSTALL_PREFIX}/${ATTITUDE_INSTALL_DATADIR})
+# And its video writer, the module attitude-media.so (media/animation.hpp).
+set(ATTITUDE_INSTALL_MODULEDIR lib/attitude)
+file(RELATIVE_PATH ATTITUDE_MEDIA_MODULE_FROM_BIN
+     ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR} ${CMAKE_INSTALL_PREFIX}/${ATTITUDE_INSTALL_MODULEDIR})
 
 add_subdirectory(src)
 
@@ -72,12 +76,14 @@ if(ATTITUDE_BUILD_BENCHMARKS)
 endif()
 
 # ---- install and package ----
-# cmake --install BUILD [--prefix P]: P/bin/attitude; P/share/attitude (the
+# cmake --install BUILD [--prefix P]: P/bin/attitude; P/lib/attitude/attitude-media.so
+# (the video writer, opened at run time); P/share/attitude (the
 # aircraft, the presets, an example golden suite copied from tests/golden);
 # P/share/doc/attitude (the README, docs/). Shaders are compiled into the
 # program. cpack -G DEB (in BUILD) makes attitude_VERSION_ARCH.deb, its
 # dependencies found by dpkg-shlibdeps; tests/package checks both.
 install(TARGETS attitude RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS attitude_media_module LIBRARY DESTINATION ${ATTITUDE_INSTALL_MODULEDIR})
 install(FILES assets/aircraft.glb DESTINATION ${ATTITUDE_INSTALL_DATADIR})
 install(DIRECTORY assets/scenarios DESTINATION ${ATTITUDE_INSTALL_DATADIR} FILES_MATCHING PATTERN "*.json")
 set(ATTITUDE_EXAMPLE_GOLDENS gimbal-lock all-methods filmstrip)

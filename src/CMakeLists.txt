@@ -80,6 +80,29 @@ add_library(attitude_render STATIC
 target_link_libraries(attitude_render PUBLIC attitude_device PRIVATE glfw attitude_warnings ${CMAKE_DL_LIBS})
 attitude_embed_shaders(attitude_render aircraft.vert aircraft.frag overlay.vert overlay.frag capture.vert ui.vert ui.frag resolve.vert resolve.frag)
 
+# Animated output (.mp4 .webm .gif .apng) through Debian's FFmpeg libraries,
+# in process (media/animation.hpp). The encoders are a module of their own,
+# attitude-media.so, which the program opens with dlopen only when a shot
+# writes a clip: linked into the program, FFmpeg's libraries would load over
+# a hundred shared objects (the Vulkan loader among them, through
+# libavfilter's libplacebo) into every command. The module compiles
+# core/atomic_file.cpp again: the static libraries are not built
+# position-independent.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libavfilter libswscale libavutil)
+add_library(attitude_media_module MODULE media/ffmpeg_writer.cpp core/atomic_file.cpp)
+target_include_directories(attitude_media_module PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(attitude_media_module PRIVATE PkgConfig::FFMPEG attitude_warnings)
+set_target_properties(attitude_media_module PROPERTIES OUTPUT_NAME attitude-media PREFIX ""
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/attitude)
+add_library(attitude_media STATIC media/animation.cpp)
+target_link_libraries(attitude_media PUBLIC attitude_device attitude_core PRIVATE attitude_warnings ${CMAKE_DL_LIBS})
+target_compile_definitions(attitude_media PRIVATE
+  ATTITUDE_MEDIA_MODULE_FROM_BIN="${ATTITUDE_MEDIA_MODULE_FROM_BIN}/attitude-media.so"
+  ATTITUDE_BUILD_MEDIA_MODULE="$<TARGET_FILE:attitude_media_module>")
+add_dependencies(attitude_media attitude_media_module)
+
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 
@@ -106,7 +129,7 @@ add_library(attitude_cli STATIC
   cli/data_folder.cpp
   cli/output_path.cpp)
 target_link_libraries(attitude_cli
-  PUBLIC attitude_core attitude_model attitude_scene attitude_render CLI11::CLI11 nlohmann_json::nlohmann_json
+  PUBLIC attitude_core attitude_model attitude_scene attitude_render attitude_media CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE attitude_warnings)
 target_compile_definitions(attitude_cli PUBLIC ATTITUDE_VERSION="${PROJECT_VERSION}"
   ATTITUDE_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/assets" ATTITUDE_DATA_FROM_BIN="${ATTITUDE_DATA_FROM_BIN}")

@@ -40,10 +40,13 @@ RULES = {
     "viewer-state": ({"viewer-state", "scene", "model", "core", "math"}, []),
     "device": ({"device", "scene", "model", "core", "math"}, ["zlib.h", "stb/"] + POSIX),
     "render": ({"render", "device", "scene", "model", "core", "math"}, GPU + POSIX + ["zlib.h", "stb/"]),
+    # FFmpeg's libraries are C: their headers inside extern "C".
+    "media": ({"media", "device", "core", "math"}, ["libavcodec/", "libavformat/", "libavfilter/", "libavutil/",
+                                                     "libswscale/"] + POSIX),
     "golden": ({"golden", "render", "device", "scene", "model", "core", "math"}, ["nlohmann/"] + POSIX),
     "viewer": ({"viewer", "viewer-state", "render", "device", "scene", "model", "core", "math"},
                ["imgui", "GLFW/"] + POSIX),
-    "cli": ({"cli", "viewer", "viewer-state", "golden", "render", "device", "scene", "model", "core", "math"},
+    "cli": ({"cli", "media", "viewer", "viewer-state", "golden", "render", "device", "scene", "model", "core", "math"},
             ["CLI/", "nlohmann/", "GLFW/"] + POSIX),
 }
 

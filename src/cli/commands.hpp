@@ -79,6 +79,7 @@ struct ShotArgs {
     bool no_embedded_scenario = false;  // leave the scenario out of the PNG
     bool crop = false;          // --crop: trim to the drawn content plus a margin
     std::string crop_margin;    // --crop-margin PX (default: the image height / 45)
+    std::string fps;            // --fps N: an animated output's frame rate (default 30)
     std::vector<std::string> sets;
     std::string from, to, methods, t, frames, layout, size, model, background;
     bool transparent = false;

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "media/animation.hpp"
 
 int main(int argc, char** argv) {
     using namespace attitude::cli;
@@ -22,6 +23,23 @@ int main(int argc, char** argv) {
             throw CLI::Success();
         },
         "print the folder the bundled aircraft and presets are read from, and exit");
+    // Which video writer module a clip would load (media/animation.hpp).
+    int media_status = kExitOk;
+    app.add_flag_callback(
+        "--media-module",
+        [&media_status] {
+            const auto found = attitude::media::media_module_path();
+            if (found) {
+                std::cout << *found << "\n";
+            } else {
+                std::string tried;
+                for (const auto& c : attitude::media::media_module_candidates()) tried += (tried.empty() ? "" : ", ") + c;
+                print_error(std::cerr, "no video writer module (attitude-media.so) at " + tried);
+                media_status = kExitFailure;
+            }
+            throw CLI::Success();
+        },
+        "print the video writer module (attitude-media.so) that .mp4, .webm, .gif and .apng output load, and exit");
     app.require_subcommand(1);
     app.failure_message([](const CLI::App* a, const CLI::Error& e) {
         std::string m = e.what();
@@ -49,9 +67,10 @@ int main(int argc, char** argv) {
     if (argc > 1) {
         const std::string first = argv[1];
         const bool known = first == "interp" || first == "pipeline" || first == "info" || first == "shot" || first == "view" || first == "golden" || first == "export" || first == "--help" ||
-                           first == "-h" || first == "--version" || first == "--data-folder";
-        if (first == "--data-folder" && argc > 2) {
-            print_error(std::cerr, std::string("--data-folder takes nothing after it (got '") + argv[2] + "')");
+                           first == "-h" || first == "--version" || first == "--data-folder" ||
+                           first == "--media-module";
+        if ((first == "--data-folder" || first == "--media-module") && argc > 2) {
+            print_error(std::cerr, first + " takes nothing after it (got '" + argv[2] + "')");
             return kExitBadInput;
         }
         if (!known) {
@@ -70,8 +89,8 @@ int main(int argc, char** argv) {
         return app.exit(e);
     } catch (const CLI::CallForVersion& e) {
         return app.exit(e);
-    } catch (const CLI::Success&) {  // --data-folder printed it
-        return kExitOk;
+    } catch (const CLI::Success&) {  // --data-folder or --media-module printed it
+        return media_status;
     } catch (const CLI::ParseError& e) {
         print_error(std::cerr, e.what());
         std::cerr << "Run 'attitude --help' or 'attitude SUBCOMMAND --help' for usage.\n";

@@ -67,7 +67,11 @@ std::string unescaped(const std::string& name) {
 }  // namespace
 
 const std::vector<std::string>& output_extensions() {
-    static const std::vector<std::string> known = {".png"};
+    static const std::vector<std::string> known = [] {
+        std::vector<std::string> all = {".png"};
+        for (const auto& e : media::animation_extensions()) all.push_back(e);
+        return all;
+    }();
     return known;
 }
 
@@ -94,6 +98,9 @@ Result<OutputTarget> parse_output(const std::string& typed) {
     if (std::find(known.begin(), known.end(), extension) == known.end())
         return bad("unknown image type '" + file.substr(dot) + "' (attitude writes " + known_list() + ")");
     if (t.numbered && file.substr(dot).find('%') != std::string::npos) return bad("the frame number is in the extension");
+    t.animation = media::animation_kind(extension);
+    if (t.animation && t.numbered)
+        return bad("a " + extension + " file holds every frame, so its name takes no frame number (%d)");
     return t;
 }
 
@@ -105,7 +112,7 @@ std::string output_file(const OutputTarget& t, std::size_t index, std::size_t co
         return unescaped(t.typed.substr(0, c.begin)) + number + unescaped(t.typed.substr(c.end));
     }
     const std::string name = unescaped(t.typed);
-    if (count == 1) return name;
+    if (count == 1 || t.animation) return name;
     char number[16];
     std::snprintf(number, sizeof number, "-%04zu", index);
     const std::size_t dot = name.rfind('.');  // parse_output made sure the file name has one
@@ -119,6 +126,13 @@ Result<bool> check_output(const OutputTarget& t, std::size_t count, bool stdout_
                          " frames (give a name such as frame-%04d.png)");
         if (stdout_is_terminal)
             return error("-o -: standard output is a terminal; redirect it to a file or a pipe");
+        return true;
+    }
+    if (t.animation) {
+        if (count < 2)
+            return error("-o " + t.typed + ": an animated file needs at least two frames, and this shot has " +
+                         std::to_string(count) + " (give --frames N)");
+        if (auto ok = check_output_target(output_file(t, 0, 1)); !ok) return error("-o " + t.typed + ": " + ok.error().message);
         return true;
     }
     std::set<std::string> seen;

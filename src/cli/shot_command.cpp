@@ -1,6 +1,7 @@
 // attitude shot: a scenario (a file, a preset, or defaults) plus command-line
 // overrides, rendered headless to one PNG, or to a numbered sequence when the
-// scenario has several frames (SPEC sections 6 and 7). A scenario with a
+// scenario has several frames (SPEC sections 6 and 7), or to one video or
+// animated image of them (media/animation.hpp). A scenario with a
 // roundoff section is the moon-orbit experiment (scene/roundoff.hpp).
 // In a sequence, frame i is encoded and written on a worker thread while
 // frame i + 1 renders.
@@ -16,6 +17,7 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <mutex>
 #include <optional>
@@ -23,9 +25,11 @@
 #include <thread>
 
 #include "cli/commands.hpp"
+#include "cli/format.hpp"
 #include "cli/output_path.hpp"
 #include "core/numbers.hpp"
 #include "core/scenario.hpp"
+#include "media/animation.hpp"
 #include "model/gltf_loader.hpp"
 #include "render/heap_tuning.hpp"
 #include "render/painter.hpp"
@@ -49,28 +53,30 @@ Result<bool> write_to_standard_output(const render::Image& image, const render::
     return true;
 }
 
-// Writes PNGs on a thread of its own, in the order given. At most kDepth
-// frames wait, so memory stays flat however long the sequence; the first
-// error stops the writer, and the next push or finish returns it. Each file
-// is written whole or not at all (render::write_png).
-class PngWriter {
+// Writes frames on a thread of its own, in the order given: each to a PNG
+// of its own, or into one animated file. At most kDepth frames wait, so
+// memory stays flat however long the sequence; the first error stops the
+// writer, and the next push or finish returns it. Each PNG is written whole
+// or not at all (render::write_png), and so is an animated file
+// (media::AnimationWriter).
+class FrameWriter {
 public:
-    // threads: encode_png's, per image; info: every PNG's chunks.
-    PngWriter(int threads, render::PngInfo info) : threads_(threads), info_(std::move(info)), thread_([this] { work(); }) {}
-    ~PngWriter() { (void)finish(); }
-    PngWriter(const PngWriter&) = delete;
-    PngWriter& operator=(const PngWriter&) = delete;
+    using Write = std::function<Result<bool>(const render::Image&, std::size_t index)>;
+    explicit FrameWriter(Write write) : write_(std::move(write)), thread_([this] { work(); }) {}
+    ~FrameWriter() { (void)finish(); }
+    FrameWriter(const FrameWriter&) = delete;
+    FrameWriter& operator=(const FrameWriter&) = delete;
 
-    Result<bool> push(render::Image image, std::string path) {
+    Result<bool> push(render::Image image, std::size_t index) {
         std::unique_lock lock(mutex_);
         changed_.wait(lock, [&] { return queue_.size() < kDepth || failure_; });
         if (failure_) return error(*failure_);
-        queue_.push_back({std::move(image), std::move(path)});
+        queue_.push_back({std::move(image), index});
         changed_.notify_all();
         return true;
     }
 
-    // Waits for every file, then says whether all were written.
+    // Waits for every frame, then says whether all were written.
     Result<bool> finish() {
         {
             std::lock_guard lock(mutex_);
@@ -86,7 +92,7 @@ private:
     static constexpr std::size_t kDepth = 2;
     struct Job {
         render::Image image;
-        std::string path;
+        std::size_t index = 0;
     };
     void work() {
         for (;;) {
@@ -97,7 +103,7 @@ private:
                 if (queue_.empty()) return;
                 job = std::move(queue_.front());
             }
-            auto written = render::write_png(job.image, job.path, threads_, info_);
+            auto written = write_(job.image, job.index);
             std::lock_guard lock(mutex_);
             queue_.pop_front();
             if (!written) {
@@ -109,8 +115,7 @@ private:
         }
     }
 
-    const int threads_;
-    const render::PngInfo info_;
+    const Write write_;
     std::mutex mutex_;
     std::condition_variable changed_;
     std::deque<Job> queue_;  // the front is being written while it is in the queue
@@ -118,6 +123,12 @@ private:
     std::optional<std::string> failure_;
     std::thread thread_;  // last: starts once the members above exist
 };
+
+std::string seconds_text(double seconds) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.2f s", seconds);
+    return text;
+}
 
 }  // namespace
 
@@ -181,7 +192,7 @@ Result<Scenario> starting_scenario(const std::string& scenario_file, const std::
 }
 
 CLI::App* add_shot_command(CLI::App& app, ShotArgs& a) {
-    CLI::App* sub = app.add_subcommand("shot", "Render a scenario headless to a PNG (or a numbered PNG sequence).");
+    CLI::App* sub = app.add_subcommand("shot", "Render a scenario headless to a PNG, a numbered PNG sequence, or one video or animated image (.mp4, .webm, .gif, .apng).");
     sub->add_option("SCENARIO", a.scenario, "a scenario file (docs/scenarios.md); default: the built-in defaults");
     sub->add_option("--preset", a.preset, "one of the chapter's presets: " + [] {
         std::string names;
@@ -189,8 +200,9 @@ CLI::App* add_shot_command(CLI::App& app, ShotArgs& a) {
         return names;
     }());
     sub->add_option("-o,--output", a.output,
-                    "the PNG to write: a new name or a regular file (several frames: OUT-0000.png, ..., or a "
-                    "pattern such as frame-%04d.png); - for standard output")
+                    "what to write, a new name or a regular file: a PNG (several frames: OUT-0000.png, ..., or a "
+                    "pattern such as frame-%04d.png), every frame as one .mp4, .webm, .gif or .apng, or - for one "
+                    "PNG to standard output")
         ->required();
     sub->add_option("--set", a.sets, "override a scenario field, KEY=VALUE (repeat), e.g. --set observer.eye=0,1,-5");
     sub->add_option("--from", a.from, "key K0 (same as --set keys.from=SPEC)");
@@ -214,6 +226,9 @@ CLI::App* add_shot_command(CLI::App& app, ShotArgs& a) {
                   "trim the image to what was drawn plus a margin (a sequence: to what any frame drew, so that "
                   "every frame has one size; it is rendered twice)");
     sub->add_option("--crop-margin", a.crop_margin, "the margin --crop leaves, in pixels (default: the image height / 45)");
+    sub->add_option("--fps", a.fps,
+                    "an animated output's frame rate, frames per second in (0, 240] (default 30; a .gif keeps "
+                    "delays in hundredths of a second, so 25 or 50 play evenly)");
     sub->add_flag("--quiet", a.quiet, "print nothing but errors");
     return sub;
 }
@@ -231,6 +246,19 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
         if (!value || !(*value > 0) || *value > 100000)
             return bad("--dpi " + a.dpi + ": expected dots per inch, a number in (0, 100000]");
         dpi = *value;
+    }
+    double fps = 30;
+    if (!a.fps.empty()) {
+        auto value = parse_number(a.fps);
+        if (!target->animation)
+            return bad("--fps " + a.fps + ": only for an animated output (-o NAME with " + [] {
+                std::string list;
+                for (const auto& e : media::animation_extensions()) list += (list.empty() ? "" : ", ") + e;
+                return list;
+            }() + ")");
+        if (!value || !(*value > 0) || *value > 240)
+            return bad("--fps " + a.fps + ": expected frames per second, a number in (0, 240]");
+        fps = *value;
     }
     std::optional<int> crop_margin;
     if (!a.crop_margin.empty()) {
@@ -343,9 +371,29 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
         png_info.crop = std::to_string(crop->x) + "," + std::to_string(crop->y) + "," + std::to_string(crop->width) +
                         "," + std::to_string(crop->height);
 
+    const int width = crop ? crop->width : s.image.width, height = crop ? crop->height : s.image.height;
+    // An animated file: opened (and its settings checked) before the first
+    // frame renders; written on the writer's thread.
+    std::unique_ptr<media::AnimationWriter> animation;
+    if (target->animation) {
+        media::AnimationSettings settings;
+        settings.kind = *target->animation;
+        settings.width = width, settings.height = height;
+        settings.fps = fps;
+        settings.transparent = s.image.transparent;
+        settings.software = png_info.software;
+        if (auto ok = media::check_settings(settings); !ok) return bad("-o " + target->typed + ": " + ok.error().message);
+        auto opened = media::open_animation(output_file(*target, 0, 1), settings);
+        if (!opened) return print_error(err, opened.error().message), kExitFailure;
+        animation = std::move(opened).value();
+    }
     // One image: nothing else runs while it is compressed, so both halves at
     // once. A sequence: the next frame renders meanwhile, on the other cores.
-    PngWriter writer(count == 1 ? 2 : 1, png_info);
+    const int png_threads = count == 1 ? 2 : 1;
+    FrameWriter writer([&](const render::Image& image, std::size_t index) -> Result<bool> {
+        if (animation) return animation->add(image);
+        return render::write_png(image, output_file(*target, index, count), png_threads, png_info);
+    });
     for (std::size_t i = 0; i < count; ++i) {
         auto image = kept ? Result<render::Image>(std::move(*kept)) : painter.draw_image(shot->plan(i));
         kept.reset();
@@ -356,11 +404,13 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
                 return print_error(err, written.error().message), kExitFailure;
             continue;
         }
-        auto queued = writer.push(std::move(image).value(), output_file(*target, i, count));
+        auto queued = writer.push(std::move(image).value(), i);
         if (!queued) return print_error(err, queued.error().message), kExitFailure;
         if (progress) err << "\rattitude shot: frame " << (i + 1) << "/" << count << std::flush;
     }
-    if (auto written = writer.finish(); !written) {
+    auto written = writer.finish();
+    if (written && animation) written = animation->finish();
+    if (!written) {
         if (progress) err << "\n";
         return print_error(err, written.error().message), kExitFailure;
     }
@@ -377,10 +427,13 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
         std::ostream& said = target->standard_output ? err : out;
         const auto& info = (*device)->info();
         said << "wrote "
-             << (target->standard_output ? std::string("standard output")
-                 : count == 1            ? output_file(*target, 0, 1)
-                                         : output_file(*target, 0, count) + " .. " + output_file(*target, count - 1, count))
-             << " (" << (crop ? crop->width : s.image.width) << "x" << (crop ? crop->height : s.image.height)
+             << (target->standard_output         ? std::string("standard output")
+                 : count == 1 || target->animation ? output_file(*target, 0, 1)
+                                                   : output_file(*target, 0, count) + " .. " + output_file(*target, count - 1, count))
+             << " (" << width << "x" << height
+             << (animation ? ", " + std::to_string(count) + " frames at " + shortest(fps) + " fps, " +
+                                 seconds_text(static_cast<double>(count) / fps)
+                           : std::string())
              << (crop ? " cropped from " + std::to_string(s.image.width) + "x" + std::to_string(s.image.height) : "")
              << ", " << info.api << " on " << info.renderer << ", "
              << info.context << ")\n";

@@ -68,6 +68,16 @@ def use_installed(program: Path, data: Path, reference: Path, work: Path, what: 
     if ours.exists() and theirs.exists():
         check(ours.read_bytes() == theirs.read_bytes(), f"{what}: the installed program's export differs")
 
+    # The video writer is the installed module, loaded from beside the program.
+    module = program.parent.parent / "lib" / "attitude" / "attitude-media.so"
+    m = run([str(program), "--media-module"], cwd=work, env=env)
+    check(m.returncode == 0 and m.stdout == f"{module}\n",
+          f"{what}: --media-module should print {module}, said: {m.stdout!r} {m.stderr!r}")
+    clip = work / "clip.gif"
+    c = run([str(program), "shot", "--frames", "3", "--size", "160x90", "-o", str(clip)], cwd=work, env=env)
+    check(c.returncode == 0 and clip.is_file() and clip.read_bytes()[:6] == b"GIF89a",
+          f"{what}: the installed program wrote no GIF: {c.stderr}")
+
     suite = data / "examples" / "golden"
     check((suite / "gimbal-lock.json").is_file(), f"{what}: no example suite at {suite}")
     results = work / "golden-results"
@@ -103,7 +113,10 @@ def main():
                 check(lib in depends, f".deb Depends lacks {lib} (dpkg-shlibdeps): {depends!r}")
             check("Recommends:" in fields and "mesa-vulkan-drivers" in fields, ".deb recommends no Vulkan driver")
             listing = run(["dpkg-deb", "-c", str(deb)]).stdout
-            for path in ("./usr/bin/attitude", "./usr/share/attitude/aircraft.glb",
+            for lib in ("libavcodec59", "libavformat59", "libavfilter8", "libswscale6"):
+                check(lib in depends, f".deb Depends lacks {lib} (the video writer module's): {depends!r}")
+            for path in ("./usr/bin/attitude", "./usr/lib/attitude/attitude-media.so",
+                         "./usr/share/attitude/aircraft.glb",
                          "./usr/share/attitude/scenarios/gimbal-lock.json",
                          "./usr/share/attitude/examples/golden/gimbal-lock.gl.png",
                          "./usr/share/doc/attitude/README.md", "./usr/share/doc/attitude/cli.md"):

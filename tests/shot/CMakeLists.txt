@@ -24,3 +24,8 @@ add_executable(attitude_png_tests test_png_writer.cpp test_png_reader.cpp)
 target_link_libraries(attitude_png_tests PRIVATE attitude_render GTest::gtest_main attitude_warnings ZLIB::ZLIB)
 target_compile_definitions(attitude_png_tests PRIVATE ATTITUDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(attitude_png_tests PROPERTIES LABELS cpu DISCOVERY_TIMEOUT 60)
+
+# Animated output (.mp4 .webm .gif .apng) decoded by FFmpeg's own programs.
+add_test(NAME shot_animation
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_animation.py --attitude $<TARGET_FILE:attitude>)
+set_tests_properties(shot_animation PROPERTIES LABELS "gl")

@@ -230,8 +230,8 @@ class OutputPaths(InScratchFolder):
             self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
 
     def test_unknown_and_missing_extensions_are_refused_listing_the_known(self):
-        self.refused(self.path("x.jpg"), "unknown image type '.jpg' (attitude writes .png)")
-        self.refused(self.path("x"), "no extension (attitude writes .png")
+        self.refused(self.path("x.jpg"), "unknown image type '.jpg' (attitude writes .png, .mp4, .webm, .gif, .apng)")
+        self.refused(self.path("x"), "no extension (attitude writes .png, .mp4, .webm, .gif, .apng")
         self.refused(self.path("a%s.png"), "not %d, %Nd, %0Nd or %%")
         self.refused(self.path("a%d-%d.png"), "more than one frame number")
         self.assertEqual(os.listdir(self.tmp), [])

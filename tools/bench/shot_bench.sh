@@ -19,6 +19,7 @@
 #      and --frames 2, to take the start-up out; a small probe built from
 #      attitude's own src/render/image.cpp times PNG encoding+writing of the
 #      same 120 frames on one thread.
+#   2b. the same 120 frames as one .mp4, .webm, .gif and .apng (and .mp4 on Vulkan)
 #   3. f3d --output=OUT.png --resolution=1280,720 assets/aircraft.glb under
 #      one Xvfb server started for all its runs (and, for reference, under
 #      xvfb-run started afresh for every run).
@@ -169,6 +170,14 @@ nseq=$(find "$work/seq" -name 'seq-*.png' | wc -l)
 mkdir -p "$work/vkseq"
 measure vkseq "$SEQ_RUNS" 0 "$att" shot --backend vulkan --quiet -o "$work/vkseq/seq.png" --frames $FRAMES --layout row --size ${W}x$H
 vkseq_med=$MED vkseq_min=$MIN vkseq_max=$MAX vkseq_cpu=$CPU
+# The same 120 frames as one animated file of each kind (media/animation.hpp),
+# OpenGL, and .mp4 on Vulkan too.
+declare -A anim_med anim_min anim_max anim_bytes
+for kind in mp4 webm gif apng vk.mp4; do
+  backend=(); [ "$kind" = vk.mp4 ] && backend=(--backend vulkan)
+  measure "anim-$kind" "$SEQ_RUNS" 0 "$att" shot "${backend[@]}" --quiet -o "$work/clip.$kind" --frames $FRAMES --layout row --size ${W}x$H
+  anim_med[$kind]=$MED anim_min[$kind]=$MIN anim_max[$kind]=$MAX anim_bytes[$kind]=$(stat -c %s "$work/clip.$kind")
+done
 
 # PNG cost: encode (render::encode_png, src/render/image.cpp compiled into the
 # probe) and write + rename each of the 120 frames the sequence wrote, timed
@@ -263,6 +272,13 @@ else
   echo "   PNG cost not separated: $png_note"
 fi
 echo
+echo "2b. the same $FRAMES frames as one animated file:  attitude shot -o clip.KIND --frames $FRAMES --layout row --size ${W}x$H"
+for kind in mp4 webm gif apng vk.mp4; do
+  printf '   %-7s median %.3f s   (min %.3f, max %.3f)  -> %s fps end to end, %s KiB\n' "$kind" "${anim_med[$kind]}" \
+    "${anim_min[$kind]}" "${anim_max[$kind]}" "$(calc %.2f "$FRAMES / ${anim_med[$kind]}")" "$((anim_bytes[$kind] / 1024))"
+done
+echo "   (vk.mp4: .mp4 on Vulkan; the rest on OpenGL)"
+echo
 echo "3. F3D $(f3d --version 2>/dev/null | sed -n 's/^Version: \(.*\)\.$/\1/p'), same model and size:  f3d --output=OUT.png --resolution=$W,$H assets/aircraft.glb"
 if [ "$have_f3d" = 1 ]; then
   printf '   under one Xvfb for all runs:  median %.3f s   (min %.3f, max %.3f)%s\n' "$f3d_med" "$f3d_min" "$f3d_max" "${f3d_cpu:+   CPU $f3d_cpu s}"
@@ -289,3 +305,8 @@ verdict=$(awk -v f="$seq_fps" 'BEGIN { print (f > 30 ? "met" : "not met") }')
 echo "   sequence above 30 fps, OpenGL: $verdict   ($seq_fps fps end to end; $steady_fps beyond start-up)"
 verdict=$(awk -v f="$vkseq_fps" 'BEGIN { print (f > 30 ? "met" : "not met") }')
 echo "   sequence above 30 fps, Vulkan: $verdict   ($vkseq_fps fps end to end)"
+for kind in mp4 vk.mp4; do
+  fps=$(calc %.2f "$FRAMES / ${anim_med[$kind]}")
+  verdict=$(awk -v f="$fps" 'BEGIN { print (f >= 30 ? "met" : "not met") }')
+  echo "   $kind at least 30 fps: $verdict   ($fps fps end to end)"
+done

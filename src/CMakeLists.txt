@@ -47,14 +47,33 @@ add_library(attitude_viewer_state STATIC
 target_link_libraries(attitude_viewer_state PUBLIC attitude_scene attitude_core attitude_math PRIVATE attitude_warnings)
 
 # The device interface and what draws through it without a GPU: the painter
-# (a plan onto any device), the recording device of the CPU tests, and the
+# (a plan onto any device, its labels set in FreeType's rendering of the
+# embedded face), the recording device of the CPU tests, and the
 # images devices return (PNG with zlib's deflate, render/image.cpp).
+# attitude's TrueType face, embedded (render/font_face.hpp): the figures'
+# labels (render/label_font.cpp, FreeType) and the viewer's panels (ImGui).
+set(ATTITUDE_UI_FONT /usr/share/fonts/truetype/dejavu/DejaVuSansMono.ttf CACHE FILEPATH
+    "attitude's face, embedded at build time (Debian: fonts-dejavu-core)")
+if(NOT EXISTS ${ATTITUDE_UI_FONT})
+  message(FATAL_ERROR "The font ${ATTITUDE_UI_FONT} is missing: install fonts-dejavu-core "
+                      "(tools/setup.sh does), or point -DATTITUDE_UI_FONT at DejaVuSansMono.ttf")
+endif()
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/font_face.cpp
+  COMMAND ${CMAKE_COMMAND} -DIN=${ATTITUDE_UI_FONT} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/font_face.cpp
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_font.cmake
+  DEPENDS ${ATTITUDE_UI_FONT} ${PROJECT_SOURCE_DIR}/cmake/embed_font.cmake
+  COMMENT "Embedding the font")
 find_package(ZLIB REQUIRED)
+find_package(Freetype REQUIRED)
 add_library(attitude_device STATIC
   render/painter.cpp
+  render/label_font.cpp
   render/recording_device.cpp
-  render/image.cpp)
-target_link_libraries(attitude_device PUBLIC attitude_scene PRIVATE attitude_tinygltf attitude_warnings ZLIB::ZLIB)
+  render/image.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/font_face.cpp)
+target_link_libraries(attitude_device PUBLIC attitude_scene PRIVATE attitude_tinygltf attitude_warnings ZLIB::ZLIB
+  Freetype::Freetype)
 
 # The backends: OpenGL and Vulkan, headless and in windows. No GL library is
 # linked: contexts come from libEGL or libOSMesa opened at run time, and the
@@ -154,23 +173,10 @@ add_library(attitude_imgui_glfw STATIC ${ATTITUDE_IMGUI_BACKENDS}/imgui_impl_glf
 target_include_directories(attitude_imgui_glfw SYSTEM PUBLIC ${IMGUI_INCLUDE_DIRS} ${ATTITUDE_IMGUI_BACKEND_HEADERS})
 target_link_libraries(attitude_imgui_glfw PUBLIC PkgConfig::IMGUI glfw)
 
-# The panels' TrueType face, embedded (viewer/ui_font.hpp).
-set(ATTITUDE_UI_FONT /usr/share/fonts/truetype/dejavu/DejaVuSansMono.ttf CACHE FILEPATH
-    "The viewer's panel font, embedded at build time (Debian: fonts-dejavu-core)")
-if(NOT EXISTS ${ATTITUDE_UI_FONT})
-  message(FATAL_ERROR "The viewer's font ${ATTITUDE_UI_FONT} is missing: install fonts-dejavu-core "
-                      "(tools/setup.sh does), or point -DATTITUDE_UI_FONT at DejaVuSansMono.ttf")
-endif()
-add_custom_command(
-  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/ui_font.cpp
-  COMMAND ${CMAKE_COMMAND} -DIN=${ATTITUDE_UI_FONT} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/ui_font.cpp
-          -P ${PROJECT_SOURCE_DIR}/cmake/embed_font.cmake
-  DEPENDS ${ATTITUDE_UI_FONT} ${PROJECT_SOURCE_DIR}/cmake/embed_font.cmake
-  COMMENT "Embedding the viewer's font")
 add_library(attitude_viewer STATIC
   viewer/imgui_draw.cpp
   viewer/viewer_app.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/generated/ui_font.cpp)
+)
 target_link_libraries(attitude_viewer
   PUBLIC attitude_viewer_state attitude_core attitude_model attitude_scene attitude_render
   PRIVATE attitude_imgui_glfw glfw attitude_warnings)

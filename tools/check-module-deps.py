@@ -38,7 +38,7 @@ RULES = {
     "model": ({"model", "core", "math"}, ["tiny_gltf.h", "stb/", "nlohmann/", "sys/stat.h", "unistd.h", "fcntl.h"]),
     "scene": ({"scene", "model", "core", "math"}, []),
     "viewer-state": ({"viewer-state", "scene", "model", "core", "math"}, []),
-    "device": ({"device", "scene", "model", "core", "math"}, ["zlib.h", "stb/"] + POSIX),
+    "device": ({"device", "scene", "model", "core", "math"}, ["zlib.h", "stb/", "ft2build.h", "freetype/"] + POSIX),
     "render": ({"render", "device", "scene", "model", "core", "math"}, GPU + POSIX + ["zlib.h", "stb/"]),
     # FFmpeg's libraries are C: their headers inside extern "C".
     "media": ({"media", "device", "core", "math"}, ["libavcodec/", "libavformat/", "libavfilter/", "libavutil/",
@@ -57,6 +57,7 @@ FILE_MODULES = {
     "render/backend.hpp": "device", "render/frame_checks.hpp": "device", "render/depth_rects.hpp": "device",
     "render/device.hpp": "device", "render/image.hpp": "device", "render/image.cpp": "device",
     "render/painter.hpp": "device", "render/painter.cpp": "device",
+    "render/label_font.hpp": "device", "render/label_font.cpp": "device", "render/font_face.hpp": "device",
     "render/recording_device.hpp": "device", "render/recording_device.cpp": "device",
 }
 

@@ -162,6 +162,7 @@ enum class Kind {
     Number,           // one finite number
     Integer,          // one number with an integral value
     NullableInteger,  // an integer or null
+    NullableNumber,   // a number or null ("null" or "auto" on the command line)
     Vector3,          // three numbers
     NumberList,       // one or more numbers
     Choice,           // a string, checked by the setter (an enum name, a spec, an order)
@@ -643,6 +644,30 @@ const std::vector<Field>& fields() {
         {"overlays.nose_path", Kind::Boolean, set_flag<&S::overlays, &S::Overlays::nose_path>},
         {"overlays.rotation_axis", Kind::Boolean,
          set_flag<&S::overlays, &S::Overlays::rotation_axis>},
+        {"overlays.label_size", Kind::NullableNumber,
+         [](S& s, const Value& v, const Context&) -> MaybeProblem {
+             if (v.null) {
+                 s.overlays.label_size.reset();
+                 return std::nullopt;
+             }
+             if (auto p = check_range(v.number, 4, 400, false, false)) return p;
+             s.overlays.label_size = v.number;
+             return std::nullopt;
+         }},
+        {"overlays.label_color", Kind::Choice,
+         [](S& s, const Value& v, const Context&) -> MaybeProblem {
+             if (v.text == "auto") {
+                 s.overlays.label_color.reset();
+                 return std::nullopt;
+             }
+             Value colour;
+             colour.is_text = true;
+             colour.text = v.text;
+             Rgba c;
+             if (auto p = to_colour(colour, c)) return Problem{p->message + " or \"auto\"", p->index};
+             s.overlays.label_color = c;
+             return std::nullopt;
+         }},
         {"lighting.direction", Kind::Vector3,
          [](S& s, const Value& v, const Context&) {
              return to_direction(v, s.lighting.direction);
@@ -868,6 +893,13 @@ std::variant<Value, Problem> from_json(const Json& j, Kind kind) {
         case Kind::Number:
             if (!number(j, v.number))
                 return Problem{"expected a number, got " + type_phrase(j), {}};
+            return v;
+        case Kind::NullableNumber:
+            if (j.is_null()) {
+                v.null = true;
+                return v;
+            }
+            if (!number(j, v.number)) return Problem{"expected a number or null, got " + type_phrase(j), {}};
             return v;
         case Kind::NullableInteger:
             if (j.is_null()) {
@@ -1107,6 +1139,12 @@ std::variant<Value, Problem> from_text(const std::string& text, Kind kind) {
                 return Problem{"expected true or false, got " + in_quotes(text), {}};
             v.boolean = text == "true";
             return v;
+        case Kind::NullableNumber:
+            if (text == "null" || text == "auto") {
+                v.null = true;
+                return v;
+            }
+            [[fallthrough]];
         case Kind::NullableInteger:
             if (text == "null") {
                 v.null = true;
@@ -1381,6 +1419,8 @@ std::string to_json(const Scenario& s) {
     ov["key_ghosts"] = s.overlays.key_ghosts;
     ov["nose_path"] = s.overlays.nose_path;
     ov["rotation_axis"] = s.overlays.rotation_axis;
+    ov["label_size"] = s.overlays.label_size ? Json(*s.overlays.label_size) : Json(nullptr);
+    ov["label_color"] = s.overlays.label_color ? colour_json(*s.overlays.label_color) : Json("auto");
     j["lighting"]["direction"] = vec_json(s.lighting.direction);
     j["lighting"]["ambient"] = s.lighting.ambient;
     j["golden"]["per_pixel_threshold"] = s.golden.per_pixel_threshold;

@@ -134,6 +134,13 @@ struct Scenario {
         bool key_ghosts = true;     // faint copies at the two keys
         bool nose_path = true;      // the path the nose tip traces from t = 0 to 1
         bool rotation_axis = true;  // the axis of the rotation from K0 to the current orientation
+        // Every label of a frame has one size, in pixels per em (4 to 400);
+        // none: the image height / 40 (18 at 720 rows) and at least 12, made
+        // smaller (down to 9) where the longest label would not fit its viewport.
+        std::optional<double> label_size;
+        // The labels' colour; none ("auto"): light or dark, whichever
+        // contrasts more with the background.
+        std::optional<Rgba> label_color;
         friend bool operator==(const Overlays&, const Overlays&) = default;
     };
     struct Lighting {

@@ -283,7 +283,7 @@ std::vector<std::string> orphaned_goldens(const std::string& dir, const std::vec
 
 std::vector<std::string> variant_names() {
     return {"key-off-half-degree", "methods-swapped", "t-off-0.02", "fov-off-1-degree", "light-changed",
-            "culling-reversed", "key-times-shifted"};
+            "culling-reversed", "key-times-shifted", "label-colour-changed", "label-size-plus-one"};
 }
 
 namespace {
@@ -354,6 +354,20 @@ Result<bool> apply_variant(const std::string& variant, Scenario& s, model::Model
         // every triangle wound the other way, so the back faces are drawn.
         for (auto& p : m.primitives)
             for (std::size_t i = 0; i + 2 < p.indices.size(); i += 3) std::swap(p.indices[i + 1], p.indices[i + 2]);
+    } else if (variant == "label-colour-changed") {
+        // The labels in a light grey that is neither ink (what a contrast
+        // rule gone wrong would draw).
+        if (!s.overlays.labels) return error("--variant label-colour-changed: the scenario draws no labels");
+        s.overlays.label_color = Rgba{0.75, 0.75, 0.75, 1};
+    } else if (variant == "label-size-plus-one") {
+        // The type one pixel larger than the frame chose for itself.
+        if (!s.overlays.labels) return error("--variant label-size-plus-one: the scenario draws no labels");
+        if (s.roundoff) return error("--variant label-size-plus-one: not for a round-off scenario (its run is the cost)");
+        auto shot = scene::Shot::create(s, scene::share_model(m));
+        if (!shot) return shot.error();
+        const scene::Plan plan = shot->plan(0);
+        if (plan.labels.empty()) return error("--variant label-size-plus-one: the scenario draws no labels");
+        s.overlays.label_size = double(plan.labels.front().size) + 1;
     } else if (variant == "key-times-shifted") {
         // Each interior key of a sequence a tenth of its shorter neighbouring
         // segment later: the same keys, drawn at the wrong times.

@@ -1,8 +1,7 @@
 #include "render/painter.hpp"
 
-#include <stb/stb_easy_font.h>
-
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <utility>
 
@@ -58,28 +57,6 @@ MeshUpload mesh_upload(const model::Model& model, const std::vector<TextureId>& 
     return up;
 }
 
-// stb_easy_font's quads, in pixels with y down, as triangles in NDC of the
-// whole frame (the overlay shader then runs with identity stages).
-void add_text(std::vector<LineVertex>& out, const scene::TextRun& run, int frame_w, int frame_h) {
-    static char buffer[200000];
-    std::string copy = run.text;
-    const int quads = stb_easy_font_print(0, 0, copy.data(), nullptr, buffer, sizeof buffer);
-    const auto* v = reinterpret_cast<const float*>(buffer);  // x, y, z, colour (4 bytes) per vertex
-    const Color c = run.color;
-    const float x = run.x, y = run.y, scale = run.size;
-    const auto ndc = [&](float px, float py) {
-        return LineVertex{{(x + px * scale) / float(frame_w) * 2.0f - 1.0f,
-                           1.0f - (y + py * scale) / float(frame_h) * 2.0f, 0.0f},
-                          {c.r, c.g, c.b, c.a}};
-    };
-    for (int q = 0; q < quads; ++q) {
-        const float* p = v + q * 16;
-        const LineVertex a = ndc(p[0], p[1]), b = ndc(p[4], p[5]), cc = ndc(p[8], p[9]),
-                         d = ndc(p[12], p[13]);
-        out.insert(out.end(), {a, cc, b, a, d, cc});
-    }
-}
-
 Painter::~Painter() {
     release_all();
 }
@@ -88,7 +65,9 @@ Painter::Painter(Painter&& other) noexcept
     : device_(other.device_),
       cache_(std::move(other.cache_)),
       lines_(std::move(other.lines_)),
-      triangles_(std::move(other.triangles_)) {
+      triangles_(std::move(other.triangles_)),
+      fonts_(std::move(other.fonts_)) {
+    other.fonts_.clear();
     other.cache_.clear();
     other.lines_.clear();
     other.triangles_.clear();
@@ -101,6 +80,8 @@ Painter& Painter::operator=(Painter&& other) noexcept {
         cache_ = std::move(other.cache_);
         lines_ = std::move(other.lines_);
         triangles_ = std::move(other.triangles_);
+        fonts_ = std::move(other.fonts_);
+        other.fonts_.clear();
         other.cache_.clear();
         other.lines_.clear();
         other.triangles_.clear();
@@ -126,6 +107,29 @@ void Painter::release_all() {
         device_->destroy_geometry(g);
     lines_.clear();
     triangles_.clear();
+    for (const CachedFont& f : fonts_) device_->destroy_texture(f.texture);
+    fonts_.clear();
+}
+
+Result<const Painter::CachedFont*> Painter::font_for(int size, int halo) {
+    for (std::size_t i = 0; i < fonts_.size(); ++i)
+        if (fonts_[i].size == size && fonts_[i].halo == halo) {
+            std::rotate(fonts_.begin() + static_cast<std::ptrdiff_t>(i), fonts_.begin() + static_cast<std::ptrdiff_t>(i) + 1,
+                        fonts_.end());
+            return &fonts_.back();
+        }
+    auto font = LabelFont::create(size, halo);
+    if (!font) return font.error();
+    auto texture = device_->create_texture({font->atlas_width(), font->atlas_height(), font->atlas_rgba().data(),
+                                            Wrap::ClampToEdge, Wrap::ClampToEdge, true});
+    if (!texture) return texture.error();
+    constexpr std::size_t kKept = 4;
+    if (fonts_.size() == kKept) {
+        device_->destroy_texture(fonts_.front().texture);
+        fonts_.erase(fonts_.begin());
+    }
+    fonts_.push_back({size, halo, std::move(font).value(), *texture});
+    return &fonts_.back();
 }
 
 std::size_t Painter::release_unused() {
@@ -189,6 +193,16 @@ Result<bool> Painter::draw(const scene::Plan& plan, const UiDrawList* ui) {
         mesh = *m;
     }
 
+    // The labels in the frame's face, their atlases made before the frame
+    // begins (a failure then leaves no frame begun, like the mesh's).
+    UiDrawList labels;
+    for (const scene::TextRun& run : plan.labels) {
+        if (run.text.empty()) continue;
+        auto font = font_for(std::clamp(static_cast<int>(std::lround(run.size)), 4, 400), std::clamp(run.halo_width, 1, 64));
+        if (!font) return font.error();
+        add_label(labels, (*font)->font, (*font)->texture, run, plan.width, plan.height);
+    }
+
     auto begun = device_->begin_frame(plan.width, plan.height, plan.samples, plan.clear);
     if (!begun) return begun.error();
 
@@ -209,17 +223,12 @@ Result<bool> Painter::draw(const scene::Plan& plan, const UiDrawList* ui) {
                 draw_geometry(g->topology, g->vertices, g->uniforms, g->state);
         }
     }
-    std::vector<LineVertex> text;
-    for (const scene::TextRun& run : plan.labels)
-        add_text(text, run, plan.width, plan.height);
-    if (!plan.frame_lines.empty() || !text.empty())
+    if (!plan.frame_lines.empty()) {
         device_->set_viewport({0, 0, plan.width, plan.height});
-    if (!plan.frame_lines.empty())
-        draw_geometry(Topology::Lines, plan.frame_lines, plan.frame_uniforms,
-                      DrawState{false, false, false, false});
-    if (!text.empty())
-        draw_geometry(Topology::Triangles, text, plan.frame_uniforms,
-                      DrawState{false, false, false, true});
+        draw_geometry(Topology::Lines, plan.frame_lines, plan.frame_uniforms, DrawState{false, false, false, false});
+    }
+    // The labels after every line.
+    if (!labels.commands.empty()) device_->draw_ui(labels);
     if (ui) device_->draw_ui(*ui);
     return device_->end_frame();
 }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "render/device.hpp"
+#include "render/label_font.hpp"
 #include "scene/plan.hpp"
 
 namespace attitude::render {
@@ -18,11 +19,6 @@ namespace attitude::render {
 // The model's primitives as one mesh upload (textures given as device ids,
 // one per model texture, in order).
 MeshUpload mesh_upload(const model::Model& model, const std::vector<TextureId>& textures);
-
-// Text as stb_easy_font draws it: triangles in the normalised device
-// coordinates of a frame_w x frame_h frame, for a draw with identity stages
-// over the whole frame.
-void add_text(std::vector<LineVertex>& out, const scene::TextRun& run, int frame_w, int frame_h);
 
 class Painter {
   public:
@@ -59,10 +55,20 @@ class Painter {
     void release(CachedModel& cached);
     void release_all();
 
+    // The labels' atlas for a pixel size, made at the first frame that asks
+    // for it (a few sizes are kept: the viewer changes size with the window).
+    struct CachedFont {
+        int size = 0, halo = 0;
+        LabelFont font;
+        TextureId texture = -1;
+    };
+    Result<const CachedFont*> font_for(int size, int halo);
+
     Device* device_;
     std::vector<CachedModel> cache_;
     // Overlay buffers, reused in order each frame: lines and triangles.
     std::vector<GeometryId> lines_, triangles_;
+    std::vector<CachedFont> fonts_;  // most recently used last
 };
 
 }  // namespace attitude::render

@@ -112,8 +112,10 @@ void RecordingDevice::draw_geometry(GeometryId g, const DrawUniforms& u, const D
     calls_.push_back(std::move(c));
 }
 
-void RecordingDevice::draw_ui(const UiDrawList&) {
-    calls_.push_back(call(RecordedCall::Verb::DrawUi));
+void RecordingDevice::draw_ui(const UiDrawList& ui) {
+    RecordedCall c = call(RecordedCall::Verb::DrawUi);
+    c.ui = ui;
+    calls_.push_back(std::move(c));
 }
 
 Result<bool> RecordingDevice::end_frame() {

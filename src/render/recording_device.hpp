@@ -41,6 +41,7 @@ struct RecordedCall {
     Topology topology = Topology::Lines;  // CreateGeometry, DrawGeometry
     std::vector<LineVertex> vertices;     // UpdateGeometry; DrawGeometry: what was drawn
     TextureDesc texture;                  // CreateTexture (its pixels are not kept)
+    UiDrawList ui;                        // DrawUi: the list as drawn
 };
 
 class RecordingDevice final : public Device {

@@ -41,6 +41,59 @@ LabelInks label_inks(Color background) {
     return contrast(lum(light.main), bg) >= contrast(lum(dark.main), bg) ? light : dark;
 }
 
+std::size_t longest_line(const std::string& text) {
+    std::size_t longest = 0, run = 0;
+    for (char ch : text) run = ch == '\n' ? (longest = std::max(longest, run), 0) : run + 1;
+    return std::max(longest, run);
+}
+
+std::size_t line_count(const std::string& text) {
+    return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1;
+}
+
+LabelStyle label_style(const Scenario::Overlays& overlays, Color background, bool transparent, int image_height,
+                       const std::vector<LabelRoom>& rooms) {
+    LabelStyle style;
+    // 12 pixels reads on a small figure; 9 is the least a crowded one gets.
+    constexpr double kSmallest = 9, kSmallestDefault = 12;
+    if (overlays.label_size) {
+        style.size = float(*overlays.label_size);
+    } else {
+        double size = std::max(kSmallestDefault, std::round(image_height / 40.0));
+        for (const LabelRoom& room : rooms) {
+            if (room.longest == 0) continue;
+            // The line and a pad of a third of an em on either side.
+            double fits = double(room.width) / (double(room.longest) * kLabelAdvancePerEm + 2.0 / 3.0);
+            // Down: the lines (DejaVu Sans Mono's line is 2384 / 2048 em) and
+            // a pad of a third of an em above and below.
+            if (room.height > 0)
+                fits = std::min(fits, double(room.height) / (double(room.lines) * 2384.0 / 2048.0 + 2.0 / 3.0));
+            size = std::min(size, std::max(kSmallest, std::floor(fits)));
+        }
+        style.size = float(size);
+    }
+    style.pad = std::max(3.0f, std::round(style.size / 3));
+    if (overlays.label_color) {
+        const auto& c = *overlays.label_color;
+        const Color ink = srgb_to_linear({float(c.r), float(c.g), float(c.b), float(c.a)});
+        style.inks = {ink, ink, ink};
+    } else {
+        style.inks = label_inks(background);
+    }
+    if (transparent) {
+        const Color& m = style.inks.main;
+        const double lum = 0.2126 * double(m.r) + 0.7152 * double(m.g) + 0.0722 * double(m.b);
+        // Against black (0) and white (1) by WCAG's ratio.
+        style.halo = (lum + 0.05) / 0.05 >= 1.05 / (lum + 0.05) ? Color{0, 0, 0, 0.9f} : Color{1, 1, 1, 0.9f};
+        style.halo_width = std::max(2, static_cast<int>(std::lround(style.size / 9)));
+    } else {
+        style.halo = srgb_to_linear(background);
+        style.halo.a = 1;
+        style.halo_width = std::max(1, static_cast<int>(std::lround(style.size / 16)));
+    }
+    return style;
+}
+
 namespace {
 
 // The one place the frame's defaults come from.
@@ -341,6 +394,7 @@ Plan placed_in(Plan plan, int x, int y, int width, int height) {
     for (TextRun& run : plan.labels) {
         run.x += float(x);
         run.y += float(y);
+        if (run.clip.width > 0 && run.clip.height > 0) run.clip.x += x, run.clip.y += y;
     }
     // NDC x in [-1, 1] spans [x, x + w] of the larger frame; y points up,
     // so the plan's top edge (NDC +1) sits at row y from the top.
@@ -364,8 +418,8 @@ Plan plan_frame(const FrameSpec& spec, const ModelRef& model) {
     plan.model = model;
     plan.frame_uniforms = draw_uniforms(StageMatrices{}, spec);
 
-    const float scale = std::max(1.0f, float(std::min(spec.width, spec.height)) / 300.0f);
     const Sequence seq = frame_sequence(spec);
+    std::vector<std::string> labels;
     for (const Cell& cell : layout_cells(spec)) {
         ViewportPlan vp;
         vp.rect = cell.rect;
@@ -397,23 +451,21 @@ Plan plan_frame(const FrameSpec& spec, const ModelRef& model) {
                     MeshDraw{draw_uniforms(stage_matrices(spec, cell.rect, k->key.matrix()), spec),
                              ghost, 0.22f});
         }
-        if (spec.overlays.labels) {
-            // Small enough that the longest line fits its viewport.
-            std::string label = sequence_label(spec, seq, shown, cell.t);
-            std::size_t longest = 0, run = 0;
-            for (char ch : label)
-                run = ch == '\n' ? (longest = std::max(longest, run), 0) : run + 1;
-            longest = std::max(longest, run);
-            const float fit =
-                float(cell.rect.width - 8) / (6.0f * float(std::max<std::size_t>(longest, 1)));
-            const float s = std::max(1.0f, std::min(scale, fit));
-            plan.labels.push_back({std::move(label),
-                                   float(cell.rect.x) + 4 * s,
-                                   float(cell.rect.y) + 4 * s,
-                                   s,
-                                   label_inks(spec.background).main});
-        }
+        if (spec.overlays.labels) labels.push_back(sequence_label(spec, seq, shown, cell.t));
         plan.viewports.push_back(std::move(vp));
+    }
+    if (!labels.empty()) {
+        // One size for the frame: the one every label fits at.
+        std::vector<LabelRoom> rooms;
+        for (std::size_t i = 0; i < labels.size(); ++i)
+            rooms.push_back({plan.viewports[i].rect.width, longest_line(labels[i]), plan.viewports[i].rect.height,
+                             line_count(labels[i])});
+        const LabelStyle style = label_style(spec.overlays, spec.background, spec.transparent, spec.height, rooms);
+        for (std::size_t i = 0; i < labels.size(); ++i) {
+            const Rect& r = plan.viewports[i].rect;
+            plan.labels.push_back({std::move(labels[i]), float(r.x) + style.pad, float(r.y) + style.pad, style.size,
+                                   style.inks.main, style.halo, r, style.halo_width});
+        }
     }
     return plan;
 }

@@ -113,6 +113,35 @@ struct LabelInks {
 LabelInks label_inks(Color background);
 double relative_luminance(Color srgb);  // WCAG 2: of the linear r, g, b, 0.2126 r + 0.7152 g + 0.0722 b
 
+// One frame's labels: one size for all of them (overlays.label_size, else
+// the image height / 40 and at least 12, made smaller, down to 9, until
+// every label fits the room it has, across and down), the pad between a
+// label and its viewport's corner, the inks (overlays.label_color for all
+// three, else label_inks) and the halo: the background itself on an opaque
+// image; on a transparent one, black or white at 90 %, whichever contrasts
+// with the ink, so the label reads on whatever the figure is laid over.
+struct LabelStyle {
+    float size = 16, pad = 4;
+    LabelInks inks;
+    Color halo;  // linear
+    // A sixteenth of the em on an opaque image (1 pixel at 18): it parts the
+    // ink from lines. A ninth on a transparent one (2 at 18): there it is
+    // the ground the ink stands on, over whatever the figure is laid.
+    int halo_width = 1;
+};
+// A label's room: the pixels across (and, when known, down) it has, its
+// longest line's length and its number of lines.
+struct LabelRoom {
+    int width = 0;
+    std::size_t longest = 0;
+    int height = 0;  // 0: no limit
+    std::size_t lines = 1;
+};
+std::size_t longest_line(const std::string& text);
+std::size_t line_count(const std::string& text);
+LabelStyle label_style(const Scenario::Overlays& overlays, Color background, bool transparent, int image_height,
+                       const std::vector<LabelRoom>& rooms);
+
 // `plan` drawn at (x, y) of a larger frame of width x height (the viewer's
 // window, with the plan's frame between its panels): every viewport and
 // label moved by (x, y), the frame lines mapped into the larger frame's
@@ -120,8 +149,8 @@ double relative_luminance(Color srgb);  // WCAG 2: of the linear r, g, b, 0.2126
 Plan placed_in(Plan plan, int x, int y, int width, int height);
 
 // The whole frame: per cell, the model at the interpolated orientation, the
-// world overlays, the key ghosts; then the labels (each as large as fits
-// its viewport, up to one size per image height).
+// world overlays, the key ghosts; then the labels (label_style), each cut
+// to its viewport.
 Plan plan_frame(const FrameSpec& spec, const ModelRef& model);
 
 }  // namespace attitude::scene

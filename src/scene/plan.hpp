@@ -9,8 +9,8 @@
 //                   stages) and its draws in order
 //   MeshDraw        the plan's model with one set of uniforms and state
 //   GeometryDraw    overlay lines or triangles, world or frame coordinates
-//   TextRun         a label: text, pixel position, size, colour (not glyphs:
-//                   the painter turns runs into its font's triangles)
+//   TextRun         a label: text, pixel position, size, colour, halo, clip
+//                   (not glyphs: the painter sets them in its face)
 #pragma once
 
 #include <cstdint>
@@ -63,14 +63,24 @@ struct ViewportPlan {
     std::vector<Draw> draws;
 };
 
-// Text in stb_easy_font's grid (a glyph cell 6 units wide, a line 12 high):
-// `size` pixels per unit, the first line's top-left corner at pixel (x, y).
+// A label in attitude's face (render/label_font.hpp): `size` pixels per em,
+// the first line's top-left corner at pixel (x, y), lines split at '\n'.
+// `halo`, when not clear, outlines every glyph `halo_width` pixels wide so
+// the label reads over lines and the aircraft; `clip`, when it has a size,
+// is where the label may draw (the viewport it labels).
 struct TextRun {
     std::string text;
     float x = 0, y = 0;
-    float size = 1;
+    float size = 16;
     Color color;  // linear
+    Color halo{0, 0, 0, 0};  // linear
+    Rect clip;
+    int halo_width = 1;  // pixels, 1 to 64
 };
+
+// The face's advance per em (DejaVu Sans Mono: 1233 of 2048 units), which
+// the plan uses to fit labels without the font (tests/render checks it).
+inline constexpr double kLabelAdvancePerEm = 1233.0 / 2048.0;
 
 struct Plan {
     int width = 0, height = 0, samples = 1;

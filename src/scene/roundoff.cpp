@@ -240,9 +240,32 @@ Plan plan_roundoff(const Scenario& s, const RoundoffRun& run, const MoonModel& m
     const int n = static_cast<int>(run.approaches.size());
     const Color earth{0.3f, 0.55f, 1.0f, 1}, orbit{0.42f, 0.42f, 0.48f, 1},
         ring{1.0f, 0.8f, 0.2f, 1};
+    // The labels first: one size for all of them (label_style), which the
+    // layout below leaves room for.
+    std::vector<std::string> texts;
+    std::vector<LabelRoom> rooms;
+    std::string note;
+    if (s.overlays.labels) {
+        for (int col = 0; col < n; ++col) {
+            const int across = (col + 1) * spec.width / n - col * spec.width / n;
+            texts.push_back(roundoff_label(run.approaches[static_cast<std::size_t>(col)], ro,
+                                           run.states[static_cast<std::size_t>(col)].at(image)));
+            rooms.push_back({across, longest_line(texts.back())});
+            rooms.push_back({across - 8, std::string("the moon, close up").size()});
+        }
+        if (ro.magnify != 1) {
+            char line[120];
+            std::snprintf(line, sizeof line, "moon and ring: error across the orbit drawn x%g, along it as it is",
+                          ro.magnify);
+            note = line;
+            rooms.push_back({spec.width, note.size()});
+        }
+    }
+    const LabelStyle style = label_style(s.overlays, spec.background, spec.transparent, spec.height, rooms);
+    // DejaVu Sans Mono's line: 2384 of 2048 units per em.
+    const double line_height = double(style.size) * 2384.0 / 2048.0, pad = double(style.pad);
     for (int col = 0; col < n; ++col) {
         const int x0 = col * spec.width / n, x1 = (col + 1) * spec.width / n;
-        const OrbitApproach approach = run.approaches[static_cast<std::size_t>(col)];
         const OrbitState& state = run.states[static_cast<std::size_t>(col)].at(image);
         const RoundoffDrawing drawing = roundoff_drawing(setup, moon, state, ro.magnify);
 
@@ -291,7 +314,7 @@ Plan plan_roundoff(const Scenario& s, const RoundoffRun& run, const MoonModel& m
 
         // The whole orbit, above its plane, between the label and the close view.
         const int split = spec.height * 11 / 20;
-        const int top = s.overlays.labels ? static_cast<int>(std::lround(scale * 4 * 12)) : 0;
+        const int top = s.overlays.labels ? static_cast<int>(std::lround(2 * pad + 4 * line_height)) : 0;
         draw_scene({x0, std::min(top, split / 2), x1 - x0, split - std::min(top, split / 2)},
                    aim({0, 0, 0}, kViewDirection, kViewHalfExtentRadii * setup.orbit_radius));
 
@@ -303,8 +326,9 @@ Plan plan_roundoff(const Scenario& s, const RoundoffRun& run, const MoonModel& m
             unit_vector(Vec3{exact_centre.x, exact_centre.y, 0}).value_or(Vec3{1, 0, 0});
         const Vec3 along{-radial.y, radial.x, 0};
         const double reach = 0.5 * length(drawn_centre - exact_centre) + 2.2 * setup.moon_radius;
-        const Rect inset{x0 + 4, split + 4, x1 - x0 - 8,
-                         spec.height - split - 8 - static_cast<int>(16 * scale)};
+        const int below = note.empty() ? static_cast<int>(16 * scale)
+                                       : static_cast<int>(std::lround(2 * pad + line_height));
+        const Rect inset{x0 + 4, split + 4, x1 - x0 - 8, spec.height - split - 8 - below};
         if (inset.width > 8 && inset.height > 8) {
             draw_scene(inset,
                        aim(focus, -0.9 * along + 1.0 * Vec3{0, 0, 1} + 0.35 * radial, reach));
@@ -322,31 +346,16 @@ Plan plan_roundoff(const Scenario& s, const RoundoffRun& run, const MoonModel& m
         }
 
         if (s.overlays.labels) {
-            const std::string label = roundoff_label(approach, ro, state);
-            std::size_t longest = 0, line = 0;
-            for (char ch : label)
-                line = ch == '\n' ? (longest = std::max(longest, line), 0) : line + 1;
-            longest = std::max(longest, line);
-            const float fit =
-                float(x1 - x0 - 8) / (6.0f * float(std::max<std::size_t>(longest, 1)));
-            const float sc = std::max(1.0f, std::min(scale, fit));
-            plan.labels.push_back({label, float(x0) + 4 * sc, 4 * sc, sc, label_inks(spec.background).main});
-            plan.labels.push_back({"the moon, close up",
-                                   float(inset.x) + 4 * sc,
-                                   float(inset.y) + 4 * sc,
-                                   sc,
-                                   label_inks(spec.background).quiet});
+            const Rect column{x0, 0, x1 - x0, spec.height};
+            plan.labels.push_back({std::move(texts[static_cast<std::size_t>(col)]), float(x0) + style.pad, style.pad,
+                                   style.size, style.inks.main, style.halo, column, style.halo_width});
+            plan.labels.push_back({"the moon, close up", float(inset.x) + style.pad, float(inset.y) + style.pad,
+                                   style.size, style.inks.quiet, style.halo, inset, style.halo_width});
         }
     }
-    if (s.overlays.labels && ro.magnify != 1) {
-        char note[120];
-        std::snprintf(note, sizeof note,
-                      "moon and ring: error across the orbit drawn x%g, along it as it is",
-                      ro.magnify);
-        const float fit = float(spec.width - 8) / (6.0f * float(std::string(note).size()));
-        const float sc = std::max(1.0f, std::min(scale, fit));
-        plan.labels.push_back({note, 4 * sc, float(spec.height) - 14 * sc, sc, label_inks(spec.background).note});
-    }
+    if (!note.empty())
+        plan.labels.push_back({note, style.pad, float(spec.height - pad - line_height), style.size,
+                               style.inks.note, style.halo, Rect{}, style.halo_width});
     return plan;
 }
 

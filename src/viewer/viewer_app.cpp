@@ -37,7 +37,7 @@
 #include "render/painter.hpp"
 #include "scene/shot.hpp"
 #include "viewer/imgui_draw.hpp"
-#include "viewer/ui_font.hpp"
+#include "render/font_face.hpp"
 #include "viewer/viewer_state.hpp"
 
 namespace attitude::viewer {
@@ -291,7 +291,7 @@ private:
     float wanted_ui_scale_ = 0;  // a new scale to apply before the next frame, or 0
     std::optional<render::TextureId> font_texture_;
     // The style and the font at ui_scale_ (DejaVu Sans Mono, embedded:
-    // viewer/ui_font.hpp), the atlas uploaded to the device again.
+    // render/font_face.hpp), the atlas uploaded to the device again.
     Result<bool> apply_ui_scale(float scale);
     // A docked panel's window: at its rectangle (pixels -> points), opaque,
     // not movable; its width may be dragged (read back after Begin).
@@ -1175,10 +1175,10 @@ Result<bool> Viewer::apply_ui_scale(float scale) {
     // every glyph the panels print.
     static const ImWchar kRanges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x1D00, 0x1DBF, 0x2000, 0x206F,
                                       0x2070, 0x209F, 0x2190, 0x21FF, 0x2200, 0x22FF, 0};
-    const auto ttf = ui_font_ttf();
+    const auto ttf = render::font_face_ttf();
     ImFont* added = io.Fonts->AddFontFromMemoryTTF(const_cast<unsigned char*>(ttf.data()), static_cast<int>(ttf.size()),
                                                    std::round(14.0f * ui_scale_ * fb_scale_), &font, kRanges);
-    if (!added) return error(std::string(ui_font_name()) + ": ImGui could not read the embedded face");
+    if (!added) return error(std::string(render::font_face_name()) + ": ImGui could not read the embedded face");
     io.FontGlobalScale = 1.0f / fb_scale_;
     if (font_texture_) device_->destroy_texture(*font_texture_);
     font_texture_.reset();

@@ -47,6 +47,8 @@ MUST_FAIL = {
     "fov-off-1-degree": ["matrix-lerp-singular", "textured-model", "filmstrip"],
     "light-changed": ["aircraft-placement", "degenerate-up", "matrix-nonsense"],
     "culling-reversed": ["identical-keys", "transparent-background", "textured-model"],
+    "label-colour-changed": ["gimbal-lock", "transparent-background", "sequence-loop", "round-off"],
+    "label-size-plus-one": ["gimbal-lock", "one-sample-no-lines", "hemisphere-flip", "all-methods"],
 }
 
 

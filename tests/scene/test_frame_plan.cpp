@@ -152,7 +152,7 @@ TEST(FramePlan, EachViewportDrawsTheInterpolatedModelThenOverlaysThenGhosts) {
 
 TEST(FramePlan, EachOverlayAddsItsOwnLinesAndNothingElse) {
     Scenario s = two_keys();
-    s.overlays = {false, false, false, false, false, false, false};
+    s.overlays = {false, false, false, false, false, false, false, std::nullopt, std::nullopt};
     const Plan bare = plan_of(s);
     for (const ViewportPlan& vp : bare.viewports) {
         ASSERT_EQ(vp.draws.size(), 1u) << "only the model";
@@ -205,20 +205,89 @@ TEST(FramePlan, LabelsAreTextRunsInsideTheirViewports) {
         EXPECT_GT(run.x, float(r.x));
         EXPECT_LT(run.x, float(r.x + r.width));
         EXPECT_GT(run.y, 0.0f);
-        EXPECT_GE(run.size, 1.0f);
-        // The longest line's ink fits the viewport: 6 units a glyph, the last
-        // one's unit of spacing after it not counted.
-        std::size_t longest = 0, line = 0;
-        for (char c : run.text)
-            line = c == '\n' ? (longest = std::max(longest, line), 0) : line + 1;
-        longest = std::max(longest, line);
-        EXPECT_LE(run.x + run.size * (6.0f * float(longest) - 1.0f), float(r.x + r.width))
+        // One size for the frame, the image height / 40 (at least 12) at
+        // most, and the longest line's advance fits the viewport at it.
+        EXPECT_EQ(run.size, plan.labels[0].size);
+        EXPECT_LE(run.size, std::max(12.0f, float(s.image.height) / 40 + 0.5f));
+        EXPECT_GE(run.size, 9.0f);
+        EXPECT_LE(run.x + run.size * float(kLabelAdvancePerEm) * float(longest_line(run.text)), float(r.x + r.width))
             << run.text;
+        EXPECT_EQ(run.clip, r) << "a label draws inside its own viewport only";
+        // On the default dark background: the light ink, with a halo of the background.
+        const Rgba& bg = s.image.background;
+        EXPECT_EQ(run.color, label_inks(Color{float(bg.r), float(bg.g), float(bg.b), 1}).main);
+        EXPECT_EQ(run.halo.a, 1.0f);
     }
     // What each label says (the chapter's gimbal-lock keys at t = 0.5).
     EXPECT_EQ(plan.labels[0].text, "matrix  t=0.50\ndet 0.854 err 0.207");
     EXPECT_EQ(plan.labels[3].text, "slerp  t=0.50\n22.5 of 45.0 deg");
     EXPECT_EQ(plan.labels[1].text, "fixed  t=0.50\n17.1 deg from slerp");
+}
+
+TEST(FramePlan, LabelsTakeTheScenariosSizeAndColourAndAHaloThatReadsOnAnything) {
+    Scenario s = two_keys();
+    s.image.width = 1920, s.image.height = 1080;
+    // Default: the height / 40 (27 at 1080 rows), the longest label fitting.
+    EXPECT_EQ(plan_of(s).labels[0].size, 27.0f);
+    s.overlays.label_size = 30;
+    for (const TextRun& run : plan_of(s).labels) EXPECT_EQ(run.size, 30.0f);
+    s.overlays.label_color = Rgba{1, 0, 0, 1};
+    for (const TextRun& run : plan_of(s).labels) EXPECT_EQ(run.color, (Color{1, 0, 0, 1}));
+    // On white: the dark ink, haloed in white.
+    s.overlays.label_color.reset();
+    s.image.background = {1, 1, 1, 1};
+    const Plan white = plan_of(s);
+    EXPECT_EQ(white.labels[0].color, label_inks({1, 1, 1, 1}).main);
+    EXPECT_LT(white.labels[0].color.r, 0.1f);
+    EXPECT_EQ(white.labels[0].halo, (Color{1, 1, 1, 1}));
+    // Transparent: a halo that contrasts with the ink, whatever is behind.
+    s.image.transparent = true;
+    EXPECT_EQ(plan_of(s).labels[0].halo, (Color{1, 1, 1, 0.9f}));
+    s.image.background = {0.1, 0.1, 0.1, 1};
+    EXPECT_EQ(plan_of(s).labels[0].halo, (Color{0, 0, 0, 0.9f}));
+    // Narrow viewports: one smaller size for all, never below 9 pixels.
+    Scenario narrow = two_keys();
+    narrow.image.width = 1280, narrow.image.height = 720;
+    narrow.methods = {Method::MatrixLerp, Method::FixedLerp, Method::AxisAngleLerp, Method::Slerp,
+                      Method::ExpMapLerp, Method::MatrixLerpOrtho, Method::EulerLerp, Method::Nlerp};
+    const Plan crowded = plan_of(narrow);
+    for (const TextRun& run : crowded.labels) {
+        EXPECT_EQ(run.size, crowded.labels[0].size);
+        EXPECT_LE(run.x + run.size * float(kLabelAdvancePerEm) * float(longest_line(run.text)),
+                  float(run.clip.x + run.clip.width))
+            << run.text;
+    }
+    EXPECT_LT(crowded.labels[0].size, 18.0f);
+    EXPECT_GE(crowded.labels[0].size, 9.0f);
+    narrow.methods.resize(3);
+    for (const TextRun& run : plan_of(narrow).labels) EXPECT_EQ(run.size, 18.0f);  // 720 / 40: room enough
+}
+
+TEST(FramePlan, TheLabelSizeFitsEveryRoomAcrossAndDown) {
+    const Scenario::Overlays auto_size;
+    // 2000 rows: 50 pixels by default; a room 1000 across for 10 characters
+    // allows 149, but 30 down for two lines only 10.
+    EXPECT_EQ(label_style(auto_size, {0, 0, 0, 1}, false, 2000, {{1000, 10, 30, 2}}).size, 10.0f);
+    EXPECT_EQ(label_style(auto_size, {0, 0, 0, 1}, false, 2000, {{1000, 10, 0, 2}}).size, 50.0f);
+    EXPECT_EQ(label_style(auto_size, {0, 0, 0, 1}, false, 2000, {{100, 10, 0, 1}}).size, 14.0f);  // 100 / 6.69
+    EXPECT_EQ(label_style(auto_size, {0, 0, 0, 1}, false, 2000, {{10, 10, 5, 3}}).size, 9.0f);     // never below 9
+    EXPECT_EQ(label_style(auto_size, {0, 0, 0, 1}, false, 200, {}).size, 12.0f);                   // never below 12 by default
+    EXPECT_EQ(label_style(auto_size, {0, 0, 0, 1}, false, 720, {}).halo_width, 1);
+    EXPECT_EQ(label_style(auto_size, {0, 0, 0, 1}, true, 720, {}).halo_width, 2);
+    EXPECT_EQ(label_style(auto_size, {0, 0, 0, 1}, true, 2160, {}).halo_width, 6);
+}
+
+TEST(FramePlan, PlacedInALargerFrameMovesViewportsLabelsAndTheirClips) {
+    const Plan plan = plan_of(two_keys());
+    const Plan moved = placed_in(plan, 30, 40, plan.width + 100, plan.height + 90);
+    ASSERT_EQ(moved.labels.size(), plan.labels.size());
+    for (std::size_t i = 0; i < plan.labels.size(); ++i) {
+        EXPECT_EQ(moved.viewports[i].rect, (Rect{plan.viewports[i].rect.x + 30, plan.viewports[i].rect.y + 40,
+                                                 plan.viewports[i].rect.width, plan.viewports[i].rect.height}));
+        EXPECT_EQ(moved.labels[i].x, plan.labels[i].x + 30);
+        EXPECT_EQ(moved.labels[i].y, plan.labels[i].y + 40);
+        EXPECT_EQ(moved.labels[i].clip, moved.viewports[i].rect) << "the label is still cut to its viewport";
+    }
 }
 
 // The long way turns through 360 - 45 = 315 degrees between keys 45 apart:

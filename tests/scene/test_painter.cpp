@@ -2,6 +2,7 @@
 // order, and decides nothing; it uploads a model once and frees it when the
 // last reference goes (the viewer switching models); and the calls it makes
 // are the plan's, for layouts, overlays, labels and the round-off frame.
+#include <cmath>
 #include <gtest/gtest.h>
 
 #include <string>
@@ -88,21 +89,23 @@ void expect_drawn_exactly(const scene::Plan& plan, const std::vector<RecordedCal
             }
         }
     }
-    if (!plan.frame_lines.empty() || !plan.labels.empty()) {
-        EXPECT_EQ(next(Verb::SetViewport).rect, (Rect{0, 0, plan.width, plan.height}));
-    }
     if (!plan.frame_lines.empty()) {
+        EXPECT_EQ(next(Verb::SetViewport).rect, (Rect{0, 0, plan.width, plan.height}));
         const RecordedCall& c = next(Verb::DrawGeometry);
         EXPECT_EQ(c.vertices.size(), plan.frame_lines.size());
         EXPECT_FALSE(c.state.depth_test);
     }
     if (!plan.labels.empty()) {
-        const RecordedCall& text = next(Verb::DrawGeometry);
-        EXPECT_EQ(text.topology, Topology::Triangles);
-        EXPECT_TRUE(text.state.blend);
-        EXPECT_FALSE(text.state.depth_test);
-        EXPECT_EQ(text.uniforms.object_to_world, plan.frame_uniforms.object_to_world);
-        EXPECT_GT(text.vertices.size(), 0u);
+        // After every line: the labels as one list of quads on the font's
+        // atlas, each run cut to its viewport.
+        const RecordedCall& text = next(Verb::DrawUi);
+        EXPECT_GT(text.ui.vertices.size(), 0u);
+        std::size_t with_clip = 0;
+        for (const UiCommand& c : text.ui.commands) {
+            EXPECT_GE(c.texture, 0);
+            for (const scene::TextRun& run : plan.labels) with_clip += run.clip == c.clip && run.clip.width > 0;
+        }
+        EXPECT_GE(with_clip, plan.labels.size()) << "every run's commands carry its clip";
     }
     if (ui) {
         next(Verb::DrawUi);
@@ -134,7 +137,7 @@ TEST(Painter, DrawsGridsSingleViewportsAndBareFrames) {
     single.layout = Layout::Single;
     single.methods = {Method::ExpMapLerp};
     Scenario bare = gimbal_lock_row();
-    bare.overlays = {false, false, false, false, false, false, false};
+    bare.overlays = {false, false, false, false, false, false, false, std::nullopt, std::nullopt};
     Scenario grounded = gimbal_lock_row();
     grounded.overlays.ground_grid = true;
     for (const Scenario* s : {&grid, &single, &bare, &grounded}) {
@@ -170,32 +173,64 @@ TEST(Painter, TheUiGoesLastAndDrawReadsNoPixels) {
     expect_drawn_exactly(plan, device.last_frame(), true);  // no read_pixels in it
 }
 
-TEST(Painter, LabelsBecomeGlyphTrianglesWhereTheRunSays) {
+TEST(Painter, LabelsBecomeGlyphQuadsOnTheFontAtlasWhereTheRunSays) {
     RecordingDevice device;
     Painter painter(device);
     scene::Plan plan;
     plan.width = 200;
     plan.height = 100;
-    plan.labels.push_back({"I", 50, 20, 2, {1, 0, 0, 1}});
+    scene::TextRun run;
+    run.text = "I";
+    run.x = 50, run.y = 20, run.size = 20;
+    run.color = {1, 0, 0, 1};
+    run.halo = {0, 0, 1, 1};
+    run.clip = {40, 10, 100, 60};
+    plan.labels.push_back(run);
     ASSERT_TRUE(painter.draw(plan));
     const auto frame = device.last_frame();
-    const RecordedCall* text = nullptr;
+    const RecordedCall* ui = nullptr;
     for (const auto& c : frame)
-        if (c.verb == Verb::DrawGeometry) text = &c;
-    ASSERT_NE(text, nullptr);
-    ASSERT_FALSE(text->vertices.empty());
-    EXPECT_EQ(text->vertices.size() % 6, 0u) << "two triangles a quad";
-    // Every glyph vertex lies right of and below the run's corner, in NDC,
-    // and has the run's colour.
-    for (const LineVertex& v : text->vertices) {
-        const float px = (v.position[0] + 1) / 2 * 200, py = (1 - v.position[1]) / 2 * 100;
-        EXPECT_GE(px, 50.0f - 1e-3f);
-        EXPECT_GE(py, 20.0f - 1e-3f);
-        EXPECT_LT(px, 50.0f + 2 * 6);
-        EXPECT_LT(py, 20.0f + 2 * 12);
-        EXPECT_EQ(v.color[0], 1.0f);
-        EXPECT_EQ(v.color[1], 0.0f);
+        if (c.verb == Verb::DrawUi) ui = &c;
+    ASSERT_NE(ui, nullptr);
+    // The atlas, made before the frame: nearest sampling, texel for pixel.
+    int atlas = -1;
+    for (const auto& c : device.calls())
+        if (c.verb == Verb::CreateTexture) {
+            atlas = c.id;
+            EXPECT_TRUE(c.texture.nearest);
+        }
+    ASSERT_GE(atlas, 0);
+    // Halo first, then ink; both on the atlas, both cut to the run's clip.
+    ASSERT_EQ(ui->ui.commands.size(), 2u);
+    const auto font = LabelFont::create(20);
+    ASSERT_TRUE(font);
+    const std::uint32_t halo = 0xffff0000u, ink = 0xff0000ffu;  // r in the low byte
+    for (std::size_t k = 0; k < 2; ++k) {
+        const UiCommand& c = ui->ui.commands[k];
+        EXPECT_EQ(c.texture, atlas);
+        EXPECT_EQ(c.clip, run.clip);
+        EXPECT_EQ(c.index_count, 6u) << "one glyph, one quad";
+        for (std::uint32_t i = c.first_index; i < c.first_index + c.index_count; ++i) {
+            const UiVertex& v = ui->ui.vertices[ui->ui.indices[i]];
+            EXPECT_EQ(v.rgba, k == 0 ? halo : ink);
+            // On whole pixels, right of and below the corner less the halo,
+            // within one advance and one line of it.
+            EXPECT_EQ(v.x, std::floor(v.x));
+            EXPECT_EQ(v.y, std::floor(v.y));
+            const float r = float(font->halo_radius());
+            EXPECT_GE(v.x, 50 - r);
+            EXPECT_GE(v.y, 20 - r);
+            EXPECT_LE(v.x, 50 + float(font->glyph('I').advance) + r);
+            EXPECT_LE(v.y, 20 + float(font->line_height()) + r);
+        }
     }
+    // A clear halo draws no halo quads.
+    plan.labels[0].halo = {0, 0, 0, 0};
+    ASSERT_TRUE(painter.draw(plan));
+    for (const auto& c : device.last_frame())
+        if (c.verb == Verb::DrawUi) {
+            EXPECT_EQ(c.ui.commands.size(), 1u);
+        }
 }
 
 TEST(Painter, UploadsAModelOnceAndReusesItsOverlayBuffers) {
@@ -244,7 +279,7 @@ TEST(Painter, SwitchingModelsFiftyTimesLeavesTheLiveObjectsWhereTheyStarted) {
         ASSERT_TRUE(painter.draw(plan_of(gimbal_lock_row(), current)));
         const LiveObjects one_model = device.live_objects();
         EXPECT_EQ(one_model.meshes, 1u);
-        EXPECT_EQ(one_model.textures, 1u);
+        EXPECT_EQ(one_model.textures, 2u);  // the model's, and the labels' atlas
         for (int i = 0; i < 50; ++i) {
             current = scene::share_model(textured);  // the viewer opening another file
             ASSERT_TRUE(painter.draw(plan_of(gimbal_lock_row(), current)));
@@ -253,7 +288,7 @@ TEST(Painter, SwitchingModelsFiftyTimesLeavesTheLiveObjectsWhereTheyStarted) {
         EXPECT_EQ(painter.cached_models(), 1u);
         // The texture's sampling reaches the device as the model says.
         for (const auto& c : device.calls())
-            if (c.verb == Verb::CreateTexture) {
+            if (c.verb == Verb::CreateTexture && c.texture.width == 4) {  // not the atlas
                 EXPECT_EQ(c.texture.wrap_s, Wrap::Repeat);
                 EXPECT_EQ(c.texture.wrap_t, Wrap::MirroredRepeat);
                 EXPECT_TRUE(c.texture.nearest);

@@ -29,3 +29,8 @@ gtest_discover_tests(attitude_png_tests PROPERTIES LABELS cpu DISCOVERY_TIMEOUT 
 add_test(NAME shot_animation
   COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_animation.py --attitude $<TARGET_FILE:attitude>)
 set_tests_properties(shot_animation PROPERTIES LABELS "gl")
+
+# The figures' labels measured per size and background (contrast, anti-aliasing, size).
+add_test(NAME shot_labels
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_labels.py --attitude $<TARGET_FILE:attitude>)
+set_tests_properties(shot_labels PROPERTIES LABELS "gl")

@@ -414,10 +414,10 @@ class PngWriting(InScratchFolder):
     def test_three_readers_agree_on_opaque_and_transparent_renders(self):
         for extra in ([], ["--transparent"]):
             out = os.path.join(self.tmp, "x.png")
-            r = run("shot", "--preset", "gimbal-lock", "-o", out, "--size", "200x120", *extra)
+            r = run("shot", "--preset", "gimbal-lock", "-o", out, "--size", "400x240", *extra)
             self.assertEqual(r.returncode, 0, r.stderr)
             w, h, pixels = png_pixels(out)
-            self.assertEqual((w, h), (200, 120))
+            self.assertEqual((w, h), (400, 240))
             # What was drawn, where nothing covers the background: the far
             # corners are #20242a (or clear with --transparent).
             for x, y in ((w - 1, 0), (w - 1, h - 1), (w // 2, h - 1)):

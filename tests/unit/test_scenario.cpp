@@ -69,7 +69,8 @@ const char* kFullScenario = R"({
   "image": {"width": 640, "height": 480, "samples": 8, "background": [0.1, 0.2, 0.3, 0.5],
             "transparent": true},
   "overlays": {"labels": false, "world_axes": false, "ground_grid": true, "local_axes": false,
-               "key_ghosts": false, "nose_path": false, "rotation_axis": false},
+               "key_ghosts": false, "nose_path": false, "rotation_axis": false, "label_size": 21.5,
+               "label_color": "#ff8000"},
   "lighting": {"direction": [0, 0, -2], "ambient": 0.6},
   "golden": {"per_pixel_threshold": 3, "max_differing_fraction": 0.25, "min_ssim": 0.5}
 })";
@@ -172,6 +173,8 @@ TEST(Scenario, EveryFieldIsRead) {
     EXPECT_FALSE(s.overlays.labels || s.overlays.world_axes || s.overlays.local_axes ||
                  s.overlays.key_ghosts || s.overlays.nose_path || s.overlays.rotation_axis);
     EXPECT_TRUE(s.overlays.ground_grid);
+    EXPECT_EQ(s.overlays.label_size, 21.5);
+    EXPECT_EQ(s.overlays.label_color, (Rgba{1, 128 / 255.0, 0, 1}));
     EXPECT_EQ(s.lighting.direction, (Vec3{0, 0, -2}));
     EXPECT_EQ(s.lighting.ambient, 0.6);
     EXPECT_EQ(s.golden.per_pixel_threshold, 3);
@@ -682,6 +685,32 @@ TEST(ScenarioOverrides, TheKeyValueForm) {
     EXPECT_EQ(s.keys.to->representation(), Representation::Look);
     EXPECT_EQ(apply_override(s, "observer.fov_deg").error().message,
               "--set 'observer.fov_deg': expected KEY=VALUE, e.g. --set observer.fov_deg=30");
+}
+
+TEST(ScenarioOverrides, LabelSizeAndColourTakeAutoAndRefuseNonsense) {
+    Scenario s = parses(with_keys());
+    EXPECT_FALSE(s.overlays.label_size);
+    EXPECT_FALSE(s.overlays.label_color);
+    ASSERT_TRUE(apply_override(s, "overlays.label_size=30"));
+    EXPECT_EQ(s.overlays.label_size, 30.0);
+    ASSERT_TRUE(apply_override(s, "overlays.label_size=auto"));
+    EXPECT_FALSE(s.overlays.label_size);
+    ASSERT_TRUE(apply_override(s, "overlays.label_color=#00ff00"));
+    EXPECT_EQ(s.overlays.label_color, (Rgba{0, 1, 0, 1}));
+    ASSERT_TRUE(apply_override(s, "overlays.label_color=auto"));
+    EXPECT_FALSE(s.overlays.label_color);
+    EXPECT_EQ(override_fails("overlays.label_size", "3"),
+              "--set overlays.label_size: 3 is out of range (must be in [4, 400])");
+    EXPECT_EQ(override_fails("overlays.label_size", "big"), "--set overlays.label_size: 'big' is not a number");
+    EXPECT_NE(override_fails("overlays.label_color", "red").find("or \"auto\""), std::string::npos);
+    // In a file: null is auto, and what is written reads back.
+    Scenario t = parses(with_keys(R"("overlays": {"label_size": null, "label_color": "auto"})"));
+    EXPECT_FALSE(t.overlays.label_size);
+    t.overlays.label_size = 17;
+    t.overlays.label_color = Rgba{0.2, 0.4, 0.6, 1};
+    EXPECT_EQ(parses(to_json(t)).overlays, t.overlays);
+    EXPECT_NE(fails(with_keys(R"("overlays": {"label_size": "16"})")).find("expected a number or null"),
+              std::string::npos);
 }
 
 TEST(ScenarioOverrides, BadValuesUseTheFilesRulesAndNameTheKey) {

@@ -18,6 +18,7 @@ layout(std140, binding = 0) uniform Draw {
     vec4 light_to_world;    // xyz: unit direction toward the light, w: ambient
     vec4 flags;             // x: use vertex colour, y: use texture, z: clip-space y sign, w: opacity
     vec4 eye_position;      // xyz: EYE in world space
+    vec4 line;              // xy: the viewport in pixels (set by the device), z: a wide line's width in pixels
 } u;
 
 vec4 object_to_world(vec3 p) { return u.object_to_world * vec4(p, 1.0); }

@@ -97,7 +97,7 @@ add_library(attitude_render STATIC
   render/window.cpp
   render/heap_tuning.cpp)
 target_link_libraries(attitude_render PUBLIC attitude_device PRIVATE glfw attitude_warnings ${CMAKE_DL_LIBS})
-attitude_embed_shaders(attitude_render aircraft.vert aircraft.frag overlay.vert overlay.frag capture.vert ui.vert ui.frag resolve.vert resolve.frag)
+attitude_embed_shaders(attitude_render aircraft.vert aircraft.frag overlay.vert overlay.frag wide_line.geom wide_line.frag capture.vert ui.vert ui.frag resolve.vert resolve.frag)
 
 # Animated output (.mp4 .webm .gif .apng) through Debian's FFmpeg libraries,
 # in process (media/animation.hpp). The encoders are a module of their own,

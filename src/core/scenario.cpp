@@ -654,6 +654,16 @@ const std::vector<Field>& fields() {
              s.overlays.label_size = v.number;
              return std::nullopt;
          }},
+        {"overlays.line_width", Kind::NullableNumber,
+         [](S& s, const Value& v, const Context&) -> MaybeProblem {
+             if (v.null) {
+                 s.overlays.line_width.reset();
+                 return std::nullopt;
+             }
+             if (auto p = check_range(v.number, 0.5, 64, false, false)) return p;
+             s.overlays.line_width = v.number;
+             return std::nullopt;
+         }},
         {"overlays.label_color", Kind::Choice,
          [](S& s, const Value& v, const Context&) -> MaybeProblem {
              if (v.text == "auto") {
@@ -1156,7 +1166,7 @@ std::variant<Value, Problem> from_text(const std::string& text, Kind kind) {
             auto n = parse_number(text);
             if (!n) return Problem{n.error().message, {}};
             v.number = *n;
-            if (kind != Kind::Number && std::floor(v.number) != v.number)
+            if (kind != Kind::Number && kind != Kind::NullableNumber && std::floor(v.number) != v.number)
                 return Problem{"expected an integer, got " + fmt(v.number), {}};
             return v;
         }
@@ -1421,6 +1431,7 @@ std::string to_json(const Scenario& s) {
     ov["rotation_axis"] = s.overlays.rotation_axis;
     ov["label_size"] = s.overlays.label_size ? Json(*s.overlays.label_size) : Json(nullptr);
     ov["label_color"] = s.overlays.label_color ? colour_json(*s.overlays.label_color) : Json("auto");
+    ov["line_width"] = s.overlays.line_width ? Json(*s.overlays.line_width) : Json(nullptr);
     j["lighting"]["direction"] = vec_json(s.lighting.direction);
     j["lighting"]["ambient"] = s.lighting.ambient;
     j["golden"]["per_pixel_threshold"] = s.golden.per_pixel_threshold;

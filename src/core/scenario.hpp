@@ -141,6 +141,9 @@ struct Scenario {
         // The labels' colour; none ("auto"): light or dark, whichever
         // contrasts more with the background.
         std::optional<Rgba> label_color;
+        // The overlay lines' width in pixels (0.5 to 64); none: 1.5 per 720
+        // rows of the image, at least 1.
+        std::optional<double> line_width;
         friend bool operator==(const Overlays&, const Overlays&) = default;
     };
     struct Lighting {

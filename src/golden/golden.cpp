@@ -19,6 +19,7 @@
 #include "core/atomic_file.hpp"
 #include "core/orientation_spec.hpp"
 #include "render/painter.hpp"
+#include "scene/frame.hpp"
 #include "scene/shot.hpp"
 
 namespace fs = std::filesystem;
@@ -283,7 +284,7 @@ std::vector<std::string> orphaned_goldens(const std::string& dir, const std::vec
 
 std::vector<std::string> variant_names() {
     return {"key-off-half-degree", "methods-swapped", "t-off-0.02", "fov-off-1-degree", "light-changed",
-            "culling-reversed", "key-times-shifted", "label-colour-changed", "label-size-plus-one"};
+            "culling-reversed", "key-times-shifted", "label-colour-changed", "label-size-plus-one", "line-width-plus-one"};
 }
 
 namespace {
@@ -368,6 +369,9 @@ Result<bool> apply_variant(const std::string& variant, Scenario& s, model::Model
         const scene::Plan plan = shot->plan(0);
         if (plan.labels.empty()) return error("--variant label-size-plus-one: the scenario draws no labels");
         s.overlays.label_size = double(plan.labels.front().size) + 1;
+    } else if (variant == "line-width-plus-one") {
+        // The overlay lines one pixel wider than the image's default.
+        s.overlays.line_width = scene::line_width(s.overlays, s.image.height) + 1;
     } else if (variant == "key-times-shifted") {
         // Each interior key of a sequence a tenth of its shorter neighbouring
         // segment later: the same keys, drawn at the wrong times.

@@ -15,6 +15,7 @@
 // GL's window origin is the lower-left corner, so clip y keeps its sign
 // (flags.z = +1) and only the read-back reverses the rows.
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -102,6 +103,7 @@ public:
         gl_.DeleteProgram(ui_program_);
         gl_.DeleteProgram(mesh_program_);
         gl_.DeleteProgram(overlay_program_);
+        gl_.DeleteProgram(line_program_);
         gl_.DeleteProgram(capture_program_);
         gl_.DeleteProgram(resolve_program_);
         gl_.DeleteVertexArrays(1, &empty_vao_);
@@ -289,6 +291,7 @@ public:
         gl_.Enable(GL_FRAMEBUFFER_SRGB);
         gl_.Disable(GL_SCISSOR_TEST);
         gl_.Viewport(0, 0, width, height);
+        viewport_size_ = {float(width), float(height)};
         gl_.ClearColor(clear.r, clear.g, clear.b, clear.a);
         gl_.ClearDepth(1.0);
         gl_.DepthMask(GL_TRUE);
@@ -315,6 +318,7 @@ public:
         // the frame.
         const int viewport_width = std::min(r.width, max_viewport_[0]), viewport_height = std::min(r.height, max_viewport_[1]);
         gl_.Viewport(r.x, clamp_to_int(std::int64_t{height_} - r.y - viewport_height), viewport_width, viewport_height);
+        viewport_size_ = {float(viewport_width), float(viewport_height)};
         const std::int64_t x0 = std::max<std::int64_t>(r.x, 0), x1 = std::min<std::int64_t>(std::int64_t{r.x} + r.width, width_);
         const std::int64_t top = std::max<std::int64_t>(r.y, 0), bottom = std::min<std::int64_t>(std::int64_t{r.y} + r.height, height_);
         const std::int64_t y0 = height_ - bottom, y1 = height_ - top;  // GL's rows, from the bottom
@@ -361,11 +365,16 @@ public:
         const GlGeometry& g = geometry_.at(id);
         if (g.count == 0) return;
         if (s.depth_test && s.depth_write) depth_written_.wrote_depth();
-        gl_.UseProgram(overlay_program_);
+        const bool lines = g.topology == Topology::Lines;
+        // Lines through wide_line.geom, blended: their edges are a coverage ramp.
+        gl_.UseProgram(lines ? line_program_ : overlay_program_);
         gl_.BindVertexArray(g.vao);
-        apply(s);
+        DrawState state = s;
+        state.blend = state.blend || lines;
+        apply(state);
         DrawUniforms gu = u;
         gu.flags[2] = kClipYSign;
+        gu.line[0] = viewport_size_[0], gu.line[1] = viewport_size_[1];
         upload(gu);
         gl_.DrawArrays(g.topology == Topology::Lines ? GL_LINES : GL_TRIANGLES, 0, g.count);
         gl_.BindVertexArray(0);
@@ -513,6 +522,9 @@ private:
         auto mesh = program("aircraft.vert", "aircraft.frag", false);
         if (!mesh) return mesh.error();
         mesh_program_ = *mesh;
+        auto line = program("overlay.vert", "wide_line.frag", false, "wide_line.geom");
+        if (!line) return line.error();
+        line_program_ = *line;
         auto overlay = program("overlay.vert", "overlay.frag", false);
         if (!overlay) return overlay.error();
         overlay_program_ = *overlay;
@@ -556,7 +568,7 @@ private:
         return true;
     }
 
-    Result<GLuint> program(const char* vs_name, const char* fs_name, bool capture) {
+    Result<GLuint> program(const char* vs_name, const char* fs_name, bool capture, const char* gs_name = nullptr) {
         const auto compile = [&](GLenum stage, const char* name) -> Result<GLuint> {
             const auto source = find_shader(name);
             if (!source) return error(std::string("shader ") + name + " is not built in");
@@ -580,9 +592,20 @@ private:
             gl_.DeleteShader(*vs);
             return fs.error();
         }
+        GLuint gs = 0;
+        if (gs_name) {
+            auto compiled = compile(GL_GEOMETRY_SHADER, gs_name);
+            if (!compiled) {
+                gl_.DeleteShader(*vs);
+                gl_.DeleteShader(*fs);
+                return compiled.error();
+            }
+            gs = *compiled;
+        }
         const GLuint p = gl_.CreateProgram();
         gl_.AttachShader(p, *vs);
         gl_.AttachShader(p, *fs);
+        if (gs) gl_.AttachShader(p, gs);
         if (capture) {
             const char* varyings[] = {"gl_Position"};
             gl_.TransformFeedbackVaryings(p, 1, varyings, GL_INTERLEAVED_ATTRIBS);
@@ -590,6 +613,7 @@ private:
         gl_.LinkProgram(p);
         gl_.DeleteShader(*vs);
         gl_.DeleteShader(*fs);
+        if (gs) gl_.DeleteShader(gs);
         GLint ok = 0;
         gl_.GetProgramiv(p, GL_LINK_STATUS, &ok);
         if (!ok) {
@@ -723,6 +747,8 @@ private:
     gl::Api gl_;
     bool loaded_ = false;  // every entry point in gl_ is there
     DeviceInfo info_;
+    GLuint line_program_ = 0;
+    std::array<float, 2> viewport_size_{1, 1};  // the current viewport's, pixels (wide lines)
     GLuint mesh_program_ = 0, overlay_program_ = 0, capture_program_ = 0, ui_program_ = 0, resolve_program_ = 0, ubo_ = 0;
     GLuint empty_vao_ = 0;  // the resolve triangle's: a core context draws only with a vertex array bound
     GLuint ui_vao_ = 0, ui_buffer_ = 0;

@@ -367,7 +367,13 @@ Result<bool> Context::init(const VulkanOptions& options) {
 
     VkPhysicalDeviceFeatures available{};
     vk.vkGetPhysicalDeviceFeatures(physical, &available);
+    // Overlay lines of a set width are made by a geometry shader
+    // (shaders/wide_line.geom).
+    if (!available.geometryShader)
+        return error("Vulkan: " + info.renderer + " has no geometry shaders, which attitude's lines need; devices: " +
+                     device_names(*this));
     VkPhysicalDeviceFeatures enabled{};
+    enabled.geometryShader = VK_TRUE;
     enabled.vertexPipelineStoresAndAtomics = available.vertexPipelineStoresAndAtomics;
     vertex_stores = enabled.vertexPipelineStoresAndAtomics != VK_FALSE;
     const float priority = 1.0f;

@@ -254,6 +254,7 @@ public:
         VkRect2D all{{0, 0}, {static_cast<std::uint32_t>(width), static_cast<std::uint32_t>(height)}};
         vk_.vkCmdSetScissor(frame_cmd_, 0, 1, &all);
         viewport_empty_ = false;
+        viewport_size_ = {float(width), float(height)};
         depth_written_.begin_frame(width, height);
         return true;
     }
@@ -280,6 +281,7 @@ public:
         const auto [vy, vh] = fit(r.y, r.height, ctx_.limits.maxViewportDimensions[1], lo, hi);
         VkViewport vp{vx, vy, vw, vh, 0.0f, 1.0f};
         vk_.vkCmdSetViewport(frame_cmd_, 0, 1, &vp);
+        viewport_size_ = {vw, vh};  // for the wide lines' pixels
         const PixelBox box = clamped_to_frame(r, targets_.width, targets_.height);
         const int x0 = box.x0, y0 = box.y0, x1 = box.x1, y1 = box.y1;
         VkRect2D scissor{{x0, y0}, {static_cast<std::uint32_t>(x1 - x0), static_cast<std::uint32_t>(y1 - y0)}};
@@ -329,6 +331,7 @@ public:
         if (s.depth_test && s.depth_write) depth_written_.wrote_depth();
         DrawUniforms gu = u;
         gu.flags[2] = kClipYSign;
+        gu.line[0] = viewport_size_[0], gu.line[1] = viewport_size_[1];
         if (!bind(g.topology == Topology::Lines ? Program::Lines : Program::Triangles, s, gu, -1)) return;
         vk_.vkCmdBindVertexBuffers(frame_cmd_, 0, 1, chunks_[g.chunk].buffer.address(), &g.offset);
         vk_.vkCmdDraw(frame_cmd_, static_cast<std::uint32_t>(g.vertices.size()), 1, 0, 0);
@@ -587,6 +590,7 @@ private:
 
     Targets targets_;
     bool recording_ = false, viewport_empty_ = false;
+    std::array<float, 2> viewport_size_{1, 1};  // the current viewport's, pixels (wide lines)
     bool frame_ended_ = false;      // targets_ hold a frame end_frame ended
     bool frame_read_back_ = false;  // ... and targets_.readback holds its pixels
     DepthWrittenRects depth_written_;  // where set_viewport must clear depth

@@ -83,6 +83,7 @@ class Passes {
         OwnedSetLayout set_layout;
         OwnedPipelineLayout layout;
         OwnedShaderModule mesh_vs, mesh_fs, overlay_vs, overlay_fs, ui_vs, ui_fs;
+        OwnedShaderModule line_gs, line_fs;  // wide lines: wide_line.geom and .frag
     };
     // The resolve pass (init_resolve).
     struct ResolvePass {

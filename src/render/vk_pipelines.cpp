@@ -68,7 +68,7 @@ Result<bool> Passes::init_draw() {
     // the base-colour texture.
     VkDescriptorSetLayoutBinding bindings[2]{};
     bindings[0] = {0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, 1,
-                   VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, nullptr};
+                   VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_GEOMETRY_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, nullptr};
     bindings[1] = {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT,
                    nullptr};
     auto sl = set_layout(bindings, 2);
@@ -82,7 +82,8 @@ Result<bool> Passes::init_draw() {
          {std::pair{"aircraft.vert", &draw_.mesh_vs}, std::pair{"aircraft.frag", &draw_.mesh_fs},
           std::pair{"overlay.vert", &draw_.overlay_vs},
           std::pair{"overlay.frag", &draw_.overlay_fs}, std::pair{"ui.vert", &draw_.ui_vs},
-          std::pair{"ui.frag", &draw_.ui_fs}}) {
+          std::pair{"ui.frag", &draw_.ui_fs}, std::pair{"wide_line.geom", &draw_.line_gs},
+          std::pair{"wide_line.frag", &draw_.line_fs}}) {
         auto m = shader_module(name);
         if (!m) return m.error();
         *module = std::move(m).value();
@@ -101,7 +102,11 @@ Result<VkPipeline> Passes::pipeline(Program program, const DrawState& s, int sam
     if (!pass) return pass.error();
     const bool mesh = program == Program::Mesh, ui = program == Program::Ui;
 
-    VkPipelineShaderStageCreateInfo stages[2]{};
+    // Lines go through wide_line.geom (and are blended: their edges are a
+    // coverage ramp), on every device: the geometry shader is enabled at
+    // device creation (vk_context.cpp), which refuses a device without it.
+    const bool lines = program == Program::Lines;
+    VkPipelineShaderStageCreateInfo stages[3]{};
     for (auto& st : stages) {
         st.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
         st.pName = "main";
@@ -109,7 +114,9 @@ Result<VkPipeline> Passes::pipeline(Program program, const DrawState& s, int sam
     stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
     stages[0].module = mesh ? draw_.mesh_vs : ui ? draw_.ui_vs : draw_.overlay_vs;
     stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
-    stages[1].module = mesh ? draw_.mesh_fs : ui ? draw_.ui_fs : draw_.overlay_fs;
+    stages[1].module = mesh ? draw_.mesh_fs : ui ? draw_.ui_fs : lines ? draw_.line_fs : draw_.overlay_fs;
+    stages[2].stage = VK_SHADER_STAGE_GEOMETRY_BIT;
+    stages[2].module = draw_.line_gs;
 
     const std::uint32_t stride = mesh ? std::uint32_t{sizeof(MeshVertex)}
                                  : ui ? std::uint32_t{sizeof(UiVertex)}
@@ -165,7 +172,7 @@ Result<VkPipeline> Passes::pipeline(Program program, const DrawState& s, int sam
     ds.maxDepthBounds = 1.0f;
 
     VkPipelineColorBlendAttachmentState blend{};
-    blend.blendEnable = s.blend ? VK_TRUE : VK_FALSE;
+    blend.blendEnable = s.blend || lines ? VK_TRUE : VK_FALSE;
     blend.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
     blend.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
     blend.colorBlendOp = VK_BLEND_OP_ADD;
@@ -187,7 +194,7 @@ Result<VkPipeline> Passes::pipeline(Program program, const DrawState& s, int sam
 
     VkGraphicsPipelineCreateInfo ci{};
     ci.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO;
-    ci.stageCount = 2;
+    ci.stageCount = lines ? 3 : 2;
     ci.pStages = stages;
     ci.pVertexInputState = &vi;
     ci.pInputAssemblyState = &ia;

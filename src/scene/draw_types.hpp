@@ -43,8 +43,11 @@ struct DrawUniforms {
     std::array<float, 4> light_to_world{0, 1, 0, 0.3f};  // xyz toward the light, w ambient
     std::array<float, 4> flags{0, 0, 1, 1};  // vertex colours, texture, clip y sign, opacity
     std::array<float, 4> eye_position{0, 0, 0, 1};
+    // Lines: x, y the viewport's size in pixels (the device fills them in at
+    // the draw), z the width in pixels (the plan decides; wide_line.geom).
+    std::array<float, 4> line{1, 1, 1, 0};
 };
-static_assert(sizeof(DrawUniforms) == 4 * 64 + 4 * 16, "std140 layout of uniform Draw");
+static_assert(sizeof(DrawUniforms) == 4 * 64 + 5 * 16, "std140 layout of uniform Draw");
 
 struct DrawState {
     bool depth_test = true;

@@ -292,7 +292,28 @@ DrawUniforms draw_uniforms(const StageMatrices& st, const FrameSpec& spec) {
     u.light_to_world = {float(l.x), float(l.y), float(l.z), float(spec.ambient)};
     u.eye_position = {float(spec.observer.eye.x), float(spec.observer.eye.y),
                       float(spec.observer.eye.z), 1};
+    u.line[2] = float(line_width(spec.overlays, spec.height));
     return u;
+}
+
+void fit_lines_to_background(std::vector<LineVertex>& lines, Color background) {
+    const double bg = relative_luminance(background);
+    if (bg <= 0.18) return;
+    // Contrast (bg + 0.05) / (l + 0.05) >= 3.
+    const double most = (bg + 0.05) / 3 - 0.05;
+    for (LineVertex& v : lines) {
+        const double l = 0.2126 * double(v.color[0]) + 0.7152 * double(v.color[1]) + 0.0722 * double(v.color[2]);
+        if (l <= most) continue;
+        const float k = float(std::max(0.0, most) / l);
+        for (int i = 0; i < 3; ++i) v.color[i] *= k;
+    }
+}
+
+double line_width(const Scenario::Overlays& overlays, int image_height) {
+    if (overlays.line_width) return *overlays.line_width;
+    // 1.5 pixels per 720 rows: 1.5 at 720p, 2.25 at 1080p, 4.5 at 2160p (at
+    // least one pixel), so lines keep their weight in print as the type does.
+    return std::max(1.0, 1.5 * image_height / 720.0);
 }
 
 namespace {
@@ -438,6 +459,7 @@ Plan plan_frame(const FrameSpec& spec, const ModelRef& model) {
         StageMatrices world = vp.stages;
         world.object_to_world = Mat4::identity();
         std::vector<LineVertex> lines = overlay_lines(spec, seq, shown, cell.t, r.matrix);
+        fit_lines_to_background(lines, spec.background);
         if (!lines.empty())
             vp.draws.push_back(GeometryDraw{Topology::Lines, std::move(lines),
                                             draw_uniforms(world, spec),

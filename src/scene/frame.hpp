@@ -113,6 +113,16 @@ struct LabelInks {
 LabelInks label_inks(Color background);
 double relative_luminance(Color srgb);  // WCAG 2: of the linear r, g, b, 0.2126 r + 0.7152 g + 0.0722 b
 
+// Line colours for a background (sRGB-encoded): on a light one (relative
+// luminance above 0.18) every colour darker than it needs is scaled down,
+// hue kept, until it has WCAG 2's 3:1 contrast for graphics against it; on a
+// dark one the colours are as drawn (they were chosen for it).
+void fit_lines_to_background(std::vector<LineVertex>& lines, Color background);
+
+// The overlay lines' width in pixels for an image (overlays.line_width, else
+// 1.5 per 720 rows and at least 1); draw_uniforms puts it in DrawUniforms::line.
+double line_width(const Scenario::Overlays& overlays, int image_height);
+
 // One frame's labels: one size for all of them (overlays.label_size, else
 // the image height / 40 and at least 12, made smaller, down to 9, until
 // every label fits the room it has, across and down), the pad between a

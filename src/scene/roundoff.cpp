@@ -293,6 +293,7 @@ Plan plan_roundoff(const Scenario& s, const RoundoffRun& run, const MoonModel& m
             for (const Vec3 axis : {Vec3{tick, 0, 0}, Vec3{0, tick, 0}, Vec3{0, 0, tick}})
                 add_line(lines, p - axis, p + axis, ring);
         }
+        fit_lines_to_background(lines, spec.background);
         const auto draw_scene = [&](const Rect& rect, const FrameSpec& view) {
             ViewportPlan vp;
             vp.rect = rect;
@@ -353,6 +354,7 @@ Plan plan_roundoff(const Scenario& s, const RoundoffRun& run, const MoonModel& m
                                    style.size, style.inks.quiet, style.halo, inset, style.halo_width});
         }
     }
+    fit_lines_to_background(plan.frame_lines, spec.background);
     if (!note.empty())
         plan.labels.push_back({note, style.pad, float(spec.height - pad - line_height), style.size,
                                style.inks.note, style.halo, Rect{}, style.halo_width});

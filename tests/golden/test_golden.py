@@ -49,6 +49,7 @@ MUST_FAIL = {
     "culling-reversed": ["identical-keys", "transparent-background", "textured-model"],
     "label-colour-changed": ["gimbal-lock", "transparent-background", "sequence-loop", "round-off"],
     "label-size-plus-one": ["gimbal-lock", "one-sample-no-lines", "hemisphere-flip", "all-methods"],
+    "line-width-plus-one": ["gimbal-lock", "sequence-loop", "round-off", "up-vector-flip"],
 }
 
 

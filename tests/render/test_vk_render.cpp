@@ -240,7 +240,7 @@ TEST(VkAgainstGl, TheSameFrameOnBothBackends) {
 
     // One sample, no lines (labels, ghosts, the model): the same bytes.
     s.samples = 1;
-    s.overlays = Scenario::Overlays{true, false, false, false, true, false, false, std::nullopt, std::nullopt};
+    s.overlays = Scenario::Overlays{true, false, false, false, true, false, false, std::nullopt, std::nullopt, std::nullopt};
     auto a1 = gl_frames->render(s);
     auto b1 = vk_frames->render(s);
     ASSERT_TRUE(a1.ok() && b1.ok());

@@ -152,7 +152,7 @@ TEST(FramePlan, EachViewportDrawsTheInterpolatedModelThenOverlaysThenGhosts) {
 
 TEST(FramePlan, EachOverlayAddsItsOwnLinesAndNothingElse) {
     Scenario s = two_keys();
-    s.overlays = {false, false, false, false, false, false, false, std::nullopt, std::nullopt};
+    s.overlays = {false, false, false, false, false, false, false, std::nullopt, std::nullopt, std::nullopt};
     const Plan bare = plan_of(s);
     for (const ViewportPlan& vp : bare.viewports) {
         ASSERT_EQ(vp.draws.size(), 1u) << "only the model";
@@ -261,6 +261,36 @@ TEST(FramePlan, LabelsTakeTheScenariosSizeAndColourAndAHaloThatReadsOnAnything) 
     EXPECT_GE(crowded.labels[0].size, 9.0f);
     narrow.methods.resize(3);
     for (const TextRun& run : plan_of(narrow).labels) EXPECT_EQ(run.size, 18.0f);  // 720 / 40: room enough
+}
+
+TEST(FramePlan, OnALightBackgroundEveryLineHasThreeToOneContrast) {
+    Scenario s = two_keys();
+    const auto lines_of = [](const Plan& p) {
+        std::vector<LineVertex> all;
+        for (const ViewportPlan& vp : p.viewports)
+            for (const Draw& d : vp.draws)
+                if (const auto* g = std::get_if<GeometryDraw>(&d); g && g->topology == Topology::Lines)
+                    all.insert(all.end(), g->vertices.begin(), g->vertices.end());
+        return all;
+    };
+    const auto luminance = [](const LineVertex& v) {
+        return 0.2126 * double(v.color[0]) + 0.7152 * double(v.color[1]) + 0.0722 * double(v.color[2]);
+    };
+    const std::vector<LineVertex> dark = lines_of(plan_of(s));
+    s.image.background = {1, 1, 1, 1};
+    const std::vector<LineVertex> white = lines_of(plan_of(s));
+    ASSERT_EQ(dark.size(), white.size());
+    ASSERT_FALSE(white.empty());
+    double brightest = 0;
+    for (std::size_t i = 0; i < white.size(); ++i) {
+        EXPECT_GE(1.05 / (luminance(white[i]) + 0.05), 3.0 - 1e-6);
+        brightest = std::max(brightest, luminance(dark[i]));
+        // The hue kept: each colour is the dark one's scaled.
+        const double k = double(white[i].color[0]) / double(dark[i].color[0]);
+        EXPECT_NEAR(double(white[i].color[1]), k * double(dark[i].color[1]), 1e-5);
+        EXPECT_NEAR(double(white[i].color[2]), k * double(dark[i].color[2]), 1e-5);
+    }
+    EXPECT_GT(brightest, 0.5) << "on the dark background the lines are as drawn, bright";
 }
 
 TEST(FramePlan, TheLabelSizeFitsEveryRoomAcrossAndDown) {

@@ -137,7 +137,7 @@ TEST(Painter, DrawsGridsSingleViewportsAndBareFrames) {
     single.layout = Layout::Single;
     single.methods = {Method::ExpMapLerp};
     Scenario bare = gimbal_lock_row();
-    bare.overlays = {false, false, false, false, false, false, false, std::nullopt, std::nullopt};
+    bare.overlays = {false, false, false, false, false, false, false, std::nullopt, std::nullopt, std::nullopt};
     Scenario grounded = gimbal_lock_row();
     grounded.overlays.ground_grid = true;
     for (const Scenario* s : {&grid, &single, &bare, &grounded}) {

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The figures' labels, measured in what attitude shot writes, at 1280x720,
+"""The figures' labels and lines, measured in what attitude shot writes, at 1280x720,
 1920x1080 and 3840x2160 on the default dark background, on white, and
 transparent (laid over white and over black, as on a slide):
 
@@ -137,6 +137,56 @@ class Labels(unittest.TestCase):
                     # outer edge has ink-grey pixels too: measured opaque only.)
                     if under is None:
                         self.assertAlmostEqual(line, 0.76 * size, delta=2 + 0.03 * size, msg=what)
+
+
+class Lines(unittest.TestCase):
+    """The overlay lines' width scales with the image (1.5 pixels per 720 rows)
+    and their edges are smooth: across the world y axis, the coverage summed
+    over a row (each pixel's share of the way from the background to the
+    line's colour, in linear light) is the width asked for."""
+
+    def setUp(self):
+        self.dir = tempfile.TemporaryDirectory()
+
+    def tearDown(self):
+        self.dir.cleanup()
+
+    def width_across_y_axis(self, path, w, h):
+        data = subprocess.run(["convert", path, "-crop", f"{w}x{h // 2}+0+0", "+repage", "-depth", "8", "rgb:-"],
+                              capture_output=True, check=True, timeout=120).stdout
+        green = lambda i: data[i + 1] > data[i] + 40 and data[i + 1] > data[i + 2] + 40
+        top = next(y for y in range(h // 2) if any(green((y * w + x) * 3) for x in range(w)))
+        row = top + max(4, h // 100)
+        xs = [x for x in range(w) if green((row * w + x) * 3)]
+        self.assertTrue(xs and xs[-1] - xs[0] < 20, f"one thin line in row {row}: {xs[:5]}...")
+        bg_g = linear(data[(row * w + 2) * 3 + 1])
+        line_g = 0.8  # scene/frame.cpp: the world y axis, linear (0.2, 0.8, 0.2)
+        covered = 0.0
+        for x in range(xs[0] - 3, xs[-1] + 4):
+            covered += (linear(data[(row * w + x) * 3 + 1]) - bg_g) / (line_g - bg_g)
+        partial = sum(1 for x in range(xs[0] - 3, xs[-1] + 4)
+                      if 0.08 < (linear(data[(row * w + x) * 3 + 1]) - bg_g) / (line_g - bg_g) < 0.92)
+        return covered, partial
+
+    def test_lines_are_as_wide_as_the_image_asks_and_anti_aliased(self):
+        only_axes = ["--layout", "single", "--methods", "slerp"] + [
+            x for o in ("labels", "local_axes", "key_ghosts", "nose_path", "rotation_axis")
+            for x in ("--set", f"overlays.{o}=false")]
+        for w, h in SIZES:
+            out = os.path.join(self.dir.name, f"axes-{w}.png")
+            r = run("shot", "--size", f"{w}x{h}", *only_axes, "-o", out, "--quiet")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            width, partial = self.width_across_y_axis(out, w, h)
+            want = 1.5 * h / 720
+            print(f"{w}x{h}: the world y axis covers {width:.2f} pixels across (asked {want:.2f}), "
+                  f"{partial} partly covered pixels")
+            self.assertAlmostEqual(width, want, delta=0.3 + 0.05 * want)
+            self.assertGreaterEqual(partial, 1, "a hard-edged line")
+        # And as wide as a scenario says.
+        out = os.path.join(self.dir.name, "wide.png")
+        r = run("shot", "--size", "1280x720", *only_axes, "--set", "overlays.line_width=6", "-o", out, "--quiet")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertAlmostEqual(self.width_across_y_axis(out, 1280, 720)[0], 6, delta=0.6)
 
 
 if __name__ == "__main__":

@@ -70,7 +70,7 @@ const char* kFullScenario = R"({
             "transparent": true},
   "overlays": {"labels": false, "world_axes": false, "ground_grid": true, "local_axes": false,
                "key_ghosts": false, "nose_path": false, "rotation_axis": false, "label_size": 21.5,
-               "label_color": "#ff8000"},
+               "label_color": "#ff8000", "line_width": 3.5},
   "lighting": {"direction": [0, 0, -2], "ambient": 0.6},
   "golden": {"per_pixel_threshold": 3, "max_differing_fraction": 0.25, "min_ssim": 0.5}
 })";
@@ -175,6 +175,7 @@ TEST(Scenario, EveryFieldIsRead) {
     EXPECT_TRUE(s.overlays.ground_grid);
     EXPECT_EQ(s.overlays.label_size, 21.5);
     EXPECT_EQ(s.overlays.label_color, (Rgba{1, 128 / 255.0, 0, 1}));
+    EXPECT_EQ(s.overlays.line_width, 3.5);
     EXPECT_EQ(s.lighting.direction, (Vec3{0, 0, -2}));
     EXPECT_EQ(s.lighting.ambient, 0.6);
     EXPECT_EQ(s.golden.per_pixel_threshold, 3);
@@ -691,8 +692,8 @@ TEST(ScenarioOverrides, LabelSizeAndColourTakeAutoAndRefuseNonsense) {
     Scenario s = parses(with_keys());
     EXPECT_FALSE(s.overlays.label_size);
     EXPECT_FALSE(s.overlays.label_color);
-    ASSERT_TRUE(apply_override(s, "overlays.label_size=30"));
-    EXPECT_EQ(s.overlays.label_size, 30.0);
+    ASSERT_TRUE(apply_override(s, "overlays.label_size=30.5"));
+    EXPECT_EQ(s.overlays.label_size, 30.5);
     ASSERT_TRUE(apply_override(s, "overlays.label_size=auto"));
     EXPECT_FALSE(s.overlays.label_size);
     ASSERT_TRUE(apply_override(s, "overlays.label_color=#00ff00"));
@@ -703,6 +704,12 @@ TEST(ScenarioOverrides, LabelSizeAndColourTakeAutoAndRefuseNonsense) {
               "--set overlays.label_size: 3 is out of range (must be in [4, 400])");
     EXPECT_EQ(override_fails("overlays.label_size", "big"), "--set overlays.label_size: 'big' is not a number");
     EXPECT_NE(override_fails("overlays.label_color", "red").find("or \"auto\""), std::string::npos);
+    EXPECT_EQ(override_fails("overlays.line_width", "0.1"),
+              "--set overlays.line_width: 0.1 is out of range (must be in [0.5, 64])");
+    ASSERT_TRUE(apply_override(s, "overlays.line_width=2.5"));
+    EXPECT_EQ(s.overlays.line_width, 2.5);
+    ASSERT_TRUE(apply_override(s, "overlays.line_width=auto"));
+    EXPECT_FALSE(s.overlays.line_width);
     // In a file: null is auto, and what is written reads back.
     Scenario t = parses(with_keys(R"("overlays": {"label_size": null, "label_color": "auto"})"));
     EXPECT_FALSE(t.overlays.label_size);

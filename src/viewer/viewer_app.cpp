@@ -839,42 +839,119 @@ void Viewer::panel_readouts() {
     }
 }
 
+// A plot's curve colour: the Okabe-Ito palette (told apart with any colour
+// vision), one colour per shown method or curve, in the order shown.
+ImU32 series_colour(std::size_t i) {
+    static const float palette[8][3] = {{0.90f, 0.62f, 0.00f}, {0.34f, 0.71f, 0.91f}, {0.00f, 0.62f, 0.45f},
+                                        {0.94f, 0.89f, 0.26f}, {0.00f, 0.45f, 0.70f}, {0.84f, 0.37f, 0.00f},
+                                        {0.80f, 0.47f, 0.65f}, {0.70f, 0.70f, 0.70f}};
+    const float* c = palette[i % 8];
+    return colour(c[0], c[1], c[2]);
+}
+
 void Viewer::panel_plots() {
     if (!ImGui::CollapsingHeader("Plots over t")) return;
     const auto plots = state_.plots(101);
-    const float width = ImGui::GetContentRegionAvail().x;
-    for (const MethodPlot& p : plots) {
-        const std::string id = shown_label(p.method, p.curve);
-        ImGui::PushID(id.c_str());
-        ImGui::Text("%s", id.c_str());
-        const auto plot = [&](const char* what, const std::vector<double>& values) {
-            std::vector<float> v(values.begin(), values.end());
-            const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
-            char overlay[96];
-            std::snprintf(overlay, sizeof overlay, "%s %.2f..%.2f", what, v.empty() ? 0.0 : double(*lo), v.empty() ? 0.0 : double(*hi));
-            const float top = v.empty() ? 1.0f : std::max(*hi, *lo + 1e-3f);
-            ImGui::PlotLines(what, v.data(), static_cast<int>(v.size()), 0, overlay, v.empty() ? 0.0f : *lo, top,
-                             ImVec2(width, 36 * ui_scale_));
-            // The keys as faint ticks and the current t as a bright line, so
-            // a jump or a corner at a key is seen to be at the key.
-            const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
-            ImDrawList* draw = ImGui::GetWindowDrawList();
-            for (double k : p.key_t) {
-                const float x = a.x + float(k) * (b.x - a.x);
-                draw->AddLine(ImVec2(x, a.y), ImVec2(x, b.y), colour(0.35f, 0.9f, 1.0f, 0.45f));
+    const bool sequence = state_.is_sequence();
+    ImDrawList* draw = ImGui::GetWindowDrawList();
+    const float line_h = ImGui::GetTextLineHeight();
+    // The legend: one swatch and name per curve, wrapped to the column.
+    {
+        const float right = ImGui::GetCursorScreenPos().x + ImGui::GetContentRegionAvail().x;
+        for (std::size_t i = 0; i < plots.size(); ++i) {
+            const std::string name = shown_label(plots[i].method, plots[i].curve);
+            const float w = line_h * 1.4f + ImGui::CalcTextSize(name.c_str()).x;
+            if (i > 0) {
+                ImGui::SameLine(0, line_h);
+                if (ImGui::GetCursorScreenPos().x + w > right) ImGui::NewLine();
             }
-            const float x = a.x + float(state_.t()) * (b.x - a.x);
-            draw->AddLine(ImVec2(x, a.y), ImVec2(x, b.y), colour(1.0f, 0.8f, 0.2f, 0.9f));
+            const ImVec2 at = ImGui::GetCursorScreenPos();
+            draw->AddRectFilled(ImVec2(at.x, at.y + line_h * 0.35f), ImVec2(at.x + line_h, at.y + line_h * 0.65f),
+                                series_colour(i));
+            ImGui::Dummy(ImVec2(line_h * 1.2f, line_h));
+            ImGui::SameLine(0, line_h * 0.2f);
+            ImGui::TextUnformatted(name.c_str());
+        }
+    }
+    // The numbers of every plot's y axis first: their widest sets where all
+    // three plots start, so that their t axes line up.
+    char tick_text[3][3][24];
+    float label_w = 0;
+    for (PlotQuantity q : kPlotQuantities) {
+        const PlotAxis axis = plot_axis(q, plots);
+        for (int k = 0; k < 3; ++k) {
+            char* text = tick_text[static_cast<int>(q)][k];
+            std::snprintf(text, sizeof tick_text[0][0], "%g", tidy(axis.ticks[static_cast<std::size_t>(k)], 3));
+            label_w = std::max(label_w, ImGui::CalcTextSize(text).x);
+        }
+    }
+    for (PlotQuantity q : kPlotQuantities) {
+        const PlotAxis axis = plot_axis(q, plots);
+        ImGui::TextUnformatted(plot_title(q, sequence).c_str());
+        ImGui::PushID(static_cast<int>(q));
+        const auto& ticks = tick_text[static_cast<int>(q)];
+        ImGui::Dummy(ImVec2(1, line_h * 0.5f));  // room for the top number's upper half
+        const ImVec2 origin = ImGui::GetCursorScreenPos();
+        const float width = ImGui::GetContentRegionAvail().x, height = 80 * ui_scale_;
+        ImGui::InvisibleButton("plot", ImVec2(width, height + line_h));
+        const bool hovered = ImGui::IsItemHovered();
+        const ImVec2 a(origin.x + label_w + line_h * 0.4f, origin.y), b(origin.x + width - line_h * 0.4f, origin.y + height);
+        const auto x_of = [&](double t) { return a.x + float(t) * (b.x - a.x); };
+        const auto y_of = [&](double v) {
+            return b.y - float((std::clamp(v, axis.lo, axis.hi) - axis.lo) / (axis.hi - axis.lo)) * (b.y - a.y);
         };
-        plot("##speed", p.angular_speed_deg);
-        plot("##slerp", p.degrees_from_slerp);
-        plot("##det", p.determinant);
+        draw->AddRectFilled(a, b, colour(0.10f, 0.11f, 0.13f));
+        // The y range: a line and a number at the bottom, middle and top.
+        for (int k = 0; k < 3; ++k) {
+            const float y = y_of(axis.ticks[static_cast<std::size_t>(k)]);
+            draw->AddLine(ImVec2(a.x, y), ImVec2(b.x, y), colour(0.35f, 0.37f, 0.42f, k == 1 ? 0.5f : 1.0f));
+            draw->AddText(ImVec2(origin.x, y - line_h * 0.5f), colour(0.7f, 0.72f, 0.76f), ticks[k]);
+        }
+        // The t axis: 0, 0.5 and 1 under the plot; the keys as faint ticks,
+        // the current t as a bright line.
+        for (double t : {0.0, 0.5, 1.0}) {
+            const char* text = t == 0 ? "0" : t == 1 ? "t = 1" : "0.5";
+            const float tw = ImGui::CalcTextSize(text).x;
+            const float x = std::clamp(x_of(t) - tw * 0.5f, a.x, b.x - tw);
+            draw->AddText(ImVec2(x, b.y), colour(0.7f, 0.72f, 0.76f), text);
+        }
+        if (!plots.empty())
+            for (double k : plots.front().key_t)
+                draw->AddLine(ImVec2(x_of(k), a.y), ImVec2(x_of(k), b.y), colour(0.35f, 0.9f, 1.0f, 0.35f));
+        draw->PushClipRect(a, b, true);
+        for (std::size_t i = 0; i < plots.size(); ++i) {
+            const std::vector<double>& ts = plot_times(plots[i], q);
+            const std::vector<double>& vs = plot_values(plots[i], q);
+            std::vector<ImVec2> points;
+            for (std::size_t j = 0; j < ts.size() && j < vs.size(); ++j)
+                if (std::isfinite(vs[j])) points.emplace_back(x_of(ts[j]), y_of(vs[j]));
+            if (points.size() >= 2)
+                draw->AddPolyline(points.data(), static_cast<int>(points.size()), series_colour(i), 0, 1.5f * ui_scale_);
+        }
+        draw->PopClipRect();
+        // White: no curve has it (the palette's yellow is a method's).
+        const float cursor = x_of(state_.t());
+        draw->AddLine(ImVec2(cursor, a.y), ImVec2(cursor, b.y), colour(0.95f, 0.95f, 0.95f, 0.9f), 1.5f * ui_scale_);
+        // Hovering: t under the pointer and every curve's value there.
+        if (hovered && b.x > a.x) {
+            const double t = std::clamp(double((ImGui::GetIO().MousePos.x - a.x) / (b.x - a.x)), 0.0, 1.0);
+            draw->AddLine(ImVec2(x_of(t), a.y), ImVec2(x_of(t), b.y), colour(0.6f, 0.6f, 0.6f, 0.6f));
+            ImGui::BeginTooltip();
+            ImGui::Text("t = %.3f", t);
+            for (std::size_t i = 0; i < plots.size(); ++i) {
+                const ImVec2 at = ImGui::GetCursorScreenPos();
+                ImGui::GetWindowDrawList()->AddRectFilled(ImVec2(at.x, at.y + line_h * 0.35f),
+                                                          ImVec2(at.x + line_h, at.y + line_h * 0.65f), series_colour(i));
+                ImGui::Dummy(ImVec2(line_h * 1.2f, line_h));
+                ImGui::SameLine();
+                ImGui::Text("%-16s %10.4g", shown_label(plots[i].method, plots[i].curve).c_str(),
+                            tidy(plot_value_at(plots[i], q, t), 4));
+            }
+            ImGui::EndTooltip();
+        }
         ImGui::PopID();
     }
-    ImGui::TextDisabled(state_.is_sequence()
-                            ? "per method: angular speed (deg per unit of the keys' time), degrees from piecewise slerp, "
-                              "determinant; cyan ticks: the keys, yellow: t"
-                            : "per method: angular speed (deg per unit t), degrees from slerp, determinant; yellow: t");
+    ImGui::TextDisabled(sequence ? "cyan ticks: the keys; white: t; hover for values" : "white: t; hover for values");
 }
 
 void Viewer::panel_pipeline() {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <numbers>
 #include <system_error>
 
@@ -304,6 +305,63 @@ MethodReadout sequence_readout(SequenceMethod shown, const Sequence& sequence, d
 MethodPlot method_plot(Method method, const Orientation& k0, const Orientation& k1,
                        const InterpolationOptions& options, int samples) {
     return sequence_plot({Curve::Piecewise, method}, Sequence({{0.0, k0}, {1.0, k1}}, options), samples);
+}
+
+std::string plot_title(PlotQuantity q, bool sequence) {
+    switch (q) {
+        case PlotQuantity::AngularSpeed:
+            return sequence ? "angular speed (deg/s of the keys' time)" : "angular speed (deg per unit t)";
+        case PlotQuantity::DegreesFromSlerp:
+            return sequence ? "degrees from piecewise slerp" : "degrees from slerp";
+        case PlotQuantity::Determinant: return "determinant";
+    }
+    return "";
+}
+
+const std::vector<double>& plot_values(const MethodPlot& p, PlotQuantity q) {
+    switch (q) {
+        case PlotQuantity::AngularSpeed: return p.angular_speed_deg;
+        case PlotQuantity::DegreesFromSlerp: return p.degrees_from_slerp;
+        case PlotQuantity::Determinant: return p.determinant;
+    }
+    return p.determinant;
+}
+
+const std::vector<double>& plot_times(const MethodPlot& p, PlotQuantity q) {
+    return q == PlotQuantity::AngularSpeed ? p.speed_t : p.t;
+}
+
+double nice_ceiling(double v) {
+    const double decade = std::pow(10.0, std::floor(std::log10(v)));
+    for (double step : {1.0, 2.0, 2.5, 5.0, 10.0})
+        if (step * decade >= v * (1 - 1e-12)) return step * decade;
+    return 10 * decade;
+}
+
+PlotAxis plot_axis(PlotQuantity q, const std::vector<MethodPlot>& plots) {
+    double lo = 0, hi = 0;
+    for (const MethodPlot& p : plots)
+        for (double v : plot_values(p, q))
+            if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+    const double least = q == PlotQuantity::AngularSpeed ? 10 : q == PlotQuantity::DegreesFromSlerp ? 5 : 1;
+    PlotAxis axis;
+    axis.lo = lo < 0 ? -nice_ceiling(-lo) : 0;
+    axis.hi = std::max(least, nice_ceiling(std::max(hi, 1e-300)));
+    if (q == PlotQuantity::Determinant) axis.hi = std::max(axis.hi, 1.0);
+    axis.ticks = {axis.lo, 0.5 * (axis.lo + axis.hi), axis.hi};
+    return axis;
+}
+
+double plot_value_at(const MethodPlot& p, PlotQuantity q, double t) {
+    const std::vector<double>& ts = plot_times(p, q);
+    const std::vector<double>& vs = plot_values(p, q);
+    if (ts.empty() || vs.size() != ts.size()) return std::numeric_limits<double>::quiet_NaN();
+    if (t <= ts.front()) return vs.front();
+    if (t >= ts.back()) return vs.back();
+    const auto it = std::upper_bound(ts.begin(), ts.end(), t);
+    const std::size_t i = static_cast<std::size_t>(it - ts.begin());
+    const double u = (t - ts[i - 1]) / (ts[i] - ts[i - 1]);
+    return vs[i - 1] + u * (vs[i] - vs[i - 1]);
 }
 
 MethodPlot sequence_plot(SequenceMethod shown, const Sequence& sequence, int samples) {

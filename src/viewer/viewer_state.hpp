@@ -207,6 +207,36 @@ MethodPlot method_plot(Method method, const Orientation& k0, const Orientation& 
                        const InterpolationOptions& options, int samples = 101);  // samples >= 2
 MethodPlot sequence_plot(SequenceMethod shown, const Sequence& sequence, int samples = 101);
 
+// One quantity's plot: every shown method's (and curve's) values over t on
+// one set of axes, so that they are compared at a glance.
+enum class PlotQuantity { AngularSpeed, DegreesFromSlerp, Determinant };
+inline constexpr PlotQuantity kPlotQuantities[] = {PlotQuantity::AngularSpeed, PlotQuantity::DegreesFromSlerp,
+                                                   PlotQuantity::Determinant};
+// The title with its unit: "angular speed (deg per unit t)", and for a
+// sequence "(deg/s of the keys' time)"; "degrees from slerp" (a sequence:
+// "from piecewise slerp"); "determinant".
+std::string plot_title(PlotQuantity q, bool sequence);
+// A method plot's values of the quantity, and the t each stands at.
+const std::vector<double>& plot_values(const MethodPlot& p, PlotQuantity q);
+const std::vector<double>& plot_times(const MethodPlot& p, PlotQuantity q);
+
+// The y axis a quantity's curves are drawn on: from 0 (the determinant:
+// from the lowest value when that is below 0) up to a round number (1, 2,
+// 2.5 or 5 times a power of ten) at or above the highest value, and at
+// least the quantity's own span (10 deg per unit t, 5 degrees, 1), so that a
+// flat line reads as flat and a 0.1-degree wobble as small; `ticks` at the
+// bottom, the middle and the top.
+struct PlotAxis {
+    double lo = 0, hi = 1;
+    std::vector<double> ticks;
+};
+PlotAxis plot_axis(PlotQuantity q, const std::vector<MethodPlot>& plots);
+double nice_ceiling(double v);  // the least 1, 2, 2.5 or 5 x 10^k at or above v; v > 0
+
+// The value a plot's samples give at t (linear between samples, the ends
+// held): what hovering over a plot reads out.
+double plot_value_at(const MethodPlot& p, PlotQuantity q, double t);
+
 // ---- observer navigation ------------------------------------------------------
 // Pure functions of mouse deltas in pixels (x right, y down) and the viewport's
 // size; each returns the new observer settings (fov, near, far, up kept).

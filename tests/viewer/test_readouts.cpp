@@ -47,6 +47,59 @@ TEST(Plots, MatrixLerpDeterminantIsZeroHalfwayBetweenPlusAndMinus90AboutY) {
         EXPECT_NEAR(plot.determinant[i], std::pow(1 - 2 * plot.t[i], 2), 1e-12) << plot.t[i];
 }
 
+TEST(Plots, NiceCeilingsAreOneTwoTwoAndAHalfOrFiveTimesAPowerOfTen) {
+    EXPECT_EQ(nice_ceiling(0.7), 1);
+    EXPECT_EQ(nice_ceiling(1), 1);
+    EXPECT_EQ(nice_ceiling(1.01), 2);
+    EXPECT_EQ(nice_ceiling(2.2), 2.5);
+    EXPECT_EQ(nice_ceiling(3), 5);
+    EXPECT_EQ(nice_ceiling(45.1), 50);
+    EXPECT_EQ(nice_ceiling(120), 200);
+    EXPECT_NEAR(nice_ceiling(0.0123), 0.02, 1e-15);
+}
+
+TEST(Plots, OneAxisPerQuantityForEveryMethodWithAFlatLineReadingAsFlat) {
+    const Orientation k0 = spec("fixed:xyz:0,90,0"), k1 = spec("fixed:xyz:90,45,90");
+    std::vector<MethodPlot> plots;
+    for (Method m : kFiveMethods) plots.push_back(method_plot(m, k0, k1, {}, 41));
+    // Speed: from 0 up past every method's fastest, so slerp's constant
+    // 45 deg per unit t sits in the middle of the axis, not on an edge.
+    const PlotAxis speed = plot_axis(PlotQuantity::AngularSpeed, plots);
+    EXPECT_EQ(speed.lo, 0);
+    double fastest = 0;
+    for (const MethodPlot& p : plots)
+        for (double v : p.angular_speed_deg) fastest = std::max(fastest, v);
+    EXPECT_GE(speed.hi, fastest);
+    EXPECT_LT(speed.hi, 2.5 * fastest);
+    EXPECT_EQ(speed.ticks, (std::vector<double>{0, speed.hi / 2, speed.hi}));
+    // Slerp alone: a flat 45 is drawn on 0..50, in the upper part, not as a
+    // full-height wobble; degrees from slerp, all zero, on 0..5.
+    const std::vector<MethodPlot> slerp_only = {method_plot(Method::Slerp, k0, k1, {}, 41)};
+    EXPECT_EQ(plot_axis(PlotQuantity::AngularSpeed, slerp_only).hi, 50);
+    EXPECT_EQ(plot_axis(PlotQuantity::DegreesFromSlerp, slerp_only).hi, 5);
+    EXPECT_EQ(plot_axis(PlotQuantity::DegreesFromSlerp, slerp_only).lo, 0);
+    // The determinant: 0 to 1 for rotations; below 0 when the lerp's is.
+    EXPECT_EQ(plot_axis(PlotQuantity::Determinant, slerp_only).hi, 1);
+    const std::vector<MethodPlot> flip = {
+        method_plot(Method::MatrixLerp, spec("axis:0,1,0:0"), spec("axis:0,1,0:180"), {}, 41)};
+    const PlotAxis det = plot_axis(PlotQuantity::Determinant, flip);
+    EXPECT_LE(det.lo, *std::min_element(flip[0].determinant.begin(), flip[0].determinant.end()));
+    EXPECT_EQ(det.hi, 1);
+    EXPECT_EQ(plot_title(PlotQuantity::AngularSpeed, false), "angular speed (deg per unit t)");
+    EXPECT_EQ(plot_title(PlotQuantity::DegreesFromSlerp, true), "degrees from piecewise slerp");
+}
+
+TEST(Plots, HoveringReadsTheValueAtAnyT) {
+    const MethodPlot p = method_plot(Method::MatrixLerp, spec("axis:0,1,0:90"), spec("axis:0,1,0:-90"), {}, 11);
+    EXPECT_NEAR(plot_value_at(p, PlotQuantity::Determinant, 0.5), 0, 1e-15);
+    EXPECT_NEAR(plot_value_at(p, PlotQuantity::Determinant, 0.0), 1, 1e-15);
+    EXPECT_NEAR(plot_value_at(p, PlotQuantity::Determinant, -1), 1, 1e-15);  // held at the ends
+    // Between samples 0.5 and 0.6: the line between their values.
+    EXPECT_NEAR(plot_value_at(p, PlotQuantity::Determinant, 0.55), 0.5 * (p.determinant[5] + p.determinant[6]), 1e-12);
+    // Speed samples sit at the intervals' middles.
+    EXPECT_NEAR(plot_value_at(p, PlotQuantity::AngularSpeed, p.speed_t[3]), p.angular_speed_deg[3], 1e-12);
+}
+
 TEST(Readouts, MatrixLerpReportsItsNearestRotation) {
     const MethodReadout r =
         method_readout(Method::MatrixLerp, spec("axis:0,1,0:90"), spec("axis:0,1,0:-90"), 0.5, {});

@@ -102,6 +102,7 @@ struct ViewArgs {
     bool print_device_objects = false;  // tests: the device's live objects at exit
     bool no_vsync = false;
     std::string ui_scale;               // --ui-scale S: the panels' scale (default: the monitor's content scale)
+    std::string open;                   // --open a,b: panels open from the start
 };
 CLI::App* add_view_command(CLI::App& app, ViewArgs& args);
 int run_view(const ViewArgs& args, std::ostream& out, std::ostream& err);

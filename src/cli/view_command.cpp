@@ -3,6 +3,7 @@
 // --set overrides), opens a window for the backend asked for and hands over
 // to viewer/viewer_app.cpp. Without a display it fails with a message (exit
 // 1), or with --fallback PATH renders the same scenario headless to PATH.
+#include <algorithm>
 #include <charconv>
 #include <iostream>
 #include <ostream>
@@ -47,6 +48,11 @@ CLI::App* add_view_command(CLI::App& app, ViewArgs& a) {
     sub->add_option("--ui-scale", a.ui_scale,
                     "the panels' size, 0.75 to 2.5 (a projector: 1.5 or 2; Ctrl+= and Ctrl+- step it while running); "
                     "default: the monitor's content scale");
+    sub->add_option("--open", a.open, "panels open from the start, comma-separated: " + [] {
+        std::string names;
+        for (const auto& n : viewer::panel_names()) names += (names.empty() ? "" : ", ") + n;
+        return names;
+    }());
     sub->add_option("--fallback", a.fallback,
                     "when no window can be opened (no display), render the scenario headless to this PNG instead "
                     "(as attitude shot -o PATH would) and exit 0");
@@ -89,6 +95,22 @@ int run_view(const ViewArgs& a, std::ostream& out, std::ostream& err) {
             return bad("--ui-scale '" + a.ui_scale + "': expected a number from 0.75 to 2.5 (1: the default size)");
         ui_scale = *parsed;
     }
+    std::vector<std::string> open_panels;
+    if (!a.open.empty()) {
+        std::string rest = a.open;
+        for (std::size_t at = 0; at <= rest.size();) {
+            const std::size_t comma = std::min(rest.find(',', at), rest.size());
+            const std::string name = rest.substr(at, comma - at);
+            const auto& known = viewer::panel_names();
+            if (std::find(known.begin(), known.end(), name) == known.end()) {
+                std::string list;
+                for (const auto& n : known) list += (list.empty() ? "" : ", ") + n;
+                return bad("--open " + a.open + ": no panel '" + name + "' (panels: " + list + ")");
+            }
+            open_panels.push_back(name);
+            at = comma + 1;
+        }
+    }
     window_options.title = "attitude view" + (a.preset.empty() ? a.scenario.empty() ? "" : " - " + a.scenario : " - " + a.preset);
 
     auto window = render::open_window(backend, window_options);
@@ -121,6 +143,7 @@ int run_view(const ViewArgs& a, std::ostream& out, std::ostream& err) {
     options.drop_after_first_frame = a.drops;
     options.print_device_objects = a.print_device_objects;
     options.ui_scale = ui_scale;
+    options.open_panels = std::move(open_panels);
     return viewer::run_viewer(**window, options, out, err);
 }
 

@@ -238,6 +238,12 @@ public:
     int run();
 
 private:
+    // Before a panel's header: opens it on the first frame when --open named it.
+    void open_if_asked(const char* panel) const {
+        const auto& o = options_.open_panels;
+        if (std::find(o.begin(), o.end(), panel) != o.end()) ImGui::SetNextItemOpen(true, ImGuiCond_Once);
+    }
+
     render::Window& window_;
     const ViewerOptions& options_;
     std::ostream& out_;
@@ -540,6 +546,7 @@ void Viewer::key_ball(int index) {
 }
 
 void Viewer::panel_keys() {
+    open_if_asked("keys");
     if (!ImGui::CollapsingHeader("Keys", ImGuiTreeNodeFlags_DefaultOpen)) return;
     if (ImGui::BeginTabBar("keys")) {
         // The open tab is the selected key: a click on a tab selects it, and
@@ -671,6 +678,7 @@ void Viewer::panel_keys() {
 }
 
 void Viewer::panel_time() {
+    open_if_asked("time");
     if (!ImGui::CollapsingHeader("Time", ImGuiTreeNodeFlags_DefaultOpen)) return;
     Playback& p = state_.playback();
     double t = p.t();
@@ -759,6 +767,7 @@ void Viewer::timeline() {
 }
 
 void Viewer::panel_methods() {
+    open_if_asked("methods");
     if (!ImGui::CollapsingHeader("Methods and overlays")) return;
     int column = 0;
     for (Method m : kAllMethods) {
@@ -809,6 +818,7 @@ void Viewer::panel_methods() {
 }
 
 void Viewer::panel_readouts() {
+    open_if_asked("readouts");
     if (!ImGui::CollapsingHeader("Readouts at t", ImGuiTreeNodeFlags_DefaultOpen)) return;
     const auto readouts = state_.readouts();
     for (const MethodReadout& r : readouts) {
@@ -850,6 +860,7 @@ ImU32 series_colour(std::size_t i) {
 }
 
 void Viewer::panel_plots() {
+    open_if_asked("plots");
     if (!ImGui::CollapsingHeader("Plots over t")) return;
     const auto plots = state_.plots(101);
     const bool sequence = state_.is_sequence();
@@ -955,6 +966,7 @@ void Viewer::panel_plots() {
 }
 
 void Viewer::panel_pipeline() {
+    open_if_asked("pipeline");
     if (!ImGui::CollapsingHeader("Pipeline")) return;
     const Scenario s = state_.exported_scenario();
     const Method m = state_.selected_method();
@@ -997,6 +1009,7 @@ void Viewer::panel_pipeline() {
 }
 
 void Viewer::panel_observer() {
+    open_if_asked("observer");
     if (!ImGui::CollapsingHeader("Observer")) return;
     const auto& o = state_.scenario().observer;
     Vec3 eye = o.eye, coi = o.coi, up = o.up;
@@ -1009,6 +1022,7 @@ void Viewer::panel_observer() {
 }
 
 void Viewer::panel_model_and_export() {
+    open_if_asked("model");
     if (!ImGui::CollapsingHeader("Model, screenshot, export")) return;
     ImGui::TextWrapped("model: %s", state_.scenario().model.path.c_str());
     const bool entered = ImGui::InputText("##model", &model_path_text_, ImGuiInputTextFlags_EnterReturnsTrue);
@@ -1492,6 +1506,12 @@ int Viewer::run() {
 }
 
 }  // namespace
+
+const std::vector<std::string>& panel_names() {
+    static const std::vector<std::string> names = {"time",     "keys",  "methods", "observer",
+                                                   "model",    "readouts", "plots", "pipeline"};
+    return names;
+}
 
 int run_viewer(render::Window& window, const ViewerOptions& options, std::ostream& out, std::ostream& err) {
     Viewer viewer(window, options, out, err);

@@ -36,7 +36,14 @@ struct ViewerOptions {
     // The panels' scale, 0.75 to 2.5 (Ctrl+= and Ctrl+- step it); 0: the
     // monitor's content scale.
     double ui_scale = 0;
+    // Panels open from the start (--open), by the names of panel_names():
+    // a lesson's screen set up from the command line, and the README's image.
+    std::vector<std::string> open_panels;
 };
+
+// The panels --open names, in the order the columns show them: time, keys,
+// methods, observer, model, readouts, plots, pipeline.
+const std::vector<std::string>& panel_names();
 
 // Runs the viewer in an open window until it is closed (Esc, the window's
 // close button, or exit_after_frames). Returns the exit status: 0 on a clean

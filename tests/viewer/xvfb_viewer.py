@@ -635,6 +635,40 @@ class ViewerRoundoff(ViewerHelpers, unittest.TestCase):
         self.assert_quits_cleanly()
 
 
+class ViewerPlots(ViewerHelpers, unittest.TestCase):
+    """--open plots: the right column's plots, one per quantity, each method's
+    curve in its own colour (viewer_app.cpp series_colour, Okabe-Ito)."""
+
+    COLOURS = {"matrix": (230, 158, 0), "fixed": (87, 181, 232), "axis-angle": (0, 158, 115),
+               "slerp": (240, 227, 66), "expmap": (0, 115, 179)}
+
+    def tearDown(self):
+        self.stop()
+
+    def count_near(self, image, region, rgb, tolerance=24):
+        w, h, data = image
+        x0, y0, x1, y1 = region
+        n = 0
+        for y in range(y0, y1):
+            row = data[(y * w + x0) * 3:(y * w + x1) * 3]
+            for i in range(0, len(row), 3):
+                n += all(abs(row[i + k] - rgb[k]) <= tolerance for k in range(3))
+        return n
+
+    def test_open_plots_draws_every_method_in_its_colour_beside_the_frame(self):
+        self.start("--open", "plots", size="1600x900")
+        image = rgb_pixels(self.screenshot_path("shift+F12"))
+        right = (self.frame[0] + self.frame[2], 0, image[0], image[1])
+        counts = {name: self.count_near(image, right, rgb) for name, rgb in self.COLOURS.items()}
+        print(f"plot pixels per method colour: {counts}")
+        for name, n in counts.items():
+            self.assertGreater(n, 20, f"{name}: its legend swatch or curve is missing ({counts})")
+        # fixed's angular speed and distance from slerp are curves across the
+        # column (a legend swatch alone is under 100 pixels).
+        self.assertGreater(counts["fixed"], 400, counts)
+        self.assert_quits_cleanly()
+
+
 class NoDisplay(unittest.TestCase):
     def run_view(self, *extra):
         env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
@@ -664,6 +698,9 @@ class NoDisplay(unittest.TestCase):
             r = self.run_view("--fallback", "/nonexistent-dir/x.png", *extra)
             self.assertEqual(r.returncode, 2, (extra, r.stderr))
             self.assertIn("attitude: error:", r.stderr)
+        r = self.run_view("--fallback", "/nonexistent-dir/x.png", "--open", "plots,charts")
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("attitude: error: --open plots,charts: no panel 'charts' (panels: time, keys,", r.stderr)
         for extra in (["--ui-scale", "9"], ["--ui-scale", "big"], ["--ui-scale", "0.5"]):
             r = self.run_view("--fallback", "/nonexistent-dir/x.png", *extra)
             self.assertEqual(r.returncode, 2, (extra, r.stderr))
@@ -681,7 +718,7 @@ def main():
     parser.add_argument("--keep", action="store_true", help="keep the work folder")
     parser.add_argument("--artifacts", help="copy the F12 screenshot and the screen grab here")
     ARGS, rest = parser.parse_known_args()
-    cases = {"session": [ViewerSession], "interaction": [ViewerMouse, ViewerDrop, ViewerRoundoff],
+    cases = {"session": [ViewerSession], "interaction": [ViewerMouse, ViewerDrop, ViewerRoundoff, ViewerPlots],
              "fallback": [NoDisplay]}[ARGS.case]
     loader = unittest.TestLoader()
     tests = [t for c in cases for t in loader.loadTestsFromTestCase(c) if not ARGS.only or ARGS.only in t.id()]

@@ -144,6 +144,7 @@ int run_view(const ViewArgs& a, std::ostream& out, std::ostream& err) {
     options.print_device_objects = a.print_device_objects;
     options.ui_scale = ui_scale;
     options.open_panels = std::move(open_panels);
+    options.start_card = a.scenario.empty() && a.preset.empty() && a.sets.empty();
     return viewer::run_viewer(**window, options, out, err);
 }
 

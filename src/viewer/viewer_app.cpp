@@ -262,6 +262,7 @@ private:
     std::string model_path_text_, export_path_text_ = "attitude-view.json";
     bool screenshot_ = false, screenshot_with_panels_ = false;
     double frame_ms_ = 0;
+    bool start_card_ = false;  // set from the options in run()
     std::vector<float> frame_ms_history_ = std::vector<float>(120, 0.0f);
     int frames_drawn_ = 0;
     float ui_scale_ = 1;
@@ -290,6 +291,7 @@ private:
     void panel_methods();
     void panel_readouts();
     void panel_plots();
+    void card_start_here();
     void timeline();
     int timeline_key_ = -1;  // the key a press on the timeline landed on, or -1
     DockLayout dock_;        // this frame's columns, status strip and frame, in framebuffer pixels
@@ -1037,6 +1039,35 @@ void Viewer::panel_model_and_export() {
     if (ImGui::Button("with panels (Shift+F12)")) screenshot_ = true, screenshot_with_panels_ = true;
 }
 
+void Viewer::card_start_here() {
+    ImGui::TextColored(ImVec4(0.6f, 0.85f, 1, 1), "Start here");
+    ImGui::TextWrapped(
+        "Five ways to turn the aircraft from key K0 to key K1, side by side, each at the same t. Drag t or press "
+        "Space to move between the keys; drag in the ball, or right-drag a viewport, to turn a key and watch the "
+        "methods part ways.");
+    ImGui::TextWrapped("Then open a preset: each is one of the chapter's figures, with what to look for.");
+    for (const PresetGuide& g : preset_guides()) {
+        if (ImGui::SmallButton(g.title.c_str())) {
+            auto opened = state_.open_preset(g.name, options_.data_folder + "/scenarios");
+            if (opened) {
+                if (auto loaded = load_model(state_.scenario().model.path, true); !loaded) say(loaded.error().message);
+                else say("preset " + g.name);
+            }
+        }
+        if (ImGui::IsItemHovered()) {
+            ImGui::BeginTooltip();
+            ImGui::PushTextWrapPos(ImGui::GetFontSize() * 30.0f);
+            ImGui::TextUnformatted(g.what_to_look_for.c_str());
+            ImGui::PopTextWrapPos();
+            ImGui::EndTooltip();
+        }
+    }
+    ImGui::TextDisabled("F1: every key and mouse binding.");
+    ImGui::SameLine();
+    if (ImGui::SmallButton("hide this card")) start_card_ = false;
+    ImGui::Separator();
+}
+
 void Viewer::menu_presets() {
     if (!ImGui::BeginMenu("Presets")) return;
     for (const PresetGuide& g : preset_guides()) {
@@ -1212,6 +1243,8 @@ void Viewer::build_panels() {
                 }
                 ImGui::EndMenuBar();
             }
+            if (start_card_ && !state_.preset_name().empty()) start_card_ = false;
+            if (start_card_) card_start_here();
             if (const PresetGuide* g = find_preset_guide(state_.preset_name())) {
                 ImGui::TextColored(ImVec4(0.6f, 0.85f, 1, 1), "%s", g->title.c_str());
                 ImGui::TextWrapped("%s", g->what_to_look_for.c_str());
@@ -1287,6 +1320,7 @@ void Viewer::export_scenario(const std::string& path) {
 }
 
 int Viewer::run() {
+    start_card_ = options_.start_card;
     glfwSetWindowUserPointer(window_.handle(), &input_);
     // Ours first: ImGui's callbacks call the ones installed before them.
     glfwSetKeyCallback(window_.handle(), on_key);
@@ -1462,9 +1496,21 @@ int Viewer::run() {
             break;
         }
         const double work_ms = (glfwGetTime() - now) * 1000.0;
-        frame_ms_ = frames_drawn_ == 0 ? work_ms : 0.9 * frame_ms_ + 0.1 * work_ms;
-        frame_ms_history_.erase(frame_ms_history_.begin());
-        frame_ms_history_.push_back(float(work_ms));
+        // The status line's figure: the median of the last 15 frames, the
+        // first two left out (shader compiles), so that it is what a frame
+        // costs now, not what the start-up cost.
+        if (frames_drawn_ >= 2) {
+            frame_ms_history_.erase(frame_ms_history_.begin());
+            frame_ms_history_.push_back(float(work_ms));
+            std::vector<float> recent(frame_ms_history_.end() - 15, frame_ms_history_.end());
+            std::erase(recent, 0.0f);
+            if (!recent.empty()) {
+                std::nth_element(recent.begin(), recent.begin() + std::ptrdiff_t(recent.size() / 2), recent.end());
+                frame_ms_ = double(recent[recent.size() / 2]);
+            }
+        } else {
+            frame_ms_ = work_ms;
+        }
         if (++frames_drawn_ == 1) {
             // Tests wait for this line before they send keys.
             const auto& info = device_->info();

@@ -39,6 +39,10 @@ struct ViewerOptions {
     // Panels open from the start (--open), by the names of panel_names():
     // a lesson's screen set up from the command line, and the README's image.
     std::vector<std::string> open_panels;
+    // The "start here" card at the top of the left column: on the default
+    // screen (no scenario file, preset or override), until hidden or a
+    // preset is opened.
+    bool start_card = false;
 };
 
 // The panels --open names, in the order the columns show them: time, keys,

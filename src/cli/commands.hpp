@@ -103,6 +103,8 @@ struct ViewArgs {
     bool no_vsync = false;
     std::string ui_scale;               // --ui-scale S: the panels' scale (default: the monitor's content scale)
     std::string open;                   // --open a,b: panels open from the start
+    bool play = false;                  // --play: start playing
+    bool print_frame_times = false;     // benchmarks: the frames' median and p95 at exit
 };
 CLI::App* add_view_command(CLI::App& app, ViewArgs& args);
 int run_view(const ViewArgs& args, std::ostream& out, std::ostream& err);

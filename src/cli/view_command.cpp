@@ -53,6 +53,9 @@ CLI::App* add_view_command(CLI::App& app, ViewArgs& a) {
         for (const auto& n : viewer::panel_names()) names += (names.empty() ? "" : ", ") + n;
         return names;
     }());
+    sub->add_flag("--play", a.play, "start playing (Space pauses)");
+    sub->add_flag("--print-frame-times", a.print_frame_times,
+                  "for benchmarks: at exit, print the frames' median and 95th-percentile times (the first two left out)");
     sub->add_option("--fallback", a.fallback,
                     "when no window can be opened (no display), render the scenario headless to this PNG instead "
                     "(as attitude shot -o PATH would) and exit 0");
@@ -144,6 +147,8 @@ int run_view(const ViewArgs& a, std::ostream& out, std::ostream& err) {
     options.print_device_objects = a.print_device_objects;
     options.ui_scale = ui_scale;
     options.open_panels = std::move(open_panels);
+    options.play = a.play;
+    options.print_frame_times = a.print_frame_times;
     options.start_card = a.scenario.empty() && a.preset.empty() && a.sets.empty();
     return viewer::run_viewer(**window, options, out, err);
 }

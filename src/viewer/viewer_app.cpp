@@ -263,6 +263,7 @@ private:
     bool screenshot_ = false, screenshot_with_panels_ = false;
     double frame_ms_ = 0;
     bool start_card_ = false;  // set from the options in run()
+    std::vector<double> frame_times_ms_;  // every frame's after the first two (--print-frame-times)
     std::vector<float> frame_ms_history_ = std::vector<float>(120, 0.0f);
     int frames_drawn_ = 0;
     float ui_scale_ = 1;
@@ -1321,6 +1322,7 @@ void Viewer::export_scenario(const std::string& path) {
 
 int Viewer::run() {
     start_card_ = options_.start_card;
+    if (options_.play) state_.playback().play();
     glfwSetWindowUserPointer(window_.handle(), &input_);
     // Ours first: ImGui's callbacks call the ones installed before them.
     glfwSetKeyCallback(window_.handle(), on_key);
@@ -1500,6 +1502,7 @@ int Viewer::run() {
         // first two left out (shader compiles), so that it is what a frame
         // costs now, not what the start-up cost.
         if (frames_drawn_ >= 2) {
+            if (options_.print_frame_times && frame_times_ms_.size() < 1000000) frame_times_ms_.push_back(work_ms);
             frame_ms_history_.erase(frame_ms_history_.begin());
             frame_ms_history_.push_back(float(work_ms));
             std::vector<float> recent(frame_ms_history_.end() - 15, frame_ms_history_.end());
@@ -1530,6 +1533,15 @@ int Viewer::run() {
         if (options_.exit_after_frames > 0 && frames_drawn_ >= options_.exit_after_frames) break;
     }
 
+    if (options_.print_frame_times && !frame_times_ms_.empty()) {
+        std::vector<double> t = frame_times_ms_;
+        std::sort(t.begin(), t.end());
+        const auto at = [&](double q) { return t[std::min(t.size() - 1, static_cast<std::size_t>(q * double(t.size())))]; };
+        char line[160];
+        std::snprintf(line, sizeof line, "attitude view: frame times over %zu frames: median %.1f ms, p95 %.1f ms\n",
+                      t.size(), at(0.5), at(0.95));
+        out_ << line << std::flush;
+    }
     if (!options_.export_on_exit.empty()) {
         auto written = write_file_atomically(options_.export_on_exit, state_.exported_json());
         if (!written) err_ << "attitude: error: --export-on-exit: " << written.error().message << "\n", status = 1;

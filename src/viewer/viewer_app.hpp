@@ -43,6 +43,10 @@ struct ViewerOptions {
     // screen (no scenario file, preset or override), until hidden or a
     // preset is opened.
     bool start_card = false;
+    // For benchmarks (tools/bench/viewer_bench.sh): start playing, and at
+    // exit print the frames' times (median and 95th percentile).
+    bool play = false;
+    bool print_frame_times = false;
 };
 
 // The panels --open names, in the order the columns show them: time, keys,

@@ -221,6 +221,7 @@ public:
         if (!context_->make_current())
             return error("OpenGL: cannot make the " + context_->kind() + " context current on this thread (one thread per device)");
         frame_ = Frame::None;  // the last frame's pixels are drawn over from here
+        pending_ui_.clear();   // an abandoned frame's
         if (width <= 0 || height <= 0)
             return error("OpenGL: a frame needs a positive size, not " + std::to_string(width) + "x" + std::to_string(height));
         // Larger than the driver's targets: refused here, with the limit, not
@@ -382,6 +383,19 @@ public:
 
     void draw_ui(const UiDrawList& ui) override {
         if (ui.commands.empty() || ui.vertices.empty() || ui.indices.empty()) return;
+        // With several samples, kept until end_frame draws it over the
+        // resolved frame: the interface and the labels gain nothing from
+        // multisampling (their edges are coverage in their textures), and
+        // blending them into every sample of the whole window was most of a
+        // viewer frame on llvmpipe (tools/bench/README.md, viewer benchmark).
+        if (samples_ > 1) {
+            pending_ui_.push_back(ui);
+            return;
+        }
+        draw_ui_now(ui);
+    }
+
+    void draw_ui_now(const UiDrawList& ui) {
         context_->make_current();
         // One buffer, the vertices then the indices (UiVertex is 20 bytes, so
         // the indices stay 4-byte aligned), refilled every call. Orphaning it
@@ -446,7 +460,14 @@ public:
         frame_ = Frame::None;
         // Off for the resolve and for a window's copy (a blit is scissored).
         gl_.Disable(GL_SCISSOR_TEST);
-        if (samples_ > 1) resolve();
+        if (samples_ > 1) {
+            resolve();
+            // The interface over the resolved frame (draw_ui).
+            gl_.BindFramebuffer(GL_FRAMEBUFFER, resolve_fbo_);
+            for (const UiDrawList& ui : pending_ui_) draw_ui_now(ui);
+            pending_ui_.clear();
+            gl_.Disable(GL_SCISSOR_TEST);
+        }
         if (context_->has_window()) show_in_window();
         if (const GLenum e = gl_.GetError(); e != GL_NO_ERROR) return error("OpenGL error " + gl_error_name(e) + " while drawing the frame");
         frame_ = Frame::Ended;
@@ -748,6 +769,7 @@ private:
     bool loaded_ = false;  // every entry point in gl_ is there
     DeviceInfo info_;
     GLuint line_program_ = 0;
+    std::vector<UiDrawList> pending_ui_;  // a multisampled frame's interface, drawn after the resolve
     std::array<float, 2> viewport_size_{1, 1};  // the current viewport's, pixels (wide lines)
     GLuint mesh_program_ = 0, overlay_program_ = 0, capture_program_ = 0, ui_program_ = 0, resolve_program_ = 0, ubo_ = 0;
     GLuint empty_vao_ = 0;  // the resolve triangle's: a core context draws only with a vertex array bound

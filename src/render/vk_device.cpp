@@ -236,6 +236,7 @@ public:
         begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
         if (VkResult r = vk_.vkBeginCommandBuffer(frame_cmd_, &begin); r != VK_SUCCESS) return vk_error("vkBeginCommandBuffer", r);
         recording_ = true;
+        pending_ui_.clear();  // an abandoned frame's
         VkClearValue clears[3]{};
         clears[0].color = {{clear.r, clear.g, clear.b, clear.a}};
         clears[1].depthStencil = {1.0f, 0};
@@ -339,6 +340,19 @@ public:
 
     void draw_ui(const UiDrawList& ui) override {
         if (!recording_ || ui.commands.empty() || ui.vertices.empty() || ui.indices.empty()) return;
+        // With several samples, kept until end_frame draws it in the resolve
+        // pass, over the resolved frame: the interface and the labels gain
+        // nothing from multisampling (their edges are coverage in their
+        // textures), and blending them into every sample of the whole window
+        // was most of a viewer frame on lavapipe (tools/bench/README.md).
+        if (targets_.samples > 1) {
+            pending_ui_.push_back(ui);
+            return;
+        }
+        draw_ui_now(ui);
+    }
+
+    void draw_ui_now(const UiDrawList& ui) {
         // A command whose indices or vertices lie past the lists is skipped
         // (render/frame_checks.hpp); the others still draw. An unknown
         // texture draws colour only, as -1 does.
@@ -392,6 +406,14 @@ public:
         vk_.vkCmdEndRenderPass(frame_cmd_);
         if (targets_.samples > 1) {
             passes_.record_resolve(frame_cmd_, targets_);
+            bound_pipeline_ = VK_NULL_HANDLE;
+            // The interface over the resolved frame (draw_ui), in the
+            // resolve pass, then the pass ends.
+            in_resolve_pass_ = true;
+            for (const UiDrawList& ui : pending_ui_) draw_ui_now(ui);
+            in_resolve_pass_ = false;
+            pending_ui_.clear();
+            vk_.vkCmdEndRenderPass(frame_cmd_);
             bound_pipeline_ = VK_NULL_HANDLE;
         }
         // A headless frame is read (that is what it is for): the copy is
@@ -558,7 +580,7 @@ private:
     // The pipeline for this program and state at the frame's sample count,
     // its uniforms in the stream and the descriptor set that points there.
     bool bind(Program program, const DrawState& s, const DrawUniforms& u, TextureId texture) {
-        auto p = passes_.pipeline(program, s, targets_.samples);
+        auto p = passes_.pipeline(program, s, targets_.samples, in_resolve_pass_);
         if (!p) return fail(p.error().message), false;
         if (*p != bound_pipeline_) {
             vk_.vkCmdBindPipeline(frame_cmd_, VK_PIPELINE_BIND_POINT_GRAPHICS, *p);
@@ -591,6 +613,8 @@ private:
     Targets targets_;
     bool recording_ = false, viewport_empty_ = false;
     std::array<float, 2> viewport_size_{1, 1};  // the current viewport's, pixels (wide lines)
+    std::vector<UiDrawList> pending_ui_;         // a multisampled frame's interface, drawn after the resolve
+    bool in_resolve_pass_ = false;
     bool frame_ended_ = false;      // targets_ hold a frame end_frame ended
     bool frame_read_back_ = false;  // ... and targets_.readback holds its pixels
     DepthWrittenRects depth_written_;  // where set_viewport must clear depth

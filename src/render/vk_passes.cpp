@@ -269,7 +269,6 @@ void Passes::record_resolve(VkCommandBuffer cmd, const Targets& t) const {
     vk.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, resolve_.layout, 0, 1,
                                &resolve_.set, 0, nullptr);
     vk.vkCmdDraw(cmd, 3, 1, 0, 0);
-    vk.vkCmdEndRenderPass(cmd);
 }
 
 // ---- frame targets ----------------------------------------------------------------

@@ -51,13 +51,16 @@ class Passes {
     // (what was made goes with it). `sampler`: bound with the multisampled
     // colour in the resolve pass's set.
     Result<Targets> make_targets(int width, int height, int samples, VkSampler sampler);
-    // Records the resolve pass (init_resolve) into the frame's commands.
+    // Records the resolve pass (init_resolve) into the frame's commands,
+    // leaving it open: the device draws its interface over the resolved
+    // frame (Program::Ui with after_resolve) and then ends it.
     void record_resolve(VkCommandBuffer cmd, const Targets& t) const;
 
     // ---- draws (vk_pipelines.cpp) ----
 
-    // The pipeline for this program and state at `samples`, made on first use.
-    Result<VkPipeline> pipeline(Program program, const DrawState& s, int samples);
+    // The pipeline for this program and state at `samples`, made on first
+    // use; after_resolve: for the resolve pass (one sample, no depth).
+    Result<VkPipeline> pipeline(Program program, const DrawState& s, int samples, bool after_resolve = false);
     VkPipelineLayout draw_layout() const { return draw_.layout; }
     // Set 0 for a chunk of the frame's stream (`buffer`, its Draw blocks) and
     // a texture (one of `textures`, or `white` for -1), made on first use.

@@ -93,12 +93,14 @@ Result<bool> Passes::init_draw() {
 
 // ---- pipelines --------------------------------------------------------------------
 
-Result<VkPipeline> Passes::pipeline(Program program, const DrawState& s, int samples) {
+Result<VkPipeline> Passes::pipeline(Program program, const DrawState& s, int samples, bool after_resolve) {
+    if (after_resolve) samples = 1;
     const std::uint32_t key = static_cast<std::uint32_t>(program) | (s.depth_test ? 4u : 0u) |
                               (s.depth_write ? 8u : 0u) | (s.cull_back_faces ? 16u : 0u) |
-                              (s.blend ? 32u : 0u) | (static_cast<std::uint32_t>(samples) << 8);
+                              (s.blend ? 32u : 0u) | (after_resolve ? 64u : 0u) |
+                              (static_cast<std::uint32_t>(samples) << 8);
     if (auto it = pipelines_.find(key); it != pipelines_.end()) return it->second.get();
-    auto pass = render_pass(samples);
+    auto pass = after_resolve ? Result<VkRenderPass>(resolve_.pass) : render_pass(samples);
     if (!pass) return pass.error();
     const bool mesh = program == Program::Mesh, ui = program == Program::Ui;
 
@@ -201,7 +203,7 @@ Result<VkPipeline> Passes::pipeline(Program program, const DrawState& s, int sam
     ci.pViewportState = &vp;
     ci.pRasterizationState = &rs;
     ci.pMultisampleState = &ms;
-    ci.pDepthStencilState = &ds;
+    ci.pDepthStencilState = after_resolve ? nullptr : &ds;  // the resolve pass has no depth
     ci.pColorBlendState = &cb;
     ci.pDynamicState = &dy;
     ci.layout = draw_.layout;

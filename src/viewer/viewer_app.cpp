@@ -293,6 +293,7 @@ private:
     void panel_readouts();
     void panel_plots();
     void card_start_here();
+    void open_preset(const PresetGuide& g);  // from the menu or the start card; the status line says how it went
     void timeline();
     int timeline_key_ = -1;  // the key a press on the timeline landed on, or -1
     DockLayout dock_;        // this frame's columns, status strip and frame, in framebuffer pixels
@@ -1040,6 +1041,26 @@ void Viewer::panel_model_and_export() {
     if (ImGui::Button("with panels (Shift+F12)")) screenshot_ = true, screenshot_with_panels_ = true;
 }
 
+void Viewer::open_preset(const PresetGuide& g) {
+    auto opened = state_.open_preset(g.name, options_.data_folder + "/scenarios");
+    if (!opened) return;
+    if (auto loaded = load_model(state_.scenario().model.path, true); !loaded) say(loaded.error().message);
+    else say("preset " + g.name);
+}
+
+namespace {
+
+// What a preset shows, as a tooltip over its menu item or button.
+void preset_tooltip(const PresetGuide& g) {
+    ImGui::BeginTooltip();
+    ImGui::PushTextWrapPos(ImGui::GetFontSize() * 30.0f);
+    ImGui::TextUnformatted(g.what_to_look_for.c_str());
+    ImGui::PopTextWrapPos();
+    ImGui::EndTooltip();
+}
+
+}  // namespace
+
 void Viewer::card_start_here() {
     ImGui::TextColored(ImVec4(0.6f, 0.85f, 1, 1), "Start here");
     ImGui::TextWrapped(
@@ -1049,19 +1070,9 @@ void Viewer::card_start_here() {
     ImGui::TextWrapped("Then open a preset: each is one of the chapter's figures, with what to look for.");
     for (const PresetGuide& g : preset_guides()) {
         if (ImGui::SmallButton(g.title.c_str())) {
-            auto opened = state_.open_preset(g.name, options_.data_folder + "/scenarios");
-            if (opened) {
-                if (auto loaded = load_model(state_.scenario().model.path, true); !loaded) say(loaded.error().message);
-                else say("preset " + g.name);
-            }
+            open_preset(g);
         }
-        if (ImGui::IsItemHovered()) {
-            ImGui::BeginTooltip();
-            ImGui::PushTextWrapPos(ImGui::GetFontSize() * 30.0f);
-            ImGui::TextUnformatted(g.what_to_look_for.c_str());
-            ImGui::PopTextWrapPos();
-            ImGui::EndTooltip();
-        }
+        if (ImGui::IsItemHovered()) preset_tooltip(g);
     }
     ImGui::TextDisabled("F1: every key and mouse binding.");
     ImGui::SameLine();
@@ -1073,19 +1084,9 @@ void Viewer::menu_presets() {
     if (!ImGui::BeginMenu("Presets")) return;
     for (const PresetGuide& g : preset_guides()) {
         if (ImGui::MenuItem(g.title.c_str(), nullptr, g.name == state_.preset_name())) {
-            auto opened = state_.open_preset(g.name, options_.data_folder + "/scenarios");
-            if (opened) {
-                if (auto loaded = load_model(state_.scenario().model.path, true); !loaded) say(loaded.error().message);
-                else say("preset " + g.name);
-            }
+            open_preset(g);
         }
-        if (ImGui::IsItemHovered()) {
-            ImGui::BeginTooltip();
-            ImGui::PushTextWrapPos(ImGui::GetFontSize() * 30.0f);
-            ImGui::TextUnformatted(g.what_to_look_for.c_str());
-            ImGui::PopTextWrapPos();
-            ImGui::EndTooltip();
-        }
+        if (ImGui::IsItemHovered()) preset_tooltip(g);
     }
     ImGui::EndMenu();
 }

@@ -255,6 +255,7 @@ private:
     std::optional<render::Painter> painter_;
     scene::ModelRef model_;  // the interpolation frame's model
     std::vector<Vec3> object_vertices_;  // for picking
+    std::vector<std::array<std::uint32_t, 3>> object_triangles_;  // indices into object_vertices_
     ViewerState state_;
 
     // What only the window has.
@@ -293,7 +294,8 @@ private:
     void panel_readouts();
     void panel_plots();
     void card_start_here();
-    void open_preset(const PresetGuide& g);  // from the menu or the start card; the status line says how it went
+    void open_preset(const PresetGuide& g);
+    void mark_picked_vertex(scene::Plan& plan) const;  // from the menu or the start card; the status line says how it went
     void timeline();
     int timeline_key_ = -1;  // the key a press on the timeline landed on, or -1
     DockLayout dock_;        // this frame's columns, status strip and frame, in framebuffer pixels
@@ -333,8 +335,13 @@ Result<bool> Viewer::load_model(const std::string& path, bool first) {
     // plan holds the model any more (render::Painter).
     model_ = scene::share_model(std::move(model).value());
     object_vertices_.clear();
-    for (const auto& p : model_.model->primitives)
+    object_triangles_.clear();
+    for (const auto& p : model_.model->primitives) {
+        const auto base = static_cast<std::uint32_t>(object_vertices_.size());
         for (const auto& v : p.positions) object_vertices_.push_back({double(v.x), double(v.y), double(v.z)});
+        for (std::size_t i = 0; i + 2 < p.indices.size(); i += 3)
+            object_triangles_.push_back({base + p.indices[i], base + p.indices[i + 1], base + p.indices[i + 2]});
+    }
     state_.clear_pick();
     if (!first) say("opened " + path);
     return true;
@@ -487,7 +494,7 @@ void Viewer::handle_mouse() {
     if (!viewport) return;
     if (ImGui::IsMouseClicked(ImGuiMouseButton_Left) && io.KeyCtrl) {
         // Also on stdout, for scripts and tests (docs/viewer.md).
-        if (const auto picked = state_.pick(object_vertices_, fx, fy)) {
+        if (const auto picked = state_.pick(object_vertices_, object_triangles_, fx, fy)) {
             const PipelinePoint& p = picked->point;
             char text[240];
             std::snprintf(text, sizeof text, "picked vertex %zu in %s: object (%.4f, %.4f, %.4f) screen (%.1f, %.1f)",
@@ -1041,6 +1048,28 @@ void Viewer::panel_model_and_export() {
     if (ImGui::Button("with panels (Shift+F12)")) screenshot_ = true, screenshot_with_panels_ = true;
 }
 
+// The picked vertex (Ctrl+click) as a small white cross in every viewport,
+// where each method puts it, over everything (no depth test): the same
+// vertex of the model, moved by each method's orientation.
+void Viewer::mark_picked_vertex(scene::Plan& plan) const {
+    const auto& picked = state_.picked();
+    if (!picked || picked->vertex >= object_vertices_.size()) return;
+    const Vec3 p = object_vertices_[picked->vertex];
+    const double arm = 0.06;  // in the model's units (the aircraft is about 2 long)
+    std::vector<LineVertex> cross;
+    for (const Vec3 d : {Vec3{arm, 0, 0}, Vec3{0, arm, 0}, Vec3{0, 0, arm}})
+        for (const Vec3 end : {p - d, p + d})
+            cross.push_back({{float(end.x), float(end.y), float(end.z)}, {1, 1, 1, 1}});
+    for (scene::ViewportPlan& vp : plan.viewports) {
+        // The viewport's own stages, the method's orientation included.
+        std::optional<DrawUniforms> stages;
+        for (const scene::Draw& d : vp.draws)
+            if (const auto* mesh = std::get_if<scene::MeshDraw>(&d); mesh && !stages) stages = mesh->uniforms;
+        if (stages)
+            vp.draws.push_back(scene::GeometryDraw{Topology::Lines, cross, *stages, DrawState{false, false, false, true}});
+    }
+}
+
 void Viewer::open_preset(const PresetGuide& g) {
     auto opened = state_.open_preset(g.name, options_.data_folder + "/scenarios");
     if (!opened) return;
@@ -1465,7 +1494,8 @@ int Viewer::run() {
         // bundled preset); the row has one image.
         // The frame's own plan (what attitude shot of the export draws), and
         // the same placed between the panels of the window.
-        const scene::Plan frame_plan = shot_->plan(shot_->image_count() - 1, dock_.frame.width, dock_.frame.height);
+        scene::Plan frame_plan = shot_->plan(shot_->image_count() - 1, dock_.frame.width, dock_.frame.height);
+        mark_picked_vertex(frame_plan);
         const scene::Plan plan = scene::placed_in(frame_plan, dock_.frame.x, dock_.frame.y, fb_w, fb_h);
         if (screenshot_) {
             screenshot_ = false;

@@ -488,7 +488,45 @@ Scenario::ObserverSettings zoomed(const Scenario::ObserverSettings& observer, do
 
 std::optional<VertexPick> pick_vertex(std::span<const Vec3> object_vertices,
                                       const StageMatrices& stages, const Rect& viewport,
-                                      double mouse_x, double mouse_y, double max_distance_px) {
+                                      double mouse_x, double mouse_y, double max_distance_px,
+                                      std::span<const std::array<std::uint32_t, 3>> triangles) {
+    if (!triangles.empty()) {
+        const Viewport vp{std::max(1, viewport.width), std::max(1, viewport.height)};
+        std::vector<PipelinePoint> points;
+        points.reserve(object_vertices.size());
+        for (const Vec3& v : object_vertices) points.push_back(run_pipeline(stages, vp, v));
+        const double mx = mouse_x - viewport.x, my = mouse_y - viewport.y;
+        double nearest_depth = std::numeric_limits<double>::infinity();
+        const std::array<std::uint32_t, 3>* hit = nullptr;
+        for (const auto& tri : triangles) {
+            if (tri[0] >= points.size() || tri[1] >= points.size() || tri[2] >= points.size()) continue;
+            const PipelinePoint &a = points[tri[0]], &b = points[tri[1]], &c = points[tri[2]];
+            if (!a.screen || !b.screen || !c.screen) continue;  // a corner behind the eye
+            const Vec3 pa = *a.screen, pb = *b.screen, pc = *c.screen;
+            // Barycentric coordinates of the mouse in the screen triangle.
+            const double det = (pb.y - pc.y) * (pa.x - pc.x) + (pc.x - pb.x) * (pa.y - pc.y);
+            if (std::abs(det) < 1e-12) continue;
+            const double u = ((pb.y - pc.y) * (mx - pc.x) + (pc.x - pb.x) * (my - pc.y)) / det;
+            const double v = ((pc.y - pa.y) * (mx - pc.x) + (pa.x - pc.x) * (my - pc.y)) / det;
+            const double w = 1 - u - v;
+            if (u < 0 || v < 0 || w < 0) continue;
+            const double depth = u * pa.z + v * pb.z + w * pc.z;
+            if (depth < -1e-9 || depth > 1 + 1e-9 || depth >= nearest_depth) continue;
+            nearest_depth = depth;
+            hit = &tri;
+        }
+        if (hit) {
+            VertexPick pick;
+            double best = std::numeric_limits<double>::infinity();
+            for (std::uint32_t i : *hit) {
+                const double d = std::hypot(mx - points[i].screen->x, my - points[i].screen->y);
+                if (d < best) best = d, pick.vertex = i;
+            }
+            pick.distance_px = best;
+            pick.point = points[pick.vertex];
+            return pick;
+        }
+    }
     struct Candidate {
         std::size_t index;
         double distance;
@@ -1117,7 +1155,8 @@ std::optional<ViewBasis> ViewerState::view_basis_now() const {
     return view_basis(to_observer(current_observer()));
 }
 
-std::optional<VertexPick> ViewerState::pick(std::span<const Vec3> object_vertices, double mouse_x,
+std::optional<VertexPick> ViewerState::pick(std::span<const Vec3> object_vertices,
+                                            std::span<const std::array<std::uint32_t, 3>> triangles, double mouse_x,
                                             double mouse_y) {
     picked_.reset();
     for (const ViewportCell& cell : viewport_cells()) {
@@ -1127,7 +1166,7 @@ std::optional<VertexPick> ViewerState::pick(std::span<const Vec3> object_vertice
         const SequenceMethod shown = cell.curve ? SequenceMethod{*cell.curve, Method::Slerp}
                                                 : SequenceMethod{Curve::Piecewise, cell.method};
         const Interpolated orientation = sequence().value(shown, current_time());
-        auto found = pick_vertex(object_vertices, stages_for(r, orientation.matrix), r, mouse_x, mouse_y);
+        auto found = pick_vertex(object_vertices, stages_for(r, orientation.matrix), r, mouse_x, mouse_y, 6.0, triangles);
         if (found) {
             found->method = cell.method;
             found->curve = cell.curve;

@@ -274,15 +274,18 @@ struct VertexPick {
     PipelinePoint point;
 };
 
-// The vertex nearest the mouse on screen within max_distance_px, among those
-// inside the view volume (clip w > 0 and NDC within the volume); a tie within
-// half a pixel goes to the one nearer the eye (smaller depth). No depth test
-// against the model's faces: a vertex behind the surface can be picked when
-// nothing nearer is within reach. Mouse in frame pixels; `viewport` where the
-// viewport lies in the frame.
+// With `triangles` (indices into the vertices): the front-most triangle under
+// the mouse, and of its three corners the one nearest the mouse on screen,
+// however far that is, so that a click anywhere on the aircraft picks a
+// vertex of the part clicked. Otherwise (no triangles, or none under the
+// mouse): the vertex nearest the mouse within max_distance_px, among those
+// inside the view volume (clip w > 0 and NDC within the volume), a tie
+// within half a pixel going to the one nearer the eye. Mouse in frame
+// pixels; `viewport` where the viewport lies in the frame.
 std::optional<VertexPick> pick_vertex(std::span<const Vec3> object_vertices,
                                       const StageMatrices& stages, const Rect& viewport,
-                                      double mouse_x, double mouse_y, double max_distance_px = 6.0);
+                                      double mouse_x, double mouse_y, double max_distance_px = 6.0,
+                                      std::span<const std::array<std::uint32_t, 3>> triangles = {});
 
 // ---- gimbal rings -------------------------------------------------------------
 
@@ -609,7 +612,8 @@ class ViewerState {
 
     // ---- picking in the frame (viewport_cells()), object vertices of the model
     // with the viewport's method's orientation at t; the result is kept.
-    std::optional<VertexPick> pick(std::span<const Vec3> object_vertices, double mouse_x,
+    std::optional<VertexPick> pick(std::span<const Vec3> object_vertices,
+                                   std::span<const std::array<std::uint32_t, 3>> triangles, double mouse_x,
                                    double mouse_y);
     const std::optional<VertexPick>& picked() const { return picked_; }
     void clear_pick() { picked_.reset(); }

@@ -44,7 +44,7 @@ TEST(Picking, ThePredictedScreenPositionPicksThatVertex) {
                 run_pipeline(stages, {cell.rect.width, cell.rect.height}, vertices[i]);
             if (!p.inside) continue;
             const double x = cell.rect.x + p.screen->x, y = cell.rect.y + p.screen->y;
-            const auto picked = state.pick(vertices, x, y);
+            const auto picked = state.pick(vertices, {}, x, y);
             ASSERT_TRUE(picked);
             EXPECT_EQ(picked->method, cell.method);
             EXPECT_LE(picked->distance_px, 0.5);
@@ -110,6 +110,71 @@ TEST(Picking, TheNearerOfTwoCoincidingVerticesWins) {
     const auto picked = pick_vertex(vertices, stages, rect, at.x, at.y);
     ASSERT_TRUE(picked);
     EXPECT_EQ(picked->vertex, 0u);
+}
+
+TEST(Picking, AClickOnAFaceFarFromItsCornersPicksTheFrontFacesNearestCorner) {
+    Scenario s;
+    s.keys.from = Orientation();
+    s.keys.to = Orientation();
+    const Rect rect{0, 0, 400, 400};
+    const StageMatrices stages = scene::stage_matrices(scene::frame_spec(s, 0), rect, Mat3::identity());
+    // Two big squares facing the eye, one nearer it than the other, both
+    // around the origin's line of sight: corners 0-3 the near one's.
+    const Vec3 eye = s.observer.eye;
+    const Vec3 toward = (1.0 / length(eye)) * eye;
+    const Vec3 side = unit_vector(cross(toward, Vec3{0, 1, 0})).value(), up = cross(side, toward);
+    std::vector<Vec3> vertices;
+    for (double along : {0.3, -0.3})
+        for (const auto& [a, b] : {std::pair{-1.0, -1.0}, {1.0, -1.0}, {1.0, 1.0}, {-1.0, 1.0}})
+            vertices.push_back(along * toward + a * side + b * up);
+    const std::vector<std::array<std::uint32_t, 3>> triangles = {{0, 1, 2}, {0, 2, 3}, {4, 5, 6}, {4, 6, 7}};
+    // A point a little off the centre of the squares, towards corner 2.
+    const Vec3 target = 0.3 * toward + 0.3 * side + 0.3 * up;
+    const Vec3 at = *run_pipeline(stages, {400, 400}, target).screen;
+    // Without the faces nothing is within reach: the corners are far away on screen.
+    EXPECT_FALSE(pick_vertex(vertices, stages, rect, at.x, at.y));
+    const auto picked = pick_vertex(vertices, stages, rect, at.x, at.y, 6.0, triangles);
+    ASSERT_TRUE(picked);
+    EXPECT_EQ(picked->vertex, 2u) << "the near square's corner nearest the click";
+    EXPECT_GT(picked->distance_px, 6.0);
+    // With only the far square, its corner.
+    const std::vector<std::array<std::uint32_t, 3>> far_only = {{4, 5, 6}, {4, 6, 7}};
+    const auto far = pick_vertex(vertices, stages, rect, at.x, at.y, 6.0, far_only);
+    ASSERT_TRUE(far);
+    EXPECT_EQ(far->vertex, 6u);
+    // Off every face: back to the nearest vertex within reach, here none.
+    EXPECT_FALSE(pick_vertex(vertices, stages, rect, 1, 1, 6.0, triangles));
+}
+
+TEST(Picking, TheAircraftsFuselageIsPickableAnywhereItIsDrawn) {
+    auto model = model::load_gltf(std::string(ATTITUDE_DATA_DIR) + "/aircraft.glb", {});
+    ASSERT_TRUE(model);
+    std::vector<Vec3> vertices;
+    std::vector<std::array<std::uint32_t, 3>> triangles;
+    for (const auto& p : model->primitives) {
+        const auto base = static_cast<std::uint32_t>(vertices.size());
+        for (const auto& v : p.positions) vertices.push_back({double(v.x), double(v.y), double(v.z)});
+        for (std::size_t i = 0; i + 2 < p.indices.size(); i += 3)
+            triangles.push_back({base + p.indices[i], base + p.indices[i + 1], base + p.indices[i + 2]});
+    }
+    Scenario s;
+    s.keys.from = Orientation();
+    s.keys.to = Orientation();
+    const Rect rect{0, 0, 600, 600};
+    const StageMatrices stages = scene::stage_matrices(scene::frame_spec(s, 0), rect, Mat3::identity());
+    // The middle of every triangle that faces the eye: each is pickable,
+    // and the vertex picked is a corner of a triangle under the mouse.
+    int tried = 0, picked_count = 0;
+    for (std::size_t k = 0; k < triangles.size(); k += 7) {
+        const auto& t = triangles[k];
+        const Vec3 centre = (1.0 / 3) * (vertices[t[0]] + vertices[t[1]] + vertices[t[2]]);
+        const auto p = run_pipeline(stages, {600, 600}, centre);
+        if (!p.screen) continue;
+        ++tried;
+        picked_count += pick_vertex(vertices, stages, rect, p.screen->x, p.screen->y, 6.0, triangles).has_value();
+    }
+    ASSERT_GT(tried, 20);
+    EXPECT_EQ(picked_count, tried) << "a click on the drawn aircraft always picks a vertex";
 }
 
 }  // namespace

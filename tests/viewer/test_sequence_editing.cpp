@@ -208,7 +208,7 @@ TEST(SequenceEditing, PickingOnACurvesViewportNamesTheCurve) {
     const PipelinePoint p = run_pipeline(st, {squad.width, squad.height}, vertex);
     ASSERT_TRUE(p.screen);
     const std::vector<Vec3> vertices{vertex};
-    const auto picked = state.pick(vertices, squad.x + p.screen->x, squad.y + p.screen->y);
+    const auto picked = state.pick(vertices, {}, squad.x + p.screen->x, squad.y + p.screen->y);
     ASSERT_TRUE(picked);
     EXPECT_EQ(picked->curve, Curve::Squad);
 }

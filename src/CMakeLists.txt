@@ -43,6 +43,7 @@ target_link_libraries(attitude_scene PUBLIC attitude_core attitude_model attitud
 # tests/viewer/ tests it on the CPU. Its viewports and stages are the plan's.
 add_library(attitude_viewer_state STATIC
   viewer/viewer_state.cpp
+  viewer/input_queue.cpp
   viewer/presets.cpp)
 target_link_libraries(attitude_viewer_state PUBLIC attitude_scene attitude_core attitude_math PRIVATE attitude_warnings)
 

@@ -105,6 +105,8 @@ struct ViewArgs {
     std::string open;                   // --open a,b: panels open from the start
     bool play = false;                  // --play: start playing
     bool print_frame_times = false;     // benchmarks: the frames' median and p95 at exit
+    int slow_frames_ms = 0;             // tests: every frame takes at least this long (--slow-frames)
+    bool print_fields = false;          // tests: where the named fields are (--print-fields)
 };
 CLI::App* add_view_command(CLI::App& app, ViewArgs& args);
 int run_view(const ViewArgs& args, std::ostream& out, std::ostream& err);

@@ -66,6 +66,12 @@ CLI::App* add_view_command(CLI::App& app, ViewArgs& a) {
     sub->add_option("--drop", a.drops,
                     "for tests and scripts: after the first frame, open this model as if it had been dropped on "
                     "the window (repeat for several: one is opened each frame)");
+    sub->add_option("--slow-frames", a.slow_frames_ms,
+                    "for tests: make every frame take at least MS milliseconds, as on a slow machine (200: 5 fps); "
+                    "no key press or click is lost however slow the frames are");
+    sub->add_flag("--print-fields", a.print_fields,
+                  "for tests and scripts: print where each named field of the panels is, in window coordinates, "
+                  "when it first shows and whenever it moves");
     sub->add_flag("--print-device-objects", a.print_device_objects,
                   "for tests: when quitting, print how many meshes, textures and geometries the device holds");
     return sub;
@@ -90,6 +96,7 @@ int run_view(const ViewArgs& a, std::ostream& out, std::ostream& err) {
     if (!parse_size(a.size, window_options.width, window_options.height))
         return bad("--size '" + a.size + "': expected WIDTHxHEIGHT, each 64 to 16384");
     if (a.exit_after_frames < 0) return bad("--exit-after-frames: must be 0 or more");
+    if (a.slow_frames_ms < 0 || a.slow_frames_ms > 5000) return bad("--slow-frames: expected milliseconds from 0 to 5000");
     if (a.screenshot_dir.empty()) return bad("--screenshot-dir: empty");
     double ui_scale = 0;
     if (!a.ui_scale.empty()) {
@@ -149,6 +156,8 @@ int run_view(const ViewArgs& a, std::ostream& out, std::ostream& err) {
     options.open_panels = std::move(open_panels);
     options.play = a.play;
     options.print_frame_times = a.print_frame_times;
+    options.slow_frames_ms = a.slow_frames_ms;
+    options.print_fields = a.print_fields;
     options.start_card = a.scenario.empty() && a.preset.empty() && a.sets.empty();
     return viewer::run_viewer(**window, options, out, err);
 }

@@ -20,14 +20,17 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <ostream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/atomic_file.hpp"
@@ -37,6 +40,7 @@
 #include "render/painter.hpp"
 #include "scene/shot.hpp"
 #include "viewer/imgui_draw.hpp"
+#include "viewer/input_queue.hpp"
 #include "render/font_face.hpp"
 #include "viewer/viewer_state.hpp"
 
@@ -51,32 +55,46 @@ struct KeyPress {
     int mods;
 };
 
-// Filled by the GLFW callbacks (installed before ImGui's, which chain to
-// them), emptied once per frame. Key presses are queued rather than polled so
-// that a press and release between two frames (xdotool's) still counts.
+// Filled by the GLFW callbacks, emptied a frame's portion at a time
+// (viewer/input_queue.hpp): ImGui 1.86 reads key and button states, so a
+// press and release between two frames, or a second press, waits for the
+// next frame instead of being lost. ImGui's own callbacks are not installed;
+// feed_input() hands it each frame's events.
 struct Input {
-    std::vector<KeyPress> keys;
+    InputQueue queue;
+    std::vector<KeyPress> keys;  // this frame's presses and repeats, for the shortcuts
     std::vector<std::string> drops;
     double wheel = 0;
     bool activity = false;  // anything at all: the loop stops idling
 };
 
 Input& input_of(GLFWwindow* w) { return *static_cast<Input*>(glfwGetWindowUserPointer(w)); }
-
-void on_key(GLFWwindow* w, int key, int, int action, int mods) {
+void queue_event(GLFWwindow* w, const InputEvent& e) {
     input_of(w).activity = true;
-    if (action == GLFW_PRESS || action == GLFW_REPEAT) input_of(w).keys.push_back({key, mods});
+    input_of(w).queue.push(e);
 }
+
+void on_key(GLFWwindow* w, int key, int scancode, int action, int mods) {
+    queue_event(w, InputEvent::key(key, scancode, action, mods, glfwGetTime()));
+}
+void on_char(GLFWwindow* w, unsigned int c) { queue_event(w, InputEvent::character(c, glfwGetTime())); }
 void on_drop(GLFWwindow* w, int count, const char** paths) {
     input_of(w).activity = true;
     for (int i = 0; i < count; ++i) input_of(w).drops.emplace_back(paths[i]);
 }
-void on_scroll(GLFWwindow* w, double, double dy) {
-    input_of(w).activity = true;
-    input_of(w).wheel += dy;
+void on_scroll(GLFWwindow* w, double dx, double dy) { queue_event(w, InputEvent::scroll(dx, dy, glfwGetTime())); }
+void on_cursor(GLFWwindow* w, double x, double y) { queue_event(w, InputEvent::cursor(x, y, glfwGetTime())); }
+void on_button(GLFWwindow* w, int button, int action, int mods) {
+    queue_event(w, InputEvent::button(button, action, mods, glfwGetTime()));
 }
-void on_cursor(GLFWwindow* w, double, double) { input_of(w).activity = true; }
-void on_button(GLFWwindow* w, int, int, int) { input_of(w).activity = true; }
+void on_focus(GLFWwindow* w, int focused) {
+    input_of(w).activity = true;
+    ImGui_ImplGlfw_WindowFocusCallback(w, focused);
+}
+void on_cursor_enter(GLFWwindow* w, int entered) {
+    input_of(w).activity = true;
+    ImGui_ImplGlfw_CursorEnterCallback(w, entered);
+}
 void on_size(GLFWwindow* w, int, int) { input_of(w).activity = true; }
 
 // ---- key names, as shortcuts() writes them ("Space", "Shift+Right", "F1") ----
@@ -186,11 +204,10 @@ void show_matrix(const char* id, const Mat4& m) {
 }
 void show_vec(const char* label, Vec3 v) { ImGui::Text("%-7s %9.4f %9.4f %9.4f", label, tidy(v.x, 4), tidy(v.y, 4), tidy(v.z, 4)); }
 
-bool edit_vec3(const char* label, Vec3& v, bool enter_only) {
+// A dragged vector (axis, exponential map): each drag step applies.
+bool drag_vec3(const char* label, Vec3& v) {
     double a[3] = {v.x, v.y, v.z};
-    const bool changed = enter_only ? ImGui::InputScalarN(label, ImGuiDataType_Double, a, 3, nullptr, nullptr, "%.4f",
-                                                          ImGuiInputTextFlags_EnterReturnsTrue)
-                                    : ImGui::DragScalarN(label, ImGuiDataType_Double, a, 3, 0.01f, nullptr, nullptr, "%.4f");
+    const bool changed = ImGui::DragScalarN(label, ImGuiDataType_Double, a, 3, 0.01f, nullptr, nullptr, "%.4f");
     if (changed) v = {a[0], a[1], a[2]};
     return changed;
 }
@@ -250,6 +267,25 @@ private:
     std::ostream& err_;
 
     Input input_;
+    // The mouse as the events fed so far left it (ImGui's backend would poll
+    // the window system, which is already past events still queued).
+    bool fed_buttons_[5] = {};
+    double fed_cursor_x_ = 0, fed_cursor_y_ = 0;
+    // --print-fields: where each named field was last printed.
+    std::vector<std::pair<std::string, std::array<int, 4>>> printed_fields_;
+    void note_field(const std::string& name);
+    // Forms edited as a whole (FormDraft), by key and form or "observer".
+    std::map<std::string, FormDraft> drafts_;
+    // A draft's fields, rows of `per_row` numbers, with apply and revert and
+    // its refusal; true when Enter in a field or apply asks for it.
+    // The draft told how its apply went; a refusal also on stdout, as the
+    // status line's other messages are.
+    void applied(FormDraft& d, const Result<bool>& result) {
+        d.applied(result);
+        if (!result) say(result.error().message);
+    }
+    bool draft_fields(FormDraft& d, const std::string& field, std::initializer_list<const char*> rows, int per_row,
+                      const char* format, const char* rule);
     std::unique_ptr<render::Device> device_;
     // After device_: the painter frees its meshes while the device lives.
     std::optional<render::Painter> painter_;
@@ -283,6 +319,7 @@ private:
     Result<bool> load_model(const std::string& path, bool first);
     Result<bool> prepare_shot();
     Result<bool> open_dropped_model(const std::string& path);
+    void feed_input();
     void handle_keys();
     void handle_drops();
     void handle_mouse();
@@ -396,6 +433,86 @@ void Viewer::next_preset(int direction) {
     const std::string model = state_.scenario().model.path;
     if (auto loaded = load_model(model, true); !loaded) say("preset " + name + ": " + loaded.error().message);
     else say("preset " + name);
+}
+
+void Viewer::feed_input() {
+    ImGuiIO& io = ImGui::GetIO();
+    GLFWwindow* w = window_.handle();
+    // Set by ImGui_ImplGlfw_NewFrame: off the window and unfocused it is -FLT_MAX.
+    const bool mouse_over = io.MousePos.x > -std::numeric_limits<float>::max();
+    io.MouseDoubleClickTime = 0.30f;
+    for (const InputEvent& e : input_.queue.take_frame()) {
+        switch (e.kind) {
+            case InputEvent::Kind::Key:
+                ImGui_ImplGlfw_KeyCallback(w, e.code, e.scancode, e.action, e.mods);
+                if (e.action != InputEvent::kRelease) input_.keys.push_back({e.code, e.mods});
+                break;
+            case InputEvent::Kind::Char:
+                ImGui_ImplGlfw_CharCallback(w, static_cast<unsigned>(e.code));
+                break;
+            case InputEvent::Kind::Button:
+                if (e.code >= 0 && e.code < 5) fed_buttons_[e.code] = e.action == InputEvent::kPress;
+                // ImGui counts a double click by its frames' times, which at
+                // a few frames a second are far apart: the events' times say.
+                if (e.action == InputEvent::kPress) io.MouseDoubleClickTime = input_.queue.is_double_click(e) ? 1e6f : 0.0f;
+                break;
+            case InputEvent::Kind::Cursor:
+                fed_cursor_x_ = e.x;
+                fed_cursor_y_ = e.y;
+                break;
+            case InputEvent::Kind::Scroll:
+                ImGui_ImplGlfw_ScrollCallback(w, e.x, e.y);
+                input_.wheel += e.y;
+                break;
+        }
+    }
+    for (int b = 0; b < 5; ++b) io.MouseDown[b] = fed_buttons_[b];
+    if (mouse_over) io.MousePos = ImVec2(float(fed_cursor_x_), float(fed_cursor_y_));
+    if (!input_.queue.empty()) input_.activity = true;  // the rest next frame, without waiting
+}
+
+void Viewer::note_field(const std::string& name) {
+    if (!options_.print_fields) return;
+    const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+    const std::array<int, 4> rect = {int(std::lround(a.x)), int(std::lround(a.y)), int(std::lround(b.x - a.x)),
+                                     int(std::lround(b.y - a.y))};
+    const auto known = std::find_if(printed_fields_.begin(), printed_fields_.end(), [&](const auto& f) { return f.first == name; });
+    if (known != printed_fields_.end() && known->second == rect) return;
+    if (known != printed_fields_.end()) known->second = rect;
+    else printed_fields_.emplace_back(name, rect);
+    out_ << "attitude view: field " << name << " at " << rect[0] << "," << rect[1] << " " << rect[2] << "x" << rect[3] << "\n"
+         << std::flush;
+}
+
+bool Viewer::draft_fields(FormDraft& d, const std::string& field, std::initializer_list<const char*> rows, int per_row,
+                          const char* format, const char* rule) {
+    const bool enter = ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Enter), false) ||
+                       ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_KeyPadEnter), false);
+    bool apply = false;
+    int row = 0;
+    for (const char* label : rows) {
+        double* values = d.values.data() + std::ptrdiff_t(row) * per_row;
+        if (ImGui::InputScalarN(label, ImGuiDataType_Double, values, per_row, nullptr, nullptr, format)) d.edit();
+        // Enter leaves the field it was pressed in; Tab leaves it too, and
+        // only moves on.
+        if (ImGui::IsItemDeactivated() && enter) apply = true;
+        note_field(field + "." + std::to_string(row));
+        ++row;
+    }
+    if (!d.edited) ImGui::BeginDisabled();
+    if (ImGui::Button("apply")) apply = true;
+    note_field(field + ".apply");
+    ImGui::SameLine();
+    if (ImGui::Button("revert")) d.revert();
+    if (!d.edited) ImGui::EndDisabled();
+    ImGui::SameLine();
+    ImGui::TextDisabled(d.edited ? "edited: Enter or apply sets it (%s)" : "Enter or apply sets it (%s)", rule);
+    if (!d.refusal.empty()) {
+        ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.45f, 0.4f, 1.0f));
+        ImGui::TextWrapped("%s", d.refusal.c_str());
+        ImGui::PopStyleColor();
+    }
+    return apply && d.edited;
 }
 
 void Viewer::handle_keys() {
@@ -588,9 +705,13 @@ void Viewer::panel_keys() {
             }
             Representation shown = state_.editor_representation(index);
             ImGui::SetNextItemWidth(160 * ui_scale_);
-            if (ImGui::BeginCombo("edit as", representation_label(shown))) {
-                for (Representation r : kRepresentations)
+            const bool combo_open = ImGui::BeginCombo("edit as", representation_label(shown));
+            if (!combo_open) note_field("K" + std::to_string(index) + ".edit-as");  // open, the last item is the popup's
+            if (combo_open) {
+                for (Representation r : kRepresentations) {
                     if (ImGui::Selectable(representation_label(r), r == shown)) state_.set_editor_representation(index, r);
+                    note_field("K" + std::to_string(index) + ".edit-as." + std::string(representation_name(r)));
+                }
                 ImGui::EndCombo();
             }
             shown = state_.editor_representation(index);
@@ -608,56 +729,46 @@ void Viewer::panel_keys() {
                     if (ImGui::DragScalarN("a, b, c (deg)", ImGuiDataType_Double, deg.data(), 3,
                                            0.5f, nullptr, nullptr, "%.2f"))
                         (void)state_.set_key(index, fixed ? key_from_fixed(order, deg) : key_from_euler(order, deg));
+                    note_field("K" + std::to_string(index) + ".angles");
                     break;
                 }
                 case Representation::AxisAngle: {
                     Vec3 axis = f.axis;
                     double angle = f.angle_deg;
-                    if (edit_vec3("axis", axis, false)) (void)state_.set_key(index, key_from_axis_angle(axis, angle));
+                    if (drag_vec3("axis", axis)) (void)state_.set_key(index, key_from_axis_angle(axis, angle));
                     if (ImGui::DragScalar("angle (deg)", ImGuiDataType_Double, &angle, 0.5f, nullptr, nullptr, "%.2f"))
                         (void)state_.set_key(index, key_from_axis_angle(f.axis, angle));
                     break;
                 }
-                case Representation::Quaternion: {
-                    double q[4] = {f.quat.w, f.quat.x, f.quat.y, f.quat.z};
-                    if (ImGui::InputScalarN("w, x, y, z", ImGuiDataType_Double, q, 4, nullptr, nullptr, "%.5f",
-                                            ImGuiInputTextFlags_EnterReturnsTrue))
-                        (void)state_.set_key(index, key_from_quat({q[0], q[1], q[2], q[3]}));
-                    ImGui::TextDisabled("Enter applies; the quaternion is normalised, its sign kept");
-                    break;
-                }
                 case Representation::ExpMap: {
                     Vec3 v = f.exp_map;
-                    if (edit_vec3("theta A (rad)", v, false)) (void)state_.set_key(index, key_from_exp_map(v));
+                    if (drag_vec3("theta A (rad)", v)) (void)state_.set_key(index, key_from_exp_map(v));
                     break;
                 }
-                case Representation::Matrix: {
-                    Mat3 m = f.matrix;
-                    bool entered = false;
-                    for (int i = 0; i < 3; ++i) {
-                        double row[3] = {m(i, 0), m(i, 1), m(i, 2)};
-                        const std::string label = "row " + std::to_string(i);
-                        if (ImGui::InputScalarN(label.c_str(), ImGuiDataType_Double, row, 3, nullptr, nullptr, "%.5f",
-                                                ImGuiInputTextFlags_EnterReturnsTrue)) {
-                            for (int j = 0; j < 3; ++j) m(i, j) = row[j];
-                            entered = true;
-                        }
-                    }
-                    if (entered) (void)state_.set_key(index, key_from_matrix(m));
-                    ImGui::TextDisabled("Enter applies; refused unless a rotation within 1e-6");
-                    break;
-                }
+                case Representation::Quaternion:
+                case Representation::Matrix:
                 case Representation::Look: {
-                    Vec3 d = f.look_direction, up = f.look_up;
-                    const bool a = edit_vec3("nose along", d, true);
-                    const bool b = edit_vec3("up hint", up, true);
-                    if (a || b) (void)state_.set_key(index, key_from_look(d, up));
+                    // Edited as a whole: Tab keeps what was typed, Enter or
+                    // apply sets the key from every field at once.
+                    FormDraft& d = drafts_["K" + std::to_string(index) + " " + std::string(representation_name(shown))];
+                    d.follow(key_form_values(f, shown));
+                    const std::string field = "K" + std::to_string(index) + "." + std::string(representation_name(shown));
+                    bool apply = false;
+                    if (shown == Representation::Quaternion)
+                        apply = draft_fields(d, field, {"w, x, y, z"}, 4, "%.6g", "normalised, its sign kept");
+                    else if (shown == Representation::Matrix)
+                        apply = draft_fields(d, field, {"row 0", "row 1", "row 2"}, 3, "%.6g",
+                                             "a rotation within 1e-6: orthonormal rows, determinant +1");
+                    else
+                        apply = draft_fields(d, field, {"nose along", "up hint"}, 3, "%.6g", "neither zero nor parallel");
+                    if (apply) applied(d, state_.set_key(index, key_from_form(shown, d.values)));
                     break;
                 }
             }
             std::string spec = f.spec;
             if (ImGui::InputText("spec", &spec, ImGuiInputTextFlags_EnterReturnsTrue))
                 (void)state_.set_key(index, key_from_spec(spec));
+            note_field("K" + std::to_string(index) + ".spec");
             ImGui::TextDisabled("every form, read from the authored one:");
             ImGui::Text("fixed %s %.2f %.2f %.2f   euler %.2f %.2f %.2f", order.name().c_str(), tidy(f.fixed_deg[0], 2),
                         tidy(f.fixed_deg[1], 2), tidy(f.fixed_deg[2], 2), tidy(f.euler_deg[0], 2), tidy(f.euler_deg[1], 2),
@@ -695,6 +806,7 @@ void Viewer::panel_time() {
     double t = p.t();
     const double zero = 0, one = 1;
     if (ImGui::SliderScalar("t", ImGuiDataType_Double, &t, &zero, &one, "%.3f")) p.set_t(t);
+    note_field("time.t");
     timeline();
     if (ImGui::Button(p.playing() ? "pause" : "play ")) p.toggle_play();
     ImGui::SameLine();
@@ -1023,12 +1135,13 @@ void Viewer::panel_observer() {
     open_if_asked("observer");
     if (!ImGui::CollapsingHeader("Observer")) return;
     const auto& o = state_.scenario().observer;
-    Vec3 eye = o.eye, coi = o.coi, up = o.up;
-    const bool a = edit_vec3("EYE", eye, true);
-    const bool b = edit_vec3("COI", coi, true);
-    const bool c = edit_vec3("UP", up, true);
-    if (a || b || c) (void)state_.set_observer(eye, coi, up);
-    ImGui::TextDisabled("Enter applies. Left drag orbits, middle or Shift+left pans, wheel zooms.");
+    FormDraft& d = drafts_["observer"];
+    d.follow({o.eye.x, o.eye.y, o.eye.z, o.coi.x, o.coi.y, o.coi.z, o.up.x, o.up.y, o.up.z});
+    if (draft_fields(d, "observer", {"EYE", "COI", "UP"}, 3, "%.6g", "EYE apart from COI, UP not zero")) {
+        const auto& v = d.values;
+        applied(d, state_.set_observer({v[0], v[1], v[2]}, {v[3], v[4], v[5]}, {v[6], v[7], v[8]}));
+    }
+    ImGui::TextDisabled("Left drag orbits, middle or Shift+left pans, wheel zooms.");
     if (ImGui::Button("reset view (R)")) state_.reset_view();
 }
 
@@ -1092,15 +1205,15 @@ void preset_tooltip(const PresetGuide& g) {
 
 void Viewer::card_start_here() {
     ImGui::TextColored(ImVec4(0.6f, 0.85f, 1, 1), "Start here");
+    note_field("start-card");
     ImGui::TextWrapped(
         "Five ways to turn the aircraft from key K0 to key K1, side by side, each at the same t. Drag t or press "
         "Space to move between the keys; drag in the ball, or right-drag a viewport, to turn a key and watch the "
         "methods part ways.");
     ImGui::TextWrapped("Then open a preset: each is one of the chapter's figures, with what to look for.");
     for (const PresetGuide& g : preset_guides()) {
-        if (ImGui::SmallButton(g.title.c_str())) {
-            open_preset(g);
-        }
+        if (ImGui::SmallButton(g.title.c_str())) open_preset(g);
+        note_field("start-card." + g.name);
         if (ImGui::IsItemHovered()) preset_tooltip(g);
     }
     ImGui::TextDisabled("F1: every key and mouse binding.");
@@ -1354,13 +1467,18 @@ int Viewer::run() {
     start_card_ = options_.start_card;
     if (options_.play) state_.playback().play();
     glfwSetWindowUserPointer(window_.handle(), &input_);
-    // Ours first: ImGui's callbacks call the ones installed before them.
+    // Ours only: ImGui's backend is started without its callbacks, and
+    // feed_input() gives it each frame's share of the queue.
     glfwSetKeyCallback(window_.handle(), on_key);
+    glfwSetCharCallback(window_.handle(), on_char);
     glfwSetScrollCallback(window_.handle(), on_scroll);
     glfwSetCursorPosCallback(window_.handle(), on_cursor);
     glfwSetMouseButtonCallback(window_.handle(), on_button);
+    glfwSetWindowFocusCallback(window_.handle(), on_focus);
+    glfwSetCursorEnterCallback(window_.handle(), on_cursor_enter);
     glfwSetFramebufferSizeCallback(window_.handle(), on_size);
     glfwSetDropCallback(window_.handle(), on_drop);
+    glfwGetCursorPos(window_.handle(), &fed_cursor_x_, &fed_cursor_y_);
 
     auto device = options_.backend == render::Backend::Vulkan ? render::create_vulkan_window(window_.handle(), options_.vulkan_options, options_.vsync)
                                   : render::create_gl_window(window_.handle(), options_.vsync);
@@ -1397,8 +1515,8 @@ int Viewer::run() {
     fb_scale_ = std::max(fb_scale, 1.0f);
     const float start_scale = options_.ui_scale > 0 ? float(options_.ui_scale)
                                                      : std::max(1.0f, content_x / std::max(fb_scale, 1.0f));
-    const bool backend_ok = options_.backend == render::Backend::Vulkan ? ImGui_ImplGlfw_InitForVulkan(window_.handle(), true)
-                                            : ImGui_ImplGlfw_InitForOpenGL(window_.handle(), true);
+    const bool backend_ok = options_.backend == render::Backend::Vulkan ? ImGui_ImplGlfw_InitForVulkan(window_.handle(), false)
+                                            : ImGui_ImplGlfw_InitForOpenGL(window_.handle(), false);
     int status = 0;
     if (!backend_ok) {
         err_ << "attitude: error: ImGui's GLFW backend did not start\n";
@@ -1476,6 +1594,7 @@ int Viewer::run() {
         }
 
         ImGui_ImplGlfw_NewFrame();
+        feed_input();
         ImGui::NewFrame();
         handle_keys();
         handle_drops();
@@ -1562,6 +1681,12 @@ int Viewer::run() {
             if (!paths.empty()) on_drop(window_.handle(), static_cast<int>(paths.size()), paths.data());
         }
         if (options_.exit_after_frames > 0 && frames_drawn_ >= options_.exit_after_frames) break;
+        if (options_.slow_frames_ms > 0) {
+            // A slow machine, for the input tests: the events keep arriving
+            // (and queue) while this frame is still "drawing".
+            const double left = options_.slow_frames_ms / 1000.0 - (glfwGetTime() - now);
+            if (left > 0) std::this_thread::sleep_for(std::chrono::duration<double>(left));
+        }
     }
 
     if (options_.print_frame_times && !frame_times_ms_.empty()) {

@@ -47,6 +47,12 @@ struct ViewerOptions {
     // exit print the frames' times (median and 95th percentile).
     bool play = false;
     bool print_frame_times = false;
+    // For tests: every frame takes at least this many milliseconds (a slow
+    // machine: input must still arrive whole), and the named fields print
+    // where they are ("attitude view: field NAME at X,Y WxH") so that xdotool
+    // can aim at them.
+    int slow_frames_ms = 0;
+    bool print_fields = false;
 };
 
 // The panels --open names, in the order the columns show them: time, keys,

@@ -149,6 +149,38 @@ Result<Orientation> key_from_matrix(const Mat3& m) {
     return Orientation(m);
 }
 
+std::vector<double> key_form_values(const KeyForms& f, Representation r) {
+    switch (r) {
+        case Representation::Quaternion: return {f.quat.w, f.quat.x, f.quat.y, f.quat.z};
+        case Representation::Matrix: {
+            std::vector<double> v;
+            for (int i = 0; i < 3; ++i)
+                for (int j = 0; j < 3; ++j) v.push_back(f.matrix(i, j));
+            return v;
+        }
+        case Representation::Look:
+            return {f.look_direction.x, f.look_direction.y, f.look_direction.z, f.look_up.x, f.look_up.y, f.look_up.z};
+        default: return {};
+    }
+}
+
+Result<Orientation> key_from_form(Representation r, const std::vector<double>& v) {
+    const std::size_t wanted = r == Representation::Quaternion ? 4 : r == Representation::Matrix ? 9 : r == Representation::Look ? 6 : 0;
+    if (wanted == 0 || v.size() != wanted)
+        return error(std::string(representation_name(r)) + ": expected " + std::to_string(wanted) + " numbers, got " +
+                     std::to_string(v.size()));
+    switch (r) {
+        case Representation::Quaternion: return key_from_quat({v[0], v[1], v[2], v[3]});
+        case Representation::Matrix: {
+            Mat3 m;
+            for (int i = 0; i < 3; ++i)
+                for (int j = 0; j < 3; ++j) m(i, j) = v[static_cast<std::size_t>(i * 3 + j)];
+            return key_from_matrix(m);
+        }
+        default: return key_from_look({v[0], v[1], v[2]}, {v[3], v[4], v[5]});
+    }
+}
+
 Result<Orientation> key_from_look(Vec3 direction, Vec3 up_hint) {
     if (!is_finite(direction) || !is_finite(up_hint))
         return error("look: the direction and up hint must be finite numbers");

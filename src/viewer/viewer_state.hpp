@@ -95,6 +95,42 @@ Result<Orientation> key_from_matrix(const Mat3& m);               // a rotation 
 Result<Orientation> key_from_look(Vec3 direction, Vec3 up_hint);  // non-zero, not parallel
 Result<Orientation> key_from_spec(std::string_view spec);         // the spec language
 
+// ---- forms edited as a whole
+// A form of several numbers (a quaternion's four, a matrix's nine, the nose
+// and up hint, the observer's eye, COI and up) is edited as a draft: typing,
+// and Tab between its fields, change only the draft; Enter or Apply hands
+// all of it over at once (a new matrix cannot be typed one row at a time:
+// each row alone would make a non-rotation, and a quaternion renormalised
+// after each component would undo the next). A refusal stays beside the
+// form with the draft as it was typed.
+struct FormDraft {
+    std::vector<double> values;  // what the fields show
+    bool edited = false;         // typed into since the last apply or revert
+    std::string refusal;         // why the last apply was refused, or empty
+
+    // While not edited the draft shows `current` (a drag in the ball or a
+    // preset moves the key under it).
+    void follow(std::vector<double> current) {
+        if (!edited) values = std::move(current), refusal.clear();
+    }
+    void edit() { edited = true; }
+    void revert() { edited = false, refusal.clear(); }
+    // Accepted: the draft follows the key again; refused: it keeps what was
+    // typed and says why.
+    void applied(const Result<bool>& result) {
+        if (result) revert();
+        else refusal = result.error().message;
+    }
+};
+
+// The numbers a key's form shows, in its fields' order: quaternion w, x, y,
+// z; matrix row by row; look: the nose direction, then the up hint. Empty for
+// the other forms (their fields apply while they are dragged).
+std::vector<double> key_form_values(const KeyForms& forms, Representation r);
+// The key those numbers make, through the builders above; a count that is
+// not the form's is refused.
+Result<Orientation> key_from_form(Representation r, const std::vector<double>& values);
+
 // The same rotation as `q`, written in `representation` (the arcball and
 // "copy into key" keep a key's authored form): fixed/euler in `order`, look
 // with the new matrix's column 1 as the up hint.

@@ -16,7 +16,8 @@ add_executable(attitude_viewer_state_tests
   test_scenario_io.cpp
   test_plan_agreement.cpp
   test_sequence_editing.cpp
-  test_dock_layout.cpp)
+  test_dock_layout.cpp
+  test_input_queue.cpp)
 target_link_libraries(attitude_viewer_state_tests PRIVATE
   attitude_viewer_state attitude_scene attitude_model GTest::gtest_main attitude_warnings)
 target_include_directories(attitude_viewer_state_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
@@ -57,6 +58,17 @@ if(ATTITUDE_XVFB_RUN AND ATTITUDE_XDOTOOL)
             ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/xvfb_viewer.py
             --attitude $<TARGET_FILE:attitude> --backend gl --case interaction)
   set_tests_properties(viewer_interaction_gl PROPERTIES LABELS "viewer;gl" TIMEOUT 900 RUN_SERIAL TRUE)
+  # Input at five frames a second (--slow-frames 200): quick keys, Tab in
+  # multi-field forms, double clicks, digits typed into fields, the start
+  # card and the pick cross. Both backends: the queue is shared, but each
+  # device's frame pacing decides how events fall into frames.
+  foreach(backend gl vulkan)
+    add_test(NAME viewer_input_${backend}
+      COMMAND ${ATTITUDE_XVFB_RUN} -a -s "-screen 0 1400x1200x24"
+              ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/xvfb_input.py
+              --attitude $<TARGET_FILE:attitude> --backend ${backend})
+    set_tests_properties(viewer_input_${backend} PROPERTIES LABELS "viewer;${backend}" TIMEOUT 900 RUN_SERIAL TRUE)
+  endforeach()
 else()
   message(STATUS "xvfb-run or xdotool not found: the viewer's window tests are left out")
 endif()

@@ -1,7 +1,9 @@
 // One key in every representation, and set from any of them.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
+#include <vector>
 
 #include "core/orientation_spec.hpp"
 #include "unit/test_helpers.hpp"
@@ -120,6 +122,90 @@ TEST(KeyEditor, KeyInRepresentationKeepsTheRotation) {
         EXPECT_TRUE(MatNear(key.matrix(), to_matrix(q), 1e-12))
             << representation_name(representation);
     }
+}
+
+// ---- forms edited as a whole (FormDraft, key_form_values, key_from_form)
+
+TEST(FormDrafts, ANewMatrixIsEnteredThroughItsNineFieldsAtOnce) {
+    // 90 degrees about z: every row differs from the identity's, so no row
+    // applied alone (the old editor) could make a rotation.
+    ViewerState state;
+    state.set_editor_representation(0, Representation::Matrix);
+    FormDraft d;
+    d.follow(key_form_values(state.key_forms_of(0), Representation::Matrix));
+    ASSERT_EQ(d.values.size(), 9u);
+    const std::vector<double> typed = {0, -1, 0, 1, 0, 0, 0, 0, 1};
+    Mat3 m0 = state.key(0).matrix();
+    for (int row = 0; row < 3; ++row) {
+        for (int j = 0; j < 3; ++j) d.values[std::size_t(row * 3 + j)] = typed[std::size_t(row * 3 + j)];
+        d.edit();
+        // Mid-way, one row typed: the draft keeps it and the key is untouched.
+        EXPECT_TRUE(MatNear(state.key(0).matrix(), m0, 0));
+        d.follow(key_form_values(state.key_forms_of(0), Representation::Matrix));  // the next frame
+        EXPECT_EQ(d.values[std::size_t(row * 3)], typed[std::size_t(row * 3)]) << "a frame lost what was typed";
+    }
+    d.applied(state.set_key(0, key_from_form(Representation::Matrix, d.values)));
+    EXPECT_FALSE(d.edited);
+    EXPECT_TRUE(d.refusal.empty());
+    Mat3 want;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) want(i, j) = typed[std::size_t(i * 3 + j)];
+    EXPECT_TRUE(MatNear(state.key(0).matrix(), want, 0));
+    EXPECT_EQ(state.key(0).representation(), Representation::Matrix);
+}
+
+TEST(FormDrafts, ARefusalKeepsTheKeyAndWhatWasTypedAndSaysWhy) {
+    ViewerState state;
+    const Mat3 before = state.key(1).matrix();
+    FormDraft d;
+    d.follow(key_form_values(state.key_forms_of(1), Representation::Matrix));
+    d.values = {1, 0, 0, 0, 2, 0, 0, 0, 1};  // a stretch, not a rotation
+    d.edit();
+    d.applied(state.set_key(1, key_from_form(Representation::Matrix, d.values)));
+    EXPECT_TRUE(d.edited);
+    EXPECT_NE(d.refusal.find("not a rotation"), std::string::npos) << d.refusal;
+    EXPECT_EQ(d.values[4], 2);
+    d.follow(key_form_values(state.key_forms_of(1), Representation::Matrix));
+    EXPECT_EQ(d.values[4], 2) << "a refused draft must not snap back";
+    EXPECT_TRUE(MatNear(state.key(1).matrix(), before, 0));
+    d.revert();
+    d.follow(key_form_values(state.key_forms_of(1), Representation::Matrix));
+    EXPECT_TRUE(d.refusal.empty());
+    EXPECT_EQ(d.values[4], before(1, 1));
+}
+
+TEST(FormDrafts, AQuaternionIsNormalisedOnceFromAllFourNumbers) {
+    // (1, 1, 0, 0) typed one number at a time and normalised after each (the
+    // old editor) ends elsewhere; applied as a whole it is 90 degrees about x.
+    ViewerState state;
+    auto key = key_from_form(Representation::Quaternion, {1, 1, 0, 0});
+    ASSERT_TRUE(key);
+    ASSERT_TRUE(state.set_key(0, key));
+    const Quat q = state.key_forms_of(0).quat;
+    EXPECT_NEAR(q.w, std::sqrt(0.5), 1e-15);
+    EXPECT_NEAR(q.x, std::sqrt(0.5), 1e-15);
+    EXPECT_NEAR(q.y, 0, 1e-15);
+    EXPECT_NEAR(q.z, 0, 1e-15);
+    EXPECT_FALSE(key_from_form(Representation::Quaternion, {0, 0, 0, 0}));
+}
+
+TEST(FormDrafts, FormsGiveAndTakeTheirNumbersInFieldOrder) {
+    const Orientation key = fixed_key(10, 20, 30);
+    const KeyForms f = key_forms(key, AxisOrder::xyz());
+    for (Representation r : {Representation::Quaternion, Representation::Matrix, Representation::Look}) {
+        const auto values = key_form_values(f, r);
+        auto back = key_from_form(r, values);
+        ASSERT_TRUE(back) << representation_name(r);
+        EXPECT_TRUE(MatNear(back->matrix(), key.matrix(), 1e-12)) << representation_name(r);
+        EXPECT_EQ(back->representation(), r);
+    }
+    EXPECT_TRUE(key_form_values(f, Representation::Fixed).empty());
+    const auto wrong = key_from_form(Representation::Matrix, {1, 0, 0});
+    ASSERT_FALSE(wrong);
+    EXPECT_NE(wrong.error().message.find("expected 9 numbers, got 3"), std::string::npos) << wrong.error().message;
+    const auto look = key_from_form(Representation::Look, {0, 1, 0, 0, 2, 0});
+    ASSERT_FALSE(look);
+    EXPECT_NE(look.error().message.find("parallel"), std::string::npos);
 }
 
 }  // namespace

@@ -152,8 +152,10 @@ class Viewer:
         self.all_lines = []
         self.process = subprocess.Popen(args, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         self.stderr = []
-        threading.Thread(target=self._read, args=(self.process.stdout, self.lines), daemon=True).start()
-        threading.Thread(target=self._collect, args=(self.process.stderr,), daemon=True).start()
+        self.readers = [threading.Thread(target=self._read, args=(self.process.stdout, self.lines), daemon=True),
+                        threading.Thread(target=self._collect, args=(self.process.stderr,), daemon=True)]
+        for reader in self.readers:
+            reader.start()
 
     def _read(self, stream, out):
         for line in stream:
@@ -182,6 +184,15 @@ class Viewer:
         if self.process.poll() is None:
             self.process.kill()
             self.process.wait()
+        # The reader threads see end of file once the process is gone; the
+        # pipes are closed after them rather than left to the collector.
+        for reader in self.readers:
+            reader.join(timeout=5)
+        for stream in (self.process.stdout, self.process.stderr):
+            try:
+                stream.close()
+            except (OSError, ValueError):
+                pass
 
 
 def xdotool(*args, timeout=30):

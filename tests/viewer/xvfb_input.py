@@ -1,0 +1,225 @@
+#!/usr/bin/env python3
+"""The viewer's input at a classroom machine's frame rates, under Xvfb (ctest
+label `viewer`): every key press and click that xdotool sends reaches the
+panels though the viewer draws only five frames a second (--slow-frames 200),
+forms of several numbers keep what was typed across Tab and apply on Enter,
+a double click on a dragged number types into it, digits typed into a field
+do not toggle methods (the shortcuts 1 to 5), the start card opens a preset,
+and a Ctrl+click marks the picked vertex in every viewport.
+
+Fields are aimed at by the viewer's --print-fields lines ("attitude view:
+field NAME at X,Y WxH", window coordinates); the clicks and keys still go
+through the X server, GLFW and the viewer's input queue.
+
+  xvfb-run -a -s "-screen 0 1400x1200x24" xvfb_input.py --attitude BIN --backend gl
+"""
+import argparse
+import json
+import math
+import os
+import re
+import sys
+import time
+import unittest
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import xvfb_viewer  # noqa: E402  (the Viewer process, xdotool and image helpers)
+from xvfb_viewer import ViewerHelpers, auto_cells, differing_fraction, xdotool  # noqa: E402
+
+ARGS = None
+FIELD = re.compile(r"attitude view: field (\S+) at (-?\d+),(-?\d+) (\d+)x(\d+)")
+
+
+class InputHelpers(ViewerHelpers):
+    def fields(self):
+        """Every field's latest rectangle from the lines printed so far."""
+        found = {}
+        for line in list(self.viewer.all_lines):
+            m = FIELD.match(line.strip())
+            if m:
+                found[m.group(1)] = tuple(int(v) for v in m.groups()[1:])
+        return found
+
+    def field(self, name, timeout=None):
+        """A field's rectangle once it has settled: printed, and not moved
+        for a second (a popup's first frame is laid out off screen; a column
+        reflows when a panel opens)."""
+        deadline = time.monotonic() + (timeout or ARGS.timeout)
+        seen, since = None, None
+        while time.monotonic() < deadline:
+            f = self.fields().get(name)
+            if f != seen:
+                seen, since = f, time.monotonic()
+            elif f and time.monotonic() - since > 1.0:
+                return f
+            time.sleep(0.1)
+        self.fail(f"no field {name}; fields: {sorted(self.fields())}")
+
+    def click(self, x, y, repeat=1):
+        xdotool("mousemove", "--window", self.window, "--sync", str(x), str(y))
+        xdotool("click", "--repeat", str(repeat), "--delay", "60", "1")
+
+    def click_field(self, name, dx=8):
+        x, y, w, h = self.field(name)
+        self.click(x + dx, y + h // 2)
+
+    def fast_keys(self, *keys):
+        """Quicker than the frames: 20 ms apart, at 200 ms a frame."""
+        xdotool("windowfocus", "--sync", self.window)
+        xdotool("key", "--delay", "20", *keys)
+
+    def exported_keys(self):
+        _, scenario = self.export()
+        return scenario
+
+
+class SlowFrames(InputHelpers, unittest.TestCase):
+    """At five frames a second, as a class's old laptop may draw the viewer."""
+
+    def setUp(self):
+        self.assertTrue(os.environ.get("DISPLAY"), "run under xvfb-run")
+        xvfb_viewer.ARGS = ARGS
+        if "observer" in self.id():
+            # Tall: the keys panel above would push the observer's fields
+            # below a 800-row window's bottom edge (the column scrolls).
+            self.start("--slow-frames", "200", "--print-fields", "--open", "observer", size="1280x1150")
+        else:
+            self.start("--slow-frames", "200", "--print-fields", "--open", "keys", size="1280x800")
+
+    def tearDown(self):
+        self.stop()
+
+    def choose_form(self, form):
+        self.click_field("K0.edit-as", dx=20)
+        self.click_field(f"K0.edit-as.{form}", dx=20)
+        self.field(f"K0.{form}.0")
+
+    def test_typing_tab_backspace_and_enter_in_a_quaternion_are_all_seen(self):
+        self.choose_form("quat")
+        before = self.exported_keys()
+        # w: "123456789" and eight quick Backspaces leave "1"; Tab keeps it;
+        # x: 1, y: 0, z: 0; Enter applies all four at once: 90 deg about x.
+        self.click_field("K0.quat.0")
+        keys = ["ctrl+a", *"123456789"] + ["BackSpace"] * 8 + ["Tab", "ctrl+a", "1", "Tab", "ctrl+a", "0", "Tab",
+                                                                "ctrl+a", "0", "Return"]
+        self.fast_keys(*keys)
+        deadline = time.monotonic() + ARGS.timeout
+        while True:
+            scenario = self.exported_keys()
+            if scenario["keys"]["from"] != before["keys"]["from"] or time.monotonic() > deadline:
+                break
+            time.sleep(1)
+        spec = scenario["keys"]["from"]
+        self.assertTrue(spec.startswith("quat:"), spec)
+        q = [float(v) for v in spec.split(":", 1)[1].split(",")]
+        half = math.sqrt(0.5)
+        for got, want in zip(q, [half, half, 0, 0]):
+            self.assertAlmostEqual(got, want, places=9, msg=f"K0 is {spec}: a key press was lost or Tab dropped a value")
+        # The digits went to the field, not to the shortcuts (1 and 3 toggle methods).
+        self.assertEqual(scenario["methods"], before["methods"])
+        self.assertEqual(scenario["t"], before["t"])
+
+    def test_a_refused_matrix_stays_as_typed_and_says_why(self):
+        self.choose_form("matrix")
+        before = self.exported_keys()["keys"]["from"]
+        self.click_field("K0.matrix.1")
+        self.fast_keys("ctrl+a", "2", "Return")  # row 1 starts with 2: a stretch
+        line = self.viewer.wait_for("attitude view: key 0: matrix: not a rotation", ARGS.timeout)
+        self.assertIn("det", line)
+        self.assertEqual(self.exported_keys()["keys"]["from"], before)
+        # A rotation typed over all nine fields, row by row with Tab, is applied at once.
+        self.click_field("K0.matrix.0")
+        typed = ["0", "-1", "0", "1", "0", "0", "0", "0", "1"]
+        keys = []
+        for i, v in enumerate(typed):
+            keys += ["ctrl+a", *[("minus" if c == "-" else c) for c in v]]
+            keys.append("Return" if i == len(typed) - 1 else "Tab")
+        self.fast_keys(*keys)
+        deadline = time.monotonic() + ARGS.timeout
+        while time.monotonic() < deadline:
+            spec = self.exported_keys()["keys"]["from"]
+            if spec != before:
+                break
+            time.sleep(1)
+        self.assertEqual([float(v) for v in spec.split(":", 1)[1].split(",")], [float(v) for v in typed], spec)
+
+    def test_a_double_click_types_into_a_dragged_angle(self):
+        x, y, w, h = self.field("K0.angles")
+        self.click(x + 10, y + h // 2, repeat=2)
+        self.fast_keys("ctrl+a", "3", "0", "Return")
+        deadline = time.monotonic() + ARGS.timeout
+        while time.monotonic() < deadline:
+            scenario = self.exported_keys()
+            if scenario["keys"]["from"] != "fixed:xyz:0,90,0":
+                break
+            time.sleep(1)
+        self.assertEqual(scenario["keys"]["from"], "fixed:xyz:30,90,0")
+        self.assertEqual(len(scenario["methods"]), 5, "the digits toggled methods")
+
+    def test_the_observer_form_keeps_each_field_across_tab(self):
+        before = self.exported_keys()["observer"]
+        self.click_field("observer.0")
+        self.fast_keys("ctrl+a", "4", "Tab", "ctrl+a", "5", "Tab", "ctrl+a", "6", "Return")
+        deadline = time.monotonic() + ARGS.timeout
+        while time.monotonic() < deadline:
+            observer = self.exported_keys()["observer"]
+            if observer["eye"] != before["eye"]:
+                break
+            time.sleep(1)
+        self.assertEqual(observer["eye"], [4, 5, 6])
+        self.assertEqual(observer["coi"], before["coi"])
+
+
+class StartCardAndPicking(InputHelpers, unittest.TestCase):
+    def setUp(self):
+        self.assertTrue(os.environ.get("DISPLAY"), "run under xvfb-run")
+        xvfb_viewer.ARGS = ARGS
+        self.start("--print-fields", size="1280x720")
+
+    def tearDown(self):
+        self.stop()
+
+    def test_the_start_card_opens_a_preset_and_goes(self):
+        self.field("start-card")
+        self.click_field("start-card.gimbal-lock", dx=12)
+        self.viewer.wait_for("attitude view: preset gimbal-lock", ARGS.timeout)
+        # The card is gone: the next frames print no start-card field again,
+        # and the keys are the preset's.
+        count = sum(1 for line in self.viewer.all_lines if "field start-card " in line)
+        time.sleep(1.0)
+        self.key("Right")
+        time.sleep(1.0)
+        self.assertEqual(sum(1 for line in self.viewer.all_lines if "field start-card " in line), count)
+        self.assertEqual(self.exported_keys()["name"], "gimbal-lock")
+
+    def test_ctrl_click_marks_the_picked_vertex_in_every_viewport(self):
+        _, before = self.screenshot()
+        x, y = self.cell_centre(3)  # slerp
+        xdotool("mousemove", "--window", self.window, "--sync", str(x), str(y))
+        xdotool("keydown", "ctrl")
+        xdotool("click", "1")
+        xdotool("keyup", "ctrl")
+        self.viewer.wait_for("attitude view: picked vertex ", ARGS.timeout)
+        _, after = self.screenshot()
+        cells = auto_cells(after[0], after[1], 5)
+        from xvfb_viewer import crop
+        for i, cell in enumerate(cells):
+            changed = differing_fraction(crop(before, cell), crop(after, cell), 40)
+            self.assertGreater(changed, 0.0002, f"viewport {i} shows no pick marker")
+            self.assertLess(changed, 0.02, f"viewport {i} changed more than a marker would")
+
+
+def main():
+    global ARGS
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--attitude", required=True)
+    parser.add_argument("--backend", default="gl", choices=["gl", "vulkan"])
+    parser.add_argument("--timeout", type=float, default=120)
+    parser.add_argument("--keep", action="store_true")
+    ARGS, rest = parser.parse_known_args()
+    ARGS.artifacts = None
+    unittest.main(argv=[sys.argv[0], *rest], verbosity=2)
+
+
+if __name__ == "__main__":
+    main()

@@ -107,6 +107,7 @@ struct ViewArgs {
     bool print_frame_times = false;     // benchmarks: the frames' median and p95 at exit
     int slow_frames_ms = 0;             // tests: every frame takes at least this long (--slow-frames)
     bool print_fields = false;          // tests: where the named fields are (--print-fields)
+    std::string moving_samples;         // --moving-samples N: samples per pixel while the picture moves
 };
 CLI::App* add_view_command(CLI::App& app, ViewArgs& args);
 int run_view(const ViewArgs& args, std::ostream& out, std::ostream& err);

@@ -12,6 +12,7 @@
 #include "scene/shot.hpp"
 #include "core/numbers.hpp"
 #include "core/scenario.hpp"
+#include "render/heap_tuning.hpp"
 #include "render/window.hpp"
 #include "viewer/viewer_app.hpp"
 #include "viewer/viewer_state.hpp"
@@ -72,12 +73,21 @@ CLI::App* add_view_command(CLI::App& app, ViewArgs& a) {
     sub->add_flag("--print-fields", a.print_fields,
                   "for tests and scripts: print where each named field of the panels is, in window coordinates, "
                   "when it first shows and whenever it moves");
+    sub->add_option("--moving-samples", a.moving_samples,
+                    "samples per pixel while the picture moves (playing, dragging): 1, 2, 4 or 8, at most the "
+                    "scenario's image.samples (default 1: moving frames fast, every still frame, screenshot and "
+                    "export at the scenario's samples; the scenario's own count draws every frame alike)");
     sub->add_flag("--print-device-objects", a.print_device_objects,
                   "for tests: when quitting, print how many meshes, textures and geometries the device holds");
     return sub;
 }
 
 int run_view(const ViewArgs& a, std::ostream& out, std::ostream& err) {
+    // As for attitude shot: the frame's buffers, the panels' draw lists and
+    // llvmpipe's allocations reuse pages already faulted in, frame after
+    // frame (render/heap_tuning.hpp); without it a viewer frame at 1600x900
+    // spent about a tenth of its time in page faults.
+    render::tune_heap_for_rendering();
     const auto bad = [&](const std::string& m) { return print_error(err, m), kExitBadInput; };
     auto start = starting_scenario(a.scenario, a.preset);
     if (!start) return bad(start.error().message);
@@ -98,6 +108,14 @@ int run_view(const ViewArgs& a, std::ostream& out, std::ostream& err) {
     if (a.exit_after_frames < 0) return bad("--exit-after-frames: must be 0 or more");
     if (a.slow_frames_ms < 0 || a.slow_frames_ms > 5000) return bad("--slow-frames: expected milliseconds from 0 to 5000");
     if (a.screenshot_dir.empty()) return bad("--screenshot-dir: empty");
+    int moving_samples = 1;
+    if (!a.moving_samples.empty()) {
+        if (a.moving_samples == "1") moving_samples = 1;
+        else if (a.moving_samples == "2") moving_samples = 2;
+        else if (a.moving_samples == "4") moving_samples = 4;
+        else if (a.moving_samples == "8") moving_samples = 8;
+        else return bad("--moving-samples '" + a.moving_samples + "': expected 1, 2, 4 or 8 samples per pixel");
+    }
     double ui_scale = 0;
     if (!a.ui_scale.empty()) {
         auto parsed = parse_number(a.ui_scale);
@@ -158,6 +176,7 @@ int run_view(const ViewArgs& a, std::ostream& out, std::ostream& err) {
     options.print_frame_times = a.print_frame_times;
     options.slow_frames_ms = a.slow_frames_ms;
     options.print_fields = a.print_fields;
+    options.moving_samples = moving_samples;
     options.start_card = a.scenario.empty() && a.preset.empty() && a.sets.empty();
     return viewer::run_viewer(**window, options, out, err);
 }

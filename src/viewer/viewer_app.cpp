@@ -299,6 +299,9 @@ private:
     std::string model_path_text_, export_path_text_ = "attitude-view.json";
     bool screenshot_ = false, screenshot_with_panels_ = false;
     double frame_ms_ = 0;
+    // The samples of the frame shown when fewer than the scenario's (moving), else 0.
+    int moving_samples_shown_ = 0;
+    std::vector<int> frame_samples_;  // --print-frame-times: each timed frame's samples
     bool start_card_ = false;  // set from the options in run()
     std::vector<double> frame_times_ms_;  // every frame's after the first two (--print-frame-times)
     std::vector<float> frame_ms_history_ = std::vector<float>(120, 0.0f);
@@ -1266,9 +1269,15 @@ void Viewer::window_status() {
                                    ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoMove;
     if (ImGui::Begin("status", nullptr, flags)) {
         const auto& info = device_->info();
-        ImGui::Text("frame %.1f ms (up to %.0f fps)  %s on %s  t = %.3f %s  F1: help", frame_ms_,
+        // Said while moving frames have fewer samples than a still one.
+        char samples[48] = "";
+        if (moving_samples_shown_ > 0)
+            std::snprintf(samples, sizeof samples, ", %d sample%s while moving", moving_samples_shown_,
+                          moving_samples_shown_ == 1 ? "" : "s");
+        ImGui::Text("frame %.1f ms (up to %.0f fps)  %s on %s  t = %.3f %s%s  F1: help", frame_ms_,
                     frame_ms_ > 0 ? 1000.0 / frame_ms_ : 0.0,
-                    info.api.c_str(), info.renderer.c_str(), state_.t(), state_.playback().playing() ? "playing" : "paused");
+                    info.api.c_str(), info.renderer.c_str(), state_.t(), state_.playback().playing() ? "playing" : "paused",
+                    samples);
         ImGui::PlotLines("##frame-ms", frame_ms_history_.data(), static_cast<int>(frame_ms_history_.size()), 0, nullptr, 0.0f,
                          std::numeric_limits<float>::max(), ImVec2(ImGui::GetContentRegionAvail().x, 12 * ui_scale_));
         const Message& m = state_.message();
@@ -1465,7 +1474,6 @@ void Viewer::export_scenario(const std::string& path) {
 
 int Viewer::run() {
     start_card_ = options_.start_card;
-    if (options_.play) state_.playback().play();
     glfwSetWindowUserPointer(window_.handle(), &input_);
     // Ours only: ImGui's backend is started without its callbacks, and
     // feed_input() gives it each frame's share of the queue.
@@ -1496,6 +1504,8 @@ int Viewer::run() {
         if (!state) return err_ << "attitude: error: " << state.error().message << "\n", 2;
         state_ = std::move(state).value();
     }
+    // After the scenario is in: opening one pauses (ViewerState::adopt).
+    if (options_.play) state_.playback().play();
     if (auto loaded = load_model(state_.scenario().model.path, true); !loaded)
         return err_ << "attitude: error: " << loaded.error().message << "\n", 2;
 
@@ -1615,7 +1625,11 @@ int Viewer::run() {
         // the same placed between the panels of the window.
         scene::Plan frame_plan = shot_->plan(shot_->image_count() - 1, dock_.frame.width, dock_.frame.height);
         mark_picked_vertex(frame_plan);
-        const scene::Plan plan = scene::placed_in(frame_plan, dock_.frame.x, dock_.frame.y, fb_w, fb_h);
+        scene::Plan plan = scene::placed_in(frame_plan, dock_.frame.x, dock_.frame.y, fb_w, fb_h);
+        // Moving: the picture changes next frame anyway. A drag of a panel's
+        // number or slider counts (t, an angle); typing does not.
+        const bool moving = state_.playback().playing() || drag_ != Drag::None ||
+                            (ImGui::IsAnyItemActive() && ImGui::IsMouseDown(ImGuiMouseButton_Left));
         if (screenshot_) {
             screenshot_ = false;
             const std::string path = next_screenshot_path(options_.screenshot_dir);
@@ -1641,6 +1655,12 @@ int Viewer::run() {
                 continue;
             }
         }
+        // The screenshots above have the scenario's samples; a moving frame
+        // shown in the window may have fewer (ViewerOptions::moving_samples).
+        // A still frame is drawn again at full samples: the loop keeps
+        // drawing for a few quiet frames after the last input.
+        moving_samples_shown_ = moving && options_.moving_samples < plan.samples ? options_.moving_samples : 0;
+        if (moving_samples_shown_ > 0) plan.samples = moving_samples_shown_;
         auto shown = painter_->draw(plan, &ui);
         if (!shown) {
             err_ << "attitude: error: " << shown.error().message << "\n";
@@ -1652,7 +1672,10 @@ int Viewer::run() {
         // first two left out (shader compiles), so that it is what a frame
         // costs now, not what the start-up cost.
         if (frames_drawn_ >= 2) {
-            if (options_.print_frame_times && frame_times_ms_.size() < 1000000) frame_times_ms_.push_back(work_ms);
+            if (options_.print_frame_times && frame_times_ms_.size() < 1000000) {
+                frame_times_ms_.push_back(work_ms);
+                frame_samples_.push_back(plan.samples);
+            }
             frame_ms_history_.erase(frame_ms_history_.begin());
             frame_ms_history_.push_back(float(work_ms));
             std::vector<float> recent(frame_ms_history_.end() - 15, frame_ms_history_.end());
@@ -1696,7 +1719,13 @@ int Viewer::run() {
         char line[160];
         std::snprintf(line, sizeof line, "attitude view: frame times over %zu frames: median %.1f ms, p95 %.1f ms\n",
                       t.size(), at(0.5), at(0.95));
-        out_ << line << std::flush;
+        out_ << line;
+        // How many samples the timed frames had (fewer while moving).
+        std::map<int, int> by_samples;
+        for (int n : frame_samples_) ++by_samples[n];
+        out_ << "attitude view: samples per pixel of those frames:";
+        for (const auto& [n, count] : by_samples) out_ << " " << n << " in " << count;
+        out_ << "\n" << std::flush;
     }
     if (!options_.export_on_exit.empty()) {
         auto written = write_file_atomically(options_.export_on_exit, state_.exported_json());

@@ -53,6 +53,12 @@ struct ViewerOptions {
     // can aim at them.
     int slow_frames_ms = 0;
     bool print_fields = false;
+    // Samples per pixel while the picture moves (playing, a drag, a dragged
+    // slider), at most the scenario's: multisampling is half of a frame on
+    // llvmpipe, and motion hides the edges it smooths. Every frame drawn
+    // while still, every screenshot and export, has the scenario's samples
+    // (as Blender's viewport refines once navigation stops).
+    int moving_samples = 1;
 };
 
 // The panels --open names, in the order the columns show them: time, keys,

@@ -209,6 +209,49 @@ class StartCardAndPicking(InputHelpers, unittest.TestCase):
             self.assertLess(changed, 0.02, f"viewport {i} changed more than a marker would")
 
 
+class MovingFrames(InputHelpers, unittest.TestCase):
+    """--play plays, a moving picture is drawn with --moving-samples (default
+    1), and once still the window shows the scenario's samples again."""
+
+    def setUp(self):
+        self.assertTrue(os.environ.get("DISPLAY"), "run under xvfb-run")
+        xvfb_viewer.ARGS = ARGS
+
+    def tearDown(self):
+        self.stop()
+
+    def frames_and_samples(self, *extra):
+        self.start("--print-frame-times", "--exit-after-frames", "14", *extra, size="1000x600")
+        line = self.viewer.wait_for("attitude view: samples per pixel of those frames:", ARGS.timeout)
+        self.assertIsNotNone(line, "no samples line at exit")
+        return line.split(":", 2)[2].strip()
+
+    def test_play_draws_moving_frames_at_the_moving_samples(self):
+        # Started playing, every timed frame moves: 1 sample (default), or
+        # what --moving-samples asks; paused, the scenario's 4.
+        self.assertEqual(self.frames_and_samples("--play"), "1 in 12")
+        self.stop()
+        self.assertEqual(self.frames_and_samples("--play", "--moving-samples", "4"), "4 in 12")
+        self.stop()
+        self.assertEqual(self.frames_and_samples(), "4 in 12")
+
+    def test_a_still_window_shows_the_scenarios_samples(self):
+        self.start("--play", size="1000x600")
+        time.sleep(1.5)
+        self.key("space")  # pause
+        time.sleep(1.5)
+        _, still = self.grab_window("still.png")
+        _, f12 = self.screenshot()  # the frame's own plan, at the scenario's samples
+        from xvfb_viewer import crop
+        x, y, w, h = self.frame
+        window_frame = crop(still, (x, y, w, h))
+        # A one-sample frame differs from the four-sample image in about 1.3 %
+        # of its pixels by more than 16 levels (attitude shot of this frame at
+        # image.samples=1 and 4); the still frame only where edges land at the
+        # frame's offset in the window (under 0.3 %, as in xvfb_viewer).
+        self.assertLess(differing_fraction(window_frame, f12, 16), 0.003, "the still window is not at full samples")
+
+
 def main():
     global ARGS
     parser = argparse.ArgumentParser()

@@ -290,6 +290,15 @@ class ViewerHelpers:
         path = self.screenshot_path()
         return path, rgb_pixels(path)
 
+    def grab_window(self, name="grab.png"):
+        """What the X server shows of the window (ImageMagick's import): its path and pixels."""
+        grab = os.path.join(self.dir, name)
+        geometry = xdotool("getwindowgeometry", "--shell", self.window)
+        g = dict(line.split("=", 1) for line in geometry.splitlines())
+        subprocess.run(["import", "-window", "root", "-crop", f"{g['WIDTH']}x{g['HEIGHT']}+{g['X']}+{g['Y']}", "+repage", grab],
+                       check=True, timeout=ARGS.timeout)
+        return grab, rgb_pixels(grab)
+
     def export(self):
         """Ctrl+E: the setup as the viewer's scenario file, parsed."""
         self.key("ctrl+e")
@@ -404,12 +413,7 @@ class ViewerSession(ViewerHelpers, unittest.TestCase):
         self.assertLess(differing_fraction(crop(with_panels, self.frame), shot3, 16), 0.003,
                         "a panel covers part of the frame")
         self.assertGreater(drawn_fraction_in(with_panels, (0, 0, self.frame[0], 860)), 0.3, "Shift+F12 shows no left column")
-        grab = os.path.join(self.dir, "grab.png")
-        geometry = xdotool("getwindowgeometry", "--shell", self.window)
-        g = dict(line.split("=", 1) for line in geometry.splitlines())
-        subprocess.run(["import", "-window", "root", "-crop", f"{g['WIDTH']}x{g['HEIGHT']}+{g['X']}+{g['Y']}", "+repage", grab],
-                       check=True, timeout=ARGS.timeout)
-        grabbed = rgb_pixels(grab)
+        grab, grabbed = self.grab_window()
         self.assertEqual(grabbed[:2], (1500, 860))
         # The frame-time plot and readout change from frame to frame; the rest is the same picture.
         self.assertLess(differing_fraction(with_panels, grabbed, 8), 0.03, "the window does not show the frame the device drew")
@@ -712,6 +716,10 @@ class NoDisplay(unittest.TestCase):
         r = self.run_view("--fallback", "/nonexistent-dir/x.png", "--open", "plots,charts")
         self.assertEqual(r.returncode, 2, r.stderr)
         self.assertIn("attitude: error: --open plots,charts: no panel 'charts' (panels: time, keys,", r.stderr)
+        for extra in (["--moving-samples", "3"], ["--moving-samples", "four"]):
+            r = self.run_view("--fallback", "/nonexistent-dir/x.png", *extra)
+            self.assertEqual(r.returncode, 2, (extra, r.stderr))
+            self.assertIn(f"attitude: error: --moving-samples '{extra[1]}': expected 1, 2, 4 or 8 samples per pixel", r.stderr)
         for extra in (["--ui-scale", "9"], ["--ui-scale", "big"], ["--ui-scale", "0.5"]):
             r = self.run_view("--fallback", "/nonexistent-dir/x.png", *extra)
             self.assertEqual(r.returncode, 2, (extra, r.stderr))

@@ -12,7 +12,8 @@
 # What it measures (tools/bench/README.md, "Viewer benchmark"):
 #   1. attitude view --play --open plots --no-vsync --exit-after-frames N
 #      --print-frame-times: the viewer's own median and 95th-percentile frame
-#      time (input, panels, plan, draw, present), per backend and size;
+#      time (input, panels, plan, draw, present), per backend and size, with
+#      the moving picture at 1 sample (the default) and at the scenario's 4;
 #   2. the same viewer paused and untouched: utime + stime ticks from
 #      /proc/PID/stat over IDLE_S seconds, as a share of one core.
 set -euo pipefail
@@ -33,20 +34,28 @@ echo "== attitude view benchmark ($(date -u +%Y-%m-%dT%H:%M:%SZ)) =="
 echo "machine:  $(nproc) CPUs, $(grep -m1 '^model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//'); load $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "Mesa:     $(dpkg-query -W -f='${Version}' libgl1-mesa-dri 2>/dev/null || echo unknown); $FRAMES frames a run, panels and plots open, playing, no vsync"
 echo
-printf '%-8s %-10s %10s %10s   %s\n' backend size median p95 "target: median <= 33 ms (30 fps)"
+printf '%-8s %-10s %-9s %10s %10s   %s\n' backend size moving median p95 "target: median <= 33 ms (30 fps)"
+# Two runs a backend and size, one after the other: the default (a moving
+# picture at 1 sample, --moving-samples 1) and every frame at the scenario's
+# 4 samples (--moving-samples 4), so the two figures share the machine's state.
 for size in 1600x900 1280x720; do
   for backend in gl vulkan; do
-    log=$work/$backend-$size.log
-    if ! xvfb-run -a -s "-screen 0 ${size}x24" "$att" view --backend "$backend" --size "$size" --play --open plots \
-         --no-vsync --exit-after-frames $((FRAMES + 2)) --print-frame-times >"$log" 2>&1; then
-      echo "viewer_bench: error: the $backend viewer at $size failed:" >&2; tail -5 "$log" >&2; exit 1
-    fi
-    line=$(grep 'frame times over' "$log" || true)
-    [ -n "$line" ] || { echo "viewer_bench: error: no frame times in $log" >&2; cat "$log" >&2; exit 1; }
-    median=$(sed -E 's/.*median ([0-9.]+) ms.*/\1/' <<<"$line")
-    p95=$(sed -E 's/.*p95 ([0-9.]+) ms.*/\1/' <<<"$line")
-    verdict=$(awk -v m="$median" 'BEGIN { print (m <= 33 ? "met" : "not met") }')
-    printf '%-8s %-10s %8s ms %8s ms   %s\n' "$backend" "$size" "$median" "$p95" "$verdict"
+    for moving in 1 4; do
+      log=$work/$backend-$size-$moving.log
+      if ! xvfb-run -a -s "-screen 0 ${size}x24" "$att" view --backend "$backend" --size "$size" --play --open plots \
+           --no-vsync --moving-samples "$moving" --exit-after-frames $((FRAMES + 2)) --print-frame-times >"$log" 2>&1; then
+        echo "viewer_bench: error: the $backend viewer at $size failed:" >&2; tail -5 "$log" >&2; exit 1
+      fi
+      line=$(grep 'frame times over' "$log" || true)
+      [ -n "$line" ] || { echo "viewer_bench: error: no frame times in $log" >&2; cat "$log" >&2; exit 1; }
+      # Every timed frame must have moved (started playing): else the figure is a still viewer's.
+      grep -q "samples per pixel of those frames: $moving in $FRAMES\$" "$log" ||
+        { echo "viewer_bench: error: not every frame was a moving one at $moving samples:" >&2; grep 'samples per pixel' "$log" >&2; exit 1; }
+      median=$(sed -E 's/.*median ([0-9.]+) ms.*/\1/' <<<"$line")
+      p95=$(sed -E 's/.*p95 ([0-9.]+) ms.*/\1/' <<<"$line")
+      verdict=$(awk -v m="$median" 'BEGIN { print (m <= 33 ? "met" : "not met") }')
+      printf '%-8s %-10s %-9s %8s ms %8s ms   %s\n' "$backend" "$size" "$moving spp" "$median" "$p95" "$verdict"
+    done
   done
 done
 

@@ -304,6 +304,8 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
     }
     if (a.transparent)
         if (auto r = apply_override(s, "image.transparent", "true"); !r) return bad("--transparent: " + r.error().message);
+    // --dpi is image.dpi: the pHYs chunk, and what sizes in points are drawn at.
+    if (dpi) s.image.dpi = dpi;
     for (const std::string& assignment : a.sets) {
         auto r = apply_override(s, assignment);
         if (!r) return bad(r.error().message);
@@ -334,7 +336,7 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
     // after the overrides, so that --scenario-from re-renders it.
     render::PngInfo png_info;
     png_info.srgb = true;
-    png_info.dpi = dpi;
+    png_info.dpi = s.image.dpi;
     png_info.software = std::string("attitude ") + ATTITUDE_VERSION;
     if (!a.no_embedded_scenario) png_info.scenario = to_json(s);
 

@@ -169,6 +169,7 @@ enum class Kind {
     MethodList,       // method ids, or the string "all"
     NameList,         // one or more strings, checked by the setter (comma-separated on the command line)
     Colour,           // "#rrggbb", "#rrggbbaa" or four numbers
+    Size,             // pixels (a number, or "12px"), points ("9pt"), or null ("auto" on the command line)
 };
 
 struct Value {
@@ -180,6 +181,31 @@ struct Value {
     std::vector<double> numbers;
     std::vector<std::string> texts;
 };
+
+// A size as typed: "12", "12px" (pixels) or "9pt" (points); the number in
+// v.number, the unit ("px" or "pt") in v.text. In a file a string carries
+// its unit (a bare number is a JSON number).
+MaybeProblem parse_size(const std::string& typed, Value& v, bool unit_required = false) {
+    std::string number = typed;
+    v.text.clear();
+    for (const char* unit : {"pt", "px"}) {
+        if (number.size() > 2 && number.compare(number.size() - 2, 2, unit) == 0) {
+            number.resize(number.size() - 2);
+            while (!number.empty() && number.back() == ' ') number.pop_back();
+            v.text = unit;
+            break;
+        }
+    }
+    if (v.text.empty()) {
+        if (unit_required)
+            return problem("expected pixels (a number), a size in points (\"9pt\") or null, got " + in_quotes(typed));
+        v.text = "px";
+    }
+    auto n = parse_number(number);
+    if (!n) return problem(in_quotes(typed) + " is not a size: expected pixels (\"12\" or \"12px\") or points (\"9pt\")");
+    v.number = *n;
+    return std::nullopt;
+}
 
 struct Context {
     std::string base_folder;  // for relative model paths; empty on the command line
@@ -543,6 +569,27 @@ MaybeProblem to_length(const Value& v, double& out) {
     return std::nullopt;
 }
 
+// overlays.label_size and .line_width: pixels in [lo, hi]; points in (0,
+// 1000] here, their pixels at image.dpi checked against [lo, hi] by
+// check_between_fields (the dpi may come later in the file).
+MaybeProblem set_size(const Value& v, double lo, double hi, std::optional<double>& size, SizeUnit& unit) {
+    if (v.null) {
+        size.reset();
+        unit = SizeUnit::Pixels;
+        return std::nullopt;
+    }
+    if (v.text == "pt") {
+        if (auto p = check_range(v.number, 0, 1000, true, false)) return problem(p->message + " (points)");
+        size = v.number;
+        unit = SizeUnit::Points;
+        return std::nullopt;
+    }
+    if (auto p = check_range(v.number, lo, hi, false, false)) return p;
+    size = v.number;
+    unit = SizeUnit::Pixels;
+    return std::nullopt;
+}
+
 MaybeProblem set_samples(Scenario& s, const Value& v, const Context&) {
     if (v.number != 1 && v.number != 2 && v.number != 4 && v.number != 8)
         return problem(fmt(v.number) + " is not a sample count (valid: 1, 2, 4, 8)");
@@ -636,6 +683,16 @@ const std::vector<Field>& fields() {
         {"image.background", Kind::Colour,
          [](S& s, const Value& v, const Context&) { return to_colour(v, s.image.background); }},
         {"image.transparent", Kind::Boolean, set_flag<&S::image, &S::Image::transparent>},
+        {"image.dpi", Kind::NullableNumber,
+         [](S& s, const Value& v, const Context&) -> MaybeProblem {
+             if (v.null) {
+                 s.image.dpi.reset();
+                 return std::nullopt;
+             }
+             if (auto p = check_range(v.number, 0, 100000, true, false)) return p;
+             s.image.dpi = v.number;
+             return std::nullopt;
+         }},
         {"overlays.labels", Kind::Boolean, set_flag<&S::overlays, &S::Overlays::labels>},
         {"overlays.world_axes", Kind::Boolean, set_flag<&S::overlays, &S::Overlays::world_axes>},
         {"overlays.ground_grid", Kind::Boolean, set_flag<&S::overlays, &S::Overlays::ground_grid>},
@@ -644,25 +701,13 @@ const std::vector<Field>& fields() {
         {"overlays.nose_path", Kind::Boolean, set_flag<&S::overlays, &S::Overlays::nose_path>},
         {"overlays.rotation_axis", Kind::Boolean,
          set_flag<&S::overlays, &S::Overlays::rotation_axis>},
-        {"overlays.label_size", Kind::NullableNumber,
-         [](S& s, const Value& v, const Context&) -> MaybeProblem {
-             if (v.null) {
-                 s.overlays.label_size.reset();
-                 return std::nullopt;
-             }
-             if (auto p = check_range(v.number, 4, 400, false, false)) return p;
-             s.overlays.label_size = v.number;
-             return std::nullopt;
+        {"overlays.label_size", Kind::Size,
+         [](S& s, const Value& v, const Context&) {
+             return set_size(v, 4, 400, s.overlays.label_size, s.overlays.label_size_unit);
          }},
-        {"overlays.line_width", Kind::NullableNumber,
-         [](S& s, const Value& v, const Context&) -> MaybeProblem {
-             if (v.null) {
-                 s.overlays.line_width.reset();
-                 return std::nullopt;
-             }
-             if (auto p = check_range(v.number, 0.5, 64, false, false)) return p;
-             s.overlays.line_width = v.number;
-             return std::nullopt;
+        {"overlays.line_width", Kind::Size,
+         [](S& s, const Value& v, const Context&) {
+             return set_size(v, 0.5, 64, s.overlays.line_width, s.overlays.line_width_unit);
          }},
         {"overlays.label_color", Kind::Choice,
          [](S& s, const Value& v, const Context&) -> MaybeProblem {
@@ -750,6 +795,30 @@ struct CrossProblem {
     std::string path;  // JSON path
     std::string message;
 };
+
+// Sizes in points: image.dpi says how many pixels they are. Checked once the
+// whole scenario is in (the end of a file, check_complete), not after each
+// override: --set overlays.label_size=9pt may come before --set image.dpi.
+std::optional<CrossProblem> check_sizes(const Scenario& s) {
+    const struct {
+        const char* path;
+        std::optional<double> size;
+        SizeUnit unit;
+        double lo, hi;
+    } sizes[] = {{"$.overlays.label_size", s.overlays.label_size, s.overlays.label_size_unit, 4, 400},
+                 {"$.overlays.line_width", s.overlays.line_width, s.overlays.line_width_unit, 0.5, 64}};
+    for (const auto& z : sizes) {
+        if (!z.size || z.unit != SizeUnit::Points) continue;
+        const std::string typed = fmt(*z.size) + "pt";
+        if (!s.image.dpi)
+            return CrossProblem{z.path, typed + " is in points, which needs image.dpi (the print resolution, e.g. 300; attitude shot --dpi sets it)"};
+        const double px = size_in_pixels(*z.size, z.unit, s.image.dpi);
+        if (px < z.lo || px > z.hi)
+            return CrossProblem{z.path, typed + " at " + fmt(*s.image.dpi) + " dpi is " + fmt(px) +
+                                            " pixels, out of range (must be in [" + fmt(z.lo) + ", " + fmt(z.hi) + "])"};
+    }
+    return std::nullopt;
+}
 
 std::optional<CrossProblem> check_between_fields(const Scenario& s) {
     const auto& o = s.observer;
@@ -910,6 +979,19 @@ std::variant<Value, Problem> from_json(const Json& j, Kind kind) {
                 return v;
             }
             if (!number(j, v.number)) return Problem{"expected a number or null, got " + type_phrase(j), {}};
+            return v;
+        case Kind::Size:
+            if (j.is_null()) {
+                v.null = true;
+                return v;
+            }
+            if (j.is_string()) {
+                if (auto p = parse_size(j.get<std::string>(), v, true)) return *p;
+                return v;
+            }
+            if (!number(j, v.number))
+                return Problem{"expected pixels (a number), a size in points (\"9pt\") or null, got " + type_phrase(j), {}};
+            v.text = "px";
             return v;
         case Kind::NullableInteger:
             if (j.is_null()) {
@@ -1149,6 +1231,13 @@ std::variant<Value, Problem> from_text(const std::string& text, Kind kind) {
                 return Problem{"expected true or false, got " + in_quotes(text), {}};
             v.boolean = text == "true";
             return v;
+        case Kind::Size:
+            if (text == "null" || text == "auto") {
+                v.null = true;
+                return v;
+            }
+            if (auto p = parse_size(text, v)) return *p;
+            return v;
         case Kind::NullableNumber:
             if (text == "null" || text == "auto") {
                 v.null = true;
@@ -1332,6 +1421,7 @@ Result<Scenario> parse_scenario(std::string_view json_text, const std::string& s
                     ": required (an orientation spec)");
     }
     if (auto c = check_between_fields(s)) return fail(c->path + ": " + c->message);
+    if (auto c = check_sizes(s)) return fail(c->path + ": " + c->message);
     return s;
 }
 
@@ -1421,6 +1511,7 @@ std::string to_json(const Scenario& s) {
     im["samples"] = s.image.samples;
     im["background"] = colour_json(s.image.background);
     im["transparent"] = s.image.transparent;
+    im["dpi"] = s.image.dpi ? Json(*s.image.dpi) : Json(nullptr);
     Json& ov = j["overlays"];
     ov["labels"] = s.overlays.labels;
     ov["world_axes"] = s.overlays.world_axes;
@@ -1429,9 +1520,14 @@ std::string to_json(const Scenario& s) {
     ov["key_ghosts"] = s.overlays.key_ghosts;
     ov["nose_path"] = s.overlays.nose_path;
     ov["rotation_axis"] = s.overlays.rotation_axis;
-    ov["label_size"] = s.overlays.label_size ? Json(*s.overlays.label_size) : Json(nullptr);
+    // A size in points is written as typed ("9pt"), pixels as a number.
+    const auto size_json = [](std::optional<double> size, SizeUnit unit) {
+        if (!size) return Json(nullptr);
+        return unit == SizeUnit::Points ? Json(fmt(*size) + "pt") : Json(*size);
+    };
+    ov["label_size"] = size_json(s.overlays.label_size, s.overlays.label_size_unit);
     ov["label_color"] = s.overlays.label_color ? colour_json(*s.overlays.label_color) : Json("auto");
-    ov["line_width"] = s.overlays.line_width ? Json(*s.overlays.line_width) : Json(nullptr);
+    ov["line_width"] = size_json(s.overlays.line_width, s.overlays.line_width_unit);
     j["lighting"]["direction"] = vec_json(s.lighting.direction);
     j["lighting"]["ambient"] = s.lighting.ambient;
     j["golden"]["per_pixel_threshold"] = s.golden.per_pixel_threshold;
@@ -1518,6 +1614,7 @@ Result<bool> check_complete(const Scenario& s) {
                          "=SPEC)");
     }
     if (auto c = check_between_fields(s)) return error(c->path.substr(2) + ": " + c->message);
+    if (auto c = check_sizes(s)) return error(c->path.substr(2) + ": " + c->message);
     return true;
 }
 
@@ -1533,6 +1630,18 @@ Result<Scenario> load_preset(const std::string& name, const std::string& presets
     if (std::find(names.begin(), names.end(), name) == names.end())
         return error("unknown preset " + in_quotes(name) + " (valid: " + join(names) + ")");
     return load_scenario_file((std::filesystem::path(presets_folder) / (name + ".json")).string());
+}
+
+double size_in_pixels(double value, SizeUnit unit, std::optional<double> dpi) {
+    return unit == SizeUnit::Points ? value * dpi.value_or(72.0) / 72.0 : value;
+}
+
+Scenario::Overlays overlays_in_pixels(const Scenario& s) {
+    Scenario::Overlays o = s.overlays;
+    if (o.label_size) o.label_size = size_in_pixels(*o.label_size, o.label_size_unit, s.image.dpi);
+    if (o.line_width) o.line_width = size_in_pixels(*o.line_width, o.line_width_unit, s.image.dpi);
+    o.label_size_unit = o.line_width_unit = SizeUnit::Pixels;
+    return o;
 }
 
 std::vector<double> t_values(const Scenario& s) {

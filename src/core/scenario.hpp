@@ -64,6 +64,10 @@ struct Rgba {
     friend bool operator==(const Rgba&, const Rgba&) = default;
 };
 
+// What a size in a scenario is given in: pixels, or points (1/72 inch) at
+// the image's print resolution (image.dpi).
+enum class SizeUnit { Pixels, Points };
+
 struct Scenario {
     struct Model {
         // A relative path in a file is resolved against the file's folder.
@@ -124,6 +128,10 @@ struct Scenario {
         int samples = 4;  // MSAA samples per pixel: 1, 2, 4 or 8
         Rgba background{0x20 / 255.0, 0x24 / 255.0, 0x2a / 255.0, 1.0};  // "#20242a"
         bool transparent = false;  // write the background's alpha (PNG with transparency)
+        // The print resolution in dots per inch ((0, 100000]): recorded in
+        // a PNG's pHYs chunk, and what sizes in points (label_size "9pt")
+        // are turned into pixels with. None: no print size.
+        std::optional<double> dpi;
         friend bool operator==(const Image&, const Image&) = default;
     };
     struct Overlays {
@@ -134,16 +142,23 @@ struct Scenario {
         bool key_ghosts = true;     // faint copies at the two keys
         bool nose_path = true;      // the path the nose tip traces from t = 0 to 1
         bool rotation_axis = true;  // the axis of the rotation from K0 to the current orientation
-        // Every label of a frame has one size, in pixels per em (4 to 400);
-        // none: the image height / 40 (18 at 720 rows) and at least 12, made
-        // smaller (down to 9) where the longest label would not fit its viewport.
+        // Every label of a frame has one size, in pixels per em (4 to 400),
+        // or in points when label_size_unit says so ("9pt" in a file: 9 *
+        // image.dpi / 72 pixels, which must come to 4 to 400); none: the
+        // image height / 40 (18 at 720 rows) and at least 12, made smaller
+        // (down to 9) where the longest label would not fit its viewport.
         std::optional<double> label_size;
         // The labels' colour; none ("auto"): light or dark, whichever
         // contrasts more with the background.
         std::optional<Rgba> label_color;
-        // The overlay lines' width in pixels (0.5 to 64); none: 1.5 per 720
-        // rows of the image, at least 1.
+        // The overlay lines' width in pixels (0.5 to 64), or in points
+        // ("0.75pt", with image.dpi); none: 1.5 per 720 rows of the image,
+        // at least 1.
         std::optional<double> line_width;
+        // What label_size and line_width are given in (last, so that the
+        // fields above keep their order for aggregate initialisation).
+        SizeUnit label_size_unit = SizeUnit::Pixels;
+        SizeUnit line_width_unit = SizeUnit::Pixels;
         friend bool operator==(const Overlays&, const Overlays&) = default;
     };
     struct Lighting {
@@ -288,6 +303,13 @@ Result<std::vector<Keyframe>> parse_keyframes(const std::string& text);
 
 // The t values in order: t, or i / (frames - 1) for i = 0 .. frames - 1.
 std::vector<double> t_values(const Scenario& scenario);
+
+// A size given in `unit` in pixels of the image: points are value * dpi / 72
+// (a scenario with a size in points has image.dpi: check_complete).
+double size_in_pixels(double value, SizeUnit unit, std::optional<double> dpi);
+// The scenario's overlays with label_size and line_width in pixels (what a
+// frame is drawn with).
+Scenario::Overlays overlays_in_pixels(const Scenario& scenario);
 
 // The observer for frame `frame` (an index into t_values): observer.eye, or the
 // point on observer_arc; the up hint or the head tilt.

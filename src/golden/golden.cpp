@@ -369,9 +369,11 @@ Result<bool> apply_variant(const std::string& variant, Scenario& s, model::Model
         const scene::Plan plan = shot->plan(0);
         if (plan.labels.empty()) return error("--variant label-size-plus-one: the scenario draws no labels");
         s.overlays.label_size = double(plan.labels.front().size) + 1;
+        s.overlays.label_size_unit = SizeUnit::Pixels;
     } else if (variant == "line-width-plus-one") {
         // The overlay lines one pixel wider than the image's default.
-        s.overlays.line_width = scene::line_width(s.overlays, s.image.height) + 1;
+        s.overlays.line_width = scene::line_width(overlays_in_pixels(s), s.image.height) + 1;
+        s.overlays.line_width_unit = SizeUnit::Pixels;
     } else if (variant == "key-times-shifted") {
         // Each interior key of a sequence a tenth of its shorter neighbouring
         // segment later: the same keys, drawn at the wrong times.

@@ -196,7 +196,7 @@ FrameSpec::FrameSpec(const Scenario& s) {
     background = {static_cast<float>(b.r), static_cast<float>(b.g), static_cast<float>(b.b),
                   static_cast<float>(b.a)};
     transparent = s.image.transparent;
-    overlays = s.overlays;
+    overlays = overlays_in_pixels(s);  // sizes in points at image.dpi
     light_direction = s.lighting.direction;
     ambient = s.lighting.ambient;
     layout = s.layout;

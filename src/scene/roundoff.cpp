@@ -261,7 +261,7 @@ Plan plan_roundoff(const Scenario& s, const RoundoffRun& run, const MoonModel& m
             rooms.push_back({spec.width, note.size()});
         }
     }
-    const LabelStyle style = label_style(s.overlays, spec.background, spec.transparent, spec.height, rooms);
+    const LabelStyle style = label_style(overlays_in_pixels(s), spec.background, spec.transparent, spec.height, rooms);
     // DejaVu Sans Mono's line: 2384 of 2048 units per em.
     const double line_height = double(style.size) * 2384.0 / 2048.0, pad = double(style.pad);
     for (int col = 0; col < n; ++col) {

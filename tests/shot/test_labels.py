@@ -188,6 +188,32 @@ class Lines(unittest.TestCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertAlmostEqual(self.width_across_y_axis(out, 1280, 720)[0], 6, delta=0.6)
 
+    def test_sizes_in_points_are_drawn_at_the_dpi(self):
+        only_axes = ["--set", "overlays.labels=false", "--set", "overlays.local_axes=false",
+                     "--set", "overlays.nose_path=false", "--set", "overlays.rotation_axis=false",
+                     "--set", "overlays.key_ghosts=false", "--methods", "slerp", "--layout", "single"]
+        # 2 points at 216 dpi: 6 pixels.
+        out = os.path.join(self.dir.name, "points.png")
+        r = run("shot", "--size", "1280x720", *only_axes, "--dpi", "216", "--set", "overlays.line_width=2pt",
+                "-o", out, "--quiet")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertAlmostEqual(self.width_across_y_axis(out, 1280, 720)[0], 6, delta=0.6)
+        # 9 points at 300 dpi are 37.5 pixels: the same image as label_size=37.5.
+        def pixels(*extra):
+            path = os.path.join(self.dir.name, "label.png")
+            r = run("shot", "--size", "1280x720", "--dpi", "300", *extra, "-o", path, "--quiet")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            return subprocess.run(["convert", path, "rgba:-"], capture_output=True, check=True).stdout
+        in_points = pixels("--set", "overlays.label_size=9pt")
+        self.assertEqual(in_points, pixels("--set", "overlays.label_size=37.5"))
+        self.assertNotEqual(in_points, pixels("--set", "overlays.label_size=18.75"))  # 9pt at 150 dpi
+        # Points without a dpi are refused, and nothing is written.
+        refused = os.path.join(self.dir.name, "refused.png")
+        r = run("shot", "--set", "overlays.label_size=9pt", "-o", refused)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("overlays.label_size: 9pt is in points, which needs image.dpi", r.stderr)
+        self.assertFalse(os.path.exists(refused))
+
 
 if __name__ == "__main__":
     args = sys.argv[1:]

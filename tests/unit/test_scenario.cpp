@@ -354,7 +354,7 @@ TEST(ScenarioErrors, UnknownFieldsNameThePathAndTheValidFields) {
               "fov_axis, near, far)");
     EXPECT_EQ(fails(with_keys(R"("image": {"size": [1, 2]})")),
               "s.json: $.image.size: unknown field (valid: width, height, samples, background, "
-              "transparent)");
+              "transparent, dpi)");
     EXPECT_EQ(
         fails(R"({"keys": {"from": "quat:1,0,0,0", "to": "quat:1,0,0,0", "via": "quat:1,0,0,0"}})"),
         "s.json: $.keys.via: unknown field (valid: from, to, animation)");
@@ -702,7 +702,8 @@ TEST(ScenarioOverrides, LabelSizeAndColourTakeAutoAndRefuseNonsense) {
     EXPECT_FALSE(s.overlays.label_color);
     EXPECT_EQ(override_fails("overlays.label_size", "3"),
               "--set overlays.label_size: 3 is out of range (must be in [4, 400])");
-    EXPECT_EQ(override_fails("overlays.label_size", "big"), "--set overlays.label_size: 'big' is not a number");
+    EXPECT_EQ(override_fails("overlays.label_size", "big"),
+              "--set overlays.label_size: 'big' is not a size: expected pixels (\"12\" or \"12px\") or points (\"9pt\")");
     EXPECT_NE(override_fails("overlays.label_color", "red").find("or \"auto\""), std::string::npos);
     EXPECT_EQ(override_fails("overlays.line_width", "0.1"),
               "--set overlays.line_width: 0.1 is out of range (must be in [0.5, 64])");
@@ -716,8 +717,53 @@ TEST(ScenarioOverrides, LabelSizeAndColourTakeAutoAndRefuseNonsense) {
     t.overlays.label_size = 17;
     t.overlays.label_color = Rgba{0.2, 0.4, 0.6, 1};
     EXPECT_EQ(parses(to_json(t)).overlays, t.overlays);
-    EXPECT_NE(fails(with_keys(R"("overlays": {"label_size": "16"})")).find("expected a number or null"),
-              std::string::npos);
+    EXPECT_EQ(fails(with_keys(R"("overlays": {"label_size": "16"})")),
+              "s.json: $.overlays.label_size: expected pixels (a number), a size in points (\"9pt\") or null, got '16'");
+}
+
+TEST(ScenarioOverrides, SizesInPointsAreDrawnAtTheImagesDpi) {
+    // In a file: "9pt" with image.dpi; written back as typed.
+    Scenario s = parses(with_keys(R"("image": {"dpi": 300}, "overlays": {"label_size": "9pt", "line_width": "0.75 pt"})"));
+    EXPECT_EQ(s.image.dpi, 300.0);
+    EXPECT_EQ(s.overlays.label_size, 9.0);
+    EXPECT_EQ(s.overlays.label_size_unit, SizeUnit::Points);
+    EXPECT_EQ(s.overlays.line_width_unit, SizeUnit::Points);
+    EXPECT_TRUE(check_complete(s));
+    const Scenario::Overlays px = overlays_in_pixels(s);
+    EXPECT_DOUBLE_EQ(*px.label_size, 37.5);   // 9 / 72 inch at 300 dpi
+    EXPECT_DOUBLE_EQ(*px.line_width, 3.125);  // 0.75 / 72 inch at 300 dpi
+    EXPECT_EQ(px.label_size_unit, SizeUnit::Pixels);
+    const std::string json = to_json(s);
+    EXPECT_NE(json.find(R"("label_size": "9pt")"), std::string::npos) << json;
+    EXPECT_NE(json.find(R"("dpi": 300)"), std::string::npos) << json;
+    EXPECT_EQ(parses(json), s);
+    // "12px" and "12" are pixels; on the command line too.
+    ASSERT_TRUE(apply_override(s, "overlays.label_size=12px"));
+    EXPECT_EQ(s.overlays.label_size_unit, SizeUnit::Pixels);
+    EXPECT_EQ(s.overlays.label_size, 12.0);
+    ASSERT_TRUE(apply_override(s, "overlays.label_size=10pt"));
+    EXPECT_EQ(s.overlays.label_size_unit, SizeUnit::Points);
+    ASSERT_TRUE(apply_override(s, "overlays.label_size=auto"));
+    EXPECT_FALSE(s.overlays.label_size);
+    EXPECT_EQ(s.overlays.label_size_unit, SizeUnit::Pixels);
+    // Points need a dpi, and must come to a size the pixels allow.
+    EXPECT_EQ(fails(with_keys(R"("overlays": {"label_size": "9pt"})")),
+              "s.json: $.overlays.label_size: 9pt is in points, which needs image.dpi (the print resolution, e.g. 300; attitude shot --dpi sets it)");
+    EXPECT_EQ(fails(with_keys(R"("image": {"dpi": 72}, "overlays": {"line_width": "0.25pt"})")),
+              "s.json: $.overlays.line_width: 0.25pt at 72 dpi is 0.25 pixels, out of range (must be in [0.5, 64])");
+    // On the command line the check waits for every override (the dpi may come after).
+    Scenario later = s;
+    ASSERT_TRUE(apply_override(later, "image.dpi=null"));
+    ASSERT_TRUE(apply_override(later, "overlays.label_size=9pt"));
+    EXPECT_EQ(check_complete(later).error().message,
+              "overlays.label_size: 9pt is in points, which needs image.dpi (the print resolution, e.g. 300; attitude shot --dpi sets it)");
+    ASSERT_TRUE(apply_override(later, "image.dpi=150"));
+    EXPECT_TRUE(check_complete(later));
+    EXPECT_EQ(override_fails("overlays.label_size", "0pt"),
+              "--set overlays.label_size: 0 is out of range (must be in (0, 1000]) (points)");
+    EXPECT_EQ(override_fails("overlays.label_size", "9em"),
+              "--set overlays.label_size: '9em' is not a size: expected pixels (\"12\" or \"12px\") or points (\"9pt\")");
+    EXPECT_EQ(override_fails("image.dpi", "0"), "--set image.dpi: 0 is out of range (must be in (0, 100000])");
 }
 
 TEST(ScenarioOverrides, BadValuesUseTheFilesRulesAndNameTheKey) {
@@ -809,7 +855,7 @@ TEST(ScenarioOverrides, UnknownKeysListTheValidOnes) {
     EXPECT_EQ(
         override_fails("image", "640"),
         "--set image: is a group of settings; set one of image.width, image.height, image.samples, "
-        "image.background, image.transparent");
+        "image.background, image.transparent, image.dpi");
 }
 
 TEST(ScenarioOverrides, OverridesApplyInOrder) {

@@ -77,6 +77,9 @@ CLI::App* add_view_command(CLI::App& app, ViewArgs& a) {
                     "samples per pixel while the picture moves (playing, dragging): 1, 2, 4 or 8, at most the "
                     "scenario's image.samples (default 1: moving frames fast, every still frame, screenshot and "
                     "export at the scenario's samples; the scenario's own count draws every frame alike)");
+    sub->add_flag("--print-input-times", a.print_input_times,
+                  "for benchmarks: print 'attitude view: key K shown at T' (T: CLOCK_MONOTONIC seconds) when the "
+                  "frame that took each key press has been presented");
     sub->add_flag("--print-device-objects", a.print_device_objects,
                   "for tests: when quitting, print how many meshes, textures and geometries the device holds");
     return sub;
@@ -177,6 +180,7 @@ int run_view(const ViewArgs& a, std::ostream& out, std::ostream& err) {
     options.slow_frames_ms = a.slow_frames_ms;
     options.print_fields = a.print_fields;
     options.moving_samples = moving_samples;
+    options.print_input_times = a.print_input_times;
     options.start_card = a.scenario.empty() && a.preset.empty() && a.sets.empty();
     return viewer::run_viewer(**window, options, out, err);
 }

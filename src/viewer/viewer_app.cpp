@@ -302,6 +302,7 @@ private:
     // The samples of the frame shown when fewer than the scenario's (moving), else 0.
     int moving_samples_shown_ = 0;
     std::vector<int> frame_samples_;  // --print-frame-times: each timed frame's samples
+    std::vector<int> keys_to_show_;   // --print-input-times: key presses fed to the frame being drawn
     bool start_card_ = false;  // set from the options in run()
     std::vector<double> frame_times_ms_;  // every frame's after the first two (--print-frame-times)
     std::vector<float> frame_ms_history_ = std::vector<float>(120, 0.0f);
@@ -449,6 +450,7 @@ void Viewer::feed_input() {
             case InputEvent::Kind::Key:
                 ImGui_ImplGlfw_KeyCallback(w, e.code, e.scancode, e.action, e.mods);
                 if (e.action != InputEvent::kRelease) input_.keys.push_back({e.code, e.mods});
+                if (e.action == InputEvent::kPress && options_.print_input_times) keys_to_show_.push_back(e.code);
                 break;
             case InputEvent::Kind::Char:
                 ImGui_ImplGlfw_CharCallback(w, static_cast<unsigned>(e.code));
@@ -1666,6 +1668,18 @@ int Viewer::run() {
             err_ << "attitude: error: " << shown.error().message << "\n";
             status = 1;
             break;
+        }
+        if (!keys_to_show_.empty()) {
+            // The frame that took these presses is on screen (presented):
+            // CLOCK_MONOTONIC, the clock a benchmark's sender reads too.
+            const double at = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+            for (int key : keys_to_show_) {
+                char line[96];
+                std::snprintf(line, sizeof line, "attitude view: key %d shown at %.6f\n", key, at);
+                out_ << line;
+            }
+            out_ << std::flush;
+            keys_to_show_.clear();
         }
         const double work_ms = (glfwGetTime() - now) * 1000.0;
         // The status line's figure: the median of the last 15 frames, the

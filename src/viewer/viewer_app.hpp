@@ -59,6 +59,9 @@ struct ViewerOptions {
     // while still, every screenshot and export, has the scenario's samples
     // (as Blender's viewport refines once navigation stops).
     int moving_samples = 1;
+    // For benchmarks: print "attitude view: key K shown at T" (T in seconds
+    // of CLOCK_MONOTONIC) once the frame that took a key press is presented.
+    bool print_input_times = false;
 };
 
 // The panels --open names, in the order the columns show them: time, keys,

@@ -5,7 +5,10 @@ panels though the viewer draws only five frames a second (--slow-frames 200),
 forms of several numbers keep what was typed across Tab and apply on Enter,
 a double click on a dragged number types into it, digits typed into a field
 do not toggle methods (the shortcuts 1 to 5), the start card opens a preset,
-and a Ctrl+click marks the picked vertex in every viewport.
+a Ctrl+click marks the picked vertex in every viewport; and --play plays,
+a moving picture is drawn at --moving-samples (1 by default) while a still
+window is at the scenario's samples again, and --print-input-times stamps a
+press when its frame is presented.
 
 Fields are aimed at by the viewer's --print-fields lines ("attitude view:
 field NAME at X,Y WxH", window coordinates); the clicks and keys still go
@@ -234,6 +237,20 @@ class MovingFrames(InputHelpers, unittest.TestCase):
         self.assertEqual(self.frames_and_samples("--play", "--moving-samples", "4"), "4 in 12")
         self.stop()
         self.assertEqual(self.frames_and_samples(), "4 in 12")
+
+    def test_print_input_times_says_when_a_press_was_shown(self):
+        # The benchmark's clock (tools/bench/input_latency.py): CLOCK_MONOTONIC,
+        # after the press was sent and before the line was read.
+        self.start("--play", "--print-input-times", size="1000x600")
+        xdotool("windowfocus", "--sync", self.window)
+        sent = time.monotonic()
+        xdotool("key", "F9")
+        line = self.viewer.wait_for("attitude view: key 298 shown at ", ARGS.timeout)
+        read = time.monotonic()
+        self.assertIsNotNone(line, "no line for the press")
+        shown = float(line.rsplit(" ", 1)[1])
+        self.assertLess(sent, shown)
+        self.assertLess(shown, read)
 
     def test_a_still_window_shows_the_scenarios_samples(self):
         self.start("--play", size="1000x600")

@@ -8,13 +8,17 @@
 #
 #   FRAMES=300    frames timed per run (after the two start-up frames)
 #   IDLE_S=20     seconds the idle viewer is watched in /proc
+#   PRESSES=40    key presses timed per backend, input to screen
 #
 # What it measures (tools/bench/README.md, "Viewer benchmark"):
 #   1. attitude view --play --open plots --no-vsync --exit-after-frames N
 #      --print-frame-times: the viewer's own median and 95th-percentile frame
 #      time (input, panels, plan, draw, present), per backend and size, with
 #      the moving picture at 1 sample (the default) and at the scenario's 4;
-#   2. the same viewer paused and untouched: utime + stime ticks from
+#   2. input to screen (tools/bench/input_latency.py): PRESSES=40 key presses
+#      sent by xdotool while the viewer plays at 1600x900, each until the
+#      frame that took it is presented (CLOCK_MONOTONIC on both sides);
+#   3. the same viewer paused and untouched: utime + stime ticks from
 #      /proc/PID/stat over IDLE_S seconds, as a share of one core.
 set -euo pipefail
 
@@ -57,6 +61,15 @@ for size in 1600x900 1280x720; do
       printf '%-8s %-10s %-9s %8s ms %8s ms   %s\n' "$backend" "$size" "$moving spp" "$median" "$p95" "$verdict"
     done
   done
+done
+
+# Input to screen: key presses sent by xdotool while the viewer plays at
+# 1600x900 (the default samples), until the frame that took each is presented.
+for backend in gl vulkan; do
+  if ! xvfb-run -a -s "-screen 0 1600x900x24" python3 "$repo/tools/bench/input_latency.py" --attitude "$att" \
+       --backend "$backend" --size 1600x900 --presses "${PRESSES:-40}"; then
+    echo "viewer_bench: error: the input latency run on $backend failed" >&2; exit 1
+  fi
 done
 
 echo

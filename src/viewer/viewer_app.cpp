@@ -1271,15 +1271,30 @@ void Viewer::window_status() {
                                    ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoMove;
     if (ImGui::Begin("status", nullptr, flags)) {
         const auto& info = device_->info();
-        // Said while moving frames have fewer samples than a still one.
-        char samples[48] = "";
+        // The line's parts, most wanted first; what does not fit the strip
+        // (a 1280-wide window's is about 60 characters) is left off, the
+        // whole line being the tooltip. The renderer without its details
+        // ("llvmpipe", not "llvmpipe (LLVM 15.0.6, 256 bits)").
+        char timing[64], where[64], samples[48] = "";
+        std::snprintf(timing, sizeof timing, "frame %.1f ms (%.0f fps)", frame_ms_, frame_ms_ > 0 ? 1000.0 / frame_ms_ : 0.0);
+        std::snprintf(where, sizeof where, "t = %.3f %s", state_.t(), state_.playback().playing() ? "playing" : "paused");
         if (moving_samples_shown_ > 0)
-            std::snprintf(samples, sizeof samples, ", %d sample%s while moving", moving_samples_shown_,
-                          moving_samples_shown_ == 1 ? "" : "s");
-        ImGui::Text("frame %.1f ms (up to %.0f fps)  %s on %s  t = %.3f %s%s  F1: help", frame_ms_,
-                    frame_ms_ > 0 ? 1000.0 / frame_ms_ : 0.0,
-                    info.api.c_str(), info.renderer.c_str(), state_.t(), state_.playback().playing() ? "playing" : "paused",
-                    samples);
+            std::snprintf(samples, sizeof samples, "%d sample%s per pixel", moving_samples_shown_, moving_samples_shown_ == 1 ? "" : "s");
+        const std::string device = info.api + " on " + info.renderer.substr(0, info.renderer.find(" ("));
+        const std::string parts[] = {timing, where, samples, device, "F1: help"};
+        const float room = ImGui::GetContentRegionAvail().x;
+        std::string line, whole;
+        for (const std::string& part : parts) {
+            if (part.empty()) continue;
+            whole += (whole.empty() ? "" : "  ") + part;
+            const std::string longer = line + (line.empty() ? "" : "  ") + part;
+            if (ImGui::CalcTextSize(longer.c_str()).x <= room) line = longer;
+        }
+        ImGui::TextUnformatted(line.c_str());
+        if (ImGui::IsItemHovered())
+            ImGui::SetTooltip("%s\n%s on %s (%s)%s", whole.c_str(), info.api.c_str(), info.renderer.c_str(), info.context.c_str(),
+                              moving_samples_shown_ > 0 ? "\nmoving frames have fewer samples (--moving-samples); a still frame has the scenario's"
+                                                        : "");
         ImGui::PlotLines("##frame-ms", frame_ms_history_.data(), static_cast<int>(frame_ms_history_.size()), 0, nullptr, 0.0f,
                          std::numeric_limits<float>::max(), ImVec2(ImGui::GetContentRegionAvail().x, 12 * ui_scale_));
         const Message& m = state_.message();

@@ -274,6 +274,7 @@ private:
     // --print-fields: where each named field was last printed.
     std::vector<std::pair<std::string, std::array<int, 4>>> printed_fields_;
     void note_field(const std::string& name);
+    static void same_line_if_fits(const char* next_button);
     // Forms edited as a whole (FormDraft), by key and form or "observer".
     std::map<std::string, FormDraft> drafts_;
     // A draft's fields, rows of `per_row` numbers, with apply and revert and
@@ -474,6 +475,24 @@ void Viewer::feed_input() {
     for (int b = 0; b < 5; ++b) io.MouseDown[b] = fed_buttons_[b];
     if (mouse_over) io.MousePos = ImVec2(float(fed_cursor_x_), float(fed_cursor_y_));
     if (!input_.queue.empty()) input_.activity = true;  // the rest next frame, without waiting
+}
+
+// A hint in the disabled colour, wrapped at the window's edge (a column of
+// 240 points is narrower than most hints).
+static void hint_wrapped(const std::string& text) {
+    ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+    ImGui::TextWrapped("%s", text.c_str());
+    ImGui::PopStyleColor();
+}
+
+// On the line of the last item when a button labelled `next_button` still
+// fits before the window's right edge; else the button starts a new line
+// (a narrow column would cut it off).
+void Viewer::same_line_if_fits(const char* next_button) {
+    const ImGuiStyle& style = ImGui::GetStyle();
+    const float width = ImGui::CalcTextSize(next_button).x + 2 * style.FramePadding.x;
+    const float right = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
+    if (ImGui::GetItemRectMax().x + style.ItemSpacing.x + width <= right) ImGui::SameLine();
 }
 
 void Viewer::note_field(const std::string& name) {
@@ -705,8 +724,8 @@ void Viewer::panel_keys() {
                     (void)state_.set_key_time(index, time);
                 ImGui::SameLine();
                 if (ImGui::Button("delete this key")) (void)state_.delete_key(index);
-                ImGui::SameLine();
-                ImGui::TextDisabled("(Enter applies; or drag it on the timeline)");
+                // Under the field: beside it the hint ran off the column.
+                hint_wrapped("the key's time: Enter applies it, or drag the key on the timeline");
             }
             Representation shown = state_.editor_representation(index);
             ImGui::SetNextItemWidth(160 * ui_scale_);
@@ -775,11 +794,13 @@ void Viewer::panel_keys() {
                 (void)state_.set_key(index, key_from_spec(spec));
             note_field("K" + std::to_string(index) + ".spec");
             ImGui::TextDisabled("every form, read from the authored one:");
-            ImGui::Text("fixed %s %.2f %.2f %.2f   euler %.2f %.2f %.2f", order.name().c_str(), tidy(f.fixed_deg[0], 2),
-                        tidy(f.fixed_deg[1], 2), tidy(f.fixed_deg[2], 2), tidy(f.euler_deg[0], 2), tidy(f.euler_deg[1], 2),
-                        tidy(f.euler_deg[2], 2));
-            ImGui::Text("axis %.3f %.3f %.3f  angle %.2f   exp %.3f %.3f %.3f", tidy(f.axis.x, 3), tidy(f.axis.y, 3),
-                        tidy(f.axis.z, 3), tidy(f.angle_deg, 2), tidy(f.exp_map.x, 3), tidy(f.exp_map.y, 3), tidy(f.exp_map.z, 3));
+            // One form a line: two to a line ran past a 240-point column.
+            ImGui::Text("fixed %s %.2f %.2f %.2f", order.name().c_str(), tidy(f.fixed_deg[0], 2), tidy(f.fixed_deg[1], 2),
+                        tidy(f.fixed_deg[2], 2));
+            ImGui::Text("euler %.2f %.2f %.2f", tidy(f.euler_deg[0], 2), tidy(f.euler_deg[1], 2), tidy(f.euler_deg[2], 2));
+            ImGui::Text("axis %.3f %.3f %.3f  angle %.2f", tidy(f.axis.x, 3), tidy(f.axis.y, 3), tidy(f.axis.z, 3),
+                        tidy(f.angle_deg, 2));
+            ImGui::Text("exp %.3f %.3f %.3f", tidy(f.exp_map.x, 3), tidy(f.exp_map.y, 3), tidy(f.exp_map.z, 3));
             ImGui::Text("quat %.4f %.4f %.4f %.4f", tidy(f.quat.w, 4), tidy(f.quat.x, 4), tidy(f.quat.y, 4), tidy(f.quat.z, 4));
             key_ball(index);
             ImGui::SameLine();
@@ -788,9 +809,9 @@ void Viewer::panel_keys() {
             const std::string copy = "copy " + method_label(state_.selected_method()) + " at t into K" + std::to_string(index);
             if (ImGui::Button(copy.c_str())) (void)state_.copy_interpolated_to_key(state_.selected_method(), index);
             if (ImGui::Button(state_.is_sequence() ? "reverse keys" : "swap keys")) state_.swap_keys();
-            ImGui::SameLine();
+            same_line_if_fits("add key at t");
             if (ImGui::Button("add key at t")) (void)state_.add_key_at_t();
-            ImGui::SameLine();
+            same_line_if_fits("reset all");
             if (ImGui::Button("reset all")) state_.reset();
             ImGui::EndGroup();
             ImGui::PopID();
@@ -889,9 +910,9 @@ void Viewer::timeline() {
     }
     char now[96];
     std::snprintf(now, sizeof now, "time %.3f of %g..%g", state_.current_time(), start, end);
-    ImGui::TextDisabled("%s%s", now,
-                        state_.is_sequence() ? "   drag a key to move it; click the strip to scrub"
-                                             : "   (\"add key at t\" in the Keys panel makes a sequence)");
+    // Wrapped: in a 240-point column the hint is longer than a line.
+    hint_wrapped(std::string(now) + (state_.is_sequence() ? "   drag a key to move it; click the strip to scrub"
+                                                          : "   (\"add key at t\" in the Keys panel makes a sequence)"));
 }
 
 void Viewer::panel_methods() {
@@ -949,18 +970,32 @@ void Viewer::panel_readouts() {
     open_if_asked("readouts");
     if (!ImGui::CollapsingHeader("Readouts at t", ImGuiTreeNodeFlags_DefaultOpen)) return;
     const auto readouts = state_.readouts();
+    // Each method's line in words where the column is wide enough, else in
+    // short ("err", "°") with a legend, so that no number is cut off.
+    const auto line = [&](const MethodReadout& r, bool wide) {
+        const std::string id = shown_label(r.method, r.curve);
+        char text[160];
+        if (state_.is_sequence())
+            std::snprintf(text, sizeof text, wide ? "%-17s K%zu-K%zu  %.1f deg/s  %.1f deg from slerp  det %.3f" : "%-11s K%zu-K%zu %.1f°/s %.1f° det %.3f",
+                          id.c_str(), r.segment, r.segment + 1, tidy(r.angular_speed_deg, 1), tidy(r.degrees_from_slerp, 1),
+                          tidy(r.determinant, 3));
+        else
+            std::snprintf(text, sizeof text, wide ? "%-12s det %.3f  |MtM-I| %.3f  %.1f deg from slerp" : "%-11s det %.3f err %.3f %.1f°",
+                          id.c_str(), tidy(r.determinant, 3), tidy(r.orthonormality_error, 3), tidy(r.degrees_from_slerp, 1));
+        return std::string(text);
+    };
+    // The tree node's arrow and indent come before the text.
+    const float room = ImGui::GetContentRegionAvail().x - ImGui::GetTreeNodeToLabelSpacing();
+    bool wide = true;
+    for (const MethodReadout& r : readouts) wide = wide && ImGui::CalcTextSize(line(r, true).c_str()).x <= room;
+    if (!wide)
+        ImGui::TextDisabled(state_.is_sequence() ? "segment, deg/s, degrees from slerp, determinant"
+                                                 : "det, err = |MtM-I|, degrees from slerp");
     for (const MethodReadout& r : readouts) {
         const std::string id = shown_label(r.method, r.curve);
         ImGui::PushID(id.c_str());
         const bool selected = !r.curve && r.method == state_.selected_method();
-        const bool open =
-            state_.is_sequence()
-                ? ImGui::TreeNodeEx("r", selected ? ImGuiTreeNodeFlags_DefaultOpen : 0,
-                                    "%-17s K%zu-K%zu  %.1f deg/s  %.1f deg from slerp  det %.3f", id.c_str(), r.segment,
-                                    r.segment + 1, tidy(r.angular_speed_deg, 1), tidy(r.degrees_from_slerp, 1), tidy(r.determinant, 3))
-                : ImGui::TreeNodeEx("r", selected ? ImGuiTreeNodeFlags_DefaultOpen : 0,
-                                    "%-12s det %.3f  |MtM-I| %.3f  %.1f deg from slerp", id.c_str(), tidy(r.determinant, 3),
-                                    tidy(r.orthonormality_error, 3), tidy(r.degrees_from_slerp, 1));
+        const bool open = ImGui::TreeNodeEx("r", selected ? ImGuiTreeNodeFlags_DefaultOpen : 0, "%s", line(r, wide).c_str());
         if (open) {
             show_matrix("m", r.matrix);
             ImGui::Text("quat%s  %.4f %.4f %.4f %.4f", r.is_nearest_rotation ? " (nearest rotation)" : "", tidy(r.quat.w, 4),

@@ -15,6 +15,7 @@
 
 #include <GLFW/glfw3.h>
 #include <imgui.h>
+#include <imgui_internal.h>  // the window's content extent, for note_overflow
 #include <imgui_impl_glfw.h>
 #include <imgui_stdlib.h>
 
@@ -275,6 +276,8 @@ private:
     std::vector<std::pair<std::string, std::array<int, 4>>> printed_fields_;
     void note_field(const std::string& name);
     static void same_line_if_fits(const char* next_button);
+    void note_overflow(const std::string& window);
+    std::map<std::string, int> printed_overflow_;  // --print-fields: each column's last reported overflow
     // Forms edited as a whole (FormDraft), by key and form or "observer".
     std::map<std::string, FormDraft> drafts_;
     // A draft's fields, rows of `per_row` numbers, with apply and revert and
@@ -495,6 +498,23 @@ void Viewer::same_line_if_fits(const char* next_button) {
     if (ImGui::GetItemRectMax().x + style.ItemSpacing.x + width <= right) ImGui::SameLine();
 }
 
+// --print-fields: says when something in a column reaches past its right
+// edge (cut off: the columns have no horizontal scrollbar), by how many
+// pixels, and when it no longer does. The items of this frame so far.
+void Viewer::note_overflow(const std::string& window) {
+    if (!options_.print_fields) return;
+    const ImGuiWindow* w = ImGui::GetCurrentWindow();
+    // A pixel is rounding (the clip rectangle's half padding), not a cut.
+    const float beyond = w->DC.CursorMaxPos.x - w->InnerClipRect.Max.x;
+    const int past = beyond > 1.5f ? int(std::lround(beyond)) : 0;
+    int& printed = printed_overflow_[window];
+    if (past == printed) return;
+    printed = past;
+    if (past > 0) out_ << "attitude view: panel " << window << " cuts off content " << past << " pixels past its edge\n";
+    else out_ << "attitude view: panel " << window << " fits its content\n";
+    out_ << std::flush;
+}
+
 void Viewer::note_field(const std::string& name) {
     if (!options_.print_fields) return;
     const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
@@ -529,8 +549,7 @@ bool Viewer::draft_fields(FormDraft& d, const std::string& field, std::initializ
     ImGui::SameLine();
     if (ImGui::Button("revert")) d.revert();
     if (!d.edited) ImGui::EndDisabled();
-    ImGui::SameLine();
-    ImGui::TextDisabled(d.edited ? "edited: Enter or apply sets it (%s)" : "Enter or apply sets it (%s)", rule);
+    hint_wrapped(std::string(d.edited ? "edited: " : "") + "Enter or apply sets it (" + rule + ")");
     if (!d.refusal.empty()) {
         ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.45f, 0.4f, 1.0f));
         ImGui::TextWrapped("%s", d.refusal.c_str());
@@ -946,8 +965,7 @@ void Viewer::panel_methods() {
             if (ImGui::Selectable(method_label(m).c_str(), m == state_.selected_method())) state_.select_method(m);
         ImGui::EndCombo();
     }
-    ImGui::SameLine();
-    ImGui::TextDisabled("(copy into a key, pipeline)");
+    hint_wrapped("the method 'copy ... into K' and the pipeline panel use");
     ImGui::Separator();
     Scenario::Overlays& o = state_.overlays();
     ImGui::Checkbox("labels", &o.labels);
@@ -1154,7 +1172,7 @@ void Viewer::panel_pipeline() {
     ImGui::Separator();
     const auto& pick = state_.picked();
     if (!pick) {
-        ImGui::TextDisabled("Ctrl+click near a vertex to follow it through the pipeline");
+        hint_wrapped("Ctrl+click near a vertex to follow it through the pipeline");
         return;
     }
     ImGui::Text("vertex %zu in %s's viewport (%.1f px from the mouse)", pick->vertex,
@@ -1181,7 +1199,7 @@ void Viewer::panel_observer() {
         const auto& v = d.values;
         applied(d, state_.set_observer({v[0], v[1], v[2]}, {v[3], v[4], v[5]}, {v[6], v[7], v[8]}));
     }
-    ImGui::TextDisabled("Left drag orbits, middle or Shift+left pans, wheel zooms.");
+    hint_wrapped("Left drag orbits, middle or Shift+left pans, wheel zooms.");
     if (ImGui::Button("reset view (R)")) state_.reset_view();
 }
 
@@ -1189,15 +1207,23 @@ void Viewer::panel_model_and_export() {
     open_if_asked("model");
     if (!ImGui::CollapsingHeader("Model, screenshot, export")) return;
     ImGui::TextWrapped("model: %s", state_.scenario().model.path.c_str());
+    // Each path field leaves room for its button on the line.
+    const auto field_width = [](const char* button) {
+        const ImGuiStyle& style = ImGui::GetStyle();
+        return std::max(60.0f, ImGui::GetContentRegionAvail().x - ImGui::CalcTextSize(button).x - 2 * style.FramePadding.x -
+                                   style.ItemSpacing.x);
+    };
+    ImGui::SetNextItemWidth(field_width("open model"));
     const bool entered = ImGui::InputText("##model", &model_path_text_, ImGuiInputTextFlags_EnterReturnsTrue);
     ImGui::SameLine();
     if (ImGui::Button("open model") || entered) input_.drops.push_back(model_path_text_);
     ImGui::TextDisabled("or drop a .gltf / .glb file on the window");
+    ImGui::SetNextItemWidth(field_width("export scenario"));
     ImGui::InputText("##export", &export_path_text_);
     ImGui::SameLine();
     if (ImGui::Button("export scenario")) export_scenario(export_path_text_);
     if (ImGui::Button("screenshot (F12)")) screenshot_ = true, screenshot_with_panels_ = false;
-    ImGui::SameLine();
+    same_line_if_fits("with panels (Shift+F12)");
     if (ImGui::Button("with panels (Shift+F12)")) screenshot_ = true, screenshot_with_panels_ = true;
 }
 
@@ -1461,6 +1487,7 @@ void Viewer::build_panels() {
             panel_observer();
             panel_model_and_export();
             ImGui::TextDisabled("F2 hides this column, F3 the right one");
+            note_overflow("attitude");
         }
         ImGui::End();
     }
@@ -1473,6 +1500,7 @@ void Viewer::build_panels() {
             panel_readouts();
             panel_plots();
             panel_pipeline();
+            note_overflow("Why");
         }
         ImGui::End();
     }

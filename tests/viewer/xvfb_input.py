@@ -269,6 +269,30 @@ class MovingFrames(InputHelpers, unittest.TestCase):
         self.assertLess(differing_fraction(window_frame, f12, 16), 0.003, "the still window is not at full samples")
 
 
+class PanelsFit(InputHelpers, unittest.TestCase):
+    """Every panel open, nothing in a column reaches past its edge (the columns
+    have no horizontal scrollbar, so it would be cut off): the viewer's
+    --print-fields says "panel NAME cuts off content N pixels past its edge"."""
+
+    def setUp(self):
+        self.assertTrue(os.environ.get("DISPLAY"), "run under xvfb-run")
+        xvfb_viewer.ARGS = ARGS
+
+    def tearDown(self):
+        self.stop()
+
+    def test_no_panel_cuts_off_its_content(self):
+        every_panel = "time,keys,methods,observer,model,readouts,plots,pipeline"
+        for size in ("1280x720", "1600x900"):
+            for preset in ([], ["--preset", "sequence-loop"], ["--preset", "round-off"]):
+                with self.subTest(size=size, preset=preset):
+                    self.start("--print-fields", "--open", every_panel, *preset, size=size)
+                    time.sleep(1.5)  # a few frames: the columns settle their scrollbars
+                    cut = [line for line in self.viewer.all_lines if "cuts off content" in line]
+                    self.stop()
+                    self.assertEqual(cut, [], f"{size} {preset}")
+
+
 def main():
     global ARGS
     parser = argparse.ArgumentParser()

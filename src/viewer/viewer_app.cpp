@@ -186,7 +186,7 @@ void matrix_table(const char* id, const double* values, int rows, int cols) {
         ImGui::TableNextRow();
         for (int j = 0; j < cols; ++j) {
             ImGui::TableSetColumnIndex(j);
-            ImGui::Text("%9.4f", tidy(values[i * cols + j], 4));
+            ImGui::Text("%8.4f", tidy(values[i * cols + j], 4));  // room for -99.9999; wider values just widen the column
         }
     }
     ImGui::EndTable();
@@ -276,6 +276,8 @@ private:
     std::vector<std::pair<std::string, std::array<int, 4>>> printed_fields_;
     void note_field(const std::string& name);
     static void same_line_if_fits(const char* next_button);
+    void fit_next_item(const char* label, float points = 0, float reserve = 0) const;
+    static float button_width(const char* label);
     void note_overflow(const std::string& window);
     std::map<std::string, int> printed_overflow_;  // --print-fields: each column's last reported overflow
     // Forms edited as a whole (FormDraft), by key and form or "observer".
@@ -488,15 +490,45 @@ static void hint_wrapped(const std::string& text) {
     ImGui::PopStyleColor();
 }
 
+// The same for an item `width` pixels wide.
+static void same_line_if_room(float width) {
+    const float right = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
+    if (ImGui::GetItemRectMax().x + ImGui::GetStyle().ItemSpacing.x + width <= right) ImGui::SameLine();
+}
+
+// A checkbox's width: its box (a frame's height), the gap and the label.
+static float checkbox_width(const char* label) {
+    return ImGui::GetFrameHeight() + ImGui::GetStyle().ItemInnerSpacing.x + ImGui::CalcTextSize(label).x;
+}
+
+// `text` broken into lines (at spaces) no wider than `width` pixels, for a
+// button label that would run past a narrow column.
+static std::string wrapped_label(const std::string& text, float width) {
+    std::string out, line;
+    std::size_t start = 0;
+    while (start <= text.size()) {
+        const std::size_t end = std::min(text.find(' ', start), text.size());
+        const std::string word = text.substr(start, end - start);
+        const std::string longer = line.empty() ? word : line + " " + word;
+        if (!line.empty() && ImGui::CalcTextSize(longer.c_str()).x > width) {
+            out += (out.empty() ? "" : "\n") + line;
+            line = word;
+        } else {
+            line = longer;
+        }
+        start = end + 1;
+    }
+    return out + (out.empty() ? "" : "\n") + line;
+}
+
 // On the line of the last item when a button labelled `next_button` still
 // fits before the window's right edge; else the button starts a new line
 // (a narrow column would cut it off).
 void Viewer::same_line_if_fits(const char* next_button) {
-    const ImGuiStyle& style = ImGui::GetStyle();
-    const float width = ImGui::CalcTextSize(next_button).x + 2 * style.FramePadding.x;
-    const float right = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
-    if (ImGui::GetItemRectMax().x + style.ItemSpacing.x + width <= right) ImGui::SameLine();
+    same_line_if_room(ImGui::CalcTextSize(next_button).x + 2 * ImGui::GetStyle().FramePadding.x);
 }
+
+
 
 // --print-fields: says when something in a column reaches past its right
 // edge (cut off: the columns have no horizontal scrollbar), by how many
@@ -513,6 +545,24 @@ void Viewer::note_overflow(const std::string& window) {
     if (past > 0) out_ << "attitude view: panel " << window << " cuts off content " << past << " pixels past its edge\n";
     else out_ << "attitude view: panel " << window << " fits its content\n";
     out_ << std::flush;
+}
+
+// The next item's width: `points` (at the UI scale) at most, and never so
+// wide that the item, its label and `reserve` pixels for what follows it on
+// the line pass the window's edge (a narrow column, a large UI scale).
+void Viewer::fit_next_item(const char* label, float points, float reserve) const {
+    const ImGuiStyle& style = ImGui::GetStyle();
+    const char* shown_end = ImGui::FindRenderedTextEnd(label);  // the text before any "##"
+    const float label_width = shown_end > label ? ImGui::CalcTextSize(label, shown_end).x + style.ItemInnerSpacing.x : 0.0f;
+    float width = ImGui::GetContentRegionAvail().x - label_width - reserve;
+    if (points > 0) width = std::min(width, points * ui_scale_);
+    ImGui::SetNextItemWidth(std::max(width, 3 * ImGui::GetFontSize()));
+}
+
+// A button's width with its frame, and the spacing before it on a line.
+float Viewer::button_width(const char* label) {
+    const ImGuiStyle& style = ImGui::GetStyle();
+    return ImGui::CalcTextSize(label, ImGui::FindRenderedTextEnd(label)).x + 2 * style.FramePadding.x + style.ItemSpacing.x;
 }
 
 void Viewer::note_field(const std::string& name) {
@@ -536,6 +586,7 @@ bool Viewer::draft_fields(FormDraft& d, const std::string& field, std::initializ
     int row = 0;
     for (const char* label : rows) {
         double* values = d.values.data() + std::ptrdiff_t(row) * per_row;
+        fit_next_item(label);
         if (ImGui::InputScalarN(label, ImGuiDataType_Double, values, per_row, nullptr, nullptr, format)) d.edit();
         // Enter leaves the field it was pressed in; Tab leaves it too, and
         // only moves on.
@@ -735,10 +786,10 @@ void Viewer::panel_keys() {
             open_tab = index;
             ImGui::PushID(index);
             const KeyForms f = state_.key_forms_of(index);
-            ImGui::Text("authored: %s   spec: %s", std::string(representation_name(f.authored)).c_str(), f.spec.c_str());
+            ImGui::TextWrapped("authored: %s   spec: %s", std::string(representation_name(f.authored)).c_str(), f.spec.c_str());
             if (state_.is_sequence()) {
                 double time = state_.key_time(index);
-                ImGui::SetNextItemWidth(120 * ui_scale_);
+                fit_next_item("time", 120, button_width("delete this key"));
                 if (ImGui::InputDouble("time", &time, 0, 0, "%g", ImGuiInputTextFlags_EnterReturnsTrue))
                     (void)state_.set_key_time(index, time);
                 ImGui::SameLine();
@@ -747,7 +798,9 @@ void Viewer::panel_keys() {
                 hint_wrapped("the key's time: Enter applies it, or drag the key on the timeline");
             }
             Representation shown = state_.editor_representation(index);
-            ImGui::SetNextItemWidth(160 * ui_scale_);
+            const bool with_order = shown == Representation::Fixed || shown == Representation::Euler;
+            const float order_width = 70 * ui_scale_ + ImGui::CalcTextSize("order").x + 2 * ImGui::GetStyle().ItemSpacing.x;
+            fit_next_item("edit as", 160, with_order ? order_width : 0);
             const bool combo_open = ImGui::BeginCombo("edit as", representation_label(shown));
             if (!combo_open) note_field("K" + std::to_string(index) + ".edit-as");  // open, the last item is the popup's
             if (combo_open) {
@@ -761,7 +814,7 @@ void Viewer::panel_keys() {
             AxisOrder order = state_.editor_order(index);
             if (shown == Representation::Fixed || shown == Representation::Euler) {
                 ImGui::SameLine();
-                ImGui::SetNextItemWidth(70 * ui_scale_);
+                fit_next_item("order", 70);
                 if (order_combo("order", order)) state_.set_editor_order(index, order);
             }
             switch (shown) {
@@ -769,6 +822,7 @@ void Viewer::panel_keys() {
                 case Representation::Euler: {
                     const bool fixed = shown == Representation::Fixed;
                     std::array<double, 3> deg = fixed ? f.fixed_deg : f.euler_deg;
+                    fit_next_item("a, b, c (deg)");
                     if (ImGui::DragScalarN("a, b, c (deg)", ImGuiDataType_Double, deg.data(), 3,
                                            0.5f, nullptr, nullptr, "%.2f"))
                         (void)state_.set_key(index, fixed ? key_from_fixed(order, deg) : key_from_euler(order, deg));
@@ -778,13 +832,16 @@ void Viewer::panel_keys() {
                 case Representation::AxisAngle: {
                     Vec3 axis = f.axis;
                     double angle = f.angle_deg;
+                    fit_next_item("axis");
                     if (drag_vec3("axis", axis)) (void)state_.set_key(index, key_from_axis_angle(axis, angle));
+                    fit_next_item("angle (deg)");
                     if (ImGui::DragScalar("angle (deg)", ImGuiDataType_Double, &angle, 0.5f, nullptr, nullptr, "%.2f"))
                         (void)state_.set_key(index, key_from_axis_angle(f.axis, angle));
                     break;
                 }
                 case Representation::ExpMap: {
                     Vec3 v = f.exp_map;
+                    fit_next_item("theta A (rad)");
                     if (drag_vec3("theta A (rad)", v)) (void)state_.set_key(index, key_from_exp_map(v));
                     break;
                 }
@@ -809,6 +866,7 @@ void Viewer::panel_keys() {
                 }
             }
             std::string spec = f.spec;
+            fit_next_item("spec");
             if (ImGui::InputText("spec", &spec, ImGuiInputTextFlags_EnterReturnsTrue))
                 (void)state_.set_key(index, key_from_spec(spec));
             note_field("K" + std::to_string(index) + ".spec");
@@ -826,7 +884,8 @@ void Viewer::panel_keys() {
             ImGui::BeginGroup();
             ImGui::TextWrapped("Drag in the ball to turn K%d (Shift: 15-degree steps), or right-drag in a viewport.", index);
             const std::string copy = "copy " + method_label(state_.selected_method()) + " at t into K" + std::to_string(index);
-            if (ImGui::Button(copy.c_str())) (void)state_.copy_interpolated_to_key(state_.selected_method(), index);
+            const float room = ImGui::GetContentRegionAvail().x - 2 * ImGui::GetStyle().FramePadding.x;
+            if (ImGui::Button(wrapped_label(copy, room).c_str())) (void)state_.copy_interpolated_to_key(state_.selected_method(), index);
             if (ImGui::Button(state_.is_sequence() ? "reverse keys" : "swap keys")) state_.swap_keys();
             same_line_if_fits("add key at t");
             if (ImGui::Button("add key at t")) (void)state_.add_key_at_t();
@@ -850,6 +909,7 @@ void Viewer::panel_time() {
     Playback& p = state_.playback();
     double t = p.t();
     const double zero = 0, one = 1;
+    fit_next_item("t", 260);
     if (ImGui::SliderScalar("t", ImGuiDataType_Double, &t, &zero, &one, "%.3f")) p.set_t(t);
     note_field("time.t");
     timeline();
@@ -860,18 +920,24 @@ void Viewer::panel_time() {
     if (ImGui::ArrowButton("forward", ImGuiDir_Right)) p.step_frame(+1);
     ImGui::SameLine();
     for (LoopMode mode : {LoopMode::Once, LoopMode::Loop, LoopMode::PingPong}) {
-        if (ImGui::RadioButton(std::string(loop_mode_name(mode)).c_str(), p.loop_mode() == mode)) p.set_loop_mode(mode);
-        ImGui::SameLine();
+        const std::string name(loop_mode_name(mode));
+        // A radio button is its circle (a frame's height) and its label.
+        const float width = ImGui::GetFrameHeight() + ImGui::GetStyle().ItemInnerSpacing.x + ImGui::CalcTextSize(name.c_str()).x;
+        if (mode != LoopMode::Once || ImGui::GetItemRectMax().x + ImGui::GetStyle().ItemSpacing.x + width <=
+                                          ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x)
+            ImGui::SameLine();
+        if (mode != LoopMode::Once && ImGui::GetCursorPosX() + width > ImGui::GetWindowContentRegionMax().x) ImGui::NewLine();
+        if (ImGui::RadioButton(name.c_str(), p.loop_mode() == mode)) p.set_loop_mode(mode);
     }
-    ImGui::NewLine();
     double speed = p.speed();
     const double lo = Playback::kMinSpeed, hi = Playback::kMaxSpeed;
-    ImGui::SetNextItemWidth(150 * ui_scale_);
+    const float steps_width = 80 * ui_scale_ + ImGui::CalcTextSize("steps/s").x + 2 * ImGui::GetStyle().ItemSpacing.x;
+    fit_next_item("speed", 150, steps_width);
     if (ImGui::SliderScalar("speed", ImGuiDataType_Double, &speed, &lo, &hi, "%.2fx", ImGuiSliderFlags_Logarithmic))
         p.set_speed(speed);
     ImGui::SameLine();
     int fps = p.frames_per_second();
-    ImGui::SetNextItemWidth(80 * ui_scale_);
+    fit_next_item("steps/s", 80);
     if (ImGui::InputInt("steps/s", &fps)) p.set_frames_per_second(fps);
 }
 
@@ -937,29 +1003,32 @@ void Viewer::timeline() {
 void Viewer::panel_methods() {
     open_if_asked("methods");
     if (!ImGui::CollapsingHeader("Methods and overlays")) return;
-    int column = 0;
+    // Checkboxes flow: as many to a line as the column holds.
+    bool first = true;
     for (Method m : kAllMethods) {
+        const std::string label = method_label(m);
+        if (!first) same_line_if_room(checkbox_width(label.c_str()));
+        first = false;
         bool on = state_.method_enabled(m);
-        if (ImGui::Checkbox(method_label(m).c_str(), &on)) (void)state_.set_method_enabled(m, on);
-        if (++column % 4 != 0) ImGui::SameLine();
+        if (ImGui::Checkbox(label.c_str(), &on)) (void)state_.set_method_enabled(m, on);
     }
-    ImGui::NewLine();
     ImGui::TextDisabled("curves through the keys (docs/curves/):");
-    column = 0;
+    first = true;
     for (Curve c : kCurves) {
         if (c == Curve::GltfCubicSpline && state_.scenario().keys.tangents.empty()) continue;  // needs a file's tangents
+        const std::string label = shown_label(Method::Slerp, c);
+        if (!first) same_line_if_room(checkbox_width(label.c_str()));
+        first = false;
         bool on = state_.curve_enabled(c);
-        if (ImGui::Checkbox(shown_label(Method::Slerp, c).c_str(), &on)) state_.set_curve_enabled(c, on);
-        if (++column % 3 != 0) ImGui::SameLine();
+        if (ImGui::Checkbox(label.c_str(), &on)) state_.set_curve_enabled(c, on);
     }
-    ImGui::NewLine();
     AxisOrder order = state_.scenario().order;
-    ImGui::SetNextItemWidth(70 * ui_scale_);
+    fit_next_item("fixed/euler order", 70);
     if (order_combo("fixed/euler order", order)) state_.set_order(order);
-    ImGui::SameLine();
+    same_line_if_room(checkbox_width("slerp the long way"));
     bool long_way = state_.scenario().long_way;
     if (ImGui::Checkbox("slerp the long way", &long_way)) state_.set_long_way(long_way);
-    ImGui::SetNextItemWidth(120 * ui_scale_);
+    fit_next_item("selected method", 120);
     if (ImGui::BeginCombo("selected method", method_label(state_.selected_method()).c_str())) {
         for (Method m : kAllMethods)
             if (ImGui::Selectable(method_label(m).c_str(), m == state_.selected_method())) state_.select_method(m);
@@ -968,18 +1037,17 @@ void Viewer::panel_methods() {
     hint_wrapped("the method 'copy ... into K' and the pipeline panel use");
     ImGui::Separator();
     Scenario::Overlays& o = state_.overlays();
-    ImGui::Checkbox("labels", &o.labels);
-    ImGui::SameLine();
-    ImGui::Checkbox("world axes", &o.world_axes);
-    ImGui::SameLine();
-    ImGui::Checkbox("ground grid", &o.ground_grid);
-    ImGui::Checkbox("local axes", &o.local_axes);
-    ImGui::SameLine();
-    ImGui::Checkbox("key ghosts", &o.key_ghosts);
-    ImGui::SameLine();
-    ImGui::Checkbox("nose-tip path", &o.nose_path);
-    ImGui::Checkbox("rotation axis", &o.rotation_axis);
-    ImGui::SameLine();
+    const std::pair<const char*, bool*> overlays[] = {{"labels", &o.labels},         {"world axes", &o.world_axes},
+                                                      {"ground grid", &o.ground_grid}, {"local axes", &o.local_axes},
+                                                      {"key ghosts", &o.key_ghosts},   {"nose-tip path", &o.nose_path},
+                                                      {"rotation axis", &o.rotation_axis}};
+    first = true;
+    for (const auto& [label, flag] : overlays) {
+        if (!first) same_line_if_room(checkbox_width(label));
+        first = false;
+        ImGui::Checkbox(label, flag);
+    }
+    same_line_if_room(checkbox_width("gimbal rings (fixed)"));
     bool rings = state_.gimbal_rings_shown();
     if (ImGui::Checkbox("gimbal rings (fixed)", &rings)) state_.show_gimbal_rings(rings);
 }
@@ -994,9 +1062,12 @@ void Viewer::panel_readouts() {
         const std::string id = shown_label(r.method, r.curve);
         char text[160];
         if (state_.is_sequence())
-            std::snprintf(text, sizeof text, wide ? "%-17s K%zu-K%zu  %.1f deg/s  %.1f deg from slerp  det %.3f" : "%-11s K%zu-K%zu %.1f°/s %.1f° det %.3f",
-                          id.c_str(), r.segment, r.segment + 1, tidy(r.angular_speed_deg, 1), tidy(r.degrees_from_slerp, 1),
-                          tidy(r.determinant, 3));
+            if (wide)
+                std::snprintf(text, sizeof text, "%-17s K%zu-K%zu  %.1f deg/s  %.1f deg from slerp  det %.3f", id.c_str(), r.segment,
+                              r.segment + 1, tidy(r.angular_speed_deg, 1), tidy(r.degrees_from_slerp, 1), tidy(r.determinant, 3));
+            else  // the segment and determinant move into the opened line
+                std::snprintf(text, sizeof text, "%s %.1f°/s %.1f°", id.c_str(), tidy(r.angular_speed_deg, 1),
+                              tidy(r.degrees_from_slerp, 1));
         else
             std::snprintf(text, sizeof text, wide ? "%-12s det %.3f  |MtM-I| %.3f  %.1f deg from slerp" : "%-11s det %.3f err %.3f %.1f°",
                           id.c_str(), tidy(r.determinant, 3), tidy(r.orthonormality_error, 3), tidy(r.degrees_from_slerp, 1));
@@ -1007,14 +1078,15 @@ void Viewer::panel_readouts() {
     bool wide = true;
     for (const MethodReadout& r : readouts) wide = wide && ImGui::CalcTextSize(line(r, true).c_str()).x <= room;
     if (!wide)
-        ImGui::TextDisabled(state_.is_sequence() ? "segment, deg/s, degrees from slerp, determinant"
-                                                 : "det, err = |MtM-I|, degrees from slerp");
+        hint_wrapped(state_.is_sequence() ? "deg/s, degrees from slerp (open a line for its segment and determinant)"
+                                          : "det, err = |MtM-I|, degrees from slerp");
     for (const MethodReadout& r : readouts) {
         const std::string id = shown_label(r.method, r.curve);
         ImGui::PushID(id.c_str());
         const bool selected = !r.curve && r.method == state_.selected_method();
         const bool open = ImGui::TreeNodeEx("r", selected ? ImGuiTreeNodeFlags_DefaultOpen : 0, "%s", line(r, wide).c_str());
         if (open) {
+            if (!wide && state_.is_sequence()) ImGui::Text("K%zu-K%zu  det %.3f", r.segment, r.segment + 1, tidy(r.determinant, 3));
             show_matrix("m", r.matrix);
             ImGui::Text("quat%s  %.4f %.4f %.4f %.4f", r.is_nearest_rotation ? " (nearest rotation)" : "", tidy(r.quat.w, 4),
                         tidy(r.quat.x, 4), tidy(r.quat.y, 4), tidy(r.quat.z, 4));
@@ -1079,7 +1151,7 @@ void Viewer::panel_plots() {
     }
     for (PlotQuantity q : kPlotQuantities) {
         const PlotAxis axis = plot_axis(q, plots);
-        ImGui::TextUnformatted(plot_title(q, sequence).c_str());
+        ImGui::TextWrapped("%s", plot_title(q, sequence).c_str());
         ImGui::PushID(static_cast<int>(q));
         const auto& ticks = tick_text[static_cast<int>(q)];
         ImGui::Dummy(ImVec2(1, line_h * 0.5f));  // room for the top number's upper half
@@ -1143,7 +1215,7 @@ void Viewer::panel_plots() {
         }
         ImGui::PopID();
     }
-    ImGui::TextDisabled(sequence ? "cyan ticks: the keys; white: t; hover for values" : "white: t; hover for values");
+    hint_wrapped(sequence ? "cyan ticks: the keys; white: t; hover for values" : "white: t; hover for values");
 }
 
 void Viewer::panel_pipeline() {
@@ -1217,7 +1289,7 @@ void Viewer::panel_model_and_export() {
     const bool entered = ImGui::InputText("##model", &model_path_text_, ImGuiInputTextFlags_EnterReturnsTrue);
     ImGui::SameLine();
     if (ImGui::Button("open model") || entered) input_.drops.push_back(model_path_text_);
-    ImGui::TextDisabled("or drop a .gltf / .glb file on the window");
+    hint_wrapped("or drop a .gltf / .glb file on the window");
     ImGui::SetNextItemWidth(field_width("export scenario"));
     ImGui::InputText("##export", &export_path_text_);
     ImGui::SameLine();
@@ -1278,12 +1350,14 @@ void Viewer::card_start_here() {
         "methods part ways.");
     ImGui::TextWrapped("Then open a preset: each is one of the chapter's figures, with what to look for.");
     for (const PresetGuide& g : preset_guides()) {
-        if (ImGui::SmallButton(g.title.c_str())) open_preset(g);
+        // Wrapped into lines where a narrow column would cut the title off.
+        const float room = ImGui::GetContentRegionAvail().x - 2 * ImGui::GetStyle().FramePadding.x;
+        if (ImGui::SmallButton(wrapped_label(g.title, room).c_str())) open_preset(g);
         note_field("start-card." + g.name);
         if (ImGui::IsItemHovered()) preset_tooltip(g);
     }
     ImGui::TextDisabled("F1: every key and mouse binding.");
-    ImGui::SameLine();
+    same_line_if_fits("hide this card");
     if (ImGui::SmallButton("hide this card")) start_card_ = false;
     ImGui::Separator();
 }
@@ -1477,9 +1551,11 @@ void Viewer::build_panels() {
             if (start_card_ && !state_.preset_name().empty()) start_card_ = false;
             if (start_card_) card_start_here();
             if (const PresetGuide* g = find_preset_guide(state_.preset_name())) {
-                ImGui::TextColored(ImVec4(0.6f, 0.85f, 1, 1), "%s", g->title.c_str());
+                ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.6f, 0.85f, 1, 1));
+                ImGui::TextWrapped("%s", g->title.c_str());
+                ImGui::PopStyleColor();
                 ImGui::TextWrapped("%s", g->what_to_look_for.c_str());
-                if (g->is_roundoff) ImGui::TextDisabled("The plots are in the right column (F3 shows it).");
+                if (g->is_roundoff) hint_wrapped("The plots are in the right column (F3 shows it).");
             }
             panel_time();
             panel_keys();

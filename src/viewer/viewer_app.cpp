@@ -923,10 +923,7 @@ void Viewer::panel_time() {
         const std::string name(loop_mode_name(mode));
         // A radio button is its circle (a frame's height) and its label.
         const float width = ImGui::GetFrameHeight() + ImGui::GetStyle().ItemInnerSpacing.x + ImGui::CalcTextSize(name.c_str()).x;
-        if (mode != LoopMode::Once || ImGui::GetItemRectMax().x + ImGui::GetStyle().ItemSpacing.x + width <=
-                                          ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x)
-            ImGui::SameLine();
-        if (mode != LoopMode::Once && ImGui::GetCursorPosX() + width > ImGui::GetWindowContentRegionMax().x) ImGui::NewLine();
+        same_line_if_room(width);
         if (ImGui::RadioButton(name.c_str(), p.loop_mode() == mode)) p.set_loop_mode(mode);
     }
     double speed = p.speed();
@@ -1125,10 +1122,9 @@ void Viewer::panel_plots() {
         for (std::size_t i = 0; i < plots.size(); ++i) {
             const std::string name = shown_label(plots[i].method, plots[i].curve);
             const float w = line_h * 1.4f + ImGui::CalcTextSize(name.c_str()).x;
-            if (i > 0) {
-                ImGui::SameLine(0, line_h);
-                if (ImGui::GetCursorScreenPos().x + w > right) ImGui::NewLine();
-            }
+            // On the line while it fits (a SameLine undone by NewLine would
+            // count the gap past the edge as content).
+            if (i > 0 && ImGui::GetItemRectMax().x + line_h + w <= right) ImGui::SameLine(0, line_h);
             const ImVec2 at = ImGui::GetCursorScreenPos();
             draw->AddRectFilled(ImVec2(at.x, at.y + line_h * 0.35f), ImVec2(at.x + line_h, at.y + line_h * 0.65f),
                                 series_colour(i));

@@ -284,7 +284,7 @@ class PanelsFit(InputHelpers, unittest.TestCase):
     def test_no_panel_cuts_off_its_content(self):
         every_panel = "time,keys,methods,observer,model,readouts,plots,pipeline"
         for size in ("1024x640", "1280x720", "1600x900"):
-            for preset in ([], ["--preset", "sequence-loop"], ["--preset", "round-off"]):
+            for preset in ([], ["--preset", "sequence-loop"], ["--preset", "round-off"], ["--preset", "euler-wobble"]):
                 with self.subTest(size=size, preset=preset):
                     self.start("--print-fields", "--open", every_panel, *preset, size=size)
                     time.sleep(1.5)  # a few frames: the columns settle their scrollbars

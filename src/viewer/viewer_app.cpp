@@ -278,6 +278,7 @@ private:
     static void same_line_if_fits(const char* next_button);
     void fit_next_item(const char* label, float points = 0, float reserve = 0) const;
     static float button_width(const char* label);
+    float labelled_item_width(const char* label, float points) const;
     void note_overflow(const std::string& window);
     std::map<std::string, int> printed_overflow_;  // --print-fields: each column's last reported overflow
     // Forms edited as a whole (FormDraft), by key and form or "observer".
@@ -496,7 +497,7 @@ static void same_line_if_room(float width) {
     if (ImGui::GetItemRectMax().x + ImGui::GetStyle().ItemSpacing.x + width <= right) ImGui::SameLine();
 }
 
-// A checkbox's width: its box (a frame's height), the gap and the label.
+// A checkbox's (or radio button's) width: its box (a frame's height), the gap and the label.
 static float checkbox_width(const char* label) {
     return ImGui::GetFrameHeight() + ImGui::GetStyle().ItemInnerSpacing.x + ImGui::CalcTextSize(label).x;
 }
@@ -557,6 +558,12 @@ void Viewer::fit_next_item(const char* label, float points, float reserve) const
     float width = ImGui::GetContentRegionAvail().x - label_width - reserve;
     if (points > 0) width = std::min(width, points * ui_scale_);
     ImGui::SetNextItemWidth(std::max(width, 3 * ImGui::GetFontSize()));
+}
+
+// An item `points` wide (at the UI scale) with its label, and the spacing
+// before it on a line: what fit_next_item reserves for it.
+float Viewer::labelled_item_width(const char* label, float points) const {
+    return points * ui_scale_ + ImGui::CalcTextSize(label).x + 2 * ImGui::GetStyle().ItemSpacing.x;
 }
 
 // A button's width with its frame, and the spacing before it on a line.
@@ -799,8 +806,7 @@ void Viewer::panel_keys() {
             }
             Representation shown = state_.editor_representation(index);
             const bool with_order = shown == Representation::Fixed || shown == Representation::Euler;
-            const float order_width = 70 * ui_scale_ + ImGui::CalcTextSize("order").x + 2 * ImGui::GetStyle().ItemSpacing.x;
-            fit_next_item("edit as", 160, with_order ? order_width : 0);
+            fit_next_item("edit as", 160, with_order ? labelled_item_width("order", 70) : 0);
             const bool combo_open = ImGui::BeginCombo("edit as", representation_label(shown));
             if (!combo_open) note_field("K" + std::to_string(index) + ".edit-as");  // open, the last item is the popup's
             if (combo_open) {
@@ -921,15 +927,12 @@ void Viewer::panel_time() {
     ImGui::SameLine();
     for (LoopMode mode : {LoopMode::Once, LoopMode::Loop, LoopMode::PingPong}) {
         const std::string name(loop_mode_name(mode));
-        // A radio button is its circle (a frame's height) and its label.
-        const float width = ImGui::GetFrameHeight() + ImGui::GetStyle().ItemInnerSpacing.x + ImGui::CalcTextSize(name.c_str()).x;
-        same_line_if_room(width);
+        same_line_if_room(checkbox_width(name.c_str()));  // a radio button is as wide as a checkbox
         if (ImGui::RadioButton(name.c_str(), p.loop_mode() == mode)) p.set_loop_mode(mode);
     }
     double speed = p.speed();
     const double lo = Playback::kMinSpeed, hi = Playback::kMaxSpeed;
-    const float steps_width = 80 * ui_scale_ + ImGui::CalcTextSize("steps/s").x + 2 * ImGui::GetStyle().ItemSpacing.x;
-    fit_next_item("speed", 150, steps_width);
+    fit_next_item("speed", 150, labelled_item_width("steps/s", 80));
     if (ImGui::SliderScalar("speed", ImGuiDataType_Double, &speed, &lo, &hi, "%.2fx", ImGuiSliderFlags_Logarithmic))
         p.set_speed(speed);
     ImGui::SameLine();
@@ -1276,17 +1279,12 @@ void Viewer::panel_model_and_export() {
     if (!ImGui::CollapsingHeader("Model, screenshot, export")) return;
     ImGui::TextWrapped("model: %s", state_.scenario().model.path.c_str());
     // Each path field leaves room for its button on the line.
-    const auto field_width = [](const char* button) {
-        const ImGuiStyle& style = ImGui::GetStyle();
-        return std::max(60.0f, ImGui::GetContentRegionAvail().x - ImGui::CalcTextSize(button).x - 2 * style.FramePadding.x -
-                                   style.ItemSpacing.x);
-    };
-    ImGui::SetNextItemWidth(field_width("open model"));
+    fit_next_item("##model", 0, button_width("open model"));
     const bool entered = ImGui::InputText("##model", &model_path_text_, ImGuiInputTextFlags_EnterReturnsTrue);
     ImGui::SameLine();
     if (ImGui::Button("open model") || entered) input_.drops.push_back(model_path_text_);
     hint_wrapped("or drop a .gltf / .glb file on the window");
-    ImGui::SetNextItemWidth(field_width("export scenario"));
+    fit_next_item("##export", 0, button_width("export scenario"));
     ImGui::InputText("##export", &export_path_text_);
     ImGui::SameLine();
     if (ImGui::Button("export scenario")) export_scenario(export_path_text_);

@@ -95,9 +95,14 @@ add_library(attitude_render STATIC
   render/vk_pipelines.cpp
   render/vk_resources.cpp
   render/vk_swapchain.cpp
+  render/x11_shm_present.cpp
   render/window.cpp
   render/heap_tuning.cpp)
-target_link_libraries(attitude_render PUBLIC attitude_device PRIVATE glfw attitude_warnings ${CMAKE_DL_LIBS})
+# Xlib and its MIT-SHM extension (libXext): the Vulkan window device's
+# shared-memory presentation (render/x11_shm_present.hpp).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(X11_SHM REQUIRED IMPORTED_TARGET x11 xext)
+target_link_libraries(attitude_render PUBLIC attitude_device PRIVATE glfw PkgConfig::X11_SHM attitude_warnings ${CMAKE_DL_LIBS})
 attitude_embed_shaders(attitude_render aircraft.vert aircraft.frag overlay.vert overlay.frag wide_line.geom wide_line.frag capture.vert ui.vert ui.frag resolve.vert resolve.frag)
 
 # Animated output (.mp4 .webm .gif .apng) through Debian's FFmpeg libraries,

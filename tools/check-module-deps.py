@@ -29,6 +29,8 @@ variant vector version
 
 # Third-party or system headers by prefix (a path "GL/glcorearb.h" matches "GL/").
 GPU = ["GL/", "EGL/", "vulkan/", "GLFW/"]
+# Xlib and MIT-SHM: the Vulkan window's shared-memory presentation (render/x11_shm_present.cpp).
+X11 = ["X11/"]
 POSIX = ["unistd.h", "sys/", "fcntl.h", "dlfcn.h", "malloc.h", "spawn.h", "signal.h", "poll.h", "errno.h"]
 
 # module name -> (project modules it may include, system header prefixes beyond the standard library)
@@ -39,7 +41,7 @@ RULES = {
     "scene": ({"scene", "model", "core", "math"}, []),
     "viewer-state": ({"viewer-state", "scene", "model", "core", "math"}, []),
     "device": ({"device", "scene", "model", "core", "math"}, ["zlib.h", "stb/", "ft2build.h", "freetype/"] + POSIX),
-    "render": ({"render", "device", "scene", "model", "core", "math"}, GPU + POSIX + ["zlib.h", "stb/"]),
+    "render": ({"render", "device", "scene", "model", "core", "math"}, GPU + X11 + POSIX + ["zlib.h", "stb/"]),
     # FFmpeg's libraries are C: their headers inside extern "C".
     "media": ({"media", "device", "core", "math"}, ["libavcodec/", "libavformat/", "libavfilter/", "libavutil/",
                                                      "libswscale/"] + POSIX),

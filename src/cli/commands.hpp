@@ -108,6 +108,7 @@ struct ViewArgs {
     int slow_frames_ms = 0;             // tests: every frame takes at least this long (--slow-frames)
     bool print_fields = false;          // tests: where the named fields are (--print-fields)
     std::string moving_samples;         // --moving-samples N: samples per pixel while the picture moves
+    std::string vk_present = "auto";    // --vk-present: how the Vulkan window shows its frames
     bool print_input_times = false;     // benchmarks: when each key press reached the screen
 };
 CLI::App* add_view_command(CLI::App& app, ViewArgs& args);

@@ -77,6 +77,11 @@ CLI::App* add_view_command(CLI::App& app, ViewArgs& a) {
                     "samples per pixel while the picture moves (playing, dragging): 1, 2, 4 or 8, at most the "
                     "scenario's image.samples (default 1: moving frames fast, every still frame, screenshot and "
                     "export at the scenario's samples; the scenario's own count draws every frame alike)");
+    sub->add_option("--vk-present", a.vk_present,
+                    "how the Vulkan window shows its frames: auto (X11 shared memory for a CPU device such as "
+                    "lavapipe on an X server without DRI3, where the swapchain copies each frame through the X "
+                    "socket; else the swapchain), swapchain, or x11-shm")
+        ->capture_default_str();
     sub->add_flag("--print-input-times", a.print_input_times,
                   "for benchmarks: print 'attitude view: key K shown at T' (T: CLOCK_MONOTONIC seconds) when the "
                   "frame that took each key press has been presented");
@@ -119,6 +124,11 @@ int run_view(const ViewArgs& a, std::ostream& out, std::ostream& err) {
         else if (a.moving_samples == "8") moving_samples = 8;
         else return bad("--moving-samples '" + a.moving_samples + "': expected 1, 2, 4 or 8 samples per pixel");
     }
+    auto vk_present = render::VulkanOptions::Present::Auto;
+    if (a.vk_present == "swapchain") vk_present = render::VulkanOptions::Present::Swapchain;
+    else if (a.vk_present == "x11-shm") vk_present = render::VulkanOptions::Present::SharedMemory;
+    else if (a.vk_present != "auto") return bad("--vk-present '" + a.vk_present + "': expected auto, swapchain or x11-shm");
+    if (a.vk_present != "auto" && backend != render::Backend::Vulkan) return bad("--vk-present: only with --backend vulkan");
     double ui_scale = 0;
     if (!a.ui_scale.empty()) {
         auto parsed = parse_number(a.ui_scale);
@@ -166,6 +176,7 @@ int run_view(const ViewArgs& a, std::ostream& out, std::ostream& err) {
     options.overridden = !a.sets.empty();
     options.backend = backend;
     options.vulkan_options = devices->headless.vulkan;
+    options.vulkan_options.present = vk_present;
     options.vsync = !a.no_vsync;
     options.data_folder = data_folder();
     options.screenshot_dir = a.screenshot_dir;

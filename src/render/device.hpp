@@ -170,6 +170,12 @@ struct VulkanOptions {
     // warning and error (vulkan_validation_messages). Debug builds validate
     // whenever the layer is installed, whatever this says.
     bool validation = false;
+    // How a window device shows its frames (render/x11_shm_present.hpp says
+    // why there are two ways): Auto takes X11 shared memory for a CPU device
+    // on an X server without DRI3, else the swapchain; SharedMemory is
+    // refused where it cannot be used. Headless devices ignore it.
+    enum class Present { Auto, Swapchain, SharedMemory };
+    Present present = Present::Auto;
 };
 
 // A headless Vulkan 1.1 device (render/vk_device.cpp), the loader opened at

@@ -310,6 +310,7 @@ Result<bool> Context::init(const VulkanOptions& options) {
     VkPhysicalDeviceProperties props{};
     vk.vkGetPhysicalDeviceProperties(physical, &props);
     limits = props.limits;
+    cpu_device = props.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU;
     vk.vkGetPhysicalDeviceMemoryProperties(physical, &memory);
     if (props.apiVersion < VK_API_VERSION_1_1)
         return error(std::string("Vulkan 1.1 is needed; ") + props.deviceName + " offers " +

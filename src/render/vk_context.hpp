@@ -141,6 +141,7 @@ struct Context {
     bool can_mipmap = false;
     bool can_blit_linear = false;
     bool vertex_stores = false;  // vertexPipelineStoresAndAtomics, enabled: the capture can run
+    bool cpu_device = false;     // VK_PHYSICAL_DEVICE_TYPE_CPU (lavapipe)
     OwnedDevice device;
     bool device_loaded = false;  // every device-level entry point is there
     VkQueue queue = VK_NULL_HANDLE;

@@ -7,13 +7,17 @@
 // gl_device.cpp draw for draw, the viewer's panels (draw_ui) included.
 //
 // The window device (create_vulkan_window) draws into exactly the same
-// targets, so a window frame is a headless frame. At end_frame it acquires a
-// swapchain image, blits the resolved frame into it (scaled, filtered, when
-// the sizes differ), submits waiting on the acquire and signalling the
-// image's own semaphore, and presents. A resized window (or the driver's
-// SUBOPTIMAL / OUT_OF_DATE) gets a new swapchain; a window with no area
-// (minimised) skips the present. read_pixels copies a window frame's pixels
-// on demand; a headless frame's copy is part of the frame.
+// targets, so a window frame is a headless frame, and shows it one of two
+// ways (VulkanOptions::Present). Through a swapchain: at end_frame it
+// acquires a swapchain image, blits the resolved frame into it (scaled,
+// filtered, when the sizes differ), submits waiting on the acquire and
+// signalling the image's own semaphore, and presents. A resized window (or
+// the driver's SUBOPTIMAL / OUT_OF_DATE) gets a new swapchain; a window with
+// no area (minimised) skips the present. Or, for a CPU device on an X server
+// without DRI3, through X11 shared memory (x11_shm_present.hpp says why): the
+// frame is read back as a headless one and put on the window from there.
+// read_pixels copies a swapchain frame's pixels on demand; a headless (or
+// shared-memory) frame's copy is part of the frame.
 //
 // Conventions (SPEC section 1):
 //   - y: Vulkan's framebuffer y points down, so every draw runs the shaders
@@ -53,7 +57,8 @@
 //   - vk_pipelines.cpp: the Passes' draw programs, pipeline variants and
 //     descriptor sets;
 //   - vk_swapchain.hpp/.cpp: the window's swapchain and presentation
-//     (Presenter);
+//     (Presenter); x11_shm_present.hpp/.cpp, the other way to a window
+//     (X11ShmPresenter, no Vulkan in it);
 //   - here: VulkanDevice, the Device verbs (meshes, textures, geometry,
 //     frames, draws, the user interface, the capture), the per-frame stream
 //     of uniforms and vertices, and the factories.
@@ -74,6 +79,7 @@
 #include "render/vk_context.hpp"
 #include "render/vk_passes.hpp"
 #include "render/vk_swapchain.hpp"
+#include "render/x11_shm_present.hpp"
 
 namespace attitude::render {
 
@@ -441,6 +447,9 @@ public:
         if (!deferred_.empty()) return error(deferred_);
         frame_ended_ = true;
         frame_read_back_ = read_back;
+        // Shown through shared memory: the read-back frame, as headless.
+        if (shared_memory_)
+            if (auto ok = shared_memory_->present(targets_.readback.mapped, targets_.width, targets_.height); !ok) return ok.error();
         return true;
     }
 
@@ -501,9 +510,20 @@ private:
             if (!ok) return ok.error();
         }
         if (ctx_.window) {
+            using P = VulkanOptions::Present;
+            std::string why_not = "Vulkan: " + ctx_.info.renderer + " is not a CPU device";
+            if (options.present == P::SharedMemory || (options.present == P::Auto && ctx_.cpu_device))
+                shared_memory_ = X11ShmPresenter::open(ctx_.window, options.present == P::Auto, vsync, why_not);
+            if (shared_memory_) {
+                ctx_.info.context += ", shown through X11 shared memory";
+                return true;
+            }
+            if (options.present == P::SharedMemory)
+                return error("Vulkan: the window's frames cannot be shown through X11 shared memory (--vk-present x11-shm): " + why_not);
             presenter_ = std::make_unique<Presenter>(ctx_, vsync);
             auto ok = presenter_->init();
             if (!ok) return ok.error();
+            ctx_.info.context += ", shown by a swapchain";
         }
         return true;
     }
@@ -605,7 +625,10 @@ private:
     const Vk& vk_ = ctx_.vk;
     const VkCommandBuffer& frame_cmd_ = ctx_.frame_cmd;
 
-    std::unique_ptr<Presenter> presenter_;  // the window device's (null headless)
+    // The window device's: a swapchain's Presenter, or shared memory's (one
+    // of them; both null headless).
+    std::unique_ptr<Presenter> presenter_;
+    std::unique_ptr<X11ShmPresenter> shared_memory_;
 
     Passes passes_{ctx_};
     VulkanTexture white_;

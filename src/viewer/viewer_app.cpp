@@ -1887,7 +1887,11 @@ int Viewer::run() {
         for (int n : frame_samples_) ++by_samples[n];
         out_ << "attitude view: samples per pixel of those frames:";
         for (const auto& [n, count] : by_samples) out_ << " " << n << " in " << count;
-        out_ << "\n" << std::flush;
+        out_ << "\n";
+        // Which device drew them, and how the window showed them.
+        const auto& info = device_->info();
+        out_ << "attitude view: drawn by " << info.api << " on " << info.renderer << " (" << info.context << ")\n"
+             << std::flush;
     }
     if (!options_.export_on_exit.empty()) {
         auto written = write_file_atomically(options_.export_on_exit, state_.exported_json());

@@ -37,11 +37,12 @@ gtest_discover_tests(attitude_gl_ui_tests PROPERTIES LABELS gl DISCOVERY_TIMEOUT
 find_package(glfw3 3.3 REQUIRED)
 find_program(XVFB_RUN xvfb-run)
 find_program(IMAGEMAGICK_IMPORT import)
-function(attitude_add_window_test backend on_vulkan labels)
+function(attitude_add_window_test backend on_vulkan vk_shared_memory labels)
   set(target attitude_${backend}_window_tests)
   add_executable(${target} test_window.cpp)
   target_link_libraries(${target} PRIVATE attitude_render attitude_core glfw GTest::gtest_main attitude_warnings)
   target_compile_definitions(${target} PRIVATE ATTITUDE_TEST_ON_VULKAN=${on_vulkan}
+    ATTITUDE_TEST_VK_SHARED_MEMORY=${vk_shared_memory} ATTITUDE_TEST_NAME="${backend}"
     ATTITUDE_AIRCRAFT="${PROJECT_SOURCE_DIR}/assets/aircraft.glb"
     ATTITUDE_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}" ATTITUDE_IMPORT="${IMAGEMAGICK_IMPORT}")
   set(test ${backend}_window)
@@ -55,7 +56,7 @@ function(attitude_add_window_test backend on_vulkan labels)
   set_tests_properties(${test} PROPERTIES LABELS "${labels}" TIMEOUT 300 ${ARGN})
 endfunction()
 # OpenGL in a GLFW window (labels "gl;viewer").
-attitude_add_window_test(gl 0 "gl;viewer")
+attitude_add_window_test(gl 0 0 "gl;viewer")
 # Headless Vulkan tests on Mesa's lavapipe that only Vulkan has (label
 # "vulkan"): device selection, textures, the validation layer run and the
 # agreement with the OpenGL backend.
@@ -73,7 +74,12 @@ gtest_discover_tests(attitude_vk_ui_tests PROPERTIES LABELS vulkan DISCOVERY_TIM
 # Vulkan in a GLFW window (labels "vulkan;viewer"): surface, swapchain,
 # resize, the X screen grabbed (attitude_add_window_test above). A validation
 # message printed while a device is destroyed fails it too.
-attitude_add_window_test(vk 1 "vulkan;viewer"
+attitude_add_window_test(vk 1 0 "vulkan;viewer"
+  FAIL_REGULAR_EXPRESSION "Vulkan validation at shutdown")
+# The same tests with the frames shown through X11 shared memory
+# (render/x11_shm_present.hpp), as the viewer on lavapipe under Xvfb does by
+# default; vk_window above keeps the swapchain (--vk-present swapchain).
+attitude_add_window_test(vk_shm 1 1 "vulkan;viewer"
   FAIL_REGULAR_EXPRESSION "Vulkan validation at shutdown")
 # The heap set up for software rendering (render/heap_tuning.hpp): CPU only,
 # a process of its own so that nothing else has shaped the heap first.

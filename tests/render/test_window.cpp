@@ -50,12 +50,18 @@ namespace {
 #if ATTITUDE_TEST_ON_VULKAN
 #define WINDOW_SUITE VkWindow
 constexpr Backend kApi = Backend::Vulkan;
-constexpr const char* kName = "vk";  // the ctest test is vk_window; grabs vk_window_*.png
+// Compiled twice for Vulkan: vk (the swapchain) and vk_shm (X11 shared
+// memory, render/x11_shm_present.hpp). The ctest test is NAME_window; it
+// grabs NAME_window_*.png.
+constexpr const char* kName = ATTITUDE_TEST_NAME;
 constexpr const char* kTitle = "attitude vulkan window test";
+constexpr bool kSharedMemory = ATTITUDE_TEST_VK_SHARED_MEMORY;
+constexpr const char* kShown = kSharedMemory ? ", shown through X11 shared memory" : ", shown by a swapchain";
 
 VulkanOptions validating() {
     VulkanOptions o;
     o.validation = true;
+    o.present = kSharedMemory ? VulkanOptions::Present::SharedMemory : VulkanOptions::Present::Swapchain;
     return o;
 }
 
@@ -77,7 +83,7 @@ Result<std::unique_ptr<Device>> create_window_device(GLFWwindow* window) {
 }
 void expect_window_device_info(const Device& device) {
     EXPECT_EQ(device.info().api, "Vulkan");
-    EXPECT_EQ(device.info().context, "GLFW window, device 'llvmpipe' as asked, validation on");
+    EXPECT_EQ(device.info().context, std::string("GLFW window, device 'llvmpipe' as asked, validation on") + kShown);
     EXPECT_NE(device.info().renderer.find("llvmpipe"), std::string::npos) << device.info().renderer;
 }
 
@@ -87,7 +93,7 @@ Result<std::unique_ptr<Device>> create_vsync_window_device(GLFWwindow* window) {
     return create_vulkan_window(window, validating(), true);
 }
 void expect_vsync_device_info(const Device& device) {
-    EXPECT_EQ(device.info().context, "GLFW window, the first device that presents to it, validation on");
+    EXPECT_EQ(device.info().context, std::string("GLFW window, the first device that presents to it, validation on") + kShown);
     std::cout << "window device by default: " << device.info().renderer << "\n";
 }
 
@@ -100,7 +106,7 @@ constexpr const char* kRefusalOfTheOtherApi = "OpenGL";
 #else
 #define WINDOW_SUITE GlWindow
 constexpr Backend kApi = Backend::Gl;
-constexpr const char* kName = "gl";  // the ctest test is gl_window; grabs gl_window_*.png
+constexpr const char* kName = ATTITUDE_TEST_NAME;  // "gl": the ctest test is gl_window; grabs gl_window_*.png
 constexpr const char* kTitle = "attitude gl window test";
 
 // OpenGL has no validation layer.

@@ -21,6 +21,7 @@ import json
 import math
 import os
 import re
+import subprocess
 import sys
 import time
 import unittest
@@ -267,6 +268,66 @@ class MovingFrames(InputHelpers, unittest.TestCase):
         # image.samples=1 and 4); the still frame only where edges land at the
         # frame's offset in the window (under 0.3 %, as in xvfb_viewer).
         self.assertLess(differing_fraction(window_frame, f12, 16), 0.003, "the still window is not at full samples")
+
+
+class Presentation(InputHelpers, unittest.TestCase):
+    """The Vulkan window shows its frames through a swapchain or through X11
+    shared memory (--vk-present; render/x11_shm_present.hpp): lavapipe on
+    Xvfb, which has no DRI3, takes shared memory by default, and either way
+    the window shows the frame F12 saves (colours in the right channels)."""
+
+    MODES = {"auto": "shown through X11 shared memory", "x11-shm": "shown through X11 shared memory",
+             "swapchain": "shown by a swapchain"}
+
+    def setUp(self):
+        self.assertTrue(os.environ.get("DISPLAY"), "run under xvfb-run")
+        xvfb_viewer.ARGS = ARGS
+        if ARGS.backend != "vulkan":
+            self.skipTest("the Vulkan window's presentation")
+
+    def tearDown(self):
+        self.stop()
+
+    def test_each_presentation_is_the_one_asked_for(self):
+        for mode, says in self.MODES.items():
+            with self.subTest(mode=mode):
+                try:
+                    self.start("--vk-present", mode, "--print-frame-times", "--exit-after-frames", "4", size="800x500")
+                    line = self.viewer.wait_for("attitude view: drawn by Vulkan", ARGS.timeout)
+                    self.assertIsNotNone(line, "no 'drawn by' line at exit")
+                    self.assertIn(says, line)
+                finally:
+                    self.stop()  # before the next start: xdotool finds windows by name
+
+    def test_without_mit_shm_auto_takes_the_swapchain_and_x11_shm_says_why(self):
+        # An X server of its own, with MIT-SHM switched off.
+        base = ["xvfb-run", "-a", "-s", "-screen 0 800x600x24 -extension MIT-SHM", ARGS.attitude, "view", "--backend",
+                "vulkan", "--size", "640x400", "--exit-after-frames", "3", "--print-frame-times"]
+        r = subprocess.run(base, capture_output=True, text=True, timeout=ARGS.timeout)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("shown by a swapchain)", r.stdout)
+        r = subprocess.run(base + ["--vk-present", "x11-shm"], capture_output=True, text=True, timeout=ARGS.timeout)
+        self.assertEqual(r.returncode, 1, r.stdout)
+        self.assertEqual(r.stderr.strip(), "attitude: error: Vulkan: the window's frames cannot be shown through X11 "
+                         "shared memory (--vk-present x11-shm): the X server has no MIT-SHM extension")
+
+    def test_the_window_shows_what_f12_saves_through_each_presentation(self):
+        from xvfb_viewer import crop
+        for mode in ("x11-shm", "swapchain"):
+            with self.subTest(mode=mode):
+                try:
+                    self.start("--vk-present", mode, size="1000x600")
+                    time.sleep(1.0)
+                    _, shown = self.grab_window(f"shown-{mode}.png")
+                    _, f12 = self.screenshot()
+                    x, y, w, h = self.frame
+                    # The same sRGB bytes both ways: they differ only where the
+                    # frame's edges land at its offset in the window (as in
+                    # MovingFrames). Red and blue swapped: 4.5 % of the pixels.
+                    self.assertLess(differing_fraction(crop(shown, (x, y, w, h)), f12, 16), 0.003,
+                                    f"the window ({mode}) does not show the frame F12 saves")
+                finally:
+                    self.stop()
 
 
 class PanelsFit(InputHelpers, unittest.TestCase):

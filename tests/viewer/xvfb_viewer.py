@@ -724,6 +724,12 @@ class NoDisplay(unittest.TestCase):
             r = self.run_view("--fallback", "/nonexistent-dir/x.png", *extra)
             self.assertEqual(r.returncode, 2, (extra, r.stderr))
             self.assertIn(f"attitude: error: --ui-scale '{extra[1]}': expected a number from 0.75 to 2.5", r.stderr)
+        r = self.run_view("--fallback", "/nonexistent-dir/x.png", "--backend", "vulkan", "--vk-present", "shm")
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("attitude: error: --vk-present 'shm': expected auto, swapchain or x11-shm", r.stderr)
+        r = self.run_view("--fallback", "/nonexistent-dir/x.png", "--vk-present", "x11-shm")
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("attitude: error: --vk-present: only with --backend vulkan", r.stderr)
 
 
 def main():

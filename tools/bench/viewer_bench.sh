@@ -59,9 +59,13 @@ for size in 1600x900 1280x720; do
       p95=$(sed -E 's/.*p95 ([0-9.]+) ms.*/\1/' <<<"$line")
       verdict=$(awk -v m="$median" 'BEGIN { print (m <= 33 ? "met" : "not met") }')
       printf '%-8s %-10s %-9s %8s ms %8s ms   %s\n' "$backend" "$size" "$moving spp" "$median" "$p95" "$verdict"
+      # How each backend's window showed its frames (Vulkan: a swapchain or X11 shared memory).
+      drawn=$(grep -m1 'attitude view: drawn by' "$log" | sed 's/^attitude view: //' || true)
+      grep -qxF -- "$backend: $drawn" "$work/drawn" 2>/dev/null || echo "$backend: $drawn" >>"$work/drawn"
     done
   done
 done
+sed 's/^/  /' "$work/drawn"
 
 # Input to screen: key presses sent by xdotool while the viewer plays at
 # 1600x900 (the default samples), until the frame that took each is presented.

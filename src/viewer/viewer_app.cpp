@@ -335,6 +335,7 @@ private:
     void handle_drops();
     void handle_mouse();
     void build_panels();
+    void panels_why();
     void panel_keys();
     void key_ball(int index);
     void panel_time();
@@ -1459,8 +1460,10 @@ void Viewer::dock_next_window(const Rect& rect, bool resizable_width) {
     ImGui::SetNextWindowPos(ImVec2(float(rect.x) / ppp, float(rect.y) / ppp), ImGuiCond_Always);
     ImGui::SetNextWindowSize(ImVec2(float(rect.width) / ppp, float(rect.height) / ppp), ImGuiCond_Always);
     if (resizable_width)
-        ImGui::SetNextWindowSizeConstraints(ImVec2(float(kMinColumn) * ui_scale_, float(rect.height) / ppp),
-                                            ImVec2(float(kMaxColumnShare) * ImGui::GetIO().DisplaySize.x, float(rect.height) / ppp));
+        // Never wider than the layout made it (a small window at a large
+        // scale may have less room than kMinColumn): the frame is beside it.
+        ImGui::SetNextWindowSizeConstraints(ImVec2(std::min(float(kMinColumn) * ui_scale_, float(rect.width) / ppp), float(rect.height) / ppp),
+                                            ImVec2(float(dock_.column_share) * ImGui::GetIO().DisplaySize.x, float(rect.height) / ppp));
     ImGui::SetNextWindowBgAlpha(1.0f);
 }
 
@@ -1519,6 +1522,15 @@ void Viewer::draw_gimbal_rings() {
     draw->PopClipRect();
 }
 
+// The right column's panels ("Why"), in their column or, with one column,
+// under the left column's.
+void Viewer::panels_why() {
+    window_roundoff();  // the moon's plots, while its experiment is open
+    panel_readouts();
+    panel_plots();
+    panel_pipeline();
+}
+
 void Viewer::build_panels() {
     const ImGuiWindowFlags docked = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings;
     // The columns' widths as the user leaves them (NaN: not shown this frame).
@@ -1549,27 +1561,33 @@ void Viewer::build_panels() {
                 ImGui::TextWrapped("%s", g->title.c_str());
                 ImGui::PopStyleColor();
                 ImGui::TextWrapped("%s", g->what_to_look_for.c_str());
-                if (g->is_roundoff) hint_wrapped("The plots are in the right column (F3 shows it).");
+                if (g->is_roundoff)
+                    hint_wrapped(dock_.one_column ? "The plots are below the panels (F3 shows them)."
+                                                  : "The plots are in the right column (F3 shows it).");
             }
             panel_time();
             panel_keys();
             panel_methods();
             panel_observer();
             panel_model_and_export();
-            ImGui::TextDisabled("F2 hides this column, F3 the right one");
+            // One column (a UI scale too large for two): the Why panels follow.
+            if (dock_.one_column) {
+                ImGui::Separator();
+                panels_why();
+                ImGui::TextDisabled("F2 hides this column, F3 the Why panels");
+            } else {
+                ImGui::TextDisabled("F2 hides this column, F3 the right one");
+            }
             note_overflow("attitude");
         }
         ImGui::End();
     }
 
-    if (state_.right_column_shown()) {
+    if (state_.right_column_shown() && !dock_.one_column) {
         dock_next_window(dock_.right, true);
         if (ImGui::Begin("Why", nullptr, docked)) {
             right_width = double(ImGui::GetWindowWidth()) / double(ui_scale_);
-            window_roundoff();  // the moon's plots, while its experiment is open
-            panel_readouts();
-            panel_plots();
-            panel_pipeline();
+            panels_why();
             note_overflow("Why");
         }
         ImGui::End();

@@ -440,14 +440,21 @@ DockLayout dock_layout(const DockRequest& r) {
     const double scale = std::clamp(r.ui_scale, 0.5, 4.0);
     // A column: the user's width, at least kMinColumn points, at most
     // kMaxColumnShare of the window (which wins on a small window).
+    // Too large a scale for two columns: one, up to kMaxOneColumnShare (the
+    // left, holding both columns' panels, when both are on).
+    const bool one_column = kMinColumn * scale > kMaxColumnShare * w;
+    const double share = one_column ? kMaxOneColumnShare : kMaxColumnShare;
     const auto column = [&](bool shown, double points) {
         if (!shown) return 0;
         const double px = std::clamp(std::isfinite(points) ? points : kMinColumn, kMinColumn, 4000.0) * scale;
-        return static_cast<int>(std::min(px, kMaxColumnShare * w));
+        return static_cast<int>(std::min(px, share * w));
     };
-    const int left = column(r.left_shown, r.left_width), right = column(r.right_shown, r.right_width);
+    const int left = column(r.left_shown, r.left_width);
+    const int right = one_column && r.left_shown ? 0 : column(r.right_shown, r.right_width);
     const int status = std::min(static_cast<int>(kStatusHeight * scale), h / 4);
     DockLayout out;
+    out.one_column = one_column && r.left_shown && r.right_shown;
+    out.column_share = share;
     if (left > 0) out.left = {0, 0, left, h};
     if (right > 0) out.right = {w - right, 0, right, h};
     const int middle = std::max(w - left - right, 1);

@@ -458,10 +458,17 @@ std::span<const MenuOnlyCommand> menu_only_commands();
 // the frame itself, where the viewports go: nothing the frame shows is
 // under a panel. Column widths are the user's (dragging a column's inner
 // edge) clamped to [kMinColumn, kMaxColumnShare of the window] in points
-// times ui_scale; a hidden column takes no room. Rectangles in window
+// times ui_scale; a hidden column takes no room. When kMinColumn at the UI
+// scale is more than kMaxColumnShare of the window (a projector's 1.5 or 2
+// in a window narrower than about 1500 pixels), two columns would cut their
+// panels off or leave the frame a sliver: one column is shown instead, up
+// to kMaxOneColumnShare of the window, and with both columns on it holds the
+// right column's panels under the left's (one_column). Rectangles in window
 // pixels, y down.
 struct DockLayout {
     Rect left, right, status, frame;  // an empty rect for a hidden column
+    bool one_column = false;          // the right column's panels are in the left one
+    double column_share = 0.3;        // the widest a column may be dragged, a share of the window
 };
 struct DockRequest {
     int window_width = 1600, window_height = 900;  // pixels
@@ -469,7 +476,10 @@ struct DockRequest {
     bool left_shown = true, right_shown = true;
     double left_width = 430, right_width = 440;  // points, as the user left them
 };
-inline constexpr double kMinColumn = 240, kMaxColumnShare = 0.3, kStatusHeight = 64;
+// kMinColumn: the narrowest column (points) in which no panel cuts its
+// content off (`attitude view --print-fields` says when one does; at scale 1
+// the right column cuts at 288 pixels and fits at 307).
+inline constexpr double kMinColumn = 300, kMaxColumnShare = 0.3, kMaxOneColumnShare = 0.6, kStatusHeight = 64;
 DockLayout dock_layout(const DockRequest& request);
 bool overlaps(const Rect& a, const Rect& b);  // share an interior point
 

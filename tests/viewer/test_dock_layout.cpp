@@ -4,6 +4,7 @@
 // a hidden column gives its room to the frame.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -47,10 +48,25 @@ TEST(DockLayout, NoViewportIsUnderAPanelAtAnySize) {
                         EXPECT_TRUE(inside(*panel, window));
                         EXPECT_FALSE(overlaps(*panel, d.frame));
                     }
+                    // One column when two would not fit at this scale; with
+                    // both on, the right one's panels go in the left.
+                    const bool crowded = kMinColumn * scale > kMaxColumnShare * w;
+                    EXPECT_EQ(d.one_column, crowded && shown == 3);
                     EXPECT_EQ(d.left.width > 0, bool(shown & 1));
-                    EXPECT_EQ(d.right.width > 0, bool(shown & 2));
-                    // The frame is at least 40 % of the width: each column takes at most 30 %.
-                    EXPECT_GE(d.frame.width, w * 4 / 10);
+                    EXPECT_EQ(d.right.width > 0, bool(shown & 2) && !d.one_column);
+                    if (crowded) {
+                        // One column of at least kMinColumn where the window has room for it, at most 60 %.
+                        const Rect& column = d.left.width > 0 ? d.left : d.right;
+                        if (shown) {
+                            const double points = (shown & 1) ? 430.0 : 440.0;  // the default widths
+                            const double want = std::min(points * scale, kMaxOneColumnShare * w);
+                            EXPECT_EQ(column.width, static_cast<int>(want));
+                        }
+                        EXPECT_GE(d.frame.width, w * 4 / 10 - 1);
+                    } else {
+                        // The frame is at least 40 % of the width: each column takes at most 30 %.
+                        EXPECT_GE(d.frame.width, w * 4 / 10);
+                    }
                     // Every viewport the state lays out in that frame, in the window.
                     state.set_frame_size(d.frame.width, d.frame.height);
                     for (const auto& cell : state.viewport_cells()) {
@@ -71,14 +87,44 @@ TEST(DockLayout, ColumnsTakeTheUsersWidthWithinTheirLimits) {
     EXPECT_EQ(d.status, (Rect{500, 1440 - 64, 2560 - 800, 64}));
     // Too narrow: kMinColumn points; too wide: 30 % of the window.
     state.set_column_widths(10, 5000);
-    d = dock_layout(state.dock_request(1600, 900, 2.0));
-    EXPECT_EQ(d.left.width, 480);  // 240 points at 2 pixels a point
+    d = dock_layout(state.dock_request(1600, 900, 1.5));
+    EXPECT_FALSE(d.one_column);
+    EXPECT_EQ(d.left.width, 450);  // 300 points at 1.5 pixels a point
     EXPECT_EQ(d.right.width, 480);  // capped at 0.3 * 1600
     // Not finite: ignored, the last widths stay.
     state.set_column_widths(std::nan(""), 320);
     d = dock_layout(state.dock_request(2000, 1000, 1.0));
-    EXPECT_EQ(d.left.width, 240);
+    EXPECT_EQ(d.left.width, 300);
     EXPECT_EQ(d.right.width, 320);
+}
+
+TEST(DockLayout, AProjectorsScaleInASmallWindowGetsOneColumn) {
+    // 1280x720 at 1.5: two columns of 300 points would be 450 pixels each,
+    // more than 30 % (384): one column holds both, the user's 430 points
+    // (645 pixels) being within 60 % of the window.
+    ViewerState state;
+    DockLayout d = dock_layout(state.dock_request(1280, 720, 1.5));
+    EXPECT_TRUE(d.one_column);
+    EXPECT_EQ(d.left, (Rect{0, 0, 645, 720}));
+    EXPECT_EQ(d.right.width, 0);
+    EXPECT_EQ(d.frame, (Rect{645, 0, 1280 - 645, 720 - 96}));
+    EXPECT_DOUBLE_EQ(d.column_share, kMaxOneColumnShare);
+    // 1024x640 at 2: capped at 60 % of the window.
+    d = dock_layout(state.dock_request(1024, 640, 2.0));
+    EXPECT_TRUE(d.one_column);
+    EXPECT_EQ(d.left.width, 614);
+    // F3 hides the Why panels: the left column alone, not "one column" of both.
+    ASSERT_TRUE(state.run(Command::ToggleRightColumn));
+    d = dock_layout(state.dock_request(1280, 720, 1.5));
+    EXPECT_FALSE(d.one_column);
+    EXPECT_EQ(d.left.width, 645);
+    // The same window at scale 1 keeps two columns of at most 30 %.
+    ASSERT_TRUE(state.run(Command::ToggleRightColumn));
+    d = dock_layout(state.dock_request(1280, 720, 1.0));
+    EXPECT_FALSE(d.one_column);
+    EXPECT_EQ(d.left.width, 384);
+    EXPECT_EQ(d.right.width, 384);
+    EXPECT_DOUBLE_EQ(d.column_share, kMaxColumnShare);
 }
 
 TEST(DockLayout, F2AndF3HideTheColumnsAndTheFrameGrows) {

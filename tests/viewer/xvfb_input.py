@@ -353,6 +353,21 @@ class PanelsFit(InputHelpers, unittest.TestCase):
                     self.stop()
                     self.assertEqual(cut, [], f"{size} {preset}")
 
+    def test_no_panel_cuts_off_its_content_at_a_projectors_scale(self):
+        # Two columns of panels sized for 1.5 or 2 do not fit beside the frame
+        # in these windows: one column holds both (viewer_state.hpp,
+        # DockLayout). Before, 1280x720 at 1.5 cut 85 and 96 pixels off.
+        every_panel = "time,keys,methods,observer,model,readouts,plots,pipeline"
+        for size, scale in (("1024x640", "1.5"), ("1024x640", "2"), ("1280x720", "1.5"), ("1280x720", "2"),
+                            ("1600x900", "1.5"), ("1600x900", "2")):
+            for preset in ([], ["--preset", "round-off"]):
+                with self.subTest(size=size, scale=scale, preset=preset):
+                    self.start("--print-fields", "--open", every_panel, "--ui-scale", scale, *preset, size=size)
+                    time.sleep(1.5)
+                    cut = [line for line in self.viewer.all_lines if "cuts off content" in line]
+                    self.stop()
+                    self.assertEqual(cut, [], f"{size} at {scale} {preset}")
+
 
 def main():
     global ARGS

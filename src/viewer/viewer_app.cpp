@@ -1397,8 +1397,11 @@ void Viewer::window_help() {
 void Viewer::window_status() {
     // Docked in the strip under the frame, between the columns.
     dock_next_window(dock_.status, false);
-    const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoSavedSettings |
-                                   ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoMove;
+    // No title, no resizing; a vertical scrollbar only when the messages
+    // need more than their two lines (a long one in a narrow frame).
+    const ImGuiWindowFlags flags = ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                                   ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing |
+                                   ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoMove;
     if (ImGui::Begin("status", nullptr, flags)) {
         const auto& info = device_->info();
         // The line's parts, most wanted first; what does not fit the strip
@@ -1427,10 +1430,16 @@ void Viewer::window_status() {
                                                         : "");
         ImGui::PlotLines("##frame-ms", frame_ms_history_.data(), static_cast<int>(frame_ms_history_.size()), 0, nullptr, 0.0f,
                          std::numeric_limits<float>::max(), ImVec2(ImGui::GetContentRegionAvail().x, 12 * ui_scale_));
+        // Messages wrap inside the strip (two lines show; more scroll).
         const Message& m = state_.message();
-        if (m.level == Message::Level::Error) ImGui::TextColored(ImVec4(1, 0.45f, 0.4f, 1), "%s", m.text.c_str());
-        else if (m.level == Message::Level::Info) ImGui::TextColored(ImVec4(0.6f, 0.85f, 1, 1), "%s", m.text.c_str());
-        if (!status_.empty() && status_ != m.text) ImGui::TextUnformatted(status_.c_str());
+        const auto wrapped = [](const ImVec4& colour, const std::string& text) {
+            ImGui::PushStyleColor(ImGuiCol_Text, colour);
+            ImGui::TextWrapped("%s", text.c_str());
+            ImGui::PopStyleColor();
+        };
+        if (m.level == Message::Level::Error) wrapped(ImVec4(1, 0.45f, 0.4f, 1), m.text);
+        else if (m.level == Message::Level::Info) wrapped(ImVec4(0.6f, 0.85f, 1, 1), m.text);
+        if (!status_.empty() && status_ != m.text) ImGui::TextWrapped("%s", status_.c_str());
     }
     ImGui::End();
 }

@@ -479,7 +479,9 @@ struct DockRequest {
 // kMinColumn: the narrowest column (points) in which no panel cuts its
 // content off (`attitude view --print-fields` says when one does; at scale 1
 // the right column cuts at 288 pixels and fits at 307).
-inline constexpr double kMinColumn = 300, kMaxColumnShare = 0.3, kMaxOneColumnShare = 0.6, kStatusHeight = 64;
+// kStatusHeight: the status line, its sparkline and two lines of messages
+// (more scroll), so that a message does not move the frame.
+inline constexpr double kMinColumn = 300, kMaxColumnShare = 0.3, kMaxOneColumnShare = 0.6, kStatusHeight = 96;
 DockLayout dock_layout(const DockRequest& request);
 bool overlaps(const Rect& a, const Rect& b);  // share an interior point
 

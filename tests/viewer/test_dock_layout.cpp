@@ -83,8 +83,8 @@ TEST(DockLayout, ColumnsTakeTheUsersWidthWithinTheirLimits) {
     DockLayout d = dock_layout(state.dock_request(2560, 1440, 1.0));
     EXPECT_EQ(d.left, (Rect{0, 0, 500, 1440}));
     EXPECT_EQ(d.right, (Rect{2560 - 300, 0, 300, 1440}));
-    EXPECT_EQ(d.frame, (Rect{500, 0, 2560 - 800, 1440 - 64}));
-    EXPECT_EQ(d.status, (Rect{500, 1440 - 64, 2560 - 800, 64}));
+    EXPECT_EQ(d.frame, (Rect{500, 0, 2560 - 800, 1440 - 96}));
+    EXPECT_EQ(d.status, (Rect{500, 1440 - 96, 2560 - 800, 96}));
     // Too narrow: kMinColumn points; too wide: 30 % of the window.
     state.set_column_widths(10, 5000);
     d = dock_layout(state.dock_request(1600, 900, 1.5));
@@ -107,7 +107,7 @@ TEST(DockLayout, AProjectorsScaleInASmallWindowGetsOneColumn) {
     EXPECT_TRUE(d.one_column);
     EXPECT_EQ(d.left, (Rect{0, 0, 645, 720}));
     EXPECT_EQ(d.right.width, 0);
-    EXPECT_EQ(d.frame, (Rect{645, 0, 1280 - 645, 720 - 96}));
+    EXPECT_EQ(d.frame, (Rect{645, 0, 1280 - 645, 720 - 144}));
     EXPECT_DOUBLE_EQ(d.column_share, kMaxOneColumnShare);
     // 1024x640 at 2: capped at 60 % of the window.
     d = dock_layout(state.dock_request(1024, 640, 2.0));

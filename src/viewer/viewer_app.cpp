@@ -869,6 +869,16 @@ void Viewer::panel_keys() {
                     else
                         apply = draft_fields(d, field, {"nose along", "up hint"}, 3, "%.6g", "neither zero nor parallel");
                     if (apply) applied(d, state_.set_key(index, key_from_form(shown, d.values)));
+                    // A matrix refused for rounding (typed with a few digits):
+                    // its nearest rotation, one click away.
+                    if (shown == Representation::Matrix && !d.refusal.empty())
+                        if (const auto nearest = nearest_rotation_offer(d.values)) {
+                            if (ImGui::Button("use the nearest rotation")) {
+                                d.values = *nearest;
+                                applied(d, state_.set_key(index, key_from_form(shown, d.values)));
+                            }
+                            note_field(field + ".nearest");
+                        }
                     break;
                 }
             }

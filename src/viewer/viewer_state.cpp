@@ -181,6 +181,25 @@ Result<Orientation> key_from_form(Representation r, const std::vector<double>& v
     }
 }
 
+std::optional<std::vector<double>> nearest_rotation_offer(const std::vector<double>& v) {
+    if (v.size() != 9) return std::nullopt;
+    Mat3 m;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) m(i, j) = v[static_cast<std::size_t>(i * 3 + j)];
+    if (!is_finite(m) || !(m.determinant() > 0)) return std::nullopt;
+    const NearestRotation nearest = nearest_rotation(m);
+    if (!nearest.unique) return std::nullopt;
+    const Mat3 r = to_matrix(nearest.quat);
+    double distance = 0;  // ‖M − R‖_F
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) distance += (m(i, j) - r(i, j)) * (m(i, j) - r(i, j));
+    if (!(std::sqrt(distance) <= kNearRotationOffer)) return std::nullopt;
+    std::vector<double> out;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) out.push_back(r(i, j));
+    return out;
+}
+
 Result<Orientation> key_from_look(Vec3 direction, Vec3 up_hint) {
     if (!is_finite(direction) || !is_finite(up_hint))
         return error("look: the direction and up hint must be finite numbers");

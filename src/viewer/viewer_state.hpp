@@ -130,6 +130,14 @@ std::vector<double> key_form_values(const KeyForms& forms, Representation r);
 // The key those numbers make, through the builders above; a count that is
 // not the form's is refused.
 Result<Orientation> key_from_form(Representation r, const std::vector<double>& values);
+// A refused matrix form (nine numbers, row by row) that is nearly a rotation,
+// as one typed with four or five digits is: the rotation nearest it (the
+// Frobenius norm), offered beside the refusal, row by row. None when the
+// numbers are not finite, the determinant is not positive, the nearest
+// rotation is not unique, or the matrix is further from it than
+// kNearRotationOffer (a typo, not rounding: nothing to guess).
+inline constexpr double kNearRotationOffer = 0.05;
+std::optional<std::vector<double>> nearest_rotation_offer(const std::vector<double>& matrix_rows);
 
 // The same rotation as `q`, written in `representation` (the arcball and
 // "copy into key" keep a key's authored form): fixed/euler in `order`, look

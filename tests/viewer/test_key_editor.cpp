@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
+#include <optional>
 #include <vector>
 
 #include "core/orientation_spec.hpp"
@@ -172,6 +174,34 @@ TEST(FormDrafts, ARefusalKeepsTheKeyAndWhatWasTypedAndSaysWhy) {
     d.follow(key_form_values(state.key_forms_of(1), Representation::Matrix));
     EXPECT_TRUE(d.refusal.empty());
     EXPECT_EQ(d.values[4], before(1, 1));
+}
+
+TEST(FormDrafts, AMatrixTypedWithFewDigitsIsOfferedItsNearestRotation) {
+    // Rz(30 deg) written to four decimals: 0.8660 -0.5000 0 / 0.5000 0.8660 0
+    // / 0 0 1 is 2.5e-5 from orthonormal, past the 1e-6 the matrix form asks.
+    const std::vector<double> typed{0.8660, -0.5, 0, 0.5, 0.8660, 0, 0, 0, 1};
+    ASSERT_FALSE(key_from_form(Representation::Matrix, typed).ok());
+    const auto offer = nearest_rotation_offer(typed);
+    ASSERT_TRUE(offer.has_value());
+    // The offer is a rotation the form takes, within the rounding of what was typed.
+    const auto key = key_from_form(Representation::Matrix, *offer);
+    ASSERT_TRUE(key.ok()) << key.error().message;
+    const double c = std::cos(std::numbers::pi / 6), s = std::sin(std::numbers::pi / 6);
+    const std::vector<double> exact{c, -s, 0, s, c, 0, 0, 0, 1};
+    for (std::size_t i = 0; i < 9; ++i) {
+        EXPECT_NEAR((*offer)[i], exact[i], 3e-5) << i;
+        EXPECT_NEAR((*offer)[i], typed[i], 3e-5) << i;
+    }
+    // Nothing to offer: a stretch (a typo, not rounding), a reflection, a
+    // matrix with no unique nearest rotation, a NaN, the wrong count.
+    EXPECT_FALSE(nearest_rotation_offer({1, 0, 0, 0, 2, 0, 0, 0, 1}).has_value());
+    EXPECT_FALSE(nearest_rotation_offer({-1, 0, 0, 0, 1, 0, 0, 0, 1}).has_value());
+    EXPECT_FALSE(nearest_rotation_offer({0, 0, 0, 0, 0, 0, 0, 0, 0}).has_value());
+    EXPECT_FALSE(nearest_rotation_offer({std::nan(""), 0, 0, 0, 1, 0, 0, 0, 1}).has_value());
+    EXPECT_FALSE(nearest_rotation_offer({1, 0, 0}).has_value());
+    // Just inside and just outside kNearRotationOffer of the identity.
+    EXPECT_TRUE(nearest_rotation_offer({1.04, 0, 0, 0, 1, 0, 0, 0, 1}).has_value());
+    EXPECT_FALSE(nearest_rotation_offer({1.06, 0, 0, 0, 1, 0, 0, 0, 1}).has_value());
 }
 
 TEST(FormDrafts, AQuaternionIsNormalisedOnceFromAllFourNumbers) {

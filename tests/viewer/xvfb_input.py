@@ -147,6 +147,31 @@ class SlowFrames(InputHelpers, unittest.TestCase):
             time.sleep(1)
         self.assertEqual([float(v) for v in spec.split(":", 1)[1].split(",")], [float(v) for v in typed], spec)
 
+    def test_a_matrix_typed_with_four_digits_takes_its_nearest_rotation(self):
+        self.choose_form("matrix")
+        before = self.exported_keys()["keys"]["from"]
+        self.click_field("K0.matrix.0")
+        typed = ["0.866", "-0.5", "0", "0.5", "0.866", "0", "0", "0", "1"]  # Rz(30 deg), rounded
+        keys = []
+        for i, v in enumerate(typed):
+            keys += ["ctrl+a", *[{"-": "minus", ".": "period"}.get(c, c) for c in v]]
+            keys.append("Return" if i == len(typed) - 1 else "Tab")
+        self.fast_keys(*keys)
+        self.assertIsNotNone(self.viewer.wait_for("attitude view: key 0: matrix: not a rotation", ARGS.timeout))
+        self.assertEqual(self.exported_keys()["keys"]["from"], before)
+        self.click_field("K0.matrix.nearest")
+        deadline = time.monotonic() + ARGS.timeout
+        while time.monotonic() < deadline:
+            spec = self.exported_keys()["keys"]["from"]
+            if spec != before:
+                break
+            time.sleep(1)
+        values = [float(v) for v in spec.split(":", 1)[1].split(",")]
+        self.assertTrue(spec.startswith("matrix:"), spec)
+        c, s = math.cos(math.pi / 6), math.sin(math.pi / 6)
+        for got, want in zip(values, [c, -s, 0, s, c, 0, 0, 0, 1]):
+            self.assertAlmostEqual(got, want, delta=2e-4, msg=spec)
+
     def test_a_double_click_types_into_a_dragged_angle(self):
         x, y, w, h = self.field("K0.angles")
         self.click(x + 10, y + h // 2, repeat=2)

@@ -227,6 +227,8 @@ constexpr Name<Layout> kLayouts[] = {
     {Layout::Single, "single"}, {Layout::Row, "row"}, {Layout::Grid, "grid"}, {Layout::Auto, "auto"}};
 constexpr Name<FovAxis> kFovAxes[] = {{FovAxis::Vertical, "vertical"},
                                       {FovAxis::Horizontal, "horizontal"}};
+constexpr Name<Scenario::ObserverSettings::Framing> kFramings[] = {{Scenario::ObserverSettings::Framing::Fixed, "fixed"},
+                                                                   {Scenario::ObserverSettings::Framing::Fit, "fit"}};
 constexpr Name<ArcPlane> kPlanes[] = {{ArcPlane::XY, "xy"}, {ArcPlane::YZ, "yz"}};
 constexpr Name<OrbitApproach> kApproaches[] = {{OrbitApproach::TransformPoints, "transform-points"},
                                                {OrbitApproach::UpdateMatrix, "update-matrix"},
@@ -664,6 +666,10 @@ const std::vector<Field>& fields() {
         {"observer.fov_axis", Kind::Choice,
          [](S& s, const Value& v, const Context&) {
              return choose(kFovAxes, "fov_axis", v.text, s.observer.fov_axis);
+         }},
+        {"observer.framing", Kind::Choice,
+         [](S& s, const Value& v, const Context&) {
+             return choose(kFramings, "framing", v.text, s.observer.framing);
          }},
         {"observer.near", Kind::Number,
          [](S& s, const Value& v, const Context&) { return to_length(v, s.observer.near); }},
@@ -1494,6 +1500,10 @@ std::string to_json(const Scenario& s) {
         o["up"] = vec_json(s.observer.up);
     o["fov_deg"] = s.observer.fov_deg;
     o["fov_axis"] = name_of(kFovAxes, s.observer.fov_axis);
+    // Written when it is not the default, so that the scenarios written
+    // before it existed are written as they were.
+    if (s.observer.framing != Scenario::ObserverSettings::Framing::Fixed)
+        o["framing"] = name_of(kFramings, s.observer.framing);
     o["near"] = s.observer.near;
     o["far"] = s.observer.far;
     if (s.observer_arc) {

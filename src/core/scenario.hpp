@@ -107,6 +107,14 @@ struct Scenario {
         std::optional<double> tilt_deg;  // head tilt instead of an up hint (world y, then rolled)
         double fov_deg = 24;             // full angle of view along fov_axis, for each viewport
         FovAxis fov_axis = FovAxis::Horizontal;
+        // "fixed": fov_deg along fov_axis in every viewport. "fit": each
+        // viewport's angle spans its smaller side and frames the model's
+        // bounding sphere about the point it turns about (scene/frame.hpp,
+        // stage_matrices), so a wide cell shows the whole aircraft and a
+        // model of any size fills its cell alike; fov_deg and fov_axis are
+        // then not used.
+        enum class Framing { Fixed, Fit };
+        Framing framing = Framing::Fixed;
         double near = 0.1;
         double far = 100;
         friend bool operator==(const ObserverSettings&, const ObserverSettings&) = default;

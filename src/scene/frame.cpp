@@ -187,6 +187,7 @@ FrameSpec::FrameSpec(const Scenario& s) {
     observer = observer_for_frame(s, 0);
     angle_of_view = Radians(Degrees(s.observer.fov_deg));
     fov_axis = s.observer.fov_axis;
+    framing = s.observer.framing;
     near = s.observer.near;
     far = s.observer.far;
     width = s.image.width;
@@ -266,6 +267,28 @@ FovAxis smaller_side(const Rect& viewport) {
     return viewport.width <= viewport.height ? FovAxis::Horizontal : FovAxis::Vertical;
 }
 
+std::optional<Radians> angle_framing_sphere(const Observer& observer, Vec3 centre, double radius) {
+    const auto w = unit_vector(observer.coi - observer.eye);
+    const Vec3 to_centre = centre - observer.eye;
+    const double d = length(to_centre);
+    if (!w || !(radius > 0) || !(d > radius)) return std::nullopt;
+    const double off_axis = std::acos(std::clamp(dot(*w, to_centre) / d, -1.0, 1.0));
+    const double half = off_axis + std::asin(radius / d);
+    const double most = to_radians(85.0);
+    if (!(half < most)) return std::nullopt;
+    const double framed = std::atan(std::tan(half) / kFitShare);
+    if (!(framed < most)) return std::nullopt;
+    return Radians(2 * framed);
+}
+
+double radius_about_origin(const model::Model& model) {
+    double most = 0;
+    for (const auto& p : model.primitives)
+        for (const auto& v : p.positions)
+            most = std::max(most, double(v.x) * double(v.x) + double(v.y) * double(v.y) + double(v.z) * double(v.z));
+    return std::sqrt(most);
+}
+
 StageMatrices stage_matrices(const FrameSpec& spec, const Rect& viewport,
                              const Mat3& object_rotation) {
     StageMatrices s;
@@ -274,8 +297,16 @@ StageMatrices stage_matrices(const FrameSpec& spec, const Rect& viewport,
     // The scenario validated EYE != COI; a degenerate up has a fallback.
     s.world_to_eye = basis ? world_to_eye(*basis, spec.observer.eye) : Mat4::identity();
     FovAxis axis = spec.fov_axis;
+    Radians angle = spec.angle_of_view;
     if (spec.fov_on_smaller_side) axis = smaller_side(viewport);
-    s.eye_to_clip = eye_to_clip({spec.angle_of_view, axis,
+    // Framed to fit: the model turns about the origin, so one sphere holds it
+    // at every orientation and t (a filmstrip's cells keep one scale).
+    if (spec.framing == Scenario::ObserverSettings::Framing::Fit)
+        if (const auto fit = angle_framing_sphere(spec.observer, Vec3{0, 0, 0}, spec.model_radius)) {
+            axis = smaller_side(viewport);
+            angle = *fit;
+        }
+    s.eye_to_clip = eye_to_clip({angle, axis,
                                  static_cast<double>(viewport.width) / std::max(1, viewport.height),
                                  spec.near, spec.far});
     return s;

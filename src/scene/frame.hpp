@@ -47,6 +47,12 @@ struct FrameSpec {
     // tall cell of a row and a wide cell of a grid both show the whole model
     // (the round-off frame's views); scenarios say which side (fov_axis).
     bool fov_on_smaller_side = false;
+    // observer.framing "fit": each viewport's angle spans its smaller side
+    // and frames a sphere of model_radius about the world origin (where the
+    // model turns: it is drawn at the origin) with kFitMargin to spare; no
+    // radius known (0) or the eye inside the sphere: the angle as fixed.
+    Scenario::ObserverSettings::Framing framing = Scenario::ObserverSettings::Framing::Fixed;
+    double model_radius = 0;
     double near, far;
 
     int width, height, samples;
@@ -77,6 +83,20 @@ std::vector<Cell> layout_cells(const FrameSpec& spec);
 // The axis along a viewport's smaller side (horizontal for a tall or square
 // cell): what fov_on_smaller_side spans, and the viewer's row.
 FovAxis smaller_side(const Rect& viewport);
+
+// observer.framing "fit": the sphere's outline spans this share of the
+// viewport's smaller side (tangents: the margin is the same at any angle).
+inline constexpr double kFitShare = 0.9;
+// The full angle of view that frames a sphere of `radius` about `centre`
+// from `observer` (looking at its COI) with kFitShare: the angle between
+// the view direction and the centre, plus the sphere's half angle, each side
+// (Eq 2.6's half-angle tangent, scaled by 1 / kFitShare). None when the eye
+// is inside the sphere or the angle would reach 170 degrees.
+std::optional<Radians> angle_framing_sphere(const Observer& observer, Vec3 centre, double radius);
+
+// The radius of the smallest sphere about the origin holding every vertex of
+// `model` (object space: where it turns).
+double radius_about_origin(const model::Model& model);
 
 // The per-stage matrices a viewport's vertex shader gets (SPEC section 2):
 // object to world (the orientation, eq 2.1's rotation part), world to eye

@@ -105,6 +105,7 @@ Plan Shot::plan(std::size_t image, int width, int height) const {
     FrameSpec spec = frame_spec(scenario_, image);
     spec.width = width;
     spec.height = height;
+    spec.model_radius = model_radius_;
     return plan_frame(spec, model_);
 }
 

@@ -871,7 +871,9 @@ std::vector<ViewerState::ViewportCell> ViewerState::viewport_cells() const {
 }
 
 StageMatrices ViewerState::stages_for(const Rect& viewport, const Mat3& rotation) const {
-    return scene::stage_matrices(scene::frame_spec(exported_scenario(), 0), viewport, rotation);
+    scene::FrameSpec spec = scene::frame_spec(exported_scenario(), 0);
+    spec.model_radius = model_radius_;
+    return scene::stage_matrices(spec, viewport, rotation);
 }
 
 int ViewerState::key_count() const {

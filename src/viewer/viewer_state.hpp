@@ -538,6 +538,9 @@ class ViewerState {
     // ---- the frame's size (what the docked columns leave of the window:
     // dock_layout), clamped to [16, 8192]
     void set_frame_size(int width, int height);
+    // The model's radius about the origin (scene::radius_about_origin): what
+    // observer.framing "fit" frames in stages_for, as the frame's plan does.
+    void set_model_radius(double radius) { model_radius_ = radius; }
     int frame_width() const { return scenario_.image.width; }
     int frame_height() const { return scenario_.image.height; }
     // Each method's viewport in the frame: scene::layout_cells of
@@ -695,6 +698,7 @@ class ViewerState {
 
   private:
     Scenario scenario_;
+    double model_radius_ = 0;  // set_model_radius
     Scenario opened_;  // what reset() comes back to
     std::string preset_name_;
     std::optional<Scenario> roundoff_;

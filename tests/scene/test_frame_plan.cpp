@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <utility>
 #include <string>
 #include <variant>
 #include <vector>
@@ -446,6 +448,80 @@ TEST(Shot, TheObserverArcMovesWithTheFrame) {
     EXPECT_NE(first.viewports[0].stages.world_to_eye, last.viewports[0].stages.world_to_eye);
     EXPECT_EQ(first.viewports[0].stages.world_to_eye,
               stage_matrices(frame_spec(s, 0), {}, Mat3::identity()).world_to_eye);
+}
+
+// A model of one vertex at `p`: radius_about_origin is |p|.
+ModelRef model_reaching(model::Vec3f p) {
+    model::Model m;
+    m.primitives.emplace_back();
+    m.primitives.back().positions = {model::Vec3f{0, 0, 0}, p};
+    return share_model(std::move(m));
+}
+
+// Where a world point lands in a viewport's normalised device coordinates.
+Vec3 ndc_of(const StageMatrices& st, Vec3 world) {
+    const Vec4 c = st.eye_to_clip * (st.world_to_eye * Vec4{world.x, world.y, world.z, 1});
+    return {c.x / c.w, c.y / c.w, c.z / c.w};
+}
+
+TEST(Framing, FitPutsTheModelsSphereAtNinetyPercentOfEachViewportsSmallerSide) {
+    // The eye on +z at 5 looking at the origin; a model reaching 1 from it.
+    Scenario s = two_keys();
+    s.observer.eye = {0, 0, 5};
+    s.observer.framing = Scenario::ObserverSettings::Framing::Fit;
+    auto shot = Shot::create(s, model_reaching({0, 1, 0}));
+    ASSERT_TRUE(shot);
+    const double a = std::asin(1.0 / 5);  // the sphere's half angle from the eye
+    // Points on the sphere's outline: along the tangent lines from the eye.
+    const Vec3 right{5 * std::sin(a) * std::cos(a), 0, 5 - 5 * std::cos(a) * std::cos(a)};
+    const Vec3 top{0, right.x, right.z};
+    for (const auto& [w, h] : {std::pair{1280, 720}, std::pair{256, 720}, std::pair{500, 500}}) {
+        SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h));
+        s.image.width = w, s.image.height = h;
+        s.layout = Layout::Single;
+        s.methods = {Method::Slerp};
+        auto single = Shot::create(s, model_reaching({0, 1, 0}));
+        ASSERT_TRUE(single);
+        const Plan plan = single->plan(0);
+        const StageMatrices& st = plan.viewports.at(0).stages;
+        const Vec3 r = ndc_of(st, right), t = ndc_of(st, top);
+        // The smaller side spans the outline at 0.9; the other side is larger.
+        if (w <= h) {
+            EXPECT_NEAR(r.x, kFitShare, 1e-9);
+            EXPECT_LE(t.y, kFitShare + 1e-9);  // equal in a square
+        } else {
+            EXPECT_NEAR(t.y, kFitShare, 1e-9);
+            EXPECT_LT(r.x, kFitShare);  // the wider side
+        }
+    }
+    // Fixed framing ignores the model: the scenario's 24 degrees across.
+    s.observer.framing = Scenario::ObserverSettings::Framing::Fixed;
+    auto fixed = Shot::create(s, model_reaching({0, 1, 0}));
+    ASSERT_TRUE(fixed);
+    const StageMatrices st = fixed->plan(0).viewports.at(0).stages;
+    const Vec3 edge{std::tan(to_radians(12.0)) * 5, 0, 0};  // 12 degrees off the axis, at the origin's depth
+    EXPECT_NEAR(ndc_of(st, edge).x, 1, 1e-9);
+}
+
+TEST(Framing, TheSphereIsAboutTheOriginAndOffAxisCentresAreCovered) {
+    // The COI off the origin: the sphere (about the origin) sits off the
+    // view axis; the angle covers the angle to it plus its half angle.
+    const Observer o{{0, 0, 5}, {1, 0, 0}, UpHint{}};
+    const auto angle = angle_framing_sphere(o, {0, 0, 0}, 1);
+    ASSERT_TRUE(angle);
+    const double off_axis = std::acos(5 / std::sqrt(26.0));
+    const double want = 2 * std::atan(std::tan(off_axis + std::asin(1.0 / 5)) / kFitShare);
+    EXPECT_NEAR(angle->value, want, 1e-12);
+    // The eye inside the sphere, a zero radius, or an angle past 170 degrees: fixed instead.
+    EXPECT_FALSE(angle_framing_sphere(o, {0, 0, 0}, 6));
+    EXPECT_FALSE(angle_framing_sphere(o, {0, 0, 0}, 0));
+    EXPECT_FALSE(angle_framing_sphere({{0, 0, 5}, {0, 0, 6}, UpHint{}}, {0, 0, 0}, 1));
+    // The model's radius about the origin, not about its bounds' centre.
+    model::Model m;
+    m.primitives.emplace_back();
+    m.primitives.back().positions = {model::Vec3f{3, 4, 0}, model::Vec3f{-1, 0, 0}};
+    EXPECT_DOUBLE_EQ(radius_about_origin(m), 5);
+    EXPECT_DOUBLE_EQ(radius_about_origin(model::Model{}), 0);
 }
 
 TEST(Shot, RefusesAnIncompleteScenarioAndNoModel) {

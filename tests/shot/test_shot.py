@@ -406,6 +406,29 @@ class RoundOff(InScratchFolder):
             self.assertEqual(os.listdir(self.tmp), [])
 
 
+class Framing(InScratchFolder):
+    """observer.framing: "fixed" takes the scenario's 24 degrees across, so a
+    wide single viewport cuts the aircraft off at its foot; "fit" frames the
+    model's sphere on the viewport's smaller side (the height here), so the
+    whole aircraft, its key ghosts included, is inside the frame."""
+
+    def rows_touched(self, framing):
+        out = self.path(f"{framing}.png")
+        r = run("shot", "-o", out, "--quiet", "--size", "1280x720", "--set", "methods=slerp", "--set", "layout=single",
+                "--set", f"observer.framing={framing}")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        w, h, rgba = png_pixels(out)
+        background = bytes(rgba[0:4])  # the top-left corner
+        def drawn(y):
+            row = rgba[y * w * 4:(y + 1) * w * 4]
+            return sum(1 for x in range(w) if bytes(row[4 * x:4 * x + 4]) != background)
+        return drawn(h - 1), drawn(h - 8)
+
+    def test_fit_keeps_the_aircraft_inside_a_wide_viewport_and_fixed_does_not(self):
+        self.assertGreater(self.rows_touched("fixed")[0], 20, "fixed framing no longer reaches the foot: test is moot")
+        self.assertEqual(self.rows_touched("fit"), (0, 0))
+
+
 class PngWriting(InScratchFolder):
     """The PNG writer: three decoders agree on the pixels of a real render, an
     opaque one and a transparent one; a failing writer in a sequence stops the

@@ -315,6 +315,23 @@ TEST(Scenario, WritingAndReadingBackGivesTheSameScenario) {
     }
 }
 
+TEST(Scenario, ObserverFramingIsFixedOrFitAndWrittenOnlyWhenFit) {
+    using Framing = Scenario::ObserverSettings::Framing;
+    EXPECT_EQ(parses(with_keys()).observer.framing, Framing::Fixed);
+    const Scenario fit = parses(with_keys(R"("observer": {"framing": "fit"})"));
+    EXPECT_EQ(fit.observer.framing, Framing::Fit);
+    EXPECT_NE(to_json(fit).find(R"("framing": "fit")"), std::string::npos) << to_json(fit);
+    EXPECT_EQ(to_json(parses(with_keys())).find("framing"), std::string::npos);
+    auto back = parse_scenario(to_json(fit), "exported.json", "");
+    ASSERT_TRUE(back.ok()) << back.error().message;
+    EXPECT_TRUE(*back == fit);
+    EXPECT_EQ(fails(with_keys(R"("observer": {"framing": "tight"})")),
+              "s.json: $.observer.framing: unknown framing 'tight' (valid: fixed, fit)");
+    Scenario s;
+    ASSERT_TRUE(apply_override(s, "observer.framing", "fit").ok());
+    EXPECT_EQ(s.observer.framing, Framing::Fit);
+}
+
 TEST(Scenario, KeysAreEqualWhenTheirAuthoredNumbersAgree) {
     const auto keys = [](const char* from) {
         Scenario::Keys k;
@@ -351,7 +368,7 @@ TEST(ScenarioErrors, UnknownFieldsNameThePathAndTheValidFields) {
               "frames, layout, observer, observer_arc, image, overlays, lighting, golden, roundoff)");
     EXPECT_EQ(fails(with_keys(R"("observer": {"fov": 30})")),
               "s.json: $.observer.fov: unknown field (valid: eye, coi, up, tilt_deg, fov_deg, "
-              "fov_axis, near, far)");
+              "fov_axis, framing, near, far)");
     EXPECT_EQ(fails(with_keys(R"("image": {"size": [1, 2]})")),
               "s.json: $.image.size: unknown field (valid: width, height, samples, background, "
               "transparent, dpi)");
@@ -845,7 +862,7 @@ TEST(ScenarioOverrides, UnknownKeysListTheValidOnes) {
     EXPECT_EQ(override_fails("observer.fov", "30"),
               "--set observer.fov: unknown key (valid: observer.eye, observer.coi, observer.up, "
               "observer.tilt_deg, "
-              "observer.fov_deg, observer.fov_axis, observer.near, observer.far)");
+              "observer.fov_deg, observer.fov_axis, observer.framing, observer.near, observer.far)");
     EXPECT_EQ(override_fails("colour", "red"),
               "--set colour: unknown key (valid: name, description, model.*, keys.*, methods, curves, "
               "order, long_way, t, "

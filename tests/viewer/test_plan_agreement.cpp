@@ -89,6 +89,23 @@ TEST(PlanAgreement, OneMethodIsASingleViewport) {
     expect_same_frame(state);
 }
 
+TEST(PlanAgreement, FitFramingUsesTheModelsRadiusAsThePlanDoes) {
+    Scenario s = ViewerState().scenario();
+    s.observer.framing = Scenario::ObserverSettings::Framing::Fit;
+    auto made = ViewerState::from_scenario(s);
+    ASSERT_TRUE(made) << made.error().message;
+    ViewerState state = std::move(made).value();
+    state.set_frame_size(1283, 611);
+    // Without the model's radius the viewer would pick and draw rings
+    // through the fixed angle while the frame is drawn fitted.
+    const auto cells = state.viewport_cells();
+    ASSERT_FALSE(cells.empty());
+    EXPECT_NE(state.stages_for(cells[0].rect, Mat3::identity()).eye_to_clip,
+              plan_of(state).viewports[0].stages.eye_to_clip);
+    state.set_model_radius(scene::radius_about_origin(*aircraft().model));
+    expect_same_frame(state);
+}
+
 TEST(PlanAgreement, EveryPreset) {
     for (const std::string& name : preset_names()) {
         ViewerState state;

@@ -1282,7 +1282,14 @@ void Viewer::panel_observer() {
         const auto& v = d.values;
         applied(d, state_.set_observer({v[0], v[1], v[2]}, {v[3], v[4], v[5]}, {v[6], v[7], v[8]}));
     }
-    hint_wrapped("Left drag orbits, middle or Shift+left pans, wheel zooms.");
+    // observer.framing: the whole model in every viewport at any zoom, or
+    // the scenario's angle of view.
+    bool fit = o.framing == Scenario::ObserverSettings::Framing::Fit;
+    if (ImGui::Checkbox("fit the model to each viewport", &fit))
+        state_.set_framing(fit ? Scenario::ObserverSettings::Framing::Fit : Scenario::ObserverSettings::Framing::Fixed);
+    note_field("observer.framing");
+    hint_wrapped(fit ? "Left drag orbits, middle or Shift+left pans; fitted, the wheel changes the perspective, not the size."
+                     : "Left drag orbits, middle or Shift+left pans, wheel zooms.");
     if (ImGui::Button("reset view (R)")) state_.reset_view();
 }
 

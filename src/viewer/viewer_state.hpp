@@ -667,6 +667,9 @@ class ViewerState {
     // (math/pipeline.hpp view_basis) replaces it, and an Info message says so.
     // Clears any head tilt.
     Result<bool> set_observer(Vec3 eye, Vec3 coi, Vec3 up);
+    // observer.framing: "fit" frames the model in each viewport, "fixed"
+    // keeps fov_deg (scene/frame.hpp, angle_framing_sphere).
+    void set_framing(Scenario::ObserverSettings::Framing framing) { scenario_.observer.framing = framing; }
     std::optional<ViewBasis> view_basis_now() const;  // of the current observer
 
     // ---- picking in the frame (viewport_cells()), object vertices of the model

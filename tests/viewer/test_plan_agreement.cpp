@@ -106,6 +106,18 @@ TEST(PlanAgreement, FitFramingUsesTheModelsRadiusAsThePlanDoes) {
     expect_same_frame(state);
 }
 
+TEST(PlanAgreement, TheObserverPanelsFitSwitchIsTheScenariosFraming) {
+    ViewerState state;
+    state.set_model_radius(scene::radius_about_origin(*aircraft().model));
+    state.set_framing(Scenario::ObserverSettings::Framing::Fit);
+    EXPECT_EQ(state.exported_scenario().observer.framing, Scenario::ObserverSettings::Framing::Fit);
+    EXPECT_NE(state.exported_json().find(R"("framing": "fit")"), std::string::npos);
+    expect_same_frame(state);
+    state.set_framing(Scenario::ObserverSettings::Framing::Fixed);
+    EXPECT_EQ(state.exported_json().find("framing"), std::string::npos);
+    expect_same_frame(state);
+}
+
 TEST(PlanAgreement, EveryPreset) {
     for (const std::string& name : preset_names()) {
         ViewerState state;

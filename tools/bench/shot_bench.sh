@@ -159,6 +159,12 @@ else
   f3d_note="f3d or Xvfb not available (${install_note[*]:-})"
 fi
 
+# --- 1b. one 3840x2160 shot (issue 12: under 1.5 s) ------------------------------
+measure k4 "$RUNS" 1 "$att" shot --quiet -o "$work/k4.png" --size 3840x2160
+k4_med=$MED k4_min=$MIN k4_max=$MAX
+measure vkk4 "$RUNS" 1 "$att" shot --backend vulkan --quiet -o "$work/vkk4.png" --size 3840x2160
+vkk4_med=$MED vkk4_min=$MIN vkk4_max=$MAX
+
 # --- 2. sequences -------------------------------------------------------------
 mkdir -p "$work/seq" "$work/two"
 measure two "$RUNS" 1 "$att" shot --quiet -o "$work/two/seq.png" --frames 2 --layout row --size ${W}x$H
@@ -257,6 +263,10 @@ printf '   median %.3f s   (min %.3f, max %.3f)%s   %s page faults\n' "$shot_med
 echo "   Vulkan (--backend vulkan):"
 printf '   median %.3f s   (min %.3f, max %.3f)%s   %s page faults\n' "$vk_med" "$vk_min" "$vk_max" "${vk_cpu:+   CPU $vk_cpu s}" "$vk_faults"
 echo
+echo "1b. one shot at 3840x2160:  attitude shot -o OUT.png --size 3840x2160"
+printf '   OpenGL median %.3f s (min %.3f, max %.3f); Vulkan median %.3f s (min %.3f, max %.3f)\n' \
+  "$k4_med" "$k4_min" "$k4_max" "$vkk4_med" "$vkk4_min" "$vkk4_max"
+echo
 echo "2. sequence, $FRAMES frames, ${W}x$H row:  attitude shot -o DIR/seq.png --frames $FRAMES --layout row --size ${W}x$H"
 printf '   median %.3f s   (min %.3f, max %.3f)%s\n' "$seq_med" "$seq_min" "$seq_max" "${seq_cpu:+   CPU $seq_cpu s}"
 echo "   -> $seq_fps fps end to end (start-up and PNG writing included)"
@@ -301,10 +311,16 @@ if [ "$have_f3d" = 1 ]; then
 else
   echo "   one shot at most 1/4 of F3D's time: unknown (F3D not measured)"
 fi
-verdict=$(awk -v f="$seq_fps" 'BEGIN { print (f > 30 ? "met" : "not met") }')
-echo "   sequence above 30 fps, OpenGL: $verdict   ($seq_fps fps end to end; $steady_fps beyond start-up)"
-verdict=$(awk -v f="$vkseq_fps" 'BEGIN { print (f > 30 ? "met" : "not met") }')
-echo "   sequence above 30 fps, Vulkan: $verdict   ($vkseq_fps fps end to end)"
+for backend in OpenGL Vulkan; do
+  med=$([ "$backend" = OpenGL ] && echo "$k4_med" || echo "$vkk4_med")
+  verdict=$(awk -v m="$med" 'BEGIN { print (m < 1.5 ? "met" : "not met") }')
+  echo "   3840x2160 shot under 1.5 s, $backend: $verdict   ($(calc %.3f "$med") s)"
+done
+# Issue 12: a 120-frame PNG sequence at least 40 fps end to end on both backends.
+verdict=$(awk -v f="$seq_fps" 'BEGIN { print (f >= 40 ? "met" : "not met") }')
+echo "   sequence at least 40 fps, OpenGL: $verdict   ($seq_fps fps end to end; $steady_fps beyond start-up)"
+verdict=$(awk -v f="$vkseq_fps" 'BEGIN { print (f >= 40 ? "met" : "not met") }')
+echo "   sequence at least 40 fps, Vulkan: $verdict   ($vkseq_fps fps end to end)"
 for kind in mp4 vk.mp4; do
   fps=$(calc %.2f "$FRAMES / ${anim_med[$kind]}")
   verdict=$(awk -v f="$fps" 'BEGIN { print (f >= 30 ? "met" : "not met") }')

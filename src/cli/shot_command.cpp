@@ -293,23 +293,20 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
                                     {"--frames", "frames", a.frames},    {"--layout", "layout", a.layout},
                                     {"--size", "size", a.size},          {"--model", "model.path", a.model},
                                     {"--background", "background", a.background}};
-    for (const Shorthand& o : shorthands) {
-        if (o.value.empty()) continue;
-        if (auto r = apply_override(s, o.key, o.value); !r) {
-            std::string message = r.error().message;
-            const std::size_t colon = message.find(": ");
-            if (message.starts_with("--set ") && colon != std::string::npos) message = message.substr(colon + 2);
-            return bad(std::string(o.option) + " " + o.value + ": " + message);
-        }
+    // All of them, then the --sets, as one batch: the rules between fields
+    // once everything is in, so "--layout single --set methods=slerp" works.
+    std::vector<Override> overrides;
+    for (const Shorthand& o : shorthands)
+        if (!o.value.empty()) overrides.push_back({o.key, o.value, std::string(o.option) + " " + o.value});
+    if (a.transparent) overrides.push_back({"image.transparent", "true", "--transparent"});
+    for (const std::string& assignment : a.sets) {
+        auto o = parse_override(assignment);
+        if (!o) return bad(o.error().message);
+        overrides.push_back(std::move(o).value());
     }
-    if (a.transparent)
-        if (auto r = apply_override(s, "image.transparent", "true"); !r) return bad("--transparent: " + r.error().message);
     // --dpi is image.dpi: the pHYs chunk, and what sizes in points are drawn at.
     if (dpi) s.image.dpi = dpi;
-    for (const std::string& assignment : a.sets) {
-        auto r = apply_override(s, assignment);
-        if (!r) return bad(r.error().message);
-    }
+    if (auto r = apply_overrides(s, overrides); !r) return bad(r.error().message);
     // A scenario's keys may be a rotation channel of its model's (the file does not hold them).
     if (auto keys = scene::read_animation_keys(s); !keys) return bad(keys.error().message);
     if (auto complete = check_complete(s); !complete) return bad(complete.error().message);

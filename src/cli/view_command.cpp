@@ -100,10 +100,14 @@ int run_view(const ViewArgs& a, std::ostream& out, std::ostream& err) {
     auto start = starting_scenario(a.scenario, a.preset);
     if (!start) return bad(start.error().message);
     Scenario s = std::move(start).value();
+    // One batch: the rules between fields once every --set is in.
+    std::vector<Override> overrides;
     for (const std::string& assignment : a.sets) {
-        auto r = apply_override(s, assignment);
-        if (!r) return bad(r.error().message);
+        auto o = parse_override(assignment);
+        if (!o) return bad(o.error().message);
+        overrides.push_back(std::move(o).value());
     }
+    if (auto r = apply_overrides(s, overrides); !r) return bad(r.error().message);
     // A scenario's keys may be a rotation channel of its model's (the file does not hold them).
     if (auto keys = scene::read_animation_keys(s); !keys) return bad(keys.error().message);
     if (auto complete = check_complete(s); !complete) return bad(complete.error().message);

@@ -1303,16 +1303,19 @@ std::vector<std::string> dotted(const std::string& prefix) {
     return keys;
 }
 
-Result<bool> set_one(Scenario& scenario, const std::string& key, const std::string& value) {
+// `between`: false leaves the rules between fields to the caller
+// (apply_overrides checks them once every override is in).
+Result<bool> set_one(Scenario& scenario, const std::string& key, const std::string& value, bool between = true) {
     const std::string where = "--set " + key + ": ";
-    if (key == "background") return set_one(scenario, "image.background", value);
+    if (key == "background") return set_one(scenario, "image.background", value, between);
     if (key == "observer_arc") {
         if (value != "none")
             return error(where + "expected none (to remove the arc); set the arc with " +
                          join(dotted(key)));
         Scenario changed = scenario;
         changed.observer_arc.reset();
-        if (auto c = check_between_fields(changed)) return error(where + c->message);
+        if (between)
+            if (auto c = check_between_fields(changed)) return error(where + c->message);
         scenario = std::move(changed);
         return true;
     }
@@ -1322,7 +1325,8 @@ Result<bool> set_one(Scenario& scenario, const std::string& key, const std::stri
         if (!keys) return error(where + keys.error().message);
         Scenario changed = scenario;
         set_sequence(changed, std::move(keys).value());
-        if (auto c = check_between_fields(changed)) return error(where + c->message);
+        if (between)
+            if (auto c = check_between_fields(changed)) return error(where + c->message);
         scenario = std::move(changed);
         return true;
     }
@@ -1355,7 +1359,8 @@ Result<bool> set_one(Scenario& scenario, const std::string& key, const std::stri
     if (key.rfind("roundoff.", 0) == 0 && !changed.roundoff) changed.roundoff = Scenario::Roundoff{};
     if (auto p = field->set(changed, std::get<Value>(v), Context{}))
         return error(where + p->message);
-    if (auto c = check_between_fields(changed)) return error(where + c->message);
+    if (between)
+        if (auto c = check_between_fields(changed)) return error(where + c->message);
     scenario = std::move(changed);
     return true;
 }
@@ -1560,32 +1565,68 @@ std::string to_json(const Scenario& s) {
     return out + "\n";
 }
 
-Result<bool> apply_override(Scenario& scenario, const std::string& key, const std::string& value) {
+namespace {
+
+Result<bool> apply_one(Scenario& scenario, const std::string& key, const std::string& value, bool between) {
     if (key == "size") {
         const size_t x = value.find('x');
         if (x == std::string::npos)
             return error("--set size: expected WxH, got " + in_quotes(value));
         Scenario changed = scenario;
-        auto w = set_one(changed, "image.width", value.substr(0, x));
+        auto w = set_one(changed, "image.width", value.substr(0, x), between);
         if (!w)
             return error("--set size: width: " +
                          w.error().message.substr(std::string("--set image.width: ").size()));
-        auto h = set_one(changed, "image.height", value.substr(x + 1));
+        auto h = set_one(changed, "image.height", value.substr(x + 1), between);
         if (!h)
             return error("--set size: height: " +
                          h.error().message.substr(std::string("--set image.height: ").size()));
         scenario = std::move(changed);
         return true;
     }
-    return set_one(scenario, key, value);
+    return set_one(scenario, key, value, between);
 }
 
-Result<bool> apply_override(Scenario& scenario, const std::string& assignment) {
+// A message of apply_override's ("--set KEY: ...") as `o` names it.
+std::string named_as(const std::string& message, const Override& o) {
+    const std::string prefix = "--set " + o.key + ": ";
+    if (o.named.empty() || !message.starts_with(prefix)) return message;
+    return o.named + ": " + message.substr(prefix.size());
+}
+
+}  // namespace
+
+Result<bool> apply_override(Scenario& scenario, const std::string& key, const std::string& value) {
+    return apply_one(scenario, key, value, true);
+}
+
+Result<Override> parse_override(const std::string& assignment) {
     const size_t eq = assignment.find('=');
     if (eq == std::string::npos || eq == 0)
         return error("--set " + in_quotes(assignment) +
                      ": expected KEY=VALUE, e.g. --set observer.fov_deg=30");
-    return apply_override(scenario, assignment.substr(0, eq), assignment.substr(eq + 1));
+    return Override{assignment.substr(0, eq), assignment.substr(eq + 1), ""};
+}
+
+Result<bool> apply_override(Scenario& scenario, const std::string& assignment) {
+    auto o = parse_override(assignment);
+    if (!o) return o.error();
+    return apply_override(scenario, o->key, o->value);
+}
+
+Result<bool> apply_overrides(Scenario& scenario, const std::vector<Override>& overrides) {
+    Scenario changed = scenario;
+    const Override* since = nullptr;  // the first override of the stretch in which the fields disagree
+    for (const Override& o : overrides) {
+        if (auto r = apply_one(changed, o.key, o.value, false); !r) return error(named_as(r.error().message, o));
+        if (!check_between_fields(changed)) since = nullptr;
+        else if (!since) since = &o;
+    }
+    // What disagrees at the end, named by the override that began it.
+    if (auto c = check_between_fields(changed))
+        return error(since ? named_as("--set " + since->key + ": " + c->message, *since) : c->path.substr(2) + ": " + c->message);
+    scenario = std::move(changed);
+    return true;
 }
 
 std::vector<std::string> override_keys() {

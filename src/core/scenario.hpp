@@ -266,6 +266,24 @@ Result<bool> apply_override(Scenario& scenario, const std::string& key, const st
 // The same for "KEY=VALUE" as typed after --set.
 Result<bool> apply_override(Scenario& scenario, const std::string& assignment);
 
+// Several overrides taken as one command line: each value is checked as
+// apply_override checks it, in order, but the rules between fields only once
+// all are in, so the order they were typed in (and shorthand options before
+// --set ones) does not matter: "--layout single --set methods=slerp" is one
+// slerp viewport. A disagreement left at the end is reported as
+// apply_override would have reported it for the first override after which
+// the fields stopped agreeing. `named`: how a message names the override,
+// the option as typed ("--size 100000x100000") in place of "--set size";
+// empty: "--set KEY". On error the scenario is unchanged.
+struct Override {
+    std::string key, value;
+    std::string named;
+};
+Result<bool> apply_overrides(Scenario& scenario, const std::vector<Override>& overrides);
+// "KEY=VALUE" as typed after --set, split (the message apply_override gives
+// for a missing '=').
+Result<Override> parse_override(const std::string& assignment);
+
 // The dotted keys apply_override accepts, for --help.
 std::vector<std::string> override_keys();
 

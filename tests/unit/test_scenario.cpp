@@ -332,6 +332,42 @@ TEST(Scenario, ObserverFramingIsFixedOrFitAndWrittenOnlyWhenFit) {
     EXPECT_EQ(s.observer.framing, Framing::Fit);
 }
 
+TEST(ScenarioOverrides, ABatchChecksTheRulesBetweenFieldsOnceEveryOverrideIsIn) {
+    // One at a time, layout=single before methods=slerp is refused (five methods then).
+    Scenario one;
+    EXPECT_FALSE(apply_override(one, "layout", "single").ok());
+    // As one batch, in either order, and with a shorthand's name.
+    for (const std::vector<Override>& batch :
+         {std::vector<Override>{{"layout", "single", "--layout single"}, {"methods", "slerp", ""}},
+          std::vector<Override>{{"methods", "slerp", ""}, {"layout", "single", ""}}}) {
+        Scenario s;
+        ASSERT_TRUE(apply_overrides(s, batch).ok());
+        EXPECT_EQ(s.layout, Layout::Single);
+        EXPECT_EQ(s.methods, std::vector<Method>{Method::Slerp});
+    }
+    // Still disagreeing at the end: named by the override that began it,
+    // saying what disagrees at the end; the scenario unchanged.
+    Scenario s;
+    const Scenario before = s;
+    auto r = apply_overrides(s, {{"layout", "single", "--layout single"}, {"methods", "slerp,fixed", ""}});
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().message, "--layout single: single shows one method, but methods lists 2");
+    EXPECT_TRUE(s == before);
+    // A stretch that agreed again starts over: near=200 alone, after far=500.
+    r = apply_overrides(s, {{"observer.near", "200", ""}, {"observer.far", "500", ""}, {"observer.far", "150", ""}});
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().message, "--set observer.far: far (150) must be greater than near (200)");
+    // A bad value is refused at once, named as typed.
+    r = apply_overrides(s, {{"size", "100000x100000", "--size 100000x100000"}});
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().message, "--size 100000x100000: width: 100000 is out of range (must be in [16, 8192])");
+    EXPECT_FALSE(parse_override("badkey").ok());
+    auto o = parse_override("observer.fov_deg=30");
+    ASSERT_TRUE(o.ok());
+    EXPECT_EQ(o->key, "observer.fov_deg");
+    EXPECT_EQ(o->value, "30");
+}
+
 TEST(Scenario, KeysAreEqualWhenTheirAuthoredNumbersAgree) {
     const auto keys = [](const char* from) {
         Scenario::Keys k;

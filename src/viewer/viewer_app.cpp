@@ -1314,23 +1314,30 @@ void Viewer::panel_model_and_export() {
 
 // The picked vertex (Ctrl+click) as a small white cross in every viewport,
 // where each method puts it, over everything (no depth test): the same
-// vertex of the model, moved by each method's orientation.
+// vertex of the model, moved by each method's orientation. A dark cross
+// three times as wide goes under it, so that it reads over the white
+// fuselage as over the background.
 void Viewer::mark_picked_vertex(scene::Plan& plan) const {
     const auto& picked = state_.picked();
     if (!picked || picked->vertex >= object_vertices_.size()) return;
     const Vec3 p = object_vertices_[picked->vertex];
     const double arm = 0.06;  // in the model's units (the aircraft is about 2 long)
-    std::vector<LineVertex> cross;
+    std::vector<LineVertex> cross, halo;
     for (const Vec3 d : {Vec3{arm, 0, 0}, Vec3{0, arm, 0}, Vec3{0, 0, arm}})
-        for (const Vec3 end : {p - d, p + d})
+        for (const Vec3 end : {p - d, p + d}) {
             cross.push_back({{float(end.x), float(end.y), float(end.z)}, {1, 1, 1, 1}});
+            halo.push_back({{float(end.x), float(end.y), float(end.z)}, {0.05f, 0.05f, 0.08f, 0.85f}});
+        }
     for (scene::ViewportPlan& vp : plan.viewports) {
         // The viewport's own stages, the method's orientation included.
         std::optional<DrawUniforms> stages;
         for (const scene::Draw& d : vp.draws)
             if (const auto* mesh = std::get_if<scene::MeshDraw>(&d); mesh && !stages) stages = mesh->uniforms;
-        if (stages)
-            vp.draws.push_back(scene::GeometryDraw{Topology::Lines, cross, *stages, DrawState{false, false, false, true}});
+        if (!stages) continue;
+        DrawUniforms wide = *stages;
+        wide.line[2] *= 3;  // the line width in pixels (scene::draw_uniforms)
+        vp.draws.push_back(scene::GeometryDraw{Topology::Lines, halo, wide, DrawState{false, false, false, true}});
+        vp.draws.push_back(scene::GeometryDraw{Topology::Lines, cross, *stages, DrawState{false, false, false, true}});
     }
 }
 

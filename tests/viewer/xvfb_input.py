@@ -72,6 +72,24 @@ class InputHelpers(ViewerHelpers):
         xdotool("windowfocus", "--sync", self.window)
         xdotool("key", "--delay", "20", *keys)
 
+    def type_fields(self, values):
+        """Each value typed over a field's text, Tab to the next, Return after the last."""
+        keys = []
+        for i, v in enumerate(values):
+            keys += ["ctrl+a", *[{"-": "minus", ".": "period"}.get(c, c) for c in v]]
+            keys.append("Return" if i == len(values) - 1 else "Tab")
+        self.fast_keys(*keys)
+
+    def key_from_once_changed(self, before):
+        """keys.from of the exported setup once it is no longer `before` (or at the timeout)."""
+        deadline = time.monotonic() + ARGS.timeout
+        while time.monotonic() < deadline:
+            spec = self.exported_keys()["keys"]["from"]
+            if spec != before:
+                break
+            time.sleep(1)
+        return spec
+
     def exported_keys(self):
         _, scenario = self.export()
         return scenario
@@ -134,38 +152,19 @@ class SlowFrames(InputHelpers, unittest.TestCase):
         # A rotation typed over all nine fields, row by row with Tab, is applied at once.
         self.click_field("K0.matrix.0")
         typed = ["0", "-1", "0", "1", "0", "0", "0", "0", "1"]
-        keys = []
-        for i, v in enumerate(typed):
-            keys += ["ctrl+a", *[("minus" if c == "-" else c) for c in v]]
-            keys.append("Return" if i == len(typed) - 1 else "Tab")
-        self.fast_keys(*keys)
-        deadline = time.monotonic() + ARGS.timeout
-        while time.monotonic() < deadline:
-            spec = self.exported_keys()["keys"]["from"]
-            if spec != before:
-                break
-            time.sleep(1)
+        self.type_fields(typed)
+        spec = self.key_from_once_changed(before)
         self.assertEqual([float(v) for v in spec.split(":", 1)[1].split(",")], [float(v) for v in typed], spec)
 
     def test_a_matrix_typed_with_four_digits_takes_its_nearest_rotation(self):
         self.choose_form("matrix")
         before = self.exported_keys()["keys"]["from"]
         self.click_field("K0.matrix.0")
-        typed = ["0.866", "-0.5", "0", "0.5", "0.866", "0", "0", "0", "1"]  # Rz(30 deg), rounded
-        keys = []
-        for i, v in enumerate(typed):
-            keys += ["ctrl+a", *[{"-": "minus", ".": "period"}.get(c, c) for c in v]]
-            keys.append("Return" if i == len(typed) - 1 else "Tab")
-        self.fast_keys(*keys)
+        self.type_fields(["0.866", "-0.5", "0", "0.5", "0.866", "0", "0", "0", "1"])  # Rz(30 deg), rounded
         self.assertIsNotNone(self.viewer.wait_for("attitude view: key 0: matrix: not a rotation", ARGS.timeout))
         self.assertEqual(self.exported_keys()["keys"]["from"], before)
         self.click_field("K0.matrix.nearest")
-        deadline = time.monotonic() + ARGS.timeout
-        while time.monotonic() < deadline:
-            spec = self.exported_keys()["keys"]["from"]
-            if spec != before:
-                break
-            time.sleep(1)
+        spec = self.key_from_once_changed(before)
         values = [float(v) for v in spec.split(":", 1)[1].split(",")]
         self.assertTrue(spec.startswith("matrix:"), spec)
         c, s = math.cos(math.pi / 6), math.sin(math.pi / 6)

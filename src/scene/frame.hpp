@@ -49,7 +49,7 @@ struct FrameSpec {
     bool fov_on_smaller_side = false;
     // observer.framing "fit": each viewport's angle spans its smaller side
     // and frames a sphere of model_radius about the world origin (where the
-    // model turns: it is drawn at the origin) with kFitMargin to spare; no
+    // model turns: it is drawn at the origin) at kFitShare of that side; no
     // radius known (0) or the eye inside the sphere: the angle as fixed.
     Scenario::ObserverSettings::Framing framing = Scenario::ObserverSettings::Framing::Fixed;
     double model_radius = 0;

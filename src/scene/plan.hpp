@@ -34,6 +34,9 @@ namespace attitude::scene {
 struct ModelRef {
     std::shared_ptr<const model::Model> model;
     std::uint64_t id = 0;
+    // The smallest sphere about the origin holding every vertex (what
+    // observer.framing "fit" frames), found once when the model is shared.
+    double radius_about_origin = 0;
 };
 ModelRef share_model(model::Model model);
 

@@ -11,7 +11,8 @@ namespace attitude::scene {
 
 ModelRef share_model(model::Model model) {
     static std::atomic<std::uint64_t> next_id{1};
-    return {std::make_shared<const model::Model>(std::move(model)), next_id.fetch_add(1)};
+    const double radius = radius_about_origin(model);
+    return {std::make_shared<const model::Model>(std::move(model)), next_id.fetch_add(1), radius};
 }
 
 Result<model::Model> load_scenario_model(const Scenario& s, const std::string& data_folder) {
@@ -105,7 +106,7 @@ Plan Shot::plan(std::size_t image, int width, int height) const {
     FrameSpec spec = frame_spec(scenario_, image);
     spec.width = width;
     spec.height = height;
-    spec.model_radius = model_radius_;
+    spec.model_radius = model_.radius_about_origin;
     return plan_frame(spec, model_);
 }
 

@@ -67,10 +67,9 @@ class Shot {
     std::vector<std::string> report_lines() const;
 
   private:
-    Shot(const Scenario& s, ModelRef m) : scenario_(s), model_(std::move(m)), model_radius_(radius_about_origin(*model_.model)) {}
+    Shot(const Scenario& s, ModelRef m) : scenario_(s), model_(std::move(m)) {}
     Scenario scenario_;
     ModelRef model_;
-    double model_radius_;  // observer.framing "fit" frames this sphere (FrameSpec::model_radius)
     std::optional<RoundoffRun> run_;
     MoonModel moon_;
 };

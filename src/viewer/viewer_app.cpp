@@ -409,7 +409,7 @@ Result<bool> Viewer::prepare_shot() {
         if (!loaded) return loaded.error();
         model = scene::share_model(std::move(loaded).value());
     }
-    if (!roundoff) state_.set_model_radius(scene::radius_about_origin(*model.model));
+    if (!roundoff) state_.set_model_radius(model.radius_about_origin);
     auto shot = scene::Shot::create(wanted, std::move(model));
     if (!shot) return shot.error();
     shot_.emplace(std::move(shot).value());

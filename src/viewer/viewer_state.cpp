@@ -149,15 +149,28 @@ Result<Orientation> key_from_matrix(const Mat3& m) {
     return Orientation(m);
 }
 
+namespace {
+
+// The matrix form's nine fields, row by row, and back.
+std::vector<double> matrix_rows(const Mat3& m) {
+    std::vector<double> v;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) v.push_back(m(i, j));
+    return v;
+}
+Mat3 matrix_from_rows(const std::vector<double>& v) {
+    Mat3 m;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) m(i, j) = v[static_cast<std::size_t>(i * 3 + j)];
+    return m;
+}
+
+}  // namespace
+
 std::vector<double> key_form_values(const KeyForms& f, Representation r) {
     switch (r) {
         case Representation::Quaternion: return {f.quat.w, f.quat.x, f.quat.y, f.quat.z};
-        case Representation::Matrix: {
-            std::vector<double> v;
-            for (int i = 0; i < 3; ++i)
-                for (int j = 0; j < 3; ++j) v.push_back(f.matrix(i, j));
-            return v;
-        }
+        case Representation::Matrix: return matrix_rows(f.matrix);
         case Representation::Look:
             return {f.look_direction.x, f.look_direction.y, f.look_direction.z, f.look_up.x, f.look_up.y, f.look_up.z};
         default: return {};
@@ -171,33 +184,20 @@ Result<Orientation> key_from_form(Representation r, const std::vector<double>& v
                      std::to_string(v.size()));
     switch (r) {
         case Representation::Quaternion: return key_from_quat({v[0], v[1], v[2], v[3]});
-        case Representation::Matrix: {
-            Mat3 m;
-            for (int i = 0; i < 3; ++i)
-                for (int j = 0; j < 3; ++j) m(i, j) = v[static_cast<std::size_t>(i * 3 + j)];
-            return key_from_matrix(m);
-        }
+        case Representation::Matrix: return key_from_matrix(matrix_from_rows(v));
         default: return key_from_look({v[0], v[1], v[2]}, {v[3], v[4], v[5]});
     }
 }
 
 std::optional<std::vector<double>> nearest_rotation_offer(const std::vector<double>& v) {
     if (v.size() != 9) return std::nullopt;
-    Mat3 m;
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) m(i, j) = v[static_cast<std::size_t>(i * 3 + j)];
+    const Mat3 m = matrix_from_rows(v);
     if (!is_finite(m) || !(m.determinant() > 0)) return std::nullopt;
     const NearestRotation nearest = nearest_rotation(m);
     if (!nearest.unique) return std::nullopt;
     const Mat3 r = to_matrix(nearest.quat);
-    double distance = 0;  // ‖M − R‖_F
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) distance += (m(i, j) - r(i, j)) * (m(i, j) - r(i, j));
-    if (!(std::sqrt(distance) <= kNearRotationOffer)) return std::nullopt;
-    std::vector<double> out;
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) out.push_back(r(i, j));
-    return out;
+    if (!(frobenius_norm(m - r) <= kNearRotationOffer)) return std::nullopt;
+    return matrix_rows(r);
 }
 
 Result<Orientation> key_from_look(Vec3 direction, Vec3 up_hint) {

@@ -538,7 +538,7 @@ class ViewerState {
     // ---- the frame's size (what the docked columns leave of the window:
     // dock_layout), clamped to [16, 8192]
     void set_frame_size(int width, int height);
-    // The model's radius about the origin (scene::radius_about_origin): what
+    // The model's radius about the origin (ModelRef::radius_about_origin): what
     // observer.framing "fit" frames in stages_for, as the frame's plan does.
     void set_model_radius(double radius) { model_radius_ = radius; }
     int frame_width() const { return scenario_.image.width; }

@@ -102,13 +102,13 @@ TEST(PlanAgreement, FitFramingUsesTheModelsRadiusAsThePlanDoes) {
     ASSERT_FALSE(cells.empty());
     EXPECT_NE(state.stages_for(cells[0].rect, Mat3::identity()).eye_to_clip,
               plan_of(state).viewports[0].stages.eye_to_clip);
-    state.set_model_radius(scene::radius_about_origin(*aircraft().model));
+    state.set_model_radius(aircraft().radius_about_origin);
     expect_same_frame(state);
 }
 
 TEST(PlanAgreement, TheObserverPanelsFitSwitchIsTheScenariosFraming) {
     ViewerState state;
-    state.set_model_radius(scene::radius_about_origin(*aircraft().model));
+    state.set_model_radius(aircraft().radius_about_origin);
     state.set_framing(Scenario::ObserverSettings::Framing::Fit);
     EXPECT_EQ(state.exported_scenario().observer.framing, Scenario::ObserverSettings::Framing::Fit);
     EXPECT_NE(state.exported_json().find(R"("framing": "fit")"), std::string::npos);

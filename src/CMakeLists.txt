@@ -181,6 +181,7 @@ target_link_libraries(attitude_imgui_glfw PUBLIC PkgConfig::IMGUI glfw)
 
 add_library(attitude_viewer STATIC
   viewer/imgui_draw.cpp
+  viewer/screen_text.cpp
   viewer/viewer_app.cpp
 )
 target_link_libraries(attitude_viewer

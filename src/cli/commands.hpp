@@ -107,6 +107,7 @@ struct ViewArgs {
     bool print_frame_times = false;     // benchmarks: the frames' median and p95 at exit
     int slow_frames_ms = 0;             // tests: every frame takes at least this long (--slow-frames)
     bool print_fields = false;          // tests: where the named fields are (--print-fields)
+    bool print_text = false;            // tests: the words on screen with each screenshot (--print-text)
     std::string moving_samples;         // --moving-samples N: samples per pixel while the picture moves
     std::string vk_present = "auto";    // --vk-present: how the Vulkan window shows its frames
     bool print_input_times = false;     // benchmarks: when each key press reached the screen

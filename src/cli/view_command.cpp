@@ -72,7 +72,11 @@ CLI::App* add_view_command(CLI::App& app, ViewArgs& a) {
                     "no key press or click is lost however slow the frames are");
     sub->add_flag("--print-fields", a.print_fields,
                   "for tests and scripts: print where each named field of the panels is, in window coordinates, "
-                  "when it first shows and whenever it moves");
+                  "when it first shows and whenever it moves, and where each docked panel and the frame are");
+    sub->add_flag("--print-text", a.print_text,
+                  "for tests and scripts: with each screenshot (F12), print every line of text the panels and the "
+                  "frame show at that frame ('attitude view: panel text: ...', 'attitude view: frame text: ...') "
+                  "and any character the face has no glyph for");
     sub->add_option("--moving-samples", a.moving_samples,
                     "samples per pixel while the picture moves (playing, dragging): 1, 2, 4 or 8, at most the "
                     "scenario's image.samples (default 1: moving frames fast, every still frame, screenshot and "
@@ -194,6 +198,7 @@ int run_view(const ViewArgs& a, std::ostream& out, std::ostream& err) {
     options.print_frame_times = a.print_frame_times;
     options.slow_frames_ms = a.slow_frames_ms;
     options.print_fields = a.print_fields;
+    options.print_text = a.print_text;
     options.moving_samples = moving_samples;
     options.print_input_times = a.print_input_times;
     options.start_card = a.scenario.empty() && a.preset.empty() && a.sets.empty();

@@ -21,6 +21,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cfloat>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -42,6 +43,7 @@
 #include "scene/shot.hpp"
 #include "viewer/imgui_draw.hpp"
 #include "viewer/input_queue.hpp"
+#include "viewer/screen_text.hpp"
 #include "render/font_face.hpp"
 #include "viewer/viewer_state.hpp"
 
@@ -275,6 +277,10 @@ private:
     // --print-fields: where each named field was last printed.
     std::vector<std::pair<std::string, std::array<int, 4>>> printed_fields_;
     void note_field(const std::string& name);
+    // --print-fields: where the docked window `name` is, when it moves.
+    void note_panel(const std::string& name);
+    Rect printed_frame_;  // the frame line's rectangle, last printed
+    std::string printed_viewports_;  // --print-fields: the viewport lines, last printed
     static void same_line_if_fits(const char* next_button);
     void fit_next_item(const char* label, float points = 0, float reserve = 0) const;
     static float button_width(const char* label);
@@ -584,6 +590,19 @@ void Viewer::note_field(const std::string& name) {
     if (known != printed_fields_.end()) known->second = rect;
     else printed_fields_.emplace_back(name, rect);
     out_ << "attitude view: field " << name << " at " << rect[0] << "," << rect[1] << " " << rect[2] << "x" << rect[3] << "\n"
+         << std::flush;
+}
+
+void Viewer::note_panel(const std::string& name) {
+    if (!options_.print_fields) return;
+    const ImVec2 a = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
+    const std::array<int, 4> rect = {int(std::lround(a.x)), int(std::lround(a.y)), int(std::lround(size.x)), int(std::lround(size.y))};
+    const std::string key = "panel " + name;
+    const auto known = std::find_if(printed_fields_.begin(), printed_fields_.end(), [&](const auto& f) { return f.first == key; });
+    if (known != printed_fields_.end() && known->second == rect) return;
+    if (known != printed_fields_.end()) known->second = rect;
+    else printed_fields_.emplace_back(key, rect);
+    out_ << "attitude view: panel " << name << " at " << rect[0] << "," << rect[1] << " " << rect[2] << "x" << rect[3] << "\n"
          << std::flush;
 }
 
@@ -1169,6 +1188,7 @@ void Viewer::panel_plots() {
         const ImVec2 origin = ImGui::GetCursorScreenPos();
         const float width = ImGui::GetContentRegionAvail().x, height = 80 * ui_scale_;
         ImGui::InvisibleButton("plot", ImVec2(width, height + line_h));
+        note_field("plots." + std::to_string(static_cast<int>(q)));
         const bool hovered = ImGui::IsItemHovered();
         const ImVec2 a(origin.x + label_w + line_h * 0.4f, origin.y), b(origin.x + width - line_h * 0.4f, origin.y + height);
         const auto x_of = [&](double t) { return a.x + float(t) * (b.x - a.x); };
@@ -1428,6 +1448,7 @@ void Viewer::window_status() {
                                    ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing |
                                    ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoMove;
     if (ImGui::Begin("status", nullptr, flags)) {
+        note_panel("status");
         const auto& info = device_->info();
         // The line's parts, most wanted first; what does not fit the strip
         // (a 1280-wide window's is about 60 characters) is left off, the
@@ -1480,10 +1501,11 @@ void Viewer::window_roundoff() {
         for (const RoundoffSeries& s : roundoff_->series) {
             std::vector<float> drift;
             for (const OrbitSample& sample : s.samples) drift.push_back(float(std::log10(std::max(sample.drift, 1e-18))));
-            char overlay[160];
-            std::snprintf(overlay, sizeof overlay, "%s: %.2g at the end", s.label.c_str(),
-                          s.samples.empty() ? 0.0 : s.samples.back().drift);
-            ImGui::PlotLines(("##" + s.label).c_str(), drift.data(), static_cast<int>(drift.size()), 0, overlay, -17.0f, 1.0f,
+            // The series' name and end value above its plot, wrapped: as the
+            // plot's overlay it was cut off at the plot's edge in a column
+            // ("orthonormalised: 0.014 at th").
+            ImGui::TextWrapped("%s: %.2g at the end", s.label.c_str(), s.samples.empty() ? 0.0 : s.samples.back().drift);
+            ImGui::PlotLines(("##" + s.label).c_str(), drift.data(), static_cast<int>(drift.size()), 0, nullptr, -17.0f, 1.0f,
                              ImVec2(width, 38 * ui_scale_));
         }
     }
@@ -1548,10 +1570,15 @@ void Viewer::draw_gimbal_rings() {
         draw->AddText(ImVec2(x, y), ring_colours[i], label);
     }
     if (rings.near_lock) {
-        const float h = ImGui::GetFontSize() + 8;
+        // Wrapped to the viewport: a row of five cells at 1280x720 is 256
+        // pixels wide, and one line of the banner was cut off there.
+        const char* banner = "GIMBAL LOCK: rings c and a turn about one line";
+        const float wrap = std::max(bottom_right.x - top_left.x - 12, ImGui::GetFontSize() * 4);
+        const ImVec2 size = ImGui::GetFont()->CalcTextSizeA(ImGui::GetFontSize(), FLT_MAX, wrap, banner);
+        const float h = size.y + 8;
         draw->AddRectFilled(ImVec2(top_left.x, bottom_right.y - h), bottom_right, colour(0.35f, 0.08f, 0.05f, 0.85f));
-        draw->AddText(ImVec2(top_left.x + 6, bottom_right.y - h + 4), colour(1.0f, 0.75f, 0.6f),
-                      "GIMBAL LOCK: rings c and a turn about one line");
+        draw->AddText(ImGui::GetFont(), ImGui::GetFontSize(), ImVec2(top_left.x + 6, bottom_right.y - h + 4),
+                      colour(1.0f, 0.75f, 0.6f), banner, nullptr, wrap);
     }
     draw->PopClipRect();
 }
@@ -1572,6 +1599,7 @@ void Viewer::build_panels() {
     if (state_.left_column_shown()) {
         dock_next_window(dock_.left, true);
         if (ImGui::Begin("attitude", nullptr, docked | ImGuiWindowFlags_MenuBar)) {
+            note_panel("attitude");
             left_width = double(ImGui::GetWindowWidth()) / double(ui_scale_);
             if (ImGui::BeginMenuBar()) {
                 if (ImGui::BeginMenu("File")) {
@@ -1620,6 +1648,7 @@ void Viewer::build_panels() {
     if (state_.right_column_shown() && !dock_.one_column) {
         dock_next_window(dock_.right, true);
         if (ImGui::Begin("Why", nullptr, docked)) {
+            note_panel("Why");
             right_width = double(ImGui::GetWindowWidth()) / double(ui_scale_);
             panels_why();
             note_overflow("Why");
@@ -1652,8 +1681,10 @@ Result<bool> Viewer::apply_ui_scale(float scale) {
     // Latin-1, Greek, the phonetic superscripts (the T of M^T), punctuation,
     // super- and subscripts, arrows, mathematical operators (minus, norms):
     // every glyph the panels print.
-    static const ImWchar kRanges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x1D00, 0x1DBF, 0x2000, 0x206F,
-                                      0x2070, 0x209F, 0x2190, 0x21FF, 0x2200, 0x22FF, 0};
+    // And U+FFFD, which ImGui draws for any character the atlas lacks (a
+    // '?' otherwise, which reads as text; --print-text reports it).
+    static const ImWchar kRanges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x1D00, 0x1DBF, 0x2000, 0x206F, 0x2070,
+                                      0x209F, 0x2190, 0x21FF, 0x2200, 0x22FF, 0xFFFD, 0xFFFD, 0};
     const auto ttf = render::font_face_ttf();
     ImFont* added = io.Fonts->AddFontFromMemoryTTF(const_cast<unsigned char*>(ttf.data()), static_cast<int>(ttf.size()),
                                                    std::round(14.0f * ui_scale_ * fb_scale_), &font, kRanges);
@@ -1849,6 +1880,9 @@ int Viewer::run() {
             png_info.srgb = true;
             png_info.software = std::string("attitude ") + ATTITUDE_VERSION_TEXT + " view";
             if (!screenshot_with_panels_) png_info.scenario = state_.exported_json();
+            // The words of this frame first: a test that sees the
+            // screenshot's line has them.
+            if (options_.print_text) print_screen_text(out_, *ImGui::GetDrawData(), frame_plan);
             if (auto written = render::write_png(*image, path, 1, png_info); !written)
                 say("screenshot: " + written.error().message);
             else say("screenshot " + path);
@@ -1901,16 +1935,32 @@ int Viewer::run() {
         } else {
             frame_ms_ = work_ms;
         }
+        // Where the viewports are (between the docked columns): scripts and
+        // tests aim the mouse by it. Printed after the first frame and, with
+        // --print-fields, whenever a resize or a column moves it.
+        const auto print_frame_line = [&] {
+            printed_frame_ = dock_.frame;
+            out_ << "attitude view: frame " << dock_.frame.width << "x" << dock_.frame.height << " at " << dock_.frame.x << ","
+                 << dock_.frame.y << " of the window\n"
+                 << std::flush;
+        };
+        if (frames_drawn_ > 0 && options_.print_fields && !(dock_.frame == printed_frame_)) print_frame_line();
+        if (options_.print_fields) {
+            // Each viewport in window coordinates, when they change (a
+            // resize, a method switched, a preset's layout).
+            std::string lines;
+            for (const auto& cell : state_.viewport_cells())
+                lines += "attitude view: viewport " + shown_label(cell.method, cell.curve) + " at " +
+                         std::to_string(dock_.frame.x + cell.rect.x) + "," + std::to_string(dock_.frame.y + cell.rect.y) + " " +
+                         std::to_string(cell.rect.width) + "x" + std::to_string(cell.rect.height) + "\n";
+            if (lines != printed_viewports_) out_ << lines << std::flush, printed_viewports_ = lines;
+        }
         if (++frames_drawn_ == 1) {
             // Tests wait for this line before they send keys.
             const auto& info = device_->info();
-            // The frame line says where the viewports are (between the
-            // docked columns): scripts and tests aim the mouse by it.
             out_ << "attitude view: first frame " << fb_w << "x" << fb_h << " (" << info.api << " on " << info.renderer << ", "
-                 << info.context << ")\n"
-                 << "attitude view: frame " << dock_.frame.width << "x" << dock_.frame.height << " at " << dock_.frame.x << ","
-                 << dock_.frame.y << " of the window\n"
-                 << std::flush;
+                 << info.context << ")\n";
+            print_frame_line();
             // --drop: after the first frame, as if each file had been dropped
             // on the window (XDND, which test tools cannot send).
             std::vector<const char*> paths;

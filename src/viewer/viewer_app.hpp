@@ -53,6 +53,8 @@ struct ViewerOptions {
     // can aim at them.
     int slow_frames_ms = 0;
     bool print_fields = false;
+    // With each screenshot, the text the panels and the frame show (tests).
+    bool print_text = false;
     // Samples per pixel while the picture moves (playing, a drag, a dragged
     // slider), at most the scenario's: multisampling is half of a frame on
     // llvmpipe, and motion hides the edges it smooths. Every frame drawn

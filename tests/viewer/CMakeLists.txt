@@ -69,6 +69,17 @@ if(ATTITUDE_XVFB_RUN AND ATTITUDE_XDOTOOL)
               --attitude $<TARGET_FILE:attitude> --backend ${backend})
     set_tests_properties(viewer_input_${backend} PROPERTIES LABELS "viewer;${backend}" TIMEOUT 900 RUN_SERIAL TRUE)
   endforeach()
+  # The words and places a class reads (xvfb_words.py): labels, notes, ring
+  # names, plot titles and ranges, numbers, glyphs, panels beside the frame
+  # at several sizes and after a resize. Both backends: the rings' clipping
+  # is each device's scissor.
+  foreach(backend gl vulkan)
+    add_test(NAME viewer_words_${backend}
+      COMMAND ${ATTITUDE_XVFB_RUN} -a -s "-screen 0 1700x1000x24"
+              ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/xvfb_words.py
+              --attitude $<TARGET_FILE:attitude> --backend ${backend})
+    set_tests_properties(viewer_words_${backend} PROPERTIES LABELS "viewer;${backend}" TIMEOUT 900 RUN_SERIAL TRUE)
+  endforeach()
 else()
   message(STATUS "xvfb-run or xdotool not found: the viewer's window tests are left out")
 endif()

@@ -1,0 +1,336 @@
+#!/usr/bin/env python3
+"""What a class reads on the viewer's screen, under Xvfb (ctest label
+`viewer`): the defects of the classroom issue that are words and places,
+each checked in the running window.
+
+The words are the viewer's --print-text lines, read back from what it drew
+(viewer/screen_text.hpp: ImGui's glyph quads, the frame's labels) at each
+F12; the places are --print-fields' panel, frame and viewport lines; input
+goes through xdotool, the X server and GLFW as a user's does.
+
+  LongWay        W: the slerp label counts the long way (236.2 of 315 at 0.75)
+  AuthoredOrder  a key written in zyx, interpolated in xyz, says so
+  GimbalRings    each ring named, the lock banner whole, rings clipped to
+                 their viewport however far one zooms
+  RoundOff       Ctrl+R says what it does; a plain click keeps the camera
+  Numbers        no -0.00 anywhere, a typed 30 degrees reads 30
+  ExportName     an edited preset is exported under a name of its own
+  Plots          titles, a printed range, a t axis, hover gives t
+  Glyphs         every character drawn has a glyph
+  Layout         no panel over a viewport at any size, after a resize too
+
+  xvfb-run -a -s "-screen 0 1700x1000x24" xvfb_words.py --attitude BIN --backend gl
+"""
+import argparse
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import xvfb_viewer  # noqa: E402
+import xvfb_input  # noqa: E402
+from xvfb_input import InputHelpers  # noqa: E402
+from xvfb_viewer import crop, differing_fraction, xdotool  # noqa: E402
+
+ARGS = None
+EVERY_PANEL = "time,keys,methods,observer,model,readouts,plots,pipeline"
+RECT = r"(-?\d+),(-?\d+) (\d+)x(\d+)"
+
+
+class Words(InputHelpers):
+    def setUp(self):
+        self.assertTrue(os.environ.get("DISPLAY"), "run under xvfb-run")
+        xvfb_viewer.ARGS = ARGS
+        xvfb_input.ARGS = ARGS
+
+    def tearDown(self):
+        self.stop()
+
+    def words(self, keys="F12"):
+        """F12; the panels' and the frame's lines drawn in that frame, and
+        the lines that drew a character without its glyph."""
+        start = len(self.viewer.all_lines)
+        self.screenshot_path(keys)
+        lines = [line.rstrip("\n") for line in self.viewer.all_lines[start:]]
+
+        def after(prefix):
+            return [line[len(prefix):] for line in lines if line.startswith(prefix)]
+
+        return (after("attitude view: panel text: "), after("attitude view: frame text: "),
+                [line for line in lines if line.startswith("attitude view: no glyph")])
+
+    def rects(self, kind):
+        """The latest rectangle of each `kind` (panel, viewport) printed so far."""
+        found = {}
+        for line in list(self.viewer.all_lines):
+            m = re.match(rf"attitude view: {kind} (\S+) at {RECT}$", line.strip())
+            if m:
+                found[m.group(1)] = tuple(int(v) for v in m.groups()[1:])
+        return found
+
+    def latest_frame(self):
+        frame = None
+        for line in list(self.viewer.all_lines):
+            m = re.match(r"attitude view: frame (\d+)x(\d+) at (\d+),(\d+) of the window", line.strip())
+            if m:
+                w, h, x, y = (int(v) for v in m.groups())
+                frame = (x, y, w, h)
+        return frame
+
+
+def overlap(a, b):
+    ax, ay, aw, ah = a
+    bx, by, bw, bh = b
+    return max(0, min(ax + aw, bx + bw) - max(ax, bx)) * max(0, min(ay + ah, by + bh) - max(ay, by))
+
+
+class LongWay(Words, unittest.TestCase):
+    def test_the_slerp_label_counts_the_long_way_past_half_way(self):
+        # Keys 45 degrees apart about z, t = 0.75: the short way has turned
+        # 33.75 of 45; the long way (W) 0.75 of 315 = 236.25 (it said 123.7
+        # of 45.0: the angle between K0 and q(t), which wraps past 180).
+        self.start("--print-text", "--set", "keys.from=axis:0,0,1:0", "--set", "keys.to=axis:0,0,1:45", "--set", "t=0.75",
+                   size="1280x720")
+        _, frame, _ = self.words()
+        self.assertIn("33.8 of 45.0 deg", frame)
+        self.key("w")
+        _, frame, _ = self.words()
+        turned = [line for line in frame if line.endswith(" of 315.0 deg")]
+        self.assertEqual(len(turned), 1, frame)
+        self.assertAlmostEqual(float(turned[0].split()[0]), 236.25, delta=0.051, msg=frame)
+
+
+class AuthoredOrder(Words, unittest.TestCase):
+    def test_a_key_written_in_another_order_says_so_in_the_angle_viewports(self):
+        self.start("--print-text", "--set", "keys.from=fixed:zyx:30,40,50", size="1280x720")
+        _, frame, _ = self.words()
+        self.assertIn("K0 fixed zyx -> xyz", frame)
+        self.stop()
+        # The same key written in the method's order: nothing to say.
+        self.start("--print-text", "--set", "keys.from=fixed:xyz:30,40,50", size="1280x720")
+        _, frame, _ = self.words()
+        self.assertFalse([line for line in frame if "->" in line], frame)
+
+
+class GimbalRings(Words, unittest.TestCase):
+    def test_each_ring_is_named_and_the_lock_banner_is_whole(self):
+        # 1280x720: the row's cells are 256 pixels wide; the banner was cut
+        # off at "...turn abou" there.
+        self.start("--print-text", "--preset", "gimbal-lock", size="1280x720")
+        self.key("g")
+        panels, _, _ = self.words()
+        for ring in ("a (xyz x)", "b (xyz y)", "c (xyz z)"):
+            self.assertIn(ring, panels)
+        banner = " ".join(line for line in panels if line.startswith("GIMBAL LOCK") or "one line" in line)
+        self.assertIn("GIMBAL LOCK:", banner)
+        self.assertTrue(banner.endswith("turn about one line"), f"the banner is cut off: {banner!r}")
+        # Away from the lock (t = 1: the middle angle is 45), no banner.
+        self.key("End")
+        panels, _, _ = self.words()
+        self.assertFalse([line for line in panels if "GIMBAL LOCK" in line], panels)
+
+    def test_the_rings_stay_in_their_viewport_however_far_one_zooms(self):
+        self.start("--print-fields", "--preset", "gimbal-lock", size="1280x720")
+        self.key("g")
+        viewports = self.rects("viewport")
+        fx, fy, fw, fh = self.frame
+        x, y, w, h = viewports["fixed"]
+        self.mouse_to(x + w // 2, y + h // 2)
+        xdotool("click", "--repeat", "14", "--delay", "80", "4")  # the wheel: zoom in, x 0.9 a step
+        time.sleep(1.5)
+        _, shown = self.grab_window()
+        _, f12 = self.screenshot()  # the frame without the rings (they are the panels' drawing)
+        window_frame = crop(shown, self.frame)
+        for name, (vx, vy, vw, vh) in viewports.items():
+            cell = (vx - fx, vy - fy, vw, vh)
+            changed = differing_fraction(crop(window_frame, cell), crop(f12, cell), 40)
+            if name == "fixed":
+                self.assertGreater(changed, 0.01, "no rings drawn in the fixed viewport")
+            else:
+                # Edges landing at the frame's offset differ a little (as in
+                # MovingFrames); a ring crossing into the cell would be more.
+                self.assertLess(changed, 0.004, f"a ring reaches into the {name} viewport")
+
+
+class RoundOff(Words, unittest.TestCase):
+    def test_ctrl_r_says_what_it_does_and_a_click_leaves_the_moon_as_it_is(self):
+        self.start("--print-text", "--preset", "round-off", size="1280x720")
+        self.key("ctrl+r")
+        panels, _, _ = self.words()
+        self.assertIn("reset: the round-off experiment is drawn as it was opened; nothing to reset", " ".join(panels))
+        # Each series' drift at the end, whole (as a plot's overlay it was
+        # cut off at the plot's edge: "orthonormalised: 0.014 at th").
+        self.assertEqual(" ".join(panels).count(" at the end"), 8, panels)
+        _, before = self.screenshot()
+        x, y, w, h = self.frame
+        self.mouse_to(x + w // 2, y + h // 2)
+        xdotool("click", "1")
+        time.sleep(0.8)
+        panels, _, _ = self.words()
+        _, after = self.screenshot()
+        self.assertNotIn("left the scenario's arc", " ".join(panels))
+        self.assertEqual(differing_fraction(before, after, 0), 0.0, "a plain click moved the round-off camera")
+
+
+class Numbers(Words, unittest.TestCase):
+    MINUS_ZERO = re.compile(r"(?<![\w.])-0(\.0+)?(?![\d.]*[1-9])(?!\d)")
+
+    def test_no_number_on_screen_is_minus_zero(self):
+        # Every panel open; readouts of the keys where round-off leaves
+        # -1e-17 in a matrix or an angle (it printed "-0.00" and "-0.0000").
+        for preset in ([], ["--preset", "gimbal-lock"], ["--preset", "up-vector-flip"], ["--preset", "sequence-loop"]):
+            with self.subTest(preset=preset):
+                self.start("--print-text", "--open", EVERY_PANEL, *preset, size="1600x900")
+                panels, frame, _ = self.words()
+                self.key("End")
+                more_panels, more_frame, _ = self.words()
+                self.stop()
+                for line in panels + frame + more_panels + more_frame:
+                    self.assertIsNone(self.MINUS_ZERO.search(line), f"{preset}: {line!r}")
+
+    def test_a_key_typed_as_30_degrees_reads_30(self):
+        # 30 degrees is 0.5235987755982988 rad, whose exact degrees are
+        # 29.999999999999996: the spec line printed that.
+        self.start("--print-text", "--print-fields", "--open", "keys", size="1280x800")
+        self.click_field("K0.spec")
+        names = {":": "colon", ",": "comma", ".": "period", "-": "minus"}
+        self.fast_keys("ctrl+a", *[names.get(c, c) for c in "axis:0,0,1:30"], "Return")
+        deadline = time.monotonic() + ARGS.timeout
+        while time.monotonic() < deadline:
+            panels, _, _ = self.words()
+            authored = [line for line in panels if line.startswith("authored:")]
+            if authored and "axis:" in authored[0]:
+                break
+            time.sleep(0.5)
+        self.assertEqual(authored, ["authored: axis   spec: axis:0,0,1:30"], panels)
+        self.assertFalse([line for line in panels if re.search(r"\d\.\d{7,}", line)], "a number with more than six decimals")
+
+
+class ExportName(Words, unittest.TestCase):
+    def test_an_edited_preset_is_exported_under_a_name_of_its_own(self):
+        self.start("--print-fields", "--preset", "gimbal-lock", "--open", "keys", size="1280x800")
+        self.assertEqual(self.exported_keys()["name"], "gimbal-lock")
+        x, y, w, h = self.field("K0.angles")
+        self.click(x + 10, y + h // 2, repeat=2)
+        self.fast_keys("ctrl+a", "3", "0", "Return")
+        deadline = time.monotonic() + ARGS.timeout
+        while time.monotonic() < deadline:
+            scenario = self.exported_keys()
+            if scenario["keys"]["from"] != "fixed:xyz:0,90,0":
+                break
+            time.sleep(1)
+        self.assertEqual(scenario["keys"]["from"], "fixed:xyz:30,90,0")
+        self.assertEqual(scenario["name"], "gimbal-lock-edited")
+
+
+class Plots(Words, unittest.TestCase):
+    def test_each_plot_has_a_title_a_range_and_t_under_the_pointer(self):
+        self.start("--print-text", "--print-fields", "--open", "plots", size="1600x900")
+        panels, _, _ = self.words()
+        for title in ("angular speed (deg per unit t)", "degrees from slerp", "determinant"):
+            self.assertIn(title, panels)
+        # The y range printed beside each plot (bottom, middle, top) and the
+        # t axis under it; slerp's flat 0 degrees from itself sits on a range
+        # of at least 5 degrees, not on a span of its own rounding.
+        self.assertEqual(sum(1 for line in panels if re.fullmatch(r"0 +0\.5 +t = 1", line)), 3, panels)
+        ticks = [line for line in panels if re.fullmatch(r"-?\d+(\.\d+)?", line)]
+        self.assertGreaterEqual(len(ticks), 9, panels)
+        x, y, w, h = self.field("plots.1")  # degrees from slerp
+        self.mouse_to(x + w // 4, y + h // 3)
+        panels, _, _ = self.words()
+        hovered = [line for line in panels if re.fullmatch(r"t = 0\.\d{3}", line)]
+        self.assertEqual(len(hovered), 1, panels)
+        # A quarter of the plot's width, less the numbers' column on its left.
+        self.assertTrue(0.1 < float(hovered[0][4:]) < 0.3, hovered)
+        self.assertTrue([line for line in panels if line.startswith("slerp") and line.split()[-1] == "0"], panels)
+
+
+class Glyphs(Words, unittest.TestCase):
+    def test_every_character_on_screen_has_a_glyph(self):
+        # A narrow column prints the readouts in short ("°"); the round-off
+        # and sequence panels and the refusal of a stretched matrix print
+        # their own words. ProggyClean showed "?" for each of these.
+        drawn_beyond_ascii = set()
+        for size, preset in (("1024x640", []), ("1600x900", ["--preset", "sequence-loop"]),
+                             ("1600x900", ["--preset", "round-off"])):
+            with self.subTest(size=size, preset=preset):
+                self.start("--print-text", "--open", EVERY_PANEL, *preset, size=size)
+                panels, frame, missing = self.words()
+                self.stop()
+                self.assertEqual(missing, [], f"{size} {preset}")
+                drawn_beyond_ascii |= {c for line in panels for c in line if ord(c) > 126}
+        self.assertIn("°", drawn_beyond_ascii)
+
+    def test_a_character_the_face_lacks_is_reported(self):
+        # The check itself: a file name in a script the face does not cover
+        # (DejaVu Sans Mono has no CJK) in the status line's refusal.
+        work = tempfile.mkdtemp(prefix="attitude-glyphs-")
+        bad = os.path.join(work, "\u98db\u884c\u6a5f.glb")
+        with open(bad, "wb") as f:
+            f.write(b"not a glb")
+        self.start("--print-text", "--drop", bad, size="1280x720")
+        self.viewer.wait_for("attitude view: ", ARGS.timeout)
+        time.sleep(1.0)
+        _, _, missing = self.words()
+        self.assertTrue(missing, "the CJK file name drew without a report")
+        self.assertIn("panels", missing[0])
+
+
+class Layout(Words, unittest.TestCase):
+    def assert_nothing_over_the_frame(self, width, height, what):
+        deadline = time.monotonic() + ARGS.timeout
+        while time.monotonic() < deadline:
+            frame, panels = self.latest_frame(), self.rects("panel")
+            if frame and frame[2] + frame[0] <= width and frame[3] + frame[1] <= height and "attitude" in panels:
+                break
+            time.sleep(0.3)
+        time.sleep(1.0)  # a few frames: the columns settle
+        frame, panels, viewports = self.latest_frame(), self.rects("panel"), self.rects("viewport")
+        self.assertEqual(set(panels), {"attitude", "Why", "status"}, what)
+        for name, rect in panels.items():
+            x, y, w, h = rect
+            self.assertTrue(0 <= x and 0 <= y and x + w <= width and y + h <= height, f"{what}: {name} {rect} off the window")
+            self.assertEqual(overlap(rect, frame), 0, f"{what}: {name} {rect} over the frame {frame}")
+            for method, viewport in viewports.items():
+                self.assertEqual(overlap(rect, viewport), 0, f"{what}: {name} {rect} over {method} {viewport}")
+        for method, (x, y, w, h) in viewports.items():
+            fx, fy, fw, fh = frame
+            self.assertTrue(fx <= x and fy <= y and x + w <= fx + fw and y + h <= fy + fh, f"{what}: {method} outside the frame")
+        self.assertGreater(frame[2] * frame[3], 0.3 * width * height, f"{what}: the frame is small: {frame}")
+
+    def test_no_panel_is_over_a_viewport_at_any_size(self):
+        for size in ("1024x640", "1280x720", "1600x900"):
+            for preset in ([], ["--preset", "matrix-nonsense"]):
+                with self.subTest(size=size, preset=preset):
+                    self.start("--print-fields", "--open", EVERY_PANEL, *preset, size=size)
+                    width, height = (int(v) for v in size.split("x"))
+                    self.assert_nothing_over_the_frame(width, height, f"{size} {preset}")
+                    self.stop()
+
+    def test_after_the_window_shrinks_every_panel_is_on_it_and_beside_the_frame(self):
+        self.start("--print-fields", "--open", EVERY_PANEL, size="1600x900")
+        self.assert_nothing_over_the_frame(1600, 900, "1600x900")
+        xdotool("windowsize", "--sync", self.window, "1024", "640")
+        self.assert_nothing_over_the_frame(1024, 640, "shrunk to 1024x640")
+        xdotool("windowsize", "--sync", self.window, "1500", "860")
+        self.assert_nothing_over_the_frame(1500, 860, "grown to 1500x860")
+
+
+def main():
+    global ARGS
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--attitude", required=True)
+    parser.add_argument("--backend", default="gl", choices=["gl", "vulkan"])
+    parser.add_argument("--timeout", type=float, default=120)
+    parser.add_argument("--keep", action="store_true")
+    ARGS, rest = parser.parse_known_args()
+    ARGS.artifacts = None
+    unittest.main(argv=[sys.argv[0], *rest], verbosity=2)
+
+
+if __name__ == "__main__":
+    main()

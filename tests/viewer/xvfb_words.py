@@ -16,15 +16,16 @@ goes through xdotool, the X server and GLFW as a user's does.
   Numbers        no -0.00 anywhere, a typed 30 degrees reads 30
   ExportName     an edited preset is exported under a name of its own
   Plots          titles, a printed range, a t axis, hover gives t
-  Glyphs         every character drawn has a glyph
-  Layout         no panel over a viewport at any size, after a resize too
+  Glyphs         every character drawn has a glyph (a refusal's norm bars too)
+  Layout         no panel over a viewport at any size, after a resize too;
+                 the panels opaque
 
   xvfb-run -a -s "-screen 0 1700x1000x24" xvfb_words.py --attitude BIN --backend gl
 """
 import argparse
 import os
 import re
-import subprocess
+import shutil
 import sys
 import tempfile
 import time
@@ -237,8 +238,16 @@ class Plots(Words, unittest.TestCase):
         # t axis under it; slerp's flat 0 degrees from itself sits on a range
         # of at least 5 degrees, not on a span of its own rounding.
         self.assertEqual(sum(1 for line in panels if re.fullmatch(r"0 +0\.5 +t = 1", line)), 3, panels)
-        ticks = [line for line in panels if re.fullmatch(r"-?\d+(\.\d+)?", line)]
-        self.assertGreaterEqual(len(ticks), 9, panels)
+        # Each plot's three numbers, top to bottom, under its title: from 0
+        # (no value is negative here) to at least the plot's least span, so
+        # slerp's flat lines (a constant speed, 0 degrees from itself, det 1)
+        # read as flat, not as a span of their own rounding.
+        for title, least in (("angular speed (deg per unit t)", 10), ("degrees from slerp", 5), ("determinant", 1)):
+            at = panels.index(title)
+            top, middle, bottom = (float(v) for v in panels[at + 1:at + 4])
+            self.assertEqual(bottom, 0, panels[at:at + 4])
+            self.assertGreaterEqual(top - bottom, least, panels[at:at + 4])
+            self.assertAlmostEqual(middle, (top + bottom) / 2, msg=panels[at:at + 4])
         x, y, w, h = self.field("plots.1")  # degrees from slerp
         self.mouse_to(x + w // 4, y + h // 3)
         panels, _, _ = self.words()
@@ -265,10 +274,27 @@ class Glyphs(Words, unittest.TestCase):
                 drawn_beyond_ascii |= {c for line in panels for c in line if ord(c) > 126}
         self.assertIn("°", drawn_beyond_ascii)
 
+    def test_a_refused_matrix_reads_as_written(self):
+        # The refusal names |M^T M - I| with a double bar, a superscript T
+        # and a minus sign: it read "?M?M ? I?_F" in ProggyClean.
+        self.start("--print-text", "--print-fields", "--open", "keys", size="1280x800")
+        self.click_field("K0.spec")
+        names = {":": "colon", ",": "comma", ".": "period", "-": "minus"}
+        self.fast_keys("ctrl+a", *[names.get(c, c) for c in "matrix:2,0,0,0,1,0,0,0,1"], "Return")
+        deadline = time.monotonic() + ARGS.timeout
+        while time.monotonic() < deadline:
+            panels, _, missing = self.words()
+            if "not a rotation" in " ".join(panels):
+                break
+            time.sleep(0.5)
+        self.assertEqual(missing, [])
+        self.assertIn("\u2016M\u1d40M \u2212 I\u2016_F", " ".join(panels))
+
     def test_a_character_the_face_lacks_is_reported(self):
         # The check itself: a file name in a script the face does not cover
         # (DejaVu Sans Mono has no CJK) in the status line's refusal.
         work = tempfile.mkdtemp(prefix="attitude-glyphs-")
+        self.addCleanup(shutil.rmtree, work, True)
         bad = os.path.join(work, "\u98db\u884c\u6a5f.glb")
         with open(bad, "wb") as f:
             f.write(b"not a glb")
@@ -301,6 +327,20 @@ class Layout(Words, unittest.TestCase):
             fx, fy, fw, fh = frame
             self.assertTrue(fx <= x and fy <= y and x + w <= fx + fw and y + h <= fy + fh, f"{what}: {method} outside the frame")
         self.assertGreater(frame[2] * frame[3], 0.3 * width * height, f"{what}: the frame is small: {frame}")
+        return panels
+
+    def test_the_panels_are_opaque(self):
+        # ImGui's dark window background is #0f0f0f at alpha 0.94; drawn
+        # opaque it is that colour exactly over the window's clear colour.
+        # At 0.88 (before) it read (17, 18, 18) over the scenario's #20242a.
+        self.start("--print-fields", size="1600x900")
+        panels = self.assert_nothing_over_the_frame(1600, 900, "1600x900")
+        _, grab = self.grab_window()
+        x, y, w, h = panels["Why"]  # its foot is empty with the panels closed
+        width, _, data = grab
+        for px, py in ((x + w // 2, y + h - 12), (x + w // 3, y + h - 40)):
+            i = (py * width + px) * 3
+            self.assertEqual(tuple(data[i:i + 3]), (15, 15, 15), f"the Why panel at {px},{py}")
 
     def test_no_panel_is_over_a_viewport_at_any_size(self):
         for size in ("1024x640", "1280x720", "1600x900"):

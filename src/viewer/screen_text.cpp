@@ -26,7 +26,7 @@ std::string utf8(unsigned codepoint) {
 
 }  // namespace
 
-std::vector<std::string> drawn_text_lines(const ImDrawData& data) {
+DrawnText drawn_text(const ImDrawData& data) {
     const ImFont* font = ImGui::GetFont();
     const ImTextureID atlas = ImGui::GetIO().Fonts->TexID;
     // The glyph whose atlas box starts at a texture coordinate.
@@ -39,7 +39,10 @@ std::vector<std::string> drawn_text_lines(const ImDrawData& data) {
     const ImFontGlyph* space = font->FindGlyphNoFallback(' ');
     const float advance = (space ? space->AdvanceX : font->FallbackAdvanceX) * scale;
 
-    std::vector<std::string> lines;
+    const ImVec2 texels(float(ImGui::GetIO().Fonts->TexWidth), float(ImGui::GetIO().Fonts->TexHeight));
+    const auto whole = [](float v) { return std::fabs(v - std::round(v)) < 1e-3f; };
+    DrawnText drawn;
+    std::vector<std::string>& lines = drawn.lines;
     for (int l = 0; l < data.CmdListsCount; ++l) {
         const ImDrawList& list = *data.CmdLists[l];
         std::vector<PlacedGlyph> placed;
@@ -65,6 +68,12 @@ std::vector<std::string> drawn_text_lines(const ImDrawData& data) {
                 if (c.pos.x <= cmd.ClipRect.x || a.pos.x >= cmd.ClipRect.z || c.pos.y <= cmd.ClipRect.y || a.pos.y >= cmd.ClipRect.w)
                     continue;
                 placed.push_back({a.pos.y - g.Y0 * scale, a.pos.x - g.X0 * scale, &g});
+                if (c.uv.x == g.U1 && c.uv.y == g.V1) {
+                    ++drawn.glyphs;
+                    const bool texel_for_pixel = std::fabs((c.pos.x - a.pos.x) - (g.U1 - g.U0) * texels.x) < 1e-3f &&
+                                                 std::fabs((c.pos.y - a.pos.y) - (g.V1 - g.V0) * texels.y) < 1e-3f;
+                    if (!texel_for_pixel || !whole(a.pos.x) || !whole(a.pos.y)) ++drawn.resampled;
+                }
             }
         }
         // Lines by their top (glyphs of one line share it to rounding), then
@@ -88,16 +97,18 @@ std::vector<std::string> drawn_text_lines(const ImDrawData& data) {
         }
         if (!line.empty()) lines.push_back(line);
     }
-    return lines;
+    return drawn;
 }
 
 void print_screen_text(std::ostream& out, const ImDrawData& data, const scene::Plan& frame) {
     const std::string replacement = utf8(0xFFFD);
-    for (const std::string& line : drawn_text_lines(data)) {
+    const DrawnText drawn = drawn_text(data);
+    for (const std::string& line : drawn.lines) {
         out << "attitude view: panel text: " << line << "\n";
         if (line.find(replacement) != std::string::npos)
             out << "attitude view: no glyph for a character in the panels: " << line << "\n";
     }
+    out << "attitude view: panel glyphs: " << drawn.glyphs << " drawn, " << drawn.resampled << " resampled\n";
     for (const scene::TextRun& run : frame.labels) {
         std::string_view text = run.text;
         while (!text.empty()) {

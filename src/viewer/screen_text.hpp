@@ -23,11 +23,20 @@ struct ImDrawData;
 
 namespace attitude::viewer {
 
-// The lines of text in `data`, each draw list's top to bottom, in UTF-8.
-// Needs the current ImGui context (its font and atlas).
-std::vector<std::string> drawn_text_lines(const ImDrawData& data);
+// The lines of text in `data`, each draw list's top to bottom, in UTF-8,
+// and how its glyphs were drawn: crisp is one atlas texel to a pixel, on
+// whole pixels (an oversampled atlas, or a pen between pixels, resamples
+// the glyph and blurs it: an 8 read as a 0). Needs the current ImGui
+// context (its font and atlas).
+struct DrawnText {
+    std::vector<std::string> lines;
+    int glyphs = 0;     // whole glyphs drawn (those cut by a clip not counted)
+    int resampled = 0;  // of those, not texel for pixel on whole pixels
+};
+DrawnText drawn_text(const ImDrawData& data);
 
-// "attitude view: panel text: LINE" for each line of drawn_text_lines,
+// "attitude view: panel text: LINE" for each line of drawn_text,
+// "attitude view: panel glyphs: N drawn, M resampled",
 // "attitude view: frame text: LINE" for each line of the plan's labels, and
 // "attitude view: no glyph for a character in the panels|frame: LINE" where
 // a line shows a character its face could not draw.

@@ -16,7 +16,8 @@ goes through xdotool, the X server and GLFW as a user's does.
   Numbers        no -0.00 anywhere, a typed 30 degrees reads 30
   ExportName     an edited preset is exported under a name of its own
   Plots          titles, a printed range, a t axis, hover gives t
-  Glyphs         every character drawn has a glyph (a refusal's norm bars too)
+  Glyphs         every character drawn has a glyph (a refusal's norm bars too),
+                 each drawn texel for pixel on whole pixels (crisp)
   Layout         no panel over a viewport at any size, after a resize too;
                  the panels opaque
 
@@ -57,12 +58,21 @@ class Words(InputHelpers):
         start = len(self.viewer.all_lines)
         self.screenshot_path(keys)
         lines = [line.rstrip("\n") for line in self.viewer.all_lines[start:]]
+        self.last_lines = lines
 
         def after(prefix):
             return [line[len(prefix):] for line in lines if line.startswith(prefix)]
 
         return (after("attitude view: panel text: "), after("attitude view: frame text: "),
                 [line for line in lines if line.startswith("attitude view: no glyph")])
+
+    def glyphs(self):
+        """(drawn, resampled) glyphs of the panels at the last words()."""
+        for line in self.last_lines:
+            m = re.match(r"attitude view: panel glyphs: (\d+) drawn, (\d+) resampled$", line)
+            if m:
+                return int(m.group(1)), int(m.group(2))
+        self.fail(f"no glyph count in {self.last_lines}")
 
     def rects(self, kind):
         """The latest rectangle of each `kind` (panel, viewport) printed so far."""
@@ -289,6 +299,23 @@ class Glyphs(Words, unittest.TestCase):
             time.sleep(0.5)
         self.assertEqual(missing, [])
         self.assertIn("\u2016M\u1d40M \u2212 I\u2016_F", " ".join(panels))
+
+    def test_the_panels_text_is_drawn_texel_for_pixel_on_whole_pixels(self):
+        # Crisp: each glyph is its atlas texels one to a pixel, at a whole
+        # pixel. ImGui's default (three samples across, pens between pixels)
+        # resampled every glyph and blurred it: "8" read as "0" in
+        # "Frame 80.8 ms". At the start and after Ctrl+= (a new atlas).
+        self.start("--print-text", size="1280x720")
+        for step in ("at the start", "after Ctrl+="):
+            with self.subTest(step=step):
+                if step != "at the start":
+                    self.key("ctrl+equal")
+                    self.viewer.wait_for("attitude view: panels at 1.25x", ARGS.timeout)
+                    time.sleep(0.5)
+                self.words()
+                drawn, resampled = self.glyphs()
+                self.assertGreater(drawn, 500)
+                self.assertEqual(resampled, 0, f"{resampled} of {drawn} glyphs resampled")
 
     def test_a_character_the_face_lacks_is_reported(self):
         # The check itself: a file name in a script the face does not cover

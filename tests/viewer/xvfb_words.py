@@ -258,6 +258,22 @@ class Plots(Words, unittest.TestCase):
             self.assertEqual(bottom, 0, panels[at:at + 4])
             self.assertGreaterEqual(top - bottom, least, panels[at:at + 4])
             self.assertAlmostEqual(middle, (top + bottom) / 2, msg=panels[at:at + 4])
+        # The cursor at the current t: the white line's column, at t = 0.5
+        # and after End (t = 1), half the plot's width further right.
+        px, py, pw, ph = self.field("plots.0")
+        cursors = []
+        for keys in ([], ["End"]):
+            if keys:
+                self.key(*keys)
+                time.sleep(0.8)
+            _, (width, _, data) = self.grab_window(f"plots-{len(cursors)}.png")
+            white = [sum(1 for row in range(py, py + ph) if min(data[(row * width + col) * 3:(row * width + col) * 3 + 3]) >= 190)
+                     for col in range(px, px + pw)]
+            best = max(range(pw), key=lambda i: white[i])
+            self.assertGreater(white[best], ph // 2, "no white t cursor across the plot")
+            cursors.append(px + best)
+        self.assertAlmostEqual(cursors[1] - cursors[0], pw * 0.45, delta=pw * 0.08,
+                               msg=f"the t cursor at t = 0.5 and 1: columns {cursors}")
         x, y, w, h = self.field("plots.1")  # degrees from slerp
         self.mouse_to(x + w // 4, y + h // 3)
         panels, _, _ = self.words()

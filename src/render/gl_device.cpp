@@ -156,7 +156,11 @@ public:
         gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
         gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, desc.width, desc.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
                        desc.srgb_rgba);
-        gl_.GenerateMipmap(GL_TEXTURE_2D);
+        // Mipmaps only where they are sampled (trilinear): a nearest texture
+        // (the labels' atlas) is read texel for pixel, and llvmpipe's
+        // glGenerateMipmap blits level after level through shaders it
+        // compiles, a quarter of a single shot's time.
+        if (!desc.nearest) gl_.GenerateMipmap(GL_TEXTURE_2D);
         const auto wrap = [](Wrap w) -> GLint {
             switch (w) {
                 case Wrap::Repeat: return GL_REPEAT;

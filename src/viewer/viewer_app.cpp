@@ -274,11 +274,13 @@ private:
     // the window system, which is already past events still queued).
     bool fed_buttons_[5] = {};
     double fed_cursor_x_ = 0, fed_cursor_y_ = 0;
-    // --print-fields: where each named field was last printed.
+    // --print-fields: where each named field and panel was last printed.
     std::vector<std::pair<std::string, std::array<int, 4>>> printed_fields_;
     void note_field(const std::string& name);
     // --print-fields: where the docked window `name` is, when it moves.
     void note_panel(const std::string& name);
+    // "attitude view: KIND NAME at X,Y WxH" unless that is what was last printed.
+    void print_rect_once(const char* kind, const std::string& name, float x, float y, float w, float h);
     Rect printed_frame_;  // the frame line's rectangle, last printed
     std::string printed_viewports_;  // --print-fields: the viewport lines, last printed
     static void same_line_if_fits(const char* next_button);
@@ -583,26 +585,23 @@ float Viewer::button_width(const char* label) {
 void Viewer::note_field(const std::string& name) {
     if (!options_.print_fields) return;
     const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
-    const std::array<int, 4> rect = {int(std::lround(a.x)), int(std::lround(a.y)), int(std::lround(b.x - a.x)),
-                                     int(std::lround(b.y - a.y))};
-    const auto known = std::find_if(printed_fields_.begin(), printed_fields_.end(), [&](const auto& f) { return f.first == name; });
-    if (known != printed_fields_.end() && known->second == rect) return;
-    if (known != printed_fields_.end()) known->second = rect;
-    else printed_fields_.emplace_back(name, rect);
-    out_ << "attitude view: field " << name << " at " << rect[0] << "," << rect[1] << " " << rect[2] << "x" << rect[3] << "\n"
-         << std::flush;
+    print_rect_once("field", name, a.x, a.y, b.x - a.x, b.y - a.y);
 }
 
 void Viewer::note_panel(const std::string& name) {
     if (!options_.print_fields) return;
     const ImVec2 a = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
-    const std::array<int, 4> rect = {int(std::lround(a.x)), int(std::lround(a.y)), int(std::lround(size.x)), int(std::lround(size.y))};
-    const std::string key = "panel " + name;
+    print_rect_once("panel", name, a.x, a.y, size.x, size.y);
+}
+
+void Viewer::print_rect_once(const char* kind, const std::string& name, float x, float y, float w, float h) {
+    const std::array<int, 4> rect = {int(std::lround(x)), int(std::lround(y)), int(std::lround(w)), int(std::lround(h))};
+    const std::string key = std::string(kind) + " " + name;
     const auto known = std::find_if(printed_fields_.begin(), printed_fields_.end(), [&](const auto& f) { return f.first == key; });
     if (known != printed_fields_.end() && known->second == rect) return;
     if (known != printed_fields_.end()) known->second = rect;
     else printed_fields_.emplace_back(key, rect);
-    out_ << "attitude view: panel " << name << " at " << rect[0] << "," << rect[1] << " " << rect[2] << "x" << rect[3] << "\n"
+    out_ << "attitude view: " << key << " at " << rect[0] << "," << rect[1] << " " << rect[2] << "x" << rect[3] << "\n"
          << std::flush;
 }
 

@@ -393,15 +393,21 @@ class PanelsFit(InputHelpers, unittest.TestCase):
                     self.assertEqual(cut, [], f"{size} at {scale} {preset}")
 
 
-def main():
-    global ARGS
+def parse_arguments():
+    """(ARGS, the rest for unittest): the options of every Xvfb viewer test file."""
     parser = argparse.ArgumentParser()
     parser.add_argument("--attitude", required=True)
     parser.add_argument("--backend", default="gl", choices=["gl", "vulkan"])
     parser.add_argument("--timeout", type=float, default=120)
     parser.add_argument("--keep", action="store_true")
-    ARGS, rest = parser.parse_known_args()
-    ARGS.artifacts = None
+    args, rest = parser.parse_known_args()
+    args.artifacts = None
+    return args, rest
+
+
+def main():
+    global ARGS
+    ARGS, rest = parse_arguments()
     unittest.main(argv=[sys.argv[0], *rest], verbosity=2)
 
 

@@ -23,7 +23,6 @@ goes through xdotool, the X server and GLFW as a user's does.
 
   xvfb-run -a -s "-screen 0 1700x1000x24" xvfb_words.py --attitude BIN --backend gl
 """
-import argparse
 import os
 import re
 import shutil
@@ -65,6 +64,21 @@ class Words(InputHelpers):
 
         return (after("attitude view: panel text: "), after("attitude view: frame text: "),
                 [line for line in lines if line.startswith("attitude view: no glyph")])
+
+    def words_until(self, wanted):
+        """words() again until `wanted(panel lines)` holds (or the timeout)."""
+        deadline = time.monotonic() + ARGS.timeout
+        while True:
+            found = self.words()
+            if wanted(found[0]) or time.monotonic() > deadline:
+                return found
+            time.sleep(0.5)
+
+    def type_spec(self, spec):
+        """K0's spec field: `spec` typed over it, then Enter."""
+        self.click_field("K0.spec")
+        names = {":": "colon", ",": "comma", ".": "period", "-": "minus"}
+        self.fast_keys("ctrl+a", *[names.get(c, c) for c in spec], "Return")
 
     def glyphs(self):
         """(drawn, resampled) glyphs of the panels at the last words()."""
@@ -207,16 +221,9 @@ class Numbers(Words, unittest.TestCase):
         # 30 degrees is 0.5235987755982988 rad, whose exact degrees are
         # 29.999999999999996: the spec line printed that.
         self.start("--print-text", "--print-fields", "--open", "keys", size="1280x800")
-        self.click_field("K0.spec")
-        names = {":": "colon", ",": "comma", ".": "period", "-": "minus"}
-        self.fast_keys("ctrl+a", *[names.get(c, c) for c in "axis:0,0,1:30"], "Return")
-        deadline = time.monotonic() + ARGS.timeout
-        while time.monotonic() < deadline:
-            panels, _, _ = self.words()
-            authored = [line for line in panels if line.startswith("authored:")]
-            if authored and "axis:" in authored[0]:
-                break
-            time.sleep(0.5)
+        self.type_spec("axis:0,0,1:30")
+        panels, _, _ = self.words_until(lambda p: any(line.startswith("authored: axis") for line in p))
+        authored = [line for line in panels if line.startswith("authored:")]
         self.assertEqual(authored, ["authored: axis   spec: axis:0,0,1:30"], panels)
         self.assertFalse([line for line in panels if re.search(r"\d\.\d{7,}", line)], "a number with more than six decimals")
 
@@ -304,15 +311,8 @@ class Glyphs(Words, unittest.TestCase):
         # The refusal names |M^T M - I| with a double bar, a superscript T
         # and a minus sign: it read "?M?M ? I?_F" in ProggyClean.
         self.start("--print-text", "--print-fields", "--open", "keys", size="1280x800")
-        self.click_field("K0.spec")
-        names = {":": "colon", ",": "comma", ".": "period", "-": "minus"}
-        self.fast_keys("ctrl+a", *[names.get(c, c) for c in "matrix:2,0,0,0,1,0,0,0,1"], "Return")
-        deadline = time.monotonic() + ARGS.timeout
-        while time.monotonic() < deadline:
-            panels, _, missing = self.words()
-            if "not a rotation" in " ".join(panels):
-                break
-            time.sleep(0.5)
+        self.type_spec("matrix:2,0,0,0,1,0,0,0,1")
+        panels, _, missing = self.words_until(lambda p: "not a rotation" in " ".join(p))
         self.assertEqual(missing, [])
         self.assertIn("\u2016M\u1d40M \u2212 I\u2016_F", " ".join(panels))
 
@@ -405,13 +405,7 @@ class Layout(Words, unittest.TestCase):
 
 def main():
     global ARGS
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--attitude", required=True)
-    parser.add_argument("--backend", default="gl", choices=["gl", "vulkan"])
-    parser.add_argument("--timeout", type=float, default=120)
-    parser.add_argument("--keep", action="store_true")
-    ARGS, rest = parser.parse_known_args()
-    ARGS.artifacts = None
+    ARGS, rest = xvfb_input.parse_arguments()
     unittest.main(argv=[sys.argv[0], *rest], verbosity=2)
 
 

@@ -90,6 +90,19 @@ class InputHelpers(ViewerHelpers):
             time.sleep(1)
         return spec
 
+    def type_30_into_k0s_first_angle(self):
+        """A double click on K0's fixed angles (0, 90, 0), 30 typed, Enter:
+        the exported setup once K0 has changed (or at the timeout)."""
+        x, y, w, h = self.field("K0.angles")
+        self.click(x + 10, y + h // 2, repeat=2)
+        self.fast_keys("ctrl+a", "3", "0", "Return")
+        deadline = time.monotonic() + ARGS.timeout
+        while True:
+            scenario = self.exported_keys()
+            if scenario["keys"]["from"] != "fixed:xyz:0,90,0" or time.monotonic() > deadline:
+                return scenario
+            time.sleep(1)
+
     def exported_keys(self):
         _, scenario = self.export()
         return scenario
@@ -172,15 +185,7 @@ class SlowFrames(InputHelpers, unittest.TestCase):
             self.assertAlmostEqual(got, want, delta=2e-4, msg=spec)
 
     def test_a_double_click_types_into_a_dragged_angle(self):
-        x, y, w, h = self.field("K0.angles")
-        self.click(x + 10, y + h // 2, repeat=2)
-        self.fast_keys("ctrl+a", "3", "0", "Return")
-        deadline = time.monotonic() + ARGS.timeout
-        while time.monotonic() < deadline:
-            scenario = self.exported_keys()
-            if scenario["keys"]["from"] != "fixed:xyz:0,90,0":
-                break
-            time.sleep(1)
+        scenario = self.type_30_into_k0s_first_angle()
         self.assertEqual(scenario["keys"]["from"], "fixed:xyz:30,90,0")
         self.assertEqual(len(scenario["methods"]), 5, "the digits toggled methods")
 

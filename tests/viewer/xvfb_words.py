@@ -232,15 +232,7 @@ class ExportName(Words, unittest.TestCase):
     def test_an_edited_preset_is_exported_under_a_name_of_its_own(self):
         self.start("--print-fields", "--preset", "gimbal-lock", "--open", "keys", size="1280x800")
         self.assertEqual(self.exported_keys()["name"], "gimbal-lock")
-        x, y, w, h = self.field("K0.angles")
-        self.click(x + 10, y + h // 2, repeat=2)
-        self.fast_keys("ctrl+a", "3", "0", "Return")
-        deadline = time.monotonic() + ARGS.timeout
-        while time.monotonic() < deadline:
-            scenario = self.exported_keys()
-            if scenario["keys"]["from"] != "fixed:xyz:0,90,0":
-                break
-            time.sleep(1)
+        scenario = self.type_30_into_k0s_first_angle()
         self.assertEqual(scenario["keys"]["from"], "fixed:xyz:30,90,0")
         self.assertEqual(scenario["name"], "gimbal-lock-edited")
 

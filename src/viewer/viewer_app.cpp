@@ -1541,6 +1541,12 @@ void Viewer::draw_gimbal_rings() {
                               float(dock_.frame.y + rect->y + rect->height) / scale);
     draw->PushClipRect(top_left, bottom_right, true);
     const ImU32 ring_colours[3] = {colour(0.95f, 0.55f, 0.2f), colour(0.85f, 0.85f, 0.3f), colour(0.3f, 0.85f, 0.9f)};
+    // In the panels' type, which grows with the UI scale while the viewport
+    // may shrink (1024x640 at 2x: a cell seven letters wide): there the
+    // labels are the angles' letters and the banner two words, so that
+    // they do not cover the rings they explain.
+    const bool roomy = bottom_right.x - top_left.x >= 16 * ImGui::GetFontSize();
+    std::vector<ImVec4> placed;  // the labels drawn so far (x0, y0, x1, y1), never overlapped
     const AxisOrder order = state_.scenario().order;
     for (int i = 0; i < 3; ++i) {
         const GimbalRing& ring = rings.rings[static_cast<std::size_t>(i)];
@@ -1561,17 +1567,26 @@ void Viewer::draw_gimbal_rings() {
             if (p.y < top->y) top = &p;
         const char axis_letter = ring.local_axis == Axis::X ? 'x' : ring.local_axis == Axis::Y ? 'y' : 'z';
         char label[48];
-        std::snprintf(label, sizeof label, "%c (%s %c)", ring.angle_name, order.name().c_str(), axis_letter);
-        // Kept inside the viewport, one line apart when the ring's top is off it.
+        if (roomy) std::snprintf(label, sizeof label, "%c (%s %c)", ring.angle_name, order.name().c_str(), axis_letter);
+        else std::snprintf(label, sizeof label, "%c", ring.angle_name);
+        // Kept inside the viewport, one line apart when the ring's top is
+        // off it, and moved down past a label already there (at the lock
+        // two rings share their highest point).
         const ImVec2 size = ImGui::CalcTextSize(label);
         const float x = std::clamp(top->x + 4, top_left.x + 2, bottom_right.x - size.x - 2);
-        const float y = std::max(top->y - size.y - 2, top_left.y + 2 + float(i) * size.y);
+        float y = std::max(top->y - size.y - 2, top_left.y + 2 + float(i) * size.y);
+        for (bool moved = true; moved;) {
+            moved = false;
+            for (const ImVec4& r : placed)
+                if (x < r.z && x + size.x > r.x && y < r.w && y + size.y > r.y) y = r.w, moved = true;
+        }
+        placed.emplace_back(x, y, x + size.x, y + size.y);
         draw->AddText(ImVec2(x, y), ring_colours[i], label);
     }
     if (rings.near_lock) {
         // Wrapped to the viewport: a row of five cells at 1280x720 is 256
         // pixels wide, and one line of the banner was cut off there.
-        const char* banner = "GIMBAL LOCK: rings c and a turn about one line";
+        const char* banner = roomy ? "GIMBAL LOCK: rings c and a turn about one line" : "GIMBAL LOCK";
         const float wrap = std::max(bottom_right.x - top_left.x - 12, ImGui::GetFontSize() * 4);
         const ImVec2 size = ImGui::GetFont()->CalcTextSizeA(ImGui::GetFontSize(), FLT_MAX, wrap, banner);
         const float h = size.y + 8;

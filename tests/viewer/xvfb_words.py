@@ -158,6 +158,17 @@ class GimbalRings(Words, unittest.TestCase):
         panels, _, _ = self.words()
         self.assertFalse([line for line in panels if "GIMBAL LOCK" in line], panels)
 
+    def test_in_a_small_window_at_a_projectors_scale_the_cues_stay_short_and_apart(self):
+        # 1024x640 at 2x: the fixed cell is about seven letters of the
+        # panels' type wide. The full labels overlapped each other at the
+        # lock (two rings share their top) and the banner took four lines,
+        # most of the cell: now the angles' letters, apart, and two words.
+        self.start("--print-text", "--preset", "gimbal-lock", "--ui-scale", "2", size="1024x640")
+        self.key("g")
+        panels, _, _ = self.words()
+        for line in ("a", "b", "c", "GIMBAL LOCK"):
+            self.assertEqual(panels.count(line), 1, f"{line!r} in {panels[:8]}")
+
     def test_the_rings_stay_in_their_viewport_however_far_one_zooms(self):
         self.start("--print-fields", "--preset", "gimbal-lock", size="1280x720")
         self.key("g")

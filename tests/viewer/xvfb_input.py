@@ -5,7 +5,8 @@ panels though the viewer draws only five frames a second (--slow-frames 200),
 forms of several numbers keep what was typed across Tab and apply on Enter,
 a double click on a dragged number types into it, digits typed into a field
 do not toggle methods (the shortcuts 1 to 5), the start card opens a preset,
-a Ctrl+click marks the picked vertex in every viewport; and --play plays,
+a Ctrl+click marks the picked vertex in every viewport and picks on any part
+of the white fuselage; and --play plays,
 a moving picture is drawn at --moving-samples (1 by default) while a still
 window is at the scenario's samples again, and --print-input-times stamps a
 press when its frame is presented.
@@ -240,6 +241,38 @@ class StartCardAndPicking(InputHelpers, unittest.TestCase):
             changed = differing_fraction(crop(before, cell), crop(after, cell), 40)
             self.assertGreater(changed, 0.0002, f"viewport {i} shows no pick marker")
             self.assertLess(changed, 0.02, f"viewport {i} changed more than a marker would")
+
+
+    def test_ctrl_click_anywhere_on_the_white_fuselage_picks_a_vertex(self):
+        # Inside the fuselage's large triangles a pixel can be farther than
+        # a pick radius from every vertex: a pick by vertex distance alone
+        # said "no vertex within reach" there. The pick hits the triangle
+        # under the cursor and takes its nearest vertex.
+        _, image = self.screenshot()
+        width, height, data = image
+        cx, cy, cw, ch = auto_cells(width, height, 5)[3]  # slerp
+
+        def white(x, y):
+            i = (y * width + x) * 3
+            r, g, b = data[i], data[i + 1], data[i + 2]
+            return min(r, g, b) > 170 and max(r, g, b) - min(r, g, b) < 25
+
+        inside = [(x, y) for y in range(cy + 3, cy + ch - 3, 3) for x in range(cx + 3, cx + cw - 3, 3)
+                  if all(white(x + dx, y + dy) for dx in (-3, 0, 3) for dy in (-3, 0, 3))]
+        self.assertGreater(len(inside), 20, "no white fuselage found in slerp's cell")
+        inside.sort()
+        for x, y in [inside[k * (len(inside) - 1) // 5] for k in range(6)]:
+            with self.subTest(pixel=(x, y)):
+                xdotool("mousemove", "--window", self.window, "--sync", str(self.frame[0] + x), str(self.frame[1] + y))
+                time.sleep(0.3)
+                xdotool("keydown", "ctrl")
+                xdotool("click", "1")
+                xdotool("keyup", "ctrl")
+                line = self.viewer.wait_for("attitude view: ", ARGS.timeout)
+                while not (line.startswith("attitude view: picked") or line.startswith("attitude view: no vertex")):
+                    line = self.viewer.wait_for("attitude view: ", ARGS.timeout)
+                self.assertTrue(line.startswith("attitude view: picked vertex "), f"at {x},{y}: {line}")
+                self.assertIn(" in slerp: ", line)
 
 
 class MovingFrames(InputHelpers, unittest.TestCase):

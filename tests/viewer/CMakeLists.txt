@@ -42,14 +42,20 @@ set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${_viewer_labels_scrip
 # rendering at 1500x860 is slow, hence the long timeouts.
 find_program(ATTITUDE_XVFB_RUN xvfb-run)
 find_program(ATTITUDE_XDOTOOL xdotool)
-if(ATTITUDE_XVFB_RUN AND ATTITUDE_XDOTOOL)
+# NAME_gl and NAME_vulkan: SCRIPT (in this folder) under its own X server of
+# SCREEN (WxH), with the attitude binary, the backend and any further
+# arguments; serial, each window test wants both cores.
+function(attitude_xvfb_test_per_backend name script screen)
   foreach(backend gl vulkan)
-    add_test(NAME viewer_window_${backend}
-      COMMAND ${ATTITUDE_XVFB_RUN} -a -s "-screen 0 1600x1000x24"
-              ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/xvfb_viewer.py
-              --attitude $<TARGET_FILE:attitude> --backend ${backend} --case session)
-    set_tests_properties(viewer_window_${backend} PROPERTIES LABELS "viewer;${backend}" TIMEOUT 900 RUN_SERIAL TRUE)
+    add_test(NAME ${name}_${backend}
+      COMMAND ${ATTITUDE_XVFB_RUN} -a -s "-screen 0 ${screen}x24"
+              ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/${script}
+              --attitude $<TARGET_FILE:attitude> --backend ${backend} ${ARGN})
+    set_tests_properties(${name}_${backend} PROPERTIES LABELS "viewer;${backend}" TIMEOUT 900 RUN_SERIAL TRUE)
   endforeach()
+endfunction()
+if(ATTITUDE_XVFB_RUN AND ATTITUDE_XDOTOOL)
+  attitude_xvfb_test_per_backend(viewer_window xvfb_viewer.py 1600x1000 --case session)
   # Mouse (orbit, zoom, Ctrl+click pick), --drop of a good and a bad model,
   # and the round-off preset against attitude shot of its export: OpenGL
   # only, the input paths are the same code on both backends.
@@ -62,24 +68,12 @@ if(ATTITUDE_XVFB_RUN AND ATTITUDE_XDOTOOL)
   # multi-field forms, double clicks, digits typed into fields, the start
   # card and the pick cross. Both backends: the queue is shared, but each
   # device's frame pacing decides how events fall into frames.
-  foreach(backend gl vulkan)
-    add_test(NAME viewer_input_${backend}
-      COMMAND ${ATTITUDE_XVFB_RUN} -a -s "-screen 0 1400x1200x24"
-              ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/xvfb_input.py
-              --attitude $<TARGET_FILE:attitude> --backend ${backend})
-    set_tests_properties(viewer_input_${backend} PROPERTIES LABELS "viewer;${backend}" TIMEOUT 900 RUN_SERIAL TRUE)
-  endforeach()
+  attitude_xvfb_test_per_backend(viewer_input xvfb_input.py 1400x1200)
   # The words and places a class reads (xvfb_words.py): labels, notes, ring
   # names, plot titles and ranges, numbers, glyphs, panels beside the frame
   # at several sizes and after a resize. Both backends: the rings' clipping
   # is each device's scissor.
-  foreach(backend gl vulkan)
-    add_test(NAME viewer_words_${backend}
-      COMMAND ${ATTITUDE_XVFB_RUN} -a -s "-screen 0 1700x1000x24"
-              ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/xvfb_words.py
-              --attitude $<TARGET_FILE:attitude> --backend ${backend})
-    set_tests_properties(viewer_words_${backend} PROPERTIES LABELS "viewer;${backend}" TIMEOUT 900 RUN_SERIAL TRUE)
-  endforeach()
+  attitude_xvfb_test_per_backend(viewer_words xvfb_words.py 1700x1000)
 else()
   message(STATUS "xvfb-run or xdotool not found: the viewer's window tests are left out")
 endif()

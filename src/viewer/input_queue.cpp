@@ -45,10 +45,25 @@ std::vector<InputEvent> InputQueue::take_frame() {
                 // a printable key's press and release may share a frame (its
                 // character is what a field reads, the shortcuts read the
                 // events themselves).
-                if (e.action != InputEvent::kRepeat && (is_editing_key(e.code, e.mods) || is_modifier_key(e.code))) {
-                    if (!keys_changed.insert(e.code).second) return frame;
-                    if (e.action == InputEvent::kPress && is_editing_key(e.code, e.mods) && !is_modifier_key(e.code))
+                // A key pressed as an editing key (Ctrl+A) is one until it
+                // is released, whatever its release's mods say (Ctrl is
+                // often up first). ImGui reads the modifiers' state once a
+                // frame, after its events: a modifier's change after an
+                // editing key's press waits, or ImGui would read Ctrl+A as A.
+                if (e.action != InputEvent::kRepeat) {
+                    const bool modifier = is_modifier_key(e.code);
+                    const bool editing = !modifier && (e.action == InputEvent::kPress ? is_editing_key(e.code, e.mods)
+                                                                                      : held_as_editing_.count(e.code) > 0);
+                    if (modifier || editing) {
+                        if (modifier && editing_key_pressed) return frame;
+                        if (!keys_changed.insert(e.code).second) return frame;
+                    }
+                    if (editing && e.action == InputEvent::kPress) {
                         editing_key_pressed = true;
+                        held_as_editing_.insert(e.code);
+                    } else if (e.action == InputEvent::kRelease) {
+                        held_as_editing_.erase(e.code);
+                    }
                 }
                 only_motion = false;
                 break;

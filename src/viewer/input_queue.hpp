@@ -7,7 +7,9 @@
 // its release between two frames (a quick Backspace at 5 fps, xdotool's
 // keys) would leave it up in both and be lost; two clicks in one frame would
 // be one. So a frame takes at most one transition of each editing key,
-// modifier and button, and the rest waits for the next frame. Characters are typed before a
+// modifier and button, and the rest waits for the next frame; a modifier's
+// change waits after an editing key's press (ImGui reads Ctrl's state, not
+// the press's mods). Characters are typed before a
 // frame's editing keys are applied (ImGui's InputText reads its characters
 // first), so a character after Backspace, Delete or an arrow waits too. A
 // button transition is a frame's last event, so that what it activates (a
@@ -20,6 +22,7 @@
 
 #include <cstddef>
 #include <deque>
+#include <set>
 #include <vector>
 
 namespace attitude::viewer {
@@ -66,6 +69,7 @@ public:
 
 private:
     std::deque<InputEvent> waiting_;
+    std::set<int> held_as_editing_;  // keys taken pressed as editing keys, not yet released
     double last_press_time_[8] = {-1e9, -1e9, -1e9, -1e9, -1e9, -1e9, -1e9, -1e9};
 };
 

@@ -29,6 +29,7 @@ void type(InputQueue& q, int k, char c) {
 struct ImGuiLikeReader {
     bool down[512] = {};
     int presses[512] = {};
+    int presses_with_ctrl[512] = {};  // seen pressed in a frame that ends with Ctrl down (io.KeyCtrl)
     std::string text;
     int frames = 0;
     void frame(const std::vector<InputEvent>& events) {
@@ -41,6 +42,7 @@ struct ImGuiLikeReader {
         for (int k = 0; k < 512; ++k)
             if (down[k] && !was[k]) {
                 ++presses[k];
+                if (down[kLeftCtrl]) ++presses_with_ctrl[k];
                 if (k == kBackspace && !text.empty()) text.pop_back();  // after the frame's characters, as InputText
             }
         ++frames;
@@ -175,6 +177,34 @@ TEST(InputQueue, AFullQueueLosesMotionNeverAKeystroke) {
     while (!q.empty())
         for (const InputEvent& e : q.take_frame()) chars += e.kind == InputEvent::Kind::Char;
     EXPECT_EQ(chars, (InputQueue::kCapacity + 50 + 9) / 10);
+}
+
+TEST(InputQueue, CtrlAIsReadWithCtrlDownHoweverItsEventsFallIntoFrames) {
+    // xdotool's ctrl+a: Ctrl down, A down (mods Ctrl), Ctrl up, A up (no
+    // mods: Ctrl is already up). ImGui reads io.KeyCtrl once a frame, after
+    // the frame's events, so the A press must end a frame with Ctrl still
+    // down, and the A release is a transition of a key held as an editing
+    // key, whatever its own mods say.
+    const auto ctrl_a = [](InputQueue& q, bool ctrl_alone_first) {
+        ImGuiLikeReader reader;
+        q.push(key(kLeftCtrl, kPress));
+        // An idle viewer wakes on the first event and takes the Ctrl press
+        // alone (the rest arrive while that frame is drawn).
+        if (ctrl_alone_first) reader.frame(q.take_frame());
+        q.push(key(kKeyA, kPress, 0x2));
+        q.push(key(kLeftCtrl, kRelease, 0x2));
+        q.push(key(kKeyA, kRelease));
+        reader.drain(q);
+        return reader;
+    };
+    for (const bool alone : {false, true}) {
+        InputQueue q;
+        const ImGuiLikeReader reader = ctrl_a(q, alone);
+        EXPECT_EQ(reader.presses[kKeyA], 1) << (alone ? "Ctrl in a frame of its own" : "all in one go");
+        EXPECT_EQ(reader.presses_with_ctrl[kKeyA], 1) << (alone ? "Ctrl in a frame of its own" : "all in one go");
+        EXPECT_FALSE(reader.down[kKeyA]);
+        EXPECT_FALSE(reader.down[kLeftCtrl]);
+    }
 }
 
 TEST(InputQueue, CtrlShortcutsAreEditingKeys) {

@@ -4,7 +4,8 @@ label `viewer`): every key press and click that xdotool sends reaches the
 panels though the viewer draws only five frames a second (--slow-frames 200),
 forms of several numbers keep what was typed across Tab and apply on Enter,
 a double click on a dragged number types into it, digits typed into a field
-do not toggle methods (the shortcuts 1 to 5), the start card opens a preset,
+do not toggle methods (the shortcuts 1 to 5), Ctrl+A and slow typing reach a
+field though the viewer went idle between keys, the start card opens a preset,
 a Ctrl+click marks the picked vertex in every viewport and picks on any part
 of the white fuselage; and --play plays,
 a moving picture is drawn at --moving-samples (1 by default) while a still
@@ -202,6 +203,64 @@ class SlowFrames(InputHelpers, unittest.TestCase):
             time.sleep(1)
         self.assertEqual(observer["eye"], [4, 5, 6])
         self.assertEqual(observer["coi"], before["coi"])
+
+
+class IdleBetweenKeys(InputHelpers, unittest.TestCase):
+    """At the viewer's own frame rate, with the viewer gone idle (waiting for
+    events, drawing nothing) between a click and the keys, or between every
+    key of a slow typist: the first event wakes it alone, the rest arrive in
+    the frames after, split where quick keys never are."""
+
+    SPEC = "fixed:zyx:10,20,30"
+    NAMES = {":": "colon", ",": "comma"}
+
+    def setUp(self):
+        self.assertTrue(os.environ.get("DISPLAY"), "run under xvfb-run")
+        xvfb_viewer.ARGS = ARGS
+        self.start("--print-fields", "--open", "keys", size="1280x800")
+
+    def tearDown(self):
+        self.stop()
+
+    def cpu_ticks(self):
+        with open(f"/proc/{self.viewer.process.pid}/stat") as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+        return int(fields[11]) + int(fields[12])  # utime + stime
+
+    def assert_idle_for(self, seconds):
+        """The viewer draws nothing for `seconds` (a frame here is tens of ms of CPU)."""
+        time.sleep(0.3)  # its last frames after the event
+        before = self.cpu_ticks()
+        time.sleep(seconds)
+        used = (self.cpu_ticks() - before) / os.sysconf("SC_CLK_TCK")
+        self.assertLess(used, 0.05 * seconds, "the viewer did not go idle: the test would not test waking")
+
+    def spec_once_changed(self):
+        deadline = time.monotonic() + ARGS.timeout
+        while True:
+            spec = self.exported_keys()["keys"]["from"]
+            if spec != "fixed:xyz:0,90,0" or time.monotonic() > deadline:
+                return spec
+            time.sleep(0.5)
+
+    def test_ctrl_a_after_the_viewer_went_idle_selects_the_field(self):
+        # Ctrl woke the viewer alone; A's press, Ctrl's release and A's
+        # release came in the next frame, and ImGui read A without Ctrl
+        # (the field got "fxixed:..." from the caret at the click).
+        self.click_field("K0.spec")
+        self.assert_idle_for(0.7)
+        self.fast_keys("ctrl+a", *[self.NAMES.get(c, c) for c in self.SPEC], "Return")
+        self.assertEqual(self.spec_once_changed(), self.SPEC)
+
+    def test_a_slow_typist_idle_between_every_key_loses_nothing(self):
+        self.click_field("K0.spec")
+        xdotool("windowfocus", "--sync", self.window)
+        keys = ["ctrl+a", *[self.NAMES.get(c, c) for c in self.SPEC + "9"], "BackSpace", "Left", "Delete", "0",
+                "End", "Return"]
+        for k in keys:
+            xdotool("key", k)
+            time.sleep(0.3)  # past the four frames the viewer draws after an event
+        self.assertEqual(self.spec_once_changed(), self.SPEC)
 
 
 class StartCardAndPicking(InputHelpers, unittest.TestCase):

@@ -561,6 +561,7 @@ MaybeProblem set_tilt(Scenario& s, const Value& v, const Context&) {
 MaybeProblem set_fov(Scenario& s, const Value& v, const Context&) {
     if (auto p = check_range(v.number, 0, 180, true, true)) return p;
     s.observer.fov_deg = v.number;
+    s.observer.framing = Scenario::ObserverSettings::Framing::Fixed;  // the angle given is the angle used
     return std::nullopt;
 }
 
@@ -665,6 +666,7 @@ const std::vector<Field>& fields() {
         {"observer.fov_deg", Kind::Number, set_fov},
         {"observer.fov_axis", Kind::Choice,
          [](S& s, const Value& v, const Context&) {
+             s.observer.framing = S::ObserverSettings::Framing::Fixed;  // as set_fov
              return choose(kFovAxes, "fov_axis", v.text, s.observer.fov_axis);
          }},
         {"observer.framing", Kind::Choice,
@@ -1076,7 +1078,15 @@ std::optional<std::string> walk(const Json& object, const std::string& prefix,
             object.contains(std::string(e.b)))
             return path + ": give " + std::string(e.a) + " or " + std::string(e.b) + ", not both";
 
-    for (const auto& item : object.items()) {
+    // observer.framing after the other fields of its object, wherever the
+    // file has it: giving fov_deg or fov_axis chooses fixed framing (the
+    // angle given is the angle used) unless framing itself is given.
+    std::vector<Json::const_iterator> in_order;
+    for (auto it = object.cbegin(); it != object.cend(); ++it) in_order.push_back(it);
+    std::stable_partition(in_order.begin(), in_order.end(),
+                          [&](const Json::const_iterator& it) { return !(prefix == "observer" && it.key() == "framing"); });
+    for (const Json::const_iterator& it : in_order) {
+        const auto& item = it;
         const std::string key = prefix.empty() ? item.key() : prefix + "." + item.key();
         const std::string here = child_path(path, item.key());
         const Field* field = find_field(key);
@@ -1505,10 +1515,8 @@ std::string to_json(const Scenario& s) {
         o["up"] = vec_json(s.observer.up);
     o["fov_deg"] = s.observer.fov_deg;
     o["fov_axis"] = name_of(kFovAxes, s.observer.fov_axis);
-    // Written when it is not the default, so that the scenarios written
-    // before it existed are written as they were.
-    if (s.observer.framing != Scenario::ObserverSettings::Framing::Fixed)
-        o["framing"] = name_of(kFramings, s.observer.framing);
+    // Always: with fov_deg written, a file without it would read as fixed.
+    o["framing"] = name_of(kFramings, s.observer.framing);
     o["near"] = s.observer.near;
     o["far"] = s.observer.far;
     if (s.observer_arc) {

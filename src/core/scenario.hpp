@@ -112,9 +112,10 @@ struct Scenario {
         // bounding sphere about the point it turns about (scene/frame.hpp,
         // stage_matrices), so a wide cell shows the whole aircraft and a
         // model of any size fills its cell alike; fov_deg and fov_axis are
-        // then not used.
+        // then not used. Fit by default; a scenario (or --set) that gives
+        // fov_deg or fov_axis without framing is fixed, at the angle given.
         enum class Framing { Fixed, Fit };
-        Framing framing = Framing::Fixed;
+        Framing framing = Framing::Fit;
         double near = 0.1;
         double far = 100;
         friend bool operator==(const ObserverSettings&, const ObserverSettings&) = default;

@@ -346,6 +346,9 @@ Result<bool> apply_variant(const std::string& variant, Scenario& s, model::Model
         s.t = ts;
         s.frames.reset();
     } else if (variant == "fov-off-1-degree") {
+        // Fitted, the angle is computed: the one fit shows, fixed, wider.
+        if (s.observer.framing == Scenario::ObserverSettings::Framing::Fit)
+            s.observer = scene::observer_at_shown_angle(s, scene::radius_about_origin(m));
         s.observer.fov_deg += 1;
     } else if (variant == "light-changed") {
         // The light turned 10 degrees about world y.

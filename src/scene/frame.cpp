@@ -119,7 +119,13 @@ double time_at(const Sequence& seq, double t) {
 
 // The point a nose direction is drawn at: pushed out onto a sphere of radius
 // 1.3 so that the path stays visible around the model.
-Vec3 nose_point(const Mat3& rotation) { return 1.3 * unit_vector(rotation * Vec3{0, 0, 1}).value_or(Vec3{0, 0, 1}); }
+// The overlays that turn with the model about the origin reach this far
+// (world units: the model is fitted into [-1, 1] by default).
+constexpr double kNosePathRadius = 1.3, kLocalAxisLength = 1.25;
+
+Vec3 nose_point(const Mat3& rotation) {
+    return kNosePathRadius * unit_vector(rotation * Vec3{0, 0, 1}).value_or(Vec3{0, 0, 1});
+}
 
 // The world-space overlays of one viewport showing `shown` at t, whose
 // rotation is `rotation`.
@@ -139,9 +145,9 @@ std::vector<LineVertex> overlay_lines(const FrameSpec& spec, const Sequence& seq
             add_line(lines, {-2, -1.2, g}, {2, -1.2, g}, {0.4f, 0.4f, 0.45f, 1});
         }
     if (o.local_axes) {
-        add_line(lines, {0, 0, 0}, 1.25 * rotation.column(0), {1.0f, 0.55f, 0.55f, 1});
-        add_line(lines, {0, 0, 0}, 1.25 * rotation.column(1), {0.55f, 1.0f, 0.55f, 1});
-        add_line(lines, {0, 0, 0}, 1.25 * rotation.column(2), {0.6f, 0.75f, 1.0f, 1});
+        add_line(lines, {0, 0, 0}, kLocalAxisLength * rotation.column(0), {1.0f, 0.55f, 0.55f, 1});
+        add_line(lines, {0, 0, 0}, kLocalAxisLength * rotation.column(1), {0.55f, 1.0f, 0.55f, 1});
+        add_line(lines, {0, 0, 0}, kLocalAxisLength * rotation.column(2), {0.6f, 0.75f, 1.0f, 1});
     }
     if (o.nose_path) {
         // The nose tip's path over the whole motion: 64 steps a segment, at
@@ -289,6 +295,20 @@ double radius_about_origin(const model::Model& model) {
     return std::sqrt(most);
 }
 
+AngleOfView angle_of_view_in(const FrameSpec& spec, const Rect& viewport) {
+    AngleOfView out{spec.angle_of_view, spec.fov_on_smaller_side ? smaller_side(viewport) : spec.fov_axis};
+    if (spec.framing != Scenario::ObserverSettings::Framing::Fit) return out;
+    // Framed to fit: the model turns about the origin, so one sphere holds it
+    // at every orientation and t (a filmstrip's cells keep one scale), with
+    // the nose path and the local axes, which turn with it (fitted to the
+    // model alone, they ran off a tall cell's sides).
+    double framed = spec.model_radius;
+    if (framed > 0 && spec.overlays.nose_path) framed = std::max(framed, kNosePathRadius);
+    if (framed > 0 && spec.overlays.local_axes) framed = std::max(framed, kLocalAxisLength);
+    if (const auto fit = angle_framing_sphere(spec.observer, Vec3{0, 0, 0}, framed)) out = {*fit, smaller_side(viewport)};
+    return out;
+}
+
 StageMatrices stage_matrices(const FrameSpec& spec, const Rect& viewport,
                              const Mat3& object_rotation) {
     StageMatrices s;
@@ -296,16 +316,7 @@ StageMatrices stage_matrices(const FrameSpec& spec, const Rect& viewport,
     const auto basis = view_basis(spec.observer);
     // The scenario validated EYE != COI; a degenerate up has a fallback.
     s.world_to_eye = basis ? world_to_eye(*basis, spec.observer.eye) : Mat4::identity();
-    FovAxis axis = spec.fov_axis;
-    Radians angle = spec.angle_of_view;
-    if (spec.fov_on_smaller_side) axis = smaller_side(viewport);
-    // Framed to fit: the model turns about the origin, so one sphere holds it
-    // at every orientation and t (a filmstrip's cells keep one scale).
-    if (spec.framing == Scenario::ObserverSettings::Framing::Fit)
-        if (const auto fit = angle_framing_sphere(spec.observer, Vec3{0, 0, 0}, spec.model_radius)) {
-            axis = smaller_side(viewport);
-            angle = *fit;
-        }
+    const auto [angle, axis] = angle_of_view_in(spec, viewport);
     s.eye_to_clip = eye_to_clip({angle, axis,
                                  static_cast<double>(viewport.width) / std::max(1, viewport.height),
                                  spec.near, spec.far});

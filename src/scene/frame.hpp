@@ -49,7 +49,8 @@ struct FrameSpec {
     bool fov_on_smaller_side = false;
     // observer.framing "fit": each viewport's angle spans its smaller side
     // and frames a sphere of model_radius about the world origin (where the
-    // model turns: it is drawn at the origin) at kFitShare of that side; no
+    // model turns: it is drawn at the origin), grown to the nose path and
+    // the local axes where they are shown, at kFitShare of that side; no
     // radius known (0) or the eye inside the sphere: the angle as fixed.
     Scenario::ObserverSettings::Framing framing = Scenario::ObserverSettings::Framing::Fixed;
     double model_radius = 0;
@@ -93,6 +94,16 @@ inline constexpr double kFitShare = 0.9;
 // (Eq 2.6's half-angle tangent, scaled by 1 / kFitShare). None when the eye
 // is inside the sphere or the angle would reach 170 degrees.
 std::optional<Radians> angle_framing_sphere(const Observer& observer, Vec3 centre, double radius);
+
+// The angle of view `spec` gives `viewport` and the side it spans: fov_deg
+// along fov_axis (or the smaller side), or with observer.framing "fit" the
+// angle that frames the model, grown to the nose path and the local axes
+// where they are shown (they turn with it), as angle_framing_sphere does.
+struct AngleOfView {
+    Radians angle;
+    FovAxis axis;
+};
+AngleOfView angle_of_view_in(const FrameSpec& spec, const Rect& viewport);
 
 // The radius of the smallest sphere about the origin holding every vertex of
 // `model` (object space: where it turns).

@@ -3,6 +3,7 @@
 #include <atomic>
 
 #include <algorithm>
+#include <cmath>
 
 #include "model/gltf_loader.hpp"
 #include "model/rotation_channel.hpp"
@@ -68,6 +69,29 @@ FrameSpec frame_spec(const Scenario& s, std::size_t frame) {
     f.ts = grid ? ts : std::vector<double>{ts.at(frame)};
     f.observer = observer_for_frame(s, grid ? 0 : frame);
     return f;
+}
+
+Scenario::ObserverSettings observer_at_shown_angle(const Scenario& scenario, double model_radius,
+                                                   std::optional<FovAxis> axis) {
+    FrameSpec spec = frame_spec(scenario, 0);
+    spec.model_radius = model_radius;
+    const std::vector<Cell> cells = layout_cells(spec);
+    Scenario::ObserverSettings shown = scenario.observer;
+    if (cells.empty()) return shown;
+    const Rect& r = cells.front().rect;
+    const AngleOfView a = angle_of_view_in(spec, r);
+    const FovAxis wanted = axis.value_or(a.axis);
+    // Along the other side, the same picture's angle: the half angles'
+    // tangents are in the ratio of the sides (Eq 2.6).
+    double half_tangent = std::tan(0.5 * a.angle.value);
+    if (a.axis != wanted) {
+        const double aspect = double(r.width) / std::max(1, r.height);
+        half_tangent = a.axis == FovAxis::Horizontal ? half_tangent / aspect : half_tangent * aspect;
+    }
+    shown.fov_deg = std::clamp(to_degrees(2 * std::atan(half_tangent)), 1e-3, 179.0);
+    shown.fov_axis = wanted;
+    shown.framing = Scenario::ObserverSettings::Framing::Fixed;
+    return shown;
 }
 
 Result<Shot> Shot::create(const Scenario& scenario, ModelRef model) {

@@ -36,6 +36,14 @@ Result<bool> read_animation_keys(Scenario& scenario);
 // grid shows every t at once; single and row layouts show the frame's own t.
 FrameSpec frame_spec(const Scenario& scenario, std::size_t frame);
 
+// The observer at the fixed angle of view that shows in the scenario's
+// first viewport the picture its framing shows there: with fit framing, the
+// angle fit gives a model of `model_radius` (radius_about_origin); along
+// `axis`, or the side that angle spans. Where the viewer's wheel starts
+// zooming from, and what golden's fov-off-1-degree widens.
+Scenario::ObserverSettings observer_at_shown_angle(const Scenario& scenario, double model_radius,
+                                                   std::optional<FovAxis> axis = std::nullopt);
+
 // How many images the scenario makes (Shot::image_count), without running
 // a round-off experiment.
 std::size_t image_count(const Scenario& scenario);

@@ -1307,7 +1307,7 @@ void Viewer::panel_observer() {
     if (ImGui::Checkbox("fit the model to each viewport", &fit))
         state_.set_framing(fit ? Scenario::ObserverSettings::Framing::Fit : Scenario::ObserverSettings::Framing::Fixed);
     note_field("observer.framing");
-    hint_wrapped(fit ? "Left drag orbits, middle or Shift+left pans; fitted, the wheel changes the perspective, not the size."
+    hint_wrapped(fit ? "Left drag orbits, middle or Shift+left pans; the wheel and panning fix the angle fitted now (tick to fit again)."
                      : "Left drag orbits, middle or Shift+left pans, wheel zooms.");
     if (ImGui::Button("reset view (R)")) state_.reset_view();
 }

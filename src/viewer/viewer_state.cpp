@@ -1166,8 +1166,25 @@ void ViewerState::orbit(double dx_px, double dy_px, int viewport_width, int view
     scenario_.observer = orbited(scenario_.observer, dx_px, dy_px, viewport_width, viewport_height);
 }
 
+Scenario::ObserverSettings ViewerState::observer_at_shown_angle() const {
+    Scenario::ObserverSettings shown = scenario_.observer;
+    shown.fov_axis = cell_fov_axis();
+    if (shown.framing != Scenario::ObserverSettings::Framing::Fit) return shown;
+    return scene::observer_at_shown_angle(exported_scenario(), model_radius_, cell_fov_axis());
+}
+
+void ViewerState::fix_fitted_angle() {
+    if (scenario_.observer.framing != Scenario::ObserverSettings::Framing::Fit) return;
+    scenario_.observer = observer_at_shown_angle();
+    set_info("observer: a fixed angle of view from here (the one fitted); tick \"fit the model to each viewport\" to fit again");
+}
+
 void ViewerState::pan(double dx_px, double dy_px, int viewport_width, int viewport_height) {
     leave_arc();
+    // Fitted, the angle would widen as the model moved off the view axis
+    // (fit keeps its sphere in view) and the model would lag the mouse:
+    // panning takes the framing in hand, at the angle shown (nothing jumps).
+    fix_fitted_angle();
     // Along the axis the frame's angle of view spans (exported_scenario()).
     Scenario::ObserverSettings shown = scenario_.observer;
     shown.fov_axis = cell_fov_axis();
@@ -1179,6 +1196,10 @@ void ViewerState::pan(double dx_px, double dy_px, int viewport_width, int viewpo
 
 void ViewerState::zoom(double steps) {
     leave_arc();
+    // Fitted, the size is the same at any distance, and a wheel that only
+    // changed the perspective reads as broken: the wheel takes the size in
+    // hand, at the angle shown (nothing jumps), then nearer or farther.
+    fix_fitted_angle();
     scenario_.observer = zoomed(scenario_.observer, steps);
 }
 

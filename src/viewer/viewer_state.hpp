@@ -656,7 +656,8 @@ class ViewerState {
     // A scenario's observer_arc (up-vector-flip) is kept and followed: the eye
     // is on the arc at the current t, as `attitude shot` puts frame i at its t.
     // Orbit, pan, zoom and set_observer take the camera off the arc first
-    // (the eye stays where it is), and an Info message says so.
+    // (the eye stays where it is), and an Info message says so. Pan and
+    // zoom on a fitted view fix the angle it shows first (an Info says so).
     bool observer_on_arc() const { return scenario_.observer_arc.has_value(); }
     Scenario::ObserverSettings current_observer() const;  // eye on the arc at t when on one
     void orbit(double dx_px, double dy_px, int viewport_width, int viewport_height);
@@ -735,6 +736,11 @@ class ViewerState {
     void reset_editors();                  // one editor form and order per key, from the keys
     int clamped_key(int index) const { return std::clamp(index, 0, key_count() - 1); }
     void leave_arc();                      // the camera off the arc, where it is now
+    // The observer at the angle of view the first cell shows, fixed, along
+    // cell_fov_axis(): with fit framing, the angle fit gives that cell.
+    Scenario::ObserverSettings observer_at_shown_angle() const;
+    // Fit framing becomes fixed at observer_at_shown_angle() (pan, zoom).
+    void fix_fitted_angle();
     void set_error(std::string text);
     void set_info(std::string text);
 };

@@ -469,6 +469,10 @@ TEST(Framing, FitPutsTheModelsSphereAtNinetyPercentOfEachViewportsSmallerSide) {
     Scenario s = two_keys();
     s.observer.eye = {0, 0, 5};
     s.observer.framing = Scenario::ObserverSettings::Framing::Fit;
+    // The model's sphere alone: the overlays that turn with it (nose path
+    // 1.3, local axes 1.25) would grow it (the next test).
+    s.overlays.nose_path = false;
+    s.overlays.local_axes = false;
     auto shot = Shot::create(s, model_reaching({0, 1, 0}));
     ASSERT_TRUE(shot);
     const double a = std::asin(1.0 / 5);  // the sphere's half angle from the eye
@@ -501,6 +505,32 @@ TEST(Framing, FitPutsTheModelsSphereAtNinetyPercentOfEachViewportsSmallerSide) {
     const StageMatrices st = fixed->plan(0).viewports.at(0).stages;
     const Vec3 edge{std::tan(to_radians(12.0)) * 5, 0, 0};  // 12 degrees off the axis, at the origin's depth
     EXPECT_NEAR(ndc_of(st, edge).x, 1, 1e-9);
+}
+
+TEST(Framing, FitHoldsTheNosePathAndTheLocalAxesThatTurnWithTheModel) {
+    // A model reaching 1; its nose path is drawn at 1.3 and its axes reach
+    // 1.25: fitted to the model alone, a tall cell cut them off.
+    Scenario s = two_keys();
+    s.observer.eye = {0, 0, 5};
+    s.layout = Layout::Single;
+    s.methods = {Method::Slerp};
+    s.image.width = 256, s.image.height = 720;
+    const auto fitted_to = [&](bool nose_path, bool local_axes) {
+        s.overlays.nose_path = nose_path;
+        s.overlays.local_axes = local_axes;
+        auto shot = Shot::create(s, model_reaching({0, 1, 0}));
+        EXPECT_TRUE(shot);
+        return shot->plan(0).viewports.at(0).stages;
+    };
+    // Where the outline of a sphere of radius `r` about the origin lands across the cell.
+    const auto outline_x = [](const StageMatrices& st, double r) {
+        const double a = std::asin(r / 5);
+        return ndc_of(st, {5 * std::sin(a) * std::cos(a), 0, 5 - 5 * std::cos(a) * std::cos(a)}).x;
+    };
+    EXPECT_NEAR(outline_x(fitted_to(false, false), 1.0), kFitShare, 1e-9);
+    EXPECT_NEAR(outline_x(fitted_to(true, false), 1.3), kFitShare, 1e-9);
+    EXPECT_NEAR(outline_x(fitted_to(false, true), 1.25), kFitShare, 1e-9);
+    EXPECT_NEAR(outline_x(fitted_to(true, true), 1.3), kFitShare, 1e-9);
 }
 
 TEST(Framing, TheSphereIsAboutTheOriginAndOffAxisCentresAreCovered) {

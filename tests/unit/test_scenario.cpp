@@ -315,19 +315,39 @@ TEST(Scenario, WritingAndReadingBackGivesTheSameScenario) {
     }
 }
 
-TEST(Scenario, ObserverFramingIsFixedOrFitAndWrittenOnlyWhenFit) {
+TEST(Scenario, ObserverFramingIsFitByDefaultAndFixedWhereAnAngleOfViewIsGiven) {
     using Framing = Scenario::ObserverSettings::Framing;
-    EXPECT_EQ(parses(with_keys()).observer.framing, Framing::Fixed);
-    const Scenario fit = parses(with_keys(R"("observer": {"framing": "fit"})"));
-    EXPECT_EQ(fit.observer.framing, Framing::Fit);
-    EXPECT_NE(to_json(fit).find(R"("framing": "fit")"), std::string::npos) << to_json(fit);
-    EXPECT_EQ(to_json(parses(with_keys())).find("framing"), std::string::npos);
-    auto back = parse_scenario(to_json(fit), "exported.json", "");
-    ASSERT_TRUE(back.ok()) << back.error().message;
-    EXPECT_TRUE(*back == fit);
+    EXPECT_EQ(parses(with_keys()).observer.framing, Framing::Fit);
+    EXPECT_EQ(Scenario{}.observer.framing, Framing::Fit);
+    // An angle of view given is the angle used...
+    EXPECT_EQ(parses(with_keys(R"("observer": {"fov_deg": 30})")).observer.framing, Framing::Fixed);
+    EXPECT_EQ(parses(with_keys(R"("observer": {"fov_axis": "vertical"})")).observer.framing, Framing::Fixed);
+    // ...unless framing is given too, before or after it in the file.
+    for (const char* observer : {R"("observer": {"framing": "fit", "fov_deg": 30})",
+                                 R"("observer": {"fov_deg": 30, "framing": "fit"})",
+                                 R"("observer": {"framing": "fit", "fov_axis": "vertical", "fov_deg": 30})"}) {
+        const Scenario s = parses(with_keys(observer));
+        EXPECT_EQ(s.observer.framing, Framing::Fit) << observer;
+        EXPECT_EQ(s.observer.fov_deg, 30) << observer;
+    }
+    EXPECT_EQ(parses(with_keys(R"("observer": {"framing": "fixed"})")).observer.framing, Framing::Fixed);
+    // Written always (exports write fov_deg, which alone would read as fixed), and read back the same.
+    for (const char* observer : {R"("observer": {"framing": "fit"})", R"("observer": {"framing": "fixed"})",
+                                 R"("observer": {"fov_deg": 30})"}) {
+        const Scenario s = parses(with_keys(observer));
+        const std::string json = to_json(s);
+        EXPECT_NE(json.find(s.observer.framing == Framing::Fit ? R"("framing": "fit")" : R"("framing": "fixed")"),
+                  std::string::npos) << json;
+        auto back = parse_scenario(json, "exported.json", "");
+        ASSERT_TRUE(back.ok()) << back.error().message;
+        EXPECT_TRUE(*back == s) << observer;
+    }
     EXPECT_EQ(fails(with_keys(R"("observer": {"framing": "tight"})")),
               "s.json: $.observer.framing: unknown framing 'tight' (valid: fixed, fit)");
+    // Overrides in the order typed: the last word holds.
     Scenario s;
+    ASSERT_TRUE(apply_override(s, "observer.fov_deg", "30").ok());
+    EXPECT_EQ(s.observer.framing, Framing::Fixed);
     ASSERT_TRUE(apply_override(s, "observer.framing", "fit").ok());
     EXPECT_EQ(s.observer.framing, Framing::Fit);
 }

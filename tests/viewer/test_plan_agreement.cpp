@@ -60,6 +60,7 @@ void expect_same_frame(const ViewerState& state) {
 
 TEST(PlanAgreement, TheDefaultRow) {
     ViewerState state;
+    state.set_model_radius(aircraft().radius_about_origin);  // as the viewer's model load does (fit framing)
     state.set_frame_size(1283, 611);  // not divisible by five
     state.playback().set_t(0.37);
     expect_same_frame(state);
@@ -67,6 +68,7 @@ TEST(PlanAgreement, TheDefaultRow) {
 
 TEST(PlanAgreement, AfterNavigationAndEditing) {
     ViewerState state;
+    state.set_model_radius(aircraft().radius_about_origin);  // as the viewer's model load does (fit framing)
     ASSERT_TRUE(state.set_method_enabled(Method::EulerLerp, true));
     state.orbit(-120, 40, 300, 500);
     state.pan(15, 9, 300, 500);
@@ -78,6 +80,7 @@ TEST(PlanAgreement, AfterNavigationAndEditing) {
 
 TEST(PlanAgreement, OneMethodIsASingleViewport) {
     ViewerState state;
+    state.set_model_radius(aircraft().radius_about_origin);  // as the viewer's model load does (fit framing)
     for (Method m :
          {Method::MatrixLerp, Method::FixedLerp, Method::AxisAngleLerp, Method::ExpMapLerp})
         ASSERT_TRUE(state.set_method_enabled(m, false));
@@ -114,7 +117,59 @@ TEST(PlanAgreement, TheObserverPanelsFitSwitchIsTheScenariosFraming) {
     EXPECT_NE(state.exported_json().find(R"("framing": "fit")"), std::string::npos);
     expect_same_frame(state);
     state.set_framing(Scenario::ObserverSettings::Framing::Fixed);
-    EXPECT_EQ(state.exported_json().find("framing"), std::string::npos);
+    EXPECT_NE(state.exported_json().find(R"("framing": "fixed")"), std::string::npos);
+    expect_same_frame(state);
+}
+
+// Fitted, the size is the same at any distance: the wheel first fixes the
+// angle fit gave (the picture does not move), then zooms. In a row (the
+// fitted side is the cell's, as the viewer's) and in one wide viewport (fit
+// spans its height, the fixed angle its width).
+TEST(PlanAgreement, TheWheelOnAFittedViewFixesTheAngleItShowsThenZooms) {
+    for (const bool single : {false, true}) {
+        SCOPED_TRACE(single ? "one wide viewport" : "a row");
+        ViewerState state;
+        state.set_model_radius(aircraft().radius_about_origin);
+        if (single) {
+            for (Method m : {Method::MatrixLerp, Method::FixedLerp, Method::AxisAngleLerp, Method::ExpMapLerp})
+                ASSERT_TRUE(state.set_method_enabled(m, false));
+        }
+        state.set_frame_size(single ? 1200 : 1283, single ? 400 : 611);
+        ASSERT_EQ(state.scenario().observer.framing, Scenario::ObserverSettings::Framing::Fit);
+        const Rect cell = state.viewport_cells().front().rect;
+        const Mat4 fitted = state.stages_for(cell, Mat3::identity()).eye_to_clip;
+        const double distance = length(state.scenario().observer.eye - state.scenario().observer.coi);
+        state.zoom(0);
+        EXPECT_EQ(state.scenario().observer.framing, Scenario::ObserverSettings::Framing::Fixed);
+        // The same projection, up to the scalar the chapter's form puts in
+        // w (tan of the half angle along the side it spans): the same image.
+        const Mat4 fixed = state.stages_for(cell, Mat3::identity()).eye_to_clip;
+        const double k = fitted(3, 2) / fixed(3, 2);
+        for (int r = 0; r < 4; ++r)
+            for (int c = 0; c < 4; ++c) EXPECT_NEAR(k * fixed(r, c), fitted(r, c), 1e-12) << r << "," << c;
+        state.zoom(3);
+        EXPECT_NEAR(length(state.scenario().observer.eye - state.scenario().observer.coi), distance * 0.729, 1e-9);
+        expect_same_frame(state);
+    }
+}
+
+// A pan on a fitted view fixes the angle shown too (fitted, the angle would
+// widen as the model left the view axis and the model would lag the mouse):
+// the COI (the origin here) moves with the mouse, pixel for pixel.
+TEST(PlanAgreement, APanOnAFittedViewMovesTheModelWithTheMouse) {
+    ViewerState state;
+    state.set_model_radius(aircraft().radius_about_origin);
+    state.set_frame_size(1283, 611);
+    const Rect cell = state.viewport_cells().front().rect;
+    const auto screen_x_of_origin = [&] {
+        const StageMatrices st = state.stages_for(cell, Mat3::identity());
+        const Vec4 c = st.eye_to_clip * (st.world_to_eye * Vec4{0, 0, 0, 1});
+        return (c.x / c.w + 1) / 2 * cell.width;
+    };
+    const double before = screen_x_of_origin();
+    state.pan(40, 0, cell.width, cell.height);
+    EXPECT_EQ(state.scenario().observer.framing, Scenario::ObserverSettings::Framing::Fixed);
+    EXPECT_NEAR(screen_x_of_origin() - before, 40, 1e-6);
     expect_same_frame(state);
 }
 
@@ -123,6 +178,7 @@ TEST(PlanAgreement, EveryPreset) {
         ViewerState state;
         ASSERT_TRUE(state.open_preset(name, std::string(ATTITUDE_DATA_DIR) + "/scenarios"));
         if (state.roundoff_active()) continue;  // not an interpolation frame
+        state.set_model_radius(aircraft().radius_about_origin);
         state.playback().set_t(0.6);
         SCOPED_TRACE(name);
         expect_same_frame(state);
@@ -143,6 +199,7 @@ TEST(PlanAgreement, EveryPresetShowsTheWholeAircraftInEachCell) {
         ViewerState state;
         ASSERT_TRUE(state.open_preset(name, std::string(ATTITUDE_DATA_DIR) + "/scenarios"));
         if (state.roundoff_active()) continue;  // not an interpolation frame
+        state.set_model_radius(aircraft().radius_about_origin);
         ASSERT_EQ(state.scenario().model.path, kBuiltinAircraft) << name;
         for (const auto& [width, height] : {std::pair{1500, 860}, std::pair{1600, 300},
                                             std::pair{900, 900}, std::pair{1280, 720}}) {

@@ -563,9 +563,11 @@ class ViewerDrop(ViewerHelpers, unittest.TestCase):
         try:
             shot = os.path.join(reference, "shot.png")
             # The default comparison at the frame's size in its layout, the angle
-            # of view along the cells' smaller side as the viewer's export says.
+            # of view along the cells' smaller side as the viewer's export says,
+            # and its framing (fov_axis alone would choose fixed).
             subprocess.run([ARGS.attitude, "shot", "--set", f"size={self.frame[2]}x{self.frame[3]}", "--set", "layout=auto",
-                            "--set", "observer.fov_axis=" + scenario["observer"]["fov_axis"], "-o",
+                            "--set", "observer.fov_axis=" + scenario["observer"]["fov_axis"],
+                            "--set", "observer.framing=" + scenario["observer"]["framing"], "-o",
                             shot, "--backend", ARGS.backend, "--quiet"], check=True, timeout=ARGS.timeout)
             self.assertLessEqual(differing_fraction(rgb_pixels(path), rgb_pixels(shot), 2), 0.0002)
         finally:
@@ -586,9 +588,11 @@ class ViewerDrop(ViewerHelpers, unittest.TestCase):
         try:
             shot = os.path.join(reference, "shot.png")
             # The default comparison at the frame's size in its layout, the angle
-            # of view along the cells' smaller side as the viewer's export says.
+            # of view along the cells' smaller side as the viewer's export says,
+            # and its framing (fov_axis alone would choose fixed).
             subprocess.run([ARGS.attitude, "shot", "--set", f"size={self.frame[2]}x{self.frame[3]}", "--set", "layout=auto",
-                            "--set", "observer.fov_axis=" + scenario["observer"]["fov_axis"], "-o",
+                            "--set", "observer.fov_axis=" + scenario["observer"]["fov_axis"],
+                            "--set", "observer.framing=" + scenario["observer"]["framing"], "-o",
                             shot, "--backend", ARGS.backend, "--quiet"], check=True, timeout=ARGS.timeout)
             self.assertGreater(differing_fraction(rgb_pixels(path), rgb_pixels(shot), 8), 0.01,
                                "the dropped model looks like the aircraft")

@@ -1085,8 +1085,7 @@ std::optional<std::string> walk(const Json& object, const std::string& prefix,
     for (auto it = object.cbegin(); it != object.cend(); ++it) in_order.push_back(it);
     std::stable_partition(in_order.begin(), in_order.end(),
                           [&](const Json::const_iterator& it) { return !(prefix == "observer" && it.key() == "framing"); });
-    for (const Json::const_iterator& it : in_order) {
-        const auto& item = it;
+    for (const Json::const_iterator& item : in_order) {
         const std::string key = prefix.empty() ? item.key() : prefix + "." + item.key();
         const std::string here = child_path(path, item.key());
         const Field* field = find_field(key);

@@ -117,12 +117,13 @@ double time_at(const Sequence& seq, double t) {
     return t >= 1.0 ? seq.end_time() : seq.start_time() + t * (seq.end_time() - seq.start_time());
 }
 
-// The point a nose direction is drawn at: pushed out onto a sphere of radius
-// 1.3 so that the path stays visible around the model.
 // The overlays that turn with the model about the origin reach this far
-// (world units: the model is fitted into [-1, 1] by default).
+// (world units: the model is fitted into [-1, 1] by default); fit framing
+// holds them too (angle_of_view_in).
 constexpr double kNosePathRadius = 1.3, kLocalAxisLength = 1.25;
 
+// The point a nose direction is drawn at: pushed out onto a sphere of radius
+// kNosePathRadius so that the path stays visible around the model.
 Vec3 nose_point(const Mat3& rotation) {
     return kNosePathRadius * unit_vector(rotation * Vec3{0, 0, 1}).value_or(Vec3{0, 0, 1});
 }

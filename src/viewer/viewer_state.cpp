@@ -1166,16 +1166,10 @@ void ViewerState::orbit(double dx_px, double dy_px, int viewport_width, int view
     scenario_.observer = orbited(scenario_.observer, dx_px, dy_px, viewport_width, viewport_height);
 }
 
-Scenario::ObserverSettings ViewerState::observer_at_shown_angle() const {
-    Scenario::ObserverSettings shown = scenario_.observer;
-    shown.fov_axis = cell_fov_axis();
-    if (shown.framing != Scenario::ObserverSettings::Framing::Fit) return shown;
-    return scene::observer_at_shown_angle(exported_scenario(), model_radius_, cell_fov_axis());
-}
-
 void ViewerState::fix_fitted_angle() {
     if (scenario_.observer.framing != Scenario::ObserverSettings::Framing::Fit) return;
-    scenario_.observer = observer_at_shown_angle();
+    // The angle the first cell shows, along the side the viewer's angle spans.
+    scenario_.observer = scene::observer_at_shown_angle(exported_scenario(), model_radius_, cell_fov_axis());
     set_info("observer: a fixed angle of view from here (the one fitted); tick \"fit the model to each viewport\" to fit again");
 }
 

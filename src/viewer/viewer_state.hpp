@@ -736,10 +736,8 @@ class ViewerState {
     void reset_editors();                  // one editor form and order per key, from the keys
     int clamped_key(int index) const { return std::clamp(index, 0, key_count() - 1); }
     void leave_arc();                      // the camera off the arc, where it is now
-    // The observer at the angle of view the first cell shows, fixed, along
-    // cell_fov_axis(): with fit framing, the angle fit gives that cell.
-    Scenario::ObserverSettings observer_at_shown_angle() const;
-    // Fit framing becomes fixed at observer_at_shown_angle() (pan, zoom).
+    // Fit framing becomes fixed at the angle the first cell shows, along
+    // cell_fov_axis() (pan, zoom: scene::observer_at_shown_angle).
     void fix_fitted_angle();
     void set_error(std::string text);
     void set_info(std::string text);

@@ -1,8 +1,9 @@
 #version 450
 
-// OpenGL's multisample resolve (render::GlDevice::end_frame): one triangle
-// that covers the frame, from the vertex index alone (no vertex buffer).
-// Vulkan resolves in its render pass and does not use this pair.
+// The multisample resolve of both backends (GlDevice::resolve, Vulkan's
+// Passes::record_resolve): one triangle that covers the frame, from the
+// vertex index alone (no vertex buffer), scissored to each rectangle of the
+// frame's drawn area when the painter gives one (Device::set_drawn_area).
 #ifdef VULKAN
 #define VERTEX_INDEX gl_VertexIndex
 #else

@@ -69,6 +69,7 @@ find_package(ZLIB REQUIRED)
 find_package(Freetype REQUIRED)
 add_library(attitude_device STATIC
   render/painter.cpp
+  render/drawn_area.cpp
   render/label_font.cpp
   render/recording_device.cpp
   render/image.cpp

@@ -61,6 +61,7 @@ FILE_MODULES = {
     "render/painter.hpp": "device", "render/painter.cpp": "device",
     "render/label_font.hpp": "device", "render/label_font.cpp": "device", "render/font_face.hpp": "device",
     "render/recording_device.hpp": "device", "render/recording_device.cpp": "device",
+    "render/drawn_area.hpp": "device", "render/drawn_area.cpp": "device",
 }
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')

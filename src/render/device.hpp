@@ -132,6 +132,14 @@ public:
     // list is drawn over the ones before. A command whose indices or vertices
     // lie past the lists is skipped; clip rects may hold any int.
     virtual void draw_ui(const UiDrawList& ui) = 0;
+    // Where this frame's draw_mesh and draw_geometry reached, at most
+    // (render/drawn_area.hpp): outside these rectangles every sample still
+    // holds begin_frame's clear colour, so a multisampled device resolves
+    // only inside them and writes the clear colour elsewhere, the same
+    // pixels for less work. Call it after the frame's last draw_mesh and
+    // draw_geometry; until then (and in a frame without it) the whole frame
+    // is resolved.
+    virtual void set_drawn_area(const std::vector<Rect>& rects) = 0;
     // Resolves the samples and ends the frame; a window device also shows
     // it in its window (and presents it).
     virtual Result<bool> end_frame() = 0;

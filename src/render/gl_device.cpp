@@ -1,7 +1,8 @@
 // The OpenGL 4.5 core backend. Headless: a context from EGL (the surfaceless
 // or the device platform) or OSMesa, both opened with dlopen so that a machine
 // without them gets a message instead of a loader error, and frames drawn into
-// multisampled framebuffer objects, resolved, and read back. In a window
+// multisampled framebuffer objects, resolved (only where the frame's draws
+// reached when told: set_drawn_area), and read back. In a window
 // (GLFW): the same targets, the same pixels, and the resolved frame copied
 // into the window and swapped.
 //
@@ -20,6 +21,7 @@
 #include <cstring>
 #include <limits>
 #include <map>
+#include <optional>
 
 #include "render/depth_rects.hpp"
 #include "render/device.hpp"
@@ -302,6 +304,7 @@ public:
         gl_.DepthMask(GL_TRUE);
         gl_.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
         depth_written_.begin_frame(width, height);
+        drawn_area_.reset();
         frame_ = Frame::Drawing;
         return true;
     }
@@ -456,6 +459,8 @@ public:
         depth_written_.set_scissor({0, 0, width_, height_});
         gl_.BindVertexArray(0);
     }
+
+    void set_drawn_area(const std::vector<Rect>& rects) override { drawn_area_ = rects; }
 
     Result<bool> end_frame() override {
         if (!context_->make_current())
@@ -665,7 +670,10 @@ private:
     }
 
     // The samples' mean into the resolve colour, drawn by resolve.vert/.frag:
-    // one triangle over the frame, no depth, no blending.
+    // one triangle over the frame, no depth, no blending. With a drawn area
+    // (set_drawn_area), the clear colour everywhere (begin_frame's
+    // glClearColor, through the same sRGB encoding as the samples' clear)
+    // and the triangle scissored to each rectangle.
     void resolve() {
         gl_.BindFramebuffer(GL_FRAMEBUFFER, resolve_fbo_);
         gl_.Viewport(0, 0, width_, height_);
@@ -674,7 +682,19 @@ private:
         gl_.ActiveTexture(GL_TEXTURE2);
         gl_.BindTexture(GL_TEXTURE_2D_MULTISAMPLE, msaa_color_);
         gl_.BindVertexArray(empty_vao_);
-        gl_.DrawArrays(GL_TRIANGLES, 0, 3);
+        if (!drawn_area_) {
+            gl_.DrawArrays(GL_TRIANGLES, 0, 3);
+        } else {
+            gl_.Clear(GL_COLOR_BUFFER_BIT);
+            gl_.Enable(GL_SCISSOR_TEST);
+            for (const Rect& r : *drawn_area_) {
+                const PixelBox box = clamped_to_frame(r, width_, height_);
+                if (box.empty()) continue;
+                gl_.Scissor(box.x0, height_ - box.y1, box.x1 - box.x0, box.y1 - box.y0);
+                gl_.DrawArrays(GL_TRIANGLES, 0, 3);
+            }
+            gl_.Disable(GL_SCISSOR_TEST);
+        }
         gl_.BindVertexArray(0);
         gl_.BindTexture(GL_TEXTURE_2D_MULTISAMPLE, 0);
     }
@@ -774,6 +794,7 @@ private:
     DeviceInfo info_;
     GLuint line_program_ = 0;
     std::vector<UiDrawList> pending_ui_;  // a multisampled frame's interface, drawn after the resolve
+    std::optional<std::vector<Rect>> drawn_area_;  // set_drawn_area's, this frame; none: the whole frame
     std::array<float, 2> viewport_size_{1, 1};  // the current viewport's, pixels (wide lines)
     GLuint mesh_program_ = 0, overlay_program_ = 0, capture_program_ = 0, ui_program_ = 0, resolve_program_ = 0, ubo_ = 0;
     GLuint empty_vao_ = 0;  // the resolve triangle's: a core context draws only with a vertex array bound

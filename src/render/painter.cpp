@@ -1,7 +1,10 @@
 #include "render/painter.hpp"
 
+#include "render/drawn_area.hpp"
+
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <string>
 #include <utility>
 
@@ -143,9 +146,9 @@ std::size_t Painter::release_unused() {
     return released;
 }
 
-Result<MeshId> Painter::mesh_for(const scene::ModelRef& ref) {
+Result<const Painter::CachedModel*> Painter::mesh_for(const scene::ModelRef& ref) {
     for (const CachedModel& c : cache_)
-        if (c.id == ref.id) return c.mesh;
+        if (c.id == ref.id) return &c;
     if (!ref.model) return error("internal error: a plan draws a mesh without a model");
     CachedModel cached;
     cached.id = ref.id;
@@ -160,14 +163,20 @@ Result<MeshId> Painter::mesh_for(const scene::ModelRef& ref) {
         }
         cached.textures.push_back(*id);
     }
-    auto mesh = device_->create_mesh(mesh_upload(*ref.model, cached.textures));
+    const MeshUpload upload = mesh_upload(*ref.model, cached.textures);
+    auto mesh = device_->create_mesh(upload);
     if (!mesh) {
         release(cached);
         return mesh.error();
     }
     cached.mesh = *mesh;
+    static_assert(sizeof(MeshVertex) % sizeof(float) == 0 && offsetof(MeshVertex, position) == 0);
+    cached.box_corners = upload.vertices.empty()
+                             ? std::vector<std::array<float, 3>>{}
+                             : box_corners(upload.vertices.front().position, upload.vertices.size(),
+                                           sizeof(MeshVertex) / sizeof(float));
     cache_.push_back(std::move(cached));
-    return *mesh;
+    return &cache_.back();
 }
 
 GeometryId Painter::geometry(Topology topology, std::size_t index) {
@@ -180,7 +189,7 @@ GeometryId Painter::geometry(Topology topology, std::size_t index) {
 Result<bool> Painter::draw(const scene::Plan& plan, const UiDrawList* ui) {
     release_unused();
     // The mesh before the frame: an upload that fails leaves no frame begun.
-    MeshId mesh = -1;
+    const CachedModel* mesh = nullptr;
     const bool draws_mesh =
         std::any_of(plan.viewports.begin(), plan.viewports.end(), [](const scene::ViewportPlan& v) {
             return std::any_of(v.draws.begin(), v.draws.end(), [](const scene::Draw& d) {
@@ -206,27 +215,42 @@ Result<bool> Painter::draw(const scene::Plan& plan, const UiDrawList* ui) {
     auto begun = device_->begin_frame(plan.width, plan.height, plan.samples, plan.clear);
     if (!begun) return begun.error();
 
+    // Each viewport's draws and the frame's lines, and the box each reached
+    // (render/drawn_area.hpp), for the device's resolve.
+    std::vector<Rect> drawn;
+    const auto add_drawn = [&](const PixelBox& box) {
+        if (!box.empty()) drawn.push_back({box.x0, box.y0, box.x1 - box.x0, box.y1 - box.y0});
+    };
     std::size_t used_lines = 0, used_triangles = 0;
     const auto draw_geometry = [&](Topology topology, const std::vector<LineVertex>& vertices,
-                                   const DrawUniforms& u, const DrawState& state) {
+                                   const DrawUniforms& u, const DrawState& state, const Rect& viewport) {
         const GeometryId g =
             geometry(topology, topology == Topology::Lines ? used_lines++ : used_triangles++);
         device_->update_geometry(g, vertices);
         device_->draw_geometry(g, u, state);
+        return drawn_box(u, vertices, topology, viewport, plan.width, plan.height);
     };
     for (const scene::ViewportPlan& vp : plan.viewports) {
         device_->set_viewport(vp.rect);
+        PixelBox reached;
         for (const scene::Draw& d : vp.draws) {
-            if (const auto* m = std::get_if<scene::MeshDraw>(&d))
-                device_->draw_mesh(mesh, m->uniforms, m->state, m->opacity);
-            else if (const auto* g = std::get_if<scene::GeometryDraw>(&d))
-                draw_geometry(g->topology, g->vertices, g->uniforms, g->state);
+            if (const auto* m = std::get_if<scene::MeshDraw>(&d)) {
+                device_->draw_mesh(mesh->mesh, m->uniforms, m->state, m->opacity);
+                reached = hull(reached, drawn_box(m->uniforms, mesh->box_corners, vp.rect, plan.width, plan.height,
+                                                  kTrianglePad));
+            } else if (const auto* g = std::get_if<scene::GeometryDraw>(&d)) {
+                reached = hull(reached, draw_geometry(g->topology, g->vertices, g->uniforms, g->state, vp.rect));
+            }
         }
+        add_drawn(reached);
     }
     if (!plan.frame_lines.empty()) {
-        device_->set_viewport({0, 0, plan.width, plan.height});
-        draw_geometry(Topology::Lines, plan.frame_lines, plan.frame_uniforms, DrawState{false, false, false, false});
+        const Rect frame{0, 0, plan.width, plan.height};
+        device_->set_viewport(frame);
+        add_drawn(draw_geometry(Topology::Lines, plan.frame_lines, plan.frame_uniforms,
+                                DrawState{false, false, false, false}, frame));
     }
+    if (drawn_area_enabled_) device_->set_drawn_area(drawn);
     // The labels after every line.
     if (!labels.commands.empty()) device_->draw_ui(labels);
     if (ui) device_->draw_ui(*ui);

@@ -6,6 +6,7 @@
 // model), and the overlay buffers it reuses from frame to frame.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -37,6 +38,11 @@ class Painter {
     // draw, then read_pixels: what shot and golden write.
     Result<Image> draw_image(const scene::Plan& plan, const UiDrawList* ui = nullptr);
 
+    // Off: the device resolves the whole frame, not only where the frame's
+    // draws reached (Device::set_drawn_area). For the tests that prove the
+    // drawn area changes no pixel; on by default.
+    void set_drawn_area_enabled(bool enabled) { drawn_area_enabled_ = enabled; }
+
     // Models whose meshes are on the device now.
     std::size_t cached_models() const { return cache_.size(); }
     // Drops the meshes of models no ModelRef holds any more (draw does this
@@ -49,8 +55,11 @@ class Painter {
         std::weak_ptr<const model::Model> model;
         MeshId mesh = -1;
         std::vector<TextureId> textures;
+        // The corners of the box around the uploaded positions, which bound
+        // where a draw of the mesh lands (render/drawn_area.hpp).
+        std::vector<std::array<float, 3>> box_corners;
     };
-    Result<MeshId> mesh_for(const scene::ModelRef& model);
+    Result<const CachedModel*> mesh_for(const scene::ModelRef& model);
     GeometryId geometry(Topology topology, std::size_t index);
     void release(CachedModel& cached);
     void release_all();
@@ -69,6 +78,7 @@ class Painter {
     // Overlay buffers, reused in order each frame: lines and triangles.
     std::vector<GeometryId> lines_, triangles_;
     std::vector<CachedFont> fonts_;  // most recently used last
+    bool drawn_area_enabled_ = true;
 };
 
 }  // namespace attitude::render

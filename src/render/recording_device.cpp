@@ -118,6 +118,12 @@ void RecordingDevice::draw_ui(const UiDrawList& ui) {
     calls_.push_back(std::move(c));
 }
 
+void RecordingDevice::set_drawn_area(const std::vector<Rect>& rects) {
+    RecordedCall c = call(RecordedCall::Verb::SetDrawnArea);
+    c.rects = rects;
+    calls_.push_back(std::move(c));
+}
+
 Result<bool> RecordingDevice::end_frame() {
     if (!in_frame_) return error("recording device: end_frame without begin_frame");
     in_frame_ = false;
@@ -179,6 +185,8 @@ std::string verb_name(RecordedCall::Verb verb) {
             return "draw_geometry";
         case V::DrawUi:
             return "draw_ui";
+        case V::SetDrawnArea:
+            return "set_drawn_area";
         case V::EndFrame:
             return "end_frame";
         case V::ReadPixels:

@@ -27,6 +27,7 @@ struct RecordedCall {
         DrawMesh,
         DrawGeometry,
         DrawUi,
+        SetDrawnArea,
         EndFrame,
         ReadPixels,
     };
@@ -42,6 +43,7 @@ struct RecordedCall {
     std::vector<LineVertex> vertices;     // UpdateGeometry; DrawGeometry: what was drawn
     TextureDesc texture;                  // CreateTexture (its pixels are not kept)
     UiDrawList ui;                        // DrawUi: the list as drawn
+    std::vector<Rect> rects;              // SetDrawnArea
 };
 
 class RecordingDevice final : public Device {
@@ -64,6 +66,7 @@ class RecordingDevice final : public Device {
                    float opacity = 1.0f) override;
     void draw_geometry(GeometryId g, const DrawUniforms& u, const DrawState& s) override;
     void draw_ui(const UiDrawList& ui) override;
+    void set_drawn_area(const std::vector<Rect>& rects) override;
     Result<bool> end_frame() override;
     // A width x height image of zeros, once a frame has ended (as the real
     // devices: an error during a frame or before any).

@@ -2,8 +2,9 @@
 // (libvulkan.so.1) opened with dlopen and every entry point fetched through
 // vkGetInstanceProcAddr and vkGetDeviceProcAddr, so that a machine without
 // Vulkan gets a message instead of a loader error. Frames are drawn into a
-// multisampled sRGB colour target with a D32 depth target, resolved by the
-// render pass, copied to a host-visible buffer and read back. It mirrors
+// multisampled sRGB colour target with a D32 depth target, resolved by a
+// pass of ours (shaders/resolve.*, only where the frame's draws reached when
+// told: set_drawn_area), copied to a host-visible buffer and read back. It mirrors
 // gl_device.cpp draw for draw, the viewer's panels (draw_ui) included.
 //
 // The window device (create_vulkan_window) draws into exactly the same
@@ -243,16 +244,17 @@ public:
         if (VkResult r = vk_.vkBeginCommandBuffer(frame_cmd_, &begin); r != VK_SUCCESS) return vk_error("vkBeginCommandBuffer", r);
         recording_ = true;
         pending_ui_.clear();  // an abandoned frame's
-        VkClearValue clears[3]{};
+        clear_ = clear;
+        drawn_area_.reset();
+        VkClearValue clears[2]{};
         clears[0].color = {{clear.r, clear.g, clear.b, clear.a}};
         clears[1].depthStencil = {1.0f, 0};
-        clears[2].color = clears[0].color;
         VkRenderPassBeginInfo rp{};
         rp.sType = VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO;
         rp.renderPass = targets_.pass;
         rp.framebuffer = targets_.framebuffer;
         rp.renderArea = {{0, 0}, {static_cast<std::uint32_t>(width), static_cast<std::uint32_t>(height)}};
-        rp.clearValueCount = samples > 1 ? 3 : 2;
+        rp.clearValueCount = 2;
         rp.pClearValues = clears;
         vk_.vkCmdBeginRenderPass(frame_cmd_, &rp, VK_SUBPASS_CONTENTS_INLINE);
         // The whole frame, no scissor to speak of (GL: glViewport, scissor off).
@@ -406,12 +408,14 @@ public:
         depth_written_.set_scissor({0, 0, targets_.width, targets_.height});
     }
 
+    void set_drawn_area(const std::vector<Rect>& rects) override { drawn_area_ = rects; }
+
     Result<bool> end_frame() override {
         if (!recording_) return error("Vulkan: end_frame without begin_frame");
         recording_ = false;
         vk_.vkCmdEndRenderPass(frame_cmd_);
         if (targets_.samples > 1) {
-            passes_.record_resolve(frame_cmd_, targets_);
+            passes_.record_resolve(frame_cmd_, targets_, clear_, drawn_area_);
             bound_pipeline_ = VK_NULL_HANDLE;
             // The interface over the resolved frame (draw_ui), in the
             // resolve pass, then the pass ends.
@@ -637,6 +641,8 @@ private:
     bool recording_ = false, viewport_empty_ = false;
     std::array<float, 2> viewport_size_{1, 1};  // the current viewport's, pixels (wide lines)
     std::vector<UiDrawList> pending_ui_;         // a multisampled frame's interface, drawn after the resolve
+    Color clear_;                                // begin_frame's, for the resolve pass's clear
+    std::optional<std::vector<Rect>> drawn_area_;  // set_drawn_area's, this frame; none: the whole frame
     bool in_resolve_pass_ = false;
     bool frame_ended_ = false;      // targets_ hold a frame end_frame ended
     bool frame_read_back_ = false;  // ... and targets_.readback holds its pixels

@@ -9,6 +9,8 @@
 #include <string>
 #include <utility>
 
+#include "render/frame_checks.hpp"
+
 namespace attitude::render::vk {
 
 // ---- set-up -----------------------------------------------------------------------
@@ -58,7 +60,8 @@ Result<bool> Passes::init_resolve() {
     VkAttachmentDescription a{};
     a.format = kColorFormat;
     a.samples = VK_SAMPLE_COUNT_1_BIT;
-    a.loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+    // Cleared: record_resolve may draw only where the frame's draws reached.
+    a.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
     a.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
     a.stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
     a.stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
@@ -253,22 +256,39 @@ Result<bool> Passes::init_capture() {
 
 // ---- the resolve pass, recorded ---------------------------------------------------
 
-void Passes::record_resolve(VkCommandBuffer cmd, const Targets& t) const {
+void Passes::record_resolve(VkCommandBuffer cmd, const Targets& t, const Color& clear,
+                            const std::optional<std::vector<Rect>>& drawn_area) const {
     const Vk& vk = ctx_.vk;
+    VkClearValue cleared{};
+    cleared.color = {{clear.r, clear.g, clear.b, clear.a}};
     VkRenderPassBeginInfo rp{};
     rp.sType = VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO;
     rp.renderPass = resolve_.pass;
     rp.framebuffer = t.resolve_framebuffer;
     rp.renderArea = {{0, 0},
                      {static_cast<std::uint32_t>(t.width), static_cast<std::uint32_t>(t.height)}};
+    rp.clearValueCount = 1;
+    rp.pClearValues = &cleared;
     vk.vkCmdBeginRenderPass(cmd, &rp, VK_SUBPASS_CONTENTS_INLINE);
     vk.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, resolve_.pipeline);
     const VkViewport viewport{0, 0, float(t.width), float(t.height), 0.0f, 1.0f};
     vk.vkCmdSetViewport(cmd, 0, 1, &viewport);
-    vk.vkCmdSetScissor(cmd, 0, 1, &rp.renderArea);
     vk.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, resolve_.layout, 0, 1,
                                &resolve_.set, 0, nullptr);
-    vk.vkCmdDraw(cmd, 3, 1, 0, 0);
+    if (!drawn_area) {
+        vk.vkCmdSetScissor(cmd, 0, 1, &rp.renderArea);
+        vk.vkCmdDraw(cmd, 3, 1, 0, 0);
+        return;
+    }
+    // Only where the frame's draws reached; the pass's clear elsewhere.
+    for (const Rect& r : *drawn_area) {
+        const PixelBox box = clamped_to_frame(r, t.width, t.height);
+        if (box.empty()) continue;
+        const VkRect2D scissor{{box.x0, box.y0},
+                               {static_cast<std::uint32_t>(box.x1 - box.x0), static_cast<std::uint32_t>(box.y1 - box.y0)}};
+        vk.vkCmdSetScissor(cmd, 0, 1, &scissor);
+        vk.vkCmdDraw(cmd, 3, 1, 0, 0);
+    }
 }
 
 // ---- frame targets ----------------------------------------------------------------

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -53,8 +54,11 @@ class Passes {
     Result<Targets> make_targets(int width, int height, int samples, VkSampler sampler);
     // Records the resolve pass (init_resolve) into the frame's commands,
     // leaving it open: the device draws its interface over the resolved
-    // frame (Program::Ui with after_resolve) and then ends it.
-    void record_resolve(VkCommandBuffer cmd, const Targets& t) const;
+    // frame (Program::Ui with after_resolve) and then ends it. The pass
+    // clears to `clear`, the frame's clear colour, and resolves the whole
+    // frame, or only `drawn_area` (Device::set_drawn_area) when given.
+    void record_resolve(VkCommandBuffer cmd, const Targets& t, const Color& clear,
+                        const std::optional<std::vector<Rect>>& drawn_area) const;
 
     // ---- draws (vk_pipelines.cpp) ----
 

@@ -8,6 +8,7 @@
 add_executable(attitude_render_tests test_render.cpp)
 target_link_libraries(attitude_render_tests PRIVATE attitude_render attitude_core GTest::gtest_main attitude_warnings)
 target_compile_definitions(attitude_render_tests PRIVATE ATTITUDE_AIRCRAFT="${PROJECT_SOURCE_DIR}/assets/aircraft.glb"
+  ATTITUDE_DATA_DIR="${PROJECT_SOURCE_DIR}/assets"
   ATTITUDE_TEXTURED_MODEL="${PROJECT_SOURCE_DIR}/tests/model/fixtures/textured.gltf")
 gtest_discover_tests(attitude_render_tests TEST_FILTER "Backends/*/gl" NO_PRETTY_VALUES
   PROPERTIES LABELS gl DISCOVERY_TIMEOUT 60)

@@ -13,6 +13,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <functional>
 #include <memory>
 #include <set>
 #include <string>
@@ -20,7 +23,9 @@
 #include <vector>
 
 #include "backends.hpp"
+#include "core/scenario.hpp"
 #include "read_frame.hpp"
+#include "scene/shot.hpp"
 
 namespace attitude::render {
 namespace {
@@ -446,6 +451,181 @@ TEST_P(Render, AFilmstripGridDrawsEveryCell) {
                 lit += image.pixel(x, y)[0] > 150;
         EXPECT_GT(lit, 50) << method_id(plan.method) << " t=" << plan.t;
     }
+}
+
+// A device between the painter and the one under test that forwards every
+// verb, and can put other rectangles in set_drawn_area's place (the wrong
+// area the test below gives to show that a device honours it) and keeps the
+// last area it was told.
+class AreaOverride final : public Device {
+  public:
+    explicit AreaOverride(Device& d) : d_(&d) {}
+    std::function<std::vector<Rect>(const std::vector<Rect>&)> replace;
+    std::vector<Rect> last_area;
+
+    const DeviceInfo& info() const override { return d_->info(); }
+    Result<MeshId> create_mesh(const MeshUpload& m) override { return d_->create_mesh(m); }
+    void destroy_mesh(MeshId m) override { d_->destroy_mesh(m); }
+    Result<TextureId> create_texture(const TextureDesc& t) override { return d_->create_texture(t); }
+    void destroy_texture(TextureId t) override { d_->destroy_texture(t); }
+    GeometryId create_geometry(Topology t) override { return d_->create_geometry(t); }
+    void update_geometry(GeometryId g, const std::vector<LineVertex>& v) override { d_->update_geometry(g, v); }
+    void destroy_geometry(GeometryId g) override { d_->destroy_geometry(g); }
+    LiveObjects live_objects() const override { return d_->live_objects(); }
+    Result<bool> begin_frame(int w, int h, int samples, Color clear) override { return d_->begin_frame(w, h, samples, clear); }
+    void set_viewport(Rect r) override { d_->set_viewport(r); }
+    void draw_mesh(MeshId m, const DrawUniforms& u, const DrawState& s, float opacity) override { d_->draw_mesh(m, u, s, opacity); }
+    void draw_geometry(GeometryId g, const DrawUniforms& u, const DrawState& s) override { d_->draw_geometry(g, u, s); }
+    void draw_ui(const UiDrawList& ui) override { d_->draw_ui(ui); }
+    void set_drawn_area(const std::vector<Rect>& rects) override {
+        last_area = replace ? replace(rects) : rects;
+        d_->set_drawn_area(last_area);
+    }
+    Result<bool> end_frame() override { return d_->end_frame(); }
+    Result<Image> read_pixels() override { return d_->read_pixels(); }
+    Result<std::vector<std::array<float, 4>>> capture_clip_positions(MeshId m, const DrawUniforms& u) override {
+        return d_->capture_clip_positions(m, u);
+    }
+
+  private:
+    Device* d_;
+};
+
+// Plans whose draws reach in every way the drawn area must bound: a row and
+// a filmstrip grid (fit framing), the eye inside the aircraft and close
+// behind its tail (points at and behind the eye plane), the singular matrix
+// lerp (a flattened model), wide lines, two samples, a transparent frame,
+// a triangle across the eye plane, and the round-off experiment
+// (frame-wide lines, no mesh).
+std::vector<std::pair<std::string, scene::Plan>> drawn_area_plans(const scene::ModelRef& model) {
+    std::vector<std::pair<std::string, scene::Plan>> plans;
+    FrameSpec s = make_spec("fixed:xyz:0,90,0", "fixed:xyz:90,45,90");
+    s.framing = Scenario::ObserverSettings::Framing::Fit;
+    s.model_radius = 0.87;  // the aircraft fit to the unit cube
+    plans.emplace_back("row", scene::plan_frame(s, model));
+    FrameSpec grid = s;
+    grid.layout = Layout::Grid;
+    grid.ts = {0, 0.25, 0.5, 0.75, 1};
+    grid.width = grid.height = 400;
+    plans.emplace_back("grid", scene::plan_frame(grid, model));
+    for (const Vec3& eye : {Vec3{0, 0, 0.05}, Vec3{0, 0.1, -0.45}, Vec3{0.2, 0.05, 0.3}}) {
+        FrameSpec close = s;
+        close.observer.eye = eye;
+        close.near = 0.01;
+        close.framing = Scenario::ObserverSettings::Framing::Fixed;
+        plans.emplace_back("eye at " + std::to_string(eye.x) + "," + std::to_string(eye.y) + "," + std::to_string(eye.z),
+                           scene::plan_frame(close, model));
+    }
+    FrameSpec singular = make_spec("axis:0,1,0:90", "axis:0,1,0:-90");
+    plans.emplace_back("singular matrix lerp", scene::plan_frame(singular, model));
+    FrameSpec wide = s;
+    wide.overlays.line_width = 9.0;
+    plans.emplace_back("9 px lines", scene::plan_frame(wide, model));
+    FrameSpec two = s;
+    two.samples = 2;
+    plans.emplace_back("2 samples", scene::plan_frame(two, model));
+    FrameSpec clear = s;
+    clear.transparent = true;
+    plans.emplace_back("transparent", scene::plan_frame(clear, model));
+    // By hand: a triangle from two corners in front of the eye to one behind
+    // it (clip w = z). The GPU clips it at w = 0, and what it shows runs
+    // from the front corners to the viewport's top right, where the corner
+    // behind projects to the bottom left: only the whole viewport bounds it.
+    scene::Plan crossing;
+    crossing.width = 160, crossing.height = 90, crossing.samples = 4;
+    crossing.clear = {0.1f, 0.1f, 0.1f, 1};
+    scene::GeometryDraw triangle;
+    triangle.topology = Topology::Triangles;
+    triangle.vertices = {{{0, 0, 2}, {1, 1, 1, 1}}, {{0.2f, 0, 2}, {1, 1, 1, 1}}, {{1, 1, -1}, {1, 1, 1, 1}}};
+    triangle.uniforms.object_to_world = triangle.uniforms.world_to_eye = triangle.uniforms.normal_to_world =
+        {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+    triangle.uniforms.eye_to_clip = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0};
+    triangle.state = DrawState{false, false, false, false};
+    scene::ViewportPlan whole_frame;
+    whole_frame.rect = {0, 0, 160, 90};
+    whole_frame.draws.emplace_back(triangle);
+    crossing.viewports.push_back(whole_frame);
+    plans.emplace_back("a triangle across the eye plane", crossing);
+    auto roundoff = load_preset("round-off", std::string(ATTITUDE_DATA_DIR) + "/scenarios");
+    EXPECT_TRUE(roundoff) << roundoff.error().message;
+    if (roundoff) {
+        roundoff->roundoff->frames = 360;
+        roundoff->image.width = 320, roundoff->image.height = 180;
+        auto shot = scene::Shot::create(*roundoff, model);
+        EXPECT_TRUE(shot) << shot.error().message;
+        if (shot) plans.emplace_back("round-off", shot->plan(0));
+    }
+    return plans;
+}
+
+// The resolve limited to where the draws reached (Device::set_drawn_area,
+// render/drawn_area.hpp) writes the same bytes as the resolve of the whole
+// frame, for every plan above; and the area is smaller than the frame where
+// it can be (else this would compare the whole resolve with itself; the
+// grid's small cells are full).
+TEST_P(Render, ResolvingOnlyTheDrawnAreaChangesNoPixel) {
+    AreaOverride told(device());
+    Painter limited(told), whole(device());
+    whole.set_drawn_area_enabled(false);
+    const scene::ModelRef model = scene::share_model(this->model());
+    for (const auto& [name, plan] : drawn_area_plans(model)) {
+        auto a = limited.draw_image(plan);
+        auto b = whole.draw_image(plan);
+        ASSERT_TRUE(a.ok() && b.ok()) << name;
+        EXPECT_EQ(differing(*a, *b), 0) << name << ": largest difference " << max_difference(*a, *b);
+        std::int64_t covered = 0;
+        for (const Rect& r : told.last_area) covered += std::int64_t{r.width} * r.height;
+        if (name == "row" || name == "2 samples" || name == "transparent") {
+            EXPECT_LT(covered, std::int64_t{plan.width} * plan.height * 3 / 4) << name << ": the area is not smaller";
+        }
+    }
+}
+
+// The sibling that proves the comparison above can fail: told a smaller
+// area than the draws reached, a device resolves only there. Inside it the
+// pixels are the whole resolve's, outside every one is the clear colour,
+// and so the image differs from the whole resolve.
+TEST_P(Render, ADeviceResolvesOnlyTheDrawnAreaItIsTold) {
+    const scene::ModelRef model = scene::share_model(this->model());
+    const scene::Plan plan = scene::plan_frame(make_spec("fixed:xyz:0,90,0", "fixed:xyz:90,45,90"), model);
+    Painter whole(device());
+    whole.set_drawn_area_enabled(false);
+    auto full = whole.draw_image(plan);
+    ASSERT_TRUE(full.ok()) << full.error().message;
+    AreaOverride told(device());
+    // Each rectangle's left half only.
+    told.replace = [](const std::vector<Rect>& rects) {
+        std::vector<Rect> halves;
+        for (Rect r : rects) halves.push_back({r.x, r.y, r.width / 2, r.height});
+        return halves;
+    };
+    Painter painter(told);
+    auto cut = painter.draw_image(plan);
+    ASSERT_TRUE(cut.ok()) << cut.error().message;
+    ASSERT_FALSE(told.last_area.empty());
+    const auto in_area = [&](int x, int y) {
+        for (const Rect& r : told.last_area)
+            if (x >= r.x && x < r.x + r.width && y >= r.y && y < r.y + r.height) return true;
+        return false;
+    };
+    // The labels are drawn after the resolve, over any pixel: compare below them.
+    const int below_labels = plan.height / 3;
+    int inside = 0, outside_not_clear = 0, inside_wrong = 0;
+    const std::uint8_t* clear = full->pixel(0, plan.height - 1);
+    for (int y = below_labels; y < plan.height; ++y)
+        for (int x = 0; x < plan.width; ++x) {
+            const std::uint8_t* got = cut->pixel(x, y);
+            if (in_area(x, y)) {
+                ++inside;
+                inside_wrong += std::memcmp(got, full->pixel(x, y), 4) != 0;
+            } else {
+                outside_not_clear += std::memcmp(got, clear, 4) != 0;
+            }
+        }
+    EXPECT_GT(inside, 1000);
+    EXPECT_EQ(inside_wrong, 0);
+    EXPECT_EQ(outside_not_clear, 0);
+    EXPECT_GT(differing(*full, *cut), 500) << "the cut area's image is the whole resolve's";
 }
 
 // A model replaced by another leaves the device: the painter frees the old

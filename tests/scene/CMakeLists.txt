@@ -5,6 +5,7 @@ add_executable(attitude_scene_tests
   test_sequence_plan.cpp
   test_roundoff_plan.cpp
   test_painter.cpp
+  test_drawn_area.cpp
   test_frame_checks.cpp)
 target_link_libraries(attitude_scene_tests PRIVATE attitude_device attitude_scene GTest::gtest_main attitude_warnings)
 target_compile_definitions(attitude_scene_tests PRIVATE ATTITUDE_DATA_DIR="${PROJECT_SOURCE_DIR}/assets")

@@ -5,11 +5,14 @@
 #include <cmath>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <string>
 #include <variant>
 #include <vector>
 
 #include "core/orientation_spec.hpp"
+#include "render/drawn_area.hpp"
 #include "render/frame_checks.hpp"
 #include "render/painter.hpp"
 #include "render/recording_device.hpp"
@@ -95,6 +98,15 @@ void expect_drawn_exactly(const scene::Plan& plan, const std::vector<RecordedCal
         EXPECT_EQ(c.vertices.size(), plan.frame_lines.size());
         EXPECT_FALSE(c.state.depth_test);
     }
+    // Where the draws reached, after the last of them: at most a rectangle
+    // per viewport and one for the frame's lines, each inside the frame.
+    const RecordedCall& area = next(Verb::SetDrawnArea);
+    EXPECT_LE(area.rects.size(), plan.viewports.size() + (plan.frame_lines.empty() ? 0 : 1));
+    for (const Rect& r : area.rects) {
+        EXPECT_TRUE(r.width > 0 && r.height > 0 && r.x >= 0 && r.y >= 0 && r.x + r.width <= plan.width &&
+                    r.y + r.height <= plan.height)
+            << r.x << "," << r.y << " " << r.width << "x" << r.height;
+    }
     if (!plan.labels.empty()) {
         // After every line: the labels as one list of quads on the font's
         // atlas, each run cut to its viewport.
@@ -112,6 +124,52 @@ void expect_drawn_exactly(const scene::Plan& plan, const std::vector<RecordedCal
     }
     next(Verb::EndFrame);
     EXPECT_EQ(i, frame.size()) << said(frame);
+}
+
+// The drawn area the painter reports (Device::set_drawn_area) holds every
+// vertex of every draw where the stages put it, and for the aircraft of a
+// row it is a small part of the frame: the resolve skips the rest.
+TEST(Painter, TellsTheDeviceWhereTheDrawsReached) {
+    RecordingDevice device;
+    Painter painter(device);
+    const scene::Plan plan = plan_of(gimbal_lock_row(), aircraft());
+    ASSERT_TRUE(painter.draw(plan));
+    const std::vector<RecordedCall> frame = device.last_frame();
+    const auto area = std::find_if(frame.begin(), frame.end(), [](const RecordedCall& c) { return c.verb == Verb::SetDrawnArea; });
+    ASSERT_NE(area, frame.end()) << said(frame);
+    ASSERT_EQ(area->rects.size(), plan.viewports.size());
+    const auto inside = [](const PixelBox& p, const Rect& r) {
+        return p.x0 >= r.x && p.y0 >= r.y && p.x1 <= r.x + r.width && p.y1 <= r.y + r.height;
+    };
+    std::int64_t area_pixels = 0;
+    for (const Rect& r : area->rects) area_pixels += std::int64_t{r.width} * r.height;
+    std::size_t viewports = 0, vertices = 0;
+    Rect vp;
+    for (const RecordedCall& c : frame) {
+        if (c.verb == Verb::SetViewport) vp = c.rect, ++viewports;
+        if (c.verb != Verb::DrawMesh && c.verb != Verb::DrawGeometry) continue;
+        ASSERT_GT(viewports, 0u);
+        ASSERT_LE(viewports, area->rects.size());
+        const Rect& reached = area->rects[viewports - 1];
+        // Each vertex alone, through the same stages, unpadded: inside.
+        std::vector<std::array<float, 3>> at;
+        if (c.verb == Verb::DrawMesh) {
+            for (const MeshVertex& v : device.mesh(c.id).vertices) at.push_back({v.position[0], v.position[1], v.position[2]});
+        } else {
+            for (const LineVertex& v : c.vertices) at.push_back({v.position[0], v.position[1], v.position[2]});
+        }
+        for (const auto& p : at) {
+            const PixelBox landed = drawn_box(c.uniforms, {p}, vp, plan.width, plan.height, 0.0);
+            if (landed.empty()) continue;  // outside the viewport
+            ++vertices;
+            ASSERT_TRUE(inside(landed, reached)) << verb_name(c.verb) << " in viewport " << viewports;
+        }
+    }
+    EXPECT_GT(vertices, 1000u);
+    EXPECT_EQ(viewports, plan.viewports.size());
+    // The five aircraft of a 640x360 row cover well under half of it.
+    EXPECT_LT(area_pixels, std::int64_t{plan.width} * plan.height / 2);
+    EXPECT_GT(area_pixels, std::int64_t{plan.width} * plan.height / 20);
 }
 
 TEST(Painter, DrawsTheRowPlanExactly) {

@@ -31,8 +31,9 @@ PixelBox projected_box(const DrawUniforms& u, std::size_t count, PositionOf posi
     double x_lo = std::numeric_limits<double>::infinity(), y_lo = x_lo, x_hi = -x_lo, y_hi = -x_lo;
     for (std::size_t i = 0; i < count; ++i) {
         const std::array<float, 3> p = position_of(i);
+        const std::array<double, 4> object{double(p[0]), double(p[1]), double(p[2]), 1.0};
         const std::array<double, 4> clip =
-            times(u.eye_to_clip, times(u.world_to_eye, times(u.object_to_world, {p[0], p[1], p[2], 1.0})));
+            times(u.eye_to_clip, times(u.world_to_eye, times(u.object_to_world, object)));
         // The GPU clips a primitive that crosses w = 0 in homogeneous space:
         // the visible part's projection is not bounded by the points'. (For
         // a wide line shaders/wide_line.geom moves an end to w = 1e-5 along

@@ -5,16 +5,12 @@
 #include <cstdio>
 #include <set>
 
+#include "core/ascii.hpp"
 #include "core/atomic_file.hpp"
 
 namespace attitude::cli {
 
 namespace {
-
-std::string lowercase(std::string s) {
-    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    return s;
-}
 
 std::string known_list() {
     std::string s;
@@ -93,7 +89,7 @@ Result<OutputTarget> parse_output(const std::string& typed) {
     const std::size_t dot = file.rfind('.');
     if (dot == std::string::npos || dot == 0)
         return bad("no extension (attitude writes " + known_list() + "; a sequence: frame-%04d.png)");
-    const std::string extension = lowercase(file.substr(dot));
+    const std::string extension = ascii_lower(file.substr(dot));
     const auto& known = output_extensions();
     if (std::find(known.begin(), known.end(), extension) == known.end())
         return bad("unknown image type '" + file.substr(dot) + "' (attitude writes " + known_list() + ")");

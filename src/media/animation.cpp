@@ -4,12 +4,12 @@
 
 #include <dlfcn.h>
 
-#include <algorithm>
-#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
 #include <system_error>
+
+#include "core/ascii.hpp"
 
 namespace attitude::media {
 
@@ -19,8 +19,7 @@ const std::vector<std::string>& animation_extensions() {
 }
 
 std::optional<AnimationKind> animation_kind(const std::string& extension) {
-    std::string e = extension;
-    std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    const std::string e = ascii_lower(extension);
     if (e == ".mp4") return AnimationKind::Mp4;
     if (e == ".webm") return AnimationKind::WebM;
     if (e == ".gif") return AnimationKind::Gif;

@@ -10,23 +10,18 @@
 #include <GLFW/glfw3.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cstdio>
 #include <cstring>
 #include <tuple>
 #include <utility>
+
+#include "core/ascii.hpp"
 
 namespace attitude::render::vk {
 
 namespace {
 
 constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
-
-std::string lower(std::string s) {
-    for (char& c : s)
-        c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return s;
-}
 
 std::string version_string(std::uint32_t v) {
     return std::to_string(VK_API_VERSION_MAJOR(v)) + "." + std::to_string(VK_API_VERSION_MINOR(v)) +
@@ -118,7 +113,7 @@ Result<VkPhysicalDevice> pick_physical_device(const Context& c, const std::strin
         c.vk.vkGetPhysicalDeviceProperties(devices[i], &props[i]);
     if (!wanted.empty()) {
         for (std::size_t i = 0; i < devices.size(); ++i)
-            if (lower(props[i].deviceName).find(lower(wanted)) != std::string::npos)
+            if (ascii_lower(props[i].deviceName).find(ascii_lower(wanted)) != std::string::npos)
                 return devices[i];
         std::string names;
         for (const auto& p : props)
@@ -141,7 +136,7 @@ Result<VkPhysicalDevice> pick_physical_device(const Context& c, const std::strin
     // Lavapipe, the CPU device, by default: the same pixels on every machine.
     for (std::size_t i = 0; i < devices.size(); ++i)
         if (props[i].deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU ||
-            lower(props[i].deviceName).find("llvmpipe") != std::string::npos)
+            ascii_lower(props[i].deviceName).find("llvmpipe") != std::string::npos)
             return devices[i];
     return devices.front();
 }

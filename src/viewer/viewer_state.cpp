@@ -1,7 +1,6 @@
 #include "viewer/viewer_state.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -9,6 +8,7 @@
 #include <numbers>
 #include <system_error>
 
+#include "core/ascii.hpp"
 #include "core/orientation_spec.hpp"
 #include "scene/frame.hpp"
 #include "scene/shot.hpp"
@@ -1262,9 +1262,7 @@ Result<bool> ViewerState::request_model(const std::string& path) {
     const fs::file_status status = fs::status(path, ec);
     if (ec || !fs::exists(status)) return refuse("no such file");
     if (!fs::is_regular_file(status)) return refuse("not a regular file");
-    std::string extension = fs::path(path).extension().string();
-    std::transform(extension.begin(), extension.end(), extension.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    const std::string extension = ascii_lower(fs::path(path).extension().string());
     if (extension != ".gltf" && extension != ".glb") return refuse("not a .gltf or .glb file");
     const fs::path absolute = fs::absolute(path, ec);
     pending_model_ = ec ? path : absolute.lexically_normal().string();

@@ -29,6 +29,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "core/ascii.hpp"
 #include "math/mat.hpp"
 #include "math/quat.hpp"
 #include "math/rotation.hpp"
@@ -226,6 +227,10 @@ bool fs_write(std::string* err, const std::string&, const std::vector<unsigned c
 std::uint32_t le32(const std::uint8_t* p) {
     return static_cast<std::uint32_t>(p[0]) | static_cast<std::uint32_t>(p[1]) << 8 |
            static_cast<std::uint32_t>(p[2]) << 16 | static_cast<std::uint32_t>(p[3]) << 24;
+}
+
+bool has_glb_extension(const std::string& name) {
+    return name.size() >= 4 && ascii_lower(name.substr(name.size() - 4)) == ".glb";
 }
 
 struct Container {
@@ -1259,7 +1264,14 @@ Result<Model> load_gltf_from_memory(const std::uint8_t* data, std::size_t size, 
     auto container = split_container(data, size);
     if (!container) return fail(container.error());
     const Json root = Json::parse(container->json, nullptr, /*allow_exceptions=*/false);
-    if (root.is_discarded()) return Error{name + ": not valid JSON" + std::string(container->binary ? " in the GLB's JSON chunk" : "")};
+    if (root.is_discarded()) {
+        if (container->binary) return Error{name + ": not valid JSON in the GLB's JSON chunk"};
+        // A .glb that is neither: say what a GLB must start with, not only
+        // that the JSON it was then read as is broken.
+        if (has_glb_extension(name))
+            return Error{name + ": not a GLB (it does not start with the bytes 'glTF') and not glTF JSON either"};
+        return Error{name + ": not valid JSON"};
+    }
     auto declared = precheck_json(root, *container, gate, options.limits);
     if (!declared) return fail(declared.error());
 

@@ -578,6 +578,23 @@ TEST(GltfRefusalsOther, ModelFileOverTheLimit) {
               fixture("textured.gltf") + ": is 1753 bytes, over the limit of 100 bytes (file_bytes)");
 }
 
+// A .glb that does not start with the GLB magic is read as JSON too (a
+// glTF saved under the other extension loads), and when that fails the
+// message says what a GLB starts with; the extension is matched in any case.
+TEST(GltfRefusalsOther, AGlbWithoutItsMagicSaysWhatAGlbStartsWith) {
+    const std::string garbage = "PK\x03\x04 not a model";
+    const auto* bytes = reinterpret_cast<const std::uint8_t*>(garbage.data());
+    for (const char* name : {"plane.glb", "PLANE.GLB"}) {
+        auto r = load_gltf_from_memory(bytes, garbage.size(), name, "");
+        ASSERT_FALSE(r.ok());
+        EXPECT_EQ(r.error().message,
+                  std::string(name) + ": not a GLB (it does not start with the bytes 'glTF') and not glTF JSON either");
+    }
+    auto r = load_gltf_from_memory(bytes, garbage.size(), "plane.gltf", "");
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().message, "plane.gltf: not valid JSON");
+}
+
 TEST(GltfRefusalsOther, FromMemoryRefusesExternalFiles) {
     const std::string bytes = read_bytes(fixture("textured.gltf"));
     auto r = load_gltf_from_memory(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size(), "fuzz.gltf", "");

@@ -25,7 +25,11 @@ add_library(attitude_core STATIC
   core/numbers.cpp
   core/orientation_spec.cpp
   core/scenario.cpp)
-target_link_libraries(attitude_core PUBLIC attitude_math PRIVATE nlohmann_json::nlohmann_json attitude_warnings)
+# fast_float parses numbers (core/numbers.cpp): the browser build's libc++ has
+# no floating-point std::from_chars.
+find_package(FastFloat CONFIG REQUIRED)
+target_link_libraries(attitude_core PUBLIC attitude_math PRIVATE nlohmann_json::nlohmann_json FastFloat::fast_float
+  attitude_warnings)
 
 # The frame plan (issue 11): what each image of a scenario shows, decided on
 # the CPU once for shot, golden and the viewer: layouts, stage matrices,
@@ -33,6 +37,7 @@ target_link_libraries(attitude_core PUBLIC attitude_math PRIVATE nlohmann_json::
 # no graphics API: scene/plan.hpp is plain data.
 add_library(attitude_scene STATIC
   scene/frame.cpp
+  scene/gimbal_rings.cpp
   scene/roundoff.cpp
   scene/shot.cpp)
 target_link_libraries(attitude_scene PUBLIC attitude_core attitude_model attitude_math PRIVATE attitude_warnings)

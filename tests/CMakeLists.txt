@@ -16,11 +16,16 @@ add_executable(attitude_unit_tests
   unit/test_glm_agreement.cpp
   unit/test_pipeline.cpp
   unit/test_error_considerations.cpp
+  unit/test_numbers.cpp
   unit/test_orientation_spec.cpp
   unit/test_scenario.cpp
+  unit/test_scenario_schema.cpp
   unit/test_scenario_sequences.cpp
   unit/test_atomic_file.cpp)
 target_link_libraries(attitude_unit_tests PRIVATE attitude_core GTest::gtest_main attitude_warnings)
+# The scenario fields' other spellings (the fuzz dictionary, docs/scenarios.md)
+# are checked against the field table (test_scenario_schema.cpp).
+target_compile_definitions(attitude_unit_tests PRIVATE ATTITUDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(attitude_unit_tests SYSTEM PRIVATE /usr/include/glm)
 gtest_discover_tests(attitude_unit_tests PROPERTIES LABELS cpu DISCOVERY_TIMEOUT 60)
 

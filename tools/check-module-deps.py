@@ -36,7 +36,7 @@ POSIX = ["unistd.h", "sys/", "fcntl.h", "dlfcn.h", "malloc.h", "spawn.h", "signa
 # module name -> (project modules it may include, system header prefixes beyond the standard library)
 RULES = {
     "math": ({"math"}, []),
-    "core": ({"core", "math"}, ["nlohmann/", "sys/stat.h", "unistd.h", "fcntl.h"]),
+    "core": ({"core", "math"}, ["nlohmann/", "fast_float/", "sys/stat.h", "unistd.h", "fcntl.h"]),
     "model": ({"model", "core", "math"}, ["tiny_gltf.h", "stb/", "nlohmann/", "sys/stat.h", "unistd.h", "fcntl.h"]),
     "scene": ({"scene", "model", "core", "math"}, []),
     "viewer-state": ({"viewer-state", "scene", "model", "core", "math"}, []),

@@ -205,11 +205,16 @@ CLI::App* add_export_command(CLI::App& app, ExportArgs& a) {
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     sub->add_option("--model", a.keys.model, "take the keys from this glTF file's animation (with --animation)");
     sub->add_option("--animation", a.keys.animation, "N[:NODE]: that file's rotation channel as the keys");
+    sub->add_option("--scenario", a.keys.scenario,
+                    "a scenario file (docs/scenarios.md): its keys (two, a sequence or a file's channel), order and "
+                    "long way, as attitude interp takes them; a model of its own is the one animated");
     sub->add_option("--method", a.method,
                     "the motion: a method (fixed axis-angle slerp expmap matrix-ortho euler nlerp) or a curve "
                     "(bezier-slerp squad rotation-spline fixed-catmull-rom gltf-step gltf-linear)")
         ->required();
-    sub->add_option("--order", a.keys.order, "angle order for fixed, euler and fixed-catmull-rom")->capture_default_str();
+    sub->add_option("--order", a.keys.order, "angle order for fixed, euler and fixed-catmull-rom")
+        ->capture_default_str()
+        ->each([&a](const std::string&) { a.keys.order_given = true; });
     sub->add_flag("--long-way", a.keys.long_way, "slerp, nlerp and the quaternion curves take the longer arc");
     sub->add_option("--tolerance", a.tolerance,
                     "degrees: the largest angle allowed between the method and glTF's LINEAR interpolation of the "
@@ -220,8 +225,22 @@ CLI::App* add_export_command(CLI::App& app, ExportArgs& a) {
     return sub;
 }
 
-int run_export(const ExportArgs& a, std::ostream& out, std::ostream& err) {
+int run_export(const ExportArgs& given, std::ostream& out, std::ostream& err) {
     const auto bad = [&](const std::string& message) { return print_error(err, message), kExitBadInput; };
+    // --scenario: the keys, order and long way of the file, as interp reads
+    // them; the file's own model (not the bundled aircraft) is animated.
+    ExportArgs a = given;
+    if (!given.keys.scenario.empty()) {
+        InterpArgs keys_of_file = given.keys;
+        keys_of_file.methods = {given.method};  // the motion is --method's, not the file's methods
+        auto keys = args_from_scenario(keys_of_file);
+        if (!keys) return bad(keys.error().message);
+        a.keys = std::move(keys).value();
+        if (a.aircraft.empty()) {
+            auto s = load_scenario_file(given.keys.scenario);
+            if (s && s->model.path != kBuiltinAircraft) a.aircraft = s->model.path;
+        }
+    }
     if (!a.output.ends_with(".glb") || a.output.size() <= 4)
         return bad("-o '" + a.output + "': export writes a binary glTF file, named .glb");
     if (auto target = check_output_target(a.output); !target) return bad("-o " + target.error().message);

@@ -33,15 +33,6 @@ std::string fixed(double value, int width, int decimals) {
     return buf;
 }
 
-std::string shortest(double value) {
-    char buf[40];
-    for (int precision = 1; precision <= 17; ++precision) {
-        std::snprintf(buf, sizeof buf, "%.*g", precision, value);
-        if (std::strtod(buf, nullptr) == value) break;
-    }
-    return buf;
-}
-
 std::string vec_text(Vec3 v, int decimals) {
     const int w = decimals + 4;
     return "(" + fixed(v.x, w, decimals) + ", " + fixed(v.y, w, decimals) + ", " + fixed(v.z, w, decimals) + ")";

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/numbers.hpp"
 #include "math/mat.hpp"
 #include "math/quat.hpp"
 
@@ -22,8 +23,8 @@ Json to_json(const Mat4& m);
 
 // "%*.*f" that never prints "-0.000".
 std::string fixed(double value, int width, int decimals);
-// The shortest text that reads back as the same double ("0.25", "-1e-300").
-std::string shortest(double value);
+// shortest(double): core/numbers.hpp, the one layout of every number written.
+using attitude::shortest;
 std::string vec_text(Vec3 v, int decimals = 4);
 std::string quat_text(Quat q, int decimals = 4);
 void print_matrix(std::ostream& out, const std::string& indent, const Mat4& m, int decimals = 6);

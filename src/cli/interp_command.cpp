@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "cli/commands.hpp"
+#include "cli/sequence_input.hpp"
 #include "core/scenario.hpp"
 #include "scene/shot.hpp"
 #include "core/numbers.hpp"
@@ -136,11 +137,7 @@ CLI::App* add_interp_command(CLI::App& app, InterpArgs& a) {
     return sub;
 }
 
-namespace {
-
-// --scenario FILE as the arguments it stands for: the file's keys as --from
-// and --to or as --key TIME:SPEC, its methods and curves, order, long way
-// and t values, each unless given on the command line too.
+// --scenario FILE (sequence_input.hpp).
 Result<InterpArgs> args_from_scenario(const InterpArgs& a) {
     for (const auto& [given, name] : {std::pair{!a.from.empty(), "--from"}, std::pair{!a.to.empty(), "--to"},
                                       std::pair{!a.keys.empty(), "--key"}, std::pair{!a.model.empty(), "--model"},
@@ -177,8 +174,6 @@ Result<InterpArgs> args_from_scenario(const InterpArgs& a) {
     if (!s->keys.sequence.empty() && a.at.empty()) out.at = ts;
     return out;
 }
-
-}  // namespace
 
 int run_interp(const InterpArgs& given, std::ostream& out, std::ostream& err) {
     InterpArgs from_file;

@@ -26,4 +26,10 @@ struct SequenceInput {
 // given, from --model and --animation. Messages name the argument as typed.
 Result<SequenceInput> read_sequence_input(const InterpArgs& args);
 
+// --scenario FILE as the arguments it stands for: the file's keys as --from
+// and --to, as --key TIME:SPEC, or as --model and --animation; its methods
+// and curves, order, long way and t values, each unless given on the command
+// line too. Keys given beside it are refused. Interp and export read it.
+Result<InterpArgs> args_from_scenario(const InterpArgs& args);
+
 }  // namespace attitude::cli

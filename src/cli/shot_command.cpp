@@ -193,7 +193,9 @@ Result<Scenario> starting_scenario(const std::string& scenario_file, const std::
 
 CLI::App* add_shot_command(CLI::App& app, ShotArgs& a) {
     CLI::App* sub = app.add_subcommand("shot", "Render a scenario headless to a PNG, a numbered PNG sequence, or one video or animated image (.mp4, .webm, .gif, .apng).");
-    sub->add_option("SCENARIO", a.scenario, "a scenario file (docs/scenarios.md); default: the built-in defaults");
+    sub->add_option("SCENARIO,--scenario", a.scenario,
+                    "a scenario file (docs/scenarios.md), by position or after --scenario as interp and export take "
+                    "it; default: the built-in defaults");
     sub->add_option("--preset", a.preset, "one of the chapter's presets: " + [] {
         std::string names;
         for (const auto& n : preset_names()) names += (names.empty() ? "" : ", ") + n;

@@ -36,7 +36,9 @@ bool parse_size(const std::string& text, int& width, int& height) {
 
 CLI::App* add_view_command(CLI::App& app, ViewArgs& a) {
     CLI::App* sub = app.add_subcommand("view", "Open the teaching viewer: a window with the five methods and panels (docs/viewer.md).");
-    sub->add_option("SCENARIO", a.scenario, "a scenario file to start from (docs/scenarios.md); default: the bundled comparison");
+    sub->add_option("SCENARIO,--scenario", a.scenario,
+                    "a scenario file to start from (docs/scenarios.md), by position or after --scenario; default: the "
+                    "bundled comparison");
     sub->add_option("--preset", a.preset, "start from one of the chapter's presets: " + [] {
         std::string names;
         for (const auto& n : preset_names()) names += (names.empty() ? "" : ", ") + n;

@@ -13,9 +13,7 @@ namespace attitude {
 
 namespace {
 
-// Angles beyond this many degrees carry no meaningful fraction of a turn in a
-// double and only invite overflow; nobody types them on purpose.
-constexpr double kMaxAngleDegrees = 1e9;
+// kMaxAngleDegrees: core/numbers.hpp, shared with the viewer's key forms.
 
 std::vector<std::string_view> split(std::string_view s, char sep) {
     std::vector<std::string_view> parts;
@@ -37,29 +35,15 @@ Result<Vec3> vec3(std::string_view text, const char* what) {
 }
 
 Result<Radians> angle(double degrees, const char* what) {
-    if (std::fabs(degrees) > kMaxAngleDegrees) {
-        char buf[96];
-        std::snprintf(buf, sizeof buf, "%s: %g degrees is out of range (at most 1e9 in magnitude)", what, degrees);
-        return error(buf);
-    }
+    if (const std::string problem = angle_degrees_problem(degrees); !problem.empty())
+        return error(std::string(what) + ": " + problem);
     return Radians(Degrees(degrees));
 }
 
-// %g at this precision, unless it chose an exponent for a number that reads
-// better without one (90, not 9e+01).
-bool plain_g(char* buf, std::size_t size, int precision, double v) {
-    std::snprintf(buf, size, "%.*g", precision, v);
-    const double a = std::fabs(v);
-    return !(std::strchr(buf, 'e') && a >= 1e-4 && a < 1e15);
-}
-
-// The shortest decimal that reads back as the same double.
-std::string fmt(double v) {
-    char buf[40];
-    for (int precision = 1; precision <= 17; ++precision)
-        if (plain_g(buf, sizeof buf, precision, v) && std::strtod(buf, nullptr) == v) return buf;
-    std::snprintf(buf, sizeof buf, "%.17g", v);
-    return buf;
+// The shortest decimal that reads back as the same double, written plainly
+// (90, not 9e+01).
+std::string spec_number(double v) {
+    return shortest(v, NumberLayout::Plain);
 }
 
 // An angle in degrees, as short as it can be while it still converts to the
@@ -71,19 +55,17 @@ std::string fmt(double v) {
 // angle came from some degrees value, within a few ulps of that one, so the
 // neighbours are tried too, at full precision, before giving up.
 std::string fmt_degrees(Radians r) {
-    char buf[40];
     const double degrees = Degrees(r).value;
-    for (int precision = 1; precision <= 17; ++precision)
-        if (plain_g(buf, sizeof buf, precision, degrees) && Radians(Degrees(std::strtod(buf, nullptr))).value == r.value)
-            return buf;
+    const auto same_radians = [&](double d) { return Radians(Degrees(d)).value == r.value; };
+    if (std::string text = shortest_where(degrees, NumberLayout::Plain, same_radians); !text.empty()) return text;
     double below = degrees, above = degrees;
     for (int step = 0; step < 16; ++step) {
         below = std::nextafter(below, -HUGE_VAL);
         above = std::nextafter(above, HUGE_VAL);
         for (double candidate : {below, above})
-            if (Radians(Degrees(candidate)).value == r.value) return fmt(candidate);
+            if (Radians(Degrees(candidate)).value == r.value) return spec_number(candidate);
     }
-    return fmt(degrees);
+    return spec_number(degrees);
 }
 
 Result<Orientation> parse_angles(std::string_view kind, const std::vector<std::string_view>& parts) {
@@ -194,7 +176,7 @@ Result<Orientation> parse_orientation_spec(std::string_view spec) {
 }
 
 std::string to_spec(const Orientation& o) {
-    const auto three = [](double a, double b, double c) { return fmt(a) + "," + fmt(b) + "," + fmt(c); };
+    const auto three = [](double a, double b, double c) { return spec_number(a) + "," + spec_number(b) + "," + spec_number(c); };
     const auto angles = [](Radians a, Radians b, Radians c) { return fmt_degrees(a) + "," + fmt_degrees(b) + "," + fmt_degrees(c); };
     struct Writer {
         decltype(three)& t;
@@ -202,7 +184,7 @@ std::string to_spec(const Orientation& o) {
         std::string operator()(const FixedAngles& f) const { return "fixed:" + f.order.name() + ":" + d(f.a, f.b, f.c); }
         std::string operator()(const EulerAngles& e) const { return "euler:" + e.order.name() + ":" + d(e.a, e.b, e.c); }
         std::string operator()(const AxisAngle& a) const { return "axis:" + t(a.axis.x, a.axis.y, a.axis.z) + ":" + fmt_degrees(a.angle); }
-        std::string operator()(const Quat& q) const { return "quat:" + fmt(q.w) + "," + t(q.x, q.y, q.z); }
+        std::string operator()(const Quat& q) const { return "quat:" + spec_number(q.w) + "," + t(q.x, q.y, q.z); }
         std::string operator()(const ExpMap& e) const { return "exp:" + t(e.v.x, e.v.y, e.v.z); }
         std::string operator()(const Mat3& m) const {
             std::string s = "matrix:";

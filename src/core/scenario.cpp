@@ -42,19 +42,6 @@ using Json = nlohmann::ordered_json;
 
 // ---- [1] numbers and names in messages ---------------------------------------
 
-// Shortest round trip, but whole numbers below a million written out:
-// "100000", not the shorter "1e+05", which is not what anyone typed (the
-// bounds past that, 1e+07 or 1e+12, read better as they are).
-std::string fmt(double v) {
-    char buf[40];
-    if (std::isfinite(v) && v == std::floor(v) && std::fabs(v) < 1e6) {
-        const auto r = std::to_chars(buf, buf + sizeof buf, static_cast<long long>(v));
-        return v == 0 && std::signbit(v) ? "-0" : std::string(buf, r.ptr);
-    }
-    const auto r = std::to_chars(buf, buf + sizeof buf, v);
-    return std::string(buf, r.ptr);
-}
-
 std::string join(const std::vector<std::string>& names, const char* sep = ", ") {
     std::string s;
     for (size_t i = 0; i < names.size(); ++i)
@@ -141,14 +128,11 @@ MaybeProblem check_range(double v, double lo, double hi, bool lo_open, bool hi_o
                          std::optional<size_t> index = std::nullopt) {
     const bool ok = (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
     if (ok) return std::nullopt;
-    return problem(fmt(v) + " is out of range (must be in " + (lo_open ? "(" : "[") + fmt(lo) +
-                       ", " + fmt(hi) + (hi_open ? ")" : "]") + ")",
+    return problem(shortest(v) + " is out of range (must be in " + (lo_open ? "(" : "[") + shortest(lo) +
+                       ", " + shortest(hi) + (hi_open ? ")" : "]") + ")",
                    index);
 }
 
-// Coordinates and lengths beyond this carry no meaning for a scene and only
-// invite overflow in the products of the pipeline.
-constexpr double kMaxCoordinate = 1e12;
 constexpr size_t kMaxTValues = 1000;
 constexpr int kMaxFrames = 10000;
 constexpr int kMaxJsonDepth = 64;
@@ -260,7 +244,7 @@ MaybeProblem choose(const Name<E> (&names)[N], const char* what, const std::stri
 MaybeProblem to_vec3(const Value& v, Vec3& out, double max_magnitude) {
     for (size_t i = 0; i < 3; ++i)
         if (std::fabs(v.numbers[i]) > max_magnitude)
-            return problem(fmt(v.numbers[i]) + " is out of range (at most " + fmt(max_magnitude) +
+            return problem(shortest(v.numbers[i]) + " is out of range (at most " + shortest(max_magnitude) +
                                " in magnitude)",
                            i);
     out = Vec3{v.numbers[0], v.numbers[1], v.numbers[2]};
@@ -383,7 +367,6 @@ MaybeProblem set_animation(Scenario& s, const Value& v, const Context&) {
 }
 
 constexpr size_t kMaxSequenceKeys = 1000;
-constexpr double kMaxKeyTime = 1e9;
 
 // One key of the array form, {"time": T, "spec": SPEC}; the problem names
 // the field at fault under `path` ("$.keys[2]").
@@ -399,7 +382,7 @@ std::optional<std::string> to_keyframe(const Json& j, const std::string& path, K
         return path + ".time: expected a finite number, got " + type_phrase(t);
     out.time = t.get<double>();
     if (std::fabs(out.time) > kMaxKeyTime)
-        return path + ".time: " + fmt(out.time) + " is out of range (at most " + fmt(kMaxKeyTime) + " in magnitude)";
+        return path + ".time: " + shortest(out.time) + " is out of range (at most " + shortest(kMaxKeyTime) + " in magnitude)";
     const Json& spec = j["spec"];
     if (!spec.is_string()) return path + ".spec: expected a string, got " + type_phrase(spec);
     auto o = parse_orientation_spec(spec.get<std::string>());
@@ -417,8 +400,8 @@ std::optional<std::string> to_sequence(const Json& j, const std::string& path, S
     for (size_t i = 0; i < j.size(); ++i) {
         if (auto e = to_keyframe(j[i], index_path(path, i), keys[i])) return e;
         if (i > 0 && !(keys[i].time > keys[i - 1].time))
-            return index_path(path, i) + ".time: " + fmt(keys[i].time) + " is not after key " + std::to_string(i - 1) +
-                   "'s " + fmt(keys[i - 1].time) + " (times must increase strictly)";
+            return index_path(path, i) + ".time: " + shortest(keys[i].time) + " is not after key " + std::to_string(i - 1) +
+                   "'s " + shortest(keys[i - 1].time) + " (times must increase strictly)";
     }
     set_sequence(s, std::move(keys));
     return std::nullopt;
@@ -595,7 +578,7 @@ MaybeProblem set_size(const Value& v, double lo, double hi, std::optional<double
 
 MaybeProblem set_samples(Scenario& s, const Value& v, const Context&) {
     if (v.number != 1 && v.number != 2 && v.number != 4 && v.number != 8)
-        return problem(fmt(v.number) + " is not a sample count (valid: 1, 2, 4, 8)");
+        return problem(shortest(v.number) + " is not a sample count (valid: 1, 2, 4, 8)");
     s.image.samples = static_cast<int>(v.number);
     return std::nullopt;
 }
@@ -709,6 +692,18 @@ const std::vector<Field>& fields() {
         {"overlays.nose_path", Kind::Boolean, set_flag<&S::overlays, &S::Overlays::nose_path>},
         {"overlays.rotation_axis", Kind::Boolean,
          set_flag<&S::overlays, &S::Overlays::rotation_axis>},
+        {"overlays.gimbal_rings", Kind::Boolean, set_flag<&S::overlays, &S::Overlays::gimbal_rings>},
+        {"overlays.picked_vertex", Kind::NullableInteger,
+         [](S& s, const Value& v, const Context&) -> MaybeProblem {
+             if (v.null) {
+                 s.overlays.picked_vertex.reset();
+                 return std::nullopt;
+             }
+             int vertex = 0;
+             if (auto p = to_int(v, 0, std::numeric_limits<int>::max(), vertex)) return p;
+             s.overlays.picked_vertex = vertex;
+             return std::nullopt;
+         }},
         {"overlays.label_size", Kind::Size,
          [](S& s, const Value& v, const Context&) {
              return set_size(v, 4, 400, s.overlays.label_size, s.overlays.label_size_unit);
@@ -817,13 +812,13 @@ std::optional<CrossProblem> check_sizes(const Scenario& s) {
                  {"$.overlays.line_width", s.overlays.line_width, s.overlays.line_width_unit, 0.5, 64}};
     for (const auto& z : sizes) {
         if (!z.size || z.unit != SizeUnit::Points) continue;
-        const std::string typed = fmt(*z.size) + "pt";
+        const std::string typed = shortest(*z.size) + "pt";
         if (!s.image.dpi)
             return CrossProblem{z.path, typed + " is in points, which needs image.dpi (the print resolution, e.g. 300; attitude shot --dpi sets it)"};
         const double px = size_in_pixels(*z.size, z.unit, s.image.dpi);
         if (px < z.lo || px > z.hi)
-            return CrossProblem{z.path, typed + " at " + fmt(*s.image.dpi) + " dpi is " + fmt(px) +
-                                            " pixels, out of range (must be in [" + fmt(z.lo) + ", " + fmt(z.hi) + "])"};
+            return CrossProblem{z.path, typed + " at " + shortest(*s.image.dpi) + " dpi is " + shortest(px) +
+                                            " pixels, out of range (must be in [" + shortest(z.lo) + ", " + shortest(z.hi) + "])"};
     }
     return std::nullopt;
 }
@@ -834,8 +829,8 @@ std::optional<CrossProblem> check_between_fields(const Scenario& s) {
         return CrossProblem{"$.observer",
                             "eye and coi are the same point, so there is no view direction"};
     if (!(o.far > o.near))
-        return CrossProblem{"$.observer", "far (" + fmt(o.far) + ") must be greater than near (" +
-                                              fmt(o.near) + ")"};
+        return CrossProblem{"$.observer", "far (" + shortest(o.far) + ") must be greater than near (" +
+                                              shortest(o.near) + ")"};
     if (s.observer_arc && !s.frames)
         return CrossProblem{"$.observer_arc",
                             "needs frames, not t (the observer moves across the frames)"};
@@ -1014,7 +1009,7 @@ std::variant<Value, Problem> from_json(const Json& j, Kind kind) {
                                    type_phrase(j),
                                {}};
             if (std::floor(v.number) != v.number)
-                return Problem{"expected an integer, got " + fmt(v.number), {}};
+                return Problem{"expected an integer, got " + shortest(v.number), {}};
             return v;
         case Kind::Vector3:
             if (auto p = numbers(j, 3, "an array of 3 numbers")) return *p;
@@ -1271,7 +1266,7 @@ std::variant<Value, Problem> from_text(const std::string& text, Kind kind) {
             if (!n) return Problem{n.error().message, {}};
             v.number = *n;
             if (kind != Kind::Number && kind != Kind::NullableNumber && std::floor(v.number) != v.number)
-                return Problem{"expected an integer, got " + fmt(v.number), {}};
+                return Problem{"expected an integer, got " + shortest(v.number), {}};
             return v;
         }
         case Kind::Vector3:
@@ -1542,10 +1537,12 @@ std::string to_json(const Scenario& s) {
     ov["key_ghosts"] = s.overlays.key_ghosts;
     ov["nose_path"] = s.overlays.nose_path;
     ov["rotation_axis"] = s.overlays.rotation_axis;
+    ov["gimbal_rings"] = s.overlays.gimbal_rings;
+    ov["picked_vertex"] = s.overlays.picked_vertex ? Json(*s.overlays.picked_vertex) : Json(nullptr);
     // A size in points is written as typed ("9pt"), pixels as a number.
     const auto size_json = [](std::optional<double> size, SizeUnit unit) {
         if (!size) return Json(nullptr);
-        return unit == SizeUnit::Points ? Json(fmt(*size) + "pt") : Json(*size);
+        return unit == SizeUnit::Points ? Json(shortest(*size) + "pt") : Json(*size);
     };
     ov["label_size"] = size_json(s.overlays.label_size, s.overlays.label_size_unit);
     ov["label_color"] = s.overlays.label_color ? colour_json(*s.overlays.label_color) : Json("auto");
@@ -1802,7 +1799,7 @@ Result<std::vector<Keyframe>> parse_keyframes(const std::string& text) {
         auto time = parse_number(part.substr(0, colon));
         if (!time) return error(which + ": time " + in_quotes(part.substr(0, colon)) + ": " + time.error().message);
         if (std::fabs(*time) > kMaxKeyTime)
-            return error(which + ": time " + fmt(*time) + " is out of range (at most " + fmt(kMaxKeyTime) + " in magnitude)");
+            return error(which + ": time " + shortest(*time) + " is out of range (at most " + shortest(kMaxKeyTime) + " in magnitude)");
         auto key = parse_orientation_spec(part.substr(colon + 1));
         if (!key) return error(which + ": " + key.error().message);
         keys.push_back({*time, *key});

@@ -37,6 +37,15 @@ namespace attitude {
 // renderer resolves it against the installation or the repository.
 inline constexpr std::string_view kBuiltinAircraft = "builtin:aircraft";
 
+// Coordinates and lengths (the observer's points, near, far, the arc's
+// radius) are at most this in magnitude: beyond it they carry no meaning for
+// a scene and only invite overflow in the products of the pipeline.
+inline constexpr double kMaxCoordinate = 1e12;
+
+// A key's time in a sequence is at most this in magnitude (a scenario file's
+// keys[i].time, the viewer's key times).
+inline constexpr double kMaxKeyTime = 1e9;
+
 enum class Layout {
     Single,  // "single": one viewport, one method; each t is a frame of its own
     Row,     // "row": one viewport per method, side by side; each t is a frame of its own
@@ -168,6 +177,15 @@ struct Scenario {
         // fields above keep their order for aggregate initialisation).
         SizeUnit label_size_unit = SizeUnit::Pixels;
         SizeUnit line_width_unit = SizeUnit::Pixels;
+        // The fixed-angle method's viewport shows its angles as a gimbal
+        // (scene/gimbal_rings.hpp): three rings, each labelled with its
+        // angle, and a GIMBAL LOCK banner when two coincide.
+        bool gimbal_rings = false;
+        // A vertex of the model (an index into every primitive's positions
+        // in turn) marked with a cross in every viewport, where each method
+        // puts it: the viewer's Ctrl+click pick, drawn by attitude shot of
+        // its export as on screen. None: no mark.
+        std::optional<int> picked_vertex;
         friend bool operator==(const Overlays&, const Overlays&) = default;
     };
     struct Lighting {

@@ -3,17 +3,13 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/numbers.hpp"
+
 namespace attitude::model {
 
 namespace {
 
 std::string idx(const char* array, std::size_t i) { return std::string(array) + "[" + std::to_string(i) + "]"; }
-
-std::string shortest(double v) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%.9g", v);
-    return text;
-}
 
 }  // namespace
 
@@ -75,8 +71,8 @@ Result<std::vector<Animation>> extract_animations(const tinygltf::Model& g,
                 const double t = static_cast<double>((*times)[i]);
                 if (i > 0 && !(t > r.times.back()))
                     return error(input + ": its times must increase strictly: element " + std::to_string(i) + " (" +
-                                 shortest(t) + ") is not after element " + std::to_string(i - 1) + " (" +
-                                 shortest(r.times.back()) + ")");
+                                 shortest(static_cast<float>(t)) + ") is not after element " +
+                                 std::to_string(i - 1) + " (" + shortest(static_cast<float>(r.times.back())) + ")");
                 r.times.push_back(t);
             }
 
@@ -108,7 +104,7 @@ Result<std::vector<Animation>> extract_animations(const tinygltf::Model& g,
                 const double len = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
                 if (!(len > 1e-6))
                     return error(output + ": element " + std::to_string(e) + " is not a rotation (its length is " +
-                                 shortest(len) + ")");
+                                 shortest(static_cast<float>(len)) + ")");
                 // Floats round to 1e-7 and normalised shorts to 3e-5; a value
                 // further from unit length was not written as a rotation.
                 if (std::fabs(len - 1.0) > 1e-3) off_unit = true;

@@ -6,6 +6,8 @@
 #include <string>
 #include <variant>
 
+#include "scene/gimbal_rings.hpp"
+
 namespace attitude {
 
 Color srgb_to_linear(Color c) {
@@ -23,11 +25,15 @@ namespace {
 
 double contrast(double a, double b) { return (std::max(a, b) + 0.05) / (std::min(a, b) + 0.05); }
 
+// WCAG 2's relative luminance of a linear colour: 0.2126 r + 0.7152 g + 0.0722 b.
+double luminance_of_linear(double r, double g, double b) { return 0.2126 * r + 0.7152 * g + 0.0722 * b; }
+double luminance_of_linear(Color c) { return luminance_of_linear(double(c.r), double(c.g), double(c.b)); }
+
 }  // namespace
 
 double relative_luminance(Color srgb) {
     const Color c = srgb_to_linear(srgb);
-    return 0.2126 * double(c.r) + 0.7152 * double(c.g) + 0.0722 * double(c.b);
+    return luminance_of_linear(c);
 }
 
 LabelInks label_inks(Color background) {
@@ -37,8 +43,7 @@ LabelInks label_inks(Color background) {
     const Color grey = srgb_to_linear({0x57 / 255.0f, 0x60 / 255.0f, 0x6a / 255.0f, 1});
     const LabelInks dark{srgb_to_linear({0x1d / 255.0f, 0x21 / 255.0f, 0x25 / 255.0f, 1}), grey, grey};
     const double bg = relative_luminance(background);
-    const auto lum = [](Color linear) { return 0.2126 * double(linear.r) + 0.7152 * double(linear.g) + 0.0722 * double(linear.b); };
-    return contrast(lum(light.main), bg) >= contrast(lum(dark.main), bg) ? light : dark;
+    return contrast(luminance_of_linear(light.main), bg) >= contrast(luminance_of_linear(dark.main), bg) ? light : dark;
 }
 
 std::size_t longest_line(const std::string& text) {
@@ -82,7 +87,7 @@ LabelStyle label_style(const Scenario::Overlays& overlays, Color background, boo
     }
     if (transparent) {
         const Color& m = style.inks.main;
-        const double lum = 0.2126 * double(m.r) + 0.7152 * double(m.g) + 0.0722 * double(m.b);
+        const double lum = luminance_of_linear(m);
         // Against black (0) and white (1) by WCAG's ratio.
         style.halo = (lum + 0.05) / 0.05 >= 1.05 / (lum + 0.05) ? Color{0, 0, 0, 0.9f} : Color{1, 1, 1, 0.9f};
         style.halo_width = std::max(2, static_cast<int>(std::lround(style.size / 9)));
@@ -345,7 +350,7 @@ void fit_lines_to_background(std::vector<LineVertex>& lines, Color background) {
     // Contrast (bg + 0.05) / (l + 0.05) >= 3.
     const double most = (bg + 0.05) / 3 - 0.05;
     for (LineVertex& v : lines) {
-        const double l = 0.2126 * double(v.color[0]) + 0.7152 * double(v.color[1]) + 0.0722 * double(v.color[2]);
+        const double l = luminance_of_linear(double(v.color[0]), double(v.color[1]), double(v.color[2]));
         if (l <= most) continue;
         const float k = float(std::max(0.0, most) / l);
         for (int i = 0; i < 3; ++i) v.color[i] *= k;
@@ -443,7 +448,70 @@ std::string sequence_label(const FrameSpec& spec, const Sequence& seq, SequenceM
     return line + (angles ? reread_note(spec, shown.curve == Curve::FixedCatmullRom ? Method::FixedLerp : shown.method) : "");
 }
 
+// overlays.gimbal_rings: the fixed-angle method's angles at each of its
+// viewports' times, drawn as a gimbal over the viewport.
+void add_gimbal_rings(Plan& plan, const FrameSpec& spec, const Sequence& seq, const LabelStyle& label) {
+    const GimbalStyle style{line_width(spec.overlays, spec.height), label.size, label.halo, label.halo_width,
+                            spec.background};
+    for (ViewportPlan& vp : plan.viewports) {
+        if (vp.curve || vp.method != Method::FixedLerp) continue;
+        // Fixed-angle lerp (Eq 2.23's angles, lerped) on the segment the
+        // viewport's time is in.
+        const double time = time_at(seq, vp.t);
+        const std::size_t i = seq.segment_at(time);
+        const auto& keys = seq.keys();
+        const double u = std::clamp((time - keys[i].time) / (keys[i + 1].time - keys[i].time), 0.0, 1.0);
+        const AxisOrder order = spec.options.order;
+        const GimbalRings rings = gimbal_rings(fixed_lerp(keys[i].key.fixed(order), keys[i + 1].key.fixed(order), u));
+        StageMatrices world = vp.stages;
+        world.object_to_world = Mat4::identity();
+        draw_gimbal_rings(vp, rings, order, world, draw_uniforms(world, spec), plan.frame_uniforms, style, plan.labels);
+    }
+}
+
+// overlays.picked_vertex: a small white cross at the vertex in every
+// viewport, where each method puts it (the viewport's own stages, its
+// orientation included), over everything. A dark cross three times as wide
+// goes under it, so that it reads over the white fuselage as over the
+// background. A vertex past the model's is not marked (Shot::create refuses
+// such a scenario).
+void mark_vertex(Plan& plan, int vertex) {
+    const std::optional<Vec3> p = plan.model.model ? model_vertex(*plan.model.model, vertex) : std::nullopt;
+    if (!p) return;
+    const double arm = 0.06;  // in the model's units (the aircraft is about 2 long)
+    std::vector<LineVertex> cross, halo;
+    for (const Vec3 d : {Vec3{arm, 0, 0}, Vec3{0, arm, 0}, Vec3{0, 0, arm}})
+        for (const Vec3 end : {*p - d, *p + d}) {
+            cross.push_back({{float(end.x), float(end.y), float(end.z)}, {1, 1, 1, 1}});
+            halo.push_back({{float(end.x), float(end.y), float(end.z)}, {0.05f, 0.05f, 0.08f, 0.85f}});
+        }
+    const DrawState over_everything{.depth_test = false, .depth_write = false, .cull_back_faces = false, .blend = true};
+    for (ViewportPlan& vp : plan.viewports) {
+        std::optional<DrawUniforms> stages;
+        for (const Draw& d : vp.draws)
+            if (const auto* mesh = std::get_if<MeshDraw>(&d); mesh && !stages) stages = mesh->uniforms;
+        if (!stages) continue;
+        DrawUniforms wide = *stages;
+        wide.line[2] *= 3;  // the line width in pixels (draw_uniforms)
+        vp.draws.push_back(GeometryDraw{Topology::Lines, halo, wide, over_everything});
+        vp.draws.push_back(GeometryDraw{Topology::Lines, cross, *stages, over_everything});
+    }
+}
+
 }  // namespace
+
+std::optional<Vec3> model_vertex(const model::Model& model, int vertex) {
+    if (vertex < 0) return std::nullopt;
+    auto left = static_cast<std::size_t>(vertex);
+    for (const model::Primitive& primitive : model.primitives) {
+        if (left < primitive.positions.size()) {
+            const auto& v = primitive.positions[left];
+            return Vec3{double(v.x), double(v.y), double(v.z)};
+        }
+        left -= primitive.positions.size();
+    }
+    return std::nullopt;
+}
 
 std::string label_text(const FrameSpec& spec, SequenceMethod shown, double t) {
     return sequence_label(spec, frame_sequence(spec), shown, t);
@@ -519,19 +587,19 @@ Plan plan_frame(const FrameSpec& spec, const ModelRef& model) {
         if (spec.overlays.labels) labels.push_back(sequence_label(spec, seq, shown, cell.t));
         plan.viewports.push_back(std::move(vp));
     }
-    if (!labels.empty()) {
-        // One size for the frame: the one every label fits at.
-        std::vector<LabelRoom> rooms;
-        for (std::size_t i = 0; i < labels.size(); ++i)
-            rooms.push_back({plan.viewports[i].rect.width, longest_line(labels[i]), plan.viewports[i].rect.height,
-                             line_count(labels[i])});
-        const LabelStyle style = label_style(spec.overlays, spec.background, spec.transparent, spec.height, rooms);
-        for (std::size_t i = 0; i < labels.size(); ++i) {
-            const Rect& r = plan.viewports[i].rect;
-            plan.labels.push_back({std::move(labels[i]), float(r.x) + style.pad, float(r.y) + style.pad, style.size,
-                                   style.inks.main, style.halo, r, style.halo_width});
-        }
+    // One size for the frame: the one every label fits at.
+    std::vector<LabelRoom> rooms;
+    for (std::size_t i = 0; i < labels.size(); ++i)
+        rooms.push_back({plan.viewports[i].rect.width, longest_line(labels[i]), plan.viewports[i].rect.height,
+                         line_count(labels[i])});
+    const LabelStyle style = label_style(spec.overlays, spec.background, spec.transparent, spec.height, rooms);
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+        const Rect& r = plan.viewports[i].rect;
+        plan.labels.push_back({std::move(labels[i]), float(r.x) + style.pad, float(r.y) + style.pad, style.size,
+                               style.inks.main, style.halo, r, style.halo_width});
     }
+    if (spec.overlays.gimbal_rings) add_gimbal_rings(plan, spec, seq, style);
+    if (spec.overlays.picked_vertex) mark_vertex(plan, *spec.overlays.picked_vertex);
     return plan;
 }
 

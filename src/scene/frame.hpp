@@ -64,6 +64,10 @@ struct FrameSpec {
     double ambient;
 };
 
+// Vertex `vertex` of `model`: an index into every primitive's positions in
+// turn (overlays.picked_vertex, the viewer's pick); none past the last.
+std::optional<Vec3> model_vertex(const model::Model& model, int vertex);
+
 // The rectangles of a layout of `methods` x `ts` in a width x height frame:
 // single, the whole frame (the first method at the first t); row, a column
 // per method; grid, methods down and t across (a filmstrip per method).

@@ -98,6 +98,12 @@ Result<Shot> Shot::create(const Scenario& scenario, ModelRef model) {
     if (!model.model) return error("internal error: a shot without a model");
     if (!scenario.roundoff && (!scenario.keys.from || !scenario.keys.to))
         return error("internal error: a shot of an incomplete scenario");
+    if (const auto& vertex = scenario.overlays.picked_vertex; vertex && !model_vertex(*model.model, *vertex)) {
+        std::size_t count = 0;
+        for (const auto& primitive : model.model->primitives) count += primitive.positions.size();
+        return error("overlays.picked_vertex: " + std::to_string(*vertex) + " is past the model's vertices (" +
+                     std::to_string(count) + ": 0 to " + std::to_string(count == 0 ? 0 : count - 1) + ")");
+    }
     Shot shot(scenario, std::move(model));
     if (scenario.roundoff) {
         shot.moon_ = moon_model(*shot.model_.model, OrbitSetup{}.moon_radius);

@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "core/atomic_file.hpp"
+#include "core/numbers.hpp"
 #include "core/orientation_spec.hpp"
 #include "model/gltf_loader.hpp"
 #include "render/image.hpp"
@@ -300,7 +301,19 @@ private:
         if (!result) say(result.error().message);
     }
     bool draft_fields(FormDraft& d, const std::string& field, std::initializer_list<const char*> rows, int per_row,
-                      const char* format, const char* rule);
+                      const char* rule);
+    // The draft's numbers read (FormDraft::read) and handed to `set`, or the
+    // field that did not read refused, its message after `what` ("key 0: ",
+    // "observer: ") as set's own are.
+    template <class Set>
+    void apply_draft(FormDraft& d, const std::string& what, const std::vector<std::string>& names, const Set& set) {
+        const auto values = d.read(names);
+        if (!values) {
+            applied(d, error(what + values.error().message));
+            return;
+        }
+        applied(d, set(*values));
+    }
     std::unique_ptr<render::Device> device_;
     // After device_: the painter frees its meshes while the device lives.
     std::optional<render::Painter> painter_;
@@ -351,8 +364,7 @@ private:
     void panel_readouts();
     void panel_plots();
     void card_start_here();
-    void open_preset(const PresetGuide& g);
-    void mark_picked_vertex(scene::Plan& plan) const;  // from the menu or the start card; the status line says how it went
+    void open_preset(const PresetGuide& g);  // from the menu or the start card; the status line says how it went
     void timeline();
     int timeline_key_ = -1;  // the key a press on the timeline landed on, or -1
     DockLayout dock_;        // this frame's columns, status strip and frame, in framebuffer pixels
@@ -372,7 +384,6 @@ private:
     void window_help();
     void window_status();
     void window_roundoff();
-    void draw_gimbal_rings();
     void export_scenario(const std::string& path);
     void next_preset(int direction);
     void say(const std::string& text) {
@@ -606,18 +617,36 @@ void Viewer::print_rect_once(const char* kind, const std::string& name, float x,
 }
 
 bool Viewer::draft_fields(FormDraft& d, const std::string& field, std::initializer_list<const char*> rows, int per_row,
-                          const char* format, const char* rule) {
+                          const char* rule) {
     const bool enter = ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Enter), false) ||
                        ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_KeyPadEnter), false);
     bool apply = false;
     int row = 0;
     for (const char* label : rows) {
-        double* values = d.values.data() + std::ptrdiff_t(row) * per_row;
+        // As ImGui's InputScalarN lays out a row, but each field a text that
+        // the draft reads through the spec grammar: ImGui's own double
+        // fields drop the letter e ("1e-3" became "1-3") and read "1.2.3"
+        // as 1.2 without a word.
         fit_next_item(label);
-        if (ImGui::InputScalarN(label, ImGuiDataType_Double, values, per_row, nullptr, nullptr, format)) d.edit();
-        // Enter leaves the field it was pressed in; Tab leaves it too, and
-        // only moves on.
-        if (ImGui::IsItemDeactivated() && enter) apply = true;
+        ImGui::BeginGroup();
+        ImGui::PushID(label);
+        ImGui::PushMultiItemsWidths(per_row, ImGui::CalcItemWidth());
+        for (int i = 0; i < per_row; ++i) {
+            const auto k = static_cast<std::size_t>(row * per_row + i);
+            ImGui::PushID(i);
+            if (i > 0) ImGui::SameLine(0, ImGui::GetStyle().ItemInnerSpacing.x);
+            if (k < d.texts.size() && ImGui::InputText("##number", &d.texts[k], ImGuiInputTextFlags_AutoSelectAll))
+                d.type(k, d.texts[k]);
+            // Enter leaves the field it was pressed in; Tab leaves it too,
+            // and only moves on.
+            if (ImGui::IsItemDeactivated() && enter) apply = true;
+            ImGui::PopID();
+            ImGui::PopItemWidth();
+        }
+        ImGui::SameLine(0, ImGui::GetStyle().ItemInnerSpacing.x);
+        ImGui::TextUnformatted(label, ImGui::FindRenderedTextEnd(label));
+        ImGui::PopID();
+        ImGui::EndGroup();
         note_field(field + "." + std::to_string(row));
         ++row;
     }
@@ -815,10 +844,12 @@ void Viewer::panel_keys() {
             const KeyForms f = state_.key_forms_of(index);
             ImGui::TextWrapped("authored: %s   spec: %s", std::string(representation_name(f.authored)).c_str(), f.spec.c_str());
             if (state_.is_sequence()) {
-                double time = state_.key_time(index);
+                // The time as text, read by the spec grammar on Enter (ImGui's
+                // double field dropped the letter e).
+                std::string time = shortest(state_.key_time(index));
                 fit_next_item("time", 120, button_width("delete this key"));
-                if (ImGui::InputDouble("time", &time, 0, 0, "%g", ImGuiInputTextFlags_EnterReturnsTrue))
-                    (void)state_.set_key_time(index, time);
+                if (ImGui::InputText("time", &time, ImGuiInputTextFlags_EnterReturnsTrue))
+                    (void)state_.set_key_time_text(index, time);
                 ImGui::SameLine();
                 if (ImGui::Button("delete this key")) (void)state_.delete_key(index);
                 // Under the field: beside it the hint ran off the column.
@@ -881,20 +912,25 @@ void Viewer::panel_keys() {
                     const std::string field = "K" + std::to_string(index) + "." + std::string(representation_name(shown));
                     bool apply = false;
                     if (shown == Representation::Quaternion)
-                        apply = draft_fields(d, field, {"w, x, y, z"}, 4, "%.6g", "normalised, its sign kept");
+                        apply = draft_fields(d, field, {"w, x, y, z"}, 4, "normalised, its sign kept");
                     else if (shown == Representation::Matrix)
-                        apply = draft_fields(d, field, {"row 0", "row 1", "row 2"}, 3, "%.6g",
+                        apply = draft_fields(d, field, {"row 0", "row 1", "row 2"}, 3,
                                              "a rotation within 1e-6: orthonormal rows, determinant +1");
                     else
-                        apply = draft_fields(d, field, {"nose along", "up hint"}, 3, "%.6g", "neither zero nor parallel");
-                    if (apply) applied(d, state_.set_key(index, key_from_form(shown, d.values)));
+                        apply = draft_fields(d, field, {"nose along", "up hint"}, 3, "neither zero nor parallel");
+                    const auto set_key = [&](const std::vector<double>& values) {
+                        return state_.set_key(index, key_from_form(shown, values));
+                    };
+                    if (apply) apply_draft(d, "key " + std::to_string(index) + ": ", form_field_names(shown), set_key);
                     // A matrix refused for rounding (typed with a few digits):
                     // its nearest rotation, one click away.
                     if (shown == Representation::Matrix && !d.refusal.empty())
-                        if (const auto nearest = nearest_rotation_offer(d.values)) {
+                        if (const auto typed = d.read(form_field_names(shown)))
+                            if (const auto nearest = nearest_rotation_offer(*typed)) {
                             if (ImGui::Button("use the nearest rotation")) {
                                 d.values = *nearest;
-                                applied(d, state_.set_key(index, key_from_form(shown, d.values)));
+                                d.typed.assign(d.values.size(), false);
+                                applied(d, set_key(d.values));
                             }
                             note_field(field + ".nearest");
                         }
@@ -1297,9 +1333,10 @@ void Viewer::panel_observer() {
     const auto& o = state_.scenario().observer;
     FormDraft& d = drafts_["observer"];
     d.follow({o.eye.x, o.eye.y, o.eye.z, o.coi.x, o.coi.y, o.coi.z, o.up.x, o.up.y, o.up.z});
-    if (draft_fields(d, "observer", {"EYE", "COI", "UP"}, 3, "%.6g", "EYE apart from COI, UP not zero")) {
-        const auto& v = d.values;
-        applied(d, state_.set_observer({v[0], v[1], v[2]}, {v[3], v[4], v[5]}, {v[6], v[7], v[8]}));
+    if (draft_fields(d, "observer", {"EYE", "COI", "UP"}, 3, "EYE apart from COI, UP not zero")) {
+        apply_draft(d, "observer: ", observer_field_names(), [&](const std::vector<double>& v) {
+            return state_.set_observer({v[0], v[1], v[2]}, {v[3], v[4], v[5]}, {v[6], v[7], v[8]});
+        });
     }
     // observer.framing: the whole model in every viewport at any zoom, or
     // the scenario's angle of view.
@@ -1329,35 +1366,6 @@ void Viewer::panel_model_and_export() {
     if (ImGui::Button("screenshot (F12)")) screenshot_ = true, screenshot_with_panels_ = false;
     same_line_if_fits("with panels (Shift+F12)");
     if (ImGui::Button("with panels (Shift+F12)")) screenshot_ = true, screenshot_with_panels_ = true;
-}
-
-// The picked vertex (Ctrl+click) as a small white cross in every viewport,
-// where each method puts it, over everything (no depth test): the same
-// vertex of the model, moved by each method's orientation. A dark cross
-// three times as wide goes under it, so that it reads over the white
-// fuselage as over the background.
-void Viewer::mark_picked_vertex(scene::Plan& plan) const {
-    const auto& picked = state_.picked();
-    if (!picked || picked->vertex >= object_vertices_.size()) return;
-    const Vec3 p = object_vertices_[picked->vertex];
-    const double arm = 0.06;  // in the model's units (the aircraft is about 2 long)
-    std::vector<LineVertex> cross, halo;
-    for (const Vec3 d : {Vec3{arm, 0, 0}, Vec3{0, arm, 0}, Vec3{0, 0, arm}})
-        for (const Vec3 end : {p - d, p + d}) {
-            cross.push_back({{float(end.x), float(end.y), float(end.z)}, {1, 1, 1, 1}});
-            halo.push_back({{float(end.x), float(end.y), float(end.z)}, {0.05f, 0.05f, 0.08f, 0.85f}});
-        }
-    for (scene::ViewportPlan& vp : plan.viewports) {
-        // The viewport's own stages, the method's orientation included.
-        std::optional<DrawUniforms> stages;
-        for (const scene::Draw& d : vp.draws)
-            if (const auto* mesh = std::get_if<scene::MeshDraw>(&d); mesh && !stages) stages = mesh->uniforms;
-        if (!stages) continue;
-        DrawUniforms wide = *stages;
-        wide.line[2] *= 3;  // the line width in pixels (scene::draw_uniforms)
-        vp.draws.push_back(scene::GeometryDraw{Topology::Lines, halo, wide, DrawState{false, false, false, true}});
-        vp.draws.push_back(scene::GeometryDraw{Topology::Lines, cross, *stages, DrawState{false, false, false, true}});
-    }
 }
 
 void Viewer::open_preset(const PresetGuide& g) {
@@ -1522,81 +1530,6 @@ void Viewer::dock_next_window(const Rect& rect, bool resizable_width) {
     ImGui::SetNextWindowBgAlpha(1.0f);
 }
 
-void Viewer::draw_gimbal_rings() {
-    // Drawn in 2D over the fixed-angle viewport (the frame code knows no
-    // rings): each ring's world points through that viewport's stages,
-    // clipped to the viewport, each labelled with its angle, and a banner
-    // across the viewport's foot at gimbal lock.
-    if (!state_.gimbal_rings_shown() || !state_.method_enabled(Method::FixedLerp) || state_.roundoff_active()) return;
-    std::optional<Rect> rect;
-    for (const auto& cell : state_.viewport_cells())
-        if (!cell.curve && cell.method == Method::FixedLerp) rect = cell.rect;
-    if (!rect) return;
-    const StageMatrices world = state_.stages_for(*rect, Mat3::identity());
-    const GimbalRings rings = state_.current_gimbal_rings();
-    ImDrawList* draw = ImGui::GetBackgroundDrawList();
-    const float scale = pixels_per_point();
-    const ImVec2 top_left(float(dock_.frame.x + rect->x) / scale, float(dock_.frame.y + rect->y) / scale);
-    const ImVec2 bottom_right(float(dock_.frame.x + rect->x + rect->width) / scale,
-                              float(dock_.frame.y + rect->y + rect->height) / scale);
-    draw->PushClipRect(top_left, bottom_right, true);
-    const ImU32 ring_colours[3] = {colour(0.95f, 0.55f, 0.2f), colour(0.85f, 0.85f, 0.3f), colour(0.3f, 0.85f, 0.9f)};
-    // In the panels' type, which grows with the UI scale while the viewport
-    // may shrink (1024x640 at 2x: a cell seven letters wide): there the
-    // labels are the angles' letters and the banner two words, so that
-    // they do not cover the rings they explain.
-    const bool roomy = bottom_right.x - top_left.x >= 16 * ImGui::GetFontSize();
-    std::vector<ImVec4> placed;  // the labels drawn so far (x0, y0, x1, y1), never overlapped
-    const AxisOrder order = state_.scenario().order;
-    for (int i = 0; i < 3; ++i) {
-        const GimbalRing& ring = rings.rings[static_cast<std::size_t>(i)];
-        std::vector<ImVec2> points;
-        for (const Vec3& p : ring.points) {
-            const PipelinePoint q = run_pipeline(world, {rect->width, rect->height}, p);
-            if (!q.screen) continue;
-            points.emplace_back(float(dock_.frame.x + rect->x + q.screen->x) / scale,
-                                float(dock_.frame.y + rect->y + q.screen->y) / scale);
-        }
-        if (points.size() < 2) continue;
-        draw->AddPolyline(points.data(), static_cast<int>(points.size()), ring_colours[i], ImDrawFlags_None,
-                          rings.near_lock ? 3.0f : 2.0f);
-        // The label at the ring's highest point on screen: which angle of
-        // the order turns it, about which axis ("c: z", outer first).
-        const ImVec2* top = &points.front();
-        for (const ImVec2& p : points)
-            if (p.y < top->y) top = &p;
-        const char axis_letter = ring.local_axis == Axis::X ? 'x' : ring.local_axis == Axis::Y ? 'y' : 'z';
-        char label[48];
-        if (roomy) std::snprintf(label, sizeof label, "%c (%s %c)", ring.angle_name, order.name().c_str(), axis_letter);
-        else std::snprintf(label, sizeof label, "%c", ring.angle_name);
-        // Kept inside the viewport, one line apart when the ring's top is
-        // off it, and moved down past a label already there (at the lock
-        // two rings share their highest point).
-        const ImVec2 size = ImGui::CalcTextSize(label);
-        const float x = std::clamp(top->x + 4, top_left.x + 2, bottom_right.x - size.x - 2);
-        float y = std::max(top->y - size.y - 2, top_left.y + 2 + float(i) * size.y);
-        for (bool moved = true; moved;) {
-            moved = false;
-            for (const ImVec4& r : placed)
-                if (x < r.z && x + size.x > r.x && y < r.w && y + size.y > r.y) y = r.w, moved = true;
-        }
-        placed.emplace_back(x, y, x + size.x, y + size.y);
-        draw->AddText(ImVec2(x, y), ring_colours[i], label);
-    }
-    if (rings.near_lock) {
-        // Wrapped to the viewport: a row of five cells at 1280x720 is 256
-        // pixels wide, and one line of the banner was cut off there.
-        const char* banner = roomy ? "GIMBAL LOCK: rings c and a turn about one line" : "GIMBAL LOCK";
-        const float wrap = std::max(bottom_right.x - top_left.x - 12, ImGui::GetFontSize() * 4);
-        const ImVec2 size = ImGui::GetFont()->CalcTextSizeA(ImGui::GetFontSize(), FLT_MAX, wrap, banner);
-        const float h = size.y + 8;
-        draw->AddRectFilled(ImVec2(top_left.x, bottom_right.y - h), bottom_right, colour(0.35f, 0.08f, 0.05f, 0.85f));
-        draw->AddText(ImGui::GetFont(), ImGui::GetFontSize(), ImVec2(top_left.x + 6, bottom_right.y - h + 4),
-                      colour(1.0f, 0.75f, 0.6f), banner, nullptr, wrap);
-    }
-    draw->PopClipRect();
-}
-
 // The right column's panels ("Why"), in their column or, with one column,
 // under the left column's.
 void Viewer::panels_why() {
@@ -1673,7 +1606,6 @@ void Viewer::build_panels() {
     state_.set_column_widths(left_width, right_width);
     window_status();
     window_help();
-    draw_gimbal_rings();
 }
 
 Result<bool> Viewer::apply_ui_scale(float scale) {
@@ -1871,7 +1803,6 @@ int Viewer::run() {
         // The frame's own plan (what attitude shot of the export draws), and
         // the same placed between the panels of the window.
         scene::Plan frame_plan = shot_->plan(shot_->image_count() - 1, dock_.frame.width, dock_.frame.height);
-        mark_picked_vertex(frame_plan);
         scene::Plan plan = scene::placed_in(frame_plan, dock_.frame.x, dock_.frame.y, fb_w, fb_h);
         // Moving: the picture changes next frame anyway. A drag of a panel's
         // number or slider counts (t, an angle); typing does not.

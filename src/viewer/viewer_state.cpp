@@ -9,6 +9,7 @@
 #include <system_error>
 
 #include "core/ascii.hpp"
+#include "core/numbers.hpp"
 #include "core/orientation_spec.hpp"
 #include "scene/frame.hpp"
 #include "scene/shot.hpp"
@@ -17,10 +18,6 @@ namespace attitude::viewer {
 
 namespace {
 
-// As the spec language: angles beyond this carry no meaningful fraction of a
-// turn in a double.
-constexpr double kMaxAngleDegrees = 1e9;
-
 bool finite3(const std::array<double, 3>& v) {
     return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
 }
@@ -28,8 +25,8 @@ bool finite3(const std::array<double, 3>& v) {
 Result<bool> check_angles(const std::array<double, 3>& degrees, const char* what) {
     if (!finite3(degrees)) return error(std::string(what) + ": the angles must be finite numbers");
     for (double d : degrees)
-        if (std::fabs(d) > kMaxAngleDegrees)
-            return error(std::string(what) + ": an angle beyond 1e9 degrees is not meaningful");
+        if (const std::string problem = angle_degrees_problem(d); !problem.empty())
+            return error(std::string(what) + ": " + problem);
     return true;
 }
 
@@ -59,11 +56,9 @@ std::string three_decimals(double value) {
     return text;
 }
 
-// Six significant digits, and never "-0".
+// The shortest round trip, and never "-0".
 std::string format_number(double value) {
-    char text[64];
-    std::snprintf(text, sizeof text, "%g", value == 0 ? 0.0 : value);
-    return text;
+    return shortest(value == 0 ? 0.0 : value);
 }
 
 }  // namespace
@@ -113,8 +108,8 @@ Result<Orientation> key_from_axis_angle(Vec3 axis, double angle_deg) {
         return error("axis-angle: the axis and angle must be finite numbers");
     const auto unit = unit_vector(axis);
     if (!unit) return error("axis-angle: the axis is zero");
-    if (std::fabs(angle_deg) > kMaxAngleDegrees)
-        return error("axis-angle: an angle beyond 1e9 degrees is not meaningful");
+    if (const std::string problem = angle_degrees_problem(angle_deg); !problem.empty())
+        return error("axis-angle: " + problem);
     return Orientation(AxisAngle{*unit, Degrees(angle_deg)});
 }
 
@@ -130,8 +125,8 @@ Result<Orientation> key_from_quat(Quat q) {
 Result<Orientation> key_from_exp_map(Vec3 v) {
     if (!is_finite(v)) return error("exponential map: the components must be finite numbers");
     if (length(v) > to_radians(kMaxAngleDegrees))
-        return error(
-            "exponential map: a vector this long (an angle beyond 1e9 degrees) is not meaningful");
+        return error("exponential map: its length is a turn of " + shortest(Degrees(Radians(length(v))).value) +
+                     " degrees, out of range (at most 1e9 in magnitude)");
     return Orientation(ExpMap{v});
 }
 
@@ -166,6 +161,73 @@ Mat3 matrix_from_rows(const std::vector<double>& v) {
 }
 
 }  // namespace
+
+// ---- forms edited as a whole
+
+namespace {
+// Six significant digits, as the fields showed them before typing: the
+// field reads at a glance, and the number it stands for keeps its precision.
+std::string field_text(double value) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%.6g", value == 0 ? 0.0 : value);
+    return text;
+}
+}  // namespace
+
+void FormDraft::follow(std::vector<double> current) {
+    if (edited) return;
+    values = std::move(current);
+    texts.clear();
+    for (double v : values) texts.push_back(field_text(v));
+    typed.assign(values.size(), false);
+    refusal.clear();
+}
+
+void FormDraft::type(std::size_t field, std::string text) {
+    if (field >= texts.size()) return;
+    texts[field] = std::move(text);
+    typed[field] = true;
+    edited = true;
+}
+
+Result<std::vector<double>> FormDraft::read(const std::vector<std::string>& names) const {
+    std::vector<double> out = values;
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        if (i >= typed.size() || !typed[i]) continue;
+        const auto number = parse_number(texts[i]);
+        const std::string name = i < names.size() ? names[i] : "field " + std::to_string(i);
+        if (!number) return error(name + ": " + number.error().message);
+        out[i] = *number;
+    }
+    return out;
+}
+
+std::vector<std::string> form_field_names(Representation r) {
+    std::vector<std::string> names;
+    const char* xyz[] = {"x", "y", "z"};
+    switch (r) {
+        case Representation::Quaternion:
+            return {"quaternion w", "quaternion x", "quaternion y", "quaternion z"};
+        case Representation::Matrix:
+            for (int row = 0; row < 3; ++row)
+                for (int column = 0; column < 3; ++column)
+                    names.push_back("matrix row " + std::to_string(row) + " column " + std::to_string(column));
+            return names;
+        case Representation::Look:
+            for (const char* part : {"nose along", "up hint"})
+                for (const char* axis : xyz) names.push_back(std::string(part) + " " + axis);
+            return names;
+        default:
+            return names;
+    }
+}
+
+std::vector<std::string> observer_field_names() {
+    std::vector<std::string> names;
+    for (const char* part : {"EYE", "COI", "UP"})
+        for (const char* axis : {"x", "y", "z"}) names.push_back(std::string(part) + " " + axis);
+    return names;
+}
 
 std::vector<double> key_form_values(const KeyForms& f, Representation r) {
     switch (r) {
@@ -617,49 +679,6 @@ std::optional<VertexPick> pick_vertex(std::span<const Vec3> object_vertices,
 
 // ---- gimbal rings -------------------------------------------------------------
 
-GimbalRings gimbal_rings(const FixedAngles& angles, double outer_radius, int segments) {
-    segments = std::max(segments, 8);
-    const auto& axes = angles.order.axes;
-    const auto unit_axis = [](Axis a) {
-        Vec3 e{};
-        e[static_cast<int>(a)] = 1;
-        return e;
-    };
-    // Eq 2.23 read as a gimbal: R = R(c) R(b) R(a), outermost first.
-    const Mat3 outer = rotation_about(axes[2], angles.c);
-    const Mat3 middle = outer * rotation_about(axes[1], angles.b);
-    const Mat3 inner = middle * rotation_about(axes[0], angles.a);
-    const std::array<const Mat3*, 3> frames{&outer, &middle, &inner};
-    const std::array<Axis, 3> ring_axes{axes[2], axes[1], axes[0]};
-    const std::array<char, 3> names{'c', 'b', 'a'};
-    const std::array<double, 3> scale{1.0, 0.85, 0.7};
-
-    GimbalRings out;
-    for (std::size_t k = 0; k < 3; ++k) {
-        GimbalRing& ring = out.rings[k];
-        ring.angle_name = names[k];
-        ring.local_axis = ring_axes[k];
-        ring.radius = outer_radius * scale[k];
-        // Each ring spins about its axis inside the ring that carries it, so
-        // its axis is the carrier's frame applied to the local axis.
-        const Mat3& carrier = k == 0 ? Mat3::identity() : *frames[k - 1];
-        ring.axis = carrier * unit_axis(ring_axes[k]);
-        const int i = (static_cast<int>(ring_axes[k]) + 1) % 3,
-                  j = (static_cast<int>(ring_axes[k]) + 2) % 3;
-        Vec3 ei{}, ej{};
-        ei[i] = 1;
-        ej[j] = 1;
-        for (int s = 0; s <= segments; ++s) {
-            const double phi = 2.0 * std::numbers::pi * (s == segments ? 0 : s) / segments;
-            ring.points.push_back(*frames[k] *
-                                  (ring.radius * (std::cos(phi) * ei + std::sin(phi) * ej)));
-        }
-    }
-    out.lock_alignment = std::fabs(dot(out.rings[0].axis, out.rings[2].axis));
-    out.near_lock = out.lock_alignment > std::cos(to_radians(5.0));
-    return out;
-}
-
 // ---- commands and shortcuts ----------------------------------------------------
 
 std::span<const Shortcut> shortcuts() {
@@ -965,6 +984,16 @@ Result<bool> ViewerState::delete_key(int index) {
     return true;
 }
 
+Result<bool> ViewerState::set_key_time_text(int index, std::string_view typed) {
+    const auto time = parse_number(typed);
+    if (!time) {
+        const std::string text = "K" + std::to_string(clamped_key(index)) + " time: " + time.error().message;
+        set_error(text);
+        return error(text);
+    }
+    return set_key_time(index, *time);
+}
+
 Result<bool> ViewerState::set_key_time(int index, double time) {
     const int i = clamped_key(index);
     const auto refuse = [&](const std::string& why) -> Result<bool> {
@@ -981,7 +1010,8 @@ Result<bool> ViewerState::set_key_time(int index, double time) {
     if (i + 1 < n && !(time < keys[static_cast<std::size_t>(i + 1)].time))
         return refuse(format_number(time) + " is not before K" + std::to_string(i + 1) + "'s " +
                       format_number(keys[static_cast<std::size_t>(i + 1)].time));
-    if (std::fabs(time) > 1e9) return refuse(format_number(time) + " is out of range (at most 1e9 in magnitude)");
+    if (std::fabs(time) > kMaxKeyTime)
+        return refuse(format_number(time) + " is out of range (at most " + shortest(kMaxKeyTime) + " in magnitude)");
     keys[static_cast<std::size_t>(i)].time = time;
     set_sequence(scenario_, std::move(keys));
     playback_.set_seconds_per_pass(key_time(key_count() - 1) - key_time(0));
@@ -1163,7 +1193,20 @@ void ViewerState::leave_arc() {
 
 void ViewerState::orbit(double dx_px, double dy_px, int viewport_width, int viewport_height) {
     leave_arc();
-    scenario_.observer = orbited(scenario_.observer, dx_px, dy_px, viewport_width, viewport_height);
+    take_navigation(orbited(scenario_.observer, dx_px, dy_px, viewport_width, viewport_height));
+}
+
+void ViewerState::take_navigation(const Scenario::ObserverSettings& moved) {
+    // A drag or wheel can carry the camera anywhere; a scenario file holds
+    // points within kMaxCoordinate, and the export must read back.
+    for (const Vec3& p : {moved.eye, moved.coi})
+        for (double c : {p.x, p.y, p.z})
+            if (!(std::fabs(c) <= kMaxCoordinate)) {
+                set_info("observer: the camera stops here (a scenario's points are at most " + shortest(kMaxCoordinate) +
+                         " from the origin along each axis)");
+                return;
+            }
+    scenario_.observer = moved;
 }
 
 void ViewerState::fix_fitted_angle() {
@@ -1184,8 +1227,10 @@ void ViewerState::pan(double dx_px, double dy_px, int viewport_width, int viewpo
     shown.fov_axis = cell_fov_axis();
     const Scenario::ObserverSettings moved =
         panned(shown, dx_px, dy_px, viewport_width, viewport_height);
-    scenario_.observer.eye = moved.eye;
-    scenario_.observer.coi = moved.coi;
+    Scenario::ObserverSettings taken = scenario_.observer;
+    taken.eye = moved.eye;
+    taken.coi = moved.coi;
+    take_navigation(taken);
 }
 
 void ViewerState::zoom(double steps) {
@@ -1194,7 +1239,7 @@ void ViewerState::zoom(double steps) {
     // changed the perspective reads as broken: the wheel takes the size in
     // hand, at the angle shown (nothing jumps), then nearer or farther.
     fix_fitted_angle();
-    scenario_.observer = zoomed(scenario_.observer, steps);
+    take_navigation(zoomed(scenario_.observer, steps));
 }
 
 Result<bool> ViewerState::set_observer(Vec3 eye, Vec3 coi, Vec3 up) {
@@ -1202,19 +1247,23 @@ Result<bool> ViewerState::set_observer(Vec3 eye, Vec3 coi, Vec3 up) {
         set_error("observer: " + text);
         return error("observer: " + text);
     };
-    if (!is_finite(eye) || !is_finite(coi) || !is_finite(up))
-        return refuse("EYE, COI and UP must be finite");
-    if (eye == coi) return refuse("EYE and COI must differ");
-    if (!unit_vector(up)) return refuse("UP must not be zero");
-    Scenario::ObserverSettings o = scenario_.observer;
-    o.eye = eye;
-    o.coi = coi;
-    o.up = up;
-    o.tilt_deg.reset();
-    const auto basis = view_basis(to_observer(o));
+    // Through the scenario's own fields, so that the panel accepts exactly
+    // what a scenario file and --set accept, with their words: what the
+    // viewer takes, its export can be read back.
+    Scenario edited = scenario_;
+    if (edited.observer_arc) {
+        edited.observer = current_observer();
+        edited.observer_arc.reset();
+    }
+    const auto numbers = [](Vec3 v) { return shortest(v.x) + "," + shortest(v.y) + "," + shortest(v.z); };
+    const auto ok = apply_overrides(edited, {{"observer.eye", numbers(eye), "EYE"},
+                                             {"observer.coi", numbers(coi), "COI"},
+                                             {"observer.up", numbers(up), "UP"}});
+    if (!ok) return refuse(ok.error().message);
+    const auto basis = view_basis(to_observer(edited.observer));
     if (!basis) return refuse("EYE and COI are too close");
     leave_arc();
-    scenario_.observer = o;
+    scenario_.observer = edited.observer;
     if (basis->degenerate_up) {
         char text[160];
         std::snprintf(
@@ -1233,7 +1282,7 @@ std::optional<ViewBasis> ViewerState::view_basis_now() const {
 std::optional<VertexPick> ViewerState::pick(std::span<const Vec3> object_vertices,
                                             std::span<const std::array<std::uint32_t, 3>> triangles, double mouse_x,
                                             double mouse_y) {
-    picked_.reset();
+    set_pick(std::nullopt);
     for (const ViewportCell& cell : viewport_cells()) {
         const Rect& r = cell.rect;
         if (mouse_x < r.x || mouse_x >= r.x + r.width || mouse_y < r.y || mouse_y >= r.y + r.height)
@@ -1245,11 +1294,19 @@ std::optional<VertexPick> ViewerState::pick(std::span<const Vec3> object_vertice
         if (found) {
             found->method = cell.method;
             found->curve = cell.curve;
-            picked_ = found;
+            set_pick(found);
         }
         break;
     }
     return picked_;
+}
+
+void ViewerState::set_pick(std::optional<VertexPick> pick) {
+    picked_ = std::move(pick);
+    if (picked_ && picked_->vertex <= std::size_t(std::numeric_limits<int>::max()))
+        scenario_.overlays.picked_vertex = static_cast<int>(picked_->vertex);
+    else
+        scenario_.overlays.picked_vertex.reset();
 }
 
 Result<bool> ViewerState::request_model(const std::string& path) {
@@ -1274,7 +1331,7 @@ void ViewerState::accept_pending_model() {
     scenario_.model.path = *pending_model_;
     set_info("opened model " + *pending_model_);
     pending_model_.reset();
-    picked_.reset();
+    set_pick(std::nullopt);
 }
 
 void ViewerState::reject_pending_model(const std::string& message) {
@@ -1334,7 +1391,7 @@ Result<bool> ViewerState::run(Command command) {
             reset_view();
             return true;
         case Command::ToggleGimbalRings:
-            gimbal_rings_shown_ = !gimbal_rings_shown_;
+            scenario_.overlays.gimbal_rings = !scenario_.overlays.gimbal_rings;
             return true;
         case Command::ToggleHelp:
             help_shown_ = !help_shown_;

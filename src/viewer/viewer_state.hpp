@@ -47,6 +47,7 @@
 #include "math/roundoff.hpp"
 #include "math/sequence.hpp"
 #include "scene/draw_types.hpp"
+#include "scene/gimbal_rings.hpp"
 
 namespace attitude::viewer {
 
@@ -103,18 +104,30 @@ Result<Orientation> key_from_spec(std::string_view spec);         // the spec la
 // each row alone would make a non-rotation, and a quaternion renormalised
 // after each component would undo the next). A refusal stays beside the
 // form with the draft as it was typed.
+//
+// The fields hold text, read through the one number grammar of the spec
+// language and scenario files (core/numbers.hpp) when the draft is applied:
+// "1e-3" is 0.001 and "1E13" 1e13, while "1-3", "-" or "1.2.3" are refused
+// naming the field. A field not typed into keeps the full-precision number
+// it stands for (its text shows six digits of it).
 struct FormDraft {
-    std::vector<double> values;  // what the fields show
-    bool edited = false;         // typed into since the last apply or revert
-    std::string refusal;         // why the last apply was refused, or empty
+    std::vector<double> values;      // the numbers the fields stand for
+    std::vector<std::string> texts;  // what the fields show, as typed
+    std::vector<bool> typed;         // typed into since the draft last followed
+    bool edited = false;             // typed into since the last apply or revert
+    std::string refusal;             // why the last apply was refused, or empty
 
     // While not edited the draft shows `current` (a drag in the ball or a
     // preset moves the key under it).
-    void follow(std::vector<double> current) {
-        if (!edited) values = std::move(current), refusal.clear();
-    }
+    void follow(std::vector<double> current);
+    // The text of field `field` as the user left it.
+    void type(std::size_t field, std::string text);
     void edit() { edited = true; }
     void revert() { edited = false, refusal.clear(); }
+    // The numbers to apply: the typed fields read by parse_number, the others
+    // as they were. `names` names each field for the message ("EYE x:
+    // '1.2.3' is not a number"); the first that does not read is refused.
+    Result<std::vector<double>> read(const std::vector<std::string>& names) const;
     // Accepted: the draft follows the key again; refused: it keeps what was
     // typed and says why.
     void applied(const Result<bool>& result) {
@@ -122,6 +135,12 @@ struct FormDraft {
         else refusal = result.error().message;
     }
 };
+
+// The names of a form's fields, for FormDraft::read's messages: quaternion
+// "quaternion w" ... "quaternion z"; "matrix row 0 column 0" ...; look
+// "nose along x" ... "up hint z"; the observer "EYE x" ... "UP z".
+std::vector<std::string> form_field_names(Representation r);
+std::vector<std::string> observer_field_names();
 
 // The numbers a key's form shows, in its fields' order: quaternion w, x, y,
 // z; matrix row by row; look: the nose direction, then the up hint. Empty for
@@ -332,27 +351,11 @@ std::optional<VertexPick> pick_vertex(std::span<const Vec3> object_vertices,
                                       std::span<const std::array<std::uint32_t, 3>> triangles = {});
 
 // ---- gimbal rings -------------------------------------------------------------
-
-// The fixed-angle method drawn as a gimbal. Fixed ORDER (a, b, c) is
-// R(c about axes[2]) R(b about axes[1]) R(a about axes[0]) (Eq 2.23): the
-// outer ring turns with c about the world axes[2] and carries the middle ring,
-// which turns with b about its own axes[1] and carries the inner ring, which
-// turns with a about its own axes[0] and carries the aircraft. When b makes the
-// inner ring's axis parallel to the outer's (b = ±90 for Tait-Bryan orders,
-// 0 or 180 for proper Euler ones) two rings coincide: gimbal lock.
-struct GimbalRing {
-    char angle_name = 'a';      // which of the fixed angles turns it: 'a', 'b' or 'c'
-    Axis local_axis = Axis::X;  // the order's axis it turns about
-    Vec3 axis;                  // that axis in world space, unit
-    double radius = 1;
-    std::vector<Vec3> points;  // a closed loop (first point repeated last), world space
-};
-struct GimbalRings {
-    std::array<GimbalRing, 3> rings;  // outer (c), middle (b), inner (a)
-    double lock_alignment = 0;        // |outer axis . inner axis|: 1 at gimbal lock
-    bool near_lock = false;           // lock_alignment > cos(5 degrees)
-};
-GimbalRings gimbal_rings(const FixedAngles& angles, double outer_radius = 1.5, int segments = 64);
+// The fixed-angle method's gimbal is plan content (scene/gimbal_rings.hpp,
+// overlays.gimbal_rings): the viewer shows what attitude shot draws.
+using scene::GimbalRing;
+using scene::GimbalRings;
+using scene::gimbal_rings;
 
 // ---- presets and the round-off experiment -------------------------------------
 
@@ -577,10 +580,13 @@ class ViewerState {
     // becomes a key there (two keys become a sequence at times 0 and 1);
     // refused on a key's own time. delete_key: refused with two keys left.
     // set_key_time: refused unless finite and strictly between the
-    // neighbours' times. Each says why in the message.
+    // neighbours' times; set_key_time_text reads the time as typed, by the
+    // spec grammar ("1e-3"), refusing text that is not one number. Each says
+    // why in the message.
     Result<bool> add_key_at_t();
     Result<bool> delete_key(int index);
     Result<bool> set_key_time(int index, double time);
+    Result<bool> set_key_time_text(int index, std::string_view typed);
     // The form each key's editor shows and the order its fixed/euler fields
     // use; the key's authored form is what counts for the methods.
     Representation editor_representation(int index) const;
@@ -629,10 +635,10 @@ class ViewerState {
     void set_long_way(bool long_way) { scenario_.long_way = long_way; }
     InterpolationOptions options() const { return interpolation_options(scenario_); }
 
-    // ---- overlays: the scenario's, plus the viewer-only gimbal rings
+    // ---- overlays: the scenario's, the gimbal rings among them (plan content)
     Scenario::Overlays& overlays() { return scenario_.overlays; }
-    bool gimbal_rings_shown() const { return gimbal_rings_shown_; }
-    void show_gimbal_rings(bool on) { gimbal_rings_shown_ = on; }
+    bool gimbal_rings_shown() const { return scenario_.overlays.gimbal_rings; }
+    void show_gimbal_rings(bool on) { scenario_.overlays.gimbal_rings = on; }
     // The fixed-angle method's rings at the current t (its interpolated
     // fixed angles in the scenario's order).
     GimbalRings current_gimbal_rings() const;
@@ -678,8 +684,10 @@ class ViewerState {
     std::optional<VertexPick> pick(std::span<const Vec3> object_vertices,
                                    std::span<const std::array<std::uint32_t, 3>> triangles, double mouse_x,
                                    double mouse_y);
+    // The pick is also the scenario's overlays.picked_vertex, so that the
+    // frame plan marks it and the export draws it as the window does.
     const std::optional<VertexPick>& picked() const { return picked_; }
-    void clear_pick() { picked_.reset(); }
+    void clear_pick() { set_pick(std::nullopt); }
 
     // ---- the model: a path is checked (a regular file, .gltf or .glb, any
     // case), then pending until the window has loaded it; then accept or
@@ -714,7 +722,6 @@ class ViewerState {
                                                          Representation::Fixed};
     std::vector<AxisOrder> editor_order_{AxisOrder::xyz(), AxisOrder::xyz()};
     Method selected_method_ = Method::Slerp;
-    bool gimbal_rings_shown_ = false;
     bool help_shown_ = false;
     bool left_column_shown_ = true, right_column_shown_ = true;
     double left_column_width_ = 430, right_column_width_ = 440;
@@ -727,6 +734,7 @@ class ViewerState {
     };
     std::optional<ArcballDrag> arcball_;
     std::optional<VertexPick> picked_;
+    void set_pick(std::optional<VertexPick> pick);
     std::optional<std::string> pending_model_;
     std::vector<Command> requests_;  // oldest first
     Message message_;
@@ -736,6 +744,8 @@ class ViewerState {
     void reset_editors();                  // one editor form and order per key, from the keys
     int clamped_key(int index) const { return std::clamp(index, 0, key_count() - 1); }
     void leave_arc();                      // the camera off the arc, where it is now
+    // An orbit's, pan's or zoom's observer, kept within the scenario's limits.
+    void take_navigation(const Scenario::ObserverSettings& moved);
     // Fit framing becomes fixed at the angle the first cell shows, along
     // cell_fov_axis() (pan, zoom: scene::observer_at_shown_angle).
     void fix_fitted_angle();

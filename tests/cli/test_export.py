@@ -97,6 +97,43 @@ class Export(unittest.TestCase):
             with self.subTest(method=method):
                 self.export_and_check(keys, keys + at, method, tolerance=0.05, times=times)
 
+    def test_a_scenario_gives_its_keys_order_and_long_way(self):
+        """export --scenario takes a file's keys as interp --scenario does: the same
+        .glb, byte for byte, as the arguments the file stands for."""
+        here = os.path.dirname(os.path.abspath(__file__))
+        loop = os.path.join(here, "..", "..", "assets", "scenarios", "sequence-loop.json")
+        keys = ["--key", "0:fixed:xyz:0,0,0", "--key", "1:fixed:xyz:0,90,0", "--key", "2:fixed:xyz:-90,0,0",
+                "--key", "3:fixed:xyz:0,0,0"]
+        a, b = self.out("file.glb"), self.out("args.glb")
+        p = run("export", "--scenario", loop, "--method", "squad", "-o", a)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        p = run("export", *keys, "--method", "squad", "-o", b)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertTrue(open(a, "rb").read() == open(b, "rb").read(), "the file's sequence is not --key's")
+        # Two keys with their order and the long way.
+        two = self.out("two.json")
+        with open(two, "w") as f:
+            json.dump({"keys": {"from": "axis:1,1,0:30", "to": "axis:0,1,1:120"}, "long_way": True, "order": "zyx"}, f)
+        c, d = self.out("two-file.glb"), self.out("two-args.glb")
+        self.assertEqual(run("export", "--scenario", two, "--method", "fixed", "-o", c).returncode, 0)
+        self.assertEqual(run("export", "--from", "axis:1,1,0:30", "--to", "axis:0,1,1:120", "--long-way", "--order",
+                             "zyx", "--method", "fixed", "-o", d).returncode, 0)
+        self.assertTrue(open(c, "rb").read() == open(d, "rb").read(), "the file's keys, order and long way differ")
+        # --order given beside the file replaces its order.
+        e = self.out("two-xyz.glb")
+        self.assertEqual(run("export", "--scenario", two, "--order", "xyz", "--method", "fixed", "-o", e).returncode, 0)
+        self.assertTrue(open(c, "rb").read() != open(e, "rb").read(), "--order did not replace the file's")
+        # Keys beside the file are refused, naming the argument; nothing is written.
+        target = self.out("never.glb")
+        p = run("export", "--scenario", loop, "--from", "quat:1,0,0,0", "--method", "slerp", "-o", target)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("--from: the keys come from --scenario", p.stderr)
+        p = run("export", "--scenario", self.out("missing.json"), "--method", "slerp", "-o", target)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("--scenario: ", p.stderr)
+        self.assertIn("missing.json", p.stderr)
+        self.assertFalse(os.path.exists(target))
+
     def test_refusals_leave_nothing(self):
         keys = ["--from", "fixed:xyz:0,90,0", "--to", "fixed:xyz:90,45,90"]
         target = self.out("never.glb")

@@ -159,7 +159,11 @@ TEST_P(Render, EveryMethodShowsTheKeysAtZeroAndOne) {
         for (double t : {0.0, 1.0}) {
             FrameSpec s = spec(from, to);
             s.ts = {t};
-            s.overlays = Scenario::Overlays{false, false, false, false, false, false, false, std::nullopt, std::nullopt, std::nullopt};
+            s.overlays = [] {
+        Scenario::Overlays o;  // every overlay off: the model alone
+        o.labels = o.world_axes = o.ground_grid = o.local_axes = o.key_ghosts = o.nose_path = o.rotation_axis = false;
+        return o;
+    }();
             const Image row = render(s);
             // The same frame with every viewport showing slerp, which returns
             // the key exactly.
@@ -180,7 +184,11 @@ TEST_P(Render, NoseMarkerIsWhereThePipelinePredicts) {
         s.layout = Layout::Single;
         s.width = 400;
         s.height = 300;
-        s.overlays = Scenario::Overlays{false, false, false, false, false, false, false, std::nullopt, std::nullopt, std::nullopt};
+        s.overlays = [] {
+        Scenario::Overlays o;  // every overlay off: the model alone
+        o.labels = o.world_axes = o.ground_grid = o.local_axes = o.key_ghosts = o.nose_path = o.rotation_axis = false;
+        return o;
+    }();
         s.observer = {{0, 0.4, 0}, {0, 0, 0}};
         // A wide angle: the nose tip is close to the eye.
         s.angle_of_view = Radians(Degrees(40));
@@ -217,7 +225,11 @@ TEST_P(Render, BackFaceCullingKeepsTheClosedModelWhole) {
     FrameSpec s = spec("fixed:xyz:20,30,0", "fixed:xyz:20,30,0");
     s.methods = {Method::Slerp};
     s.layout = Layout::Single;
-    s.overlays = Scenario::Overlays{false, false, false, false, false, false, false, std::nullopt, std::nullopt, std::nullopt};
+    s.overlays = [] {
+        Scenario::Overlays o;  // every overlay off: the model alone
+        o.labels = o.world_axes = o.ground_grid = o.local_axes = o.key_ghosts = o.nose_path = o.rotation_axis = false;
+        return o;
+    }();
     const StageMatrices st = stage_matrices(s, {0, 0, s.width, s.height}, s.from.matrix());
     // Draw directly through the device with each culling choice.
     MeshUpload up;
@@ -367,7 +379,11 @@ TEST_P(Render, TransparentBackgroundHasZeroAlphaAroundAnOpaqueModel) {
     s.layout = Layout::Single;
     s.methods = {Method::Slerp};
     s.transparent = true;
-    s.overlays = Scenario::Overlays{false, false, false, false, false, false, false, std::nullopt, std::nullopt, std::nullopt};
+    s.overlays = [] {
+        Scenario::Overlays o;  // every overlay off: the model alone
+        o.labels = o.world_axes = o.ground_grid = o.local_axes = o.key_ghosts = o.nose_path = o.rotation_axis = false;
+        return o;
+    }();
     const Image image = render(s);
     EXPECT_EQ(image.pixel(0, 0)[3], 0);
     EXPECT_EQ(image.pixel(s.width - 1, s.height - 1)[3], 0);

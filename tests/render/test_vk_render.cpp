@@ -240,7 +240,11 @@ TEST(VkAgainstGl, TheSameFrameOnBothBackends) {
 
     // One sample, no lines (labels, ghosts, the model): the same bytes.
     s.samples = 1;
-    s.overlays = Scenario::Overlays{true, false, false, false, true, false, false, std::nullopt, std::nullopt, std::nullopt};
+    s.overlays = [] {
+        Scenario::Overlays o;  // labels and ghosts only
+        o.world_axes = o.ground_grid = o.local_axes = o.nose_path = o.rotation_axis = false;
+        return o;
+    }();
     auto a1 = gl_frames->render(s);
     auto b1 = vk_frames->render(s);
     ASSERT_TRUE(a1.ok() && b1.ok());

@@ -2,6 +2,7 @@
 # recording device: no driver, no GPU (label cpu).
 add_executable(attitude_scene_tests
   test_frame_plan.cpp
+  test_plan_marks.cpp
   test_sequence_plan.cpp
   test_roundoff_plan.cpp
   test_painter.cpp

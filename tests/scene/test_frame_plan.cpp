@@ -154,7 +154,11 @@ TEST(FramePlan, EachViewportDrawsTheInterpolatedModelThenOverlaysThenGhosts) {
 
 TEST(FramePlan, EachOverlayAddsItsOwnLinesAndNothingElse) {
     Scenario s = two_keys();
-    s.overlays = {false, false, false, false, false, false, false, std::nullopt, std::nullopt, std::nullopt};
+    s.overlays = [] {
+        Scenario::Overlays o;  // every overlay off: the model alone
+        o.labels = o.world_axes = o.ground_grid = o.local_axes = o.key_ghosts = o.nose_path = o.rotation_axis = false;
+        return o;
+    }();
     const Plan bare = plan_of(s);
     for (const ViewportPlan& vp : bare.viewports) {
         ASSERT_EQ(vp.draws.size(), 1u) << "only the model";

@@ -195,7 +195,11 @@ TEST(Painter, DrawsGridsSingleViewportsAndBareFrames) {
     single.layout = Layout::Single;
     single.methods = {Method::ExpMapLerp};
     Scenario bare = gimbal_lock_row();
-    bare.overlays = {false, false, false, false, false, false, false, std::nullopt, std::nullopt, std::nullopt};
+    bare.overlays = [] {
+        Scenario::Overlays o;
+        o.labels = o.world_axes = o.ground_grid = o.local_axes = o.key_ghosts = o.nose_path = o.rotation_axis = false;
+        return o;
+    }();
     Scenario grounded = gimbal_lock_row();
     grounded.overlays.ground_grid = true;
     for (const Scenario* s : {&grid, &single, &bare, &grounded}) {

@@ -539,6 +539,33 @@ class PngMetadata(InScratchFolder):
         self.assertNotIn("iTXt", kinds)
         self.assertIn("sRGB", kinds)
 
+    def test_scenario_option_is_the_positional_scenario(self):
+        # One grammar: shot, view, interp and export take --scenario FILE.
+        here = os.path.dirname(os.path.abspath(__file__))
+        preset = os.path.join(here, "..", "..", "assets", "scenarios", "matrix-nonsense.json")
+        by_position, by_option = self.path("position.png"), self.path("option.png")
+        r = run("shot", preset, "--size", "160x90", "-o", by_position)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        r = run("shot", "--scenario", preset, "--size", "160x90", "-o", by_option)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(open(by_position, "rb").read(), open(by_option, "rb").read())
+        never = self.path("never.png")
+        r = run("shot", preset, "--scenario", preset, "-o", never)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("--scenario", r.stderr)
+        self.assertFalse(os.path.exists(never))
+        # view without a display renders the same scenario headless (--fallback).
+        env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+        viewed, viewed_by_position = self.path("viewed.png"), self.path("viewed-position.png")
+        r = run("view", "--scenario", preset, "--fallback", viewed, env=env)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        r = run("view", preset, "--fallback", viewed_by_position, env=env)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(open(viewed, "rb").read(), open(viewed_by_position, "rb").read())
+        bundled = self.path("bundled.png")
+        self.assertEqual(run("view", "--fallback", bundled, env=env).returncode, 0)
+        self.assertNotEqual(open(viewed, "rb").read(), open(bundled, "rb").read(), "--scenario was not read")
+
     def test_scenario_from_renders_the_figure_again_byte_for_byte(self):
         for backend in ("gl", "vulkan"):
             first, again = self.path(backend + "-1.png"), self.path(backend + "-2.png")

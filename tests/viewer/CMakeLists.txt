@@ -6,6 +6,7 @@
 add_executable(attitude_viewer_state_tests
   test_arcball.cpp
   test_key_editor.cpp
+  test_number_fields.cpp
   test_playback.cpp
   test_readouts.cpp
   test_commands.cpp
@@ -56,6 +57,9 @@ function(attitude_xvfb_test_per_backend name script screen)
 endfunction()
 if(ATTITUDE_XVFB_RUN AND ATTITUDE_XDOTOOL)
   attitude_xvfb_test_per_backend(viewer_window xvfb_viewer.py 1600x1000 --case session)
+  # A vertex picked and the gimbal rings shown: F12 is attitude shot of the
+  # export, pixel for pixel (the cross and rings are the plan's).
+  attitude_xvfb_test_per_backend(viewer_marks xvfb_viewer.py 1600x1000 --case marks)
   # Mouse (orbit, zoom, Ctrl+click pick), --drop of a good and a bad model,
   # and the round-off preset against attitude shot of its export: OpenGL
   # only, the input paths are the same code on both backends.

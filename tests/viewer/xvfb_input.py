@@ -156,6 +156,39 @@ class SlowFrames(InputHelpers, unittest.TestCase):
         self.assertEqual(scenario["methods"], before["methods"])
         self.assertEqual(scenario["t"], before["t"])
 
+    def test_a_quaternion_component_typed_with_an_exponent_keeps_its_e(self):
+        # ImGui's double fields dropped the letter e: "1e-3" became "1-3",
+        # read as 1, a 90-degree turn where 0.11 degrees was typed.
+        self.choose_form("quat")
+        before = self.exported_keys()["keys"]["from"]
+        self.click_field("K0.quat.0")
+        self.type_fields(["1", "1e-3", "-0", "+0"])
+        spec = self.key_from_once_changed(before)
+        self.assertTrue(spec.startswith("quat:"), spec)
+        q = [float(v) for v in spec.split(":", 1)[1].split(",")]
+        n = math.hypot(1, 1e-3)
+        for got, want in zip(q, [1 / n, 1e-3 / n, 0, 0]):
+            self.assertAlmostEqual(got, want, places=12, msg=f"K0 is {spec}")
+
+    def test_a_number_the_grammar_refuses_is_refused_naming_its_field(self):
+        self.choose_form("quat")
+        before = self.exported_keys()["keys"]["from"]
+        self.click_field("K0.quat.0")
+        self.type_fields(["1", "1.2.3", "0", "0"])
+        line = self.viewer.wait_for("attitude view: key 0: quaternion x: '1.2.3' is not a number", ARGS.timeout)
+        self.assertIsNotNone(line, "no refusal naming the field")
+        self.assertEqual(self.exported_keys()["keys"]["from"], before)
+
+    def test_an_observer_eye_past_the_scenario_limit_is_refused_with_the_files_words(self):
+        # It was taken: the viewports went blank and the export did not read back.
+        before = self.exported_keys()["observer"]
+        self.click_field("observer.0")
+        self.type_fields(["1e13", "0", "0"])
+        line = self.viewer.wait_for("attitude view: observer: EYE: 1e+13 is out of range (at most 1e+12 in magnitude)",
+                                    ARGS.timeout)
+        self.assertIsNotNone(line, "the eye at 1e13 was not refused")
+        self.assertEqual(self.exported_keys()["observer"], before)
+
     def test_a_refused_matrix_stays_as_typed_and_says_why(self):
         self.choose_form("matrix")
         before = self.exported_keys()["keys"]["from"]

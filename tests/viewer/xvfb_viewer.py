@@ -312,6 +312,22 @@ class ViewerHelpers:
         xdotool("mousemove", "--window", self.window, "--sync", str(x), str(y))
         time.sleep(0.3)  # a frame or two, so that ImGui sees the position
 
+    def pick_near_cell_centre(self, cell):
+        """Ctrl+clicks around a cell's centre until one picks a vertex: its stdout line, or None."""
+        cx, cy = self.cell_centre(cell)
+        for dx, dy in ((0, 0), (4, 0), (-4, 0), (0, 4), (0, -4), (8, 8), (-8, -8), (12, 0), (-12, 0)):
+            self.mouse_to(cx + dx, cy + dy)
+            xdotool("keydown", "ctrl")
+            time.sleep(0.2)
+            xdotool("click", "1")
+            time.sleep(0.2)
+            xdotool("keyup", "ctrl")
+            line = self.viewer.wait_for("attitude view: ", ARGS.timeout)
+            if line.startswith("attitude view: picked vertex "):
+                return line
+            self.assertEqual(line, "attitude view: no vertex within reach of the mouse")
+        return None
+
     def assert_quits_cleanly(self):
         self.key("Escape")
         try:
@@ -466,20 +482,7 @@ class ViewerMouse(ViewerHelpers, unittest.TestCase):
     def test_ctrl_click_picks_a_vertex_of_the_aircraft(self):
         # The aircraft's origin is at the centre of axis-angle's cell (the
         # third): some vertex is within the pick's 6 pixels of a point near it.
-        picked = None
-        cx, cy = self.cell_centre(2)
-        for dx, dy in ((0, 0), (4, 0), (-4, 0), (0, 4), (0, -4), (8, 8), (-8, -8), (12, 0), (-12, 0)):
-            self.mouse_to(cx + dx, cy + dy)
-            xdotool("keydown", "ctrl")
-            time.sleep(0.2)
-            xdotool("click", "1")
-            time.sleep(0.2)
-            xdotool("keyup", "ctrl")
-            line = self.viewer.wait_for("attitude view: ", ARGS.timeout)
-            if line.startswith("attitude view: picked vertex "):
-                picked = line
-                break
-            self.assertEqual(line, "attitude view: no vertex within reach of the mouse")
+        picked = self.pick_near_cell_centre(2)
         self.assertIsNotNone(picked, "no Ctrl+click near axis-angle's cell centre picked a vertex")
         self.assertIn(" in axis-angle: object (", picked)
 
@@ -532,6 +535,44 @@ class ViewerMouse(ViewerHelpers, unittest.TestCase):
         eye2 = zoomed["observer"]["eye"]
         self.assertAlmostEqual(distance(eye2, coi), 0.9 * distance(eye1, coi), places=6)
         self.assert_quits_cleanly()
+
+
+class ViewerMarks(ViewerHelpers, unittest.TestCase):
+    """The pick's cross and the gimbal rings are plan content: F12 is the
+    pixels attitude shot draws of the export, on each backend."""
+
+    def setUp(self):
+        self.start()
+
+    def tearDown(self):
+        self.stop()
+
+    def test_f12_with_a_pick_and_the_gimbal_rings_is_the_shot_of_the_export(self):
+        # The pick's cross and the rings with their labels and lock banner are
+        # the plan's (overlays.picked_vertex, overlays.gimbal_rings): attitude
+        # shot of the export draws the very pixels of F12.
+        self.assertIsNotNone(self.pick_near_cell_centre(2), "no Ctrl+click picked a vertex")
+        self.key("g")     # the gimbal rings
+        self.key("Home")  # t = 0: fixed (0, 90, 0), the lock, with its banner
+        time.sleep(1)
+        path, shot = self.screenshot()
+        self.key("ctrl+e")
+        self.viewer.wait_for("attitude view: exported the setup to ", ARGS.timeout)
+        exported = os.path.join(self.dir, "attitude-view.json")
+        with open(exported) as f:
+            scenario = json.load(f)
+        self.assertIsInstance(scenario["overlays"]["picked_vertex"], int)
+        self.assertTrue(scenario["overlays"]["gimbal_rings"])
+        rendered = os.path.join(self.dir, "rendered.png")
+        subprocess.run([ARGS.attitude, "shot", "--backend", ARGS.backend, exported, "-o", rendered, "--quiet"],
+                       check=True, timeout=ARGS.timeout)
+        self.assertEqual(differing_fraction(rgb_pixels(rendered), shot, 0), 0.0,
+                         "attitude shot of the export is not F12's pixels")
+        # And they are drawn: without them the shot differs.
+        bare = os.path.join(self.dir, "bare.png")
+        subprocess.run([ARGS.attitude, "shot", "--backend", ARGS.backend, exported, "--set", "overlays.picked_vertex=null",
+                        "--set", "overlays.gimbal_rings=false", "-o", bare, "--quiet"], check=True, timeout=ARGS.timeout)
+        self.assertGreater(differing_fraction(rgb_pixels(bare), shot, 2), 0.001, "F12 shows neither the pick nor the rings")
 
 
 class ViewerDrop(ViewerHelpers, unittest.TestCase):
@@ -741,14 +782,14 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--attitude", required=True)
     parser.add_argument("--backend", default="gl", choices=["gl", "vulkan"])
-    parser.add_argument("--case", default="session", choices=["session", "interaction", "fallback"])
+    parser.add_argument("--case", default="session", choices=["session", "interaction", "marks", "fallback"])
     parser.add_argument("--only", help="run only the tests whose name contains this")
     parser.add_argument("--timeout", type=float, default=120, help="seconds to wait for each step")
     parser.add_argument("--keep", action="store_true", help="keep the work folder")
     parser.add_argument("--artifacts", help="copy the F12 screenshot and the screen grab here")
     ARGS, rest = parser.parse_known_args()
     cases = {"session": [ViewerSession], "interaction": [ViewerMouse, ViewerDrop, ViewerRoundoff, ViewerPlots],
-             "fallback": [NoDisplay]}[ARGS.case]
+             "marks": [ViewerMarks], "fallback": [NoDisplay]}[ARGS.case]
     loader = unittest.TestLoader()
     tests = [t for c in cases for t in loader.loadTestsFromTestCase(c) if not ARGS.only or ARGS.only in t.id()]
     suite = unittest.TestSuite(tests)

@@ -142,54 +142,53 @@ class AuthoredOrder(Words, unittest.TestCase):
 
 
 class GimbalRings(Words, unittest.TestCase):
+    # The rings, their labels and the banner are the frame plan's
+    # (overlays.gimbal_rings): frame text, in F12 and in attitude shot.
     def test_each_ring_is_named_and_the_lock_banner_is_whole(self):
         # 1280x720: the row's cells are 256 pixels wide; the banner was cut
         # off at "...turn abou" there.
         self.start("--print-text", "--preset", "gimbal-lock", size="1280x720")
         self.key("g")
-        panels, _, _ = self.words()
+        _, frame, _ = self.words()
         for ring in ("a (xyz x)", "b (xyz y)", "c (xyz z)"):
-            self.assertIn(ring, panels)
-        banner = " ".join(line for line in panels if line.startswith("GIMBAL LOCK") or "one line" in line)
-        self.assertIn("GIMBAL LOCK:", banner)
-        self.assertTrue(banner.endswith("turn about one line"), f"the banner is cut off: {banner!r}")
+            self.assertIn(ring, frame)
+        self.assertIn("GIMBAL LOCK: rings c and a turn about one line", " ".join(frame),
+                      f"the banner is cut off: {frame}")
         # Away from the lock (t = 1: the middle angle is 45), no banner.
         self.key("End")
-        panels, _, _ = self.words()
-        self.assertFalse([line for line in panels if "GIMBAL LOCK" in line], panels)
+        _, frame, _ = self.words()
+        self.assertFalse([line for line in frame if "GIMBAL" in line], frame)
+        for ring in ("a (xyz x)", "b (xyz y)", "c (xyz z)"):
+            self.assertIn(ring, frame)
 
-    def test_in_a_small_window_at_a_projectors_scale_the_cues_stay_short_and_apart(self):
-        # 1024x640 at 2x: the fixed cell is about seven letters of the
-        # panels' type wide. The full labels overlapped each other at the
-        # lock (two rings share their top) and the banner took four lines,
-        # most of the cell: now the angles' letters, apart, and two words.
+    def test_in_a_small_window_at_a_projectors_scale_the_cues_stay_whole_and_once(self):
+        # 1024x640 at 2x: the full labels overlapped each other at the lock
+        # (two rings share their top) and the banner took most of the cell.
         self.start("--print-text", "--preset", "gimbal-lock", "--ui-scale", "2", size="1024x640")
         self.key("g")
-        panels, _, _ = self.words()
-        for line in ("a", "b", "c", "GIMBAL LOCK"):
-            self.assertEqual(panels.count(line), 1, f"{line!r} in {panels[:8]}")
+        _, frame, _ = self.words()
+        for short, full in (("a", "a (xyz x)"), ("b", "b (xyz y)"), ("c", "c (xyz z)")):
+            self.assertEqual(frame.count(short) + frame.count(full), 1, f"{full!r} in {frame}")
+        self.assertIn("GIMBAL", " ".join(frame))
 
     def test_the_rings_stay_in_their_viewport_however_far_one_zooms(self):
         self.start("--print-fields", "--preset", "gimbal-lock", size="1280x720")
-        self.key("g")
         viewports = self.rects("viewport")
         fx, fy, fw, fh = self.frame
         x, y, w, h = viewports["fixed"]
         self.mouse_to(x + w // 2, y + h // 2)
         xdotool("click", "--repeat", "14", "--delay", "80", "4")  # the wheel: zoom in, x 0.9 a step
         time.sleep(1.5)
-        _, shown = self.grab_window()
-        _, f12 = self.screenshot()  # the frame without the rings (they are the panels' drawing)
-        window_frame = crop(shown, self.frame)
+        _, without = self.screenshot()
+        self.key("g")
+        _, rings = self.screenshot()
         for name, (vx, vy, vw, vh) in viewports.items():
             cell = (vx - fx, vy - fy, vw, vh)
-            changed = differing_fraction(crop(window_frame, cell), crop(f12, cell), 40)
+            changed = differing_fraction(crop(rings, cell), crop(without, cell), 40)
             if name == "fixed":
                 self.assertGreater(changed, 0.01, "no rings drawn in the fixed viewport")
             else:
-                # Edges landing at the frame's offset differ a little (as in
-                # MovingFrames); a ring crossing into the cell would be more.
-                self.assertLess(changed, 0.004, f"a ring reaches into the {name} viewport")
+                self.assertEqual(changed, 0, f"a ring reaches into the {name} viewport")
 
 
 class RoundOff(Words, unittest.TestCase):

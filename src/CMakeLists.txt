@@ -84,6 +84,7 @@ target_link_libraries(attitude_device PUBLIC attitude_scene PRIVATE attitude_tin
 include(${PROJECT_SOURCE_DIR}/cmake/shaders.cmake)
 find_package(glfw3 3.3 REQUIRED)
 add_library(attitude_render STATIC
+  render/backend.cpp
   render/gl_api.cpp
   render/gl_context_egl.cpp
   render/gl_context_glfw.cpp
@@ -183,6 +184,7 @@ target_link_libraries(attitude_imgui_glfw PUBLIC PkgConfig::IMGUI glfw)
 add_library(attitude_viewer STATIC
   viewer/imgui_draw.cpp
   viewer/screen_text.cpp
+  viewer/ui_platform.cpp
   viewer/viewer_app.cpp
 )
 target_link_libraries(attitude_viewer

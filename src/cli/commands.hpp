@@ -119,7 +119,7 @@ int run_view(const ViewArgs& args, std::ostream& out, std::ostream& err);
 struct GoldenArgs {
     std::string mode;          // "run", "bless" or "merge": which subcommand was given
     std::string dir = ".";     // the scenarios and their goldens
-    DeviceArgs device{"all", "auto", "", false};  // --backend (gl, vulkan or all), --gl-context
+    DeviceArgs device{"all", "auto", "", false};  // --backend (one, or all), --gl-context
     std::string results;       // run: default DIR/../golden-results
     std::vector<std::string> only;
     int jobs = 0;              // not given: one process per backend, at most one per core

@@ -1,12 +1,15 @@
 #include "cli/device_options.hpp"
 
+#include <algorithm>
+
 #include "cli/commands.hpp"
 
 namespace attitude::cli {
 
 void add_device_options(CLI::App* sub, DeviceArgs& a, const DeviceOptionSet& which) {
+    // The registered backends (render/backend.hpp), as parse_device_args takes them.
     sub->add_option("--backend", a.backend,
-                    which.all_backends ? "gl, vulkan or all" : "gl or vulkan")
+                    render::backend_id_list(which.all_backends ? "all" : ""))
         ->capture_default_str();
     if (which.gl_context)
         sub->add_option("--gl-context", a.gl_context, kGlContextHelp)->capture_default_str();
@@ -33,14 +36,15 @@ Result<render::GlContextKind> parse_gl_context(const std::string& value) {
 Result<DeviceChoice> parse_device_args(const DeviceArgs& a, const DeviceOptionSet& which) {
     DeviceChoice c;
     if (which.all_backends && a.backend == "all") {
-        c.backends = {render::Backend::Gl, render::Backend::Vulkan};
+        c.backends = render::registered_backends();
     } else if (const auto b = render::parse_backend(a.backend)) {
         c.backends = {*b};
     } else {
-        return error("--backend '" + a.backend + "': expected gl" +
-                     (which.all_backends ? ", vulkan or all" : " or vulkan"));
+        return error("--backend '" + a.backend + "': expected " +
+                     render::backend_id_list(which.all_backends ? "all" : ""));
     }
-    const bool vulkan = c.backends.back() == render::Backend::Vulkan;
+    // The Vulkan backend's own options: wherever Vulkan is among the backends chosen.
+    const bool vulkan = std::ranges::find(c.backends, render::Backend::Vulkan) != c.backends.end();
     if (!vulkan && !a.vk_device.empty()) return error("--vk-device: only with --backend vulkan");
     if (!vulkan && a.validation) return error("--validation: only with --backend vulkan");
     const auto context = parse_gl_context(a.gl_context);

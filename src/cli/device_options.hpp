@@ -14,7 +14,7 @@
 namespace attitude::cli {
 
 struct DeviceArgs {
-    std::string backend = "gl";       // "gl", "vulkan", or "all" where allowed
+    std::string backend = "gl";       // a backend's id (render/backend.hpp), or "all" where allowed
     std::string gl_context = "auto";  // --gl-context
     std::string vk_device;            // --vk-device: a substring of the Vulkan device's name
     bool validation = false;  // --validation: VK_LAYER_KHRONOS_validation, any message fails
@@ -37,9 +37,9 @@ inline constexpr DeviceOptionSet kGoldenDevices{true, true, false, false};
 
 void add_device_options(CLI::App* sub, DeviceArgs& args, const DeviceOptionSet& which);
 
-// What the options chose: the backends in order (one, or gl then vulkan for
-// "all") and each backend's settings. Errors are the messages for exit
-// status 2, naming the option as typed.
+// What the options chose: the backends in order (one, or every registered
+// backend for "all": gl, vulkan, then any other) and each backend's settings.
+// Errors are the messages for exit status 2, naming the option as typed.
 struct DeviceChoice {
     std::vector<render::Backend> backends;
     render::HeadlessOptions headless;

@@ -180,12 +180,11 @@ struct Worker {
 // workers of one backend apart.
 Result<Worker> start_worker(render::Backend backend, const std::vector<std::string>& case_names, std::size_t index,
                             const GoldenArgs& a, const std::string& mode, const std::string& results, int lp_threads) {
-    Worker w;
-    w.backend = backend;
-    w.report_file = (fs::temp_directory_path() / ("attitude-golden-" + std::to_string(getpid()) + "-" +
-                                                  std::string(render::backend_id(backend)) + "-" +
-                                                  std::to_string(index) + ".json"))
-                        .string();
+    Worker w{backend, -1,
+             (fs::temp_directory_path() /
+              ("attitude-golden-" + std::to_string(getpid()) + "-" +
+               std::string(render::backend_id(backend)) + "-" + std::to_string(index) + ".json"))
+                 .string()};
     std::vector<std::string> args = {self_executable(), "golden", mode, a.dir, "--backend",
                                      std::string(render::backend_id(backend)), "--worker", w.report_file};
     if (!results.empty()) args.insert(args.end(), {"--results", results});

@@ -31,6 +31,7 @@
 #include "core/scenario.hpp"
 #include "media/animation.hpp"
 #include "model/gltf_loader.hpp"
+#include "render/backend.hpp"
 #include "render/heap_tuning.hpp"
 #include "render/painter.hpp"
 #include "scene/shot.hpp"

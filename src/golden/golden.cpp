@@ -240,7 +240,7 @@ std::vector<std::string> orphaned_goldens(const std::string& dir, const std::vec
     for (const std::string& set : driver_sets(dir)) roots.push_back(fs::path(dir) / kDriverSetsFolder / set);
     for (const fs::path& root : roots)
     for (const std::string& file : golden_folder_files(root, ec)) {
-        // NAME.BACKEND.driver.json or NAME[-NNNN].BACKEND.png, BACKEND gl or vulkan.
+        // NAME.BACKEND.driver.json or NAME[-NNNN].BACKEND.png, BACKEND any registered one's id.
         std::string stem;
         bool record = false;
         // An accepted alternate, NAME[-NNNN].BACKEND.K.png, counts as its golden.
@@ -250,9 +250,10 @@ std::vector<std::string> orphaned_goldens(const std::string& dir, const std::vec
             std::all_of(file.begin() + static_cast<std::ptrdiff_t>(dot) + 1, file.end() - 4,
                         [](char ch) { return ch >= '0' && ch <= '9'; }))
             base = file.substr(0, dot) + ".png";
-        for (const char* backend : {"gl", "vulkan"}) {
+        for (const Backend backend : render::registered_backends()) {
             for (const bool is_record : {true, false}) {
-                const std::string tail = std::string(".") + backend + (is_record ? ".driver.json" : ".png");
+                const std::string tail = "." + std::string(render::backend_id(backend)) +
+                                         (is_record ? ".driver.json" : ".png");
                 if (base.size() > tail.size() && base.ends_with(tail)) {
                     stem = base.substr(0, base.size() - tail.size());
                     record = is_record;
@@ -431,7 +432,11 @@ BackendReport run_backend(Backend backend, const std::vector<Case>& cases, const
         report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
         return report;
     };
-    auto device = backend == Backend::Gl ? render::create_gl_headless(o.gl_context) : render::create_vulkan_headless();
+    // Golden picks the Vulkan device itself (lavapipe, else the first): only
+    // OpenGL's context kind comes from the command line.
+    render::HeadlessOptions headless;
+    headless.gl_context = o.gl_context;
+    auto device = render::create_headless(backend, headless);
     if (!device) {
         report.device_error = device.error().message;
         return finish();
@@ -711,7 +716,9 @@ Result<BackendReport> backend_report_from_json(const std::string& text) {
     try {
         BackendReport r;
         const auto backend = backend_of(j.at("backend"));
-        if (!backend) return error("a golden backend report names no backend (gl or vulkan)");
+        if (!backend)
+            return error("a golden backend report names no backend (" + render::backend_id_list() +
+                         ")");
         r.backend = *backend;
         r.device_ok = j.at("device_ok").get<bool>();
         r.device_error = j.at("device_error").get<std::string>();

@@ -70,9 +70,9 @@ std::vector<std::size_t> shard_of(const std::vector<Case>& cases, ShardSpec shar
 }
 
 std::vector<BackendReport> join_reports(std::vector<BackendReport> parts) {
-    std::map<int, BackendReport> by_backend;
+    std::map<Backend, BackendReport> by_backend;  // in the registry's order
     for (auto& part : parts) {
-        auto [it, first] = by_backend.try_emplace(int(part.backend));
+        auto [it, first] = by_backend.try_emplace(part.backend);
         BackendReport& joined = it->second;
         if (first) {
             joined = std::move(part);

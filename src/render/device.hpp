@@ -14,7 +14,6 @@
 
 #include "core/result.hpp"
 #include "math/mat.hpp"
-#include "render/backend.hpp"
 #include "render/image.hpp"
 #include "scene/draw_types.hpp"
 
@@ -194,14 +193,13 @@ struct VulkanOptions {
 // device_name matches none.
 Result<std::unique_ptr<Device>> create_vulkan_headless(const VulkanOptions& options = {});
 
-// Either headless device, as the command line's device options choose it.
+// Each backend's headless settings, as the command line's device options
+// choose them; create_headless (render/backend.hpp) hands them to the
+// backend's factory.
 struct HeadlessOptions {
     GlContextKind gl_context = GlContextKind::Auto;
     VulkanOptions vulkan;
 };
-inline Result<std::unique_ptr<Device>> create_headless(Backend backend, const HeadlessOptions& options = {}) {
-    return backend == Backend::Gl ? create_gl_headless(options.gl_context) : create_vulkan_headless(options.vulkan);
-}
 
 // Window devices (render/window.hpp opens the window): draw exactly what the
 // headless devices draw, into the same offscreen targets, and at end_frame

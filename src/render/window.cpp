@@ -27,6 +27,9 @@ void Window::window_size(int& width, int& height) const { glfwGetWindowSize(wind
 bool Window::should_close() const { return glfwWindowShouldClose(window_) != 0; }
 
 Result<std::unique_ptr<Window>> open_window(Backend api, const WindowOptions& options) {
+    const BackendInfo& backend = backend_info(api);
+    if (!backend.window_hints)
+        return error("cannot open a window for " + backend.name + ": it draws headless only");
     glfwSetErrorCallback(&remember_glfw_error);
     if (g_open_windows == 0) {
         g_last_glfw_error.clear();
@@ -43,33 +46,18 @@ Result<std::unique_ptr<Window>> open_window(Backend api, const WindowOptions& op
     glfwDefaultWindowHints();
     glfwWindowHint(GLFW_VISIBLE, options.visible ? GLFW_TRUE : GLFW_FALSE);
     glfwWindowHint(GLFW_SCALE_TO_MONITOR, GLFW_TRUE);  // high DPI: the window grows with the monitor's scale
-    if (api == Backend::Gl) {
-        glfwWindowHint(GLFW_CLIENT_API, GLFW_OPENGL_API);
-        glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
-        glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
-        glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-        glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-        // The device draws into its own sRGB targets and copies the encoded
-        // bytes to the window, so the window's framebuffer needs no depth,
-        // no samples and no sRGB conversion.
-        glfwWindowHint(GLFW_DEPTH_BITS, 0);
-        glfwWindowHint(GLFW_STENCIL_BITS, 0);
-        glfwWindowHint(GLFW_SAMPLES, 0);
-    } else {
-        if (g_open_windows == 0 && !glfwVulkanSupported()) {
-            glfwTerminate();
-            return error("cannot open a Vulkan window: GLFW found no Vulkan loader with surface support "
-                         "(install libvulkan1 and mesa-vulkan-drivers, or try --backend gl)");
-        }
-        glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
+    // The client API and the rest are the backend's own (render/backend.cpp).
+    if (auto hinted = backend.window_hints(); !hinted) {
+        if (g_open_windows == 0) glfwTerminate();
+        return hinted.error();
     }
     g_last_glfw_error.clear();
     GLFWwindow* w = glfwCreateWindow(options.width, options.height, options.title.c_str(), nullptr, nullptr);
     if (!w) {
         if (g_open_windows == 0) glfwTerminate();
-        std::string m = std::string("cannot open a window for ") + (api == Backend::Gl ? "OpenGL 4.5 core" : "Vulkan") +
-                        ": " + (g_last_glfw_error.empty() ? "GLFW gave no reason" : g_last_glfw_error);
-        m += api == Backend::Gl ? " (try --backend vulkan, or check the driver with glxinfo)" : " (try --backend gl)";
+        std::string m = "cannot open a window for " + backend.name + ": " +
+                        (g_last_glfw_error.empty() ? "GLFW gave no reason" : g_last_glfw_error);
+        if (!backend.window_advice.empty()) m += " (" + backend.window_advice + ")";
         return error(m);
     }
     ++g_open_windows;

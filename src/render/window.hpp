@@ -1,6 +1,6 @@
-// The viewer's window: GLFW, opened for one API. The window device
-// (create_gl_window / create_vulkan_window in render/device.hpp) then draws
-// into it; the viewer reads input from it.
+// The viewer's window: GLFW, opened for one backend. The backend's window
+// device (create_window_device in render/backend.hpp) then draws into it; the
+// viewer reads input from it.
 #pragma once
 
 #include <memory>
@@ -41,10 +41,11 @@ private:
     Backend api_;
 };
 
-// OpenGL: a 4.5 core context (the GL device makes it current). Vulkan: no
-// client API, and GLFW must find a Vulkan loader. No display, or no GLFW
-// support for the API: an error that says so and what to try (attitude shot
-// renders headless), for an exit status of 1.
+// With the backend's window hints (render/backend.cpp; OpenGL: a 4.5 core
+// context, which the GL device makes current; Vulkan: no client API, and
+// GLFW must find a Vulkan loader). No display, no GLFW support for the API,
+// or a backend that draws headless only: an error that says so and what to
+// try (attitude shot renders headless), for an exit status of 1.
 Result<std::unique_ptr<Window>> open_window(Backend api, const WindowOptions& options = {});
 
 }  // namespace attitude::render

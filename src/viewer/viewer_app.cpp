@@ -44,6 +44,7 @@
 #include "viewer/imgui_draw.hpp"
 #include "viewer/input_queue.hpp"
 #include "viewer/screen_text.hpp"
+#include "viewer/ui_platform.hpp"
 #include "render/font_face.hpp"
 #include "viewer/viewer_state.hpp"
 
@@ -1735,8 +1736,8 @@ int Viewer::run() {
     glfwSetDropCallback(window_.handle(), on_drop);
     glfwGetCursorPos(window_.handle(), &fed_cursor_x_, &fed_cursor_y_);
 
-    auto device = options_.backend == render::Backend::Vulkan ? render::create_vulkan_window(window_.handle(), options_.vulkan_options, options_.vsync)
-                                  : render::create_gl_window(window_.handle(), options_.vsync);
+    auto device = render::create_window_device(options_.backend, window_.handle(),
+                                               {options_.vulkan_options, options_.vsync});
     if (!device) return err_ << "attitude: error: " << device.error().message << "\n", 1;
     device_ = std::move(device).value();
     painter_.emplace(*device_);
@@ -1772,8 +1773,7 @@ int Viewer::run() {
     fb_scale_ = std::max(fb_scale, 1.0f);
     const float start_scale = options_.ui_scale > 0 ? float(options_.ui_scale)
                                                      : std::max(1.0f, content_x / std::max(fb_scale, 1.0f));
-    const bool backend_ok = options_.backend == render::Backend::Vulkan ? ImGui_ImplGlfw_InitForVulkan(window_.handle(), false)
-                                            : ImGui_ImplGlfw_InitForOpenGL(window_.handle(), false);
+    const bool backend_ok = imgui_glfw_init(options_.backend)(window_.handle(), false);
     int status = 0;
     if (!backend_ok) {
         err_ << "attitude: error: ImGui's GLFW backend did not start\n";

@@ -92,3 +92,11 @@ gtest_discover_tests(attitude_heap_tests PROPERTIES LABELS cpu DISCOVERY_TIMEOUT
 add_test(NAME shader_sources_no_uniform_branches
   COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_shader_sources.py ${PROJECT_SOURCE_DIR}/shaders)
 set_tests_properties(shader_sources_no_uniform_branches PROPERTIES LABELS cpu)
+# The table of backends (render/backend.hpp) on the CPU (label cpu): a fake
+# third backend registered at run time, recording devices for its devices,
+# is offered by --backend, its help, its error and "all", by golden and by
+# the viewer's ImGui start (test_backend_registry.cpp).
+add_executable(attitude_backend_registry_tests test_backend_registry.cpp)
+target_link_libraries(attitude_backend_registry_tests PRIVATE attitude_cli attitude_golden attitude_viewer
+  attitude_imgui_glfw attitude_render GTest::gtest_main attitude_warnings)
+gtest_discover_tests(attitude_backend_registry_tests PROPERTIES LABELS cpu DISCOVERY_TIMEOUT 60)

@@ -23,6 +23,7 @@
 #include "core/orientation_spec.hpp"
 #include "frame_painter.hpp"
 #include "model/gltf_loader.hpp"
+#include "render/backend.hpp"
 
 namespace attitude::render {
 

@@ -40,7 +40,7 @@ class Render : public ::testing::TestWithParam<Backend> {
             h.reset();
     }
     void SetUp() override {
-        auto& h = headless_[std::size_t(GetParam())];
+        auto& h = headless_[GetParam().index()];
         if (!h) h = Headless::open(GetParam());
         ASSERT_NE(h, nullptr) << "no " << backend_id(GetParam()) << " device";
         h_ = h.get();

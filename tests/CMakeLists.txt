@@ -51,7 +51,11 @@ add_test(NAME reference_self_test
 # check reports a forbidden include it is shown.
 add_test(NAME module_boundaries
   COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/modules/test_module_boundaries.py)
-set_tests_properties(cli_contract cli_agrees_with_reference reference_self_test module_boundaries PROPERTIES LABELS cpu)
+# Every C++ source is laid out by .clang-format (tools/check-format.py, which
+# first shows it reports a file it spoiled).
+add_test(NAME source_format COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tools/check-format.py)
+set_tests_properties(cli_contract cli_agrees_with_reference reference_self_test module_boundaries source_format
+                     PROPERTIES LABELS cpu)
 
 # The frame plan and the painter, on the CPU (label cpu).
 add_subdirectory(scene)

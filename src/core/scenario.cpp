@@ -486,14 +486,17 @@ MaybeProblem set_model_path(Scenario& s, const Value& v, const Context& ctx) {
     return std::nullopt;
 }
 
-MaybeProblem set_scene(Scenario& s, const Value& v, const Context&) {
+// model.scene and overlays.picked_vertex: an index (0 or more), or null for none.
+template <auto Group, auto Member>
+MaybeProblem set_index_or_null(Scenario& s, const Value& v, const Context&) {
+    std::optional<int>& out = (s.*Group).*Member;
     if (v.null) {
-        s.model.scene.reset();
+        out.reset();
         return std::nullopt;
     }
-    int scene = 0;
-    if (auto p = to_int(v, 0, std::numeric_limits<int>::max(), scene)) return p;
-    s.model.scene = scene;
+    int index = 0;
+    if (auto p = to_int(v, 0, std::numeric_limits<int>::max(), index)) return p;
+    out = index;
     return std::nullopt;
 }
 
@@ -622,7 +625,7 @@ const std::vector<Field>& fields() {
          [](S& s, const Value& v, const Context&) {
              return choose(kPlacements, "placement", v.text, s.model.placement);
          }},
-        {"model.scene", Kind::NullableInteger, set_scene},
+        {"model.scene", Kind::NullableInteger, set_index_or_null<&S::model, &S::Model::scene>},
         {"keys.from", Kind::Choice, set_end_key<true>},
         {"keys.to", Kind::Choice, set_end_key<false>},
         {"keys.animation", Kind::Text, set_animation},
@@ -693,17 +696,7 @@ const std::vector<Field>& fields() {
         {"overlays.rotation_axis", Kind::Boolean,
          set_flag<&S::overlays, &S::Overlays::rotation_axis>},
         {"overlays.gimbal_rings", Kind::Boolean, set_flag<&S::overlays, &S::Overlays::gimbal_rings>},
-        {"overlays.picked_vertex", Kind::NullableInteger,
-         [](S& s, const Value& v, const Context&) -> MaybeProblem {
-             if (v.null) {
-                 s.overlays.picked_vertex.reset();
-                 return std::nullopt;
-             }
-             int vertex = 0;
-             if (auto p = to_int(v, 0, std::numeric_limits<int>::max(), vertex)) return p;
-             s.overlays.picked_vertex = vertex;
-             return std::nullopt;
-         }},
+        {"overlays.picked_vertex", Kind::NullableInteger, set_index_or_null<&S::overlays, &S::Overlays::picked_vertex>},
         {"overlays.label_size", Kind::Size,
          [](S& s, const Value& v, const Context&) {
              return set_size(v, 4, 400, s.overlays.label_size, s.overlays.label_size_unit);

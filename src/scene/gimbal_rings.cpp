@@ -129,7 +129,16 @@ void draw_gimbal_rings(ViewportPlan& vp, const GimbalRings& rings, const AxisOrd
     struct Box {
         double x0, y0, x1, y1;
     };
+    // The viewport's own labels (its method and t) are in place already: a
+    // ring's label goes below them, not over them.
     std::vector<Box> placed;
+    for (const TextRun& t : labels) {
+        if (!(t.clip == r)) continue;
+        const double em = double(t.size);
+        placed.push_back({double(t.x) - r.x, double(t.y) - r.y,
+                          double(t.x) - r.x + double(longest_line(t.text)) * kLabelAdvancePerEm * em,
+                          double(t.y) - r.y + double(line_count(t.text)) * kLineHeightPerEm * em});
+    }
     for (std::size_t i = 0; i < 3; ++i) {
         const GimbalRing& ring = rings.rings[i];
         const Color ink = ink_on(colours[i], style.background);

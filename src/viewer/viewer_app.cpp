@@ -31,6 +31,7 @@
 #include <limits>
 #include <map>
 #include <ostream>
+#include <span>
 #include <string>
 #include <thread>
 #include <vector>
@@ -259,7 +260,34 @@ public:
         : window_(window), options_(options), out_(out), err_(err) {}
     int run();
 
+    // The docked panels, each declared once: the name --open and
+    // --print-fields know it by, its header, its column, whether it starts
+    // open, and what draws its body. The columns, --open and panel_names()
+    // read this table.
+    enum class Column { Left, Why };
+    struct PanelEntry {
+        const char* id;
+        const char* title;
+        Column column;
+        bool open_at_start;
+        void (Viewer::*body)();
+    };
+    static std::span<const PanelEntry> panel_table();
+
 private:
+    void panels_of(Column column);
+    // ---- the run loop (start, frames, finish)
+    enum class FrameEnd { Drawn, Skipped, Minimised, Quit };
+    int start();
+    Result<bool> start_panels();
+    Result<bool> prepare_frame_shot();
+    Result<FrameEnd> frame(double dt, double started);
+    Result<bool> save_screenshot(const scene::Plan& frame_plan, const scene::Plan& plan, const render::UiDrawList& ui);
+    void print_keys_shown();
+    void note_frame_time(double work_ms, int samples);
+    void print_layout(int fb_w, int fb_h);
+    int finish(int status);
+
     // Before a panel's header: opens it on the first frame when --open named it.
     void open_if_asked(const char* panel) const {
         const auto& o = options_.open_panels;
@@ -825,8 +853,6 @@ void Viewer::key_ball(int index) {
 }
 
 void Viewer::panel_keys() {
-    open_if_asked("keys");
-    if (!ImGui::CollapsingHeader("Keys", ImGuiTreeNodeFlags_DefaultOpen)) return;
     if (ImGui::BeginTabBar("keys")) {
         // The open tab is the selected key: a click on a tab selects it, and
         // a key selected from the keyboard opens its tab.
@@ -977,8 +1003,6 @@ void Viewer::panel_keys() {
 }
 
 void Viewer::panel_time() {
-    open_if_asked("time");
-    if (!ImGui::CollapsingHeader("Time", ImGuiTreeNodeFlags_DefaultOpen)) return;
     Playback& p = state_.playback();
     double t = p.t();
     const double zero = 0, one = 1;
@@ -1068,8 +1092,6 @@ void Viewer::timeline() {
 }
 
 void Viewer::panel_methods() {
-    open_if_asked("methods");
-    if (!ImGui::CollapsingHeader("Methods and overlays")) return;
     // Checkboxes flow: as many to a line as the column holds.
     bool first = true;
     for (Method m : kAllMethods) {
@@ -1120,8 +1142,6 @@ void Viewer::panel_methods() {
 }
 
 void Viewer::panel_readouts() {
-    open_if_asked("readouts");
-    if (!ImGui::CollapsingHeader("Readouts at t", ImGuiTreeNodeFlags_DefaultOpen)) return;
     const auto readouts = state_.readouts();
     // Each method's line in words where the column is wide enough, else in
     // short ("err", "°") with a legend, so that no number is cut off.
@@ -1180,8 +1200,6 @@ ImU32 series_colour(std::size_t i) {
 }
 
 void Viewer::panel_plots() {
-    open_if_asked("plots");
-    if (!ImGui::CollapsingHeader("Plots over t")) return;
     const auto plots = state_.plots(101);
     const bool sequence = state_.is_sequence();
     ImDrawList* draw = ImGui::GetWindowDrawList();
@@ -1286,8 +1304,6 @@ void Viewer::panel_plots() {
 }
 
 void Viewer::panel_pipeline() {
-    open_if_asked("pipeline");
-    if (!ImGui::CollapsingHeader("Pipeline")) return;
     const Scenario s = state_.exported_scenario();
     const Method m = state_.selected_method();
     Rect rect{0, 0, s.image.width, s.image.height};
@@ -1329,8 +1345,6 @@ void Viewer::panel_pipeline() {
 }
 
 void Viewer::panel_observer() {
-    open_if_asked("observer");
-    if (!ImGui::CollapsingHeader("Observer")) return;
     const auto& o = state_.scenario().observer;
     FormDraft& d = drafts_["observer"];
     d.follow({o.eye.x, o.eye.y, o.eye.z, o.coi.x, o.coi.y, o.coi.z, o.up.x, o.up.y, o.up.z});
@@ -1351,8 +1365,6 @@ void Viewer::panel_observer() {
 }
 
 void Viewer::panel_model_and_export() {
-    open_if_asked("model");
-    if (!ImGui::CollapsingHeader("Model, screenshot, export")) return;
     ImGui::TextWrapped("model: %s", state_.scenario().model.path.c_str());
     // Each path field leaves room for its button on the line.
     fit_next_item("##model", 0, button_width("open model"));
@@ -1533,11 +1545,34 @@ void Viewer::dock_next_window(const Rect& rect, bool resizable_width) {
 
 // The right column's panels ("Why"), in their column or, with one column,
 // under the left column's.
+std::span<const Viewer::PanelEntry> Viewer::panel_table() {
+    static constexpr PanelEntry kPanels[] = {
+        {"time", "Time", Column::Left, true, &Viewer::panel_time},
+        {"keys", "Keys", Column::Left, true, &Viewer::panel_keys},
+        {"methods", "Methods and overlays", Column::Left, false, &Viewer::panel_methods},
+        {"observer", "Observer", Column::Left, false, &Viewer::panel_observer},
+        {"model", "Model, screenshot, export", Column::Left, false, &Viewer::panel_model_and_export},
+        {"readouts", "Readouts at t", Column::Why, true, &Viewer::panel_readouts},
+        {"plots", "Plots over t", Column::Why, false, &Viewer::panel_plots},
+        {"pipeline", "Pipeline", Column::Why, false, &Viewer::panel_pipeline},
+    };
+    return kPanels;
+}
+
+// The panels of one column, each under its collapsing header (opened on the
+// first frame when --open named it).
+void Viewer::panels_of(Column column) {
+    for (const PanelEntry& panel : panel_table()) {
+        if (panel.column != column) continue;
+        open_if_asked(panel.id);
+        if (ImGui::CollapsingHeader(panel.title, panel.open_at_start ? ImGuiTreeNodeFlags_DefaultOpen : 0))
+            (this->*panel.body)();
+    }
+}
+
 void Viewer::panels_why() {
     window_roundoff();  // the moon's plots, while its experiment is open
-    panel_readouts();
-    panel_plots();
-    panel_pipeline();
+    panels_of(Column::Why);
 }
 
 void Viewer::build_panels() {
@@ -1575,11 +1610,7 @@ void Viewer::build_panels() {
                     hint_wrapped(dock_.one_column ? "The plots are below the panels (F3 shows them)."
                                                   : "The plots are in the right column (F3 shows it).");
             }
-            panel_time();
-            panel_keys();
-            panel_methods();
-            panel_observer();
-            panel_model_and_export();
+            panels_of(Column::Left);
             // One column (a UI scale too large for two): the Why panels follow.
             if (dock_.one_column) {
                 ImGui::Separator();
@@ -1652,7 +1683,12 @@ void Viewer::export_scenario(const std::string& path) {
                 : "export: " + written.error().message);
 }
 
-int Viewer::run() {
+// ---- the run loop --------------------------------------------------------------
+
+// The window's callbacks, the device, the scenario or preset and its model:
+// 0, or the exit status with the message written (2 for what the command
+// line gave, 1 for the machine).
+int Viewer::start() {
     start_card_ = options_.start_card;
     glfwSetWindowUserPointer(window_.handle(), &input_);
     // Ours only: ImGui's backend is started without its callbacks, and
@@ -1688,7 +1724,11 @@ int Viewer::run() {
     if (options_.play) state_.playback().play();
     if (auto loaded = load_model(state_.scenario().model.path, true); !loaded)
         return err_ << "attitude: error: " << loaded.error().message << "\n", 2;
+    return 0;
+}
 
+// ImGui's context, its GLFW backend and the panels' font at the start scale.
+Result<bool> Viewer::start_panels() {
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
     ImGuiIO& io = ImGui::GetIO();
@@ -1705,16 +1745,18 @@ int Viewer::run() {
     fb_scale_ = std::max(fb_scale, 1.0f);
     const float start_scale = options_.ui_scale > 0 ? float(options_.ui_scale)
                                                      : std::max(1.0f, content_x / std::max(fb_scale, 1.0f));
-    const bool backend_ok = imgui_glfw_init(options_.backend)(window_.handle(), false);
+    if (!imgui_glfw_init(options_.backend)(window_.handle(), false)) return error("ImGui's GLFW backend did not start");
+    if (auto applied = apply_ui_scale(start_scale); !applied) return error("the panels' font: " + applied.error().message);
+    return true;
+}
+
+int Viewer::run() {
+    if (const int failed = start(); failed != 0) return failed;
     int status = 0;
-    if (!backend_ok) {
-        err_ << "attitude: error: ImGui's GLFW backend did not start\n";
-        status = 1;
-    } else if (auto applied = apply_ui_scale(start_scale); !applied) {
-        err_ << "attitude: error: the panels' font: " << applied.error().message << "\n";
+    if (auto panels = start_panels(); !panels) {
+        err_ << "attitude: error: " << panels.error().message << "\n";
         status = 1;
     }
-
     double last_time = glfwGetTime();
     int quiet_frames = 0;
     while (status == 0 && !window_.should_close()) {
@@ -1736,191 +1778,210 @@ int Viewer::run() {
         const double now = glfwGetTime();
         const double dt = now - last_time;
         last_time = now;
-
-        // Minimised: GLFW on X11 keeps reporting the window's size, so ask
-        // for the state itself; draw and present nothing, wait for events
-        // (a restore is one) instead of spinning.
-        if (glfwGetWindowAttrib(window_.handle(), GLFW_ICONIFIED)) {
-            glfwWaitEventsTimeout(0.25);
+        const auto end = frame(dt, now);
+        if (!end) {
+            err_ << "attitude: error: " << end.error().message << "\n";
+            status = 1;
+        } else if (*end == FrameEnd::Minimised) {
             last_time = glfwGetTime();
-            continue;
-        }
-        window_.framebuffer_size(fb_w, fb_h);
-        if (fb_w <= 0 || fb_h <= 0) continue;  // minimised where the size says so
-        if (wanted_ui_scale_ > 0) {
-            const float wanted = wanted_ui_scale_;
-            wanted_ui_scale_ = 0;
-            if (auto applied = apply_ui_scale(wanted); !applied) {
-                err_ << "attitude: error: the panels' font: " << applied.error().message << "\n";
-                status = 1;
-                break;
-            }
-            char text[64];
-            std::snprintf(text, sizeof text, "panels at %.2fx (Ctrl+= larger, Ctrl+- smaller)", double(ui_scale_));
-            say(text);
-        }
-        // The frame is what the docked columns and the status strip leave.
-        {
-            int ww = 0, wh = 0;
-            window_.window_size(ww, wh);
-            const double ppp = ww > 0 ? double(fb_w) / ww : 1.0;
-            dock_ = dock_layout(state_.dock_request(fb_w, fb_h, double(ui_scale_) * ppp));
-        }
-        state_.set_frame_size(dock_.frame.width, dock_.frame.height);
-        // Before the panels, so that a round-off experiment's plots show in
-        // its first frame; again after them, for what they changed.
-        const auto prepare = [&]() -> Result<bool> {
-            auto ready = prepare_shot();
-            if (ready || !state_.roundoff_active()) return ready;
-            say("round-off: " + ready.error().message);
-            state_.close_roundoff();
-            return prepare_shot();
-        };
-        if (auto ready = prepare(); !ready) {
-            err_ << "attitude: error: " << ready.error().message << "\n";
-            status = 1;
+        } else if (*end == FrameEnd::Quit) {
             break;
-        }
-
-        ImGui_ImplGlfw_NewFrame();
-        feed_input();
-        ImGui::NewFrame();
-        handle_keys();
-        handle_drops();
-        handle_mouse();
-        state_.playback().advance(dt);
-        build_panels();
-        ImGui::Render();
-        const render::UiDrawList ui = to_ui_draw_list(*ImGui::GetDrawData());
-
-        if (auto ready = prepare(); !ready) {
-            err_ << "attitude: error: " << ready.error().message << "\n";
-            status = 1;
-            break;
-        }
-        // A round-off scenario's last frame count (the only one of the
-        // bundled preset); the row has one image.
-        // The frame's own plan (what attitude shot of the export draws), and
-        // the same placed between the panels of the window.
-        scene::Plan frame_plan = shot_->plan(shot_->image_count() - 1, dock_.frame.width, dock_.frame.height);
-        scene::Plan plan = scene::placed_in(frame_plan, dock_.frame.x, dock_.frame.y, fb_w, fb_h);
-        // Moving: the picture changes next frame anyway. A drag of a panel's
-        // number or slider counts (t, an angle); typing does not.
-        const bool moving = state_.playback().playing() || drag_ != Drag::None ||
-                            (ImGui::IsAnyItemActive() && ImGui::IsMouseDown(ImGuiMouseButton_Left));
-        if (screenshot_) {
-            screenshot_ = false;
-            const std::string path = next_screenshot_path(options_.screenshot_dir);
-            // Without panels: exactly what `attitude shot` of the exported
-            // scenario draws. This frame is also shown, for one frame.
-            auto image = screenshot_with_panels_ ? painter_->draw_image(plan, &ui) : painter_->draw_image(frame_plan, nullptr);
-            if (!image) {
-                err_ << "attitude: error: " << image.error().message << "\n";
-                status = 1;
-                break;
-            }
-            // Without panels it carries the setup, as attitude shot's PNGs
-            // do: `attitude shot --scenario-from` renders it again.
-            render::PngInfo png_info;
-            png_info.srgb = true;
-            png_info.software = std::string("attitude ") + ATTITUDE_VERSION_TEXT + " view";
-            if (!screenshot_with_panels_) png_info.scenario = state_.exported_json();
-            // The words of this frame first: a test that sees the
-            // screenshot's line has them.
-            if (options_.print_text) print_screen_text(out_, *ImGui::GetDrawData(), frame_plan);
-            if (auto written = render::write_png(*image, path, 1, png_info); !written)
-                say("screenshot: " + written.error().message);
-            else say("screenshot " + path);
-            if (screenshot_with_panels_) {
-                ++frames_drawn_;
-                continue;
-            }
-        }
-        // The screenshots above have the scenario's samples; a moving frame
-        // shown in the window may have fewer (ViewerOptions::moving_samples).
-        // A still frame is drawn again at full samples: the loop keeps
-        // drawing for a few quiet frames after the last input.
-        moving_samples_shown_ = moving && options_.moving_samples < plan.samples ? options_.moving_samples : 0;
-        if (moving_samples_shown_ > 0) plan.samples = moving_samples_shown_;
-        auto shown = painter_->draw(plan, &ui);
-        if (!shown) {
-            err_ << "attitude: error: " << shown.error().message << "\n";
-            status = 1;
-            break;
-        }
-        if (!keys_to_show_.empty()) {
-            // The frame that took these presses is on screen (presented):
-            // CLOCK_MONOTONIC, the clock a benchmark's sender reads too.
-            const double at = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-            for (int key : keys_to_show_) {
-                char line[96];
-                std::snprintf(line, sizeof line, "attitude view: key %d shown at %.6f\n", key, at);
-                out_ << line;
-            }
-            out_ << std::flush;
-            keys_to_show_.clear();
-        }
-        const double work_ms = (glfwGetTime() - now) * 1000.0;
-        // The status line's figure: the median of the last 15 frames, the
-        // first two left out (shader compiles), so that it is what a frame
-        // costs now, not what the start-up cost.
-        if (frames_drawn_ >= 2) {
-            if (options_.print_frame_times && frame_times_ms_.size() < 1000000) {
-                frame_times_ms_.push_back(work_ms);
-                frame_samples_.push_back(plan.samples);
-            }
-            frame_ms_history_.erase(frame_ms_history_.begin());
-            frame_ms_history_.push_back(float(work_ms));
-            std::vector<float> recent(frame_ms_history_.end() - 15, frame_ms_history_.end());
-            std::erase(recent, 0.0f);
-            if (!recent.empty()) {
-                std::nth_element(recent.begin(), recent.begin() + std::ptrdiff_t(recent.size() / 2), recent.end());
-                frame_ms_ = double(recent[recent.size() / 2]);
-            }
-        } else {
-            frame_ms_ = work_ms;
-        }
-        // Where the viewports are (between the docked columns): scripts and
-        // tests aim the mouse by it. Printed after the first frame and, with
-        // --print-fields, whenever a resize or a column moves it.
-        const auto print_frame_line = [&] {
-            printed_frame_ = dock_.frame;
-            out_ << "attitude view: frame " << dock_.frame.width << "x" << dock_.frame.height << " at " << dock_.frame.x << ","
-                 << dock_.frame.y << " of the window\n"
-                 << std::flush;
-        };
-        if (frames_drawn_ > 0 && options_.print_fields && !(dock_.frame == printed_frame_)) print_frame_line();
-        if (options_.print_fields) {
-            // Each viewport in window coordinates, when they change (a
-            // resize, a method switched, a preset's layout).
-            std::string lines;
-            for (const auto& cell : state_.viewport_cells())
-                lines += "attitude view: viewport " + shown_label(cell.method, cell.curve) + " at " +
-                         std::to_string(dock_.frame.x + cell.rect.x) + "," + std::to_string(dock_.frame.y + cell.rect.y) + " " +
-                         std::to_string(cell.rect.width) + "x" + std::to_string(cell.rect.height) + "\n";
-            if (lines != printed_viewports_) out_ << lines << std::flush, printed_viewports_ = lines;
-        }
-        if (++frames_drawn_ == 1) {
-            // Tests wait for this line before they send keys.
-            const auto& info = device_->info();
-            out_ << "attitude view: first frame " << fb_w << "x" << fb_h << " (" << info.api << " on " << info.renderer << ", "
-                 << info.context << ")\n";
-            print_frame_line();
-            // --drop: after the first frame, as if each file had been dropped
-            // on the window (XDND, which test tools cannot send).
-            std::vector<const char*> paths;
-            for (const std::string& p : options_.drop_after_first_frame) paths.push_back(p.c_str());
-            if (!paths.empty()) on_drop(window_.handle(), static_cast<int>(paths.size()), paths.data());
-        }
-        if (options_.exit_after_frames > 0 && frames_drawn_ >= options_.exit_after_frames) break;
-        if (options_.slow_frames_ms > 0) {
-            // A slow machine, for the input tests: the events keep arriving
-            // (and queue) while this frame is still "drawing".
-            const double left = options_.slow_frames_ms / 1000.0 - (glfwGetTime() - now);
-            if (left > 0) std::this_thread::sleep_for(std::chrono::duration<double>(left));
         }
     }
+    return finish(status);
+}
 
+// The frame's shot made from the state as it now is; a round-off experiment
+// that fails is closed (its message in the status line) and the keys' frame
+// shown instead.
+Result<bool> Viewer::prepare_frame_shot() {
+    auto ready = prepare_shot();
+    if (ready || !state_.roundoff_active()) return ready;
+    say("round-off: " + ready.error().message);
+    state_.close_roundoff();
+    return prepare_shot();
+}
+
+// One pass of the loop: the panels built from this frame's input, the
+// frame's plan drawn between them, a screenshot when asked, and the probes
+// the tests read. `started`: when the frame's work began (glfwGetTime).
+Result<Viewer::FrameEnd> Viewer::frame(double dt, double started) {
+    // Minimised: GLFW on X11 keeps reporting the window's size, so ask
+    // for the state itself; draw and present nothing, wait for events
+    // (a restore is one) instead of spinning.
+    if (glfwGetWindowAttrib(window_.handle(), GLFW_ICONIFIED)) {
+        glfwWaitEventsTimeout(0.25);
+        return FrameEnd::Minimised;
+    }
+    int fb_w = 0, fb_h = 0;
+    window_.framebuffer_size(fb_w, fb_h);
+    if (fb_w <= 0 || fb_h <= 0) return FrameEnd::Skipped;  // minimised where the size says so
+    if (wanted_ui_scale_ > 0) {
+        const float wanted = wanted_ui_scale_;
+        wanted_ui_scale_ = 0;
+        if (auto applied = apply_ui_scale(wanted); !applied) return error("the panels' font: " + applied.error().message);
+        char text[64];
+        std::snprintf(text, sizeof text, "panels at %.2fx (Ctrl+= larger, Ctrl+- smaller)", double(ui_scale_));
+        say(text);
+    }
+    // The frame is what the docked columns and the status strip leave.
+    {
+        int ww = 0, wh = 0;
+        window_.window_size(ww, wh);
+        const double ppp = ww > 0 ? double(fb_w) / ww : 1.0;
+        dock_ = dock_layout(state_.dock_request(fb_w, fb_h, double(ui_scale_) * ppp));
+    }
+    state_.set_frame_size(dock_.frame.width, dock_.frame.height);
+    // Before the panels, so that a round-off experiment's plots show in
+    // its first frame; again after them, for what they changed.
+    if (auto ready = prepare_frame_shot(); !ready) return ready.error();
+
+    ImGui_ImplGlfw_NewFrame();
+    feed_input();
+    ImGui::NewFrame();
+    handle_keys();
+    handle_drops();
+    handle_mouse();
+    state_.playback().advance(dt);
+    build_panels();
+    ImGui::Render();
+    const render::UiDrawList ui = to_ui_draw_list(*ImGui::GetDrawData());
+
+    if (auto ready = prepare_frame_shot(); !ready) return ready.error();
+    // A round-off scenario's last frame count (the only one of the
+    // bundled preset); the row has one image.
+    // The frame's own plan (what attitude shot of the export draws), and
+    // the same placed between the panels of the window.
+    scene::Plan frame_plan = shot_->plan(shot_->image_count() - 1, dock_.frame.width, dock_.frame.height);
+    scene::Plan plan = scene::placed_in(frame_plan, dock_.frame.x, dock_.frame.y, fb_w, fb_h);
+    // Moving: the picture changes next frame anyway. A drag of a panel's
+    // number or slider counts (t, an angle); typing does not.
+    const bool moving = state_.playback().playing() || drag_ != Drag::None ||
+                        (ImGui::IsAnyItemActive() && ImGui::IsMouseDown(ImGuiMouseButton_Left));
+    if (screenshot_) {
+        screenshot_ = false;
+        if (auto saved = save_screenshot(frame_plan, plan, ui); !saved) return saved.error();
+        if (screenshot_with_panels_) {
+            ++frames_drawn_;
+            return FrameEnd::Drawn;
+        }
+    }
+    // The screenshots above have the scenario's samples; a moving frame
+    // shown in the window may have fewer (ViewerOptions::moving_samples).
+    // A still frame is drawn again at full samples: the loop keeps
+    // drawing for a few quiet frames after the last input.
+    moving_samples_shown_ = moving && options_.moving_samples < plan.samples ? options_.moving_samples : 0;
+    if (moving_samples_shown_ > 0) plan.samples = moving_samples_shown_;
+    if (auto shown = painter_->draw(plan, &ui); !shown) return shown.error();
+    print_keys_shown();
+    note_frame_time((glfwGetTime() - started) * 1000.0, plan.samples);
+    print_layout(fb_w, fb_h);
+    if (options_.exit_after_frames > 0 && frames_drawn_ >= options_.exit_after_frames) return FrameEnd::Quit;
+    if (options_.slow_frames_ms > 0) {
+        // A slow machine, for the input tests: the events keep arriving
+        // (and queue) while this frame is still "drawing".
+        const double left = options_.slow_frames_ms / 1000.0 - (glfwGetTime() - started);
+        if (left > 0) std::this_thread::sleep_for(std::chrono::duration<double>(left));
+    }
+    return FrameEnd::Drawn;
+}
+
+// F12 (the frame alone: exactly what `attitude shot` of the exported
+// scenario draws, and carrying that scenario) or Shift+F12 (with the
+// panels), to the next free attitude-view-NNNN.png.
+Result<bool> Viewer::save_screenshot(const scene::Plan& frame_plan, const scene::Plan& plan, const render::UiDrawList& ui) {
+    const std::string path = next_screenshot_path(options_.screenshot_dir);
+    auto image = screenshot_with_panels_ ? painter_->draw_image(plan, &ui) : painter_->draw_image(frame_plan, nullptr);
+    if (!image) return image.error();
+    // Without panels it carries the setup, as attitude shot's PNGs
+    // do: `attitude shot --scenario-from` renders it again.
+    render::PngInfo png_info;
+    png_info.srgb = true;
+    png_info.software = std::string("attitude ") + ATTITUDE_VERSION_TEXT + " view";
+    if (!screenshot_with_panels_) png_info.scenario = state_.exported_json();
+    // The words of this frame first: a test that sees the
+    // screenshot's line has them.
+    if (options_.print_text) print_screen_text(out_, *ImGui::GetDrawData(), frame_plan);
+    if (auto written = render::write_png(*image, path, 1, png_info); !written)
+        say("screenshot: " + written.error().message);
+    else
+        say("screenshot " + path);
+    return true;
+}
+
+// --print-input-times: the frame that took these presses is on screen
+// (presented): CLOCK_MONOTONIC, the clock a benchmark's sender reads too.
+void Viewer::print_keys_shown() {
+    if (keys_to_show_.empty()) return;
+    const double at = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    for (int key : keys_to_show_) {
+        char line[96];
+        std::snprintf(line, sizeof line, "attitude view: key %d shown at %.6f\n", key, at);
+        out_ << line;
+    }
+    out_ << std::flush;
+    keys_to_show_.clear();
+}
+
+// The status line's figure: the median of the last 15 frames, the first two
+// left out (shader compiles), so that it is what a frame costs now, not what
+// the start-up cost; --print-frame-times keeps every one.
+void Viewer::note_frame_time(double work_ms, int samples) {
+    if (frames_drawn_ < 2) {
+        frame_ms_ = work_ms;
+        return;
+    }
+    if (options_.print_frame_times && frame_times_ms_.size() < 1000000) {
+        frame_times_ms_.push_back(work_ms);
+        frame_samples_.push_back(samples);
+    }
+    frame_ms_history_.erase(frame_ms_history_.begin());
+    frame_ms_history_.push_back(float(work_ms));
+    std::vector<float> recent(frame_ms_history_.end() - 15, frame_ms_history_.end());
+    std::erase(recent, 0.0f);
+    if (!recent.empty()) {
+        std::nth_element(recent.begin(), recent.begin() + std::ptrdiff_t(recent.size() / 2), recent.end());
+        frame_ms_ = double(recent[recent.size() / 2]);
+    }
+}
+
+// Where the viewports are (between the docked columns): scripts and tests aim
+// the mouse by it. The frame line after the first frame and, with
+// --print-fields, whenever a resize or a column moves it; each viewport when
+// they change; after the first frame, the --drop files.
+void Viewer::print_layout(int fb_w, int fb_h) {
+    const auto print_frame_line = [&] {
+        printed_frame_ = dock_.frame;
+        out_ << "attitude view: frame " << dock_.frame.width << "x" << dock_.frame.height << " at " << dock_.frame.x << ","
+             << dock_.frame.y << " of the window\n"
+             << std::flush;
+    };
+    if (frames_drawn_ > 0 && options_.print_fields && !(dock_.frame == printed_frame_)) print_frame_line();
+    if (options_.print_fields) {
+        std::string lines;
+        for (const auto& cell : state_.viewport_cells())
+            lines += "attitude view: viewport " + shown_label(cell.method, cell.curve) + " at " +
+                     std::to_string(dock_.frame.x + cell.rect.x) + "," + std::to_string(dock_.frame.y + cell.rect.y) + " " +
+                     std::to_string(cell.rect.width) + "x" + std::to_string(cell.rect.height) + "\n";
+        if (lines != printed_viewports_) out_ << lines << std::flush, printed_viewports_ = lines;
+    }
+    if (++frames_drawn_ == 1) {
+        // Tests wait for this line before they send keys.
+        const auto& info = device_->info();
+        out_ << "attitude view: first frame " << fb_w << "x" << fb_h << " (" << info.api << " on " << info.renderer << ", "
+             << info.context << ")\n";
+        print_frame_line();
+        // --drop: after the first frame, as if each file had been dropped
+        // on the window (XDND, which test tools cannot send).
+        std::vector<const char*> paths;
+        for (const std::string& p : options_.drop_after_first_frame) paths.push_back(p.c_str());
+        if (!paths.empty()) on_drop(window_.handle(), static_cast<int>(paths.size()), paths.data());
+    }
+}
+
+// After the loop: the frame-time summary, the export on exit, the panels and
+// the device closed, and what they leave to report; the exit status.
+int Viewer::finish(int status) {
     if (options_.print_frame_times && !frame_times_ms_.empty()) {
         std::vector<double> t = frame_times_ms_;
         std::sort(t.begin(), t.end());
@@ -1964,8 +2025,11 @@ int Viewer::run() {
 }  // namespace
 
 const std::vector<std::string>& panel_names() {
-    static const std::vector<std::string> names = {"time",     "keys",  "methods", "observer",
-                                                   "model",    "readouts", "plots", "pipeline"};
+    static const std::vector<std::string> names = [] {
+        std::vector<std::string> out;
+        for (const Viewer::PanelEntry& panel : Viewer::panel_table()) out.emplace_back(panel.id);
+        return out;
+    }();
     return names;
 }
 

@@ -117,6 +117,13 @@ TEST(GimbalRingsInThePlan, ThreeRingsAndTheirLabelsInTheFixedAngleViewportOnly) 
             EXPECT_GE(t->y, float(vp.rect.y));
             EXPECT_LE(double(t->x) + 9 * kLabelAdvancePerEm * double(t->size), vp.rect.x + vp.rect.width);
         }
+        // Nor over the viewport's own label (its method and t), which comes first.
+        const TextRun* own = nullptr;
+        for (const TextRun& t : plan.labels)
+            if (t.clip == vp.rect && !own) own = &t;
+        ASSERT_TRUE(own && own->text.rfind("fixed", 0) == 0);
+        const double own_bottom = double(own->y) + double(line_count(own->text)) * 2384.0 / 2048.0 * double(own->size);
+        for (const TextRun* t : rings) EXPECT_GE(double(t->y), own_bottom - 1e-3) << t->text << " over the method's label";
         for (std::size_t i = 0; i < 3; ++i)
             for (std::size_t j = i + 1; j < 3; ++j) {
                 const double wi = 9 * kLabelAdvancePerEm * double(rings[i]->size),

@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <cctype>
+#include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 #include <string>
 #include <utility>
 
@@ -218,6 +220,43 @@ TEST(Commands, PlaybackAndRequestsFromTheKeyboard) {
     EXPECT_EQ(state.take_request(), std::nullopt);
     ASSERT_TRUE(state.run(Command::ToggleHelp));
     EXPECT_TRUE(state.help_shown());
+}
+
+// docs/viewer.md's key table ("| key | what it does |") names exactly the
+// keys of shortcuts(), the table F1's help is drawn from: a shortcut added
+// or renamed without its line there (or a line left for one removed) fails
+// here. A row may name several keys: "Right, Left", "1 .. 5".
+TEST(Shortcuts, DocsViewerListsExactlyTheShortcutTable) {
+    std::ifstream in(std::string(ATTITUDE_DATA_DIR) + "/../docs/viewer.md");
+    ASSERT_TRUE(in) << "docs/viewer.md";
+    std::ostringstream text;
+    text << in.rdbuf();
+    const std::string doc = text.str();
+    const std::size_t start = doc.find("| key | what it does |");
+    ASSERT_NE(start, std::string::npos);
+    std::set<std::string> documented;
+    std::istringstream rows(doc.substr(start));
+    std::string row;
+    std::getline(rows, row);  // the header
+    std::getline(rows, row);  // | --- | --- |
+    while (std::getline(rows, row) && row.rfind("| ", 0) == 0) {
+        const std::string keys = row.substr(2, row.find(" |", 2) - 2);
+        if (const std::size_t dots = keys.find(" .. "); dots != std::string::npos) {
+            for (int k = std::stoi(keys.substr(0, dots)); k <= std::stoi(keys.substr(dots + 4)); ++k)
+                documented.insert(std::to_string(k));
+            continue;
+        }
+        std::size_t from = 0;
+        while (from <= keys.size()) {
+            std::size_t comma = keys.find(", ", from);
+            if (comma == std::string::npos) comma = keys.size();
+            documented.insert(keys.substr(from, comma - from));
+            from = comma + 2;
+        }
+    }
+    std::set<std::string> table;
+    for (const Shortcut& s : shortcuts()) table.insert(std::string(s.keys));
+    EXPECT_EQ(documented, table);
 }
 
 }  // namespace

@@ -236,56 +236,54 @@ CLI::App* add_shot_command(CLI::App& app, ShotArgs& a) {
     return sub;
 }
 
-int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
-    // Before anything large is allocated: the frame's buffers and LLVM's
-    // allocations then come from a huge-page heap (render/heap_tuning.hpp).
-    render::tune_heap_for_rendering();
-    const auto bad = [&](const std::string& m) { return print_error(err, m), kExitBadInput; };
-    auto target = parse_output(a.output);
-    if (!target) return bad(target.error().message);
+namespace {
+
+// --dpi, --fps and --crop-margin as numbers, each checked against the output
+// asked for; messages name the option as typed.
+struct ShotNumbers {
     std::optional<double> dpi;
+    double fps = 30;
+    std::optional<int> crop_margin;
+};
+Result<ShotNumbers> read_shot_numbers(const ShotArgs& a, const OutputTarget& target) {
+    ShotNumbers n;
     if (!a.dpi.empty()) {
         auto value = parse_number(a.dpi);
         if (!value || !(*value > 0) || *value > 100000)
-            return bad("--dpi " + a.dpi + ": expected dots per inch, a number in (0, 100000]");
-        dpi = *value;
+            return error("--dpi " + a.dpi + ": expected dots per inch, a number in (0, 100000]");
+        n.dpi = *value;
     }
-    double fps = 30;
     if (!a.fps.empty()) {
         auto value = parse_number(a.fps);
-        if (!target->animation)
-            return bad("--fps " + a.fps + ": only for an animated output (-o NAME with " + [] {
-                std::string list;
-                for (const auto& e : media::animation_extensions()) list += (list.empty() ? "" : ", ") + e;
-                return list;
-            }() + ")");
+        if (!target.animation) {
+            std::string list;
+            for (const auto& e : media::animation_extensions()) list += (list.empty() ? "" : ", ") + e;
+            return error("--fps " + a.fps + ": only for an animated output (-o NAME with " + list + ")");
+        }
         if (!value || !(*value > 0) || *value > 240)
-            return bad("--fps " + a.fps + ": expected frames per second, a number in (0, 240]");
-        fps = *value;
+            return error("--fps " + a.fps + ": expected frames per second, a number in (0, 240]");
+        n.fps = *value;
     }
-    std::optional<int> crop_margin;
     if (!a.crop_margin.empty()) {
         auto value = parse_number(a.crop_margin);
-        if (!a.crop) return bad("--crop-margin: only with --crop");
+        if (!a.crop) return error("--crop-margin: only with --crop");
         if (!value || !(*value >= 0) || *value > 8192 || *value != std::floor(*value))
-            return bad("--crop-margin " + a.crop_margin + ": expected a whole number of pixels in [0, 8192]");
-        crop_margin = static_cast<int>(*value);
+            return error("--crop-margin " + a.crop_margin + ": expected a whole number of pixels in [0, 8192]");
+        n.crop_margin = static_cast<int>(*value);
     }
-    // A figure's own crop, when it is rendered again from its PNG as it was
-    // (no --crop, and the image size not overridden: checked below).
-    std::optional<std::array<int, 4>> embedded_crop;
-    if (!a.scenario_from.empty() && a.scenario.empty() && a.preset.empty()) {
-        auto figure = scenario_from_png(a.scenario_from);
-        if (!figure) return bad(figure.error().message);
-        embedded_crop = figure->crop;
-    }
+    return n;
+}
+
+// The scenario to draw: the file, preset, figure or defaults, then the
+// shorthand options and the --sets as one batch (the rules between fields
+// once everything is in, so "--layout single --set methods=slerp" works),
+// its animation keys read, complete. An error names the option and the
+// value as typed ("--size 100000x100000: width: ..."), not the --set KEY it
+// stands for.
+Result<Scenario> shot_scenario(const ShotArgs& a, std::optional<double> dpi) {
     auto start = starting_scenario(a.scenario, a.preset, a.scenario_from);
-    if (!start) return bad(start.error().message);
+    if (!start) return start.error();
     Scenario s = std::move(start).value();
-    const Scenario::Image embedded_image = s.image;
-    // The options that are --set shorthands: an error names the option and
-    // the value as typed ("--size 100000x100000: width: ..."), not the
-    // --set KEY it stands for.
     struct Shorthand {
         const char* option;
         const char* key;
@@ -296,23 +294,109 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
                                     {"--frames", "frames", a.frames},    {"--layout", "layout", a.layout},
                                     {"--size", "size", a.size},          {"--model", "model.path", a.model},
                                     {"--background", "background", a.background}};
-    // All of them, then the --sets, as one batch: the rules between fields
-    // once everything is in, so "--layout single --set methods=slerp" works.
     std::vector<Override> overrides;
     for (const Shorthand& o : shorthands)
         if (!o.value.empty()) overrides.push_back({o.key, o.value, std::string(o.option) + " " + o.value});
     if (a.transparent) overrides.push_back({"image.transparent", "true", "--transparent"});
     for (const std::string& assignment : a.sets) {
         auto o = parse_override(assignment);
-        if (!o) return bad(o.error().message);
+        if (!o) return o.error();
         overrides.push_back(std::move(o).value());
     }
     // --dpi is image.dpi: the pHYs chunk, and what sizes in points are drawn at.
     if (dpi) s.image.dpi = dpi;
-    if (auto r = apply_overrides(s, overrides); !r) return bad(r.error().message);
+    if (auto r = apply_overrides(s, overrides); !r) return r.error();
     // A scenario's keys may be a rotation channel of its model's (the file does not hold them).
-    if (auto keys = scene::read_animation_keys(s); !keys) return bad(keys.error().message);
-    if (auto complete = check_complete(s); !complete) return bad(complete.error().message);
+    if (auto keys = scene::read_animation_keys(s); !keys) return keys.error();
+    if (auto complete = check_complete(s); !complete) return complete.error();
+    return s;
+}
+
+// --crop: the content of every frame, found in a first pass, the margin
+// added: one rectangle every frame is cut to. A single image drawn for it is
+// handed back in `kept`, not drawn again.
+Result<render::PixelRect> content_crop(render::Painter& painter, const scene::Shot& shot, const Scenario& s,
+                                       std::optional<int> margin_asked, std::optional<render::Image>& kept) {
+    const auto channel = [](double v) { return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0, 1.0) * 255)); };
+    const std::uint8_t background[3] = {channel(s.image.background.r), channel(s.image.background.g),
+                                        channel(s.image.background.b)};
+    const std::size_t count = shot.image_count();
+    std::optional<render::PixelRect> drawn;
+    for (std::size_t i = 0; i < count; ++i) {
+        auto image = painter.draw_image(shot.plan(i));
+        if (!image) return image.error();
+        if (const auto b = render::content_bounds(*image, background, s.image.transparent)) {
+            if (!drawn) drawn = *b;
+            const int x1 = std::max(drawn->x + drawn->width, b->x + b->width);
+            const int y1 = std::max(drawn->y + drawn->height, b->y + b->height);
+            drawn->x = std::min(drawn->x, b->x), drawn->y = std::min(drawn->y, b->y);
+            drawn->width = x1 - drawn->x, drawn->height = y1 - drawn->y;
+        }
+        if (count == 1) kept = std::move(image).value();
+    }
+    const int margin = margin_asked.value_or(std::max(2, static_cast<int>(std::lround(s.image.height / 45.0))));
+    return drawn ? render::with_margin(*drawn, margin, s.image.width, s.image.height)
+                 : render::PixelRect{0, 0, s.image.width, s.image.height};
+}
+
+// Every image of the shot drawn, cropped and handed to the PNG writer's or
+// the animation's thread (or to standard output); false with the message
+// written when any step fails.
+Result<bool> draw_and_write(render::Painter& painter, const scene::Shot& shot, const OutputTarget& target,
+                            const std::optional<render::PixelRect>& crop, std::optional<render::Image> kept,
+                            media::AnimationWriter* animation, const render::PngInfo& png_info, bool progress,
+                            std::ostream& err) {
+    const std::size_t count = shot.image_count();
+    // One image: nothing else runs while it is compressed, so both halves at
+    // once. A sequence: the next frame renders meanwhile, on the other cores.
+    const int png_threads = count == 1 ? 2 : 1;
+    FrameWriter writer([&](const render::Image& image, std::size_t index) -> Result<bool> {
+        if (animation) return animation->add(image);
+        return render::write_png(image, output_file(target, index, count), png_threads, png_info);
+    });
+    for (std::size_t i = 0; i < count; ++i) {
+        auto image = kept ? Result<render::Image>(std::move(*kept)) : painter.draw_image(shot.plan(i));
+        kept.reset();
+        if (!image) return image.error();
+        if (crop) image = render::cropped(*image, *crop);
+        if (target.standard_output) {  // one image (check_output)
+            if (auto written = write_to_standard_output(*image, png_info); !written) return written.error();
+            continue;
+        }
+        if (auto queued = writer.push(std::move(image).value(), i); !queued) return queued.error();
+        if (progress) err << "\rattitude shot: frame " << (i + 1) << "/" << count << std::flush;
+    }
+    auto written = writer.finish();
+    if (written && animation) written = animation->finish();
+    if (progress) err << "\n";
+    return written;
+}
+
+}  // namespace
+
+int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
+    // Before anything large is allocated: the frame's buffers and LLVM's
+    // allocations then come from a huge-page heap (render/heap_tuning.hpp).
+    render::tune_heap_for_rendering();
+    const auto bad = [&](const std::string& m) { return print_error(err, m), kExitBadInput; };
+    const auto failed = [&](const std::string& m) { return print_error(err, m), kExitFailure; };
+    auto target = parse_output(a.output);
+    if (!target) return bad(target.error().message);
+    const auto numbers = read_shot_numbers(a, *target);
+    if (!numbers) return bad(numbers.error().message);
+    // A figure's own crop, when it is rendered again from its PNG as it was
+    // (no --crop, and the image size not overridden: checked below).
+    std::optional<std::array<int, 4>> embedded_crop;
+    std::optional<Scenario::Image> embedded_image;
+    if (!a.scenario_from.empty() && a.scenario.empty() && a.preset.empty()) {
+        auto figure = scenario_from_png(a.scenario_from);
+        if (!figure) return bad(figure.error().message);
+        embedded_crop = figure->crop;
+        embedded_image = figure->scenario.image;
+    }
+    auto scenario = shot_scenario(a, numbers->dpi);
+    if (!scenario) return bad(scenario.error().message);
+    const Scenario& s = *scenario;
     const auto devices = parse_device_args(a.device, kShotDevices);
     if (!devices) return bad(devices.error().message);
 
@@ -327,10 +411,9 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
     if (auto ok = check_output(*target, count, isatty(STDOUT_FILENO) != 0); !ok) return bad(ok.error().message);
 
     auto device = render::create_headless(devices->backends.front(), devices->headless);
-    if (!device) return print_error(err, device.error().message), kExitFailure;
+    if (!device) return failed(device.error().message);
     render::Painter painter(**device);
 
-    const bool progress = !a.quiet && count > 1 && isatty(STDERR_FILENO);
     // What every PNG says beside its pixels: sRGB (the frame is drawn in
     // sRGB), the print size, the program, and the scenario as it stands
     // after the overrides, so that --scenario-from re-renders it.
@@ -340,33 +423,16 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
     png_info.software = std::string("attitude ") + ATTITUDE_VERSION;
     if (!a.no_embedded_scenario) png_info.scenario = to_json(s);
 
-    // --crop: the content of every frame, found in a first pass (one image
-    // is kept from it, not drawn again); the margin added; every frame cut
-    // to that one rectangle. A figure rendered again from its PNG gets the
-    // crop it had, as long as its image size is the same.
+    // A figure rendered again from its PNG gets the crop it had, as long as
+    // its image size is the same.
     std::optional<render::PixelRect> crop;
     std::optional<render::Image> kept;
     if (a.crop) {
-        const auto channel = [](double v) { return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0, 1.0) * 255)); };
-        const std::uint8_t background[3] = {channel(s.image.background.r), channel(s.image.background.g),
-                                            channel(s.image.background.b)};
-        std::optional<render::PixelRect> drawn;
-        for (std::size_t i = 0; i < count; ++i) {
-            auto image = painter.draw_image(shot->plan(i));
-            if (!image) return print_error(err, image.error().message), kExitFailure;
-            if (const auto b = render::content_bounds(*image, background, s.image.transparent)) {
-                if (!drawn) drawn = *b;
-                const int x1 = std::max(drawn->x + drawn->width, b->x + b->width);
-                const int y1 = std::max(drawn->y + drawn->height, b->y + b->height);
-                drawn->x = std::min(drawn->x, b->x), drawn->y = std::min(drawn->y, b->y);
-                drawn->width = x1 - drawn->x, drawn->height = y1 - drawn->y;
-            }
-            if (count == 1) kept = std::move(image).value();
-        }
-        const int margin = crop_margin.value_or(std::max(2, static_cast<int>(std::lround(s.image.height / 45.0))));
-        crop = drawn ? render::with_margin(*drawn, margin, s.image.width, s.image.height)
-                     : render::PixelRect{0, 0, s.image.width, s.image.height};
-    } else if (embedded_crop && s.image.width == embedded_image.width && s.image.height == embedded_image.height) {
+        auto found = content_crop(painter, *shot, s, numbers->crop_margin, kept);
+        if (!found) return failed(found.error().message);
+        crop = *found;
+    } else if (embedded_crop && embedded_image && s.image.width == embedded_image->width &&
+               s.image.height == embedded_image->height) {
         crop = render::PixelRect{(*embedded_crop)[0], (*embedded_crop)[1], (*embedded_crop)[2], (*embedded_crop)[3]};
     }
     if (crop)
@@ -381,49 +447,24 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
         media::AnimationSettings settings;
         settings.kind = *target->animation;
         settings.width = width, settings.height = height;
-        settings.fps = fps;
+        settings.fps = numbers->fps;
         settings.transparent = s.image.transparent;
         settings.software = png_info.software;
         if (auto ok = media::check_settings(settings); !ok) return bad("-o " + target->typed + ": " + ok.error().message);
         auto opened = media::open_animation(output_file(*target, 0, 1), settings);
-        if (!opened) return print_error(err, opened.error().message), kExitFailure;
+        if (!opened) return failed(opened.error().message);
         animation = std::move(opened).value();
     }
-    // One image: nothing else runs while it is compressed, so both halves at
-    // once. A sequence: the next frame renders meanwhile, on the other cores.
-    const int png_threads = count == 1 ? 2 : 1;
-    FrameWriter writer([&](const render::Image& image, std::size_t index) -> Result<bool> {
-        if (animation) return animation->add(image);
-        return render::write_png(image, output_file(*target, index, count), png_threads, png_info);
-    });
-    for (std::size_t i = 0; i < count; ++i) {
-        auto image = kept ? Result<render::Image>(std::move(*kept)) : painter.draw_image(shot->plan(i));
-        kept.reset();
-        if (!image) return print_error(err, image.error().message), kExitFailure;
-        if (crop) image = render::cropped(*image, *crop);
-        if (target->standard_output) {  // one image (check_output)
-            if (auto written = write_to_standard_output(*image, png_info); !written)
-                return print_error(err, written.error().message), kExitFailure;
-            continue;
-        }
-        auto queued = writer.push(std::move(image).value(), i);
-        if (!queued) return print_error(err, queued.error().message), kExitFailure;
-        if (progress) err << "\rattitude shot: frame " << (i + 1) << "/" << count << std::flush;
-    }
-    auto written = writer.finish();
-    if (written && animation) written = animation->finish();
-    if (!written) {
-        if (progress) err << "\n";
-        return print_error(err, written.error().message), kExitFailure;
-    }
-    if (progress) err << "\n";
+    const bool progress = !a.quiet && count > 1 && isatty(STDERR_FILENO);
+    if (auto written = draw_and_write(painter, *shot, *target, crop, std::move(kept), animation.get(), png_info, progress, err);
+        !written)
+        return failed(written.error().message);
     // What the validation layer said (with --validation, or in a debug build).
     const auto messages = render::vulkan_validation_messages(**device);
     for (const auto& m : messages) err << "attitude: vulkan validation: " << m << "\n";
     if (a.device.validation && !messages.empty())
-        return print_error(err, "--validation: the Vulkan validation layer reported " + std::to_string(messages.size()) +
-                                    " message(s)"),
-               kExitFailure;
+        return failed("--validation: the Vulkan validation layer reported " + std::to_string(messages.size()) +
+                      " message(s)");
     if (!a.quiet) {
         // With the PNG on standard output, what is said goes to standard error.
         std::ostream& said = target->standard_output ? err : out;
@@ -433,8 +474,8 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
                  : count == 1 || target->animation ? output_file(*target, 0, 1)
                                                    : output_file(*target, 0, count) + " .. " + output_file(*target, count - 1, count))
              << " (" << width << "x" << height
-             << (animation ? ", " + std::to_string(count) + " frames at " + shortest(fps) + " fps, " +
-                                 seconds_text(static_cast<double>(count) / fps)
+             << (animation ? ", " + std::to_string(count) + " frames at " + shortest(numbers->fps) + " fps, " +
+                                 seconds_text(static_cast<double>(count) / numbers->fps)
                            : std::string())
              << (crop ? " cropped from " + std::to_string(s.image.width) + "x" + std::to_string(s.image.height) : "")
              << ", " << info.api << " on " << info.renderer << ", "

@@ -93,6 +93,7 @@ add_library(attitude_render STATIC
   render/vk_device.cpp
   render/vk_loader.cpp
   render/vk_passes.cpp
+  render/vk_pipeline_builder.cpp
   render/vk_pipelines.cpp
   render/vk_resources.cpp
   render/vk_swapchain.cpp

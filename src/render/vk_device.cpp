@@ -57,6 +57,9 @@
 //     resolve and capture passes (Passes);
 //   - vk_pipelines.cpp: the Passes' draw programs, pipeline variants and
 //     descriptor sets;
+//   - vk_pipeline_builder.hpp/.cpp: one description of a graphics pipeline
+//     (PipelineDesc), from which the resolve, capture and draw pipelines
+//     are all made;
 //   - vk_swapchain.hpp/.cpp: the window's swapchain and presentation
 //     (Presenter); x11_shm_present.hpp/.cpp, the other way to a window
 //     (X11ShmPresenter, no Vulkan in it);

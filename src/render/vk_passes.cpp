@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "render/frame_checks.hpp"
+#include "render/vk_pipeline_builder.hpp"
 
 namespace attitude::render::vk {
 
@@ -100,63 +101,15 @@ Result<bool> Passes::init_resolve() {
         return vk_error("vkCreateRenderPass", r);
     resolve_.pass = OwnedRenderPass(vk, device, pass);
 
-    VkPipelineShaderStageCreateInfo stages[2]{};
-    for (auto& st : stages) {
-        st.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
-        st.pName = "main";
-    }
-    stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
-    stages[0].module = resolve_.vs;
-    stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
-    stages[1].module = resolve_.fs;
-    VkPipelineVertexInputStateCreateInfo vi{};
-    vi.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO;
-    VkPipelineInputAssemblyStateCreateInfo ia{};
-    ia.sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO;
-    ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
-    VkPipelineViewportStateCreateInfo vp{};
-    vp.sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO;
-    vp.viewportCount = 1;
-    vp.scissorCount = 1;
-    VkPipelineRasterizationStateCreateInfo rs{};
-    rs.sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO;
-    rs.polygonMode = VK_POLYGON_MODE_FILL;
-    rs.cullMode = VK_CULL_MODE_NONE;
-    rs.lineWidth = 1.0f;
-    VkPipelineMultisampleStateCreateInfo ms{};
-    ms.sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO;
-    ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
-    VkPipelineColorBlendAttachmentState blend{};
-    blend.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
-                           VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
-    VkPipelineColorBlendStateCreateInfo cb{};
-    cb.sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO;
-    cb.attachmentCount = 1;
-    cb.pAttachments = &blend;
-    const VkDynamicState dynamic[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
-    VkPipelineDynamicStateCreateInfo dy{};
-    dy.sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO;
-    dy.dynamicStateCount = 2;
-    dy.pDynamicStates = dynamic;
-    VkGraphicsPipelineCreateInfo gp{};
-    gp.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO;
-    gp.stageCount = 2;
-    gp.pStages = stages;
-    gp.pVertexInputState = &vi;
-    gp.pInputAssemblyState = &ia;
-    gp.pViewportState = &vp;
-    gp.pRasterizationState = &rs;
-    gp.pMultisampleState = &ms;
-    gp.pColorBlendState = &cb;
-    gp.pDynamicState = &dy;
-    gp.layout = resolve_.layout;
-    gp.renderPass = resolve_.pass;
-    VkPipeline pipeline = VK_NULL_HANDLE;
-    if (VkResult r =
-            vk.vkCreateGraphicsPipelines(device, VK_NULL_HANDLE, 1, &gp, nullptr, &pipeline);
-        r != VK_SUCCESS)
-        return vk_error("vkCreateGraphicsPipelines (resolve)", r);
-    resolve_.pipeline = OwnedPipeline(vk, device, pipeline);
+    // No vertex input: the triangle comes from the vertex index; one
+    // sample, no depth, no blending (every pixel is written).
+    auto made = make_pipeline(ctx_, {.what = "resolve",
+                                     .layout = resolve_.layout,
+                                     .render_pass = resolve_.pass,
+                                     .vertex_shader = resolve_.vs,
+                                     .fragment_shader = resolve_.fs});
+    if (!made) return made.error();
+    resolve_.pipeline = std::move(made).value();
     return true;
 }
 
@@ -215,42 +168,20 @@ Result<bool> Passes::init_capture() {
         return vk_error("vkCreateFramebuffer", r);
     capture_.framebuffer = OwnedFramebuffer(vk, device, framebuffer);
 
-    VkPipelineShaderStageCreateInfo stage{};
-    stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
-    stage.stage = VK_SHADER_STAGE_VERTEX_BIT;
-    stage.module = capture_.vs;
-    stage.pName = "main";
-    VkVertexInputBindingDescription binding{0, sizeof(MeshVertex), VK_VERTEX_INPUT_RATE_VERTEX};
-    VkVertexInputAttributeDescription position{0, 0, VK_FORMAT_R32G32B32_SFLOAT,
-                                               offsetof(MeshVertex, position)};
-    VkPipelineVertexInputStateCreateInfo vi{};
-    vi.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO;
-    vi.vertexBindingDescriptionCount = 1;
-    vi.pVertexBindingDescriptions = &binding;
-    vi.vertexAttributeDescriptionCount = 1;
-    vi.pVertexAttributeDescriptions = &position;
-    VkPipelineInputAssemblyStateCreateInfo ia{};
-    ia.sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO;
-    ia.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
-    VkPipelineRasterizationStateCreateInfo rs{};
-    rs.sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO;
-    rs.rasterizerDiscardEnable = VK_TRUE;
-    rs.lineWidth = 1.0f;
-    VkGraphicsPipelineCreateInfo gp{};
-    gp.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO;
-    gp.stageCount = 1;
-    gp.pStages = &stage;
-    gp.pVertexInputState = &vi;
-    gp.pInputAssemblyState = &ia;
-    gp.pRasterizationState = &rs;
-    gp.layout = capture_.layout;
-    gp.renderPass = capture_.pass;
-    VkPipeline pipeline = VK_NULL_HANDLE;
-    if (VkResult r =
-            vk.vkCreateGraphicsPipelines(device, VK_NULL_HANDLE, 1, &gp, nullptr, &pipeline);
-        r != VK_SUCCESS)
-        return vk_error("vkCreateGraphicsPipelines (capture)", r);
-    capture_.pipeline = OwnedPipeline(vk, device, pipeline);
+    // The clip positions of the mesh's vertices, stored by the vertex
+    // shader: one point per vertex, and nothing rasterised.
+    const VkVertexInputAttributeDescription position{0, 0, VK_FORMAT_R32G32B32_SFLOAT,
+                                                     offsetof(MeshVertex, position)};
+    auto made = make_pipeline(ctx_, {.what = "capture",
+                                     .layout = capture_.layout,
+                                     .render_pass = capture_.pass,
+                                     .vertex_shader = capture_.vs,
+                                     .vertex_stride = sizeof(MeshVertex),
+                                     .attributes = {&position, 1},
+                                     .topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST,
+                                     .rasterizer_discard = true});
+    if (!made) return made.error();
+    capture_.pipeline = std::move(made).value();
     return true;
 }
 

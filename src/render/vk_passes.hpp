@@ -1,7 +1,8 @@
 // The Vulkan backend's passes and pipelines: the frame's render pass per
 // sample count and the targets it draws into, the resolve pass and the
 // capture pass (vk_passes.cpp); the draw programs, their pipeline variants
-// and descriptor sets (vk_pipelines.cpp). Everything here but the targets
+// and descriptor sets (vk_pipelines.cpp). Every pipeline is made from one
+// description (vk_pipeline_builder.hpp). Everything here but the targets
 // lives until the device goes.
 #pragma once
 

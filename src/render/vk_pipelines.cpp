@@ -1,15 +1,19 @@
 // The Vulkan backend's draw programs: set 0's layout, the pipeline layout
 // and the shaders (init_draw), the pipeline variants by program, DrawState
-// and samples, made on first use, and the descriptor sets that point at a
-// chunk of the frame's stream and a texture.
+// and samples, made on first use (described for make_pipeline,
+// vk_pipeline_builder.hpp), and the descriptor sets that point at a chunk of
+// the frame's stream and a texture.
 #include <cstddef>
 #include <cstring>
 #include <map>
+#include <optional>
+#include <span>
 #include <string>
 #include <utility>
 
 #include "render/shaders.hpp"
 #include "render/vk_passes.hpp"
+#include "render/vk_pipeline_builder.hpp"
 
 namespace attitude::render::vk {
 
@@ -103,27 +107,11 @@ Result<VkPipeline> Passes::pipeline(Program program, const DrawState& s, int sam
     auto pass = after_resolve ? Result<VkRenderPass>(resolve_.pass) : render_pass(samples);
     if (!pass) return pass.error();
     const bool mesh = program == Program::Mesh, ui = program == Program::Ui;
-
     // Lines go through wide_line.geom (and are blended: their edges are a
     // coverage ramp), on every device: the geometry shader is enabled at
     // device creation (vk_context.cpp), which refuses a device without it.
     const bool lines = program == Program::Lines;
-    VkPipelineShaderStageCreateInfo stages[3]{};
-    for (auto& st : stages) {
-        st.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
-        st.pName = "main";
-    }
-    stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
-    stages[0].module = mesh ? draw_.mesh_vs : ui ? draw_.ui_vs : draw_.overlay_vs;
-    stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
-    stages[1].module = mesh ? draw_.mesh_fs : ui ? draw_.ui_fs : lines ? draw_.line_fs : draw_.overlay_fs;
-    stages[2].stage = VK_SHADER_STAGE_GEOMETRY_BIT;
-    stages[2].module = draw_.line_gs;
 
-    const std::uint32_t stride = mesh ? std::uint32_t{sizeof(MeshVertex)}
-                                 : ui ? std::uint32_t{sizeof(UiVertex)}
-                                      : std::uint32_t{sizeof(LineVertex)};
-    VkVertexInputBindingDescription binding{0, stride, VK_VERTEX_INPUT_RATE_VERTEX};
     const VkVertexInputAttributeDescription mesh_attributes[4] = {
         {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(MeshVertex, position)},
         {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(MeshVertex, normal)},
@@ -137,83 +125,41 @@ Result<VkPipeline> Passes::pipeline(Program program, const DrawState& s, int sam
         {0, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(UiVertex, x)},
         {1, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(UiVertex, u)},
         {2, 0, VK_FORMAT_R8G8B8A8_UNORM, offsetof(UiVertex, rgba)}};
-    VkPipelineVertexInputStateCreateInfo vi{};
-    vi.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO;
-    vi.vertexBindingDescriptionCount = 1;
-    vi.pVertexBindingDescriptions = &binding;
-    vi.vertexAttributeDescriptionCount = mesh ? 4 : ui ? 3 : 2;
-    vi.pVertexAttributeDescriptions = mesh ? mesh_attributes : ui ? ui_attributes : line_attributes;
+    using Attributes = std::span<const VkVertexInputAttributeDescription>;
+    const Attributes attributes = mesh ? Attributes(mesh_attributes)
+                                  : ui ? Attributes(ui_attributes)
+                                       : Attributes(line_attributes);
+    const std::uint32_t stride = mesh ? std::uint32_t{sizeof(MeshVertex)}
+                                 : ui ? std::uint32_t{sizeof(UiVertex)}
+                                      : std::uint32_t{sizeof(LineVertex)};
 
-    VkPipelineInputAssemblyStateCreateInfo ia{};
-    ia.sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO;
-    ia.topology = program == Program::Lines ? VK_PRIMITIVE_TOPOLOGY_LINE_LIST
-                                            : VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
-
-    VkPipelineViewportStateCreateInfo vp{};
-    vp.sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO;
-    vp.viewportCount = 1;
-    vp.scissorCount = 1;
-
-    VkPipelineRasterizationStateCreateInfo rs{};
-    rs.sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO;
-    rs.polygonMode = VK_POLYGON_MODE_FILL;
-    rs.cullMode = s.cull_back_faces ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE;
-    rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;  // see the top of vk_device.cpp
-    rs.lineWidth = 1.0f;
-
-    VkPipelineMultisampleStateCreateInfo ms{};
-    ms.sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO;
-    ms.rasterizationSamples = static_cast<VkSampleCountFlagBits>(samples);
-
-    VkPipelineDepthStencilStateCreateInfo ds{};
-    ds.sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO;
-    ds.depthTestEnable = s.depth_test ? VK_TRUE : VK_FALSE;
-    // Like GL, no depth writes without the depth test.
-    ds.depthWriteEnable = s.depth_test && s.depth_write ? VK_TRUE : VK_FALSE;
-    ds.depthCompareOp = VK_COMPARE_OP_LESS;
-    ds.maxDepthBounds = 1.0f;
-
-    VkPipelineColorBlendAttachmentState blend{};
-    blend.blendEnable = s.blend || lines ? VK_TRUE : VK_FALSE;
-    blend.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
-    blend.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
-    blend.colorBlendOp = VK_BLEND_OP_ADD;
-    blend.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
-    blend.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
-    blend.alphaBlendOp = VK_BLEND_OP_ADD;
-    blend.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
-                           VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
-    VkPipelineColorBlendStateCreateInfo cb{};
-    cb.sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO;
-    cb.attachmentCount = 1;
-    cb.pAttachments = &blend;
-
-    const VkDynamicState dynamic[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
-    VkPipelineDynamicStateCreateInfo dy{};
-    dy.sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO;
-    dy.dynamicStateCount = 2;
-    dy.pDynamicStates = dynamic;
-
-    VkGraphicsPipelineCreateInfo ci{};
-    ci.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO;
-    ci.stageCount = lines ? 3 : 2;
-    ci.pStages = stages;
-    ci.pVertexInputState = &vi;
-    ci.pInputAssemblyState = &ia;
-    ci.pViewportState = &vp;
-    ci.pRasterizationState = &rs;
-    ci.pMultisampleState = &ms;
-    ci.pDepthStencilState = after_resolve ? nullptr : &ds;  // the resolve pass has no depth
-    ci.pColorBlendState = &cb;
-    ci.pDynamicState = &dy;
-    ci.layout = draw_.layout;
-    ci.renderPass = *pass;
-    VkPipeline p = VK_NULL_HANDLE;
-    if (VkResult r =
-            ctx_.vk.vkCreateGraphicsPipelines(ctx_.device, VK_NULL_HANDLE, 1, &ci, nullptr, &p);
-        r != VK_SUCCESS)
-        return vk_error("vkCreateGraphicsPipelines", r);
-    pipelines_[key] = OwnedPipeline(ctx_.vk, ctx_.device, p);
+    const VkShaderModule fragment_shader = mesh    ? draw_.mesh_fs
+                                           : ui    ? draw_.ui_fs
+                                           : lines ? draw_.line_fs
+                                                   : draw_.overlay_fs;
+    // The resolve pass has no depth attachment.
+    const std::optional<DepthTest> depth =
+        after_resolve ? std::nullopt
+                      : std::optional(DepthTest{.test = s.depth_test, .write = s.depth_write});
+    auto made = make_pipeline(
+        ctx_,
+        {.layout = draw_.layout,
+         .render_pass = *pass,
+         .vertex_shader = mesh ? draw_.mesh_vs
+                          : ui ? draw_.ui_vs
+                               : draw_.overlay_vs,
+         .fragment_shader = fragment_shader,
+         .geometry_shader = lines ? draw_.line_gs.get() : VK_NULL_HANDLE,
+         .vertex_stride = stride,
+         .attributes = attributes,
+         .topology = lines ? VK_PRIMITIVE_TOPOLOGY_LINE_LIST : VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST,
+         .cull = s.cull_back_faces ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE,
+         .samples = samples,
+         .depth = depth,
+         .blend = s.blend || lines});
+    if (!made) return made.error();
+    const VkPipeline p = *made;
+    pipelines_[key] = std::move(made).value();
     return p;
 }
 

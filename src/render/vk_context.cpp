@@ -186,7 +186,29 @@ void ValidationLog::mark_teardown() {
 
 // ---- set-up -----------------------------------------------------------------------
 
+// Each step below is one of init's, in init's order: a step reads what the
+// ones before it made, and the first error stops the rest (what was made
+// goes with the Context). The order decides which error a user sees first.
 Result<bool> Context::init(const VulkanOptions& options) {
+    if (auto loaded = load_global_entry_points(); !loaded) return loaded.error();
+    auto validation = validation_wanted(options);
+    if (!validation) return validation.error();
+    if (auto made = create_instance(*validation); !made) return made.error();
+    if (*validation)
+        if (auto made = create_messenger(); !made) return made.error();
+    if (window)
+        if (auto made = create_surface(); !made) return made.error();
+    if (auto chosen = choose_physical_device(options, *validation); !chosen) return chosen.error();
+    auto family = queue_family();
+    if (!family) return family.error();
+    if (auto made = create_device(*family); !made) return made.error();
+    if (auto checked = check_formats(); !checked) return checked.error();
+    return create_commands(*family);
+}
+
+// What the loader offers before there is an instance, and its version:
+// everything after it is asked for as Vulkan 1.1.
+Result<bool> Context::load_global_entry_points() {
 #define ATTITUDE_VK_LOAD_GLOBAL(name) \
     vk.name = reinterpret_cast<PFN_##name>(vk.vkGetInstanceProcAddr(nullptr, #name));
     ATTITUDE_VK_GLOBAL(ATTITUDE_VK_LOAD_GLOBAL)
@@ -199,7 +221,12 @@ Result<bool> Context::init(const VulkanOptions& options) {
     if (loader_version < VK_API_VERSION_1_1)
         return error("Vulkan 1.1 is needed; the loader offers " + version_string(loader_version) +
                      " (install a newer libvulkan1, or try --backend gl)");
+    return true;
+}
 
+// Whether the validation layer goes on: when asked (an error if it is not
+// installed) or, in debug builds, whenever it is installed.
+Result<bool> Context::validation_wanted(const VulkanOptions& options) const {
     bool validation = options.validation;
     bool required = options.validation;
 #ifndef NDEBUG
@@ -219,7 +246,12 @@ Result<bool> Context::init(const VulkanOptions& options) {
                          " is not installed (install vulkan-validationlayers)");
         validation = present;
     }
+    return validation;
+}
 
+// The instance, with the window's surface extensions and, validating, the
+// layer and debug utils; then the instance-level entry points.
+Result<bool> Context::create_instance(bool validation) {
     VkApplicationInfo app{};
     app.sType = VK_STRUCTURE_TYPE_APPLICATION_INFO;
     app.pApplicationName = "attitude";
@@ -243,7 +275,8 @@ Result<bool> Context::init(const VulkanOptions& options) {
     if (validation) extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
     ci.enabledExtensionCount = static_cast<std::uint32_t>(extensions.size());
     ci.ppEnabledExtensionNames = extensions.data();
-    // Also catches what instance creation and destruction report.
+    // Also catches what instance creation and destruction report (the
+    // messenger, create_messenger, catches the rest).
     VkDebugUtilsMessengerCreateInfoEXT mi = messenger_info(log.sink());
     if (validation) {
         ci.enabledLayerCount = 1;
@@ -268,37 +301,50 @@ Result<bool> Context::init(const VulkanOptions& options) {
     if (!vk.name) return error("Vulkan: the loader lacks " #name);
     ATTITUDE_VK_INSTANCE(ATTITUDE_VK_LOAD_INSTANCE)
 #undef ATTITUDE_VK_LOAD_INSTANCE
-    if (validation) {
-        vk.vkCreateDebugUtilsMessengerEXT = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
-            vk.vkGetInstanceProcAddr(instance, "vkCreateDebugUtilsMessengerEXT"));
-        vk.vkDestroyDebugUtilsMessengerEXT = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
-            vk.vkGetInstanceProcAddr(instance, "vkDestroyDebugUtilsMessengerEXT"));
-        if (!vk.vkCreateDebugUtilsMessengerEXT || !vk.vkDestroyDebugUtilsMessengerEXT)
-            return error("Vulkan: VK_EXT_debug_utils is missing from the validation layer");
-        VkDebugUtilsMessengerEXT made = VK_NULL_HANDLE;
-        if (VkResult r = vk.vkCreateDebugUtilsMessengerEXT(instance, &mi, nullptr, &made);
-            r != VK_SUCCESS)
-            return vk_error("vkCreateDebugUtilsMessengerEXT", r);
-        messenger = OwnedMessenger(vk, instance, made);
-    }
+    return true;
+}
 
-    if (window) {
+// Validating: the debug messenger, which puts what the layer reports in
+// the log (vulkan_validation_messages reads it).
+Result<bool> Context::create_messenger() {
+    vk.vkCreateDebugUtilsMessengerEXT = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
+        vk.vkGetInstanceProcAddr(instance, "vkCreateDebugUtilsMessengerEXT"));
+    vk.vkDestroyDebugUtilsMessengerEXT = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
+        vk.vkGetInstanceProcAddr(instance, "vkDestroyDebugUtilsMessengerEXT"));
+    if (!vk.vkCreateDebugUtilsMessengerEXT || !vk.vkDestroyDebugUtilsMessengerEXT)
+        return error("Vulkan: VK_EXT_debug_utils is missing from the validation layer");
+    const VkDebugUtilsMessengerCreateInfoEXT mi = messenger_info(log.sink());
+    VkDebugUtilsMessengerEXT made = VK_NULL_HANDLE;
+    if (VkResult r = vk.vkCreateDebugUtilsMessengerEXT(instance, &mi, nullptr, &made);
+        r != VK_SUCCESS)
+        return vk_error("vkCreateDebugUtilsMessengerEXT", r);
+    messenger = OwnedMessenger(vk, instance, made);
+    return true;
+}
+
+// The window's surface, before the device is chosen: the choice asks which
+// devices present to it.
+Result<bool> Context::create_surface() {
 #define ATTITUDE_VK_LOAD_SURFACE(name)                                                 \
     vk.name = reinterpret_cast<PFN_##name>(vk.vkGetInstanceProcAddr(instance, #name)); \
     if (!vk.name) return error("Vulkan: the loader lacks " #name);
-        ATTITUDE_VK_SURFACE(ATTITUDE_VK_LOAD_SURFACE)
+    ATTITUDE_VK_SURFACE(ATTITUDE_VK_LOAD_SURFACE)
 #undef ATTITUDE_VK_LOAD_SURFACE
-        VkSurfaceKHR made = VK_NULL_HANDLE;
-        if (VkResult r = glfwCreateWindowSurface(instance, window, nullptr, &made);
-            r != VK_SUCCESS) {
-            std::string m = "Vulkan: cannot make a surface for the window (" + result_name(r) + ")";
-            if (r == VK_ERROR_NATIVE_WINDOW_IN_USE_KHR)
-                m += ": it was opened for OpenGL; open it with Backend::Vulkan";
-            return error(m);
-        }
-        surface = OwnedSurface(vk, instance, made);
+    VkSurfaceKHR made = VK_NULL_HANDLE;
+    if (VkResult r = glfwCreateWindowSurface(instance, window, nullptr, &made); r != VK_SUCCESS) {
+        std::string m = "Vulkan: cannot make a surface for the window (" + result_name(r) + ")";
+        if (r == VK_ERROR_NATIVE_WINDOW_IN_USE_KHR)
+            m += ": it was opened for OpenGL; open it with Backend::Vulkan";
+        return error(m);
     }
+    surface = OwnedSurface(vk, instance, made);
+    return true;
+}
 
+// The physical device (pick_physical_device), what it offers (its limits
+// and memory types, read by every later part), and the DeviceInfo that
+// names it (in shot's output, golden's driver records, the viewer).
+Result<bool> Context::choose_physical_device(const VulkanOptions& options, bool validation) {
     auto picked = pick_physical_device(*this, options.device_name);
     if (!picked) return picked.error();
     physical = *picked;
@@ -321,12 +367,16 @@ Result<bool> Context::init(const VulkanOptions& options) {
     info.context = window       ? "GLFW window, " + how + (validation ? ", validation on" : "")
                    : validation ? "headless, validation on"
                                 : "headless";
+    return true;
+}
 
+// The queue family of the one queue, which draws, copies and (with a
+// window) presents: the first graphics family that presents.
+Result<std::uint32_t> Context::queue_family() const {
     std::uint32_t nq = 0;
     vk.vkGetPhysicalDeviceQueueFamilyProperties(physical, &nq, nullptr);
     std::vector<VkQueueFamilyProperties> families(nq);
     vk.vkGetPhysicalDeviceQueueFamilyProperties(physical, &nq, families.data());
-    // One queue draws, copies and (with a window) presents.
     const auto presents = [&](std::uint32_t i) {
         VkBool32 ok = VK_FALSE;
         return !window ||
@@ -346,7 +396,13 @@ Result<bool> Context::init(const VulkanOptions& options) {
                      " cannot present to this window (no graphics queue family supports "
                      "the surface); devices: " +
                      device_names(*this) + " (choose one by name, or try --backend gl)");
+    return family;
+}
 
+// The logical device, with its one queue, the swapchain extension for a
+// window and the features attitude uses (refused here, with the devices
+// to choose from, where one is missing); then every device-level entry point.
+Result<bool> Context::create_device(std::uint32_t family) {
     const char* swapchain_ext = VK_KHR_SWAPCHAIN_EXTENSION_NAME;
     if (window) {
         std::uint32_t n = 0;
@@ -402,7 +458,12 @@ Result<bool> Context::init(const VulkanOptions& options) {
 #undef ATTITUDE_VK_LOAD_DEVICE
     device_loaded = true;
     vk.vkGetDeviceQueue(device, family, 0, &queue);
+    return true;
+}
 
+// The formats every frame needs (refused without them), and what the
+// colour format allows: mipmaps made by blits, and a window's blit.
+Result<bool> Context::check_formats() {
     for (const auto& [format, features, what] :
          {std::tuple{kColorFormat,
                      VkFormatFeatureFlags{VK_FORMAT_FEATURE_COLOR_ATTACHMENT_BIT |
@@ -430,7 +491,14 @@ Result<bool> Context::init(const VulkanOptions& options) {
     if (window && !(srgb.optimalTilingFeatures & VK_FORMAT_FEATURE_BLIT_SRC_BIT))
         return error("Vulkan: " + info.renderer +
                      " cannot blit from R8G8B8A8_SRGB, so cannot show frames in a window");
+    return true;
+}
 
+// The command pool on the queue's family, and two command buffers with a
+// fence each: the frame's, recorded from begin_frame to end_frame, and the
+// one-off commands' (once: uploads, read-backs), so that those can be
+// submitted and waited for whatever state the frame's buffer is in.
+Result<bool> Context::create_commands(std::uint32_t family) {
     VkCommandPoolCreateInfo pool{};
     pool.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO;
     pool.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;

@@ -149,6 +149,20 @@ struct Context {
     OwnedCommandPool command_pool;
     VkCommandBuffer frame_cmd = VK_NULL_HANDLE, once_cmd = VK_NULL_HANDLE;
     OwnedFence frame_fence, once_fence;
+
+  private:
+    // init's steps, in its order (vk_context.cpp says what each makes).
+    Result<bool> load_global_entry_points();
+    // Whether the validation layer goes on.
+    Result<bool> validation_wanted(const VulkanOptions& options) const;
+    Result<bool> create_instance(bool validation);
+    Result<bool> create_messenger();
+    Result<bool> create_surface();
+    Result<bool> choose_physical_device(const VulkanOptions& options, bool validation);
+    Result<std::uint32_t> queue_family() const;
+    Result<bool> create_device(std::uint32_t family);
+    Result<bool> check_formats();
+    Result<bool> create_commands(std::uint32_t family);
 };
 
 }  // namespace attitude::render::vk

@@ -140,8 +140,8 @@ find_package(nlohmann_json 3.10 REQUIRED)
 add_library(attitude_tinygltf STATIC model/tinygltf_impl.cpp)
 target_link_libraries(attitude_tinygltf PUBLIC nlohmann_json::nlohmann_json)
 target_include_directories(attitude_tinygltf PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-add_library(attitude_model STATIC model/gltf_loader.cpp model/gltf_animations.cpp model/png_guard.cpp
-  model/rotation_channel.cpp)
+add_library(attitude_model STATIC model/gltf_loader.cpp model/gltf_loader_extract.cpp model/gltf_animations.cpp
+  model/png_guard.cpp model/rotation_channel.cpp)
 target_link_libraries(attitude_model PUBLIC attitude_core PRIVATE attitude_tinygltf attitude_warnings)
 
 add_library(attitude_cli STATIC

@@ -3,13 +3,12 @@
 // and writes results to `out` and errors to `err`.
 #pragma once
 
-#include <iosfwd>
+#include <CLI/CLI.hpp>
 #include <array>
+#include <iosfwd>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "cli/device_options.hpp"
 #include "cli/format.hpp"
@@ -24,7 +23,8 @@ struct InterpArgs {
     std::vector<std::string> keys;  // --key TIME:SPEC, a sequence (SPEC section 9)
     std::string at;                 // --at T,T,...: sample times of a sequence
     std::string model, animation;   // --model FILE --animation N[:NODE]: a glTF channel's keys
-    std::string scenario;           // --scenario FILE: a scenario's keys, methods, curves, order, long way, t
+    std::string
+        scenario;  // --scenario FILE: a scenario's keys, methods, curves, order, long way, t
     bool t_given = false;
     bool order_given = false;
     std::vector<std::string> methods;
@@ -39,11 +39,11 @@ int run_interp(const InterpArgs& args, std::ostream& out, std::ostream& err);
 int run_interp_sequence(const InterpArgs& args, std::ostream& out, std::ostream& err);
 
 struct ExportArgs {
-    InterpArgs keys;                  // --from/--to, --key or --model/--animation; --order, --long-way
-    std::string duration = "1";       // seconds from K0 to K1 (two keys)
+    InterpArgs keys;             // --from/--to, --key or --model/--animation; --order, --long-way
+    std::string duration = "1";  // seconds from K0 to K1 (two keys)
     std::string method;
-    std::string tolerance = "0.01";   // degrees
-    std::string aircraft;             // the .glb to animate; default the bundled aircraft
+    std::string tolerance = "0.01";  // degrees
+    std::string aircraft;            // the .glb to animate; default the bundled aircraft
     std::string output;
 };
 CLI::App* add_export_command(CLI::App& app, ExportArgs& args);
@@ -77,9 +77,9 @@ struct ShotArgs {
     std::string scenario_from;  // --scenario-from PNG: the scenario a PNG of attitude shot carries
     std::string dpi;            // --dpi N: the PNG's pHYs chunk (print size)
     bool no_embedded_scenario = false;  // leave the scenario out of the PNG
-    bool crop = false;          // --crop: trim to the drawn content plus a margin
-    std::string crop_margin;    // --crop-margin PX (default: the image height / 45)
-    std::string fps;            // --fps N: an animated output's frame rate (default 30)
+    bool crop = false;                  // --crop: trim to the drawn content plus a margin
+    std::string crop_margin;            // --crop-margin PX (default: the image height / 45)
+    std::string fps;                    // --fps N: an animated output's frame rate (default 30)
     std::vector<std::string> sets;
     std::string from, to, methods, t, frames, layout, size, model, background;
     bool transparent = false;
@@ -94,45 +94,46 @@ struct ViewArgs {
     std::vector<std::string> sets;
     DeviceArgs device;  // --backend, --vk-device
     std::string size = "1600x900";
-    std::string fallback;               // --fallback PATH: no display, render headless there instead
-    std::string screenshot_dir = ".";   // where F12 writes
-    int exit_after_frames = 0;          // tests and scripts: quit after N frames
-    std::string export_on_exit;         // tests and scripts: write the setup as a scenario when quitting
-    std::vector<std::string> drops;     // tests and scripts: models opened after the first frame, as if dropped
+    std::string fallback;              // --fallback PATH: no display, render headless there instead
+    std::string screenshot_dir = ".";  // where F12 writes
+    int exit_after_frames = 0;         // tests and scripts: quit after N frames
+    std::string export_on_exit;  // tests and scripts: write the setup as a scenario when quitting
+    std::vector<std::string>
+        drops;  // tests and scripts: models opened after the first frame, as if dropped
     bool print_device_objects = false;  // tests: the device's live objects at exit
     bool no_vsync = false;
-    std::string ui_scale;               // --ui-scale S: the panels' scale (default: the monitor's content scale)
-    std::string open;                   // --open a,b: panels open from the start
-    bool play = false;                  // --play: start playing
-    bool print_frame_times = false;     // benchmarks: the frames' median and p95 at exit
-    int slow_frames_ms = 0;             // tests: every frame takes at least this long (--slow-frames)
-    bool print_fields = false;          // tests: where the named fields are (--print-fields)
-    bool print_text = false;            // tests: the words on screen with each screenshot (--print-text)
-    std::string moving_samples;         // --moving-samples N: samples per pixel while the picture moves
-    std::string vk_present = "auto";    // --vk-present: how the Vulkan window shows its frames
-    bool print_input_times = false;     // benchmarks: when each key press reached the screen
+    std::string ui_scale;  // --ui-scale S: the panels' scale (default: the monitor's content scale)
+    std::string open;      // --open a,b: panels open from the start
+    bool play = false;     // --play: start playing
+    bool print_frame_times = false;  // benchmarks: the frames' median and p95 at exit
+    int slow_frames_ms = 0;          // tests: every frame takes at least this long (--slow-frames)
+    bool print_fields = false;       // tests: where the named fields are (--print-fields)
+    bool print_text = false;     // tests: the words on screen with each screenshot (--print-text)
+    std::string moving_samples;  // --moving-samples N: samples per pixel while the picture moves
+    std::string vk_present = "auto";  // --vk-present: how the Vulkan window shows its frames
+    bool print_input_times = false;   // benchmarks: when each key press reached the screen
 };
 CLI::App* add_view_command(CLI::App& app, ViewArgs& args);
 int run_view(const ViewArgs& args, std::ostream& out, std::ostream& err);
 
 // attitude golden run|bless (docs/golden.md).
 struct GoldenArgs {
-    std::string mode;          // "run", "bless" or "merge": which subcommand was given
-    std::string dir = ".";     // the scenarios and their goldens
+    std::string mode;       // "run", "bless" or "merge": which subcommand was given
+    std::string dir = ".";  // the scenarios and their goldens
     DeviceArgs device{"all", "auto", "", false};  // --backend (one, or all), --gl-context
-    std::string results;       // run: default DIR/../golden-results
+    std::string results;                          // run: default DIR/../golden-results
     std::vector<std::string> only;
-    int jobs = 0;              // not given: one process per backend, at most one per core
-    bool jobs_given = false;   // --jobs was given (0 is then refused)
-    std::string junit;         // run: also write JUnit XML here
-    bool strict = false;       // run: golden files no scenario accounts for fail the run
-    std::string from;          // bless: take the images of this results folder instead of rendering
+    int jobs = 0;             // not given: one process per backend, at most one per core
+    bool jobs_given = false;  // --jobs was given (0 is then refused)
+    std::string junit;        // run: also write JUnit XML here
+    bool strict = false;      // run: golden files no scenario accounts for fail the run
+    std::string from;         // bless: take the images of this results folder instead of rendering
     bool quiet = false;
     bool keep_passing = false;  // run: write actual images of passes too
-    std::string variant;       // test-only (hidden): a deliberately wrong render
-    std::string worker;        // internal (hidden): one backend, report to this file
-    std::string shard;         // run: "K/N", only shard K of N of the cases
-    std::string set;           // bless: into DIR/drivers/SET/, a golden set for another driver
+    std::string variant;        // test-only (hidden): a deliberately wrong render
+    std::string worker;         // internal (hidden): one backend, report to this file
+    std::string shard;          // run: "K/N", only shard K of N of the cases
+    std::string set;            // bless: into DIR/drivers/SET/, a golden set for another driver
     std::vector<std::string> inputs;  // merge: the results folders to join
 };
 CLI::App* add_golden_command(CLI::App& app, GoldenArgs& args);
@@ -146,8 +147,10 @@ std::string data_folder();
 // --gl-context's values (shot, golden): auto, egl, egl-device, osmesa. The
 // error is the message for exit status 2.
 inline constexpr const char* kGlContextHelp =
-    "headless OpenGL context: auto (OSMesa, then EGL surfaceless, then the EGL device platform), egl "
-    "(surfaceless: a GPU where EGL finds one), egl-device (EGL_EXT_platform_device: a GPU's DRM node or "
+    "headless OpenGL context: auto (OSMesa, then EGL surfaceless, then the EGL device platform), "
+    "egl "
+    "(surfaceless: a GPU where EGL finds one), egl-device (EGL_EXT_platform_device: a GPU's DRM "
+    "node or "
     "Mesa's software device) or osmesa";
 Result<render::GlContextKind> parse_gl_context(const std::string& value);
 

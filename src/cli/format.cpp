@@ -7,19 +7,27 @@
 
 namespace attitude::cli {
 
-Json to_json(Vec3 v) { return Json::array({v.x, v.y, v.z}); }
-Json to_json(Vec4 v) { return Json::array({v.x, v.y, v.z, v.w}); }
-Json to_json(Quat q) { return Json::array({q.w, q.x, q.y, q.z}); }
+Json to_json(Vec3 v) {
+    return Json::array({v.x, v.y, v.z});
+}
+Json to_json(Vec4 v) {
+    return Json::array({v.x, v.y, v.z, v.w});
+}
+Json to_json(Quat q) {
+    return Json::array({q.w, q.x, q.y, q.z});
+}
 
 Json to_json(const Mat3& m) {
     Json rows = Json::array();
-    for (int i = 0; i < 3; ++i) rows.push_back(Json::array({m(i, 0), m(i, 1), m(i, 2)}));
+    for (int i = 0; i < 3; ++i)
+        rows.push_back(Json::array({m(i, 0), m(i, 1), m(i, 2)}));
     return rows;
 }
 
 Json to_json(const Mat4& m) {
     Json rows = Json::array();
-    for (int i = 0; i < 4; ++i) rows.push_back(Json::array({m(i, 0), m(i, 1), m(i, 2), m(i, 3)}));
+    for (int i = 0; i < 4; ++i)
+        rows.push_back(Json::array({m(i, 0), m(i, 1), m(i, 2), m(i, 3)}));
     return rows;
 }
 
@@ -28,26 +36,30 @@ std::string fixed(double value, int width, int decimals) {
     if (std::fabs(value) < 0.5 * std::pow(10.0, -decimals)) value = 0.0;
     char buf[64];
     // Beyond a billion, fixed notation is a wall of digits: use an exponent.
-    if (std::fabs(value) >= 1e9) std::snprintf(buf, sizeof buf, "%*.*e", width, decimals, value);
-    else std::snprintf(buf, sizeof buf, "%*.*f", width, decimals, value);
+    if (std::fabs(value) >= 1e9)
+        std::snprintf(buf, sizeof buf, "%*.*e", width, decimals, value);
+    else
+        std::snprintf(buf, sizeof buf, "%*.*f", width, decimals, value);
     return buf;
 }
 
 std::string vec_text(Vec3 v, int decimals) {
     const int w = decimals + 4;
-    return "(" + fixed(v.x, w, decimals) + ", " + fixed(v.y, w, decimals) + ", " + fixed(v.z, w, decimals) + ")";
+    return "(" + fixed(v.x, w, decimals) + ", " + fixed(v.y, w, decimals) + ", " +
+           fixed(v.z, w, decimals) + ")";
 }
 
 std::string quat_text(Quat q, int decimals) {
     const int w = decimals + 3;
-    return "[" + fixed(q.w, w, decimals) + ", " + fixed(q.x, w, decimals) + ", " + fixed(q.y, w, decimals) +
-           ", " + fixed(q.z, w, decimals) + "]";
+    return "[" + fixed(q.w, w, decimals) + ", " + fixed(q.x, w, decimals) + ", " +
+           fixed(q.y, w, decimals) + ", " + fixed(q.z, w, decimals) + "]";
 }
 
 void print_matrix(std::ostream& out, const std::string& indent, const Mat4& m, int decimals) {
     for (int i = 0; i < 4; ++i) {
         out << indent << "[";
-        for (int j = 0; j < 4; ++j) out << fixed(m(i, j), decimals + 5, decimals) << (j < 3 ? " " : "");
+        for (int j = 0; j < 4; ++j)
+            out << fixed(m(i, j), decimals + 5, decimals) << (j < 3 ? " " : "");
         out << " ]\n";
     }
 }
@@ -55,7 +67,8 @@ void print_matrix(std::ostream& out, const std::string& indent, const Mat4& m, i
 void print_matrix(std::ostream& out, const std::string& indent, const Mat3& m, int decimals) {
     for (int i = 0; i < 3; ++i) {
         out << indent << "[";
-        for (int j = 0; j < 3; ++j) out << fixed(m(i, j), decimals + 5, decimals) << (j < 2 ? " " : "");
+        for (int j = 0; j < 3; ++j)
+            out << fixed(m(i, j), decimals + 5, decimals) << (j < 2 ? " " : "");
         out << " ]\n";
     }
 }
@@ -81,6 +94,8 @@ bool write_json(std::ostream& out, Json j) {
     return true;
 }
 
-void print_error(std::ostream& err, const std::string& message) { err << "attitude: error: " << message << "\n"; }
+void print_error(std::ostream& err, const std::string& message) {
+    err << "attitude: error: " << message << "\n";
+}
 
 }  // namespace attitude::cli

@@ -15,7 +15,8 @@ namespace attitude::cli {
 // before it starts): then the files of that run go. Anything else is the
 // user's, and untouched. Without `explicitly_given`, a default inside `dir`
 // is refused.
-Result<bool> prepare_results(const std::string& results, bool explicitly_given, const std::string& dir);
+Result<bool> prepare_results(const std::string& results, bool explicitly_given,
+                             const std::string& dir);
 
 // --junit FILE: a file of ours (JUnit written by an earlier run) or a new
 // one; never a folder, and never someone else's file.

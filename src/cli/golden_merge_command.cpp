@@ -35,22 +35,24 @@ int run_golden_merge(const GoldenArgs& a, std::ostream& out, std::ostream& err) 
     const std::string goldens = inputs.front().goldens;
     for (const auto& r : inputs)
         if (r.goldens != goldens)
-            return bad("golden merge: " + r.folder + " compared against " + r.goldens + ", " + inputs.front().folder +
-                       " against " + goldens + "; join runs of one goldens folder");
+            return bad("golden merge: " + r.folder + " compared against " + r.goldens + ", " +
+                       inputs.front().folder + " against " + goldens +
+                       "; join runs of one goldens folder");
     std::vector<std::string> problems;
     const bool sharded = inputs.front().shard.has_value();
     for (const auto& r : inputs)
         if (r.shard.has_value() != sharded)
-            return bad("golden merge: " + r.folder + (r.shard ? " is" : " is not") + " a shard and " +
-                       inputs.front().folder + (sharded ? " is" : " is not") + "; join the shards of one run");
+            return bad("golden merge: " + r.folder + (r.shard ? " is" : " is not") +
+                       " a shard and " + inputs.front().folder + (sharded ? " is" : " is not") +
+                       "; join the shards of one run");
     if (sharded) {
         const int count = inputs.front().shard->count;
         std::vector<std::string> seen(static_cast<std::size_t>(count));
         for (const auto& r : inputs) {
             if (r.shard->count != count)
-                return bad("golden merge: " + r.folder + " is shard " + std::to_string(r.shard->index) + "/" +
-                           std::to_string(r.shard->count) + ", " + inputs.front().folder + " one of " +
-                           std::to_string(count));
+                return bad("golden merge: " + r.folder + " is shard " +
+                           std::to_string(r.shard->index) + "/" + std::to_string(r.shard->count) +
+                           ", " + inputs.front().folder + " one of " + std::to_string(count));
             auto& slot = seen[static_cast<std::size_t>(r.shard->index - 1)];
             if (!slot.empty())
                 return bad("golden merge: " + slot + " and " + r.folder + " are both shard " +
@@ -69,12 +71,16 @@ int run_golden_merge(const GoldenArgs& a, std::ostream& out, std::ostream& err) 
                 const std::string key = i.name + " frame " + std::to_string(i.frame) + " on " +
                                         std::string(render::backend_id(i.backend));
                 if (!images.insert(key).second)
-                    return bad("golden merge: " + key + " is in more than one of the folders; join runs of "
+                    return bad("golden merge: " + key +
+                               " is in more than one of the folders; join runs of "
                                "different cases (shards) or backends");
             }
     for (const auto& r : inputs) {
-        if (!r.finished) problems.push_back(r.folder + ": the run did not finish (it was killed, or is still running)");
-        else if (!r.interrupted.empty()) problems.push_back(r.folder + ": the run was interrupted by " + r.interrupted);
+        if (!r.finished)
+            problems.push_back(r.folder +
+                               ": the run did not finish (it was killed, or is still running)");
+        else if (!r.interrupted.empty())
+            problems.push_back(r.folder + ": the run was interrupted by " + r.interrupted);
     }
 
     if (!a.junit.empty())
@@ -95,16 +101,20 @@ int run_golden_merge(const GoldenArgs& a, std::ostream& out, std::ostream& err) 
                     if (file->empty() || !golden::is_plain_relative(*file)) continue;
                     std::error_code ec;
                     fs::create_directories((target / *file).parent_path(), ec);
-                    fs::copy_file(fs::path(r.folder) / *file, target / *file, fs::copy_options::overwrite_existing, ec);
-                    if (ec) return print_error(err, "golden merge: cannot copy " + (fs::path(r.folder) / *file).string() +
-                                                        " (" + ec.message() + ")"),
-                                   kExitFailure;
+                    fs::copy_file(fs::path(r.folder) / *file, target / *file,
+                                  fs::copy_options::overwrite_existing, ec);
+                    if (ec)
+                        return print_error(err, "golden merge: cannot copy " +
+                                                    (fs::path(r.folder) / *file).string() + " (" +
+                                                    ec.message() + ")"),
+                               kExitFailure;
                 }
         orphans.insert(r.orphans.begin(), r.orphans.end());
         strict = strict || r.strict;
         seconds = std::max(seconds, r.seconds);
         merged_from.push_back(fs::absolute(r.folder).lexically_normal().string());
-        for (auto& b : r.reports) parts.push_back(std::move(b));
+        for (auto& b : r.reports)
+            parts.push_back(std::move(b));
     }
     const auto reports = golden::join_reports(std::move(parts));
     const golden::Totals t = golden::totals(reports);
@@ -121,8 +131,8 @@ int run_golden_merge(const GoldenArgs& a, std::ostream& out, std::ostream& err) 
     state.problems = problems;
     state.merged_from = merged_from;
     state.exit_status = t.bad_scenarios ? kExitBadInput
-                        : device_failed || t.failed || t.missing || t.errors || t.not_run || !problems.empty() ||
-                                  (strict && !orphans.empty())
+                        : device_failed || t.failed || t.missing || t.errors || t.not_run ||
+                                !problems.empty() || (strict && !orphans.empty())
                             ? kExitFailure
                             : kExitOk;
     if (auto w = golden::write_report(reports, goldens, a.results, state); !w)
@@ -130,11 +140,13 @@ int run_golden_merge(const GoldenArgs& a, std::ostream& out, std::ostream& err) 
     if (!a.junit.empty())
         if (auto w = golden::write_junit(reports, goldens, a.results, a.junit, state); !w)
             return print_error(err, w.error().message), kExitFailure;
-    out << golden::summary_line(reports, seconds, (target / "index.html").string()) << " (merged from "
-        << inputs.size() << " results folders)\n";
-    for (const auto& p : problems) print_error(err, "golden merge: " + p);
+    out << golden::summary_line(reports, seconds, (target / "index.html").string())
+        << " (merged from " << inputs.size() << " results folders)\n";
+    for (const auto& p : problems)
+        print_error(err, "golden merge: " + p);
     if (!orphans.empty())
-        (strict ? err : out) << (strict ? "attitude: error: " : "golden: warning: ") << orphans.size()
+        (strict ? err : out) << (strict ? "attitude: error: " : "golden: warning: ")
+                             << orphans.size()
                              << " golden file(s) that no scenario accounts for; see the report\n";
     return state.exit_status;
 }

@@ -9,9 +9,10 @@
 
 int main(int argc, char** argv) {
     using namespace attitude::cli;
-    CLI::App app{"attitude: see, teach and test 3D orientation interpolation.\n"
-                 "Keys are orientation specs such as fixed:xyz:0,90,0 or axis:0,1,0:90 (docs/cli.md).",
-                 "attitude"};
+    CLI::App app{
+        "attitude: see, teach and test 3D orientation interpolation.\n"
+        "Keys are orientation specs such as fixed:xyz:0,90,0 or axis:0,1,0:90 (docs/cli.md).",
+        "attitude"};
     app.set_version_flag("--version", std::string("attitude ") + ATTITUDE_VERSION);
     // Where the data is read from (an installed copy's own share/attitude,
     // $ATTITUDE_DATA_DIR, or the checkout's assets/): for bug reports and
@@ -33,13 +34,15 @@ int main(int argc, char** argv) {
                 std::cout << *found << "\n";
             } else {
                 std::string tried;
-                for (const auto& c : attitude::media::media_module_candidates()) tried += (tried.empty() ? "" : ", ") + c;
+                for (const auto& c : attitude::media::media_module_candidates())
+                    tried += (tried.empty() ? "" : ", ") + c;
                 print_error(std::cerr, "no video writer module (attitude-media.so) at " + tried);
                 media_status = kExitFailure;
             }
             throw CLI::Success();
         },
-        "print the video writer module (attitude-media.so) that .mp4, .webm, .gif and .apng output load, and exit");
+        "print the video writer module (attitude-media.so) that .mp4, .webm, .gif and .apng output "
+        "load, and exit");
     app.require_subcommand(1);
     app.failure_message([](const CLI::App* a, const CLI::Error& e) {
         std::string m = e.what();
@@ -66,16 +69,20 @@ int main(int argc, char** argv) {
     // subcommand as "A subcommand is required"; name the culprit instead.
     if (argc > 1) {
         const std::string first = argv[1];
-        const bool known = first == "interp" || first == "pipeline" || first == "info" || first == "shot" || first == "view" || first == "golden" || first == "export" || first == "--help" ||
-                           first == "-h" || first == "--version" || first == "--data-folder" ||
+        const bool known = first == "interp" || first == "pipeline" || first == "info" ||
+                           first == "shot" || first == "view" || first == "golden" ||
+                           first == "export" || first == "--help" || first == "-h" ||
+                           first == "--version" || first == "--data-folder" ||
                            first == "--media-module";
         if ((first == "--data-folder" || first == "--media-module") && argc > 2) {
             print_error(std::cerr, first + " takes nothing after it (got '" + argv[2] + "')");
             return kExitBadInput;
         }
         if (!known) {
-            print_error(std::cerr, (first.starts_with("-") ? "unknown option '" : "unknown subcommand '") + first +
-                                       "' (subcommands: interp, pipeline, info, shot, view, golden, export)");
+            print_error(std::cerr,
+                        (first.starts_with("-") ? "unknown option '" : "unknown subcommand '") +
+                            first +
+                            "' (subcommands: interp, pipeline, info, shot, view, golden, export)");
             std::cerr << "Run 'attitude --help' for usage.\n";
             return kExitBadInput;
         }

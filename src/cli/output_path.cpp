@@ -14,7 +14,8 @@ namespace {
 
 std::string known_list() {
     std::string s;
-    for (const auto& e : output_extensions()) s += (s.empty() ? "" : ", ") + e;
+    for (const auto& e : output_extensions())
+        s += (s.empty() ? "" : ", ") + e;
     return s;
 }
 
@@ -38,10 +39,12 @@ Result<std::vector<Conversion>> conversions(const std::string& name) {
         c.begin = i;
         std::size_t j = i + 1;
         if (j < name.size() && name[j] == '0') c.zero = true, ++j;
-        while (j < name.size() && std::isdigit(static_cast<unsigned char>(name[j])) && c.width < 100)
+        while (j < name.size() && std::isdigit(static_cast<unsigned char>(name[j])) &&
+               c.width < 100)
             c.width = c.width * 10 + (name[j++] - '0');
         if (j >= name.size() || name[j] != 'd')
-            return error("a '%' that is not %d, %Nd, %0Nd or %% (at character " + std::to_string(i + 1) + ")");
+            return error("a '%' that is not %d, %Nd, %0Nd or %% (at character " +
+                         std::to_string(i + 1) + ")");
         if (c.width > 20) return error("a frame number wider than 20 digits");
         c.end = j + 1;
         found.push_back(c);
@@ -65,7 +68,8 @@ std::string unescaped(const std::string& name) {
 const std::vector<std::string>& output_extensions() {
     static const std::vector<std::string> known = [] {
         std::vector<std::string> all = {".png"};
-        for (const auto& e : media::animation_extensions()) all.push_back(e);
+        for (const auto& e : media::animation_extensions())
+            all.push_back(e);
         return all;
     }();
     return known;
@@ -84,19 +88,24 @@ Result<OutputTarget> parse_output(const std::string& typed) {
     if (!found) return bad(found.error().message);
     if (found->size() > 1) return bad("more than one frame number (%d) in the name");
     t.numbered = found->size() == 1;
-    const std::string file = typed.substr(typed.rfind('/') == std::string::npos ? 0 : typed.rfind('/') + 1);
+    const std::string file =
+        typed.substr(typed.rfind('/') == std::string::npos ? 0 : typed.rfind('/') + 1);
     if (file.empty()) return bad("names a folder, not a file");
     const std::size_t dot = file.rfind('.');
     if (dot == std::string::npos || dot == 0)
-        return bad("no extension (attitude writes " + known_list() + "; a sequence: frame-%04d.png)");
+        return bad("no extension (attitude writes " + known_list() +
+                   "; a sequence: frame-%04d.png)");
     const std::string extension = ascii_lower(file.substr(dot));
     const auto& known = output_extensions();
     if (std::find(known.begin(), known.end(), extension) == known.end())
-        return bad("unknown image type '" + file.substr(dot) + "' (attitude writes " + known_list() + ")");
-    if (t.numbered && file.substr(dot).find('%') != std::string::npos) return bad("the frame number is in the extension");
+        return bad("unknown image type '" + file.substr(dot) + "' (attitude writes " +
+                   known_list() + ")");
+    if (t.numbered && file.substr(dot).find('%') != std::string::npos)
+        return bad("the frame number is in the extension");
     t.animation = media::animation_kind(extension);
     if (t.animation && t.numbered)
-        return bad("a " + extension + " file holds every frame, so its name takes no frame number (%d)");
+        return bad("a " + extension +
+                   " file holds every frame, so its name takes no frame number (%d)");
     return t;
 }
 
@@ -118,25 +127,29 @@ std::string output_file(const OutputTarget& t, std::size_t index, std::size_t co
 Result<bool> check_output(const OutputTarget& t, std::size_t count, bool stdout_is_terminal) {
     if (t.standard_output) {
         if (count > 1)
-            return error("-o -: standard output takes one image, and this shot has " + std::to_string(count) +
-                         " frames (give a name such as frame-%04d.png)");
+            return error("-o -: standard output takes one image, and this shot has " +
+                         std::to_string(count) + " frames (give a name such as frame-%04d.png)");
         if (stdout_is_terminal)
             return error("-o -: standard output is a terminal; redirect it to a file or a pipe");
         return true;
     }
     if (t.animation) {
         if (count < 2)
-            return error("-o " + t.typed + ": an animated file needs at least two frames, and this shot has " +
+            return error("-o " + t.typed +
+                         ": an animated file needs at least two frames, and this shot has " +
                          std::to_string(count) + " (give --frames N)");
-        if (auto ok = check_output_target(output_file(t, 0, 1)); !ok) return error("-o " + t.typed + ": " + ok.error().message);
+        if (auto ok = check_output_target(output_file(t, 0, 1)); !ok)
+            return error("-o " + t.typed + ": " + ok.error().message);
         return true;
     }
     std::set<std::string> seen;
     for (std::size_t i = 0; i < count; ++i) {
         const std::string file = output_file(t, i, count);
         if (!seen.insert(file).second)
-            return error("-o " + t.typed + ": frames " + std::to_string(i) + " and an earlier one would both be " + file);
-        if (auto ok = check_output_target(file); !ok) return error("-o " + t.typed + ": " + ok.error().message);
+            return error("-o " + t.typed + ": frames " + std::to_string(i) +
+                         " and an earlier one would both be " + file);
+        if (auto ok = check_output_target(file); !ok)
+            return error("-o " + t.typed + ": " + ok.error().message);
     }
     return true;
 }

@@ -6,10 +6,9 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
-
-#include <optional>
 
 #include "core/result.hpp"
 #include "media/animation.hpp"
@@ -17,9 +16,9 @@
 namespace attitude::cli {
 
 struct OutputTarget {
-    std::string typed;             // as given to -o
-    bool standard_output = false;  // "-": one PNG to standard output
-    bool numbered = false;         // `typed` holds a %d, %Nd or %0Nd
+    std::string typed;                              // as given to -o
+    bool standard_output = false;                   // "-": one PNG to standard output
+    bool numbered = false;                          // `typed` holds a %d, %Nd or %0Nd
     std::optional<media::AnimationKind> animation;  // one file holding every frame
 };
 

@@ -57,7 +57,8 @@ Result<Setup> setup_from(const PipelineArgs& a) {
     if (!coi) return coi.error();
     s.observer.eye = *eye;
     s.observer.coi = *coi;
-    if (a.tilt_given && a.up_given) return error("--up and --tilt: give one or the other, not both");
+    if (a.tilt_given && a.up_given)
+        return error("--up and --tilt: give one or the other, not both");
     if (a.tilt_given) {
         auto tilt = number_arg("--tilt", a.tilt);
         if (!tilt) return tilt.error();
@@ -70,18 +71,24 @@ Result<Setup> setup_from(const PipelineArgs& a) {
         if (!unit_vector(*up)) return error("--up '" + a.up + "': the up hint is zero");
         s.observer.up = UpHint{*up};
     }
-    if (*eye == *coi) return error("--eye and --coi are the same point, so there is no view direction");
-    if (!is_finite(*coi - *eye)) return error("--eye and --coi are too far apart to compute in double precision");
+    if (*eye == *coi)
+        return error("--eye and --coi are the same point, so there is no view direction");
+    if (!is_finite(*coi - *eye))
+        return error("--eye and --coi are too far apart to compute in double precision");
     auto basis = view_basis(s.observer);
     if (!basis) return error("--eye, --coi, --up: the observer's frame cannot be computed");
     s.basis = *basis;
 
     auto fov = number_arg("--fov", a.fov);
     if (!fov) return fov.error();
-    if (!(*fov > 0 && *fov < 180)) return error("--fov '" + a.fov + "': the angle of view must be in (0, 180) degrees");
-    if (a.fov_axis == "vertical") s.perspective.axis = FovAxis::Vertical;
-    else if (a.fov_axis == "horizontal") s.perspective.axis = FovAxis::Horizontal;
-    else return error("--fov-axis '" + a.fov_axis + "': expected vertical or horizontal");
+    if (!(*fov > 0 && *fov < 180))
+        return error("--fov '" + a.fov + "': the angle of view must be in (0, 180) degrees");
+    if (a.fov_axis == "vertical")
+        s.perspective.axis = FovAxis::Vertical;
+    else if (a.fov_axis == "horizontal")
+        s.perspective.axis = FovAxis::Horizontal;
+    else
+        return error("--fov-axis '" + a.fov_axis + "': expected vertical or horizontal");
     s.perspective.angle_of_view = Radians(Degrees(*fov));
 
     auto near = number_arg("--near", a.near);
@@ -110,24 +117,31 @@ Result<Setup> setup_from(const PipelineArgs& a) {
     return s;
 }
 
-Json optional_json(const std::optional<Vec3>& v) { return v ? to_json(*v) : Json(nullptr); }
+Json optional_json(const std::optional<Vec3>& v) {
+    return v ? to_json(*v) : Json(nullptr);
+}
 
 }  // namespace
 
 CLI::App* add_pipeline_command(CLI::App& app, PipelineArgs& a) {
     CLI::App* sub = app.add_subcommand(
-        "pipeline", "Run the display pipeline (world, eye, clip, NDC, screen) on the CPU for some points.");
+        "pipeline",
+        "Run the display pipeline (world, eye, clip, NDC, screen) on the CPU for some points.");
     sub->add_option("--eye", a.eye, "observer position X,Y,Z")->required();
     sub->add_option("--coi", a.coi, "centre of interest X,Y,Z")->required();
-    sub->add_option("--up", a.up, "up hint X,Y,Z (default 0,1,0)")->each([&a](const std::string&) { a.up_given = true; });
-    sub->add_option("--tilt", a.tilt, "head tilt in degrees about the view direction, instead of --up")
+    sub->add_option("--up", a.up, "up hint X,Y,Z (default 0,1,0)")->each([&a](const std::string&) {
+        a.up_given = true;
+    });
+    sub->add_option("--tilt", a.tilt,
+                    "head tilt in degrees about the view direction, instead of --up")
         ->each([&a](const std::string&) { a.tilt_given = true; });
     sub->add_option("--fov", a.fov, "full angle of view in degrees, in (0, 180)")->required();
     sub->add_option("--fov-axis", a.fov_axis, "vertical or horizontal")->capture_default_str();
     sub->add_option("--near", a.near, "near clipping distance, > 0")->required();
     sub->add_option("--far", a.far, "far clipping distance, > near")->required();
     sub->add_option("--size", a.size, "image size WIDTHxHEIGHT in pixels")->required();
-    sub->add_option("--point", a.points, "world-space point X,Y,Z (repeat; use --point=-1,0,2 for a leading minus)");
+    sub->add_option("--point", a.points,
+                    "world-space point X,Y,Z (repeat; use --point=-1,0,2 for a leading minus)");
     sub->add_flag("--json", a.json, "print one JSON object (docs/cli.md)");
     return sub;
 }
@@ -139,7 +153,8 @@ int run_pipeline(const PipelineArgs& a, std::ostream& out, std::ostream& err) {
     const Mat4 screen = image_to_screen(s.viewport);
 
     std::vector<PipelinePoint> results;
-    for (Vec3 p : s.points) results.push_back(attitude::run_pipeline(s.stages, s.viewport, p));
+    for (Vec3 p : s.points)
+        results.push_back(attitude::run_pipeline(s.stages, s.viewport, p));
 
     if (a.json) {
         Json j;
@@ -173,13 +188,21 @@ int run_pipeline(const PipelineArgs& a, std::ostream& out, std::ostream& err) {
         }
         j["points"] = std::move(points);
         if (!write_json(out, std::move(j)))
-            return print_error(err, "internal error: a result is not a finite number"), kExitFailure;
+            return print_error(err, "internal error: a result is not a finite number"),
+                   kExitFailure;
         return kExitOk;
     }
 
-    out << "observer  EYE " << vec_text(s.observer.eye) << "  COI " << vec_text(s.observer.coi) << "\n";
-    if (s.tilt_deg) out << "          tilt " << fixed(*s.tilt_deg, 0, 3) << " deg\n";
-    else out << "          UP  " << vec_text(s.basis.up_used) << (s.basis.degenerate_up ? "  (fallback: the given up hint is parallel to the view direction)" : "") << "\n";
+    out << "observer  EYE " << vec_text(s.observer.eye) << "  COI " << vec_text(s.observer.coi)
+        << "\n";
+    if (s.tilt_deg)
+        out << "          tilt " << fixed(*s.tilt_deg, 0, 3) << " deg\n";
+    else
+        out << "          UP  " << vec_text(s.basis.up_used)
+            << (s.basis.degenerate_up
+                    ? "  (fallback: the given up hint is parallel to the view direction)"
+                    : "")
+            << "\n";
     out << "  u " << vec_text(s.basis.u, 6) << "\n  v " << vec_text(s.basis.v, 6) << "\n  w "
         << vec_text(s.basis.w, 6) << "\n\n";
     out << "world to eye (rows u, v, w after translating EYE to the origin)\n";
@@ -189,7 +212,8 @@ int run_pipeline(const PipelineArgs& a, std::ostream& out, std::ostream& err) {
     out << "image to screen (" << s.viewport.width << "x" << s.viewport.height << ", y down)\n";
     print_matrix(out, "  ", screen);
     for (const PipelinePoint& p : results) {
-        out << "\npoint " << vec_text(p.world) << (p.inside ? "  inside the view volume" : "  outside the view volume") << "\n";
+        out << "\npoint " << vec_text(p.world)
+            << (p.inside ? "  inside the view volume" : "  outside the view volume") << "\n";
         out << "  eye    " << vec_text(p.eye) << "\n";
         out << "  clip   " << vec_text(p.clip.xyz()) << "  w " << fixed(p.clip.w, 0, 4) << "\n";
         if (p.ndc) {

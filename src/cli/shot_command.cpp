@@ -9,11 +9,11 @@
 
 #include <algorithm>
 #include <cassert>
-#include <cmath>
 #include <cerrno>
-#include <cstring>
+#include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <cstring>
 #include <deque>
 #include <filesystem>
 #include <fstream>
@@ -48,7 +48,9 @@ Result<bool> write_to_standard_output(const render::Image& image, const render::
     while (done < png->size()) {
         const ssize_t n = ::write(STDOUT_FILENO, png->data() + done, png->size() - done);
         if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) return error(std::string("standard output: cannot write (") + std::strerror(errno) + ")");
+        if (n <= 0)
+            return error(std::string("standard output: cannot write (") + std::strerror(errno) +
+                         ")");
         done += static_cast<std::size_t>(n);
     }
     return true;
@@ -61,7 +63,7 @@ Result<bool> write_to_standard_output(const render::Image& image, const render::
 // or not at all (render::write_png), and so is an animated file
 // (media::AnimationWriter).
 class FrameWriter {
-public:
+  public:
     using Write = std::function<Result<bool>(const render::Image&, std::size_t index)>;
     explicit FrameWriter(Write write) : write_(std::move(write)), thread_([this] { work(); }) {}
     ~FrameWriter() { (void)finish(); }
@@ -89,7 +91,7 @@ public:
         return true;
     }
 
-private:
+  private:
     static constexpr std::size_t kDepth = 2;
     struct Job {
         render::Image image;
@@ -136,19 +138,24 @@ std::string seconds_text(double seconds) {
 Result<EmbeddedFigure> scenario_from_png(const std::string& path) {
     // The PNG reader's rules for the file (regular, at most its size limit).
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) return error(path + ": not a regular file (--scenario-from takes a PNG)");
+    if (!std::filesystem::is_regular_file(path, ec))
+        return error(path + ": not a regular file (--scenario-from takes a PNG)");
     const auto size = std::filesystem::file_size(path, ec);
-    if (ec || size > render::PngLimits{}.max_file_bytes) return error(path + ": cannot be read, or too large for a PNG");
+    if (ec || size > render::PngLimits{}.max_file_bytes)
+        return error(path + ": cannot be read, or too large for a PNG");
     std::ifstream in(path, std::ios::binary);
     std::vector<std::uint8_t> bytes(size);
     if (!in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size)))
         return error(path + ": cannot be read");
     constexpr std::size_t kMaxScenario = std::size_t{1} << 20;  // a scenario file's own limit
-    auto text = render::png_text(bytes.data(), bytes.size(), render::kScenarioKeyword, path, kMaxScenario);
+    auto text =
+        render::png_text(bytes.data(), bytes.size(), render::kScenarioKeyword, path, kMaxScenario);
     if (!text) return text.error();
     if (!*text)
-        return error(path + ": holds no scenario (attitude shot embeds one in every PNG it writes, unless told "
-                            "--no-embedded-scenario; this one was not written by attitude shot)");
+        return error(
+            path +
+            ": holds no scenario (attitude shot embeds one in every PNG it writes, unless told "
+            "--no-embedded-scenario; this one was not written by attitude shot)");
     const std::string folder = std::filesystem::absolute(path).parent_path().string();
     auto scenario = parse_scenario(**text, path + " (its embedded scenario)", folder);
     if (!scenario) return scenario.error();
@@ -166,8 +173,10 @@ Result<EmbeddedFigure> scenario_from_png(const std::string& path) {
             if (ok) r[i] = static_cast<int>(v);
         }
         ok = ok && r[2] > 0 && r[3] > 0 && r[0] + r[2] <= im.width && r[1] + r[3] <= im.height;
-        if (!ok) return error(path + ": its attitude-crop '" + **crop + "' is not x,y,width,height inside its " +
-                              std::to_string(im.width) + "x" + std::to_string(im.height) + " image");
+        if (!ok)
+            return error(path + ": its attitude-crop '" + **crop +
+                         "' is not x,y,width,height inside its " + std::to_string(im.width) + "x" +
+                         std::to_string(im.height) + " image");
         figure.crop = r;
     }
     return figure;
@@ -176,8 +185,9 @@ Result<EmbeddedFigure> scenario_from_png(const std::string& path) {
 Result<Scenario> starting_scenario(const std::string& scenario_file, const std::string& preset,
                                    const std::string& scenario_png) {
     if (int(!scenario_file.empty()) + int(!preset.empty()) + int(!scenario_png.empty()) > 1)
-        return error(scenario_png.empty() ? "SCENARIO and --preset: give one or the other"
-                                          : "SCENARIO, --preset and --scenario-from: give one of them");
+        return error(scenario_png.empty()
+                         ? "SCENARIO and --preset: give one or the other"
+                         : "SCENARIO, --preset and --scenario-from: give one of them");
     if (!scenario_file.empty()) return load_scenario_file(scenario_file);
     if (!scenario_png.empty()) {
         auto figure = scenario_from_png(scenario_png);
@@ -193,45 +203,63 @@ Result<Scenario> starting_scenario(const std::string& scenario_file, const std::
 }
 
 CLI::App* add_shot_command(CLI::App& app, ShotArgs& a) {
-    CLI::App* sub = app.add_subcommand("shot", "Render a scenario headless to a PNG, a numbered PNG sequence, or one video or animated image (.mp4, .webm, .gif, .apng).");
+    CLI::App* sub =
+        app.add_subcommand("shot",
+                           "Render a scenario headless to a PNG, a numbered PNG sequence, or one "
+                           "video or animated image (.mp4, .webm, .gif, .apng).");
     sub->add_option("SCENARIO,--scenario", a.scenario,
-                    "a scenario file (docs/scenarios.md), by position or after --scenario as interp and export take "
+                    "a scenario file (docs/scenarios.md), by position or after --scenario as "
+                    "interp and export take "
                     "it; default: the built-in defaults");
-    sub->add_option("--preset", a.preset, "one of the chapter's presets: " + [] {
-        std::string names;
-        for (const auto& n : preset_names()) names += (names.empty() ? "" : ", ") + n;
-        return names;
-    }());
+    sub->add_option(
+        "--preset", a.preset, "one of the chapter's presets: " + [] {
+            std::string names;
+            for (const auto& n : preset_names())
+                names += (names.empty() ? "" : ", ") + n;
+            return names;
+        }());
     sub->add_option("-o,--output", a.output,
-                    "what to write, a new name or a regular file: a PNG (several frames: OUT-0000.png, ..., or a "
-                    "pattern such as frame-%04d.png), every frame as one .mp4, .webm, .gif or .apng, or - for one "
+                    "what to write, a new name or a regular file: a PNG (several frames: "
+                    "OUT-0000.png, ..., or a "
+                    "pattern such as frame-%04d.png), every frame as one .mp4, .webm, .gif or "
+                    ".apng, or - for one "
                     "PNG to standard output")
         ->required();
-    sub->add_option("--set", a.sets, "override a scenario field, KEY=VALUE (repeat), e.g. --set observer.eye=0,1,-5");
+    sub->add_option(
+        "--set", a.sets,
+        "override a scenario field, KEY=VALUE (repeat), e.g. --set observer.eye=0,1,-5");
     sub->add_option("--from", a.from, "key K0 (same as --set keys.from=SPEC)");
     sub->add_option("--to", a.to, "key K1 (same as --set keys.to=SPEC)");
-    sub->add_option("--methods", a.methods, "comma-separated method ids (same as --set methods=...)");
+    sub->add_option("--methods", a.methods,
+                    "comma-separated method ids (same as --set methods=...)");
     sub->add_option("--t", a.t, "comma-separated t values (same as --set t=...)");
-    sub->add_option("--frames", a.frames, "a sequence of N frames, t = i / (N - 1) (same as --set frames=N)");
+    sub->add_option("--frames", a.frames,
+                    "a sequence of N frames, t = i / (N - 1) (same as --set frames=N)");
     sub->add_option("--layout", a.layout, "single, row or grid (same as --set layout=...)");
     sub->add_option("--size", a.size, "image size WIDTHxHEIGHT (same as --set size=...)");
     sub->add_option("--model", a.model, "a .gltf or .glb to draw instead of the bundled aircraft");
-    sub->add_option("--background", a.background, "#rrggbb or #rrggbbaa (same as --set background=...)");
+    sub->add_option("--background", a.background,
+                    "#rrggbb or #rrggbbaa (same as --set background=...)");
     sub->add_flag("--transparent", a.transparent, "transparent background (PNG alpha)");
     add_device_options(sub, a.device, kShotDevices);
     sub->add_option("--scenario-from", a.scenario_from,
-                    "the scenario embedded in a PNG that attitude shot wrote: re-render that figure (overrides apply "
+                    "the scenario embedded in a PNG that attitude shot wrote: re-render that "
+                    "figure (overrides apply "
                     "on top)");
-    sub->add_option("--dpi", a.dpi, "the print resolution the PNG records (pHYs), in dots per inch, e.g. 300");
+    sub->add_option("--dpi", a.dpi,
+                    "the print resolution the PNG records (pHYs), in dots per inch, e.g. 300");
     sub->add_flag("--no-embedded-scenario", a.no_embedded_scenario,
                   "leave the scenario out of the PNG (it names the model's path)");
     sub->add_flag("--crop", a.crop,
-                  "trim the image to what was drawn plus a margin (a sequence: to what any frame drew, so that "
+                  "trim the image to what was drawn plus a margin (a sequence: to what any frame "
+                  "drew, so that "
                   "every frame has one size; it is rendered twice)");
-    sub->add_option("--crop-margin", a.crop_margin, "the margin --crop leaves, in pixels (default: the image height / 45)");
-    sub->add_option("--fps", a.fps,
-                    "an animated output's frame rate, frames per second in (0, 240] (default 30; a .gif keeps "
-                    "delays in hundredths of a second, so 25 or 50 play evenly)");
+    sub->add_option("--crop-margin", a.crop_margin,
+                    "the margin --crop leaves, in pixels (default: the image height / 45)");
+    sub->add_option(
+        "--fps", a.fps,
+        "an animated output's frame rate, frames per second in (0, 240] (default 30; a .gif keeps "
+        "delays in hundredths of a second, so 25 or 50 play evenly)");
     sub->add_flag("--quiet", a.quiet, "print nothing but errors");
     return sub;
 }
@@ -257,8 +285,10 @@ Result<ShotNumbers> read_shot_numbers(const ShotArgs& a, const OutputTarget& tar
         auto value = parse_number(a.fps);
         if (!target.animation) {
             std::string list;
-            for (const auto& e : media::animation_extensions()) list += (list.empty() ? "" : ", ") + e;
-            return error("--fps " + a.fps + ": only for an animated output (-o NAME with " + list + ")");
+            for (const auto& e : media::animation_extensions())
+                list += (list.empty() ? "" : ", ") + e;
+            return error("--fps " + a.fps + ": only for an animated output (-o NAME with " + list +
+                         ")");
         }
         if (!value || !(*value > 0) || *value > 240)
             return error("--fps " + a.fps + ": expected frames per second, a number in (0, 240]");
@@ -268,7 +298,8 @@ Result<ShotNumbers> read_shot_numbers(const ShotArgs& a, const OutputTarget& tar
         auto value = parse_number(a.crop_margin);
         if (!a.crop) return error("--crop-margin: only with --crop");
         if (!value || !(*value >= 0) || *value > 8192 || *value != std::floor(*value))
-            return error("--crop-margin " + a.crop_margin + ": expected a whole number of pixels in [0, 8192]");
+            return error("--crop-margin " + a.crop_margin +
+                         ": expected a whole number of pixels in [0, 8192]");
         n.crop_margin = static_cast<int>(*value);
     }
     return n;
@@ -289,14 +320,19 @@ Result<Scenario> shot_scenario(const ShotArgs& a, std::optional<double> dpi) {
         const char* key;
         const std::string& value;
     };
-    const Shorthand shorthands[] = {{"--from", "keys.from", a.from},    {"--to", "keys.to", a.to},
-                                    {"--methods", "methods", a.methods}, {"--t", "t", a.t},
-                                    {"--frames", "frames", a.frames},    {"--layout", "layout", a.layout},
-                                    {"--size", "size", a.size},          {"--model", "model.path", a.model},
+    const Shorthand shorthands[] = {{"--from", "keys.from", a.from},
+                                    {"--to", "keys.to", a.to},
+                                    {"--methods", "methods", a.methods},
+                                    {"--t", "t", a.t},
+                                    {"--frames", "frames", a.frames},
+                                    {"--layout", "layout", a.layout},
+                                    {"--size", "size", a.size},
+                                    {"--model", "model.path", a.model},
                                     {"--background", "background", a.background}};
     std::vector<Override> overrides;
     for (const Shorthand& o : shorthands)
-        if (!o.value.empty()) overrides.push_back({o.key, o.value, std::string(o.option) + " " + o.value});
+        if (!o.value.empty())
+            overrides.push_back({o.key, o.value, std::string(o.option) + " " + o.value});
     if (a.transparent) overrides.push_back({"image.transparent", "true", "--transparent"});
     for (const std::string& assignment : a.sets) {
         auto o = parse_override(assignment);
@@ -315,10 +351,14 @@ Result<Scenario> shot_scenario(const ShotArgs& a, std::optional<double> dpi) {
 // --crop: the content of every frame, found in a first pass, the margin
 // added: one rectangle every frame is cut to. A single image drawn for it is
 // handed back in `kept`, not drawn again.
-Result<render::PixelRect> content_crop(render::Painter& painter, const scene::Shot& shot, const Scenario& s,
-                                       std::optional<int> margin_asked, std::optional<render::Image>& kept) {
-    const auto channel = [](double v) { return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0, 1.0) * 255)); };
-    const std::uint8_t background[3] = {channel(s.image.background.r), channel(s.image.background.g),
+Result<render::PixelRect> content_crop(render::Painter& painter, const scene::Shot& shot,
+                                       const Scenario& s, std::optional<int> margin_asked,
+                                       std::optional<render::Image>& kept) {
+    const auto channel = [](double v) {
+        return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0, 1.0) * 255));
+    };
+    const std::uint8_t background[3] = {channel(s.image.background.r),
+                                        channel(s.image.background.g),
                                         channel(s.image.background.b)};
     const std::size_t count = shot.image_count();
     std::optional<render::PixelRect> drawn;
@@ -334,7 +374,8 @@ Result<render::PixelRect> content_crop(render::Painter& painter, const scene::Sh
         }
         if (count == 1) kept = std::move(image).value();
     }
-    const int margin = margin_asked.value_or(std::max(2, static_cast<int>(std::lround(s.image.height / 45.0))));
+    const int margin =
+        margin_asked.value_or(std::max(2, static_cast<int>(std::lround(s.image.height / 45.0))));
     return drawn ? render::with_margin(*drawn, margin, s.image.width, s.image.height)
                  : render::PixelRect{0, 0, s.image.width, s.image.height};
 }
@@ -342,10 +383,11 @@ Result<render::PixelRect> content_crop(render::Painter& painter, const scene::Sh
 // Every image of the shot drawn, cropped and handed to the PNG writer's or
 // the animation's thread (or to standard output); false with the message
 // written when any step fails.
-Result<bool> draw_and_write(render::Painter& painter, const scene::Shot& shot, const OutputTarget& target,
-                            const std::optional<render::PixelRect>& crop, std::optional<render::Image> kept,
-                            media::AnimationWriter* animation, const render::PngInfo& png_info, bool progress,
-                            std::ostream& err) {
+Result<bool> draw_and_write(render::Painter& painter, const scene::Shot& shot,
+                            const OutputTarget& target,
+                            const std::optional<render::PixelRect>& crop,
+                            std::optional<render::Image> kept, media::AnimationWriter* animation,
+                            const render::PngInfo& png_info, bool progress, std::ostream& err) {
     const std::size_t count = shot.image_count();
     // One image: nothing else runs while it is compressed, so both halves at
     // once. A sequence: the next frame renders meanwhile, on the other cores.
@@ -355,12 +397,14 @@ Result<bool> draw_and_write(render::Painter& painter, const scene::Shot& shot, c
         return render::write_png(image, output_file(target, index, count), png_threads, png_info);
     });
     for (std::size_t i = 0; i < count; ++i) {
-        auto image = kept ? Result<render::Image>(std::move(*kept)) : painter.draw_image(shot.plan(i));
+        auto image =
+            kept ? Result<render::Image>(std::move(*kept)) : painter.draw_image(shot.plan(i));
         kept.reset();
         if (!image) return image.error();
         if (crop) image = render::cropped(*image, *crop);
         if (target.standard_output) {  // one image (check_output)
-            if (auto written = write_to_standard_output(*image, png_info); !written) return written.error();
+            if (auto written = write_to_standard_output(*image, png_info); !written)
+                return written.error();
             continue;
         }
         if (auto queued = writer.push(std::move(image).value(), i); !queued) return queued.error();
@@ -408,7 +452,8 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
     auto shot = scene::Shot::create(s, scene::share_model(std::move(model).value()));
     if (!shot) return bad(shot.error().message);
     const std::size_t count = shot->image_count();
-    if (auto ok = check_output(*target, count, isatty(STDOUT_FILENO) != 0); !ok) return bad(ok.error().message);
+    if (auto ok = check_output(*target, count, isatty(STDOUT_FILENO) != 0); !ok)
+        return bad(ok.error().message);
 
     auto device = render::create_headless(devices->backends.front(), devices->headless);
     if (!device) return failed(device.error().message);
@@ -433,13 +478,15 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
         crop = *found;
     } else if (embedded_crop && embedded_image && s.image.width == embedded_image->width &&
                s.image.height == embedded_image->height) {
-        crop = render::PixelRect{(*embedded_crop)[0], (*embedded_crop)[1], (*embedded_crop)[2], (*embedded_crop)[3]};
+        crop = render::PixelRect{(*embedded_crop)[0], (*embedded_crop)[1], (*embedded_crop)[2],
+                                 (*embedded_crop)[3]};
     }
     if (crop)
-        png_info.crop = std::to_string(crop->x) + "," + std::to_string(crop->y) + "," + std::to_string(crop->width) +
-                        "," + std::to_string(crop->height);
+        png_info.crop = std::to_string(crop->x) + "," + std::to_string(crop->y) + "," +
+                        std::to_string(crop->width) + "," + std::to_string(crop->height);
 
-    const int width = crop ? crop->width : s.image.width, height = crop ? crop->height : s.image.height;
+    const int width = crop ? crop->width : s.image.width,
+              height = crop ? crop->height : s.image.height;
     // An animated file: opened (and its settings checked) before the first
     // frame renders; written on the writer's thread.
     std::unique_ptr<media::AnimationWriter> animation;
@@ -450,37 +497,43 @@ int run_shot(const ShotArgs& a, std::ostream& out, std::ostream& err) {
         settings.fps = numbers->fps;
         settings.transparent = s.image.transparent;
         settings.software = png_info.software;
-        if (auto ok = media::check_settings(settings); !ok) return bad("-o " + target->typed + ": " + ok.error().message);
+        if (auto ok = media::check_settings(settings); !ok)
+            return bad("-o " + target->typed + ": " + ok.error().message);
         auto opened = media::open_animation(output_file(*target, 0, 1), settings);
         if (!opened) return failed(opened.error().message);
         animation = std::move(opened).value();
     }
     const bool progress = !a.quiet && count > 1 && isatty(STDERR_FILENO);
-    if (auto written = draw_and_write(painter, *shot, *target, crop, std::move(kept), animation.get(), png_info, progress, err);
+    if (auto written = draw_and_write(painter, *shot, *target, crop, std::move(kept),
+                                      animation.get(), png_info, progress, err);
         !written)
         return failed(written.error().message);
     // What the validation layer said (with --validation, or in a debug build).
     const auto messages = render::vulkan_validation_messages(**device);
-    for (const auto& m : messages) err << "attitude: vulkan validation: " << m << "\n";
+    for (const auto& m : messages)
+        err << "attitude: vulkan validation: " << m << "\n";
     if (a.device.validation && !messages.empty())
-        return failed("--validation: the Vulkan validation layer reported " + std::to_string(messages.size()) +
-                      " message(s)");
+        return failed("--validation: the Vulkan validation layer reported " +
+                      std::to_string(messages.size()) + " message(s)");
     if (!a.quiet) {
         // With the PNG on standard output, what is said goes to standard error.
         std::ostream& said = target->standard_output ? err : out;
         const auto& info = (*device)->info();
         said << "wrote "
-             << (target->standard_output         ? std::string("standard output")
+             << (target->standard_output           ? std::string("standard output")
                  : count == 1 || target->animation ? output_file(*target, 0, 1)
-                                                   : output_file(*target, 0, count) + " .. " + output_file(*target, count - 1, count))
+                                                   : output_file(*target, 0, count) + " .. " +
+                                                         output_file(*target, count - 1, count))
              << " (" << width << "x" << height
-             << (animation ? ", " + std::to_string(count) + " frames at " + shortest(numbers->fps) + " fps, " +
-                                 seconds_text(static_cast<double>(count) / numbers->fps)
+             << (animation ? ", " + std::to_string(count) + " frames at " + shortest(numbers->fps) +
+                                 " fps, " + seconds_text(static_cast<double>(count) / numbers->fps)
                            : std::string())
-             << (crop ? " cropped from " + std::to_string(s.image.width) + "x" + std::to_string(s.image.height) : "")
-             << ", " << info.api << " on " << info.renderer << ", "
-             << info.context << ")\n";
-        for (const std::string& line : shot->report_lines()) said << line << "\n";
+             << (crop ? " cropped from " + std::to_string(s.image.width) + "x" +
+                            std::to_string(s.image.height)
+                      : "")
+             << ", " << info.api << " on " << info.renderer << ", " << info.context << ")\n";
+        for (const std::string& line : shot->report_lines())
+            said << line << "\n";
     }
     return kExitOk;
 }

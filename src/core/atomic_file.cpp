@@ -42,8 +42,9 @@ Result<bool> check_output_target(const std::string& path) {
         } else {
             what = "not a regular file";
         }
-        return error(path + ": is " + what +
-                     "; attitude writes only to a new name or over a regular file, and left it untouched");
+        return error(
+            path + ": is " + what +
+            "; attitude writes only to a new name or over a regular file, and left it untouched");
     }
     if (errno != ENOENT) return error(path + ": " + std::strerror(errno));
     const std::filesystem::path parent = std::filesystem::path(path).parent_path();

@@ -12,8 +12,10 @@ namespace attitude {
 namespace {
 
 std::string_view trim(std::string_view s) {
-    while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-    while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+    while (!s.empty() && (s.front() == ' ' || s.front() == '\t'))
+        s.remove_prefix(1);
+    while (!s.empty() && (s.back() == ' ' || s.back() == '\t'))
+        s.remove_suffix(1);
     return s;
 }
 
@@ -43,15 +45,18 @@ Decimal decimal_of(const char* scientific) {
     for (; *p && *p != 'e'; ++p)
         if (*p != '.') d.digits += *p;
     if (*p == 'e') d.exponent = std::atoi(p + 1);
-    while (d.digits.size() > 1 && d.digits.back() == '0') d.digits.pop_back();
+    while (d.digits.size() > 1 && d.digits.back() == '0')
+        d.digits.pop_back();
     return d;
 }
 
 std::string plain_text(const Decimal& d) {
     std::string s = d.negative ? "-" : "";
     const int n = static_cast<int>(d.digits.size());
-    if (d.exponent < 0) return s + "0." + std::string(static_cast<size_t>(-d.exponent - 1), '0') + d.digits;
-    if (n - 1 <= d.exponent) return s + d.digits + std::string(static_cast<size_t>(d.exponent - (n - 1)), '0');
+    if (d.exponent < 0)
+        return s + "0." + std::string(static_cast<size_t>(-d.exponent - 1), '0') + d.digits;
+    if (n - 1 <= d.exponent)
+        return s + d.digits + std::string(static_cast<size_t>(d.exponent - (n - 1)), '0');
     return s + d.digits.substr(0, static_cast<size_t>(d.exponent) + 1) + "." +
            d.digits.substr(static_cast<size_t>(d.exponent) + 1);
 }
@@ -94,7 +99,8 @@ Result<double> parse_number(std::string_view text) {
     if (s.empty()) return error("empty number");
     if (s.front() == '+') {
         s.remove_prefix(1);
-        if (!s.empty() && (s.front() == '-' || s.front() == '+')) return error(quoted + " is not a number");
+        if (!s.empty() && (s.front() == '-' || s.front() == '+'))
+            return error(quoted + " is not a number");
     }
     double value = 0;
     const auto [end, ec] = fast_float::from_chars(s.data(), s.data() + s.size(), value);
@@ -103,7 +109,8 @@ Result<double> parse_number(std::string_view text) {
     // and an overflow as infinity, an underflow as zero, where the standard
     // reports them out of range.
     const bool spelt_in_letters = s.find_first_of("iInN") != std::string_view::npos;
-    if (!std::isfinite(value)) return error(quoted + (spelt_in_letters ? " is not a finite number" : " is out of range"));
+    if (!std::isfinite(value))
+        return error(quoted + (spelt_in_letters ? " is not a finite number" : " is out of range"));
     if (value == 0 && has_nonzero_digit(s)) return error(quoted + " is out of range");
     return value;
 }
@@ -113,8 +120,8 @@ Result<std::vector<double>> parse_number_list(std::string_view text, size_t coun
     size_t start = 0;
     while (true) {
         const size_t comma = text.find(',', start);
-        const std::string_view part =
-            text.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
+        const std::string_view part = text.substr(
+            start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
         auto number = parse_number(part);
         if (!number) {
             const std::string which = "number " + std::to_string(values.size() + 1);
@@ -146,21 +153,25 @@ std::string fewest_digits(double value, NumberLayout layout, const ReadsBack& re
 }
 }  // namespace
 
-std::string shortest_where(double value, NumberLayout layout, const std::function<bool(double)>& reads_back) {
+std::string shortest_where(double value, NumberLayout layout,
+                           const std::function<bool(double)>& reads_back) {
     if (!std::isfinite(value)) return reads_back(value) ? not_finite(value) : "";
-    return fewest_digits(value, layout, [&](const char* text) { return reads_back(std::strtod(text, nullptr)); });
+    return fewest_digits(value, layout,
+                         [&](const char* text) { return reads_back(std::strtod(text, nullptr)); });
 }
 
 std::string shortest(double value, NumberLayout layout) {
     if (!std::isfinite(value)) return not_finite(value);
     // 17 significant digits always read back (IEEE 754 binary64).
-    return fewest_digits(value, layout, [value](const char* text) { return std::strtod(text, nullptr) == value; });
+    return fewest_digits(value, layout,
+                         [value](const char* text) { return std::strtod(text, nullptr) == value; });
 }
 
 std::string shortest(float value, NumberLayout layout) {
     if (!std::isfinite(value)) return not_finite(value);
     // Read as a float directly: through a double, a text can round twice.
-    return fewest_digits(value, layout, [value](const char* text) { return std::strtof(text, nullptr) == value; });
+    return fewest_digits(value, layout,
+                         [value](const char* text) { return std::strtof(text, nullptr) == value; });
 }
 
 }  // namespace attitude

@@ -60,6 +60,7 @@ std::string shortest(float value, NumberLayout layout = NumberLayout::Compact);
 // the double that text parses to), trying 1 to 17 significant digits;
 // empty when none does. shortest() is this with "reads back as the same
 // double"; the specs' degrees use "converts to the same radians".
-std::string shortest_where(double value, NumberLayout layout, const std::function<bool(double)>& reads_back);
+std::string shortest_where(double value, NumberLayout layout,
+                           const std::function<bool(double)>& reads_back);
 
 }  // namespace attitude

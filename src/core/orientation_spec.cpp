@@ -20,13 +20,16 @@ std::vector<std::string_view> split(std::string_view s, char sep) {
     size_t start = 0;
     while (true) {
         const size_t k = s.find(sep, start);
-        parts.push_back(s.substr(start, k == std::string_view::npos ? std::string_view::npos : k - start));
+        parts.push_back(
+            s.substr(start, k == std::string_view::npos ? std::string_view::npos : k - start));
         if (k == std::string_view::npos) return parts;
         start = k + 1;
     }
 }
 
-std::optional<Vec3> unit(Vec3 v) { return unit_vector(v); }
+std::optional<Vec3> unit(Vec3 v) {
+    return unit_vector(v);
+}
 
 Result<Vec3> vec3(std::string_view text, const char* what) {
     auto list = parse_number_list(text, 3);
@@ -57,7 +60,9 @@ std::string spec_number(double v) {
 std::string fmt_degrees(Radians r) {
     const double degrees = Degrees(r).value;
     const auto same_radians = [&](double d) { return Radians(Degrees(d)).value == r.value; };
-    if (std::string text = shortest_where(degrees, NumberLayout::Plain, same_radians); !text.empty()) return text;
+    if (std::string text = shortest_where(degrees, NumberLayout::Plain, same_radians);
+        !text.empty())
+        return text;
     double below = degrees, above = degrees;
     for (int step = 0; step < 16; ++step) {
         below = std::nextafter(below, -HUGE_VAL);
@@ -68,7 +73,8 @@ std::string fmt_degrees(Radians r) {
     return spec_number(degrees);
 }
 
-Result<Orientation> parse_angles(std::string_view kind, const std::vector<std::string_view>& parts) {
+Result<Orientation> parse_angles(std::string_view kind,
+                                 const std::vector<std::string_view>& parts) {
     const std::string k(kind);
     if (parts.size() != 3) return error(k + ": expected " + k + ":ORDER:a,b,c");
     const auto order = AxisOrder::parse(parts[1]);
@@ -96,7 +102,8 @@ std::string_view orientation_spec_help() {
 }
 
 Result<Orientation> parse_orientation_spec(std::string_view spec) {
-    if (spec.empty()) return error("empty orientation (expected " + std::string(orientation_spec_help()) + ")");
+    if (spec.empty())
+        return error("empty orientation (expected " + std::string(orientation_spec_help()) + ")");
     const auto parts = split(spec, ':');
     const std::string_view kind = parts[0];
     if (parts.size() < 2)
@@ -122,7 +129,8 @@ Result<Orientation> parse_orientation_spec(std::string_view spec) {
         auto list = parse_number_list(parts[1], 4);
         if (!list) return error("quat: " + list.error().message);
         const auto& c = *list;
-        const double m = std::max({std::fabs(c[0]), std::fabs(c[1]), std::fabs(c[2]), std::fabs(c[3])});
+        const double m =
+            std::max({std::fabs(c[0]), std::fabs(c[1]), std::fabs(c[2]), std::fabs(c[3])});
         if (!(m > 0)) return error("quat: the zero quaternion is not a rotation");
         return Orientation(normalized(Quat{c[0] / m, c[1] / m, c[2] / m, c[3] / m}));
     }
@@ -135,24 +143,28 @@ Result<Orientation> parse_orientation_spec(std::string_view spec) {
         return Orientation(ExpMap{*v});
     }
     if (kind == "matrix") {
-        if (parts.size() != 2) return error("matrix: expected matrix:m00,m01,m02,m10,m11,m12,m20,m21,m22");
+        if (parts.size() != 2)
+            return error("matrix: expected matrix:m00,m01,m02,m10,m11,m12,m20,m21,m22");
         auto list = parse_number_list(parts[1], 9);
         if (!list) return error("matrix: " + list.error().message);
         Mat3 m;
         for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) m(i, j) = (*list)[static_cast<size_t>(3 * i + j)];
+            for (int j = 0; j < 3; ++j)
+                m(i, j) = (*list)[static_cast<size_t>(3 * i + j)];
         if (!is_rotation(m, 1e-6)) {
             char buf[200];
-            std::snprintf(buf, sizeof buf,
-                          "matrix: not a rotation (needs orthonormal rows with determinant +1 within "
-                          "1e-6; ‖MᵀM − I‖_F = %.3g, det = %.9g)",
-                          orthonormality_error(m), m.determinant());
+            std::snprintf(
+                buf, sizeof buf,
+                "matrix: not a rotation (needs orthonormal rows with determinant +1 within "
+                "1e-6; ‖MᵀM − I‖_F = %.3g, det = %.9g)",
+                orthonormality_error(m), m.determinant());
             return error(buf);
         }
         return Orientation(m);
     }
     if (kind == "look") {
-        if (parts.size() != 2 && parts.size() != 3) return error("look: expected look:dx,dy,dz or look:dx,dy,dz:ux,uy,uz");
+        if (parts.size() != 2 && parts.size() != 3)
+            return error("look: expected look:dx,dy,dz or look:dx,dy,dz:ux,uy,uz");
         auto d = vec3(parts[1], "look direction");
         if (!d) return d.error();
         Vec3 up{0, 1, 0};
@@ -167,8 +179,10 @@ Result<Orientation> parse_orientation_spec(std::string_view spec) {
         if (!un) return error("look: the up hint is zero");
         const auto m = look_rotation(*dn, *un);
         if (!m)
-            return error("look: the direction is parallel to the up hint, so the up (+y) axis is undefined; "
-                         "give another hint, e.g. look:" + std::string(parts[1]) + ":0,0,1");
+            return error(
+                "look: the direction is parallel to the up hint, so the up (+y) axis is undefined; "
+                "give another hint, e.g. look:" +
+                std::string(parts[1]) + ":0,0,1");
         return Orientation(DirectionCosines{*d, up, *m});
     }
     return error("unknown orientation kind '" + std::string(kind) + "' (expected " +
@@ -176,15 +190,27 @@ Result<Orientation> parse_orientation_spec(std::string_view spec) {
 }
 
 std::string to_spec(const Orientation& o) {
-    const auto three = [](double a, double b, double c) { return spec_number(a) + "," + spec_number(b) + "," + spec_number(c); };
-    const auto angles = [](Radians a, Radians b, Radians c) { return fmt_degrees(a) + "," + fmt_degrees(b) + "," + fmt_degrees(c); };
+    const auto three = [](double a, double b, double c) {
+        return spec_number(a) + "," + spec_number(b) + "," + spec_number(c);
+    };
+    const auto angles = [](Radians a, Radians b, Radians c) {
+        return fmt_degrees(a) + "," + fmt_degrees(b) + "," + fmt_degrees(c);
+    };
     struct Writer {
         decltype(three)& t;
         decltype(angles)& d;
-        std::string operator()(const FixedAngles& f) const { return "fixed:" + f.order.name() + ":" + d(f.a, f.b, f.c); }
-        std::string operator()(const EulerAngles& e) const { return "euler:" + e.order.name() + ":" + d(e.a, e.b, e.c); }
-        std::string operator()(const AxisAngle& a) const { return "axis:" + t(a.axis.x, a.axis.y, a.axis.z) + ":" + fmt_degrees(a.angle); }
-        std::string operator()(const Quat& q) const { return "quat:" + spec_number(q.w) + "," + t(q.x, q.y, q.z); }
+        std::string operator()(const FixedAngles& f) const {
+            return "fixed:" + f.order.name() + ":" + d(f.a, f.b, f.c);
+        }
+        std::string operator()(const EulerAngles& e) const {
+            return "euler:" + e.order.name() + ":" + d(e.a, e.b, e.c);
+        }
+        std::string operator()(const AxisAngle& a) const {
+            return "axis:" + t(a.axis.x, a.axis.y, a.axis.z) + ":" + fmt_degrees(a.angle);
+        }
+        std::string operator()(const Quat& q) const {
+            return "quat:" + spec_number(q.w) + "," + t(q.x, q.y, q.z);
+        }
         std::string operator()(const ExpMap& e) const { return "exp:" + t(e.v.x, e.v.y, e.v.z); }
         std::string operator()(const Mat3& m) const {
             std::string s = "matrix:";
@@ -193,7 +219,8 @@ std::string to_spec(const Orientation& o) {
             return s;
         }
         std::string operator()(const DirectionCosines& l) const {
-            return "look:" + t(l.direction.x, l.direction.y, l.direction.z) + ":" + t(l.up_hint.x, l.up_hint.y, l.up_hint.z);
+            return "look:" + t(l.direction.x, l.direction.y, l.direction.z) + ":" +
+                   t(l.up_hint.x, l.up_hint.y, l.up_hint.z);
         }
     };
     return std::visit(Writer{three, angles}, o.form());

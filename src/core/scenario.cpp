@@ -128,8 +128,8 @@ MaybeProblem check_range(double v, double lo, double hi, bool lo_open, bool hi_o
                          std::optional<size_t> index = std::nullopt) {
     const bool ok = (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
     if (ok) return std::nullopt;
-    return problem(shortest(v) + " is out of range (must be in " + (lo_open ? "(" : "[") + shortest(lo) +
-                       ", " + shortest(hi) + (hi_open ? ")" : "]") + ")",
+    return problem(shortest(v) + " is out of range (must be in " + (lo_open ? "(" : "[") +
+                       shortest(lo) + ", " + shortest(hi) + (hi_open ? ")" : "]") + ")",
                    index);
 }
 
@@ -151,9 +151,9 @@ enum class Kind {
     NumberList,       // one or more numbers
     Choice,           // a string, checked by the setter (an enum name, a spec, an order)
     MethodList,       // method ids, or the string "all"
-    NameList,         // one or more strings, checked by the setter (comma-separated on the command line)
-    Colour,           // "#rrggbb", "#rrggbbaa" or four numbers
-    Size,             // pixels (a number, or "12px"), points ("9pt"), or null ("auto" on the command line)
+    NameList,  // one or more strings, checked by the setter (comma-separated on the command line)
+    Colour,    // "#rrggbb", "#rrggbbaa" or four numbers
+    Size,      // pixels (a number, or "12px"), points ("9pt"), or null ("auto" on the command line)
 };
 
 struct Value {
@@ -175,18 +175,22 @@ MaybeProblem parse_size(const std::string& typed, Value& v, bool unit_required =
     for (const char* unit : {"pt", "px"}) {
         if (number.size() > 2 && number.compare(number.size() - 2, 2, unit) == 0) {
             number.resize(number.size() - 2);
-            while (!number.empty() && number.back() == ' ') number.pop_back();
+            while (!number.empty() && number.back() == ' ')
+                number.pop_back();
             v.text = unit;
             break;
         }
     }
     if (v.text.empty()) {
         if (unit_required)
-            return problem("expected pixels (a number), a size in points (\"9pt\") or null, got " + in_quotes(typed));
+            return problem("expected pixels (a number), a size in points (\"9pt\") or null, got " +
+                           in_quotes(typed));
         v.text = "px";
     }
     auto n = parse_number(number);
-    if (!n) return problem(in_quotes(typed) + " is not a size: expected pixels (\"12\" or \"12px\") or points (\"9pt\")");
+    if (!n)
+        return problem(in_quotes(typed) +
+                       " is not a size: expected pixels (\"12\" or \"12px\") or points (\"9pt\")");
     v.number = *n;
     return std::nullopt;
 }
@@ -207,16 +211,20 @@ struct Name {
 
 constexpr Name<ModelPlacement> kPlacements[] = {{ModelPlacement::Fit, "fit"},
                                                 {ModelPlacement::AsAuthored, "as-authored"}};
-constexpr Name<Layout> kLayouts[] = {
-    {Layout::Single, "single"}, {Layout::Row, "row"}, {Layout::Grid, "grid"}, {Layout::Auto, "auto"}};
+constexpr Name<Layout> kLayouts[] = {{Layout::Single, "single"},
+                                     {Layout::Row, "row"},
+                                     {Layout::Grid, "grid"},
+                                     {Layout::Auto, "auto"}};
 constexpr Name<FovAxis> kFovAxes[] = {{FovAxis::Vertical, "vertical"},
                                       {FovAxis::Horizontal, "horizontal"}};
-constexpr Name<Scenario::ObserverSettings::Framing> kFramings[] = {{Scenario::ObserverSettings::Framing::Fixed, "fixed"},
-                                                                   {Scenario::ObserverSettings::Framing::Fit, "fit"}};
+constexpr Name<Scenario::ObserverSettings::Framing> kFramings[] = {
+    {Scenario::ObserverSettings::Framing::Fixed, "fixed"},
+    {Scenario::ObserverSettings::Framing::Fit, "fit"}};
 constexpr Name<ArcPlane> kPlanes[] = {{ArcPlane::XY, "xy"}, {ArcPlane::YZ, "yz"}};
-constexpr Name<OrbitApproach> kApproaches[] = {{OrbitApproach::TransformPoints, "transform-points"},
-                                               {OrbitApproach::UpdateMatrix, "update-matrix"},
-                                               {OrbitApproach::RebuildFromAngle, "rebuild-from-angle"}};
+constexpr Name<OrbitApproach> kApproaches[] = {
+    {OrbitApproach::TransformPoints, "transform-points"},
+    {OrbitApproach::UpdateMatrix, "update-matrix"},
+    {OrbitApproach::RebuildFromAngle, "rebuild-from-angle"}};
 constexpr Name<RoundoffPrecision> kPrecisions[] = {{RoundoffPrecision::Float, "float"},
                                                    {RoundoffPrecision::Double, "double"}};
 
@@ -244,8 +252,8 @@ MaybeProblem choose(const Name<E> (&names)[N], const char* what, const std::stri
 MaybeProblem to_vec3(const Value& v, Vec3& out, double max_magnitude) {
     for (size_t i = 0; i < 3; ++i)
         if (std::fabs(v.numbers[i]) > max_magnitude)
-            return problem(shortest(v.numbers[i]) + " is out of range (at most " + shortest(max_magnitude) +
-                               " in magnitude)",
+            return problem(shortest(v.numbers[i]) + " is out of range (at most " +
+                               shortest(max_magnitude) + " in magnitude)",
                            i);
     out = Vec3{v.numbers[0], v.numbers[1], v.numbers[2]};
     return std::nullopt;
@@ -312,18 +320,20 @@ MaybeProblem to_methods(const Value& v, std::vector<Method>& out) {
 
 // The curves a scenario shows; gltf-cubicspline only with keys from a glTF
 // file's animation, whose tangents it needs (check_between_fields).
-constexpr Curve kScenarioCurves[] = {Curve::BezierSlerp, Curve::Squad,    Curve::RotationSpline, Curve::FixedCatmullRom,
-                                     Curve::GltfStep,    Curve::GltfLinear, Curve::GltfCubicSpline};
+constexpr Curve kScenarioCurves[] = {Curve::BezierSlerp,     Curve::Squad,    Curve::RotationSpline,
+                                     Curve::FixedCatmullRom, Curve::GltfStep, Curve::GltfLinear,
+                                     Curve::GltfCubicSpline};
 
 MaybeProblem to_curves(const Value& v, std::vector<Curve>& out) {
     std::vector<Curve> curves;
     for (size_t i = 0; i < v.texts.size(); ++i) {
         const auto m = parse_sequence_method(v.texts[i]);
-        const bool known =
-            m && std::find(std::begin(kScenarioCurves), std::end(kScenarioCurves), m->curve) != std::end(kScenarioCurves);
+        const bool known = m && std::find(std::begin(kScenarioCurves), std::end(kScenarioCurves),
+                                          m->curve) != std::end(kScenarioCurves);
         if (!known) {
             std::string why = "unknown curve " + in_quotes(v.texts[i]);
-            if (m && m->curve == Curve::Piecewise) why = in_quotes(v.texts[i]) + " is a method: list it in methods";
+            if (m && m->curve == Curve::Piecewise)
+                why = in_quotes(v.texts[i]) + " is a method: list it in methods";
             return problem(why + " (valid: " + curve_list_text() + ")", i);
         }
         if (std::find(curves.begin(), curves.end(), m->curve) != curves.end())
@@ -356,11 +366,15 @@ MaybeProblem set_animation(Scenario& s, const Value& v, const Context&) {
     const std::string& text = v.text;
     const auto colon = text.find(':');
     const std::string index = text.substr(0, colon);
-    const bool digits = !index.empty() && index.size() <= 9 &&
-                        std::all_of(index.begin(), index.end(), [](char c) { return c >= '0' && c <= '9'; });
-    if (!digits) return problem(in_quotes(text) + ": expected N or N:NODE, N an animation index (0, 1, ...)");
+    const bool digits =
+        !index.empty() && index.size() <= 9 &&
+        std::all_of(index.begin(), index.end(), [](char c) { return c >= '0' && c <= '9'; });
+    if (!digits)
+        return problem(in_quotes(text) +
+                       ": expected N or N:NODE, N an animation index (0, 1, ...)");
     if (colon != std::string::npos && colon + 1 == text.size())
-        return problem(in_quotes(text) + ": the node after ':' is empty (give its index or name, or leave out ':')");
+        return problem(in_quotes(text) +
+                       ": the node after ':' is empty (give its index or name, or leave out ':')");
     s.keys = Scenario::Keys{};
     s.keys.animation = text;
     return std::nullopt;
@@ -371,7 +385,8 @@ constexpr size_t kMaxSequenceKeys = 1000;
 // One key of the array form, {"time": T, "spec": SPEC}; the problem names
 // the field at fault under `path` ("$.keys[2]").
 std::optional<std::string> to_keyframe(const Json& j, const std::string& path, Keyframe& out) {
-    if (!j.is_object()) return path + ": expected an object {\"time\": T, \"spec\": SPEC}, got " + type_phrase(j);
+    if (!j.is_object())
+        return path + ": expected an object {\"time\": T, \"spec\": SPEC}, got " + type_phrase(j);
     for (const auto& item : j.items())
         if (item.key() != "time" && item.key() != "spec")
             return child_path(path, item.key()) + ": unknown field (valid: time, spec)";
@@ -382,7 +397,8 @@ std::optional<std::string> to_keyframe(const Json& j, const std::string& path, K
         return path + ".time: expected a finite number, got " + type_phrase(t);
     out.time = t.get<double>();
     if (std::fabs(out.time) > kMaxKeyTime)
-        return path + ".time: " + shortest(out.time) + " is out of range (at most " + shortest(kMaxKeyTime) + " in magnitude)";
+        return path + ".time: " + shortest(out.time) + " is out of range (at most " +
+               shortest(kMaxKeyTime) + " in magnitude)";
     const Json& spec = j["spec"];
     if (!spec.is_string()) return path + ".spec: expected a string, got " + type_phrase(spec);
     auto o = parse_orientation_spec(spec.get<std::string>());
@@ -393,15 +409,18 @@ std::optional<std::string> to_keyframe(const Json& j, const std::string& path, K
 
 // The array form of keys: two or more keys at strictly increasing times.
 std::optional<std::string> to_sequence(const Json& j, const std::string& path, Scenario& s) {
-    if (j.size() < 2) return path + ": a sequence needs at least two keys, got " + std::to_string(j.size());
+    if (j.size() < 2)
+        return path + ": a sequence needs at least two keys, got " + std::to_string(j.size());
     if (j.size() > kMaxSequenceKeys)
-        return path + ": " + std::to_string(j.size()) + " keys, over the limit of " + std::to_string(kMaxSequenceKeys);
+        return path + ": " + std::to_string(j.size()) + " keys, over the limit of " +
+               std::to_string(kMaxSequenceKeys);
     std::vector<Keyframe> keys(j.size());
     for (size_t i = 0; i < j.size(); ++i) {
         if (auto e = to_keyframe(j[i], index_path(path, i), keys[i])) return e;
         if (i > 0 && !(keys[i].time > keys[i - 1].time))
-            return index_path(path, i) + ".time: " + shortest(keys[i].time) + " is not after key " + std::to_string(i - 1) +
-                   "'s " + shortest(keys[i - 1].time) + " (times must increase strictly)";
+            return index_path(path, i) + ".time: " + shortest(keys[i].time) + " is not after key " +
+                   std::to_string(i - 1) + "'s " + shortest(keys[i - 1].time) +
+                   " (times must increase strictly)";
     }
     set_sequence(s, std::move(keys));
     return std::nullopt;
@@ -547,7 +566,8 @@ MaybeProblem set_tilt(Scenario& s, const Value& v, const Context&) {
 MaybeProblem set_fov(Scenario& s, const Value& v, const Context&) {
     if (auto p = check_range(v.number, 0, 180, true, true)) return p;
     s.observer.fov_deg = v.number;
-    s.observer.framing = Scenario::ObserverSettings::Framing::Fixed;  // the angle given is the angle used
+    s.observer.framing =
+        Scenario::ObserverSettings::Framing::Fixed;  // the angle given is the angle used
     return std::nullopt;
 }
 
@@ -561,14 +581,16 @@ MaybeProblem to_length(const Value& v, double& out) {
 // overlays.label_size and .line_width: pixels in [lo, hi]; points in (0,
 // 1000] here, their pixels at image.dpi checked against [lo, hi] by
 // check_between_fields (the dpi may come later in the file).
-MaybeProblem set_size(const Value& v, double lo, double hi, std::optional<double>& size, SizeUnit& unit) {
+MaybeProblem set_size(const Value& v, double lo, double hi, std::optional<double>& size,
+                      SizeUnit& unit) {
     if (v.null) {
         size.reset();
         unit = SizeUnit::Pixels;
         return std::nullopt;
     }
     if (v.text == "pt") {
-        if (auto p = check_range(v.number, 0, 1000, true, false)) return problem(p->message + " (points)");
+        if (auto p = check_range(v.number, 0, 1000, true, false))
+            return problem(p->message + " (points)");
         size = v.number;
         unit = SizeUnit::Points;
         return std::nullopt;
@@ -695,8 +717,10 @@ const std::vector<Field>& fields() {
         {"overlays.nose_path", Kind::Boolean, set_flag<&S::overlays, &S::Overlays::nose_path>},
         {"overlays.rotation_axis", Kind::Boolean,
          set_flag<&S::overlays, &S::Overlays::rotation_axis>},
-        {"overlays.gimbal_rings", Kind::Boolean, set_flag<&S::overlays, &S::Overlays::gimbal_rings>},
-        {"overlays.picked_vertex", Kind::NullableInteger, set_index_or_null<&S::overlays, &S::Overlays::picked_vertex>},
+        {"overlays.gimbal_rings", Kind::Boolean,
+         set_flag<&S::overlays, &S::Overlays::gimbal_rings>},
+        {"overlays.picked_vertex", Kind::NullableInteger,
+         set_index_or_null<&S::overlays, &S::Overlays::picked_vertex>},
         {"overlays.label_size", Kind::Size,
          [](S& s, const Value& v, const Context&) {
              return set_size(v, 4, 400, s.overlays.label_size, s.overlays.label_size_unit);
@@ -715,7 +739,8 @@ const std::vector<Field>& fields() {
              colour.is_text = true;
              colour.text = v.text;
              Rgba c;
-             if (auto p = to_colour(colour, c)) return Problem{p->message + " or \"auto\"", p->index};
+             if (auto p = to_colour(colour, c))
+                 return Problem{p->message + " or \"auto\"", p->index};
              s.overlays.label_color = c;
              return std::nullopt;
          }},
@@ -736,7 +761,9 @@ const std::vector<Field>& fields() {
              return std::nullopt;
          }},
         {"roundoff.frames_per_orbit", Kind::Integer,
-         [](S& s, const Value& v, const Context&) { return to_int(v, 3, 1e6, s.roundoff->frames_per_orbit); }},
+         [](S& s, const Value& v, const Context&) {
+             return to_int(v, 3, 1e6, s.roundoff->frames_per_orbit);
+         }},
         {"roundoff.precision", Kind::Choice,
          [](S& s, const Value& v, const Context&) {
              return choose(kPrecisions, "precision", v.text, s.roundoff->precision);
@@ -801,17 +828,21 @@ std::optional<CrossProblem> check_sizes(const Scenario& s) {
         std::optional<double> size;
         SizeUnit unit;
         double lo, hi;
-    } sizes[] = {{"$.overlays.label_size", s.overlays.label_size, s.overlays.label_size_unit, 4, 400},
-                 {"$.overlays.line_width", s.overlays.line_width, s.overlays.line_width_unit, 0.5, 64}};
+    } sizes[] = {
+        {"$.overlays.label_size", s.overlays.label_size, s.overlays.label_size_unit, 4, 400},
+        {"$.overlays.line_width", s.overlays.line_width, s.overlays.line_width_unit, 0.5, 64}};
     for (const auto& z : sizes) {
         if (!z.size || z.unit != SizeUnit::Points) continue;
         const std::string typed = shortest(*z.size) + "pt";
         if (!s.image.dpi)
-            return CrossProblem{z.path, typed + " is in points, which needs image.dpi (the print resolution, e.g. 300; attitude shot --dpi sets it)"};
+            return CrossProblem{z.path, typed +
+                                            " is in points, which needs image.dpi (the print "
+                                            "resolution, e.g. 300; attitude shot --dpi sets it)"};
         const double px = size_in_pixels(*z.size, z.unit, s.image.dpi);
         if (px < z.lo || px > z.hi)
-            return CrossProblem{z.path, typed + " at " + shortest(*s.image.dpi) + " dpi is " + shortest(px) +
-                                            " pixels, out of range (must be in [" + shortest(z.lo) + ", " + shortest(z.hi) + "])"};
+            return CrossProblem{z.path, typed + " at " + shortest(*s.image.dpi) + " dpi is " +
+                                            shortest(px) + " pixels, out of range (must be in [" +
+                                            shortest(z.lo) + ", " + shortest(z.hi) + "])"};
     }
     return std::nullopt;
 }
@@ -822,23 +853,27 @@ std::optional<CrossProblem> check_between_fields(const Scenario& s) {
         return CrossProblem{"$.observer",
                             "eye and coi are the same point, so there is no view direction"};
     if (!(o.far > o.near))
-        return CrossProblem{"$.observer", "far (" + shortest(o.far) + ") must be greater than near (" +
-                                              shortest(o.near) + ")"};
+        return CrossProblem{
+            "$.observer",
+            "far (" + shortest(o.far) + ") must be greater than near (" + shortest(o.near) + ")"};
     if (s.observer_arc && !s.frames)
         return CrossProblem{"$.observer_arc",
                             "needs frames, not t (the observer moves across the frames)"};
     if (std::find(s.curves.begin(), s.curves.end(), Curve::GltfCubicSpline) != s.curves.end() &&
         s.keys.animation.empty())
-        return CrossProblem{"$.curves", "gltf-cubicspline needs the tangents a glTF file stores: give the keys as "
-                                        "{\"animation\": \"N[:NODE]\"}, a rotation channel of the model's"};
+        return CrossProblem{
+            "$.curves",
+            "gltf-cubicspline needs the tangents a glTF file stores: give the keys as "
+            "{\"animation\": \"N[:NODE]\"}, a rotation channel of the model's"};
     if (s.methods.empty() && s.curves.empty())
         return CrossProblem{"$.methods", "needs at least one method (or a curve in curves)"};
     if (s.layout == Layout::Single && s.methods.size() + s.curves.size() != 1) {
         if (s.curves.empty())
             return CrossProblem{"$.layout", "single shows one method, but methods lists " +
                                                 std::to_string(s.methods.size())};
-        return CrossProblem{"$.layout", "single shows one method or curve, but methods and curves list " +
-                                            std::to_string(s.methods.size() + s.curves.size())};
+        return CrossProblem{"$.layout",
+                            "single shows one method or curve, but methods and curves list " +
+                                std::to_string(s.methods.size() + s.curves.size())};
     }
     return std::nullopt;
 }
@@ -974,7 +1009,8 @@ std::variant<Value, Problem> from_json(const Json& j, Kind kind) {
                 v.null = true;
                 return v;
             }
-            if (!number(j, v.number)) return Problem{"expected a number or null, got " + type_phrase(j), {}};
+            if (!number(j, v.number))
+                return Problem{"expected a number or null, got " + type_phrase(j), {}};
             return v;
         case Kind::Size:
             if (j.is_null()) {
@@ -986,7 +1022,10 @@ std::variant<Value, Problem> from_json(const Json& j, Kind kind) {
                 return v;
             }
             if (!number(j, v.number))
-                return Problem{"expected pixels (a number), a size in points (\"9pt\") or null, got " + type_phrase(j), {}};
+                return Problem{
+                    "expected pixels (a number), a size in points (\"9pt\") or null, got " +
+                        type_phrase(j),
+                    {}};
             v.text = "px";
             return v;
         case Kind::NullableInteger:
@@ -1026,9 +1065,11 @@ std::variant<Value, Problem> from_json(const Json& j, Kind kind) {
             }
             return v;
         case Kind::NameList:
-            if (!j.is_array()) return Problem{"expected an array of names, got " + type_phrase(j), {}};
+            if (!j.is_array())
+                return Problem{"expected an array of names, got " + type_phrase(j), {}};
             for (size_t i = 0; i < j.size(); ++i) {
-                if (!j[i].is_string()) return Problem{"expected a name, got " + type_phrase(j[i]), i};
+                if (!j[i].is_string())
+                    return Problem{"expected a name, got " + type_phrase(j[i]), i};
                 v.texts.push_back(j[i].get<std::string>());
             }
             return v;
@@ -1051,7 +1092,9 @@ std::variant<Value, Problem> from_json(const Json& j, Kind kind) {
 struct Exclusive {
     std::string_view prefix, a, b;
 };
-constexpr Exclusive kExclusive[] = {{"", "t", "frames"}, {"observer", "up", "tilt_deg"}, {"keys", "animation", "from"},
+constexpr Exclusive kExclusive[] = {{"", "t", "frames"},
+                                    {"observer", "up", "tilt_deg"},
+                                    {"keys", "animation", "from"},
                                     {"keys", "animation", "to"}};
 
 std::optional<std::string> walk(const Json& object, const std::string& prefix,
@@ -1070,9 +1113,11 @@ std::optional<std::string> walk(const Json& object, const std::string& prefix,
     // file has it: giving fov_deg or fov_axis chooses fixed framing (the
     // angle given is the angle used) unless framing itself is given.
     std::vector<Json::const_iterator> in_order;
-    for (auto it = object.cbegin(); it != object.cend(); ++it) in_order.push_back(it);
-    std::stable_partition(in_order.begin(), in_order.end(),
-                          [&](const Json::const_iterator& it) { return !(prefix == "observer" && it.key() == "framing"); });
+    for (auto it = object.cbegin(); it != object.cend(); ++it)
+        in_order.push_back(it);
+    std::stable_partition(in_order.begin(), in_order.end(), [&](const Json::const_iterator& it) {
+        return !(prefix == "observer" && it.key() == "framing");
+    });
     for (const Json::const_iterator& item : in_order) {
         const std::string key = prefix.empty() ? item.key() : prefix + "." + item.key();
         const std::string here = child_path(path, item.key());
@@ -1082,7 +1127,7 @@ std::optional<std::string> walk(const Json& object, const std::string& prefix,
             continue;
         }
         if (key == "keys") s.keys.sequence.clear();  // the two-key form
-        if (!field) {  // a group
+        if (!field) {                                // a group
             if (key == "observer_arc") {
                 if (item.value().is_null()) {
                     s.observer_arc.reset();
@@ -1197,11 +1242,16 @@ size_t invalid_utf8_at(const std::string& text) {
         const unsigned char c = byte(i);
         size_t length = 0;
         unsigned char low = 0x80, high = 0xbf;  // the range of the second byte
-        if (c < 0x80) length = 1;
-        else if (c >= 0xc2 && c <= 0xdf) length = 2;
-        else if (c >= 0xe0 && c <= 0xef) length = 3, low = c == 0xe0 ? 0xa0 : 0x80, high = c == 0xed ? 0x9f : 0xbf;
-        else if (c >= 0xf0 && c <= 0xf4) length = 4, low = c == 0xf0 ? 0x90 : 0x80, high = c == 0xf4 ? 0x8f : 0xbf;
-        else return i;
+        if (c < 0x80)
+            length = 1;
+        else if (c >= 0xc2 && c <= 0xdf)
+            length = 2;
+        else if (c >= 0xe0 && c <= 0xef)
+            length = 3, low = c == 0xe0 ? 0xa0 : 0x80, high = c == 0xed ? 0x9f : 0xbf;
+        else if (c >= 0xf0 && c <= 0xf4)
+            length = 4, low = c == 0xf0 ? 0x90 : 0x80, high = c == 0xf4 ? 0x8f : 0xbf;
+        else
+            return i;
         if (i + length > text.size()) return i;
         for (size_t k = 1; k < length; ++k) {
             const unsigned char b = byte(i + k);
@@ -1215,8 +1265,10 @@ size_t invalid_utf8_at(const std::string& text) {
 // A --set string as the kind asks, or the problem.
 std::variant<Value, Problem> from_text(const std::string& text, Kind kind) {
     if (const size_t at = invalid_utf8_at(text); at != std::string::npos)
-        return Problem{"not UTF-8 text (byte " + std::to_string(at + 1) + " of the value cannot start or continue a "
-                       "character there)", {}};
+        return Problem{"not UTF-8 text (byte " + std::to_string(at + 1) +
+                           " of the value cannot start or continue a "
+                           "character there)",
+                       {}};
     Value v;
     const auto list = [&](size_t count) -> std::optional<Problem> {
         auto numbers = parse_number_list(text, count);
@@ -1258,7 +1310,8 @@ std::variant<Value, Problem> from_text(const std::string& text, Kind kind) {
             auto n = parse_number(text);
             if (!n) return Problem{n.error().message, {}};
             v.number = *n;
-            if (kind != Kind::Number && kind != Kind::NullableNumber && std::floor(v.number) != v.number)
+            if (kind != Kind::Number && kind != Kind::NullableNumber &&
+                std::floor(v.number) != v.number)
                 return Problem{"expected an integer, got " + shortest(v.number), {}};
             return v;
         }
@@ -1302,7 +1355,8 @@ std::vector<std::string> dotted(const std::string& prefix) {
 
 // `between`: false leaves the rules between fields to the caller
 // (apply_overrides checks them once every override is in).
-Result<bool> set_one(Scenario& scenario, const std::string& key, const std::string& value, bool between = true) {
+Result<bool> set_one(Scenario& scenario, const std::string& key, const std::string& value,
+                     bool between = true) {
     const std::string where = "--set " + key + ": ";
     if (key == "background") return set_one(scenario, "image.background", value, between);
     if (key == "observer_arc") {
@@ -1329,7 +1383,8 @@ Result<bool> set_one(Scenario& scenario, const std::string& key, const std::stri
     }
     if (key == "roundoff") {
         if (value != "none")
-            return error(where + "expected none (to remove the round-off experiment); set it with " +
+            return error(where +
+                         "expected none (to remove the round-off experiment); set it with " +
                          join(dotted(key)));
         scenario.roundoff.reset();
         return true;
@@ -1352,8 +1407,10 @@ Result<bool> set_one(Scenario& scenario, const std::string& key, const std::stri
     auto v = from_text(value, field->kind);
     if (const Problem* p = std::get_if<Problem>(&v)) return error(where + p->message);
     Scenario changed = scenario;
-    if (key.rfind("observer_arc.", 0) == 0 && !changed.observer_arc) changed.observer_arc = Scenario::ObserverArc{};
-    if (key.rfind("roundoff.", 0) == 0 && !changed.roundoff) changed.roundoff = Scenario::Roundoff{};
+    if (key.rfind("observer_arc.", 0) == 0 && !changed.observer_arc)
+        changed.observer_arc = Scenario::ObserverArc{};
+    if (key.rfind("roundoff.", 0) == 0 && !changed.roundoff)
+        changed.roundoff = Scenario::Roundoff{};
     if (auto p = field->set(changed, std::get<Value>(v), Context{}))
         return error(where + p->message);
     if (between)
@@ -1399,7 +1456,9 @@ bool same_key(const std::optional<Orientation>& x, const std::optional<Orientati
 bool operator==(const Scenario::Keys& a, const Scenario::Keys& b) {
     if (a.animation != b.animation || a.sequence.size() != b.sequence.size()) return false;
     for (size_t i = 0; i < a.sequence.size(); ++i)
-        if (a.sequence[i].time != b.sequence[i].time || !same_key(a.sequence[i].key, b.sequence[i].key)) return false;
+        if (a.sequence[i].time != b.sequence[i].time ||
+            !same_key(a.sequence[i].key, b.sequence[i].key))
+            return false;
     return same_key(a.from, b.from) && same_key(a.to, b.to);
 }
 
@@ -1424,7 +1483,9 @@ Result<Scenario> parse_scenario(std::string_view json_text, const std::string& s
     }
     if ((!s.keys.from || !s.keys.to) && s.keys.animation.empty()) {
         if (!doc.contains("keys"))
-            return fail("$.keys: required ({\"from\": SPEC, \"to\": SPEC}, or [{\"time\": T, \"spec\": SPEC}, ...])");
+            return fail(
+                "$.keys: required ({\"from\": SPEC, \"to\": SPEC}, or [{\"time\": T, \"spec\": "
+                "SPEC}, ...])");
         return fail(std::string("$.keys.") + (s.keys.from ? "to" : "from") +
                     ": required (an orientation spec)");
     }
@@ -1465,7 +1526,8 @@ std::string to_json(const Scenario& s) {
     j["model"]["placement"] = name_of(kPlacements, s.model.placement);
     j["model"]["scene"] = s.model.scene ? Json(*s.model.scene) : Json(nullptr);
     if (!s.keys.animation.empty()) {
-        j["keys"] = {{"animation", s.keys.animation}};  // read from the model again, not written out
+        j["keys"] = {
+            {"animation", s.keys.animation}};  // read from the model again, not written out
     } else if (!s.keys.sequence.empty()) {
         j["keys"] = Json::array();
         for (const Keyframe& k : s.keys.sequence) {
@@ -1484,7 +1546,8 @@ std::string to_json(const Scenario& s) {
         j["methods"].push_back(std::string(method_id(m)));
     if (!s.curves.empty()) {  // left out when empty, so that two-key files stay as they were
         j["curves"] = Json::array();
-        for (Curve c : s.curves) j["curves"].push_back(std::string(sequence_method_id({c, Method::Slerp})));
+        for (Curve c : s.curves)
+            j["curves"].push_back(std::string(sequence_method_id({c, Method::Slerp})));
     }
     j["order"] = s.order.name();
     j["long_way"] = s.long_way;
@@ -1531,14 +1594,16 @@ std::string to_json(const Scenario& s) {
     ov["nose_path"] = s.overlays.nose_path;
     ov["rotation_axis"] = s.overlays.rotation_axis;
     ov["gimbal_rings"] = s.overlays.gimbal_rings;
-    ov["picked_vertex"] = s.overlays.picked_vertex ? Json(*s.overlays.picked_vertex) : Json(nullptr);
+    ov["picked_vertex"] =
+        s.overlays.picked_vertex ? Json(*s.overlays.picked_vertex) : Json(nullptr);
     // A size in points is written as typed ("9pt"), pixels as a number.
     const auto size_json = [](std::optional<double> size, SizeUnit unit) {
         if (!size) return Json(nullptr);
         return unit == SizeUnit::Points ? Json(shortest(*size) + "pt") : Json(*size);
     };
     ov["label_size"] = size_json(s.overlays.label_size, s.overlays.label_size_unit);
-    ov["label_color"] = s.overlays.label_color ? colour_json(*s.overlays.label_color) : Json("auto");
+    ov["label_color"] =
+        s.overlays.label_color ? colour_json(*s.overlays.label_color) : Json("auto");
     ov["line_width"] = size_json(s.overlays.line_width, s.overlays.line_width_unit);
     j["lighting"]["direction"] = vec_json(s.lighting.direction);
     j["lighting"]["ambient"] = s.lighting.ambient;
@@ -1552,7 +1617,8 @@ std::string to_json(const Scenario& s) {
         r["precision"] = name_of(kPrecisions, s.roundoff->precision);
         r["orthonormalize"] = s.roundoff->orthonormalize;
         r["approaches"] = Json::array();
-        for (OrbitApproach a : s.roundoff->approaches) r["approaches"].push_back(name_of(kApproaches, a));
+        for (OrbitApproach a : s.roundoff->approaches)
+            r["approaches"].push_back(name_of(kApproaches, a));
         r["magnify"] = s.roundoff->magnify;
     } else {
         j["roundoff"] = nullptr;
@@ -1564,7 +1630,8 @@ std::string to_json(const Scenario& s) {
 
 namespace {
 
-Result<bool> apply_one(Scenario& scenario, const std::string& key, const std::string& value, bool between) {
+Result<bool> apply_one(Scenario& scenario, const std::string& key, const std::string& value,
+                       bool between) {
     if (key == "size") {
         const size_t x = value.find('x');
         if (x == std::string::npos)
@@ -1613,15 +1680,20 @@ Result<bool> apply_override(Scenario& scenario, const std::string& assignment) {
 
 Result<bool> apply_overrides(Scenario& scenario, const std::vector<Override>& overrides) {
     Scenario changed = scenario;
-    const Override* since = nullptr;  // the first override of the stretch in which the fields disagree
+    const Override* since =
+        nullptr;  // the first override of the stretch in which the fields disagree
     for (const Override& o : overrides) {
-        if (auto r = apply_one(changed, o.key, o.value, false); !r) return error(named_as(r.error().message, o));
-        if (!check_between_fields(changed)) since = nullptr;
-        else if (!since) since = &o;
+        if (auto r = apply_one(changed, o.key, o.value, false); !r)
+            return error(named_as(r.error().message, o));
+        if (!check_between_fields(changed))
+            since = nullptr;
+        else if (!since)
+            since = &o;
     }
     // What disagrees at the end, named by the override that began it.
     if (auto c = check_between_fields(changed))
-        return error(since ? named_as("--set " + since->key + ": " + c->message, *since) : c->path.substr(2) + ": " + c->message);
+        return error(since ? named_as("--set " + since->key + ": " + c->message, *since)
+                           : c->path.substr(2) + ": " + c->message);
     scenario = std::move(changed);
     return true;
 }
@@ -1647,8 +1719,8 @@ Scenario bundled_comparison() {
 
 Result<bool> check_complete(const Scenario& s) {
     if (!s.roundoff && !s.keys.animation.empty() && s.keys.sequence.empty())
-        return error("keys.animation '" + s.keys.animation + "': the keys are not read from " + s.model.path +
-                     " yet (internal error: scene::read_animation_keys first)");
+        return error("keys.animation '" + s.keys.animation + "': the keys are not read from " +
+                     s.model.path + " yet (internal error: scene::read_animation_keys first)");
     // The experiment draws no keys, but a file gives both or none (one
     // key, as overrides can leave it, would not read back from its JSON).
     const bool one_key = !s.keys.from != !s.keys.to;
@@ -1748,7 +1820,8 @@ std::vector<long> roundoff_frames(const Scenario& s) {
     const long total = s.roundoff->frames;
     if (!s.frames) return {total};
     std::vector<long> at;
-    for (double t : t_values(s)) at.push_back(std::lround(t * static_cast<double>(total)));
+    for (double t : t_values(s))
+        at.push_back(std::lround(t * static_cast<double>(total)));
     return at;
 }
 
@@ -1775,7 +1848,8 @@ double sequence_time(const Scenario& s, double t) {
 
 std::string curve_list_text() {
     std::vector<std::string> ids;
-    for (Curve c : kScenarioCurves) ids.emplace_back(sequence_method_id({c, Method::Slerp}));
+    for (Curve c : kScenarioCurves)
+        ids.emplace_back(sequence_method_id({c, Method::Slerp}));
     return join(ids);
 }
 
@@ -1784,20 +1858,26 @@ Result<std::vector<Keyframe>> parse_keyframes(const std::string& text) {
     size_t start = 0;
     while (true) {
         const size_t semi = text.find(';', start);
-        const std::string part = text.substr(start, semi == std::string::npos ? std::string::npos : semi - start);
+        const std::string part =
+            text.substr(start, semi == std::string::npos ? std::string::npos : semi - start);
         const std::string which = "key " + std::to_string(keys.size());
         const size_t colon = part.find(':');
         if (colon == std::string::npos)
-            return error(which + ": expected TIME:SPEC, got " + in_quotes(part) + " (keys are separated by ';')");
+            return error(which + ": expected TIME:SPEC, got " + in_quotes(part) +
+                         " (keys are separated by ';')");
         auto time = parse_number(part.substr(0, colon));
-        if (!time) return error(which + ": time " + in_quotes(part.substr(0, colon)) + ": " + time.error().message);
+        if (!time)
+            return error(which + ": time " + in_quotes(part.substr(0, colon)) + ": " +
+                         time.error().message);
         if (std::fabs(*time) > kMaxKeyTime)
-            return error(which + ": time " + shortest(*time) + " is out of range (at most " + shortest(kMaxKeyTime) + " in magnitude)");
+            return error(which + ": time " + shortest(*time) + " is out of range (at most " +
+                         shortest(kMaxKeyTime) + " in magnitude)");
         auto key = parse_orientation_spec(part.substr(colon + 1));
         if (!key) return error(which + ": " + key.error().message);
         keys.push_back({*time, *key});
         if (keys.size() > kMaxSequenceKeys)
-            return error(std::to_string(keys.size()) + " keys, over the limit of " + std::to_string(kMaxSequenceKeys));
+            return error(std::to_string(keys.size()) + " keys, over the limit of " +
+                         std::to_string(kMaxSequenceKeys));
         if (semi == std::string::npos) break;
         start = semi + 1;
     }

@@ -51,7 +51,8 @@ enum class Layout {
     Row,     // "row": one viewport per method, side by side; each t is a frame of its own
     Grid,    // "grid": one image, a row per method, a column per t value (a filmstrip)
     Auto,    // "auto": one viewport per method in the rows and columns that make the cells' smaller
-             // side largest for the image (a 2 x 3 arrangement in a tall image); each t a frame of its own
+             // side largest for the image (a 2 x 3 arrangement in a tall image); each t a frame of
+             // its own
 };
 
 enum class ArcPlane {
@@ -198,7 +199,7 @@ struct Scenario {
         // LP_NUM_THREADS give identical bytes, while a key off by half a
         // degree changes 0.09 % of pixels and a 10-degree light change moves
         // pixels by up to 14 levels, which looser defaults let through.
-        int per_pixel_threshold = 2;             // a pixel differs when a channel differs by more (0..255)
+        int per_pixel_threshold = 2;  // a pixel differs when a channel differs by more (0..255)
         double max_differing_fraction = 0.0002;  // at most this fraction of pixels may differ
         double min_ssim = 0.999;                 // and the SSIM must be at least this
         friend bool operator==(const Golden&, const Golden&) = default;
@@ -209,11 +210,13 @@ struct Scenario {
     // viewport per approach instead of the interpolation methods; keys,
     // methods, t, layout and the observer are not used.
     struct Roundoff {
-        long frames = 100000;      // simulated animation frames, 1 .. 10^7
+        long frames = 100000;        // simulated animation frames, 1 .. 10^7
         int frames_per_orbit = 360;  // 3 .. 10^6
         RoundoffPrecision precision = RoundoffPrecision::Float;
-        bool orthonormalize = false;  // update-matrix only: the chapter's cross-product fix every frame
-        std::vector<OrbitApproach> approaches{OrbitApproach::TransformPoints, OrbitApproach::UpdateMatrix,
+        bool orthonormalize =
+            false;  // update-matrix only: the chapter's cross-product fix every frame
+        std::vector<OrbitApproach> approaches{OrbitApproach::TransformPoints,
+                                              OrbitApproach::UpdateMatrix,
                                               OrbitApproach::RebuildFromAngle};
         // Every departure from the exact orbit except the moon's place along it
         // (distance from the earth, size, shear, scatter) is drawn this many
@@ -307,8 +310,8 @@ Result<Override> parse_override(const std::string& assignment);
 std::vector<std::string> override_keys();
 
 // What a renderer checks before drawing: both keys set (a round-off scenario
-// needs none), and keys.animation read (scene::read_animation_keys). A parsed file always passes; a default Scenario with overrides
-// may not.
+// needs none), and keys.animation read (scene::read_animation_keys). A parsed file always passes; a
+// default Scenario with overrides may not.
 Result<bool> check_complete(const Scenario& scenario);
 
 // ---- presets ----------------------------------------------------------------

@@ -33,7 +33,8 @@ Result<std::string> read_bytes(const fs::path& path) {
 }  // namespace
 
 Result<BlessedFrom> bless_from_results(const std::string& results, const std::string& dir,
-                                       const std::vector<Case>& cases, const std::vector<Backend>& backends,
+                                       const std::vector<Case>& cases,
+                                       const std::vector<Backend>& backends,
                                        const std::string& set) {
     const fs::path folder = results;
     const fs::path root = set.empty() ? fs::path(dir) : fs::path(dir) / kDriverSetsFolder / set;
@@ -49,18 +50,22 @@ Result<BlessedFrom> bless_from_results(const std::string& results, const std::st
         std::size_t frames = 1;
         const DriverRecord* device = nullptr;
     };
-    std::map<std::pair<std::string, Backend>, Record> records;  // (scenario, backend) whose record to write
+    std::map<std::pair<std::string, Backend>, Record>
+        records;  // (scenario, backend) whose record to write
     for (const BackendReport& report : run->reports) {
         if (std::find(backends.begin(), backends.end(), report.backend) == backends.end()) continue;
         const std::string backend_id(render::backend_id(report.backend));
         for (const ImageResult& i : report.images) {
             if (i.status != Status::Failed && i.status != Status::Missing) continue;
             if (!names.count(i.name)) {
-                done.skipped.push_back(i.name + " on " + backend_id + ": no such scenario in " + dir);
+                done.skipped.push_back(i.name + " on " + backend_id + ": no such scenario in " +
+                                       dir);
                 continue;
             }
-            if (i.actual.empty() || !is_plain_relative(i.actual)) {  // nothing kept, or a path out of the folder
-                done.skipped.push_back(i.name + " on " + backend_id + ": the run kept no actual image");
+            if (i.actual.empty() ||
+                !is_plain_relative(i.actual)) {  // nothing kept, or a path out of the folder
+                done.skipped.push_back(i.name + " on " + backend_id +
+                                       ": the run kept no actual image");
                 continue;
             }
             const fs::path source = folder / i.actual;
@@ -68,12 +73,14 @@ Result<BlessedFrom> bless_from_results(const std::string& results, const std::st
             if (!image) return error("--from " + results + ": " + image.error().message);
             auto bytes = read_bytes(source);
             if (!bytes) return bytes.error();
-            const std::string golden = (root / golden_file_name(i.name, i.frame, i.frames, report.backend)).string();
+            const std::string golden =
+                (root / golden_file_name(i.name, i.frame, i.frames, report.backend)).string();
             std::error_code ec;
             fs::create_directories(fs::path(golden).parent_path(), ec);
             if (auto w = write_file_atomically(golden, *bytes); !w) return w.error();
-            done.written.push_back(golden + " (" + std::to_string(image->width) + "x" + std::to_string(image->height) +
-                                   ", from " + source.string() + ")");
+            done.written.push_back(golden + " (" + std::to_string(image->width) + "x" +
+                                   std::to_string(image->height) + ", from " + source.string() +
+                                   ")");
             if (report.device_ok) records[{i.name, report.backend}] = {i.frames, &report.device};
         }
     }
@@ -82,8 +89,9 @@ Result<BlessedFrom> bless_from_results(const std::string& results, const std::st
     for (const auto& [key, record] : records) {
         const auto& [scenario, backend] = key;
         const std::string path = (root / driver_file_name(scenario, backend)).string();
-        if (auto w = write_file_atomically(path, driver_record_text(scenario, backend, record.frames, blessed_by,
-                                                                    *record.device));
+        if (auto w = write_file_atomically(
+                path,
+                driver_record_text(scenario, backend, record.frames, blessed_by, *record.device));
             !w)
             return w.error();
         done.written.push_back(path);

@@ -15,8 +15,10 @@ namespace attitude::golden {
 // The three limits of a scenario's `golden` section (docs/scenarios.md), with
 // the scenario's defaults (one place: Scenario::Golden).
 struct Tolerance {
-    int per_pixel_threshold = Scenario::Golden{}.per_pixel_threshold;  // a pixel differs when a channel differs by more
-    double max_differing_fraction = Scenario::Golden{}.max_differing_fraction;  // at most this fraction may differ
+    int per_pixel_threshold =
+        Scenario::Golden{}.per_pixel_threshold;  // a pixel differs when a channel differs by more
+    double max_differing_fraction =
+        Scenario::Golden{}.max_differing_fraction;  // at most this fraction may differ
     double min_ssim = Scenario::Golden{}.min_ssim;  // and the SSIM must be at least this
 };
 
@@ -35,7 +37,8 @@ struct Comparison {
 
 // Compares `actual` with `expected`. Images of different sizes fail, with
 // both sizes in the summary, and no pixel numbers.
-Comparison compare_images(const render::Image& expected, const render::Image& actual, const Tolerance& tolerance);
+Comparison compare_images(const render::Image& expected, const render::Image& actual,
+                          const Tolerance& tolerance);
 
 // Mean SSIM (Wang, Bovik, Sheikh and Simoncelli 2004, "Image quality
 // assessment: from error visibility to structural similarity", IEEE Trans.
@@ -49,6 +52,7 @@ double ssim_luminance(const render::Image& a, const render::Image& b);
 // dimmed to grey underneath; pixels that differ at all but within the
 // threshold in blue, those past it from yellow (just past) to red (255).
 // Same sizes only.
-render::Image diff_heat_map(const render::Image& expected, const render::Image& actual, int threshold);
+render::Image diff_heat_map(const render::Image& expected, const render::Image& actual,
+                            int threshold);
 
 }  // namespace attitude::golden

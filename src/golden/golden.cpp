@@ -2,19 +2,19 @@
 // (render, compare or bless), and the BackendReport JSON a worker hands over.
 #include "golden/golden.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <ostream>
 #include <sstream>
 #include <system_error>
-#include <unistd.h>
-
-#include <nlohmann/json.hpp>
 
 #include "core/atomic_file.hpp"
 #include "core/orientation_spec.hpp"
@@ -33,7 +33,8 @@ std::string mesa_version(std::string_view text) {
     const std::size_t at = text.find("Mesa ");
     if (at == std::string_view::npos) return "";
     std::size_t end = at + 5;
-    while (end < text.size() && text[end] != ' ' && text[end] != ')' && text[end] != ',') ++end;
+    while (end < text.size() && text[end] != ' ' && text[end] != ')' && text[end] != ',')
+        ++end;
     return std::string(text.substr(at + 5, end - at - 5));
 }
 
@@ -51,13 +52,18 @@ std::string describe(const DriverRecord& d) {
 
 std::string driver_change(const DriverRecord& blessed, const DriverRecord& now) {
     if (blessed == now) return "";
-    return "driver changed since the golden was blessed: " + describe(blessed) + " -> " + describe(now);
+    return "driver changed since the golden was blessed: " + describe(blessed) + " -> " +
+           describe(now);
 }
 
 namespace {
 
 json driver_json(const DriverRecord& d) {
-    return {{"api", d.api}, {"renderer", d.renderer}, {"version", d.version}, {"context", d.context}, {"mesa", d.mesa}};
+    return {{"api", d.api},
+            {"renderer", d.renderer},
+            {"version", d.version},
+            {"context", d.context},
+            {"mesa", d.mesa}};
 }
 
 }  // namespace
@@ -75,7 +81,9 @@ std::string driver_record_text(const std::string& scenario, Backend backend, std
 namespace {
 
 DriverRecord driver_from(const json& j) {
-    const auto str = [&](const char* k) { return j.contains(k) && j[k].is_string() ? j[k].get<std::string>() : ""; };
+    const auto str = [&](const char* k) {
+        return j.contains(k) && j[k].is_string() ? j[k].get<std::string>() : "";
+    };
     return {str("api"), str("renderer"), str("version"), str("context"), str("mesa")};
 }
 
@@ -87,12 +95,12 @@ std::optional<DriverRecord> read_driver_record(const std::string& path) {
     return driver_from(j.contains("driver") ? j["driver"] : j);
 }
 
-
 }  // namespace
 
 // ---- cases and file names -----------------------------------------------------------
 
-std::string golden_file_name(const std::string& name, std::size_t frame, std::size_t frames, Backend b) {
+std::string golden_file_name(const std::string& name, std::size_t frame, std::size_t frames,
+                             Backend b) {
     std::string base = name;
     if (frames > 1) {
         char number[16];
@@ -124,7 +132,8 @@ namespace {
 // inside the goldens).
 std::vector<std::string> golden_folder_files(const fs::path& dir, std::error_code& ec) {
     std::vector<std::string> files;
-    fs::recursive_directory_iterator it(dir, fs::directory_options::skip_permission_denied, ec), end;
+    fs::recursive_directory_iterator it(dir, fs::directory_options::skip_permission_denied, ec),
+        end;
     for (; !ec && it != end; it.increment(ec)) {
         const fs::directory_entry& entry = *it;
         const std::string leaf = entry.path().filename().string();
@@ -136,7 +145,8 @@ std::vector<std::string> golden_folder_files(const fs::path& dir, std::error_cod
                 it.disable_recursion_pending();
             continue;
         }
-        if (entry.is_regular_file(type_ec)) files.push_back(entry.path().lexically_relative(dir).generic_string());
+        if (entry.is_regular_file(type_ec))
+            files.push_back(entry.path().lexically_relative(dir).generic_string());
     }
     std::sort(files.begin(), files.end());
     return files;
@@ -157,13 +167,13 @@ std::vector<std::string> driver_sets(const std::string& dir) {
 bool is_set_name(const std::string& name) {
     return !name.empty() && name.size() <= 64 && name.front() != '.' &&
            std::all_of(name.begin(), name.end(), [](char ch) {
-               return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '-' ||
-                      ch == '_' || ch == '.';
+               return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') ||
+                      (ch >= '0' && ch <= '9') || ch == '-' || ch == '_' || ch == '.';
            });
 }
 
-std::string golden_root(const std::string& dir, const std::string& name, Backend b, const DriverRecord& device,
-                        std::string* set) {
+std::string golden_root(const std::string& dir, const std::string& name, Backend b,
+                        const DriverRecord& device, std::string* set) {
     for (const std::string& candidate : driver_sets(dir)) {
         const fs::path root = fs::path(dir) / kDriverSetsFolder / candidate;
         const auto record = read_driver_record((root / driver_file_name(name, b)).string());
@@ -201,18 +211,21 @@ Result<std::vector<Case>> find_cases(const std::string& dir, const std::vector<s
         c.scenario_path = (fs::path(dir) / (name + ".json")).string();
         auto s = load_scenario_file(c.scenario_path);
         if (s) {
-            if (auto keys = scene::read_animation_keys(s.value()); !keys) s = error(c.scenario_path + ": " + keys.error().message);
+            if (auto keys = scene::read_animation_keys(s.value()); !keys)
+                s = error(c.scenario_path + ": " + keys.error().message);
         }
         if (!s) {
             c.error = s.error().message;
         } else {
             c.scenario = std::move(s).value();
-            const std::string key = c.scenario.model.path + "|" + std::to_string(int(c.scenario.model.placement)) + "|" +
+            const std::string key = c.scenario.model.path + "|" +
+                                    std::to_string(int(c.scenario.model.placement)) + "|" +
                                     std::to_string(c.scenario.model.scene.value_or(-1));
             auto known = model_errors.find(key);
             if (known == model_errors.end()) {
                 auto model = scene::load_scenario_model(c.scenario, data_folder);
-                known = model_errors.emplace(key, model ? std::string() : model.error().message).first;
+                known =
+                    model_errors.emplace(key, model ? std::string() : model.error().message).first;
             }
             if (!known->second.empty())
                 c.error = c.scenario_path + ": $.model.path: " + known->second;
@@ -231,52 +244,58 @@ std::string alternate_golden(const std::string& golden, int k) {
 }
 
 std::vector<std::string> orphaned_goldens(const std::string& dir, const std::vector<Case>& cases) {
-    std::map<std::string, std::size_t> frames;  // scenario -> its frame count (0: not usable, any golden goes)
-    for (const Case& c : cases) frames[c.name] = c.error.empty() ? c.frames : 0;
+    std::map<std::string, std::size_t>
+        frames;  // scenario -> its frame count (0: not usable, any golden goes)
+    for (const Case& c : cases)
+        frames[c.name] = c.error.empty() ? c.frames : 0;
     std::vector<std::string> orphans;
     std::error_code ec;
     // DIR itself, then each golden set of DIR/drivers/: the same names.
     std::vector<fs::path> roots{fs::path(dir)};
-    for (const std::string& set : driver_sets(dir)) roots.push_back(fs::path(dir) / kDriverSetsFolder / set);
+    for (const std::string& set : driver_sets(dir))
+        roots.push_back(fs::path(dir) / kDriverSetsFolder / set);
     for (const fs::path& root : roots)
-    for (const std::string& file : golden_folder_files(root, ec)) {
-        // NAME.BACKEND.driver.json or NAME[-NNNN].BACKEND.png, BACKEND any registered one's id.
-        std::string stem;
-        bool record = false;
-        // An accepted alternate, NAME[-NNNN].BACKEND.K.png, counts as its golden.
-        std::string base = file;
-        if (const std::size_t dot = file.size() >= 6 ? file.rfind('.', file.size() - 5) : std::string::npos;
-            dot != std::string::npos && file.ends_with(".png") && dot + 1 < file.size() - 4 &&
-            std::all_of(file.begin() + static_cast<std::ptrdiff_t>(dot) + 1, file.end() - 4,
-                        [](char ch) { return ch >= '0' && ch <= '9'; }))
-            base = file.substr(0, dot) + ".png";
-        for (const Backend backend : render::registered_backends()) {
-            for (const bool is_record : {true, false}) {
-                const std::string tail = "." + std::string(render::backend_id(backend)) +
-                                         (is_record ? ".driver.json" : ".png");
-                if (base.size() > tail.size() && base.ends_with(tail)) {
-                    stem = base.substr(0, base.size() - tail.size());
-                    record = is_record;
+        for (const std::string& file : golden_folder_files(root, ec)) {
+            // NAME.BACKEND.driver.json or NAME[-NNNN].BACKEND.png, BACKEND any registered one's id.
+            std::string stem;
+            bool record = false;
+            // An accepted alternate, NAME[-NNNN].BACKEND.K.png, counts as its golden.
+            std::string base = file;
+            if (const std::size_t dot =
+                    file.size() >= 6 ? file.rfind('.', file.size() - 5) : std::string::npos;
+                dot != std::string::npos && file.ends_with(".png") && dot + 1 < file.size() - 4 &&
+                std::all_of(file.begin() + static_cast<std::ptrdiff_t>(dot) + 1, file.end() - 4,
+                            [](char ch) { return ch >= '0' && ch <= '9'; }))
+                base = file.substr(0, dot) + ".png";
+            for (const Backend backend : render::registered_backends()) {
+                for (const bool is_record : {true, false}) {
+                    const std::string tail = "." + std::string(render::backend_id(backend)) +
+                                             (is_record ? ".driver.json" : ".png");
+                    if (base.size() > tail.size() && base.ends_with(tail)) {
+                        stem = base.substr(0, base.size() - tail.size());
+                        record = is_record;
+                    }
                 }
             }
-        }
-        if (stem.empty()) continue;
-        std::string name = stem;
-        std::optional<std::size_t> frame;
-        if (!record && stem.size() > 5 && stem[stem.size() - 5] == '-' &&
-            std::all_of(stem.end() - 4, stem.end(), [](char ch) { return ch >= '0' && ch <= '9'; })) {
-            const std::string number = stem.substr(stem.size() - 4);
-            if (!frames.count(stem)) {  // "NAME-0001" could itself be a scenario's name
-                name = stem.substr(0, stem.size() - 5);
-                frame = std::stoul(number);
+            if (stem.empty()) continue;
+            std::string name = stem;
+            std::optional<std::size_t> frame;
+            if (!record && stem.size() > 5 && stem[stem.size() - 5] == '-' &&
+                std::all_of(stem.end() - 4, stem.end(),
+                            [](char ch) { return ch >= '0' && ch <= '9'; })) {
+                const std::string number = stem.substr(stem.size() - 4);
+                if (!frames.count(stem)) {  // "NAME-0001" could itself be a scenario's name
+                    name = stem.substr(0, stem.size() - 5);
+                    frame = std::stoul(number);
+                }
             }
+            const auto it = frames.find(name);
+            bool orphan = it == frames.end();
+            if (!orphan && !record && it->second > 0)
+                orphan = it->second == 1 ? frame.has_value()
+                                         : !frame.has_value() || *frame >= it->second;
+            if (orphan) orphans.push_back((root / file).string());
         }
-        const auto it = frames.find(name);
-        bool orphan = it == frames.end();
-        if (!orphan && !record && it->second > 0)
-            orphan = it->second == 1 ? frame.has_value() : !frame.has_value() || *frame >= it->second;
-        if (orphan) orphans.push_back((root / file).string());
-    }
     std::sort(orphans.begin(), orphans.end());
     return orphans;
 }
@@ -284,8 +303,10 @@ std::vector<std::string> orphaned_goldens(const std::string& dir, const std::vec
 // ---- variants ----------------------------------------------------------------------
 
 std::vector<std::string> variant_names() {
-    return {"key-off-half-degree", "methods-swapped", "t-off-0.02", "fov-off-1-degree", "light-changed",
-            "culling-reversed", "key-times-shifted", "label-colour-changed", "label-size-plus-one", "line-width-plus-one"};
+    return {"key-off-half-degree", "methods-swapped",      "t-off-0.02",
+            "fov-off-1-degree",    "light-changed",        "culling-reversed",
+            "key-times-shifted",   "label-colour-changed", "label-size-plus-one",
+            "line-width-plus-one"};
 }
 
 namespace {
@@ -315,7 +336,9 @@ Orientation nudged(const Orientation& o, Radians d) {
                               aa.angle = aa.angle + d;
                               return form(aa);
                           },
-                          [&](Quat q) { return form(to_quat(AxisAngle{{1, 0, 0}, d}) * q); },
+                          [&](Quat q) {
+                              return form(to_quat(AxisAngle{{1, 0, 0}, d}) * q);
+                          },
                           [&](ExpMap e) {
                               const double n = length(e.v);
                               if (n < 1e-12) return form(ExpMap{{d.value, 0, 0}});
@@ -332,7 +355,8 @@ Orientation nudged(const Orientation& o, Radians d) {
 Result<bool> apply_variant(const std::string& variant, Scenario& s, model::Model& m) {
     if (variant == "key-off-half-degree") {
         s.keys.to = nudged(*s.keys.to, Radians(Degrees(0.5)));
-        if (!s.keys.sequence.empty()) s.keys.sequence.back().key = *s.keys.to;  // the last key of a sequence
+        if (!s.keys.sequence.empty())
+            s.keys.sequence.back().key = *s.keys.to;  // the last key of a sequence
     } else if (variant == "methods-swapped") {
         // The first two methods trade places, else the first two curves.
         if (s.methods.size() >= 2)
@@ -340,10 +364,13 @@ Result<bool> apply_variant(const std::string& variant, Scenario& s, model::Model
         else if (s.curves.size() >= 2)
             std::swap(s.curves[0], s.curves[1]);
         else
-            return error("--variant methods-swapped: the scenario shows fewer than two methods or two curves");
+            return error(
+                "--variant methods-swapped: the scenario shows fewer than two methods or two "
+                "curves");
     } else if (variant == "t-off-0.02") {
         std::vector<double> ts = t_values(s);
-        for (double& t : ts) t = t + 0.02 <= 1.0 ? t + 0.02 : t - 0.02;
+        for (double& t : ts)
+            t = t + 0.02 <= 1.0 ? t + 0.02 : t - 0.02;
         s.t = ts;
         s.frames.reset();
     } else if (variant == "fov-off-1-degree") {
@@ -358,20 +385,27 @@ Result<bool> apply_variant(const std::string& variant, Scenario& s, model::Model
         // What reversed culling would show, without touching the devices:
         // every triangle wound the other way, so the back faces are drawn.
         for (auto& p : m.primitives)
-            for (std::size_t i = 0; i + 2 < p.indices.size(); i += 3) std::swap(p.indices[i + 1], p.indices[i + 2]);
+            for (std::size_t i = 0; i + 2 < p.indices.size(); i += 3)
+                std::swap(p.indices[i + 1], p.indices[i + 2]);
     } else if (variant == "label-colour-changed") {
         // The labels in a light grey that is neither ink (what a contrast
         // rule gone wrong would draw).
-        if (!s.overlays.labels) return error("--variant label-colour-changed: the scenario draws no labels");
+        if (!s.overlays.labels)
+            return error("--variant label-colour-changed: the scenario draws no labels");
         s.overlays.label_color = Rgba{0.75, 0.75, 0.75, 1};
     } else if (variant == "label-size-plus-one") {
         // The type one pixel larger than the frame chose for itself.
-        if (!s.overlays.labels) return error("--variant label-size-plus-one: the scenario draws no labels");
-        if (s.roundoff) return error("--variant label-size-plus-one: not for a round-off scenario (its run is the cost)");
+        if (!s.overlays.labels)
+            return error("--variant label-size-plus-one: the scenario draws no labels");
+        if (s.roundoff)
+            return error(
+                "--variant label-size-plus-one: not for a round-off scenario (its run is the "
+                "cost)");
         auto shot = scene::Shot::create(s, scene::share_model(m));
         if (!shot) return shot.error();
         const scene::Plan plan = shot->plan(0);
-        if (plan.labels.empty()) return error("--variant label-size-plus-one: the scenario draws no labels");
+        if (plan.labels.empty())
+            return error("--variant label-size-plus-one: the scenario draws no labels");
         s.overlays.label_size = double(plan.labels.front().size) + 1;
         s.overlays.label_size_unit = SizeUnit::Pixels;
     } else if (variant == "line-width-plus-one") {
@@ -382,14 +416,19 @@ Result<bool> apply_variant(const std::string& variant, Scenario& s, model::Model
         // Each interior key of a sequence a tenth of its shorter neighbouring
         // segment later: the same keys, drawn at the wrong times.
         auto& keys = s.keys.sequence;
-        if (keys.size() < 3) return error("--variant key-times-shifted: the scenario has no interior keys (it needs a sequence of three or more)");
+        if (keys.size() < 3)
+            return error(
+                "--variant key-times-shifted: the scenario has no interior keys (it needs a "
+                "sequence of three or more)");
         std::vector<Keyframe> shifted = keys;
         for (std::size_t i = 1; i + 1 < keys.size(); ++i)
-            shifted[i].time += 0.1 * std::min(keys[i].time - keys[i - 1].time, keys[i + 1].time - keys[i].time);
+            shifted[i].time +=
+                0.1 * std::min(keys[i].time - keys[i - 1].time, keys[i + 1].time - keys[i].time);
         set_sequence(s, std::move(shifted));
     } else {
         std::string names;
-        for (const auto& n : variant_names()) names += (names.empty() ? "" : ", ") + n;
+        for (const auto& n : variant_names())
+            names += (names.empty() ? "" : ", ") + n;
         return error("--variant '" + variant + "': unknown (valid: " + names + ")");
     }
     return true;
@@ -399,12 +438,18 @@ Result<bool> apply_variant(const std::string& variant, Scenario& s, model::Model
 
 std::string_view status_name(Status s) {
     switch (s) {
-        case Status::Passed: return "passed";
-        case Status::Failed: return "failed";
-        case Status::Missing: return "missing";
-        case Status::Error: return "error";
-        case Status::Blessed: return "blessed";
-        case Status::NotRun: return "not-run";
+        case Status::Passed:
+            return "passed";
+        case Status::Failed:
+            return "failed";
+        case Status::Missing:
+            return "missing";
+        case Status::Error:
+            return "error";
+        case Status::Blessed:
+            return "blessed";
+        case Status::NotRun:
+            return "not-run";
     }
     return "error";
 }
@@ -423,13 +468,15 @@ std::string result_file(const ImageResult& r, const char* kind) {
 
 }  // namespace
 
-BackendReport run_backend(Backend backend, const std::vector<Case>& cases, const RunOptions& o, std::ostream& progress) {
+BackendReport run_backend(Backend backend, const std::vector<Case>& cases, const RunOptions& o,
+                          std::ostream& progress) {
     const auto started = std::chrono::steady_clock::now();
     const std::string tag = "[" + std::string(render::backend_id(backend)) + "] ";
     BackendReport report;
     report.backend = backend;
     const auto finish = [&] {
-        report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+        report.seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
         return report;
     };
     // Golden picks the Vulkan device itself (lavapipe, else the first): only
@@ -530,10 +577,13 @@ BackendReport run_backend(Backend backend, const std::vector<Case>& cases, const
         // Where this case's goldens are: the set named for bless, else the
         // set whose record of the case names this device's renderer, else DIR.
         std::string set = o.set;
-        const std::string root = o.bless ? (o.set.empty() ? o.dir : (fs::path(o.dir) / kDriverSetsFolder / o.set).string())
-                                         : golden_root(o.dir, c.name, backend, report.device, &set);
+        const std::string root =
+            o.bless
+                ? (o.set.empty() ? o.dir : (fs::path(o.dir) / kDriverSetsFolder / o.set).string())
+                : golden_root(o.dir, c.name, backend, report.device, &set);
         base.golden_set = set;
-        const std::string record_path = (fs::path(root) / driver_file_name(c.name, backend)).string();
+        const std::string record_path =
+            (fs::path(root) / driver_file_name(c.name, backend)).string();
         if (o.bless) {
             std::string written;
             bool ok = true;
@@ -556,9 +606,9 @@ BackendReport run_backend(Backend backend, const std::vector<Case>& cases, const
                 report.images.push_back(r);
             }
             if (ok) {
-                const std::string record = driver_record_text(c.name, backend, frames,
-                                                              std::string("attitude ") + ATTITUDE_GOLDEN_VERSION,
-                                                              report.device);
+                const std::string record = driver_record_text(
+                    c.name, backend, frames, std::string("attitude ") + ATTITUDE_GOLDEN_VERSION,
+                    report.device);
                 if (auto w = write_file_atomically(record_path, record); !w) {
                     report.images.back().status = Status::Error;
                     report.images.back().message = w.error().message;
@@ -572,7 +622,8 @@ BackendReport run_backend(Backend backend, const std::vector<Case>& cases, const
                     const fs::path stale = fs::path(root) / golden_file_name(c.name, f, 2, backend);
                     if (!fs::remove(stale, ec)) break;
                 }
-                if (frames > 1) fs::remove(fs::path(root) / golden_file_name(c.name, 0, 1, backend), ec);
+                if (frames > 1)
+                    fs::remove(fs::path(root) / golden_file_name(c.name, 0, 1, backend), ec);
             }
             continue;
         }
@@ -586,13 +637,16 @@ BackendReport run_backend(Backend backend, const std::vector<Case>& cases, const
             r.blessed_with = blessed;
             const render::Image& actual = images[f];
             std::error_code ec;
-            const auto write_result = [&](const char* kind, const render::Image& image, std::string& field) {
+            const auto write_result = [&](const char* kind, const render::Image& image,
+                                          std::string& field) {
                 const std::string file = result_file(r, kind);
                 // A scenario in a subfolder of the goldens has its results in
                 // the same subfolder of the results.
                 fs::create_directories((fs::path(o.results) / file).parent_path(), ec);
-                if (auto w = render::write_png(image, (fs::path(o.results) / file).string()); w) field = file;
-                else r.message += "; " + w.error().message;
+                if (auto w = render::write_png(image, (fs::path(o.results) / file).string()); w)
+                    field = file;
+                else
+                    r.message += "; " + w.error().message;
             };
             if (!fs::exists(r.golden, ec)) {
                 r.status = Status::Missing;
@@ -618,14 +672,18 @@ BackendReport run_backend(Backend backend, const std::vector<Case>& cases, const
                     if (!matched.passed) continue;
                     r.comparison = matched;
                     r.status = Status::Passed;
-                    r.message = matched.summary + " (against accepted render " + std::to_string(k) + ", " +
-                                fs::path(alternate).filename().string() + ")";
+                    r.message = matched.summary + " (against accepted render " + std::to_string(k) +
+                                ", " + fs::path(alternate).filename().string() + ")";
                     break;
                 }
                 if (!r.comparison->passed || o.write_all) write_result("actual", actual, r.actual);
                 if (!r.comparison->passed) {
                     write_result("expected", *expected, r.expected);
-                    if (r.comparison->same_size) write_result("diff", diff_heat_map(*expected, actual, r.tolerance.per_pixel_threshold), r.diff);
+                    if (r.comparison->same_size)
+                        write_result(
+                            "diff",
+                            diff_heat_map(*expected, actual, r.tolerance.per_pixel_threshold),
+                            r.diff);
                 }
             }
             // Said on a pass too: a driver that changed and still matches
@@ -641,12 +699,14 @@ BackendReport run_backend(Backend backend, const std::vector<Case>& cases, const
             } else if (r.status != Status::Passed) {
                 r.driver_note = "no driver record " + record_path;
             }
-            if (!set.empty()) r.message += " (golden set " + set + ", whose driver record names this renderer)";
-            r.seconds = render_seconds[f] +
-                        std::chrono::duration<double>(std::chrono::steady_clock::now() - compare_started).count();
+            if (!set.empty())
+                r.message += " (golden set " + set + ", whose driver record names this renderer)";
+            r.seconds = render_seconds[f] + std::chrono::duration<double>(
+                                                std::chrono::steady_clock::now() - compare_started)
+                                                .count();
             if (!o.quiet || r.status != Status::Passed) {
-                progress << tag << golden_file_name(c.name, f, frames, backend) << ": " << status_name(r.status) << ": "
-                         << r.message;
+                progress << tag << golden_file_name(c.name, f, frames, backend) << ": "
+                         << status_name(r.status) << ": " << r.message;
                 if (!r.driver_note.empty()) progress << "; " << r.driver_note;
                 progress << "\n" << std::flush;
             }
@@ -731,11 +791,13 @@ Result<BackendReport> backend_report_from_json(const std::string& text) {
             x.frame = i.at("frame").get<std::size_t>();
             x.frames = i.at("frames").get<std::size_t>();
             const std::string status = i.at("status").get<std::string>();
-            for (Status s : {Status::Passed, Status::Failed, Status::Missing, Status::Error, Status::Blessed, Status::NotRun})
+            for (Status s : {Status::Passed, Status::Failed, Status::Missing, Status::Error,
+                             Status::Blessed, Status::NotRun})
                 if (status_name(s) == status) x.status = s;
             x.message = i.at("message").get<std::string>();
             const json& t = i.at("tolerance");
-            x.tolerance = {t.at("per_pixel_threshold").get<int>(), t.at("max_differing_fraction").get<double>(),
+            x.tolerance = {t.at("per_pixel_threshold").get<int>(),
+                           t.at("max_differing_fraction").get<double>(),
                            t.at("min_ssim").get<double>()};
             if (const json& c = i.at("comparison"); !c.is_null()) {
                 Comparison k;

@@ -7,7 +7,8 @@
 //   golden_path, ...        the file names: NAME.gl.png, NAME-0003.vulkan.png, NAME.gl.driver.json
 //   variants                deliberately wrong renders, for the tests that must fail
 //   ImageResult, BackendReport, run_backend   rendering and comparing (or blessing) on one device
-//   JSON                    a BackendReport to JSON and back (a worker process hands its report over)
+//   JSON                    a BackendReport to JSON and back (a worker process hands its report
+//   over)
 #pragma once
 
 #include <atomic>
@@ -31,17 +32,19 @@ using render::Backend;  // the one spelling of a backend (render/backend.hpp)
 
 // What made an image: render::DeviceInfo plus the Mesa version on its own.
 struct DriverRecord {
-    std::string api;       // "OpenGL", "Vulkan"
-    std::string renderer;  // GL_RENDERER ("llvmpipe (LLVM 15.0.6, 256 bits)") or the Vulkan device name
-    std::string version;   // GL_VERSION, or the Vulkan API version and driver info
-    std::string context;   // "EGL surfaceless", "OSMesa", "headless"
-    std::string mesa;      // "22.3.6", or "" when the strings name no Mesa
+    std::string api;  // "OpenGL", "Vulkan"
+    std::string
+        renderer;  // GL_RENDERER ("llvmpipe (LLVM 15.0.6, 256 bits)") or the Vulkan device name
+    std::string version;  // GL_VERSION, or the Vulkan API version and driver info
+    std::string context;  // "EGL surfaceless", "OSMesa", "headless"
+    std::string mesa;     // "22.3.6", or "" when the strings name no Mesa
     friend bool operator==(const DriverRecord&, const DriverRecord&) = default;
 };
 DriverRecord driver_record(const render::DeviceInfo& info);
 // The version after "Mesa " in a GL_VERSION or Vulkan driver string, "" if none.
 std::string mesa_version(std::string_view text);
-// One line for people: "OpenGL llvmpipe (LLVM 15.0.6, 256 bits), 4.5 (Core Profile) Mesa 22.3.6, EGL surfaceless".
+// One line for people: "OpenGL llvmpipe (LLVM 15.0.6, 256 bits), 4.5 (Core Profile) Mesa 22.3.6,
+// EGL surfaceless".
 std::string describe(const DriverRecord& d);
 // "" when the same, else "driver changed since the golden was blessed: OLD -> NEW".
 std::string driver_change(const DriverRecord& blessed, const DriverRecord& now);
@@ -51,7 +54,7 @@ struct Case {
     std::string name;           // the file name without .json
     std::string scenario_path;  // DIR/NAME.json
     Scenario scenario;
-    std::size_t frames = 1;     // scene::image_count: one golden per frame
+    std::size_t frames = 1;  // scene::image_count: one golden per frame
     // Why the file is not a usable scenario (it does not parse, names no
     // valid field, or its model does not load): the message names the file
     // and the JSON path. Such a case is reported, never rendered.
@@ -61,8 +64,8 @@ struct Case {
 // Every NAME.json in `dir` and its subfolders (not the NAME.BACKEND.driver.json
 // records; not hidden folders, the drivers/ folder of golden sets, or a
 // results folder inside), named by its path relative to `dir` without .json
-// ("gimbal-lock", "figures/gimbal-lock"), in name order, parsed, with its model loaded once to check it. `only`: just
-// these names, each of which must exist. A file that is not a usable
+// ("gimbal-lock", "figures/gimbal-lock"), in name order, parsed, with its model loaded once to
+// check it. `only`: just these names, each of which must exist. A file that is not a usable
 // scenario is a case with an error, so that the others still run; the
 // errors here (no folder, an unknown --only, no scenario at all) are bad
 // input (exit 2) before anything runs.
@@ -79,16 +82,16 @@ bool is_plain_relative(const std::string& path);
 // the case and backend names the device's API and renderer, else from DIR.
 inline constexpr const char* kDriverSetsFolder = "drivers";
 std::vector<std::string> driver_sets(const std::string& dir);  // the SET names, sorted
-bool is_set_name(const std::string& name);  // letters, digits, '-', '_', '.'; not starting with '.'; at most 64
+bool is_set_name(
+    const std::string& name);  // letters, digits, '-', '_', '.'; not starting with '.'; at most 64
 // The folder with this case's goldens for `device`; *set is the set's name or "".
-std::string golden_root(const std::string& dir, const std::string& name, Backend b, const DriverRecord& device,
-                        std::string* set);
+std::string golden_root(const std::string& dir, const std::string& name, Backend b,
+                        const DriverRecord& device, std::string* set);
 
 // The golden files in `dir` and its subfolders (NAME[-NNNN].BACKEND.png,
-// NAME.BACKEND.driver.json) that no case accounts for: their scenario is gone, or the file is a frame
-// the scenario no longer has (past a shortened sequence; numbered for a
-// single image, or the other way round). `cases` must be every scenario of
-// the folder (no --only). Sorted paths.
+// NAME.BACKEND.driver.json) that no case accounts for: their scenario is gone, or the file is a
+// frame the scenario no longer has (past a shortened sequence; numbered for a single image, or the
+// other way round). `cases` must be every scenario of the folder (no --only). Sorted paths.
 std::vector<std::string> orphaned_goldens(const std::string& dir, const std::vector<Case>& cases);
 
 // The K-th accepted render of a golden (K >= 2): NAME[-NNNN].BACKEND.K.png.
@@ -96,7 +99,8 @@ std::vector<std::string> orphaned_goldens(const std::string& dir, const std::vec
 std::string alternate_golden(const std::string& golden, int k);
 
 // NAME.BACKEND.png, or NAME-NNNN.BACKEND.png when the scenario has several frames.
-std::string golden_file_name(const std::string& name, std::size_t frame, std::size_t frames, Backend b);
+std::string golden_file_name(const std::string& name, std::size_t frame, std::size_t frames,
+                             Backend b);
 std::string driver_file_name(const std::string& name, Backend b);  // NAME.BACKEND.driver.json
 
 // ---- variants: deliberately wrong renders -------------------------------------
@@ -123,14 +127,15 @@ struct ImageResult {
     std::string message;  // the comparison's summary, or what went wrong, and the driver note
     Tolerance tolerance;
     std::optional<Comparison> comparison;
-    std::string golden;                         // the golden's path
-    std::string expected, actual, diff;         // files written into the results folder (names), or ""
-    std::optional<DriverRecord> blessed_with;   // the golden's driver record, when there is one
-    std::string driver_note;                    // driver_change(...) (passed or not), or ""
+    std::string golden;                  // the golden's path
+    std::string expected, actual, diff;  // files written into the results folder (names), or ""
+    std::optional<DriverRecord> blessed_with;  // the golden's driver record, when there is one
+    std::string driver_note;                   // driver_change(...) (passed or not), or ""
     bool bad_scenario = false;  // Error because the scenario file is not usable (exit 2)
     std::string description;    // the scenario's own
-    std::string golden_set;     // the driver set the golden came from (drivers/SET/), or "" for DIR's own
-    double seconds = 0;         // rendering and comparing this image
+    std::string
+        golden_set;      // the driver set the golden came from (drivers/SET/), or "" for DIR's own
+    double seconds = 0;  // rendering and comparing this image
 };
 
 struct BackendReport {
@@ -149,8 +154,8 @@ struct RunOptions {
     std::string variant;      // "" or one of variant_names(): test-only
     render::GlContextKind gl_context = render::GlContextKind::Auto;  // the OpenGL backend's
     bool bless = false;
-    std::string set;          // bless: write into DIR/drivers/SET/ instead of DIR
-    bool write_all = false;   // write the actual image of passing comparisons too
+    std::string set;         // bless: write into DIR/drivers/SET/ instead of DIR
+    bool write_all = false;  // write the actual image of passing comparisons too
     bool quiet = false;
     // Set (by a signal handler) to stop: the cases not begun are NotRun.
     const std::atomic<bool>* stop = nullptr;
@@ -160,8 +165,8 @@ struct RunOptions {
 // run compares each frame with its golden and writes what failed into
 // options.results, for bless writes the goldens and driver records of every
 // case whose frames all rendered. Progress lines go to `progress`.
-BackendReport run_backend(Backend backend, const std::vector<Case>& cases, const RunOptions& options,
-                          std::ostream& progress);
+BackendReport run_backend(Backend backend, const std::vector<Case>& cases,
+                          const RunOptions& options, std::ostream& progress);
 
 // golden bless --from RESULTS (bless_from.cpp): the actual image of every
 // failed or missing golden in a run's results folder becomes that golden,
@@ -174,7 +179,8 @@ struct BlessedFrom {
 };
 // With `set`, into DIR/drivers/SET/ instead of DIR.
 Result<BlessedFrom> bless_from_results(const std::string& results, const std::string& dir,
-                                       const std::vector<Case>& cases, const std::vector<Backend>& backends,
+                                       const std::vector<Case>& cases,
+                                       const std::vector<Backend>& backends,
                                        const std::string& set = "");
 
 // The driver record written beside a case's goldens by bless (and bless

@@ -5,10 +5,9 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <numeric>
 #include <sstream>
-
-#include <nlohmann/json.hpp>
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -21,14 +20,17 @@ double case_cost(const Case& c) {
     // Per image, fitted to results.json of tools/bench/golden_suite.py (200
     // images, llvmpipe and lavapipe, 2 cores): about 10 ms fixed, 42 ns per
     // pixel-sample and 1.7 ms per viewport (its draws and overlays).
-    const double pixel_samples = double(s.image.width) * double(s.image.height) * double(std::max(1, s.image.samples));
+    const double pixel_samples =
+        double(s.image.width) * double(s.image.height) * double(std::max(1, s.image.samples));
     const double shown = double(s.methods.size() + s.curves.size());
-    const double viewports = s.roundoff                    ? double(s.roundoff->approaches.size())
+    const double viewports = s.roundoff                   ? double(s.roundoff->approaches.size())
                              : s.layout == Layout::Single ? 1.0
                              : s.layout == Layout::Grid   ? shown * double(t_values(s).size())
                                                           : shown;
-    double per_image = 1.0 + pixel_samples / 240'000.0 + 0.17 * viewports;  // in units of about 10 ms
-    if (s.roundoff) per_image += double(s.roundoff->frames) * double(s.roundoff->approaches.size()) / 20'000.0;
+    double per_image =
+        1.0 + pixel_samples / 240'000.0 + 0.17 * viewports;  // in units of about 10 ms
+    if (s.roundoff)
+        per_image += double(s.roundoff->frames) * double(s.roundoff->approaches.size()) / 20'000.0;
     return double(c.frames) * per_image;
 }
 
@@ -45,7 +47,8 @@ Result<ShardSpec> parse_shard(const std::string& text) {
         !number(std::string_view(text).substr(slash + 1), spec.count))
         return bad("expected K/N with whole numbers, shard K of N (for example 2/4)");
     if (spec.count < 1 || spec.count > 10000) return bad("N must be in 1..10000");
-    if (spec.index < 1 || spec.index > spec.count) return bad("K must be in 1.." + std::to_string(spec.count));
+    if (spec.index < 1 || spec.index > spec.count)
+        return bad("K must be in 1.." + std::to_string(spec.count));
     return spec;
 }
 
@@ -53,7 +56,8 @@ std::vector<std::size_t> shard_of(const std::vector<Case>& cases, ShardSpec shar
     std::vector<std::size_t> order(cases.size());
     std::iota(order.begin(), order.end(), std::size_t{0});
     std::vector<double> cost(cases.size());
-    for (std::size_t i = 0; i < cases.size(); ++i) cost[i] = case_cost(cases[i]);
+    for (std::size_t i = 0; i < cases.size(); ++i)
+        cost[i] = case_cost(cases[i]);
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
         if (cost[a] != cost[b]) return cost[a] > cost[b];
         return cases[a].name < cases[b].name;
@@ -61,7 +65,8 @@ std::vector<std::size_t> shard_of(const std::vector<Case>& cases, ShardSpec shar
     std::vector<double> load(static_cast<std::size_t>(shard.count), 0.0);
     std::vector<std::size_t> mine;
     for (std::size_t i : order) {
-        const auto least = static_cast<std::size_t>(std::min_element(load.begin(), load.end()) - load.begin());
+        const auto least =
+            static_cast<std::size_t>(std::min_element(load.begin(), load.end()) - load.begin());
         load[least] += cost[i];
         if (least == static_cast<std::size_t>(shard.index - 1)) mine.push_back(i);
     }
@@ -79,21 +84,25 @@ std::vector<BackendReport> join_reports(std::vector<BackendReport> parts) {
             continue;
         }
         // A part that drew nothing (an empty share of the cases) names no device.
-        if (joined.device.renderer.empty() || (!joined.device_ok && part.device_ok)) std::swap(joined.device, part.device);
+        if (joined.device.renderer.empty() || (!joined.device_ok && part.device_ok))
+            std::swap(joined.device, part.device);
         else if (part.device_ok && !part.device.renderer.empty() && !(part.device == joined.device))
-            joined.device_error += std::string(joined.device_error.empty() ? "" : "; ") +
-                                   "a part of the run drew with another device: " + describe(part.device);
+            joined.device_error +=
+                std::string(joined.device_error.empty() ? "" : "; ") +
+                "a part of the run drew with another device: " + describe(part.device);
         if (!part.device_ok)
             joined.device_error += (joined.device_error.empty() ? "" : "; ") + part.device_error;
         joined.device_ok = joined.device_ok && part.device_ok;
         joined.seconds = std::max(joined.seconds, part.seconds);
-        for (auto& image : part.images) joined.images.push_back(std::move(image));
+        for (auto& image : part.images)
+            joined.images.push_back(std::move(image));
     }
     std::vector<BackendReport> out;
     for (auto& [_, r] : by_backend) {
-        std::stable_sort(r.images.begin(), r.images.end(), [](const ImageResult& a, const ImageResult& b) {
-            return a.name != b.name ? a.name < b.name : a.frame < b.frame;
-        });
+        std::stable_sort(r.images.begin(), r.images.end(),
+                         [](const ImageResult& a, const ImageResult& b) {
+                             return a.name != b.name ? a.name < b.name : a.frame < b.frame;
+                         });
         out.push_back(std::move(r));
     }
     return out;
@@ -118,7 +127,8 @@ Result<ResultsFolder> read_results(const std::string& folder) {
         r.strict = j.at("strict").get<bool>();
         r.seconds = j.at("seconds").get<double>();
         if (j.contains("shard") && !j.at("shard").is_null())
-            r.shard = ShardSpec{j.at("shard").at("index").get<int>(), j.at("shard").at("count").get<int>()};
+            r.shard = ShardSpec{j.at("shard").at("index").get<int>(),
+                                j.at("shard").at("count").get<int>()};
         // results.json lists the backends and, apart, every image: put each
         // image back under its backend, in the form a worker reports.
         std::map<std::string, json> reports;
@@ -133,7 +143,9 @@ Result<ResultsFolder> read_results(const std::string& folder) {
         }
         for (const json& i : j.at("images")) {
             const auto it = reports.find(i.at("backend").get<std::string>());
-            if (it == reports.end()) return bad("an image of backend " + i.at("backend").dump() + ", which the run does not list");
+            if (it == reports.end())
+                return bad("an image of backend " + i.at("backend").dump() +
+                           ", which the run does not list");
             it->second["images"].push_back(i);
         }
         for (const auto& [id, report] : reports) {

@@ -47,11 +47,11 @@ std::vector<BackendReport> join_reports(std::vector<BackendReport> parts);
 
 // What golden merge reads from one results folder.
 struct ResultsFolder {
-    std::string folder;                  // as given
-    std::string goldens;                 // the goldens folder the run compared against
-    std::optional<ShardSpec> shard;      // when the run was one shard of several
+    std::string folder;              // as given
+    std::string goldens;             // the goldens folder the run compared against
+    std::optional<ShardSpec> shard;  // when the run was one shard of several
     bool finished = false;
-    std::string interrupted;             // "SIGINT", "SIGTERM" or ""
+    std::string interrupted;  // "SIGINT", "SIGTERM" or ""
     std::vector<std::string> orphans;
     bool strict = false;
     double seconds = 0;

@@ -31,13 +31,23 @@ struct Degrees {
 
 constexpr Radians::Radians(Degrees d) : value(d.value * (std::numbers::pi / 180.0)) {}
 
-constexpr double to_radians(double degrees) { return degrees * (std::numbers::pi / 180.0); }
-constexpr double to_degrees(double radians) { return radians * (180.0 / std::numbers::pi); }
+constexpr double to_radians(double degrees) {
+    return degrees * (std::numbers::pi / 180.0);
+}
+constexpr double to_degrees(double radians) {
+    return radians * (180.0 / std::numbers::pi);
+}
 
 namespace literals {
-constexpr Degrees operator""_deg(long double v) { return Degrees(static_cast<double>(v)); }
-constexpr Degrees operator""_deg(unsigned long long v) { return Degrees(static_cast<double>(v)); }
-constexpr Radians operator""_rad(long double v) { return Radians(static_cast<double>(v)); }
+constexpr Degrees operator""_deg(long double v) {
+    return Degrees(static_cast<double>(v));
+}
+constexpr Degrees operator""_deg(unsigned long long v) {
+    return Degrees(static_cast<double>(v));
+}
+constexpr Radians operator""_rad(long double v) {
+    return Radians(static_cast<double>(v));
+}
 }  // namespace literals
 
 }  // namespace attitude

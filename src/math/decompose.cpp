@@ -20,7 +20,8 @@ std::optional<AffineDecomposition> decompose_affine(const Mat4& m, AxisOrder ord
         if (!(d.scale[j] > 0)) return std::nullopt;
     }
     if (a.determinant() < 0) d.scale.z = -d.scale.z;
-    const double smax = std::fmax(std::fabs(d.scale.x), std::fmax(std::fabs(d.scale.y), std::fabs(d.scale.z)));
+    const double smax =
+        std::fmax(std::fabs(d.scale.x), std::fmax(std::fabs(d.scale.y), std::fabs(d.scale.z)));
     d.uniform_scale = std::fabs(d.scale.x - d.scale.y) <= 1e-9 * smax &&
                       std::fabs(d.scale.y - d.scale.z) <= 1e-9 * smax;
 

@@ -9,11 +9,11 @@
 namespace attitude {
 
 struct AffineDecomposition {
-    Vec3 translation;   // the last column (Eq 2.21)
-    Vec3 scale;         // per object axis, applied before the rotation
+    Vec3 translation;            // the last column (Eq 2.21)
+    Vec3 scale;                  // per object axis, applied before the rotation
     bool uniform_scale = false;  // all three equal within 1e-9 relative
-    Mat3 rotation;      // orthonormalised
-    FixedAngles angles; // rotation as fixed angles in the requested order
+    Mat3 rotation;               // orthonormalised
+    FixedAngles angles;          // rotation as fixed angles in the requested order
     // ‖RᵀR − I‖_F of the 3x3 part with the scale divided out, before
     // orthonormalising: zero for translate * rotate * scale, larger when the
     // matrix holds a shear (a scale after a rotation) that no
@@ -28,7 +28,8 @@ struct AffineDecomposition {
 // rotation.) A negative determinant (a mirror) puts the sign on the z scale.
 // Empty when the last row is not (0, 0, 0, 1), an element is not finite, or a
 // column is zero.
-std::optional<AffineDecomposition> decompose_affine(const Mat4& m, AxisOrder order = AxisOrder::xyz());
+std::optional<AffineDecomposition> decompose_affine(const Mat4& m,
+                                                    AxisOrder order = AxisOrder::xyz());
 
 // The inverse: translation(t) * rotation * scale(s).
 Mat4 compose_affine(Vec3 translation, const Mat3& rotation, Vec3 scale);

@@ -9,14 +9,22 @@ namespace attitude {
 
 std::string_view method_id(Method m) {
     switch (m) {
-        case Method::MatrixLerp: return "matrix";
-        case Method::FixedLerp: return "fixed";
-        case Method::AxisAngleLerp: return "axis-angle";
-        case Method::Slerp: return "slerp";
-        case Method::ExpMapLerp: return "expmap";
-        case Method::MatrixLerpOrtho: return "matrix-ortho";
-        case Method::EulerLerp: return "euler";
-        case Method::Nlerp: return "nlerp";
+        case Method::MatrixLerp:
+            return "matrix";
+        case Method::FixedLerp:
+            return "fixed";
+        case Method::AxisAngleLerp:
+            return "axis-angle";
+        case Method::Slerp:
+            return "slerp";
+        case Method::ExpMapLerp:
+            return "expmap";
+        case Method::MatrixLerpOrtho:
+            return "matrix-ortho";
+        case Method::EulerLerp:
+            return "euler";
+        case Method::Nlerp:
+            return "nlerp";
     }
     return "?";
 }
@@ -28,8 +36,12 @@ std::optional<Method> parse_method(std::string_view id) {
 }
 
 namespace {
-double lerp(double a, double b, double t) { return (1.0 - t) * a + t * b; }
-Radians lerp(Radians a, Radians b, double t) { return Radians(lerp(a.value, b.value, t)); }
+double lerp(double a, double b, double t) {
+    return (1.0 - t) * a + t * b;
+}
+Radians lerp(Radians a, Radians b, double t) {
+    return Radians(lerp(a.value, b.value, t));
+}
 
 // Below this sin(Omega) slerp's quotient loses its digits (docs/conventions.md).
 constexpr double kSlerpEpsilon = 1e-9;
@@ -56,7 +68,8 @@ Quat slerp_oriented(Quat q0, Quat q1, double t) {
     // acos of the dot product is accurate away from +-1 (its error grows as
     // 1 / sqrt(1 - d^2)); near there the half-chord form keeps every digit.
     const double d = dot(q0, q1);
-    const double omega = std::fabs(d) < 0.9 ? std::acos(d) : 2.0 * std::atan2(norm(q1 - q0), norm(q1 + q0));
+    const double omega =
+        std::fabs(d) < 0.9 ? std::acos(d) : 2.0 * std::atan2(norm(q1 - q0), norm(q1 + q0));
     const double s = std::sin(omega);
     if (s < kSlerpEpsilon) {
         if (dot(q0, q1) > 0) return normalized((1.0 - t) * q0 + t * q1);
@@ -73,7 +86,9 @@ Quat nlerp_oriented(Quat q0, Quat q1, double t) {
 }
 }  // namespace
 
-Mat3 matrix_lerp(const Mat3& m0, const Mat3& m1, double t) { return (1.0 - t) * m0 + t * m1; }
+Mat3 matrix_lerp(const Mat3& m0, const Mat3& m1, double t) {
+    return (1.0 - t) * m0 + t * m1;
+}
 
 FixedAngles fixed_lerp(const FixedAngles& k0, const FixedAngles& k1, double t) {
     return {k0.order, lerp(k0.a, k1.a, t), lerp(k0.b, k1.b, t), lerp(k0.c, k1.c, t)};
@@ -103,14 +118,22 @@ AxisAngle axis_angle_lerp(const AxisAngle& k0, const AxisAngle& k1, double t) {
     return {axis, Radians(lerp(theta0, theta1, t))};
 }
 
-ExpMap expmap_lerp(const ExpMap& k0, const ExpMap& k1, double t) { return {lerp(k0.v, k1.v, t)}; }
+ExpMap expmap_lerp(const ExpMap& k0, const ExpMap& k1, double t) {
+    return {lerp(k0.v, k1.v, t)};
+}
 
-Quat slerp_as_given(Quat q0, Quat q1, double t) { return slerp_oriented(q0, q1, t); }
-Quat slerp(Quat q0, Quat q1, double t) { return slerp_oriented(q0, oriented(q0, q1, QuatPath::Shortest), t); }
+Quat slerp_as_given(Quat q0, Quat q1, double t) {
+    return slerp_oriented(q0, q1, t);
+}
+Quat slerp(Quat q0, Quat q1, double t) {
+    return slerp_oriented(q0, oriented(q0, q1, QuatPath::Shortest), t);
+}
 Quat slerp_long_way(Quat q0, Quat q1, double t) {
     return slerp_oriented(q0, oriented(q0, q1, QuatPath::LongWay), t);
 }
-Quat nlerp(Quat q0, Quat q1, double t) { return nlerp_oriented(q0, oriented(q0, q1, QuatPath::Shortest), t); }
+Quat nlerp(Quat q0, Quat q1, double t) {
+    return nlerp_oriented(q0, oriented(q0, q1, QuatPath::Shortest), t);
+}
 Quat nlerp_long_way(Quat q0, Quat q1, double t) {
     return nlerp_oriented(q0, oriented(q0, q1, QuatPath::LongWay), t);
 }
@@ -125,21 +148,25 @@ Interpolated interpolate(Method method, const Orientation& k0, const Orientation
             return {m, nearest.quat, nearest.unique};
         }
         case Method::FixedLerp:
-            return rotation(to_matrix(fixed_lerp(k0.fixed(options.order), k1.fixed(options.order), t)));
+            return rotation(
+                to_matrix(fixed_lerp(k0.fixed(options.order), k1.fixed(options.order), t)));
         case Method::EulerLerp:
-            return rotation(to_matrix(euler_lerp(k0.euler(options.order), k1.euler(options.order), t)));
+            return rotation(
+                to_matrix(euler_lerp(k0.euler(options.order), k1.euler(options.order), t)));
         case Method::AxisAngleLerp:
             return rotation(to_matrix(axis_angle_lerp(k0.axis_angle(), k1.axis_angle(), t)));
         case Method::ExpMapLerp:
             return rotation(to_matrix(expmap_lerp(k0.exp_map(), k1.exp_map(), t)));
         case Method::Slerp: {
-            const Quat q = options.path == QuatPath::Shortest ? slerp(k0.quat(), k1.quat(), t)
-                                                              : slerp_long_way(k0.quat(), k1.quat(), t);
+            const Quat q = options.path == QuatPath::Shortest
+                               ? slerp(k0.quat(), k1.quat(), t)
+                               : slerp_long_way(k0.quat(), k1.quat(), t);
             return {to_matrix(q), q, true};
         }
         case Method::Nlerp: {
-            const Quat q = options.path == QuatPath::Shortest ? nlerp(k0.quat(), k1.quat(), t)
-                                                              : nlerp_long_way(k0.quat(), k1.quat(), t);
+            const Quat q = options.path == QuatPath::Shortest
+                               ? nlerp(k0.quat(), k1.quat(), t)
+                               : nlerp_long_way(k0.quat(), k1.quat(), t);
             return {to_matrix(q), q, true};
         }
         case Method::MatrixLerpOrtho: {

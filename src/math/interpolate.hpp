@@ -25,8 +25,9 @@ enum class Method {
     Nlerp,            // "nlerp" (extra): normalised quaternion lerp
 };
 
-inline constexpr std::array<Method, 5> kFiveMethods = {
-    Method::MatrixLerp, Method::FixedLerp, Method::AxisAngleLerp, Method::Slerp, Method::ExpMapLerp};
+inline constexpr std::array<Method, 5> kFiveMethods = {Method::MatrixLerp, Method::FixedLerp,
+                                                       Method::AxisAngleLerp, Method::Slerp,
+                                                       Method::ExpMapLerp};
 inline constexpr std::array<Method, 8> kAllMethods = {
     Method::MatrixLerp, Method::FixedLerp,       Method::AxisAngleLerp, Method::Slerp,
     Method::ExpMapLerp, Method::MatrixLerpOrtho, Method::EulerLerp,     Method::Nlerp};
@@ -43,8 +44,8 @@ struct InterpolationOptions {
 
 // What a method produced at one t.
 struct Interpolated {
-    Mat3 matrix;                        // the raw result; a rotation except for MatrixLerp
-    Quat quat;                          // see docs/conventions.md, "Reported quantities"
+    Mat3 matrix;                          // the raw result; a rotation except for MatrixLerp
+    Quat quat;                            // see docs/conventions.md, "Reported quantities"
     bool nearest_rotation_unique = true;  // MatrixLerp only
 };
 

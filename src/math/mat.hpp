@@ -37,7 +37,8 @@ struct Mat3T {
     constexpr Mat3T transposed() const {
         Mat3T a;
         for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) a.m[i][j] = m[j][i];
+            for (int j = 0; j < 3; ++j)
+                a.m[i][j] = m[j][i];
         return a;
     }
     constexpr T trace() const { return m[0][0] + m[1][1] + m[2][2]; }
@@ -60,14 +61,16 @@ struct Mat3T {
     friend constexpr Mat3T operator+(const Mat3T& a, const Mat3T& b) {
         Mat3T c;
         for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) c.m[i][j] = a.m[i][j] + b.m[i][j];
+            for (int j = 0; j < 3; ++j)
+                c.m[i][j] = a.m[i][j] + b.m[i][j];
         return c;
     }
     friend constexpr Mat3T operator-(const Mat3T& a, const Mat3T& b) { return a + T(-1) * b; }
     friend constexpr Mat3T operator*(T s, const Mat3T& a) {
         Mat3T c;
         for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) c.m[i][j] = s * a.m[i][j];
+            for (int j = 0; j < 3; ++j)
+                c.m[i][j] = s * a.m[i][j];
         return c;
     }
     friend constexpr bool operator==(const Mat3T&, const Mat3T&) = default;
@@ -79,14 +82,16 @@ struct Mat4T {
 
     static constexpr Mat4T identity() {
         Mat4T a;
-        for (int i = 0; i < 4; ++i) a.m[i][i] = 1;
+        for (int i = 0; i < 4; ++i)
+            a.m[i][i] = 1;
         return a;
     }
     // An affine transform: the 3x3 part, then the translation (Eq 2.9).
     static constexpr Mat4T affine(const Mat3T<T>& r, Vec3T<T> t = {}) {
         Mat4T a = identity();
         for (int i = 0; i < 3; ++i) {
-            for (int j = 0; j < 3; ++j) a.m[i][j] = r.m[i][j];
+            for (int j = 0; j < 3; ++j)
+                a.m[i][j] = r.m[i][j];
             a.m[i][3] = t[i];
         }
         return a;
@@ -99,7 +104,8 @@ struct Mat4T {
     constexpr Mat3T<T> upper3x3() const {
         Mat3T<T> a;
         for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) a.m[i][j] = m[i][j];
+            for (int j = 0; j < 3; ++j)
+                a.m[i][j] = m[i][j];
         return a;
     }
     constexpr Vec3T<T> translation_part() const { return {m[0][3], m[1][3], m[2][3]}; }
@@ -107,14 +113,16 @@ struct Mat4T {
     constexpr Mat4T transposed() const {
         Mat4T a;
         for (int i = 0; i < 4; ++i)
-            for (int j = 0; j < 4; ++j) a.m[i][j] = m[j][i];
+            for (int j = 0; j < 4; ++j)
+                a.m[i][j] = m[j][i];
         return a;
     }
     // What glUniformMatrix4fv(..., GL_FALSE, ...) and a std140 mat4 expect.
     constexpr std::array<float, 16> to_column_major_float() const {
         std::array<float, 16> out{};
         for (int j = 0; j < 4; ++j)
-            for (int i = 0; i < 4; ++i) out[static_cast<size_t>(j * 4 + i)] = static_cast<float>(m[i][j]);
+            for (int i = 0; i < 4; ++i)
+                out[static_cast<size_t>(j * 4 + i)] = static_cast<float>(m[i][j]);
         return out;
     }
 
@@ -123,7 +131,8 @@ struct Mat4T {
         for (int i = 0; i < 4; ++i)
             for (int j = 0; j < 4; ++j) {
                 T s{};
-                for (int k = 0; k < 4; ++k) s += a.m[i][k] * b.m[k][j];
+                for (int k = 0; k < 4; ++k)
+                    s += a.m[i][k] * b.m[k][j];
                 c.m[i][j] = s;
             }
         return c;
@@ -135,7 +144,9 @@ struct Mat4T {
         return r;
     }
     // A point (w = 1) through an affine transform.
-    constexpr Vec3T<T> transform_point(Vec3T<T> p) const { return (*this * Vec4T<T>{p.x, p.y, p.z, 1}).xyz(); }
+    constexpr Vec3T<T> transform_point(Vec3T<T> p) const {
+        return (*this * Vec4T<T>{p.x, p.y, p.z, 1}).xyz();
+    }
     friend constexpr bool operator==(const Mat4T&, const Mat4T&) = default;
 };
 
@@ -155,7 +166,8 @@ template <class T>
 T frobenius_norm(const Mat3T<T>& a) {
     T s{};
     for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) s += a.m[i][j] * a.m[i][j];
+        for (int j = 0; j < 3; ++j)
+            s += a.m[i][j] * a.m[i][j];
     return std::sqrt(s);
 }
 
@@ -169,7 +181,8 @@ template <class T>
 T max_abs_difference(const Mat3T<T>& a, const Mat3T<T>& b) {
     T d{};
     for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) d = std::fmax(d, std::fabs(a.m[i][j] - b.m[i][j]));
+        for (int j = 0; j < 3; ++j)
+            d = std::fmax(d, std::fabs(a.m[i][j] - b.m[i][j]));
     return d;
 }
 
@@ -185,7 +198,8 @@ template <class To, class From>
 constexpr Mat3T<To> cast(const Mat3T<From>& a) {
     Mat3T<To> b;
     for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) b.m[i][j] = static_cast<To>(a.m[i][j]);
+        for (int j = 0; j < 3; ++j)
+            b.m[i][j] = static_cast<To>(a.m[i][j]);
     return b;
 }
 

@@ -13,13 +13,20 @@ Overloaded(F...) -> Overloaded<F...>;
 
 std::string_view representation_name(Representation r) {
     switch (r) {
-        case Representation::Fixed: return "fixed";
-        case Representation::Euler: return "euler";
-        case Representation::AxisAngle: return "axis";
-        case Representation::Quaternion: return "quat";
-        case Representation::ExpMap: return "exp";
-        case Representation::Matrix: return "matrix";
-        case Representation::Look: return "look";
+        case Representation::Fixed:
+            return "fixed";
+        case Representation::Euler:
+            return "euler";
+        case Representation::AxisAngle:
+            return "axis";
+        case Representation::Quaternion:
+            return "quat";
+        case Representation::ExpMap:
+            return "exp";
+        case Representation::Matrix:
+            return "matrix";
+        case Representation::Look:
+            return "look";
     }
     return "?";
 }

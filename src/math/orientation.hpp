@@ -25,8 +25,9 @@ enum class Representation { Fixed, Euler, AxisAngle, Quaternion, ExpMap, Matrix,
 std::string_view representation_name(Representation r);
 
 class Orientation {
-public:
-    using Form = std::variant<FixedAngles, EulerAngles, AxisAngle, Quat, ExpMap, Mat3, DirectionCosines>;
+  public:
+    using Form =
+        std::variant<FixedAngles, EulerAngles, AxisAngle, Quat, ExpMap, Mat3, DirectionCosines>;
 
     Orientation() : form_(Quat::identity()) {}
     Orientation(Form form);  // NOLINT: every authored form is an orientation
@@ -42,10 +43,10 @@ public:
 
     FixedAngles fixed(AxisOrder order) const;  // authored numbers when they are in this order
     EulerAngles euler(AxisOrder order) const;
-    AxisAngle axis_angle() const;              // authored, or canonical
-    ExpMap exp_map() const;                    // authored reduced to |v| <= pi, or canonical
+    AxisAngle axis_angle() const;  // authored, or canonical
+    ExpMap exp_map() const;        // authored reduced to |v| <= pi, or canonical
 
-private:
+  private:
     Form form_;
     Mat3 matrix_;
     Quat quat_;

@@ -8,7 +8,9 @@ namespace attitude {
 namespace {
 constexpr double kDegenerateUp = 1e-9;  // |w x UP| < this |w| |UP|
 
-bool finite(Vec3 v) { return is_finite(v); }
+bool finite(Vec3 v) {
+    return is_finite(v);
+}
 
 // The world axis least parallel to w; ties go to z, then x, then y so that
 // looking straight down with y up puts world +z at the top of the image.
@@ -22,7 +24,8 @@ Vec3 fallback_up(Vec3 w) {
 
 std::optional<ViewBasis> view_basis(const Observer& observer, std::optional<Vec3> previous_u) {
     if (!finite(observer.eye) || !finite(observer.coi)) return std::nullopt;
-    const auto w = unit_vector(observer.coi - observer.eye);  // empty if equal, or too far apart for double
+    const auto w =
+        unit_vector(observer.coi - observer.eye);  // empty if equal, or too far apart for double
     if (!w) return std::nullopt;
     ViewBasis b;
     b.w = *w;

@@ -31,8 +31,8 @@ struct Observer {
 // The observer's left-handed frame: u right, v up, w along the view.
 struct ViewBasis {
     Vec3 u, v, w;
-    Vec3 up_used;               // the hint actually used
-    bool degenerate_up = false; // the hint was (nearly) parallel to w and was replaced
+    Vec3 up_used;                // the hint actually used
+    bool degenerate_up = false;  // the hint was (nearly) parallel to w and was replaced
 };
 
 // Eqs 2.1 and 2.2: w = COI - EYE, u = w x UP, v = u x w, normalised. When UP is
@@ -53,7 +53,7 @@ enum class FovAxis { Vertical, Horizontal };
 struct Perspective {
     Radians angle_of_view;  // full angle, along `axis`
     FovAxis axis = FovAxis::Vertical;
-    double aspect = 1.0;    // width / height
+    double aspect = 1.0;  // width / height
     double near = 0.1;
     double far = 100.0;
 };

@@ -17,12 +17,20 @@ struct Quat {
     static constexpr Quat pure(Vec3 v) { return {0, v.x, v.y, v.z}; }
 
     constexpr Vec3 vector() const { return {x, y, z}; }
-    constexpr double operator[](int i) const { return i == 0 ? w : (i == 1 ? x : (i == 2 ? y : z)); }
+    constexpr double operator[](int i) const {
+        return i == 0 ? w : (i == 1 ? x : (i == 2 ? y : z));
+    }
 
-    friend constexpr Quat operator+(Quat a, Quat b) { return {a.w + b.w, a.x + b.x, a.y + b.y, a.z + b.z}; }
-    friend constexpr Quat operator-(Quat a, Quat b) { return {a.w - b.w, a.x - b.x, a.y - b.y, a.z - b.z}; }
+    friend constexpr Quat operator+(Quat a, Quat b) {
+        return {a.w + b.w, a.x + b.x, a.y + b.y, a.z + b.z};
+    }
+    friend constexpr Quat operator-(Quat a, Quat b) {
+        return {a.w - b.w, a.x - b.x, a.y - b.y, a.z - b.z};
+    }
     friend constexpr Quat operator-(Quat a) { return {-a.w, -a.x, -a.y, -a.z}; }
-    friend constexpr Quat operator*(double s, Quat a) { return {s * a.w, s * a.x, s * a.y, s * a.z}; }
+    friend constexpr Quat operator*(double s, Quat a) {
+        return {s * a.w, s * a.x, s * a.y, s * a.z};
+    }
 
     // Eq 2.24: [s1, v1][s2, v2] = [s1 s2 - v1.v2, s1 v2 + s2 v1 + v1 x v2].
     // Associative, not commutative.
@@ -34,22 +42,36 @@ struct Quat {
     friend constexpr bool operator==(Quat, Quat) = default;
 };
 
-constexpr double dot(Quat a, Quat b) { return a.w * b.w + a.x * b.x + a.y * b.y + a.z * b.z; }
-inline double norm(Quat q) { return std::sqrt(dot(q, q)); }
-constexpr Quat conjugate(Quat q) { return {q.w, -q.x, -q.y, -q.z}; }
+constexpr double dot(Quat a, Quat b) {
+    return a.w * b.w + a.x * b.x + a.y * b.y + a.z * b.z;
+}
+inline double norm(Quat q) {
+    return std::sqrt(dot(q, q));
+}
+constexpr Quat conjugate(Quat q) {
+    return {q.w, -q.x, -q.y, -q.z};
+}
 
 // Eq 2.27: q^-1 = [s, -v] / ‖q‖². Caller guarantees q != 0.
-constexpr Quat inverted(Quat q) { return (1.0 / dot(q, q)) * conjugate(q); }
+constexpr Quat inverted(Quat q) {
+    return (1.0 / dot(q, q)) * conjugate(q);
+}
 
 // Eq 2.28. Caller guarantees q != 0.
-inline Quat normalized(Quat q) { return (1.0 / norm(q)) * q; }
+inline Quat normalized(Quat q) {
+    return (1.0 / norm(q)) * q;
+}
 
 // Eq 2.31: Rot_q(v) = q [0, v] q^-1. Any non-zero scalar multiple of q gives the
 // same result because the magnitude divides out.
-constexpr Vec3 rotate(Quat q, Vec3 v) { return (q * Quat::pure(v) * inverted(q)).vector(); }
+constexpr Vec3 rotate(Quat q, Vec3 v) {
+    return (q * Quat::pure(v) * inverted(q)).vector();
+}
 
 // Eq 2.32: rotating by p, then by q, is rotating by the product qp.
-constexpr Quat then(Quat first, Quat second) { return second * first; }
+constexpr Quat then(Quat first, Quat second) {
+    return second * first;
+}
 
 // q and -q are the same rotation (Eq 2.30); this picks the one with w >= 0, and
 // for w == 0 the one whose first non-zero vector component is positive, so that

@@ -9,13 +9,17 @@ namespace attitude {
 
 namespace {
 
-constexpr int index(Axis a) { return static_cast<int>(a); }
+constexpr int index(Axis a) {
+    return static_cast<int>(a);
+}
 
 // +1 when (i, j) is a cyclic pair (x then y, y then z, z then x), -1 otherwise.
 // Extraction formulas for the other orders are the xyz (or xyx) ones with the
 // axes renamed and this sign applied to the entries that change sign under an
 // odd permutation.
-constexpr double parity(int i, int j) { return ((j - i + 3) % 3 == 1) ? 1.0 : -1.0; }
+constexpr double parity(int i, int j) {
+    return ((j - i + 3) % 3 == 1) ? 1.0 : -1.0;
+}
 
 constexpr double kGimbalEpsilon = 1e-10;  // docs/conventions.md
 
@@ -34,10 +38,14 @@ std::optional<AxisOrder> AxisOrder::parse(std::string_view name) {
     AxisOrder order;
     for (size_t k = 0; k < 3; ++k) {
         const char ch = name[k];
-        if (ch == 'x' || ch == 'X') order.axes[k] = Axis::X;
-        else if (ch == 'y' || ch == 'Y') order.axes[k] = Axis::Y;
-        else if (ch == 'z' || ch == 'Z') order.axes[k] = Axis::Z;
-        else return std::nullopt;
+        if (ch == 'x' || ch == 'X')
+            order.axes[k] = Axis::X;
+        else if (ch == 'y' || ch == 'Y')
+            order.axes[k] = Axis::Y;
+        else if (ch == 'z' || ch == 'Z')
+            order.axes[k] = Axis::Z;
+        else
+            return std::nullopt;
     }
     if (order.axes[0] == order.axes[1] || order.axes[1] == order.axes[2]) return std::nullopt;
     return order;
@@ -48,7 +56,8 @@ const std::array<AxisOrder, 12>& AxisOrder::all() {
         std::array<AxisOrder, 12> out{};
         const char* names[] = {"xyz", "xzy", "yxz", "yzx", "zxy", "zyx",
                                "xyx", "xzx", "yxy", "yzy", "zxz", "zyz"};
-        for (size_t k = 0; k < 12; ++k) out[k] = *parse(names[k]);
+        for (size_t k = 0; k < 12; ++k)
+            out[k] = *parse(names[k]);
         return out;
     }();
     return orders;
@@ -56,16 +65,20 @@ const std::array<AxisOrder, 12>& AxisOrder::all() {
 
 std::string AxisOrder::name() const {
     std::string s(3, 'x');
-    for (size_t k = 0; k < 3; ++k) s[k] = "xyz"[index(axes[k])];
+    for (size_t k = 0; k < 3; ++k)
+        s[k] = "xyz"[index(axes[k])];
     return s;
 }
 
 Mat3 rotation_about(Axis axis, Radians angle) {
     const double c = std::cos(angle.value), s = std::sin(angle.value);
     switch (axis) {
-        case Axis::X: return Mat3::from_rows({1, 0, 0}, {0, c, -s}, {0, s, c});   // Eq 2.13
-        case Axis::Y: return Mat3::from_rows({c, 0, s}, {0, 1, 0}, {-s, 0, c});   // Eq 2.14
-        case Axis::Z: return Mat3::from_rows({c, -s, 0}, {s, c, 0}, {0, 0, 1});   // Eq 2.15
+        case Axis::X:
+            return Mat3::from_rows({1, 0, 0}, {0, c, -s}, {0, s, c});  // Eq 2.13
+        case Axis::Y:
+            return Mat3::from_rows({c, 0, s}, {0, 1, 0}, {-s, 0, c});  // Eq 2.14
+        case Axis::Z:
+            return Mat3::from_rows({c, -s, 0}, {s, c, 0}, {0, 0, 1});  // Eq 2.15
     }
     return Mat3::identity();
 }
@@ -88,13 +101,16 @@ Mat3 to_matrix(Quat q) {
     const double xx = s * q.x * q.x, yy = s * q.y * q.y, zz = s * q.z * q.z;
     const double xy = s * q.x * q.y, xz = s * q.x * q.z, yz = s * q.y * q.z;
     const double wx = s * q.w * q.x, wy = s * q.w * q.y, wz = s * q.w * q.z;
-    return Mat3::from_rows({1 - yy - zz, xy - wz, xz + wy},
-                           {xy + wz, 1 - xx - zz, yz - wx},
+    return Mat3::from_rows({1 - yy - zz, xy - wz, xz + wy}, {xy + wz, 1 - xx - zz, yz - wx},
                            {xz - wy, yz + wx, 1 - xx - yy});
 }
 
-Mat3 to_matrix(const AxisAngle& aa) { return to_matrix(to_quat(aa)); }
-Mat3 to_matrix(const ExpMap& e) { return to_matrix(to_quat(e)); }
+Mat3 to_matrix(const AxisAngle& aa) {
+    return to_matrix(to_quat(aa));
+}
+Mat3 to_matrix(const ExpMap& e) {
+    return to_matrix(to_quat(e));
+}
 
 Quat to_quat(const AxisAngle& aa) {
     const Vec3 a = normalized(aa.axis);
@@ -125,10 +141,16 @@ Quat to_quat(const FixedAngles& f) {
            axis_quat(f.order.axes[0], f.a);
 }
 
-Quat to_quat(const EulerAngles& e) { return to_quat(to_fixed(e)); }
+Quat to_quat(const EulerAngles& e) {
+    return to_quat(to_fixed(e));
+}
 
-FixedAngles to_fixed(const EulerAngles& e) { return {e.order.reversed(), e.c, e.b, e.a}; }
-EulerAngles to_euler(const FixedAngles& f) { return {f.order.reversed(), f.c, f.b, f.a}; }
+FixedAngles to_fixed(const EulerAngles& e) {
+    return {e.order.reversed(), e.c, e.b, e.a};
+}
+EulerAngles to_euler(const FixedAngles& f) {
+    return {f.order.reversed(), f.c, f.b, f.a};
+}
 
 Quat quat_from_matrix(const Mat3& m) {
     // Shepperd (1978): compute the largest of 4w², 4x², 4y², 4z² from the
@@ -243,20 +265,22 @@ struct Eigen4 {
 
 Eigen4 jacobi_eigen(std::array<std::array<double, 4>, 4> a) {
     std::array<std::array<double, 4>, 4> v{};
-    for (int i = 0; i < 4; ++i) v[i][i] = 1.0;
+    for (int i = 0; i < 4; ++i)
+        v[i][i] = 1.0;
     for (int sweep = 0; sweep < 60; ++sweep) {
         double off = 0.0, diag = 0.0;
         for (int p = 0; p < 4; ++p) {
             diag += a[p][p] * a[p][p];
-            for (int q = p + 1; q < 4; ++q) off += a[p][q] * a[p][q];
+            for (int q = p + 1; q < 4; ++q)
+                off += a[p][q] * a[p][q];
         }
         if (off <= 1e-32 * diag || off == 0.0) break;
         for (int p = 0; p < 3; ++p) {
             for (int q = p + 1; q < 4; ++q) {
                 if (a[p][q] == 0.0) continue;
                 const double theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
-                const double t = (theta >= 0 ? 1.0 : -1.0) /
-                                 (std::fabs(theta) + std::sqrt(theta * theta + 1.0));
+                const double t =
+                    (theta >= 0 ? 1.0 : -1.0) / (std::fabs(theta) + std::sqrt(theta * theta + 1.0));
                 const double c = 1.0 / std::sqrt(t * t + 1.0), s = t * c;
                 for (int k = 0; k < 4; ++k) {  // columns p, q
                     const double akp = a[k][p], akq = a[k][q];
@@ -279,7 +303,8 @@ Eigen4 jacobi_eigen(std::array<std::array<double, 4>, 4> a) {
     Eigen4 out{};
     for (int k = 0; k < 4; ++k) {
         out.values[k] = a[k][k];
-        for (int i = 0; i < 4; ++i) out.vectors[k][i] = v[i][k];
+        for (int i = 0; i < 4; ++i)
+            out.vectors[k][i] = v[i][k];
     }
     return out;
 }
@@ -301,7 +326,8 @@ NearestRotation nearest_rotation(const Mat3& m) {
     const Eigen4 e = jacobi_eigen(b);
     const double top = *std::max_element(e.values.begin(), e.values.end());
     double scale = 0.0;
-    for (double lam : e.values) scale = std::max(scale, std::fabs(lam));
+    for (double lam : e.values)
+        scale = std::max(scale, std::fabs(lam));
     const double tie = 1e-9 * std::max(scale, 1e-300);
 
     // Among the eigenvectors of the top eigenvalue (several when there is a

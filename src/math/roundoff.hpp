@@ -21,7 +21,7 @@ enum class OrbitApproach {
 };
 
 struct OrbitSetup {
-    double orbit_radius = 10.0;       // the moon's centre starts at (r, 0, 0)
+    double orbit_radius = 10.0;  // the moon's centre starts at (r, 0, 0)
     double moon_radius = 1.0;
     // A ring of points in the moon's own xz plane: not the orbit's plane, so
     // that errors in x and y break its planarity (a rotation about z leaves z
@@ -29,15 +29,15 @@ struct OrbitSetup {
     int moon_points = 16;
     int frames_per_orbit = 360;
     long frames = 100000;
-    int sample_every = 1000;          // frames between measurements
+    int sample_every = 1000;                 // frames between measurements
     bool orthonormalize_each_frame = false;  // UpdateMatrix only: the chapter's cross-product fix
 };
 
 struct OrbitSample {
     long frame = 0;
-    double drift = 0;            // max distance of a point from its exact position
-    double coplanarity = 0;      // max distance of a point from the plane of the first three
-    double orthonormality = 0;   // ‖MᵀM − I‖_F of the rotation in use (0 for TransformPoints)
+    double drift = 0;           // max distance of a point from its exact position
+    double coplanarity = 0;     // max distance of a point from the plane of the first three
+    double orthonormality = 0;  // ‖MᵀM − I‖_F of the rotation in use (0 for TransformPoints)
 };
 
 namespace detail {
@@ -53,7 +53,8 @@ double coplanarity(const std::vector<Vec3T<T>>& p) {
     const auto d = [](Vec3T<T> v) { return Vec3T<double>{double(v.x), double(v.y), double(v.z)}; };
     const Vec3T<double> n = normalized(cross(d(p[1]) - a, d(p[2]) - a));
     double worst = 0;
-    for (const auto& q : p) worst = std::fmax(worst, std::fabs(dot(d(q) - a, n)));
+    for (const auto& q : p)
+        worst = std::fmax(worst, std::fabs(dot(d(q) - a, n)));
     return worst;
 }
 }  // namespace detail
@@ -86,20 +87,27 @@ namespace detail {
 // both drive it, so their numbers are the same numbers.
 template <class T>
 class OrbitRun {
-public:
+  public:
     using V = Vec3T<T>;
 
     OrbitRun(OrbitApproach approach, const OrbitSetup& s, const std::vector<Vec3T<double>>& extra)
-        : approach_(approach), s_(s), offset_{T(s.orbit_radius), T(0), T(0)},
-          delta_(T(2.0 * std::numbers::pi / s.frames_per_orbit)), step_(rotation_z(delta_)) {
-        for (int k = 0; k < s.moon_points; ++k) {  // the moon around its own centre, in its xz plane
+        : approach_(approach),
+          s_(s),
+          offset_{T(s.orbit_radius), T(0), T(0)},
+          delta_(T(2.0 * std::numbers::pi / s.frames_per_orbit)),
+          step_(rotation_z(delta_)) {
+        for (int k = 0; k < s.moon_points;
+             ++k) {  // the moon around its own centre, in its xz plane
             const double a = 2.0 * std::numbers::pi * k / s.moon_points;
-            object_.push_back({T(s.moon_radius * std::cos(a)), T(0), T(s.moon_radius * std::sin(a))});
+            object_.push_back(
+                {T(s.moon_radius * std::cos(a)), T(0), T(s.moon_radius * std::sin(a))});
         }
         ring_count_ = object_.size();
-        for (const auto& p : extra) object_.push_back({T(p.x), T(p.y), T(p.z)});
+        for (const auto& p : extra)
+            object_.push_back({T(p.x), T(p.y), T(p.z)});
         world_.resize(object_.size());
-        for (size_t k = 0; k < object_.size(); ++k) world_[k] = object_[k] + offset_;
+        for (size_t k = 0; k < object_.size(); ++k)
+            world_[k] = object_[k] + offset_;
     }
 
     // Frame `frame` (1, 2, ...); the world points are brought up to date only
@@ -108,12 +116,14 @@ public:
     void advance(bool need_points) {
         switch (approach_) {
             case OrbitApproach::TransformPoints:
-                for (auto& p : world_) p = step_ * p;
+                for (auto& p : world_)
+                    p = step_ * p;
                 break;
             case OrbitApproach::UpdateMatrix:
                 rotation_ = step_ * rotation_;
                 translation_ = step_ * translation_;
-                if (s_.orthonormalize_each_frame) rotation_ = orthonormalized_cross(rotation_).value_or(rotation_);
+                if (s_.orthonormalize_each_frame)
+                    rotation_ = orthonormalized_cross(rotation_).value_or(rotation_);
                 break;
             case OrbitApproach::RebuildFromAngle:
                 angle_ = angle_ + delta_;
@@ -122,7 +132,8 @@ public:
                 break;
         }
         if (need_points && approach_ != OrbitApproach::TransformPoints)
-            for (size_t k = 0; k < object_.size(); ++k) world_[k] = rotation_ * object_[k] + translation_;
+            for (size_t k = 0; k < object_.size(); ++k)
+                world_[k] = rotation_ * object_[k] + translation_;
     }
 
     // The exact position of object point k at `frame`, in long double from the
@@ -145,8 +156,8 @@ public:
     }
 
     long double exact_angle(long frame) const {
-        return 2.0L * std::numbers::pi_v<long double> * static_cast<long double>(frame % s_.frames_per_orbit) /
-               s_.frames_per_orbit;
+        return 2.0L * std::numbers::pi_v<long double> *
+               static_cast<long double>(frame % s_.frames_per_orbit) / s_.frames_per_orbit;
     }
 
     // The measures of OrbitSample over the ring, at `frame`; the ring's world
@@ -159,10 +170,11 @@ public:
             const long double dx = static_cast<long double>(world_[k].x) - e.x;
             const long double dy = static_cast<long double>(world_[k].y) - e.y;
             const long double dz = static_cast<long double>(world_[k].z) - e.z;
-            sample.drift = std::fmax(sample.drift, static_cast<double>(std::sqrt(dx * dx + dy * dy + dz * dz)));
+            sample.drift = std::fmax(sample.drift,
+                                     static_cast<double>(std::sqrt(dx * dx + dy * dy + dz * dz)));
         }
-        sample.coplanarity =
-            coplanarity(std::vector<V>(world_.begin(), world_.begin() + static_cast<std::ptrdiff_t>(ring_count_)));
+        sample.coplanarity = coplanarity(std::vector<V>(
+            world_.begin(), world_.begin() + static_cast<std::ptrdiff_t>(ring_count_)));
         if (approach_ != OrbitApproach::TransformPoints)
             sample.orthonormality = static_cast<double>(orthonormality_error(rotation_));
         return sample;
@@ -174,7 +186,8 @@ public:
         st.sample = measure(frame);
         const auto d = [](auto v) { return Vec3T<double>{double(v.x), double(v.y), double(v.z)}; };
         for (size_t k = 0; k < object_.size(); ++k) {
-            const Vec3T<double> e = d(exact(k, frame, k < ring_count_ ? nullptr : &extra[k - ring_count_]));
+            const Vec3T<double> e =
+                d(exact(k, frame, k < ring_count_ ? nullptr : &extra[k - ring_count_]));
             (k < ring_count_ ? st.ring : st.points).push_back(d(world_[k]));
             (k < ring_count_ ? st.exact_ring : st.exact_points).push_back(e);
         }
@@ -189,7 +202,7 @@ public:
         return st;
     }
 
-private:
+  private:
     OrbitApproach approach_;
     OrbitSetup s_;
     V offset_;
@@ -230,12 +243,14 @@ std::vector<OrbitState> run_orbit_states(OrbitApproach approach, const OrbitSetu
     detail::OrbitRun<T> run(approach, s, extra_points);
     std::vector<OrbitState> states;
     size_t next = 0;
-    for (; next < at_frames.size() && at_frames[next] <= 0; ++next) states.push_back(run.state(0, extra_points));
+    for (; next < at_frames.size() && at_frames[next] <= 0; ++next)
+        states.push_back(run.state(0, extra_points));
     const long last = at_frames.empty() ? 0 : std::min(at_frames.back(), s.frames);
     for (long frame = 1; frame <= last; ++frame) {
         const bool wanted = next < at_frames.size() && at_frames[next] == frame;
         run.advance(wanted);
-        for (; next < at_frames.size() && at_frames[next] == frame; ++next) states.push_back(run.state(frame, extra_points));
+        for (; next < at_frames.size() && at_frames[next] == frame; ++next)
+            states.push_back(run.state(frame, extra_points));
     }
     return states;
 }

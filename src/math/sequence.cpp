@@ -13,14 +13,22 @@ namespace attitude {
 
 std::string_view sequence_method_id(SequenceMethod m) {
     switch (m.curve) {
-        case Curve::Piecewise: return method_id(m.method);
-        case Curve::BezierSlerp: return "bezier-slerp";
-        case Curve::Squad: return "squad";
-        case Curve::RotationSpline: return "rotation-spline";
-        case Curve::FixedCatmullRom: return "fixed-catmull-rom";
-        case Curve::GltfStep: return "gltf-step";
-        case Curve::GltfLinear: return "gltf-linear";
-        case Curve::GltfCubicSpline: return "gltf-cubicspline";
+        case Curve::Piecewise:
+            return method_id(m.method);
+        case Curve::BezierSlerp:
+            return "bezier-slerp";
+        case Curve::Squad:
+            return "squad";
+        case Curve::RotationSpline:
+            return "rotation-spline";
+        case Curve::FixedCatmullRom:
+            return "fixed-catmull-rom";
+        case Curve::GltfStep:
+            return "gltf-step";
+        case Curve::GltfLinear:
+            return "gltf-linear";
+        case Curve::GltfCubicSpline:
+            return "gltf-cubicspline";
     }
     return "";
 }
@@ -33,17 +41,20 @@ std::optional<SequenceMethod> parse_sequence_method(std::string_view id) {
 }
 
 std::string sequence_problem(std::span<const Keyframe> keys) {
-    if (keys.size() < 2) return "a sequence needs at least two keys, not " + std::to_string(keys.size());
+    if (keys.size() < 2)
+        return "a sequence needs at least two keys, not " + std::to_string(keys.size());
     for (std::size_t i = 0; i < keys.size(); ++i) {
-        if (!std::isfinite(keys[i].time)) return "key " + std::to_string(i) + ": its time is not a finite number";
+        if (!std::isfinite(keys[i].time))
+            return "key " + std::to_string(i) + ": its time is not a finite number";
         if (i > 0 && !(keys[i].time > keys[i - 1].time))
-            return "key " + std::to_string(i) + ": its time is not after key " + std::to_string(i - 1) +
-                   "'s (times must increase strictly)";
+            return "key " + std::to_string(i) + ": its time is not after key " +
+                   std::to_string(i - 1) + "'s (times must increase strictly)";
         // Times so close that their difference loses every digit would make
         // u meaningless; the difference must stay a normal number.
-        if (i > 0 && !(keys[i].time - keys[i - 1].time >= 1e-12 * std::max(1.0, std::fabs(keys[i].time))))
-            return "key " + std::to_string(i) + ": its time is too close to key " + std::to_string(i - 1) +
-                   "'s to tell the segment apart";
+        if (i > 0 &&
+            !(keys[i].time - keys[i - 1].time >= 1e-12 * std::max(1.0, std::fabs(keys[i].time))))
+            return "key " + std::to_string(i) + ": its time is too close to key " +
+                   std::to_string(i - 1) + "'s to tell the segment apart";
     }
     return "";
 }
@@ -52,7 +63,9 @@ namespace {
 
 // SPEC section 9: Double(p, q) = 2 (p . q) q - p reflects p through q on the
 // unit sphere; Bisect(p, q) is the unit quaternion halfway between them.
-Quat double_through(Quat p, Quat q) { return 2.0 * dot(p, q) * q - p; }
+Quat double_through(Quat p, Quat q) {
+    return 2.0 * dot(p, q) * q - p;
+}
 Quat bisect(Quat p, Quat q, Quat fallback) {
     const Quat s = p + q;
     const double n = norm(s);
@@ -76,7 +89,9 @@ Quat quat_exp(Vec3 v) {
     return {std::cos(a), k * v.x, k * v.y, k * v.z};
 }
 
-Vec3 rotation_vector(Quat q) { return 2.0 * quat_log(q); }
+Vec3 rotation_vector(Quat q) {
+    return 2.0 * quat_log(q);
+}
 
 // ---- rotation-spline algebra ------------------------------------------------
 // For R(t) = R_i exp([theta(t)]x) the body angular rate is J_r(theta) theta',
@@ -121,7 +136,8 @@ Vec3 body_rate(Vec3 theta, Vec3 v) {
 }
 
 Mat3 jacobian_r(Vec3 theta) {
-    return Mat3::from_columns(body_rate(theta, {1, 0, 0}), body_rate(theta, {0, 1, 0}), body_rate(theta, {0, 0, 1}));
+    return Mat3::from_columns(body_rate(theta, {1, 0, 0}), body_rate(theta, {0, 1, 0}),
+                              body_rate(theta, {0, 0, 1}));
 }
 
 // d/dt (J_r(theta(t))) applied to v = theta'(t): the part of the body angular
@@ -136,7 +152,8 @@ Vec3 rate_change(Vec3 theta, Vec3 v) {
     const double dphi_over_phi_a = phi > 0 ? k.da / phi : -1.0 / 12.0;
     const double dphi_over_phi_b = phi > 0 ? k.db / phi : -1.0 / 60.0;
     const double tdv = dot(theta, v);
-    return -(dphi_over_phi_a * tdv) * tv + (dphi_over_phi_b * tdv) * cross(theta, tv) + k.b * cross(v, tv);
+    return -(dphi_over_phi_a * tdv) * tv + (dphi_over_phi_b * tdv) * cross(theta, tv) +
+           k.b * cross(v, tv);
 }
 
 Mat3 inverse(const Mat3& m) {
@@ -145,7 +162,9 @@ Mat3 inverse(const Mat3& m) {
     return (1.0 / det) * Mat3::from_rows(cross(c1, c2), cross(c2, c0), cross(c0, c1));
 }
 
-Mat3 scaled_identity(double s) { return s * Mat3::identity(); }
+Mat3 scaled_identity(double s) {
+    return s * Mat3::identity();
+}
 
 // Hermite basis on x in [0, 1] for p(0) = 0, p(1) = P, p'(0) = h m0,
 // p'(1) = h m1, differentiated by local time s = x h.
@@ -159,10 +178,12 @@ struct HermiteSegment {
     }
     Vec3 first(double x) const {
         const double x2 = x * x;
-        return (1.0 / h) * ((3 * x2 - 4 * x + 1) * h * m0 + (-6 * x2 + 6 * x) * theta_end + (3 * x2 - 2 * x) * h * m1);
+        return (1.0 / h) * ((3 * x2 - 4 * x + 1) * h * m0 + (-6 * x2 + 6 * x) * theta_end +
+                            (3 * x2 - 2 * x) * h * m1);
     }
     Vec3 second(double x) const {
-        return (1.0 / (h * h)) * ((6 * x - 4) * h * m0 + (-12 * x + 6) * theta_end + (6 * x - 2) * h * m1);
+        return (1.0 / (h * h)) *
+               ((6 * x - 4) * h * m0 + (-12 * x + 6) * theta_end + (6 * x - 2) * h * m1);
     }
 };
 
@@ -170,7 +191,8 @@ struct HermiteSegment {
 
 // ---- Sequence ----------------------------------------------------------------
 
-Sequence::Sequence(std::vector<Keyframe> keys, InterpolationOptions options, std::vector<CubicTangents> tangents)
+Sequence::Sequence(std::vector<Keyframe> keys, InterpolationOptions options,
+                   std::vector<CubicTangents> tangents)
     : keys_(std::move(keys)), options_(options), tangents_(std::move(tangents)) {
     // Signs (SPEC section 9): each quaternion on the side of the previous one
     // that the path asks for.
@@ -248,15 +270,18 @@ void Sequence::prepare_rotation_spline() {
     spline_iterations_ = 0;
     const auto end_slopes = [&] {
         spline_end_slopes_.resize(segments);
-        for (std::size_t k = 0; k < segments; ++k) spline_end_slopes_[k] = j_inv[k] * spline_rates_[k + 1];
+        for (std::size_t k = 0; k < segments; ++k)
+            spline_end_slopes_[k] = j_inv[k] * spline_rates_[k + 1];
     };
     if (n < 3) return end_slopes();
     const std::size_t m = n - 2;  // unknowns w_1 .. w_{n-2}
     auto& w = spline_rates_;
     const auto residual = [&](std::size_t k) {  // k = 1 .. n-2
         return (2.0 / h[k - 1]) * (j[k - 1] * w[k - 1]) + (4.0 / h[k - 1] + 4.0 / h[k]) * w[k] +
-               (2.0 / h[k]) * (j_inv[k] * w[k + 1]) + rate_change(spline_theta_[k - 1], j_inv[k - 1] * w[k]) -
-               (6.0 / (h[k - 1] * h[k - 1])) * spline_theta_[k - 1] - (6.0 / (h[k] * h[k])) * spline_theta_[k];
+               (2.0 / h[k]) * (j_inv[k] * w[k + 1]) +
+               rate_change(spline_theta_[k - 1], j_inv[k - 1] * w[k]) -
+               (6.0 / (h[k - 1] * h[k - 1])) * spline_theta_[k - 1] -
+               (6.0 / (h[k] * h[k])) * spline_theta_[k];
     };
     std::vector<Mat3> lower(m), diag(m), upper(m);
     std::vector<Vec3> rhs(m);
@@ -268,10 +293,12 @@ void Sequence::prepare_rotation_spline() {
             upper[r] = (2.0 / h[k]) * j_inv[k];
             const Vec3 v = j_inv[k - 1] * w[k];
             const Vec3 theta = spline_theta_[k - 1];
-            const Mat3 dq = Mat3::from_columns(
-                0.5 * (rate_change(theta, v + Vec3{1, 0, 0}) - rate_change(theta, v - Vec3{1, 0, 0})),
-                0.5 * (rate_change(theta, v + Vec3{0, 1, 0}) - rate_change(theta, v - Vec3{0, 1, 0})),
-                0.5 * (rate_change(theta, v + Vec3{0, 0, 1}) - rate_change(theta, v - Vec3{0, 0, 1})));
+            const Mat3 dq = Mat3::from_columns(0.5 * (rate_change(theta, v + Vec3{1, 0, 0}) -
+                                                      rate_change(theta, v - Vec3{1, 0, 0})),
+                                               0.5 * (rate_change(theta, v + Vec3{0, 1, 0}) -
+                                                      rate_change(theta, v - Vec3{0, 1, 0})),
+                                               0.5 * (rate_change(theta, v + Vec3{0, 0, 1}) -
+                                                      rate_change(theta, v - Vec3{0, 0, 1})));
             diag[r] = scaled_identity(4.0 / h[k - 1] + 4.0 / h[k]) + dq * j_inv[k - 1];
             rhs[r] = -residual(k);
         }
@@ -283,14 +310,16 @@ void Sequence::prepare_rotation_spline() {
         }
         std::vector<Vec3> step(m);
         step[m - 1] = inverse(diag[m - 1]) * rhs[m - 1];
-        for (std::size_t r = m - 1; r-- > 0;) step[r] = inverse(diag[r]) * (rhs[r] - upper[r] * step[r + 1]);
+        for (std::size_t r = m - 1; r-- > 0;)
+            step[r] = inverse(diag[r]) * (rhs[r] - upper[r] * step[r + 1]);
         double change = 0, size = 0;
         for (std::size_t r = 0; r < m; ++r) {
             w[r + 1] += step[r];
             change = std::max(change, length(step[r]));
             size = std::max(size, length(w[r + 1]));
         }
-        if (!(change > 1e-15 * (1.0 + size))) break;  // converged (or not a number: stop either way)
+        if (!(change > 1e-15 * (1.0 + size)))
+            break;  // converged (or not a number: stop either way)
     }
     end_slopes();
 }
@@ -311,7 +340,8 @@ void Sequence::prepare_fixed_angles() {
     for (std::size_t i = 0; i < n; ++i) {
         const std::size_t lo = i == 0 ? 0 : i - 1, hi = i + 1 == n ? n - 1 : i + 1;
         for (int c = 0; c < 3; ++c)
-            tangents3_[i][c] = (angles_[hi][c] - angles_[lo][c]) / (keys_[hi].time - keys_[lo].time);
+            tangents3_[i][c] =
+                (angles_[hi][c] - angles_[lo][c]) / (keys_[hi].time - keys_[lo].time);
     }
 }
 
@@ -326,15 +356,19 @@ Interpolated Sequence::segment_value(SequenceMethod m, std::size_t i, double u) 
     const auto of_quat = [](Quat q) { return Interpolated{to_matrix(q), q, true}; };
     const Quat q0 = quats_[i], q1 = quats_[i + 1];
     switch (m.curve) {
-        case Curve::Piecewise: return interpolate(m.method, keys_[i].key, keys_[i + 1].key, u, options_);
+        case Curve::Piecewise:
+            return interpolate(m.method, keys_[i].key, keys_[i + 1].key, u, options_);
         case Curve::BezierSlerp: {
             // de Casteljau on (q_i, a_i, b_{i+1}, q_{i+1}) with slerp.
-            const Quat p01 = slerp_as_given(q0, bezier_a_[i], u), p12 = slerp_as_given(bezier_a_[i], bezier_b_[i + 1], u),
+            const Quat p01 = slerp_as_given(q0, bezier_a_[i], u),
+                       p12 = slerp_as_given(bezier_a_[i], bezier_b_[i + 1], u),
                        p23 = slerp_as_given(bezier_b_[i + 1], q1, u);
-            return of_quat(slerp_as_given(slerp_as_given(p01, p12, u), slerp_as_given(p12, p23, u), u));
+            return of_quat(
+                slerp_as_given(slerp_as_given(p01, p12, u), slerp_as_given(p12, p23, u), u));
         }
         case Curve::Squad:
-            return of_quat(slerp_as_given(slerp_as_given(q0, q1, u), slerp_as_given(squad_s_[i], squad_s_[i + 1], u),
+            return of_quat(slerp_as_given(slerp_as_given(q0, q1, u),
+                                          slerp_as_given(squad_s_[i], squad_s_[i + 1], u),
                                           2.0 * u * (1.0 - u)));
         case Curve::RotationSpline: {
             const HermiteSegment seg{spline_theta_[i], spline_rates_[i], spline_end_slopes_[i],
@@ -344,19 +378,23 @@ Interpolated Sequence::segment_value(SequenceMethod m, std::size_t i, double u) 
         case Curve::FixedCatmullRom: {
             const double h = keys_[i + 1].time - keys_[i].time;
             const double u2 = u * u, u3 = u2 * u;
-            const double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2, h11 = u3 - u2;
+            const double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2,
+                         h11 = u3 - u2;
             std::array<double, 3> a{};
             for (int c = 0; c < 3; ++c)
                 a[c] = h00 * angles_[i][c] + h10 * h * tangents3_[i][c] + h01 * angles_[i + 1][c] +
                        h11 * h * tangents3_[i + 1][c];
-            return of_quat(canonical(to_quat(FixedAngles{options_.order, Radians(a[0]), Radians(a[1]), Radians(a[2])})));
+            return of_quat(canonical(
+                to_quat(FixedAngles{options_.order, Radians(a[0]), Radians(a[1]), Radians(a[2])})));
         }
         case Curve::GltfStep: {
             // The value of the key the segment starts at (the last key's at the end).
-            const Quat q = u >= 1.0 && i + 2 == keys_.size() ? keys_[i + 1].key.quat() : keys_[i].key.quat();
+            const Quat q =
+                u >= 1.0 && i + 2 == keys_.size() ? keys_[i + 1].key.quat() : keys_[i].key.quat();
             return of_quat(q);
         }
-        case Curve::GltfLinear: return of_quat(slerp(keys_[i].key.quat(), keys_[i + 1].key.quat(), u));
+        case Curve::GltfLinear:
+            return of_quat(slerp(keys_[i].key.quat(), keys_[i + 1].key.quat(), u));
         case Curve::GltfCubicSpline: {
             // glTF 2.0, Appendix C: Hermite on the stored 4-vectors with the
             // tangents scaled by the segment's duration, then normalised.
@@ -364,7 +402,8 @@ Interpolated Sequence::segment_value(SequenceMethod m, std::size_t i, double u) 
             const double u2 = u * u, u3 = u2 * u;
             const Quat out = tangents_.empty() ? Quat{0, 0, 0, 0} : tangents_[i].out;
             const Quat in = tangents_.empty() ? Quat{0, 0, 0, 0} : tangents_[i + 1].in;
-            const Quat v = (2 * u3 - 3 * u2 + 1) * keys_[i].key.quat() + ((u3 - 2 * u2 + u) * h) * out +
+            const Quat v = (2 * u3 - 3 * u2 + 1) * keys_[i].key.quat() +
+                           ((u3 - 2 * u2 + u) * h) * out +
                            (-2 * u3 + 3 * u2) * keys_[i + 1].key.quat() + ((u3 - u2) * h) * in;
             const double len = norm(v);
             return of_quat(len > 0 ? (1.0 / len) * v : keys_[i].key.quat());
@@ -376,14 +415,16 @@ Interpolated Sequence::segment_value(SequenceMethod m, std::size_t i, double u) 
 Interpolated Sequence::value(SequenceMethod m, double time) const {
     time = std::clamp(time, start_time(), end_time());
     const std::size_t i = segment_at(time);
-    const double u = time == end_time() ? 1.0 : (time - keys_[i].time) / (keys_[i + 1].time - keys_[i].time);
+    const double u =
+        time == end_time() ? 1.0 : (time - keys_[i].time) / (keys_[i + 1].time - keys_[i].time);
     return segment_value(m, i, u);
 }
 
 SequenceSample Sequence::sample(SequenceMethod m, double time) const {
     time = std::clamp(time, start_time(), end_time());
     const std::size_t i = segment_at(time);
-    const double u = time == end_time() ? 1.0 : (time - keys_[i].time) / (keys_[i + 1].time - keys_[i].time);
+    const double u =
+        time == end_time() ? 1.0 : (time - keys_[i].time) / (keys_[i + 1].time - keys_[i].time);
     SequenceSample s = sample_segment(m, i, u);
     s.time = time;
     return s;
@@ -402,8 +443,8 @@ SequenceSample Sequence::sample_segment(SequenceMethod m, std::size_t segment, d
         s.derivative = Derivative::Analytic;
         return s;
     }
-    const bool slerp_segment = m.curve == Curve::GltfLinear ||
-                               (m.curve == Curve::Piecewise && m.method == Method::Slerp);
+    const bool slerp_segment =
+        m.curve == Curve::GltfLinear || (m.curve == Curve::Piecewise && m.method == Method::Slerp);
     if (slerp_segment) {
         // Slerp turns at a constant rate about a fixed world axis: the
         // rotation vector of q1 q0^-1 over the duration. (A full turn between
@@ -414,7 +455,8 @@ SequenceSample Sequence::sample_segment(SequenceMethod m, std::size_t segment, d
         const double d = dot(q0, q1);
         if (path == QuatPath::Shortest ? d < 0 : d > 0) q1 = -q1;
         const Quat relative = q1 * conjugate(q0);
-        const double angle = 2.0 * std::atan2(length(relative.vector()), relative.w);  // up to a full turn
+        const double angle =
+            2.0 * std::atan2(length(relative.vector()), relative.w);  // up to a full turn
         if (angle < 2.0 * std::numbers::pi - 1e-6) {
             const Vec3 rv = rotation_vector(relative);
             s.angular_velocity = (1.0 / h) * rv;

@@ -52,9 +52,9 @@ struct SequenceMethod {
     friend bool operator==(const SequenceMethod&, const SequenceMethod&) = default;
 };
 
-inline constexpr std::array<Curve, 7> kCurves = {Curve::BezierSlerp, Curve::Squad,    Curve::RotationSpline,
-                                                Curve::FixedCatmullRom, Curve::GltfStep, Curve::GltfLinear,
-                                                Curve::GltfCubicSpline};
+inline constexpr std::array<Curve, 7> kCurves = {
+    Curve::BezierSlerp, Curve::Squad,      Curve::RotationSpline, Curve::FixedCatmullRom,
+    Curve::GltfStep,    Curve::GltfLinear, Curve::GltfCubicSpline};
 
 // The id of a piecewise method is its method's ("slerp"); a curve's is the
 // one listed with Curve.
@@ -87,14 +87,15 @@ struct SequenceSample {
 std::string sequence_problem(std::span<const Keyframe> keys);
 
 class Sequence {
-public:
+  public:
     // `keys` must pass sequence_problem; `tangents` is empty or has one entry
     // per key (for gltf-cubicspline). With QuatPath::LongWay every segment of
     // the quaternion curves goes the long way (consecutive quaternions are
     // put in opposite hemispheres, q_{i+1} . q_i <= 0); rotation-spline,
     // defined on rotation matrices through the principal logarithm, and
     // fixed-catmull-rom, on angles, do not depend on it.
-    Sequence(std::vector<Keyframe> keys, InterpolationOptions options = {}, std::vector<CubicTangents> tangents = {});
+    Sequence(std::vector<Keyframe> keys, InterpolationOptions options = {},
+             std::vector<CubicTangents> tangents = {});
 
     const std::vector<Keyframe>& keys() const { return keys_; }
     const InterpolationOptions& options() const { return options_; }
@@ -125,7 +126,7 @@ public:
     // segment, so that both sides of an interior key can be compared.
     SequenceSample sample_segment(SequenceMethod m, std::size_t segment, double u) const;
 
-private:
+  private:
     Interpolated segment_value(SequenceMethod m, std::size_t i, double u) const;
     void prepare_bezier();
     void prepare_squad();
@@ -136,14 +137,14 @@ private:
     InterpolationOptions options_;
     std::vector<CubicTangents> tangents_;
     std::vector<Quat> quats_;
-    std::vector<Quat> bezier_a_, bezier_b_;        // Shoemake's inner control points
-    std::vector<Quat> squad_s_;                    // squad's s_i
-    std::vector<Vec3> spline_theta_;               // per segment: log(R_i^-1 R_{i+1}) as a rotation vector
-    std::vector<Vec3> spline_rates_;               // per key: body angular rate
-    std::vector<Vec3> spline_end_slopes_;          // per segment: theta'(h) = J_r(Theta)^-1 w_{i+1}
+    std::vector<Quat> bezier_a_, bezier_b_;  // Shoemake's inner control points
+    std::vector<Quat> squad_s_;              // squad's s_i
+    std::vector<Vec3> spline_theta_;       // per segment: log(R_i^-1 R_{i+1}) as a rotation vector
+    std::vector<Vec3> spline_rates_;       // per key: body angular rate
+    std::vector<Vec3> spline_end_slopes_;  // per segment: theta'(h) = J_r(Theta)^-1 w_{i+1}
     int spline_iterations_ = 0;
-    std::vector<std::array<double, 3>> angles_;    // fixed angles, unwrapped (radians)
-    std::vector<std::array<double, 3>> tangents3_; // their Catmull-Rom tangents per unit time
+    std::vector<std::array<double, 3>> angles_;     // fixed angles, unwrapped (radians)
+    std::vector<std::array<double, 3>> tangents3_;  // their Catmull-Rom tangents per unit time
 };
 
 }  // namespace attitude

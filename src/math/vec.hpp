@@ -40,7 +40,9 @@ using Vec3 = Vec3T<double>;
 using Vec4 = Vec4T<double>;
 
 template <class T>
-constexpr T dot(Vec3T<T> a, Vec3T<T> b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+constexpr T dot(Vec3T<T> a, Vec3T<T> b) {
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
 
 template <class T>
 constexpr Vec3T<T> cross(Vec3T<T> a, Vec3T<T> b) {
@@ -50,11 +52,15 @@ constexpr Vec3T<T> cross(Vec3T<T> a, Vec3T<T> b) {
 // hypot-free on purpose: for the lengths here (unit-ish vectors, world
 // coordinates) overflow is not a concern and sqrt of the sum is faster.
 template <class T>
-T length(Vec3T<T> a) { return std::sqrt(dot(a, a)); }
+T length(Vec3T<T> a) {
+    return std::sqrt(dot(a, a));
+}
 
 // Returns a / |a|; the caller checks the length first where it can be zero.
 template <class T>
-Vec3T<T> normalized(Vec3T<T> a) { return (T(1) / length(a)) * a; }
+Vec3T<T> normalized(Vec3T<T> a) {
+    return (T(1) / length(a)) * a;
+}
 
 // a / |a| for any finite non-zero a: dividing by the largest component first
 // keeps |a|² from overflowing (components near 1e200) or underflowing (near
@@ -68,9 +74,13 @@ std::optional<Vec3T<T>> unit_vector(Vec3T<T> a) {
 }
 
 template <class T>
-bool is_finite(Vec3T<T> a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); }
+bool is_finite(Vec3T<T> a) {
+    return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
+}
 
 template <class T>
-constexpr Vec3T<T> lerp(Vec3T<T> a, Vec3T<T> b, T t) { return (T(1) - t) * a + t * b; }
+constexpr Vec3T<T> lerp(Vec3T<T> a, Vec3T<T> b, T t) {
+    return (T(1) - t) * a + t * b;
+}
 
 }  // namespace attitude

@@ -29,10 +29,14 @@ std::optional<AnimationKind> animation_kind(const std::string& extension) {
 
 const char* extension_of(AnimationKind kind) {
     switch (kind) {
-        case AnimationKind::Mp4: return ".mp4";
-        case AnimationKind::WebM: return ".webm";
-        case AnimationKind::Gif: return ".gif";
-        case AnimationKind::Apng: return ".apng";
+        case AnimationKind::Mp4:
+            return ".mp4";
+        case AnimationKind::WebM:
+            return ".webm";
+        case AnimationKind::Gif:
+            return ".gif";
+        case AnimationKind::Apng:
+            return ".apng";
     }
     return "";
 }
@@ -41,9 +45,12 @@ Result<bool> check_settings(const AnimationSettings& s) {
     if (s.width < 2 || s.height < 2 || s.width > 8192 || s.height > 8192)
         return error("a clip of " + std::to_string(s.width) + "x" + std::to_string(s.height) +
                      " (each side must be 2 to 8192 pixels)");
-    if (!(s.fps > 0) || s.fps > 240) return error("a frame rate outside (0, 240] frames per second");
+    if (!(s.fps > 0) || s.fps > 240)
+        return error("a frame rate outside (0, 240] frames per second");
     if (s.transparent && s.kind == AnimationKind::Mp4)
-        return error("H.264 video (.mp4) has no transparency; write .webm, .apng or .gif, or give a background");
+        return error(
+            "H.264 video (.mp4) has no transparency; write .webm, .apng or .gif, or give a "
+            "background");
     return true;
 }
 
@@ -52,7 +59,9 @@ std::vector<std::string> media_module_candidates() {
     if (const char* env = std::getenv("ATTITUDE_MEDIA_MODULE"); env && *env) return {env};
     std::error_code ec;
     const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-    if (!ec) found.push_back((exe.parent_path() / ATTITUDE_MEDIA_MODULE_FROM_BIN).lexically_normal().string());
+    if (!ec)
+        found.push_back(
+            (exe.parent_path() / ATTITUDE_MEDIA_MODULE_FROM_BIN).lexically_normal().string());
     found.push_back(ATTITUDE_BUILD_MEDIA_MODULE);
     return found;
 }
@@ -85,7 +94,8 @@ MediaEntryPoint entry_point(std::string& why_not) {
         void* module = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
         if (!module) {
             const char* why = ::dlerror();
-            tried += (tried.empty() ? "" : "; ") + std::string(why ? why : path + ": cannot be loaded");
+            tried +=
+                (tried.empty() ? "" : "; ") + std::string(why ? why : path + ": cannot be loaded");
             continue;
         }
         entry = reinterpret_cast<MediaEntryPoint>(::dlsym(module, kMediaEntryPoint));
@@ -93,14 +103,16 @@ MediaEntryPoint entry_point(std::string& why_not) {
         tried += (tried.empty() ? "" : "; ") + path + ": has no " + kMediaEntryPoint;
     }
     failure = "attitude's video writer (attitude-media.so) cannot be loaded (" + tried +
-              "); it needs FFmpeg's libraries: apt-get install libavcodec59 libavformat59 libavfilter8 libswscale6";
+              "); it needs FFmpeg's libraries: apt-get install libavcodec59 libavformat59 "
+              "libavfilter8 libswscale6";
     why_not = failure;
     return nullptr;
 }
 
 }  // namespace
 
-Result<std::unique_ptr<AnimationWriter>> open_animation(const std::string& path, const AnimationSettings& settings) {
+Result<std::unique_ptr<AnimationWriter>> open_animation(const std::string& path,
+                                                        const AnimationSettings& settings) {
     if (auto ok = check_settings(settings); !ok) return error(path + ": " + ok.error().message);
     std::string why_not;
     const MediaEntryPoint entry = entry_point(why_not);

@@ -49,7 +49,7 @@ struct AnimationSettings {
     int width = 0, height = 0;  // every frame's size
     double fps = 30;            // (0, 240]
     bool transparent = false;   // frames carry alpha that matters (refused for .mp4)
-    std::string software;       // the container's "encoder"/comment metadata, when it has such a field
+    std::string software;  // the container's "encoder"/comment metadata, when it has such a field
 };
 
 // Why `settings` cannot be written, or true: a size (at least 2x2, at most
@@ -58,7 +58,7 @@ struct AnimationSettings {
 Result<bool> check_settings(const AnimationSettings& settings);
 
 class AnimationWriter {
-public:
+  public:
     virtual ~AnimationWriter() = default;
     AnimationWriter(const AnimationWriter&) = delete;
     AnimationWriter& operator=(const AnimationWriter&) = delete;
@@ -71,7 +71,7 @@ public:
     virtual Result<bool> finish() = 0;
     virtual int frames_added() const = 0;
 
-protected:
+  protected:
     AnimationWriter() = default;
 };
 
@@ -79,7 +79,8 @@ protected:
 // file beside it, the encoder and the container's header. Errors name
 // `path`; a module that cannot be loaded is named with what dlopen said and
 // what to install.
-Result<std::unique_ptr<AnimationWriter>> open_animation(const std::string& path, const AnimationSettings& settings);
+Result<std::unique_ptr<AnimationWriter>> open_animation(const std::string& path,
+                                                        const AnimationSettings& settings);
 
 // Where open_animation looks for the module, in order: $ATTITUDE_MEDIA_MODULE
 // when set and not empty; PREFIX/lib/attitude/attitude-media.so beside an
@@ -95,7 +96,8 @@ struct OpenedWriter {
 };
 // The module exports one C symbol of this type, named kMediaEntryPoint. The
 // module and the program are built together, so C++ types may cross.
-using MediaEntryPoint = void (*)(const char* path, const AnimationSettings* settings, OpenedWriter* out);
+using MediaEntryPoint = void (*)(const char* path, const AnimationSettings* settings,
+                                 OpenedWriter* out);
 inline constexpr const char* kMediaEntryPoint = "attitude_media_open_v1";
 
 }  // namespace attitude::media

@@ -9,8 +9,6 @@
 //   DirectWriter           .mp4, .webm, .apng: each frame converted (libswscale) and encoded
 //   GifWriter              .gif: frames spooled to an unlinked temporary file while
 //                          palettegen sees them, then paletteuse and the GIF encoder
-#include "media/animation.hpp"
-
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -23,6 +21,7 @@
 #include <cstring>
 
 #include "core/atomic_file.hpp"
+#include "media/animation.hpp"
 
 extern "C" {
 #include <libavcodec/avcodec.h>
@@ -75,30 +74,42 @@ std::string ff_error(int code) {
 
 const char* muxer_name(AnimationKind k) {
     switch (k) {
-        case AnimationKind::Mp4: return "mp4";
-        case AnimationKind::WebM: return "webm";
-        case AnimationKind::Gif: return "gif";
-        case AnimationKind::Apng: return "apng";
+        case AnimationKind::Mp4:
+            return "mp4";
+        case AnimationKind::WebM:
+            return "webm";
+        case AnimationKind::Gif:
+            return "gif";
+        case AnimationKind::Apng:
+            return "apng";
     }
     return "";
 }
 
 const char* encoder_name(AnimationKind k) {
     switch (k) {
-        case AnimationKind::Mp4: return "libx264";
-        case AnimationKind::WebM: return "libvpx-vp9";
-        case AnimationKind::Gif: return "gif";
-        case AnimationKind::Apng: return "apng";
+        case AnimationKind::Mp4:
+            return "libx264";
+        case AnimationKind::WebM:
+            return "libvpx-vp9";
+        case AnimationKind::Gif:
+            return "gif";
+        case AnimationKind::Apng:
+            return "apng";
     }
     return "";
 }
 
 AVPixelFormat encoded_format(const AnimationSettings& s) {
     switch (s.kind) {
-        case AnimationKind::Mp4: return AV_PIX_FMT_YUV420P;
-        case AnimationKind::WebM: return s.transparent ? AV_PIX_FMT_YUVA420P : AV_PIX_FMT_YUV420P;
-        case AnimationKind::Gif: return AV_PIX_FMT_PAL8;
-        case AnimationKind::Apng: return s.transparent ? AV_PIX_FMT_RGBA : AV_PIX_FMT_RGB24;
+        case AnimationKind::Mp4:
+            return AV_PIX_FMT_YUV420P;
+        case AnimationKind::WebM:
+            return s.transparent ? AV_PIX_FMT_YUVA420P : AV_PIX_FMT_YUV420P;
+        case AnimationKind::Gif:
+            return AV_PIX_FMT_PAL8;
+        case AnimationKind::Apng:
+            return s.transparent ? AV_PIX_FMT_RGBA : AV_PIX_FMT_RGB24;
     }
     return AV_PIX_FMT_NONE;
 }
@@ -115,7 +126,7 @@ Result<FfFrame> new_frame(AVPixelFormat format, int width, int height) {
 // The temporary file beside the path, the muxer writing into it and one
 // stream with its encoder. Everything it says names the path.
 class Output {
-public:
+  public:
     ~Output() {
         if (format_ && format_->pb) avio_closep(&format_->pb);
         if (!temporary_.empty()) ::unlink(temporary_.c_str());
@@ -138,12 +149,15 @@ public:
         temporary_ = temporary;
 
         AVFormatContext* f = nullptr;
-        if (const int r = avformat_alloc_output_context2(&f, nullptr, muxer_name(s.kind), temporary.c_str()); r < 0)
+        if (const int r =
+                avformat_alloc_output_context2(&f, nullptr, muxer_name(s.kind), temporary.c_str());
+            r < 0)
             return fail(ff_error(r));
         format_.reset(f);
         const AVCodec* codec = avcodec_find_encoder_by_name(encoder_name(s.kind));
         if (!codec)
-            return fail(std::string("this FFmpeg has no ") + encoder_name(s.kind) + " encoder (Debian's libavcodec59 has)");
+            return fail(std::string("this FFmpeg has no ") + encoder_name(s.kind) +
+                        " encoder (Debian's libavcodec59 has)");
         codec_.reset(avcodec_alloc_context3(codec));
         if (!codec_) return fail("out of memory");
         AVCodecContext* c = codec_.get();
@@ -180,8 +194,11 @@ public:
                 av_dict_set(&options, "cpu-used", "8", 0);
                 av_dict_set(&options, "row-mt", "1", 0);
                 break;
-            case AnimationKind::Apng: av_dict_set(&options, "pred", "paeth", 0); break;
-            case AnimationKind::Gif: break;
+            case AnimationKind::Apng:
+                av_dict_set(&options, "pred", "paeth", 0);
+                break;
+            case AnimationKind::Gif:
+                break;
         }
         const int opened = avcodec_open2(c, codec, &options);
         av_dict_free(&options);
@@ -191,10 +208,12 @@ public:
         if (!stream_) return fail("out of memory");
         stream_->time_base = c->time_base;
         stream_->avg_frame_rate = c->framerate;
-        if (const int r = avcodec_parameters_from_context(stream_->codecpar, c); r < 0) return fail(ff_error(r));
+        if (const int r = avcodec_parameters_from_context(stream_->codecpar, c); r < 0)
+            return fail(ff_error(r));
         if (!s.software.empty()) av_dict_set(&format_->metadata, "comment", s.software.c_str(), 0);
 
-        if (const int r = avio_open(&format_->pb, temporary.c_str(), AVIO_FLAG_WRITE); r < 0) return fail(ff_error(r));
+        if (const int r = avio_open(&format_->pb, temporary.c_str(), AVIO_FLAG_WRITE); r < 0)
+            return fail(ff_error(r));
         AVDictionary* muxing = nullptr;
         if (s.kind == AnimationKind::Mp4) av_dict_set(&muxing, "movflags", "+faststart", 0);
         if (s.kind == AnimationKind::Apng) av_dict_set(&muxing, "plays", "0", 0);
@@ -219,7 +238,8 @@ public:
             if (packet_->duration == 0) packet_->duration = 1;
             av_packet_rescale_ts(packet_.get(), codec_->time_base, stream_->time_base);
             packet_->stream_index = stream_->index;
-            if (const int w = av_interleaved_write_frame(format_.get(), packet_.get()); w < 0) return fail(ff_error(w));
+            if (const int w = av_interleaved_write_frame(format_.get(), packet_.get()); w < 0)
+                return fail(ff_error(w));
         }
     }
 
@@ -234,9 +254,11 @@ public:
         return true;
     }
 
-    Error fail(const std::string& why) const { return error(path_ + ": cannot write (" + why + ")"); }
+    Error fail(const std::string& why) const {
+        return error(path_ + ": cannot write (" + why + ")");
+    }
 
-private:
+  private:
     std::string path_, temporary_;
     FfFormat format_;
     FfCodec codec_;
@@ -248,21 +270,22 @@ private:
 // sRGB RGBA rows into `frame` (any format libswscale converts to), BT.709
 // coefficients for YUV, the source full range and the video limited range.
 Result<FfSws> converter(int width, int height, AVPixelFormat to) {
-    FfSws sws(sws_getContext(width, height, AV_PIX_FMT_RGBA, width, height, to, SWS_BICUBIC | SWS_ACCURATE_RND,
-                             nullptr, nullptr, nullptr));
-    if (!sws) return error("libswscale cannot convert RGBA to " + std::string(av_get_pix_fmt_name(to)));
+    FfSws sws(sws_getContext(width, height, AV_PIX_FMT_RGBA, width, height, to,
+                             SWS_BICUBIC | SWS_ACCURATE_RND, nullptr, nullptr, nullptr));
+    if (!sws)
+        return error("libswscale cannot convert RGBA to " + std::string(av_get_pix_fmt_name(to)));
     const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
     sws_setColorspaceDetails(sws.get(), bt709, 1, bt709, 0, 0, 1 << 16, 1 << 16);
     return sws;
 }
 
 Error wrong_size(const render::Image& frame, const AnimationSettings& s) {
-    return error("a frame of " + std::to_string(frame.width) + "x" + std::to_string(frame.height) + " in a clip of " +
-                 std::to_string(s.width) + "x" + std::to_string(s.height));
+    return error("a frame of " + std::to_string(frame.width) + "x" + std::to_string(frame.height) +
+                 " in a clip of " + std::to_string(s.width) + "x" + std::to_string(s.height));
 }
 
 class DirectWriter final : public AnimationWriter {
-public:
+  public:
     Result<bool> start(const std::string& path, const AnimationSettings& s) {
         settings_ = s;
         // yuv420p halves the chroma: H.264 wants an even size.
@@ -304,15 +327,18 @@ public:
 
     int frames_added() const override { return frames_; }
 
-private:
+  private:
     // The frame with its last column and row repeated up to the encoded size.
     render::Image padded(const render::Image& frame) const {
         render::Image out;
         out.width = encoded_width_, out.height = encoded_height_;
-        out.rgba.resize(static_cast<std::size_t>(out.width) * static_cast<std::size_t>(out.height) * 4);
+        out.rgba.resize(static_cast<std::size_t>(out.width) * static_cast<std::size_t>(out.height) *
+                        4);
         for (int y = 0; y < out.height; ++y)
             for (int x = 0; x < out.width; ++x)
-                std::memcpy(out.pixel(x, y), frame.pixel(std::min(x, frame.width - 1), std::min(y, frame.height - 1)), 4);
+                std::memcpy(
+                    out.pixel(x, y),
+                    frame.pixel(std::min(x, frame.width - 1), std::min(y, frame.height - 1)), 4);
         return out;
     }
 
@@ -333,33 +359,38 @@ struct Graph {
 };
 
 // Sources of (format, width, height) each, into `filter` with `args`, out to the sink.
-Result<Graph> filter_graph(const std::vector<std::array<int, 3>>& inputs, AVRational time_base, const char* filter,
-                           const std::string& args) {
+Result<Graph> filter_graph(const std::vector<std::array<int, 3>>& inputs, AVRational time_base,
+                           const char* filter, const std::string& args) {
     Graph g;
     g.graph.reset(avfilter_graph_alloc());
     if (!g.graph) return error("out of memory");
     // One thread: the shot renders the next frame on the other core.
     g.graph->nb_threads = 1;
     AVFilterContext* middle = nullptr;
-    int r = avfilter_graph_create_filter(&middle, avfilter_get_by_name(filter), filter, args.c_str(), nullptr,
-                                         g.graph.get());
+    int r = avfilter_graph_create_filter(&middle, avfilter_get_by_name(filter), filter,
+                                         args.c_str(), nullptr, g.graph.get());
     if (r < 0) return error(std::string(filter) + ": " + ff_error(r));
     for (std::size_t i = 0; i < inputs.size(); ++i) {
-        const std::string source_args = "video_size=" + std::to_string(inputs[i][1]) + "x" + std::to_string(inputs[i][2]) +
-                                        ":pix_fmt=" + std::to_string(inputs[i][0]) + ":time_base=" +
-                                        std::to_string(time_base.num) + "/" + std::to_string(time_base.den) +
-                                        ":pixel_aspect=1/1";
+        const std::string source_args = "video_size=" + std::to_string(inputs[i][1]) + "x" +
+                                        std::to_string(inputs[i][2]) +
+                                        ":pix_fmt=" + std::to_string(inputs[i][0]) +
+                                        ":time_base=" + std::to_string(time_base.num) + "/" +
+                                        std::to_string(time_base.den) + ":pixel_aspect=1/1";
         AVFilterContext* source = nullptr;
-        r = avfilter_graph_create_filter(&source, avfilter_get_by_name("buffer"), ("in" + std::to_string(i)).c_str(),
-                                         source_args.c_str(), nullptr, g.graph.get());
+        r = avfilter_graph_create_filter(&source, avfilter_get_by_name("buffer"),
+                                         ("in" + std::to_string(i)).c_str(), source_args.c_str(),
+                                         nullptr, g.graph.get());
         if (r < 0) return error("buffer: " + ff_error(r));
-        if ((r = avfilter_link(source, 0, middle, static_cast<unsigned>(i))) < 0) return error(ff_error(r));
+        if ((r = avfilter_link(source, 0, middle, static_cast<unsigned>(i))) < 0)
+            return error(ff_error(r));
         g.sources.push_back(source);
     }
-    r = avfilter_graph_create_filter(&g.sink, avfilter_get_by_name("buffersink"), "out", nullptr, nullptr, g.graph.get());
+    r = avfilter_graph_create_filter(&g.sink, avfilter_get_by_name("buffersink"), "out", nullptr,
+                                     nullptr, g.graph.get());
     if (r < 0) return error("buffersink: " + ff_error(r));
     if ((r = avfilter_link(middle, 0, g.sink, 0)) < 0) return error(ff_error(r));
-    if ((r = avfilter_graph_config(g.graph.get(), nullptr)) < 0) return error(std::string(filter) + ": " + ff_error(r));
+    if ((r = avfilter_graph_config(g.graph.get(), nullptr)) < 0)
+        return error(std::string(filter) + ": " + ff_error(r));
     return g;
 }
 
@@ -367,19 +398,21 @@ Result<Graph> filter_graph(const std::vector<std::array<int, 3>>& inputs, AVRati
 Result<FfFrame> rgba_frame(const render::Image& image, std::int64_t pts) {
     auto f = new_frame(AV_PIX_FMT_RGBA, image.width, image.height);
     if (!f) return f;
-    av_image_copy_plane((*f)->data[0], (*f)->linesize[0], image.rgba.data(), image.width * 4, image.width * 4,
-                        image.height);
+    av_image_copy_plane((*f)->data[0], (*f)->linesize[0], image.rgba.data(), image.width * 4,
+                        image.width * 4, image.height);
     (*f)->pts = pts;
     return f;
 }
 
 class GifWriter final : public AnimationWriter {
-public:
+  public:
     Result<bool> start(const std::string& path, const AnimationSettings& s) {
         settings_ = s;
         if (auto ok = output_.open(path, s, s.width, s.height); !ok) return ok;
         spool_.reset(std::tmpfile());
-        if (!spool_) return output_.fail(std::string("no temporary file for the frames (") + std::strerror(errno) + ")");
+        if (!spool_)
+            return output_.fail(std::string("no temporary file for the frames (") +
+                                std::strerror(errno) + ")");
         // The whole clip's colours in one palette; a clear entry only when
         // the image is transparent (else all 256 are colours).
         auto g = filter_graph({{AV_PIX_FMT_RGBA, s.width, s.height}}, time_base(), "palettegen",
@@ -395,11 +428,14 @@ public:
         if (frame.width != settings_.width || frame.height != settings_.height)
             return failed_ = true, output_.fail(wrong_size(frame, settings_).message);
         if (std::fwrite(frame.rgba.data(), 1, frame.rgba.size(), spool_.get()) != frame.rgba.size())
-            return failed_ = true, output_.fail("the frames' temporary file: " + std::string(std::strerror(errno)));
+            return failed_ = true,
+                   output_.fail("the frames' temporary file: " + std::string(std::strerror(errno)));
         auto f = rgba_frame(frame, frames_);
         if (!f) return failed_ = true, output_.fail(f.error().message);
         // Pushed through at once: palettegen keeps its histogram, not the frame.
-        if (const int r = av_buffersrc_add_frame_flags(palettegen_.sources[0], f->get(), AV_BUFFERSRC_FLAG_PUSH); r < 0)
+        if (const int r = av_buffersrc_add_frame_flags(palettegen_.sources[0], f->get(),
+                                                       AV_BUFFERSRC_FLAG_PUSH);
+            r < 0)
             return failed_ = true, output_.fail("palettegen: " + ff_error(r));
         ++frames_;
         return true;
@@ -412,7 +448,8 @@ public:
         if (!palette) return output_.fail(palette.error().message);
         auto g = filter_graph({{AV_PIX_FMT_RGBA, settings_.width, settings_.height},
                                {(*palette)->format, (*palette)->width, (*palette)->height}},
-                              time_base(), "paletteuse", "dither=sierra2_4a:diff_mode=rectangle:alpha_threshold=128");
+                              time_base(), "paletteuse",
+                              "dither=sierra2_4a:diff_mode=rectangle:alpha_threshold=128");
         if (!g) return output_.fail(g.error().message);
         (*palette)->pts = 0;
         if (const int r = av_buffersrc_add_frame(g->sources[1], palette->get()); r < 0)
@@ -422,10 +459,12 @@ public:
         std::rewind(spool_.get());
         render::Image frame;
         frame.width = settings_.width, frame.height = settings_.height;
-        frame.rgba.resize(static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height) * 4);
+        frame.rgba.resize(static_cast<std::size_t>(frame.width) *
+                          static_cast<std::size_t>(frame.height) * 4);
         for (int i = 0; i <= frames_; ++i) {
             if (i < frames_) {
-                if (std::fread(frame.rgba.data(), 1, frame.rgba.size(), spool_.get()) != frame.rgba.size())
+                if (std::fread(frame.rgba.data(), 1, frame.rgba.size(), spool_.get()) !=
+                    frame.rgba.size())
                     return output_.fail("the frames' temporary file could not be read back");
                 auto f = rgba_frame(frame, i);
                 if (!f) return output_.fail(f.error().message);
@@ -441,7 +480,7 @@ public:
 
     int frames_added() const override { return frames_; }
 
-private:
+  private:
     AVRational time_base() const { return av_inv_q(av_d2q(settings_.fps, 100000)); }
 
     Result<FfFrame> take_palette() {
@@ -481,7 +520,8 @@ private:
 
 // The module's entry point (media/animation.hpp: kMediaEntryPoint).
 extern "C" __attribute__((visibility("default"))) void attitude_media_open_v1(
-    const char* path, const attitude::media::AnimationSettings* settings, attitude::media::OpenedWriter* out) {
+    const char* path, const attitude::media::AnimationSettings* settings,
+    attitude::media::OpenedWriter* out) {
     using namespace attitude::media;
     av_log_set_level(AV_LOG_ERROR);  // the encoders' own chatter is not the user's business
     if (settings->kind == AnimationKind::Gif) {

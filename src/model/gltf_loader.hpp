@@ -30,8 +30,8 @@ struct LoaderLimits {
     std::uint32_t max_image_side = 16384;
     std::uint32_t max_json_depth = 64;
     std::uint32_t max_node_depth = 256;
-    std::uint64_t max_instances = 100'000;            // mesh instances in the scene
-    std::uint64_t max_animation_keys = 1'000'000;     // keys of each animation sampler
+    std::uint64_t max_instances = 100'000;         // mesh instances in the scene
+    std::uint64_t max_animation_keys = 1'000'000;  // keys of each animation sampler
 };
 
 // Set a limit from "NAME=VALUE" (the names are the field names above without
@@ -52,7 +52,8 @@ Result<Model> load_gltf(const std::string& path, const LoadOptions& options = {}
 // The same, for a file already in memory (the fuzzer's entry point). `folder`
 // is where its external files would live; empty means external files are
 // refused.
-Result<Model> load_gltf_from_memory(const std::uint8_t* data, std::size_t size, const std::string& name,
-                                    const std::string& folder, const LoadOptions& options = {});
+Result<Model> load_gltf_from_memory(const std::uint8_t* data, std::size_t size,
+                                    const std::string& name, const std::string& folder,
+                                    const LoadOptions& options = {});
 
 }  // namespace attitude::model

@@ -24,7 +24,8 @@ namespace attitude::model {
 // index of tinygltf's channel k of animation a (precheck_json). Errors
 // name the element: "meshes[0].primitives[1].indices (accessors[4]): ...".
 Result<Model> extract_model(const tinygltf::Model& g, const LoadOptions& o,
-                            const std::vector<std::vector<std::size_t>>& animation_channels, Model m);
+                            const std::vector<std::vector<std::size_t>>& animation_channels,
+                            Model m);
 
 // "123 bytes" under a MiB, else "1.5 MiB".
 inline std::string mib(std::uint64_t bytes) {
@@ -37,6 +38,8 @@ inline std::string mib(std::uint64_t bytes) {
 }
 
 // "accessors[3]".
-inline std::string idx(const char* array, std::size_t i) { return std::string(array) + "[" + std::to_string(i) + "]"; }
+inline std::string idx(const char* array, std::size_t i) {
+    return std::string(array) + "[" + std::to_string(i) + "]";
+}
 
 }  // namespace attitude::model

@@ -19,29 +19,29 @@ using Vec4f = std::array<float, 4>;
 struct Texture {
     std::string name;
     int width = 0, height = 0;
-    std::vector<std::uint8_t> rgba;  // width * height * 4, rows top to bottom
+    std::vector<std::uint8_t> rgba;         // width * height * 4, rows top to bottom
     bool repeat_s = true, repeat_t = true;  // glTF sampler wrap modes (REPEAT or clamp)
     bool mirror_s = false, mirror_t = false;
-    bool nearest = false;            // magnification filter NEAREST
+    bool nearest = false;  // magnification filter NEAREST
 };
 
 struct Material {
     std::string name;
-    Vec4f base_color{1, 1, 1, 1};   // baseColorFactor, linear
-    int base_color_texture = -1;    // index into Model::textures
-    int base_color_texcoord = 0;    // which TEXCOORD_n the texture reads
+    Vec4f base_color{1, 1, 1, 1};  // baseColorFactor, linear
+    int base_color_texture = -1;   // index into Model::textures
+    int base_color_texcoord = 0;   // which TEXCOORD_n the texture reads
     bool double_sided = false;
-    bool blend = false;             // alphaMode BLEND
+    bool blend = false;  // alphaMode BLEND
 };
 
 struct Primitive {
     std::vector<Vec3f> positions;
-    std::vector<Vec3f> normals;     // unit length, same count as positions
-    std::vector<Vec4f> colors;      // COLOR_0 as RGBA, or empty
-    std::vector<Vec2f> texcoords;   // the material's TEXCOORD_n, or empty
+    std::vector<Vec3f> normals;          // unit length, same count as positions
+    std::vector<Vec4f> colors;           // COLOR_0 as RGBA, or empty
+    std::vector<Vec2f> texcoords;        // the material's TEXCOORD_n, or empty
     std::vector<std::uint32_t> indices;  // triangle list, counter-clockwise front faces
-    int material = -1;              // index into Model::materials, -1 for the default
-    std::string source;             // "meshes[2].primitives[0]" under "nodes[5]"
+    int material = -1;                   // index into Model::materials, -1 for the default
+    std::string source;                  // "meshes[2].primitives[0]" under "nodes[5]"
 };
 
 struct Bounds {
@@ -55,11 +55,11 @@ struct Bounds {
 // strictly increasing, one value per key or three for CUBICSPLINE, values
 // non-zero and normalised) and in attitude's quaternion order w, x, y, z.
 struct RotationChannel {
-    std::string source;                 // "animations[0].channels[2]"
+    std::string source;  // "animations[0].channels[2]"
     int node = -1;
-    std::string node_name;              // "" when the node has none
-    std::string interpolation = "LINEAR";  // STEP, LINEAR or CUBICSPLINE
-    std::vector<double> times;          // seconds, strictly increasing
+    std::string node_name;                      // "" when the node has none
+    std::string interpolation = "LINEAR";       // STEP, LINEAR or CUBICSPLINE
+    std::vector<double> times;                  // seconds, strictly increasing
     std::vector<std::array<double, 4>> values;  // unit quaternions [w, x, y, z]
     // CUBICSPLINE only: each key's in- and out-tangent, [w, x, y, z], as stored.
     std::vector<std::array<double, 4>> in_tangents, out_tangents;
@@ -68,7 +68,7 @@ struct RotationChannel {
 struct Animation {
     std::string name;
     std::vector<RotationChannel> rotations;
-    int other_channels = 0;             // translation, scale and weights: not read
+    int other_channels = 0;  // translation, scale and weights: not read
 };
 
 struct Model {
@@ -76,11 +76,11 @@ struct Model {
     std::vector<Primitive> primitives;
     std::vector<Material> materials;
     std::vector<Texture> textures;
-    Bounds bounds;                  // of the flattened positions as returned
-    Bounds authored_bounds;         // before fitting
-    int mesh_count = 0;             // meshes drawn (each instance counted once per mesh)
-    int node_count = 0;             // nodes visited in the scene
-    int scene = -1;                 // the scene drawn, -1 when the file has none
+    Bounds bounds;                      // of the flattened positions as returned
+    Bounds authored_bounds;             // before fitting
+    int mesh_count = 0;                 // meshes drawn (each instance counted once per mesh)
+    int node_count = 0;                 // nodes visited in the scene
+    int scene = -1;                     // the scene drawn, -1 when the file has none
     std::vector<Animation> animations;  // every animation of the file, its rotation channels read
     std::vector<std::string> warnings;
 

@@ -11,11 +11,12 @@ bool has_png_signature(const unsigned char* bytes, std::size_t size) {
 }
 
 std::uint32_t read_be32(const unsigned char* bytes) {
-    return (std::uint32_t{bytes[0]} << 24) | (std::uint32_t{bytes[1]} << 16) | (std::uint32_t{bytes[2]} << 8) |
-           std::uint32_t{bytes[3]};
+    return (std::uint32_t{bytes[0]} << 24) | (std::uint32_t{bytes[1]} << 16) |
+           (std::uint32_t{bytes[2]} << 8) | std::uint32_t{bytes[3]};
 }
 
-std::optional<PngChunk> png_chunk_at(const unsigned char* bytes, std::size_t size, std::size_t offset) {
+std::optional<PngChunk> png_chunk_at(const unsigned char* bytes, std::size_t size,
+                                     std::size_t offset) {
     if (offset > size || size - offset < 8) return std::nullopt;
     PngChunk chunk;
     chunk.offset = offset;
@@ -30,13 +31,15 @@ std::optional<PngChunk> png_chunk_at(const unsigned char* bytes, std::size_t siz
 std::string png_problem(const unsigned char* bytes, std::size_t size) {
     if (!has_png_signature(bytes, size)) return "";
     bool image_data = false;
-    for (auto chunk = png_chunk_at(bytes, size, 8); chunk; chunk = png_chunk_at(bytes, size, chunk->next_offset())) {
+    for (auto chunk = png_chunk_at(bytes, size, 8); chunk;
+         chunk = png_chunk_at(bytes, size, chunk->next_offset())) {
         if (chunk->is("IDAT")) {
             if (chunk->length == 0 && !image_data) return "a PNG whose first IDAT chunk is empty";
             const std::size_t after = size - chunk->offset - 8;
             if (chunk->length > after)
-                return "a PNG whose IDAT chunk at byte " + std::to_string(chunk->offset) + " claims " +
-                       std::to_string(chunk->length) + " bytes, more than the " + std::to_string(after) + " after it";
+                return "a PNG whose IDAT chunk at byte " + std::to_string(chunk->offset) +
+                       " claims " + std::to_string(chunk->length) + " bytes, more than the " +
+                       std::to_string(after) + " after it";
             image_data = true;
         }
         if (chunk->is("IEND") || !chunk->whole) break;  // cut short: stb_image refuses it

@@ -36,7 +36,8 @@ struct PngChunk {
 // The chunk whose length field starts at `offset`, or nothing when fewer than
 // the 8 bytes of a chunk header remain there. The length is checked against
 // the bytes without overflow, whatever it claims.
-std::optional<PngChunk> png_chunk_at(const unsigned char* bytes, std::size_t size, std::size_t offset);
+std::optional<PngChunk> png_chunk_at(const unsigned char* bytes, std::size_t size,
+                                     std::size_t offset);
 
 // A PNG whose first IDAT chunk is empty: stb_image grows its buffer for the
 // compressed data only when a chunk needs room, so an empty first IDAT is

@@ -12,7 +12,8 @@ Result<ChannelSelector> parse_channel_selector(std::string_view text) {
     ChannelSelector out;
     if (colon != std::string_view::npos) {
         out.node = std::string(text.substr(colon + 1));
-        if (out.node.empty()) return error("the node after ':' is empty (give its index or name, or leave out ':')");
+        if (out.node.empty())
+            return error("the node after ':' is empty (give its index or name, or leave out ':')");
     }
     auto index = parse_number(index_text);
     if (!index || *index < 0 || *index != std::floor(*index) || *index > 1e9)
@@ -21,7 +22,8 @@ Result<ChannelSelector> parse_channel_selector(std::string_view text) {
     return out;
 }
 
-Result<const RotationChannel*> select_rotation_channel(const Model& model, const ChannelSelector& selector,
+Result<const RotationChannel*> select_rotation_channel(const Model& model,
+                                                       const ChannelSelector& selector,
                                                        const std::string& file) {
     const auto& animations = model.animations;
     const std::string index_text = std::to_string(selector.animation);
@@ -29,10 +31,12 @@ Result<const RotationChannel*> select_rotation_channel(const Model& model, const
         return error(file + " has " + std::to_string(animations.size()) + " animation" +
                      (animations.size() == 1 ? "" : "s"));
     const Animation& anim = animations[selector.animation];
-    if (anim.rotations.empty()) return error("animation " + index_text + " has no rotation channel");
+    if (anim.rotations.empty())
+        return error("animation " + index_text + " has no rotation channel");
     const RotationChannel* channel = nullptr;
     for (const auto& r : anim.rotations) {
-        if (selector.node.empty() || selector.node == std::to_string(r.node) || selector.node == r.node_name) {
+        if (selector.node.empty() || selector.node == std::to_string(r.node) ||
+            selector.node == r.node_name) {
             channel = &r;
             break;
         }
@@ -40,11 +44,13 @@ Result<const RotationChannel*> select_rotation_channel(const Model& model, const
     if (!channel) {
         std::string nodes;
         for (const auto& r : anim.rotations)
-            nodes += (nodes.empty() ? "" : ", ") + std::to_string(r.node) + (r.node_name.empty() ? "" : " \"" + r.node_name + "\"");
-        return error("animation " + index_text + " turns no node '" + selector.node + "' (its rotation channels turn " +
-                     nodes + ")");
+            nodes += (nodes.empty() ? "" : ", ") + std::to_string(r.node) +
+                     (r.node_name.empty() ? "" : " \"" + r.node_name + "\"");
+        return error("animation " + index_text + " turns no node '" + selector.node +
+                     "' (its rotation channels turn " + nodes + ")");
     }
-    if (channel->times.size() < 2) return error(channel->source + " has one key: a constant rotation, not a sequence");
+    if (channel->times.size() < 2)
+        return error(channel->source + " has one key: a constant rotation, not a sequence");
     return channel;
 }
 
@@ -56,7 +62,8 @@ ChannelKeys channel_keys(const RotationChannel& channel) {
         if (channel.interpolation == "CUBICSPLINE") {
             const auto& ti = channel.in_tangents[i];
             const auto& to = channel.out_tangents[i];
-            out.tangents.push_back({Quat{ti[0], ti[1], ti[2], ti[3]}, Quat{to[0], to[1], to[2], to[3]}});
+            out.tangents.push_back(
+                {Quat{ti[0], ti[1], ti[2], ti[3]}, Quat{to[0], to[1], to[2], to[3]}});
         }
     }
     out.sampler = channel.interpolation == "STEP"     ? Curve::GltfStep

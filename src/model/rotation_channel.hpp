@@ -29,7 +29,8 @@ Result<ChannelSelector> parse_channel_selector(std::string_view text);
 // nodes its channels turn: "plane.glb has 1 animation", "animation 0 turns
 // no node 'Tail' (its rotation channels turn 1 \"Fin\")", "animations[0].
 // channels[0] has one key: a constant rotation, not a sequence".
-Result<const RotationChannel*> select_rotation_channel(const Model& model, const ChannelSelector& selector,
+Result<const RotationChannel*> select_rotation_channel(const Model& model,
+                                                       const ChannelSelector& selector,
                                                        const std::string& file);
 
 // A channel's keys as a sequence: its times and quaternions, a CUBICSPLINE

@@ -5,6 +5,5 @@
 
 #define TINYGLTF_NO_STB_IMAGE
 #define TINYGLTF_NO_STB_IMAGE_WRITE
-#include <tiny_gltf.h>
-
 #include <stb/stb_image.h>
+#include <tiny_gltf.h>

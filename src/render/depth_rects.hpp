@@ -17,11 +17,13 @@ namespace attitude::render {
 struct PixelBox {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
     bool empty() const { return x1 <= x0 || y1 <= y0; }
-    bool meets(const PixelBox& o) const { return !empty() && !o.empty() && x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1; }
+    bool meets(const PixelBox& o) const {
+        return !empty() && !o.empty() && x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1;
+    }
 };
 
 class DepthWrittenRects {
-public:
+  public:
     // A new frame: its depth is the clear value everywhere; draws go to the
     // whole frame until a viewport is set.
     void begin_frame(int width, int height) {
@@ -49,7 +51,7 @@ public:
         current_written_ = false;
     }
 
-private:
+  private:
     std::vector<PixelBox> written_;  // scissors that depth-writing draws used
     PixelBox current_;
     bool current_written_ = false;

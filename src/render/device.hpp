@@ -30,10 +30,11 @@ struct MeshVertex {
 struct MeshPart {
     std::uint32_t first_index = 0, index_count = 0;
     Color base_color;
-    int texture = -1;            // a TextureId from create_texture, or -1
+    int texture = -1;  // a TextureId from create_texture, or -1
     bool vertex_colors = false;
     bool double_sided = false;  // not culled
-    bool blend = false;         // glTF alphaMode BLEND: blended, no depth writes (part_state); uploaded last
+    bool blend =
+        false;  // glTF alphaMode BLEND: blended, no depth writes (part_state); uploaded last
 };
 struct MeshUpload {
     std::vector<MeshVertex> vertices;
@@ -52,8 +53,8 @@ struct UiVertex {
     std::uint32_t rgba;
 };
 struct UiCommand {
-    Rect clip;                     // the scissor, pixels, top-left origin
-    int texture = -1;              // a TextureId, or -1
+    Rect clip;         // the scissor, pixels, top-left origin
+    int texture = -1;  // a TextureId, or -1
     std::uint32_t first_index = 0, index_count = 0;
     std::uint32_t vertex_offset = 0;  // added to each index
 };
@@ -96,7 +97,7 @@ struct DeviceInfo {
 // device's end_frame calls GLFW (the window's size and state, the swap), so
 // window devices live on the main thread, as GLFW requires.
 class Device {
-public:
+  public:
     virtual ~Device() = default;
     virtual const DeviceInfo& info() const = 0;
 
@@ -124,7 +125,8 @@ public:
     // width or height of 0 or less): the draws until the next viewport draw
     // nothing. Any int is safe: sums are taken in 64 bits and clamped.
     virtual void set_viewport(Rect r) = 0;
-    virtual void draw_mesh(MeshId mesh, const DrawUniforms& u, const DrawState& s, float opacity = 1.0f) = 0;
+    virtual void draw_mesh(MeshId mesh, const DrawUniforms& u, const DrawState& s,
+                           float opacity = 1.0f) = 0;
     virtual void draw_geometry(GeometryId g, const DrawUniforms& u, const DrawState& s) = 0;
     // Draws `ui` over the whole frame, after the viewports, no depth test.
     // Call it any number of times after the viewports, before end_frame; each
@@ -153,7 +155,8 @@ public:
     // The vertex shader's clip-space output for every vertex of a mesh, read
     // back from the GPU (transform feedback in OpenGL): the proof that the GPU
     // runs the library's pipeline.
-    virtual Result<std::vector<std::array<float, 4>>> capture_clip_positions(MeshId mesh, const DrawUniforms& u) = 0;
+    virtual Result<std::vector<std::array<float, 4>>> capture_clip_positions(
+        MeshId mesh, const DrawUniforms& u) = 0;
 };
 
 // Egl: EGL's surfaceless platform (EGL_MESA_platform_surfaceless). EglDevice:
@@ -210,7 +213,8 @@ struct HeadlessOptions {
 // where offered). The GL window must have been opened for OpenGL 4.5 core and
 // the Vulkan one with GLFW_NO_API.
 Result<std::unique_ptr<Device>> create_gl_window(GLFWwindow* window, bool vsync = true);
-Result<std::unique_ptr<Device>> create_vulkan_window(GLFWwindow* window, const VulkanOptions& options = {},
+Result<std::unique_ptr<Device>> create_vulkan_window(GLFWwindow* window,
+                                                     const VulkanOptions& options = {},
                                                      bool vsync = true);
 
 // What the validation layer reported so far on a Vulkan device (empty when

@@ -15,7 +15,8 @@ namespace {
 std::array<double, 4> times(const std::array<float, 16>& m, const std::array<double, 4>& p) {
     std::array<double, 4> r{};
     for (int row = 0; row < 4; ++row)
-        for (int col = 0; col < 4; ++col) r[row] += double(m[col * 4 + row]) * p[col];
+        for (int col = 0; col < 4; ++col)
+            r[row] += double(m[col * 4 + row]) * p[col];
     return r;
 }
 
@@ -23,11 +24,12 @@ std::array<double, 4> times(const std::array<float, 16>& m, const std::array<dou
 // frame's top-left corner, grown by pad; the viewport's box when a point
 // cannot be projected so (see drawn_area.hpp).
 template <typename PositionOf>
-PixelBox projected_box(const DrawUniforms& u, std::size_t count, PositionOf position_of, const Rect& viewport,
-                       int frame_width, int frame_height, double pad) {
+PixelBox projected_box(const DrawUniforms& u, std::size_t count, PositionOf position_of,
+                       const Rect& viewport, int frame_width, int frame_height, double pad) {
     const PixelBox whole = clamped_to_frame(viewport, frame_width, frame_height);
     if (whole.empty() || count == 0) return {};
-    if (viewport.width > kLargestMappedViewport || viewport.height > kLargestMappedViewport) return whole;
+    if (viewport.width > kLargestMappedViewport || viewport.height > kLargestMappedViewport)
+        return whole;
     double x_lo = std::numeric_limits<double>::infinity(), y_lo = x_lo, x_hi = -x_lo, y_hi = -x_lo;
     for (std::size_t i = 0; i < count; ++i) {
         const std::array<float, 3> p = position_of(i);
@@ -51,21 +53,24 @@ PixelBox projected_box(const DrawUniforms& u, std::size_t count, PositionOf posi
     const auto edge = [](double v, int lo, int hi) {
         return static_cast<int>(std::clamp(v, double(lo), double(hi)));
     };
-    PixelBox box{edge(std::floor(x_lo - pad), whole.x0, whole.x1), edge(std::floor(y_lo - pad), whole.y0, whole.y1),
-                 edge(std::ceil(x_hi + pad), whole.x0, whole.x1), edge(std::ceil(y_hi + pad), whole.y0, whole.y1)};
+    PixelBox box{edge(std::floor(x_lo - pad), whole.x0, whole.x1),
+                 edge(std::floor(y_lo - pad), whole.y0, whole.y1),
+                 edge(std::ceil(x_hi + pad), whole.x0, whole.x1),
+                 edge(std::ceil(y_hi + pad), whole.y0, whole.y1)};
     return box.empty() ? PixelBox{} : box;
 }
 
 }  // namespace
 
-PixelBox drawn_box(const DrawUniforms& u, const std::vector<std::array<float, 3>>& points, const Rect& viewport,
-                   int frame_width, int frame_height, double pad) {
+PixelBox drawn_box(const DrawUniforms& u, const std::vector<std::array<float, 3>>& points,
+                   const Rect& viewport, int frame_width, int frame_height, double pad) {
     return projected_box(
-        u, points.size(), [&](std::size_t i) { return points[i]; }, viewport, frame_width, frame_height, pad);
+        u, points.size(), [&](std::size_t i) { return points[i]; }, viewport, frame_width,
+        frame_height, pad);
 }
 
-PixelBox drawn_box(const DrawUniforms& u, const std::vector<LineVertex>& vertices, Topology topology,
-                   const Rect& viewport, int frame_width, int frame_height) {
+PixelBox drawn_box(const DrawUniforms& u, const std::vector<LineVertex>& vertices,
+                   Topology topology, const Rect& viewport, int frame_width, int frame_height) {
     const double pad = topology == Topology::Lines ? line_pad(u) : kTrianglePad;
     return projected_box(
         u, vertices.size(),
@@ -76,7 +81,8 @@ PixelBox drawn_box(const DrawUniforms& u, const std::vector<LineVertex>& vertice
         viewport, frame_width, frame_height, pad);
 }
 
-std::vector<std::array<float, 3>> box_corners(const float* positions, std::size_t count, std::size_t stride) {
+std::vector<std::array<float, 3>> box_corners(const float* positions, std::size_t count,
+                                              std::size_t stride) {
     if (count == 0) return {};
     std::array<float, 3> lo{positions[0], positions[1], positions[2]}, hi = lo;
     for (std::size_t i = 1; i < count; ++i)
@@ -90,7 +96,8 @@ std::vector<std::array<float, 3>> box_corners(const float* positions, std::size_
         }
     std::vector<std::array<float, 3>> corners;
     for (int c = 0; c < 8; ++c)
-        corners.push_back({(c & 1) ? hi[0] : lo[0], (c & 2) ? hi[1] : lo[1], (c & 4) ? hi[2] : lo[2]});
+        corners.push_back(
+            {(c & 1) ? hi[0] : lo[0], (c & 2) ? hi[1] : lo[1], (c & 4) ? hi[2] : lo[2]});
     return corners;
 }
 

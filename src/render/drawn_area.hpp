@@ -29,7 +29,9 @@ namespace attitude::render {
 // across itself and half its width beyond each end, at most
 // sqrt(2) * width / 2 + 1 along x or y: its width plus two is safe.
 inline constexpr double kTrianglePad = 1.0;
-inline double line_pad(const DrawUniforms& u) { return double(u.line[2]) + 2.0; }
+inline double line_pad(const DrawUniforms& u) {
+    return double(u.line[2]) + 2.0;
+}
 
 // The largest viewport side mapped as given everywhere: Vulkan's
 // guaranteed maxViewportDimensions (GL 4.5 guarantees 16384). A larger one
@@ -40,16 +42,17 @@ inline constexpr int kLargestMappedViewport = 4096;
 // that a draw of `points` (object space) through `u`'s stages can touch,
 // `pad` pixels around their projections; empty when no point is given or
 // the viewport lies outside the frame.
-PixelBox drawn_box(const DrawUniforms& u, const std::vector<std::array<float, 3>>& points, const Rect& viewport,
-                   int frame_width, int frame_height, double pad);
+PixelBox drawn_box(const DrawUniforms& u, const std::vector<std::array<float, 3>>& points,
+                   const Rect& viewport, int frame_width, int frame_height, double pad);
 // The same for overlay geometry: its vertices' positions, padded for its
 // topology (lines by their width, triangles by kTrianglePad).
-PixelBox drawn_box(const DrawUniforms& u, const std::vector<LineVertex>& vertices, Topology topology,
-                   const Rect& viewport, int frame_width, int frame_height);
+PixelBox drawn_box(const DrawUniforms& u, const std::vector<LineVertex>& vertices,
+                   Topology topology, const Rect& viewport, int frame_width, int frame_height);
 
 // The eight corners of the axis-aligned box holding `positions` (xyz
 // triples, 3 floats apart by `stride` floats), or none for no positions.
-std::vector<std::array<float, 3>> box_corners(const float* positions, std::size_t count, std::size_t stride);
+std::vector<std::array<float, 3>> box_corners(const float* positions, std::size_t count,
+                                              std::size_t stride);
 
 // The smallest box holding both.
 PixelBox hull(const PixelBox& a, const PixelBox& b);

@@ -3,8 +3,8 @@
 namespace attitude::render::gl {
 
 const char* load(Api& api, GetProcAddress get) {
-#define ATTITUDE_GL_LOAD(type, name)                                         \
-    api.name = reinterpret_cast<type>(get("gl" #name));                      \
+#define ATTITUDE_GL_LOAD(type, name)                    \
+    api.name = reinterpret_cast<type>(get("gl" #name)); \
     if (!api.name) return "gl" #name;
     ATTITUDE_GL_FUNCTIONS(ATTITUDE_GL_LOAD)
 #undef ATTITUDE_GL_LOAD

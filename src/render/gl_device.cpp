@@ -43,22 +43,32 @@ constexpr float kClipYSign = 1.0f;
 // glGetError's codes by name, so that a message says what kind of mistake it was.
 std::string gl_error_name(GLenum e) {
     switch (e) {
-        case GL_INVALID_ENUM: return "GL_INVALID_ENUM (1280)";
-        case GL_INVALID_VALUE: return "GL_INVALID_VALUE (1281)";
-        case GL_INVALID_OPERATION: return "GL_INVALID_OPERATION (1282)";
-        case GL_STACK_OVERFLOW: return "GL_STACK_OVERFLOW (1283)";
-        case GL_STACK_UNDERFLOW: return "GL_STACK_UNDERFLOW (1284)";
-        case GL_OUT_OF_MEMORY: return "GL_OUT_OF_MEMORY (1285)";
-        case GL_INVALID_FRAMEBUFFER_OPERATION: return "GL_INVALID_FRAMEBUFFER_OPERATION (1286)";
-        case GL_CONTEXT_LOST: return "GL_CONTEXT_LOST (1287)";
-        default: return std::to_string(e);
+        case GL_INVALID_ENUM:
+            return "GL_INVALID_ENUM (1280)";
+        case GL_INVALID_VALUE:
+            return "GL_INVALID_VALUE (1281)";
+        case GL_INVALID_OPERATION:
+            return "GL_INVALID_OPERATION (1282)";
+        case GL_STACK_OVERFLOW:
+            return "GL_STACK_OVERFLOW (1283)";
+        case GL_STACK_UNDERFLOW:
+            return "GL_STACK_UNDERFLOW (1284)";
+        case GL_OUT_OF_MEMORY:
+            return "GL_OUT_OF_MEMORY (1285)";
+        case GL_INVALID_FRAMEBUFFER_OPERATION:
+            return "GL_INVALID_FRAMEBUFFER_OPERATION (1286)";
+        case GL_CONTEXT_LOST:
+            return "GL_CONTEXT_LOST (1287)";
+        default:
+            return std::to_string(e);
     }
 }
 
 // A 64-bit pixel coordinate clamped into an int (a Rect's x + width may not
 // fit one).
 int clamp_to_int(std::int64_t v) {
-    return static_cast<int>(std::clamp<std::int64_t>(v, std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
+    return static_cast<int>(std::clamp<std::int64_t>(v, std::numeric_limits<int>::min(),
+                                                     std::numeric_limits<int>::max()));
 }
 
 struct GlMesh {
@@ -73,7 +83,7 @@ struct GlGeometry {
 };
 
 class GlDevice : public Device {
-public:
+  public:
     static Result<std::unique_ptr<Device>> create(std::unique_ptr<Context> context) {
         auto d = std::unique_ptr<GlDevice>(new GlDevice(std::move(context)));
         if (const char* missing = gl::load(d->gl_, d->context_->proc()))
@@ -97,7 +107,8 @@ public:
             gl_.DeleteVertexArrays(1, &g.vao);
             gl_.DeleteBuffers(1, &g.vbo);
         }
-        for (auto& [id, t] : textures_) gl_.DeleteTextures(1, &t);
+        for (auto& [id, t] : textures_)
+            gl_.DeleteTextures(1, &t);
         release_targets();
         gl_.DeleteBuffers(1, &ubo_);
         gl_.DeleteVertexArrays(1, &ui_vao_);
@@ -122,13 +133,18 @@ public:
         gl_.BindVertexArray(m.vao);
         gl_.GenBuffers(1, &m.vbo);
         gl_.BindBuffer(GL_ARRAY_BUFFER, m.vbo);
-        gl_.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.vertices.size() * sizeof(MeshVertex)), mesh.vertices.data(), GL_STATIC_DRAW);
+        gl_.BufferData(GL_ARRAY_BUFFER,
+                       static_cast<GLsizeiptr>(mesh.vertices.size() * sizeof(MeshVertex)),
+                       mesh.vertices.data(), GL_STATIC_DRAW);
         gl_.GenBuffers(1, &m.ibo);
         gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.ibo);
-        gl_.BufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.indices.size() * sizeof(std::uint32_t)), mesh.indices.data(), GL_STATIC_DRAW);
+        gl_.BufferData(GL_ELEMENT_ARRAY_BUFFER,
+                       static_cast<GLsizeiptr>(mesh.indices.size() * sizeof(std::uint32_t)),
+                       mesh.indices.data(), GL_STATIC_DRAW);
         const auto attrib = [&](GLuint loc, GLint n, std::size_t offset) {
             gl_.EnableVertexAttribArray(loc);
-            gl_.VertexAttribPointer(loc, n, GL_FLOAT, GL_FALSE, sizeof(MeshVertex), reinterpret_cast<const void*>(offset));
+            gl_.VertexAttribPointer(loc, n, GL_FLOAT, GL_FALSE, sizeof(MeshVertex),
+                                    reinterpret_cast<const void*>(offset));
         };
         attrib(0, 3, offsetof(MeshVertex, position));
         attrib(1, 3, offsetof(MeshVertex, normal));
@@ -156,8 +172,8 @@ public:
         gl_.GenTextures(1, &t);
         gl_.BindTexture(GL_TEXTURE_2D, t);
         gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-        gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, desc.width, desc.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
-                       desc.srgb_rgba);
+        gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, desc.width, desc.height, 0, GL_RGBA,
+                       GL_UNSIGNED_BYTE, desc.srgb_rgba);
         // Mipmaps only where they are sampled (trilinear): a nearest texture
         // (the labels' atlas) is read texel for pixel, and llvmpipe's
         // glGenerateMipmap blits level after level through shaders it
@@ -165,16 +181,21 @@ public:
         if (!desc.nearest) gl_.GenerateMipmap(GL_TEXTURE_2D);
         const auto wrap = [](Wrap w) -> GLint {
             switch (w) {
-                case Wrap::Repeat: return GL_REPEAT;
-                case Wrap::ClampToEdge: return GL_CLAMP_TO_EDGE;
-                case Wrap::MirroredRepeat: return GL_MIRRORED_REPEAT;
+                case Wrap::Repeat:
+                    return GL_REPEAT;
+                case Wrap::ClampToEdge:
+                    return GL_CLAMP_TO_EDGE;
+                case Wrap::MirroredRepeat:
+                    return GL_MIRRORED_REPEAT;
             }
             return GL_REPEAT;
         };
         gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap(desc.wrap_s));
         gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap(desc.wrap_t));
-        gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, desc.nearest ? GL_NEAREST : GL_LINEAR_MIPMAP_LINEAR);
-        gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, desc.nearest ? GL_NEAREST : GL_LINEAR);
+        gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
+                          desc.nearest ? GL_NEAREST : GL_LINEAR_MIPMAP_LINEAR);
+        gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER,
+                          desc.nearest ? GL_NEAREST : GL_LINEAR);
         const TextureId id = next_id_++;
         textures_[id] = t;
         return id;
@@ -196,9 +217,11 @@ public:
         gl_.GenBuffers(1, &g.vbo);
         gl_.BindBuffer(GL_ARRAY_BUFFER, g.vbo);
         gl_.EnableVertexAttribArray(0);
-        gl_.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(LineVertex), reinterpret_cast<const void*>(offsetof(LineVertex, position)));
+        gl_.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(LineVertex),
+                                reinterpret_cast<const void*>(offsetof(LineVertex, position)));
         gl_.EnableVertexAttribArray(1);
-        gl_.VertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, sizeof(LineVertex), reinterpret_cast<const void*>(offsetof(LineVertex, color)));
+        gl_.VertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, sizeof(LineVertex),
+                                reinterpret_cast<const void*>(offsetof(LineVertex, color)));
         gl_.BindVertexArray(0);
         const GeometryId id = next_id_++;
         geometry_[id] = g;
@@ -209,7 +232,9 @@ public:
         context_->make_current();
         GlGeometry& g = geometry_.at(id);
         gl_.BindBuffer(GL_ARRAY_BUFFER, g.vbo);
-        gl_.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(LineVertex)), vertices.data(), GL_DYNAMIC_DRAW);
+        gl_.BufferData(GL_ARRAY_BUFFER,
+                       static_cast<GLsizeiptr>(vertices.size() * sizeof(LineVertex)),
+                       vertices.data(), GL_DYNAMIC_DRAW);
         g.count = static_cast<GLsizei>(vertices.size());
     }
 
@@ -221,26 +246,32 @@ public:
         geometry_.erase(it);
     }
 
-    LiveObjects live_objects() const override { return {meshes_.size(), textures_.size(), geometry_.size()}; }
+    LiveObjects live_objects() const override {
+        return {meshes_.size(), textures_.size(), geometry_.size()};
+    }
 
     Result<bool> begin_frame(int width, int height, int samples, Color clear) override {
         if (!context_->make_current())
-            return error("OpenGL: cannot make the " + context_->kind() + " context current on this thread (one thread per device)");
+            return error("OpenGL: cannot make the " + context_->kind() +
+                         " context current on this thread (one thread per device)");
         frame_ = Frame::None;  // the last frame's pixels are drawn over from here
         pending_ui_.clear();   // an abandoned frame's
         if (width <= 0 || height <= 0)
-            return error("OpenGL: a frame needs a positive size, not " + std::to_string(width) + "x" + std::to_string(height));
+            return error("OpenGL: a frame needs a positive size, not " + std::to_string(width) +
+                         "x" + std::to_string(height));
         // Larger than the driver's targets: refused here, with the limit, not
         // left to an incomplete framebuffer.
         GLint max_renderbuffer = 0, max_width = 0, max_height = 0;
         gl_.GetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_renderbuffer);
         gl_.GetIntegerv(GL_MAX_FRAMEBUFFER_WIDTH, &max_width);
         gl_.GetIntegerv(GL_MAX_FRAMEBUFFER_HEIGHT, &max_height);
-        if (width > std::min(max_renderbuffer, max_width) || height > std::min(max_renderbuffer, max_height))
-            return error("OpenGL: a frame of " + std::to_string(width) + "x" + std::to_string(height) + " is larger than " +
-                         info_.renderer + " allows (GL_MAX_RENDERBUFFER_SIZE " + std::to_string(max_renderbuffer) +
-                         ", GL_MAX_FRAMEBUFFER_WIDTH " + std::to_string(max_width) + ", GL_MAX_FRAMEBUFFER_HEIGHT " +
-                         std::to_string(max_height) + ")");
+        if (width > std::min(max_renderbuffer, max_width) ||
+            height > std::min(max_renderbuffer, max_height))
+            return error("OpenGL: a frame of " + std::to_string(width) + "x" +
+                         std::to_string(height) + " is larger than " + info_.renderer +
+                         " allows (GL_MAX_RENDERBUFFER_SIZE " + std::to_string(max_renderbuffer) +
+                         ", GL_MAX_FRAMEBUFFER_WIDTH " + std::to_string(max_width) +
+                         ", GL_MAX_FRAMEBUFFER_HEIGHT " + std::to_string(max_height) + ")");
         // The colour is a multisample texture and the depth a renderbuffer:
         // both limits apply.
         GLint max_samples = 1, max_texture_samples = 1;
@@ -262,33 +293,40 @@ public:
             if (samples > 1) {
                 gl_.GenTextures(1, &msaa_color_);
                 gl_.BindTexture(GL_TEXTURE_2D_MULTISAMPLE, msaa_color_);
-                gl_.TexStorage2DMultisample(GL_TEXTURE_2D_MULTISAMPLE, samples, GL_SRGB8_ALPHA8, width, height, GL_TRUE);
+                gl_.TexStorage2DMultisample(GL_TEXTURE_2D_MULTISAMPLE, samples, GL_SRGB8_ALPHA8,
+                                            width, height, GL_TRUE);
                 gl_.BindTexture(GL_TEXTURE_2D_MULTISAMPLE, 0);
             }
             gl_.GenRenderbuffers(1, &msaa_depth_);
             gl_.BindRenderbuffer(GL_RENDERBUFFER, msaa_depth_);
             // 0, not 1, asks for a single-sampled buffer: an implementation may
             // treat 1 as multisampled.
-            gl_.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples > 1 ? samples : 0, GL_DEPTH_COMPONENT32F, width, height);
+            gl_.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples > 1 ? samples : 0,
+                                               GL_DEPTH_COMPONENT32F, width, height);
             gl_.GenFramebuffers(1, &msaa_fbo_);
             gl_.BindFramebuffer(GL_FRAMEBUFFER, msaa_fbo_);
             if (samples > 1)
-                gl_.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D_MULTISAMPLE, msaa_color_, 0);
+                gl_.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0,
+                                         GL_TEXTURE_2D_MULTISAMPLE, msaa_color_, 0);
             else
-                gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolve_color_);
-            gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, msaa_depth_);
+                gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                                            resolve_color_);
+            gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
+                                        msaa_depth_);
             if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
                 release_targets();
-                return error("OpenGL: the multisampled framebuffer is incomplete (" + std::to_string(width) + "x" +
-                             std::to_string(height) + ", " + std::to_string(samples) + " samples)");
+                return error("OpenGL: the multisampled framebuffer is incomplete (" +
+                             std::to_string(width) + "x" + std::to_string(height) + ", " +
+                             std::to_string(samples) + " samples)");
             }
             gl_.GenFramebuffers(1, &resolve_fbo_);
             gl_.BindFramebuffer(GL_FRAMEBUFFER, resolve_fbo_);
-            gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolve_color_);
+            gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                                        resolve_color_);
             if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
                 release_targets();
-                return error("OpenGL: the resolve framebuffer is incomplete (" + std::to_string(width) + "x" +
-                             std::to_string(height) + ")");
+                return error("OpenGL: the resolve framebuffer is incomplete (" +
+                             std::to_string(width) + "x" + std::to_string(height) + ")");
             }
             width_ = width;
             height_ = height;
@@ -324,20 +362,26 @@ public:
         // clamp it after, moving the top edge), so that the viewport's top
         // stays at r.y as on Vulkan; the scissor is the viewport clamped to
         // the frame.
-        const int viewport_width = std::min(r.width, max_viewport_[0]), viewport_height = std::min(r.height, max_viewport_[1]);
-        gl_.Viewport(r.x, clamp_to_int(std::int64_t{height_} - r.y - viewport_height), viewport_width, viewport_height);
+        const int viewport_width = std::min(r.width, max_viewport_[0]),
+                  viewport_height = std::min(r.height, max_viewport_[1]);
+        gl_.Viewport(r.x, clamp_to_int(std::int64_t{height_} - r.y - viewport_height),
+                     viewport_width, viewport_height);
         viewport_size_ = {float(viewport_width), float(viewport_height)};
-        const std::int64_t x0 = std::max<std::int64_t>(r.x, 0), x1 = std::min<std::int64_t>(std::int64_t{r.x} + r.width, width_);
-        const std::int64_t top = std::max<std::int64_t>(r.y, 0), bottom = std::min<std::int64_t>(std::int64_t{r.y} + r.height, height_);
+        const std::int64_t x0 = std::max<std::int64_t>(r.x, 0),
+                           x1 = std::min<std::int64_t>(std::int64_t{r.x} + r.width, width_);
+        const std::int64_t top = std::max<std::int64_t>(r.y, 0),
+                           bottom = std::min<std::int64_t>(std::int64_t{r.y} + r.height, height_);
         const std::int64_t y0 = height_ - bottom, y1 = height_ - top;  // GL's rows, from the bottom
         if (x1 <= x0 || y1 <= y0) {
             gl_.Scissor(0, 0, 0, 0);
             depth_written_.set_viewport({});
             return;
         }
-        gl_.Scissor(static_cast<GLint>(x0), static_cast<GLint>(y0), static_cast<GLsizei>(x1 - x0), static_cast<GLsizei>(y1 - y0));
+        gl_.Scissor(static_cast<GLint>(x0), static_cast<GLint>(y0), static_cast<GLsizei>(x1 - x0),
+                    static_cast<GLsizei>(y1 - y0));
         // Cleared only where this frame wrote depth already (depth_rects.hpp).
-        if (depth_written_.set_viewport({static_cast<int>(x0), static_cast<int>(top), static_cast<int>(x1), static_cast<int>(bottom)})) {
+        if (depth_written_.set_viewport({static_cast<int>(x0), static_cast<int>(top),
+                                         static_cast<int>(x1), static_cast<int>(bottom)})) {
             gl_.DepthMask(GL_TRUE);
             gl_.Clear(GL_DEPTH_BUFFER_BIT);
         }
@@ -363,7 +407,8 @@ public:
             apply(part_state(s, p));
             upload(pu);
             gl_.DrawElements(GL_TRIANGLES, static_cast<GLsizei>(p.index_count), GL_UNSIGNED_INT,
-                             reinterpret_cast<const void*>(static_cast<std::size_t>(p.first_index) * sizeof(std::uint32_t)));
+                             reinterpret_cast<const void*>(static_cast<std::size_t>(p.first_index) *
+                                                           sizeof(std::uint32_t)));
         }
         gl_.BindVertexArray(0);
     }
@@ -410,24 +455,30 @@ public:
         // the last frame's draws.
         const std::size_t vertex_bytes = ui.vertices.size() * sizeof(UiVertex);
         const std::size_t index_bytes = ui.indices.size() * sizeof(std::uint32_t);
-        if (vertex_bytes + index_bytes > ui_capacity_) ui_capacity_ = std::max(vertex_bytes + index_bytes, 2 * ui_capacity_);
+        if (vertex_bytes + index_bytes > ui_capacity_)
+            ui_capacity_ = std::max(vertex_bytes + index_bytes, 2 * ui_capacity_);
         gl_.BindVertexArray(ui_vao_);
         gl_.BindBuffer(GL_ARRAY_BUFFER, ui_buffer_);
-        gl_.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(ui_capacity_), nullptr, GL_STREAM_DRAW);
-        gl_.BufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(vertex_bytes), ui.vertices.data());
-        gl_.BufferSubData(GL_ARRAY_BUFFER, static_cast<GLintptr>(vertex_bytes), static_cast<GLsizeiptr>(index_bytes), ui.indices.data());
+        gl_.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(ui_capacity_), nullptr,
+                       GL_STREAM_DRAW);
+        gl_.BufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(vertex_bytes),
+                          ui.vertices.data());
+        gl_.BufferSubData(GL_ARRAY_BUFFER, static_cast<GLintptr>(vertex_bytes),
+                          static_cast<GLsizeiptr>(index_bytes), ui.indices.data());
 
         // Pixels to clip space (render/frame_checks.hpp); every other stage
         // is the identity.
         DrawUniforms du;
-        du.object_to_world = du.world_to_eye = du.normal_to_world = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+        du.object_to_world = du.world_to_eye =
+            du.normal_to_world = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
         du.eye_to_clip = pixel_to_clip(width_, height_);
         du.flags = {0, 0, kClipYSign, 1};
 
         gl_.UseProgram(ui_program_);
         gl_.Viewport(0, 0, width_, height_);
         gl_.Enable(GL_SCISSOR_TEST);
-        apply(DrawState{.depth_test = false, .depth_write = false, .cull_back_faces = false, .blend = true});
+        apply(DrawState{
+            .depth_test = false, .depth_write = false, .cull_back_faces = false, .blend = true});
         bool uploaded = false;
         for (const UiCommand& c : ui.commands) {
             // A command that reaches past the lists is the caller's mistake;
@@ -449,9 +500,11 @@ public:
                 gl_.ActiveTexture(GL_TEXTURE1);
                 gl_.BindTexture(GL_TEXTURE_2D, texture->second);
             }
-            gl_.DrawElementsBaseVertex(GL_TRIANGLES, static_cast<GLsizei>(c.index_count), GL_UNSIGNED_INT,
-                                       reinterpret_cast<const void*>(vertex_bytes + std::size_t{c.first_index} * sizeof(std::uint32_t)),
-                                       static_cast<GLint>(c.vertex_offset));
+            gl_.DrawElementsBaseVertex(
+                GL_TRIANGLES, static_cast<GLsizei>(c.index_count), GL_UNSIGNED_INT,
+                reinterpret_cast<const void*>(vertex_bytes +
+                                              std::size_t{c.first_index} * sizeof(std::uint32_t)),
+                static_cast<GLint>(c.vertex_offset));
         }
         // The whole frame again, as Vulkan leaves it: a draw after the UI is
         // not clipped to its last command.
@@ -464,7 +517,8 @@ public:
 
     Result<bool> end_frame() override {
         if (!context_->make_current())
-            return error("OpenGL: cannot make the " + context_->kind() + " context current on this thread (one thread per device)");
+            return error("OpenGL: cannot make the " + context_->kind() +
+                         " context current on this thread (one thread per device)");
         if (frame_ != Frame::Drawing) return error("OpenGL: end_frame without a begun frame");
         frame_ = Frame::None;
         // Off for the resolve and for a window's copy (a blit is scissored).
@@ -473,12 +527,14 @@ public:
             resolve();
             // The interface over the resolved frame (draw_ui).
             gl_.BindFramebuffer(GL_FRAMEBUFFER, resolve_fbo_);
-            for (const UiDrawList& ui : pending_ui_) draw_ui_now(ui);
+            for (const UiDrawList& ui : pending_ui_)
+                draw_ui_now(ui);
             pending_ui_.clear();
             gl_.Disable(GL_SCISSOR_TEST);
         }
         if (context_->has_window()) show_in_window();
-        if (const GLenum e = gl_.GetError(); e != GL_NO_ERROR) return error("OpenGL error " + gl_error_name(e) + " while drawing the frame");
+        if (const GLenum e = gl_.GetError(); e != GL_NO_ERROR)
+            return error("OpenGL error " + gl_error_name(e) + " while drawing the frame");
         frame_ = Frame::Ended;
         return true;
     }
@@ -486,16 +542,21 @@ public:
     // resolve_fbo_ keeps the ended frame (a window's copy reads it, never
     // writes it) until begin_frame draws the next.
     Result<Image> read_pixels() override {
-        if (frame_ == Frame::Drawing) return error("OpenGL: read_pixels during a frame (end it first)");
+        if (frame_ == Frame::Drawing)
+            return error("OpenGL: read_pixels during a frame (end it first)");
         if (frame_ != Frame::Ended) return error("OpenGL: read_pixels before a frame has ended");
         if (!context_->make_current())
-            return error("OpenGL: cannot make the " + context_->kind() + " context current on this thread (one thread per device)");
-        Image image = context_->has_window() ? read_resolved_without_framebuffers() : read_resolved();
-        if (const GLenum e = gl_.GetError(); e != GL_NO_ERROR) return error("OpenGL error " + gl_error_name(e) + " while reading the frame");
+            return error("OpenGL: cannot make the " + context_->kind() +
+                         " context current on this thread (one thread per device)");
+        Image image =
+            context_->has_window() ? read_resolved_without_framebuffers() : read_resolved();
+        if (const GLenum e = gl_.GetError(); e != GL_NO_ERROR)
+            return error("OpenGL error " + gl_error_name(e) + " while reading the frame");
         return image;
     }
 
-    Result<std::vector<std::array<float, 4>>> capture_clip_positions(MeshId id, const DrawUniforms& u) override {
+    Result<std::vector<std::array<float, 4>>> capture_clip_positions(
+        MeshId id, const DrawUniforms& u) override {
         context_->make_current();
         const GlMesh& m = meshes_.at(id);
         // A surfaceless context has no default framebuffer, and a draw needs
@@ -514,7 +575,8 @@ public:
         GLuint out = 0;
         gl_.GenBuffers(1, &out);
         gl_.BindBuffer(GL_TRANSFORM_FEEDBACK_BUFFER, out);
-        gl_.BufferData(GL_TRANSFORM_FEEDBACK_BUFFER, static_cast<GLsizeiptr>(m.vertex_count * 16), nullptr, GL_STATIC_READ);
+        gl_.BufferData(GL_TRANSFORM_FEEDBACK_BUFFER, static_cast<GLsizeiptr>(m.vertex_count * 16),
+                       nullptr, GL_STATIC_READ);
         gl_.BindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, out);
         gl_.UseProgram(capture_program_);
         gl_.BindVertexArray(m.vao);
@@ -527,14 +589,16 @@ public:
         gl_.EndTransformFeedback();
         gl_.Disable(GL_RASTERIZER_DISCARD);
         std::vector<std::array<float, 4>> clip(m.vertex_count);
-        gl_.GetBufferSubData(GL_TRANSFORM_FEEDBACK_BUFFER, 0, static_cast<GLsizeiptr>(m.vertex_count * 16), clip.data());
+        gl_.GetBufferSubData(GL_TRANSFORM_FEEDBACK_BUFFER, 0,
+                             static_cast<GLsizeiptr>(m.vertex_count * 16), clip.data());
         gl_.DeleteBuffers(1, &out);
         gl_.BindVertexArray(0);
-        if (const GLenum e = gl_.GetError(); e != GL_NO_ERROR) return error("OpenGL error " + gl_error_name(e) + " in transform feedback");
+        if (const GLenum e = gl_.GetError(); e != GL_NO_ERROR)
+            return error("OpenGL error " + gl_error_name(e) + " in transform feedback");
         return clip;
     }
 
-private:
+  private:
     explicit GlDevice(std::unique_ptr<Context> c) : context_(std::move(c)) {}
 
     Result<bool> init() {
@@ -546,7 +610,8 @@ private:
         GLint major = 0, minor = 0;
         gl_.GetIntegerv(GL_MAJOR_VERSION, &major);
         gl_.GetIntegerv(GL_MINOR_VERSION, &minor);
-        if (major * 10 + minor < 45) return error("OpenGL 4.5 is needed, the driver offers " + info_.version);
+        if (major * 10 + minor < 45)
+            return error("OpenGL 4.5 is needed, the driver offers " + info_.version);
         gl_.GetIntegerv(GL_MAX_VIEWPORT_DIMS, max_viewport_);
 
         auto mesh = program("aircraft.vert", "aircraft.frag", false);
@@ -576,12 +641,15 @@ private:
         gl_.BindBuffer(GL_ARRAY_BUFFER, ui_buffer_);
         gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, ui_buffer_);
         gl_.EnableVertexAttribArray(0);
-        gl_.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(UiVertex), reinterpret_cast<const void*>(offsetof(UiVertex, x)));
+        gl_.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(UiVertex),
+                                reinterpret_cast<const void*>(offsetof(UiVertex, x)));
         gl_.EnableVertexAttribArray(1);
-        gl_.VertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, sizeof(UiVertex), reinterpret_cast<const void*>(offsetof(UiVertex, u)));
+        gl_.VertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, sizeof(UiVertex),
+                                reinterpret_cast<const void*>(offsetof(UiVertex, u)));
         gl_.EnableVertexAttribArray(2);
         // r in the low byte: in memory r, g, b, a on a little-endian machine.
-        gl_.VertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(UiVertex), reinterpret_cast<const void*>(offsetof(UiVertex, rgba)));
+        gl_.VertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(UiVertex),
+                                reinterpret_cast<const void*>(offsetof(UiVertex, rgba)));
         gl_.BindVertexArray(0);
 
         gl_.GenBuffers(1, &ubo_);
@@ -594,11 +662,13 @@ private:
         gl_.CullFace(GL_BACK);
         gl_.DepthFunc(GL_LESS);
         gl_.Enable(GL_MULTISAMPLE);
-        if (const GLenum e = gl_.GetError(); e != GL_NO_ERROR) return error("OpenGL error " + gl_error_name(e) + " during set-up");
+        if (const GLenum e = gl_.GetError(); e != GL_NO_ERROR)
+            return error("OpenGL error " + gl_error_name(e) + " during set-up");
         return true;
     }
 
-    Result<GLuint> program(const char* vs_name, const char* fs_name, bool capture, const char* gs_name = nullptr) {
+    Result<GLuint> program(const char* vs_name, const char* fs_name, bool capture,
+                           const char* gs_name = nullptr) {
         const auto compile = [&](GLenum stage, const char* name) -> Result<GLuint> {
             const auto source = find_shader(name);
             if (!source) return error(std::string("shader ") + name + " is not built in");
@@ -650,20 +720,26 @@ private:
             char log[4096] = {};
             gl_.GetProgramInfoLog(p, sizeof log, nullptr, log);
             gl_.DeleteProgram(p);
-            return error(std::string("OpenGL: ") + vs_name + " + " + fs_name + " do not link: " + log);
+            return error(std::string("OpenGL: ") + vs_name + " + " + fs_name +
+                         " do not link: " + log);
         }
         return p;
     }
 
     void apply(const DrawState& s) {
-        if (s.depth_test) gl_.Enable(GL_DEPTH_TEST);
-        else gl_.Disable(GL_DEPTH_TEST);
+        if (s.depth_test)
+            gl_.Enable(GL_DEPTH_TEST);
+        else
+            gl_.Disable(GL_DEPTH_TEST);
         gl_.DepthMask(s.depth_write ? GL_TRUE : GL_FALSE);
-        if (s.cull_back_faces) gl_.Enable(GL_CULL_FACE);
-        else gl_.Disable(GL_CULL_FACE);
+        if (s.cull_back_faces)
+            gl_.Enable(GL_CULL_FACE);
+        else
+            gl_.Disable(GL_CULL_FACE);
         if (s.blend) {
             gl_.Enable(GL_BLEND);
-            gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+            gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE,
+                                  GL_ONE_MINUS_SRC_ALPHA);
         } else {
             gl_.Disable(GL_BLEND);
         }
@@ -677,7 +753,8 @@ private:
     void resolve() {
         gl_.BindFramebuffer(GL_FRAMEBUFFER, resolve_fbo_);
         gl_.Viewport(0, 0, width_, height_);
-        apply(DrawState{.depth_test = false, .depth_write = false, .cull_back_faces = false, .blend = false});
+        apply(DrawState{
+            .depth_test = false, .depth_write = false, .cull_back_faces = false, .blend = false});
         gl_.UseProgram(resolve_program_);
         gl_.ActiveTexture(GL_TEXTURE2);
         gl_.BindTexture(GL_TEXTURE_2D_MULTISAMPLE, msaa_color_);
@@ -704,7 +781,9 @@ private:
         gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo_);
         gl_.ReadBuffer(GL_COLOR_ATTACHMENT0);
         gl_.PixelStorei(GL_PACK_ALIGNMENT, 1);
-        Image image{width_, height_, std::vector<std::uint8_t>(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_) * 4)};
+        Image image{width_, height_,
+                    std::vector<std::uint8_t>(static_cast<std::size_t>(width_) *
+                                              static_cast<std::size_t>(height_) * 4)};
         gl_.ReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, image.rgba.data());
         flip_rows(image);
         return image;
@@ -723,10 +802,14 @@ private:
         gl_.BindTexture(GL_TEXTURE_2D, texture);
         gl_.TexStorage2D(GL_TEXTURE_2D, 1, GL_SRGB8_ALPHA8, width_, height_);
         gl_.BindTexture(GL_TEXTURE_2D, 0);
-        gl_.CopyImageSubData(resolve_color_, GL_RENDERBUFFER, 0, 0, 0, 0, texture, GL_TEXTURE_2D, 0, 0, 0, 0, width_, height_, 1);
+        gl_.CopyImageSubData(resolve_color_, GL_RENDERBUFFER, 0, 0, 0, 0, texture, GL_TEXTURE_2D, 0,
+                             0, 0, 0, width_, height_, 1);
         gl_.PixelStorei(GL_PACK_ALIGNMENT, 1);
-        Image image{width_, height_, std::vector<std::uint8_t>(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_) * 4)};
-        gl_.GetTextureImage(texture, 0, GL_RGBA, GL_UNSIGNED_BYTE, static_cast<GLsizei>(image.rgba.size()), image.rgba.data());
+        Image image{width_, height_,
+                    std::vector<std::uint8_t>(static_cast<std::size_t>(width_) *
+                                              static_cast<std::size_t>(height_) * 4)};
+        gl_.GetTextureImage(texture, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                            static_cast<GLsizei>(image.rgba.size()), image.rgba.data());
         gl_.DeleteTextures(1, &texture);
         flip_rows(image);
         return image;
@@ -738,7 +821,8 @@ private:
         std::vector<std::uint8_t> row(stride);
         for (int y = 0; y < image.height / 2; ++y) {
             std::uint8_t* top = &image.rgba[static_cast<std::size_t>(y) * stride];
-            std::uint8_t* bottom = &image.rgba[static_cast<std::size_t>(image.height - 1 - y) * stride];
+            std::uint8_t* bottom =
+                &image.rgba[static_cast<std::size_t>(image.height - 1 - y) * stride];
             std::memcpy(row.data(), top, stride);
             std::memcpy(top, bottom, stride);
             std::memcpy(bottom, row.data(), stride);
@@ -765,8 +849,8 @@ private:
             gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo_);
             gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
             const bool same_size = window_width == width_ && window_height == height_;
-            gl_.BlitFramebuffer(0, 0, width_, height_, 0, 0, window_width, window_height, GL_COLOR_BUFFER_BIT,
-                                same_size ? GL_NEAREST : GL_LINEAR);
+            gl_.BlitFramebuffer(0, 0, width_, height_, 0, 0, window_width, window_height,
+                                GL_COLOR_BUFFER_BIT, same_size ? GL_NEAREST : GL_LINEAR);
             gl_.Enable(GL_FRAMEBUFFER_SRGB);
         }
         context_->present();
@@ -793,11 +877,15 @@ private:
     bool loaded_ = false;  // every entry point in gl_ is there
     DeviceInfo info_;
     GLuint line_program_ = 0;
-    std::vector<UiDrawList> pending_ui_;  // a multisampled frame's interface, drawn after the resolve
-    std::optional<std::vector<Rect>> drawn_area_;  // set_drawn_area's, this frame; none: the whole frame
+    std::vector<UiDrawList>
+        pending_ui_;  // a multisampled frame's interface, drawn after the resolve
+    std::optional<std::vector<Rect>>
+        drawn_area_;  // set_drawn_area's, this frame; none: the whole frame
     std::array<float, 2> viewport_size_{1, 1};  // the current viewport's, pixels (wide lines)
-    GLuint mesh_program_ = 0, overlay_program_ = 0, capture_program_ = 0, ui_program_ = 0, resolve_program_ = 0, ubo_ = 0;
-    GLuint empty_vao_ = 0;  // the resolve triangle's: a core context draws only with a vertex array bound
+    GLuint mesh_program_ = 0, overlay_program_ = 0, capture_program_ = 0, ui_program_ = 0,
+           resolve_program_ = 0, ubo_ = 0;
+    GLuint empty_vao_ =
+        0;  // the resolve triangle's: a core context draws only with a vertex array bound
     GLuint ui_vao_ = 0, ui_buffer_ = 0;
     std::size_t ui_capacity_ = 0;  // bytes of ui_buffer_'s storage
     // Where the frame is: read_pixels reads an ended one only.
@@ -805,7 +893,7 @@ private:
     // msaa_color_ is a multisample texture, made only when samples_ > 1.
     GLuint msaa_fbo_ = 0, msaa_color_ = 0, msaa_depth_ = 0, resolve_fbo_ = 0, resolve_color_ = 0;
     int width_ = 0, height_ = 0, samples_ = 0;
-    DepthWrittenRects depth_written_;  // where set_viewport must clear depth
+    DepthWrittenRects depth_written_;             // where set_viewport must clear depth
     GLint max_viewport_[2] = {1 << 14, 1 << 14};  // GL_MAX_VIEWPORT_DIMS
     int next_id_ = 1;
     std::map<MeshId, GlMesh> meshes_;
@@ -825,7 +913,8 @@ Result<std::unique_ptr<Device>> create_gl_headless(GlContextKind kind) {
     // A context whose device cannot be made (an old GL, a missing entry
     // point) is an attempt that failed too: the next kind is tried.
     std::string tried;
-    const auto attempt = [&](GlContextKind k, Result<std::unique_ptr<Context>> (*make)()) -> std::unique_ptr<Device> {
+    const auto attempt = [&](GlContextKind k, Result<std::unique_ptr<Context>> (
+                                                  *make)()) -> std::unique_ptr<Device> {
         if (kind != GlContextKind::Auto && kind != k) return nullptr;
         auto c = make();
         if (!c) {
@@ -841,8 +930,10 @@ Result<std::unique_ptr<Device>> create_gl_headless(GlContextKind kind) {
     if (auto d = attempt(GlContextKind::OsMesa, &make_osmesa_context)) return d;
     if (auto d = attempt(GlContextKind::Egl, &make_egl_surfaceless_context)) return d;
     if (auto d = attempt(GlContextKind::EglDevice, &make_egl_device_context)) return d;
-    if (kind != GlContextKind::Auto) return error(tried + " (try --gl-context auto, or --backend vulkan)");
-    return error("no headless OpenGL: " + tried + ". Install Mesa (tools/setup.sh does), or try --backend vulkan");
+    if (kind != GlContextKind::Auto)
+        return error(tried + " (try --gl-context auto, or --backend vulkan)");
+    return error("no headless OpenGL: " + tried +
+                 ". Install Mesa (tools/setup.sh does), or try --backend vulkan");
 }
 
 Result<std::unique_ptr<Device>> create_gl_window(GLFWwindow* window, bool vsync) {

@@ -13,7 +13,8 @@
 #endif
 
 #if defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
+    __has_feature(memory_sanitizer)
 #define ATTITUDE_OWN_ALLOCATOR 1
 #endif
 #endif
@@ -60,13 +61,16 @@ HeapTuning tune() {
         const std::uintptr_t begin = (at + kHugePage - 1) & ~(kHugePage - 1);
         const std::uintptr_t end = after & ~(kHugePage - 1);
         // EINVAL without THP in the kernel: the heap stays as it was.
-        if (end > begin && madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE) == 0) t.advised = end - begin;
+        if (end > begin && madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE) == 0)
+            t.advised = end - begin;
     }
     std::free(probe);
     return t;
 }
 #else
-HeapTuning tune() { return {}; }
+HeapTuning tune() {
+    return {};
+}
 #endif
 
 }  // namespace

@@ -16,8 +16,9 @@
 // result is the same process memory, a few MB more resident at most.
 //
 // For short rendering runs (attitude shot, attitude golden). Call it on the
-// main thread before any other thread starts and before the device is made. Elsewhere than glibc on Linux, and under the address, thread
-// or memory sanitizer (which bring their own allocator), it does nothing.
+// main thread before any other thread starts and before the device is made. Elsewhere than glibc on
+// Linux, and under the address, thread or memory sanitizer (which bring their own allocator), it
+// does nothing.
 #pragma once
 
 #include <cstddef>
@@ -25,8 +26,8 @@
 namespace attitude::render {
 
 struct HeapTuning {
-    bool applied = false;      // the mallopt settings were made
-    std::size_t advised = 0;   // bytes of heap marked for huge pages (0: none, e.g. no THP)
+    bool applied = false;     // the mallopt settings were made
+    std::size_t advised = 0;  // bytes of heap marked for huge pages (0: none, e.g. no THP)
 };
 
 // Once per process; later calls return the first call's result.

@@ -5,26 +5,24 @@
 // than stb's encoder, with smaller files. Input is read with stb_image.
 #include "render/image.hpp"
 
-#include "core/atomic_file.hpp"
-#include "model/png_guard.hpp"
-
 #include <fcntl.h>
+#include <stb/stb_image.h>
 #include <sys/stat.h>
-
 #include <unistd.h>
 #include <zlib.h>
 
 #include <algorithm>
 #include <cerrno>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <system_error>
 #include <thread>
 
-#include <stb/stb_image.h>
+#include "core/atomic_file.hpp"
+#include "model/png_guard.hpp"
 
 namespace attitude::render {
 
@@ -38,16 +36,19 @@ constexpr int kFilterSub = 1;
 constexpr int kDeflateLevel = 2;
 
 void put_u32(std::vector<std::uint8_t>& out, std::uint32_t v) {
-    for (int shift = 24; shift >= 0; shift -= 8) out.push_back(static_cast<std::uint8_t>(v >> shift));
+    for (int shift = 24; shift >= 0; shift -= 8)
+        out.push_back(static_cast<std::uint8_t>(v >> shift));
 }
 
 // length, type, data, CRC-32 of type and data.
-void put_chunk(std::vector<std::uint8_t>& out, const char type[4], const std::uint8_t* data, std::size_t size) {
+void put_chunk(std::vector<std::uint8_t>& out, const char type[4], const std::uint8_t* data,
+               std::size_t size) {
     put_u32(out, static_cast<std::uint32_t>(size));
     const std::size_t start = out.size();
     out.insert(out.end(), type, type + 4);
     if (size) out.insert(out.end(), data, data + size);
-    put_u32(out, static_cast<std::uint32_t>(crc32(0, out.data() + start, static_cast<uInt>(size + 4))));
+    put_u32(out,
+            static_cast<std::uint32_t>(crc32(0, out.data() + start, static_cast<uInt>(size + 4))));
 }
 
 // Rows [first, last) filtered and deflated as raw deflate data (RFC 1951, no
@@ -57,12 +58,13 @@ void put_chunk(std::vector<std::uint8_t>& out, const char type[4], const std::ui
 // window, which costs a few hundred bytes over one stream.
 struct DeflatedRows {
     std::vector<std::uint8_t> bytes;
-    uLong adler = 1;       // Adler-32 of the filtered rows (what the reader inflates)
+    uLong adler = 1;         // Adler-32 of the filtered rows (what the reader inflates)
     std::size_t length = 0;  // their byte count
     bool ok = false;
 };
 
-DeflatedRows deflate_rows(const Image& image, std::size_t channels, std::size_t first, std::size_t last, bool last_piece) {
+DeflatedRows deflate_rows(const Image& image, std::size_t channels, std::size_t first,
+                          std::size_t last, bool last_piece) {
     DeflatedRows out;
     const auto w = static_cast<std::size_t>(image.width);
     const std::size_t stride = w * channels;
@@ -72,7 +74,8 @@ DeflatedRows deflate_rows(const Image& image, std::size_t channels, std::size_t 
     // The output grows as deflate fills it: a frame compresses to a few per
     // cent of its rows, and a buffer of deflateBound's size would be zeroed,
     // every page of it touched, for nothing.
-    out.bytes.resize(std::min<std::size_t>(deflateBound(&z, static_cast<uLong>(out.length)), std::size_t{256} << 10));
+    out.bytes.resize(std::min<std::size_t>(deflateBound(&z, static_cast<uLong>(out.length)),
+                                           std::size_t{256} << 10));
     z.next_out = out.bytes.data();
     z.avail_out = static_cast<uInt>(out.bytes.size());
     // deflate returns when its input is used up or its output full; full, it
@@ -124,7 +127,8 @@ void put_info_chunks(std::vector<std::uint8_t>& png, const PngInfo& info) {
         put_u32(gamma, 45455);
         put_chunk(png, "gAMA", gamma.data(), gamma.size());
         std::vector<std::uint8_t> chromaticities;
-        for (std::uint32_t v : {31270u, 32900u, 64000u, 33000u, 30000u, 60000u, 15000u, 6000u}) put_u32(chromaticities, v);
+        for (std::uint32_t v : {31270u, 32900u, 64000u, 33000u, 30000u, 60000u, 15000u, 6000u})
+            put_u32(chromaticities, v);
         put_chunk(png, "cHRM", chromaticities.data(), chromaticities.size());
     }
     if (info.dpi) {
@@ -141,10 +145,11 @@ void put_info_chunks(std::vector<std::uint8_t>& png, const PngInfo& info) {
         if (compress) {
             uLongf size = compressBound(static_cast<uLong>(text.size()));
             std::vector<std::uint8_t> packed(size);
-            if (compress2(packed.data(), &size, reinterpret_cast<const Bytef*>(text.data()), static_cast<uLong>(text.size()),
-                          Z_BEST_COMPRESSION) != Z_OK)
+            if (compress2(packed.data(), &size, reinterpret_cast<const Bytef*>(text.data()),
+                          static_cast<uLong>(text.size()), Z_BEST_COMPRESSION) != Z_OK)
                 return false;
-            data.insert(data.end(), packed.begin(), packed.begin() + static_cast<std::ptrdiff_t>(size));
+            data.insert(data.end(), packed.begin(),
+                        packed.begin() + static_cast<std::ptrdiff_t>(size));
         } else {
             data.insert(data.end(), text.begin(), text.end());
         }
@@ -164,16 +169,17 @@ void put_info_chunks(std::vector<std::uint8_t>& png, const PngInfo& info) {
 
 }  // namespace
 
-std::optional<PixelRect> content_bounds(const Image& image, const std::uint8_t background[3], bool transparent,
-                                        int tolerance) {
+std::optional<PixelRect> content_bounds(const Image& image, const std::uint8_t background[3],
+                                        bool transparent, int tolerance) {
     int left = image.width, right = -1, top = image.height, bottom = -1;
     for (int y = 0; y < image.height; ++y) {
         const std::uint8_t* p = image.pixel(0, y);
         for (int x = 0; x < image.width; ++x, p += 4) {
-            const bool content = transparent ? p[3] != 0
-                                             : std::abs(int(p[0]) - int(background[0])) > tolerance ||
-                                                   std::abs(int(p[1]) - int(background[1])) > tolerance ||
-                                                   std::abs(int(p[2]) - int(background[2])) > tolerance;
+            const bool content = transparent
+                                     ? p[3] != 0
+                                     : std::abs(int(p[0]) - int(background[0])) > tolerance ||
+                                           std::abs(int(p[1]) - int(background[1])) > tolerance ||
+                                           std::abs(int(p[2]) - int(background[2])) > tolerance;
             if (!content) continue;
             left = std::min(left, x), right = std::max(right, x);
             top = std::min(top, y), bottom = std::max(bottom, y);
@@ -185,25 +191,31 @@ std::optional<PixelRect> content_bounds(const Image& image, const std::uint8_t b
 
 PixelRect with_margin(const PixelRect& rect, int margin, int width, int height) {
     const int x0 = std::max(0, rect.x - margin), y0 = std::max(0, rect.y - margin);
-    const int x1 = std::min(width, rect.x + rect.width + margin), y1 = std::min(height, rect.y + rect.height + margin);
+    const int x1 = std::min(width, rect.x + rect.width + margin),
+              y1 = std::min(height, rect.y + rect.height + margin);
     return {x0, y0, x1 - x0, y1 - y0};
 }
 
 Image cropped(const Image& image, const PixelRect& rect) {
-    Image out{rect.width, rect.height, std::vector<std::uint8_t>(static_cast<std::size_t>(rect.width) * static_cast<std::size_t>(rect.height) * 4)};
+    Image out{rect.width, rect.height,
+              std::vector<std::uint8_t>(static_cast<std::size_t>(rect.width) *
+                                        static_cast<std::size_t>(rect.height) * 4)};
     for (int y = 0; y < rect.height; ++y)
-        std::memcpy(out.pixel(0, y), image.pixel(rect.x, rect.y + y), static_cast<std::size_t>(rect.width) * 4);
+        std::memcpy(out.pixel(0, y), image.pixel(rect.x, rect.y + y),
+                    static_cast<std::size_t>(rect.width) * 4);
     return out;
 }
 
-Result<std::optional<std::string>> png_text(const std::uint8_t* bytes, std::size_t size, const std::string& keyword,
-                                            const std::string& name, std::size_t max_bytes) {
+Result<std::optional<std::string>> png_text(const std::uint8_t* bytes, std::size_t size,
+                                            const std::string& keyword, const std::string& name,
+                                            std::size_t max_bytes) {
     if (!model::has_png_signature(bytes, size))
         return error(name + ": not a PNG file (it does not start with the PNG signature)");
     for (auto chunk = model::png_chunk_at(bytes, size, 8); chunk;
          chunk = model::png_chunk_at(bytes, size, chunk->next_offset())) {
         if (!chunk->whole)
-            return error(name + ": a PNG chunk at byte " + std::to_string(chunk->offset) + " runs past the end of the file");
+            return error(name + ": a PNG chunk at byte " + std::to_string(chunk->offset) +
+                         " runs past the end of the file");
         if (chunk->is("IEND")) break;
         if (chunk->is("iTXt")) {
             const std::uint8_t* data = chunk->data;
@@ -223,7 +235,8 @@ Result<std::optional<std::string>> png_text(const std::uint8_t* bytes, std::size
                 const auto* text = translated_end + 1;
                 const auto text_size = static_cast<std::size_t>(end - text);
                 if (!compressed) {
-                    if (text_size > max_bytes) return bad("holds more than " + std::to_string(max_bytes) + " bytes");
+                    if (text_size > max_bytes)
+                        return bad("holds more than " + std::to_string(max_bytes) + " bytes");
                     return std::optional<std::string>(std::string(text, end));
                 }
                 // Inflated in steps, so that a small chunk cannot expand
@@ -244,7 +257,8 @@ Result<std::optional<std::string>> png_text(const std::uint8_t* bytes, std::size
                         inflateEnd(&z);
                         return bad("holds more than " + std::to_string(max_bytes) + " bytes");
                     }
-                    if (status == Z_OK && z.avail_in == 0 && z.avail_out != 0) status = Z_BUF_ERROR;  // stream cut short
+                    if (status == Z_OK && z.avail_in == 0 && z.avail_out != 0)
+                        status = Z_BUF_ERROR;  // stream cut short
                 }
                 inflateEnd(&z);
                 if (status != Z_STREAM_END) return bad("is not a whole zlib stream");
@@ -256,13 +270,15 @@ Result<std::optional<std::string>> png_text(const std::uint8_t* bytes, std::size
 }
 
 Result<std::vector<std::uint8_t>> encode_png(const Image& image, int threads, const PngInfo& info) {
-    const auto w = static_cast<std::size_t>(image.width), h = static_cast<std::size_t>(image.height);
+    const auto w = static_cast<std::size_t>(image.width),
+               h = static_cast<std::size_t>(image.height);
     if (image.width <= 0 || image.height <= 0 || image.rgba.size() != w * h * 4)
         return error("internal error: the image is empty or inconsistent");
     // An opaque image is written as RGB: a quarter less to compress, and
     // every reader gives back alpha 255.
     bool opaque = true;
-    for (std::size_t i = 3; i < image.rgba.size() && opaque; i += 4) opaque = image.rgba[i] == 255;
+    for (std::size_t i = 3; i < image.rgba.size() && opaque; i += 4)
+        opaque = image.rgba[i] == 255;
     const std::size_t channels = opaque ? 3 : 4;
 
     // The top and bottom halves are deflated as two independent pieces,
@@ -283,17 +299,21 @@ Result<std::vector<std::uint8_t>> encode_png(const Image& image, int threads, co
         }
     } join_on_exit{helper};
     bottom = deflate_rows(image, channels, middle, h, true);
-    if (helper.joinable()) helper.join();
-    else top = deflate_rows(image, channels, 0, middle, false);
+    if (helper.joinable())
+        helper.join();
+    else
+        top = deflate_rows(image, channels, 0, middle, false);
     if (!top.ok || !bottom.ok) return error("PNG encoding failed (zlib: deflate)");
 
     // The zlib stream (RFC 1950): header, the pieces, the Adler-32 of all the
     // filtered rows.
-    std::vector<std::uint8_t> compressed = {0x78, 0x5e};  // deflate, 32 KiB window, "fast" level; a multiple of 31
+    std::vector<std::uint8_t> compressed = {
+        0x78, 0x5e};  // deflate, 32 KiB window, "fast" level; a multiple of 31
     compressed.reserve(2 + top.bytes.size() + bottom.bytes.size() + 4);
     compressed.insert(compressed.end(), top.bytes.begin(), top.bytes.end());
     compressed.insert(compressed.end(), bottom.bytes.begin(), bottom.bytes.end());
-    put_u32(compressed, static_cast<std::uint32_t>(adler32_combine(top.adler, bottom.adler, static_cast<z_off_t>(bottom.length))));
+    put_u32(compressed, static_cast<std::uint32_t>(adler32_combine(
+                            top.adler, bottom.adler, static_cast<z_off_t>(bottom.length))));
 
     std::vector<std::uint8_t> png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
     png.reserve(compressed.size() + 64);
@@ -302,10 +322,10 @@ Result<std::vector<std::uint8_t>> encode_png(const Image& image, int threads, co
         header[i] = static_cast<std::uint8_t>(w >> (24 - 8 * i));
         header[4 + i] = static_cast<std::uint8_t>(h >> (24 - 8 * i));
     }
-    header[8] = 8;                  // bits per channel
-    header[9] = opaque ? 2 : 6;     // colour type: RGB or RGBA
-    header[10] = header[11] = 0;    // deflate, adaptive filtering (one filter per row)
-    header[12] = 0;                 // no interlace
+    header[8] = 8;                // bits per channel
+    header[9] = opaque ? 2 : 6;   // colour type: RGB or RGBA
+    header[10] = header[11] = 0;  // deflate, adaptive filtering (one filter per row)
+    header[12] = 0;               // no interlace
     put_chunk(png, "IHDR", header, sizeof header);
     put_info_chunks(png, info);
     put_chunk(png, "IDAT", compressed.data(), compressed.size());
@@ -313,7 +333,8 @@ Result<std::vector<std::uint8_t>> encode_png(const Image& image, int threads, co
     return png;
 }
 
-Result<bool> write_png(const Image& image, const std::string& path, int threads, const PngInfo& info) {
+Result<bool> write_png(const Image& image, const std::string& path, int threads,
+                       const PngInfo& info) {
     auto png = encode_png(image, threads, info);
     if (!png) return error(path + ": " + png.error().message);
     return write_file_atomically(path, *png);
@@ -325,7 +346,8 @@ Result<Image> decode_png(const std::uint8_t* bytes, std::size_t size, const std:
     if (const std::string problem = model::png_problem(bytes, size); !problem.empty())
         return error(name + ": " + problem);
     if (size > static_cast<std::size_t>(std::numeric_limits<int>::max()))
-        return error(name + ": " + std::to_string(size) + " bytes is more than a PNG read back may have");
+        return error(name + ": " + std::to_string(size) +
+                     " bytes is more than a PNG read back may have");
     const int length = static_cast<int>(size);
     // The size from the IHDR chunk, which the PNG specification puts first,
     // checked here: stb_image's own cap (16384) would be reported as
@@ -333,21 +355,30 @@ Result<Image> decode_png(const std::uint8_t* bytes, std::size_t size, const std:
     // allocate gigabytes.
     const auto header = model::png_chunk_at(bytes, size, 8);
     if (!header || !header->whole || header->length != 13 || !header->is("IHDR"))
-        return error(name + ": not a PNG image that can be decoded (its first chunk is not a 13-byte IHDR)");
-    const std::uint64_t uw = model::read_be32(header->data), uh = model::read_be32(header->data + 4);
-    if (uw == 0 || uh == 0 || uw > limits.max_side || uh > limits.max_side || uw * uh > limits.max_pixels)
-        return error(name + ": " + std::to_string(uw) + "x" + std::to_string(uh) + " is " +
-                     (uw == 0 || uh == 0 ? std::string("not an image size") : "larger than attitude reads") + " (at most " +
-                     std::to_string(limits.max_side) + " on a side and " + std::to_string(limits.max_pixels) + " pixels)");
+        return error(
+            name + ": not a PNG image that can be decoded (its first chunk is not a 13-byte IHDR)");
+    const std::uint64_t uw = model::read_be32(header->data),
+                        uh = model::read_be32(header->data + 4);
+    if (uw == 0 || uh == 0 || uw > limits.max_side || uh > limits.max_side ||
+        uw * uh > limits.max_pixels)
+        return error(
+            name + ": " + std::to_string(uw) + "x" + std::to_string(uh) + " is " +
+            (uw == 0 || uh == 0 ? std::string("not an image size") : "larger than attitude reads") +
+            " (at most " + std::to_string(limits.max_side) + " on a side and " +
+            std::to_string(limits.max_pixels) + " pixels)");
     const int w = static_cast<int>(uw), h = static_cast<int>(uh);
     int dw = 0, dh = 0, dc = 0;
     unsigned char* pixels = stbi_load_from_memory(bytes, length, &dw, &dh, &dc, 4);
-    if (!pixels) return error(name + ": not a PNG image that can be decoded (" + std::string(stbi_failure_reason()) + ")");
-    if (dw != w || dh != h) {  // stb_image's header pass and its decode disagree: not a PNG to trust
+    if (!pixels)
+        return error(name + ": not a PNG image that can be decoded (" +
+                     std::string(stbi_failure_reason()) + ")");
+    if (dw != w ||
+        dh != h) {  // stb_image's header pass and its decode disagree: not a PNG to trust
         stbi_image_free(pixels);
         return error(name + ": its header and its image data disagree on the size");
     }
-    Image image{w, h, std::vector<std::uint8_t>(pixels, pixels + static_cast<std::size_t>(uw * uh * 4))};
+    Image image{w, h,
+                std::vector<std::uint8_t>(pixels, pixels + static_cast<std::size_t>(uw * uh * 4))};
     stbi_image_free(pixels);
     return image;
 }
@@ -362,12 +393,14 @@ Result<Image> read_png(const std::string& path, const PngLimits& limits) {
         ~FdCloser() { ::close(fd); }
     } closer{fd};
     struct stat st {};
-    if (::fstat(fd, &st) != 0) return error(path + ": cannot be read (" + std::strerror(errno) + ")");
+    if (::fstat(fd, &st) != 0)
+        return error(path + ": cannot be read (" + std::strerror(errno) + ")");
     if (!S_ISREG(st.st_mode)) return error(path + ": is not a regular file");
     if (static_cast<std::uint64_t>(st.st_size) > limits.max_file_bytes)
         return error(path + ": " + std::to_string(st.st_size) + " bytes, over the limit of " +
-                     (limits.max_file_bytes % (1u << 20) == 0 ? std::to_string(limits.max_file_bytes >> 20) + " MiB"
-                                                               : std::to_string(limits.max_file_bytes) + " bytes") +
+                     (limits.max_file_bytes % (1u << 20) == 0
+                          ? std::to_string(limits.max_file_bytes >> 20) + " MiB"
+                          : std::to_string(limits.max_file_bytes) + " bytes") +
                      " for a PNG read back");
     std::vector<std::uint8_t> bytes(static_cast<std::size_t>(st.st_size));
     std::size_t have = 0;

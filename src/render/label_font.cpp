@@ -1,7 +1,7 @@
 #include "render/label_font.hpp"
 
-#include <ft2build.h>
 #include <freetype/freetype.h>
+#include <ft2build.h>
 
 #include <algorithm>
 #include <cmath>
@@ -28,7 +28,8 @@ struct Coverage {
     std::uint8_t at(int x, int y) const {
         return x < 0 || y < 0 || x >= width || y >= height
                    ? 0
-                   : alpha[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)];
+                   : alpha[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+                           static_cast<std::size_t>(x)];
     }
 };
 
@@ -48,8 +49,10 @@ Coverage grown(const Coverage& ink, int r) {
     for (int y = 0; y < out.height; ++y)
         for (int x = 0; x < out.width; ++x) {
             std::uint8_t best = 0;
-            for (const auto& [dx, dy] : disc) best = std::max(best, ink.at(x - r + dx, y - r + dy));
-            out.alpha[static_cast<std::size_t>(y) * static_cast<std::size_t>(out.width) + static_cast<std::size_t>(x)] = best;
+            for (const auto& [dx, dy] : disc)
+                best = std::max(best, ink.at(x - r + dx, y - r + dy));
+            out.alpha[static_cast<std::size_t>(y) * static_cast<std::size_t>(out.width) +
+                      static_cast<std::size_t>(x)] = best;
         }
     return out;
 }
@@ -63,8 +66,8 @@ std::uint8_t srgb_byte(float linear) {
 // A linear colour as UiVertex packs it: sRGB-encoded, r in the low byte.
 std::uint32_t packed(Color c) {
     const auto a = static_cast<std::uint32_t>(std::lround(std::clamp(double(c.a), 0.0, 1.0) * 255));
-    return std::uint32_t{srgb_byte(c.r)} | std::uint32_t{srgb_byte(c.g)} << 8 | std::uint32_t{srgb_byte(c.b)} << 16 |
-           a << 24;
+    return std::uint32_t{srgb_byte(c.r)} | std::uint32_t{srgb_byte(c.g)} << 8 |
+           std::uint32_t{srgb_byte(c.b)} << 16 | a << 24;
 }
 
 }  // namespace
@@ -79,11 +82,13 @@ Result<LabelFont> LabelFont::create(int pixel_size, int halo_radius) {
     std::unique_ptr<FT_LibraryRec_, LibraryFree> library(raw_library);
     const auto ttf = font_face_ttf();
     FT_Face raw_face = nullptr;
-    if (FT_New_Memory_Face(library.get(), ttf.data(), static_cast<FT_Long>(ttf.size()), 0, &raw_face) != 0)
+    if (FT_New_Memory_Face(library.get(), ttf.data(), static_cast<FT_Long>(ttf.size()), 0,
+                           &raw_face) != 0)
         return error(std::string(font_face_name()) + ": FreeType could not read the embedded face");
     std::unique_ptr<FT_FaceRec_, FaceFree> face(raw_face);
     if (FT_Set_Pixel_Sizes(face.get(), 0, static_cast<FT_UInt>(pixel_size)) != 0)
-        return error(std::string(font_face_name()) + ": no " + std::to_string(pixel_size) + "-pixel size");
+        return error(std::string(font_face_name()) + ": no " + std::to_string(pixel_size) +
+                     "-pixel size");
 
     LabelFont font;
     font.pixel_size_ = pixel_size;
@@ -98,22 +103,27 @@ Result<LabelFont> LabelFont::create(int pixel_size, int halo_radius) {
     for (int c = 32; c <= 126; ++c) {
         // Light hinting: vertical snapping only, so the shapes stay the
         // designer's and the advances stay whole pixels for a monospace.
-        if (FT_Load_Char(face.get(), static_cast<FT_ULong>(c), FT_LOAD_RENDER | FT_LOAD_TARGET_LIGHT) != 0)
-            return error(std::string(font_face_name()) + ": FreeType could not render character " + std::to_string(c));
+        if (FT_Load_Char(face.get(), static_cast<FT_ULong>(c),
+                         FT_LOAD_RENDER | FT_LOAD_TARGET_LIGHT) != 0)
+            return error(std::string(font_face_name()) + ": FreeType could not render character " +
+                         std::to_string(c));
         const FT_GlyphSlot slot = face->glyph;
         Coverage ink;
         ink.width = static_cast<int>(slot->bitmap.width);
         ink.height = static_cast<int>(slot->bitmap.rows);
-        ink.alpha.resize(static_cast<std::size_t>(ink.width) * static_cast<std::size_t>(ink.height));
+        ink.alpha.resize(static_cast<std::size_t>(ink.width) *
+                         static_cast<std::size_t>(ink.height));
         for (int y = 0; y < ink.height; ++y)
             for (int x = 0; x < ink.width; ++x)
-                ink.alpha[static_cast<std::size_t>(y) * static_cast<std::size_t>(ink.width) + static_cast<std::size_t>(x)] =
+                ink.alpha[static_cast<std::size_t>(y) * static_cast<std::size_t>(ink.width) +
+                          static_cast<std::size_t>(x)] =
                     slot->bitmap.buffer[static_cast<std::ptrdiff_t>(y) * slot->bitmap.pitch + x];
         Glyph& g = font.glyphs_[static_cast<std::size_t>(c - 32)];
         g.advance = static_cast<int>((slot->advance.x + 32) >> 6);
         g.ink.left = slot->bitmap_left, g.ink.top = slot->bitmap_top;
         g.ink.width = ink.width, g.ink.height = ink.height;
-        g.halo.left = slot->bitmap_left - font.halo_radius_, g.halo.top = slot->bitmap_top + font.halo_radius_;
+        g.halo.left = slot->bitmap_left - font.halo_radius_,
+        g.halo.top = slot->bitmap_top + font.halo_radius_;
         Coverage halo = ink.width > 0 ? grown(ink, font.halo_radius_) : Coverage{};
         g.halo.width = halo.width, g.halo.height = halo.height;
         pieces.push_back(std::move(ink));
@@ -130,12 +140,15 @@ Result<LabelFont> LabelFont::create(int pixel_size, int halo_radius) {
     }
     font.atlas_width_ = width;
     font.atlas_height_ = y + shelf + 1;
-    font.atlas_.assign(static_cast<std::size_t>(font.atlas_width_) * static_cast<std::size_t>(font.atlas_height_) * 4, 0);
+    font.atlas_.assign(static_cast<std::size_t>(font.atlas_width_) *
+                           static_cast<std::size_t>(font.atlas_height_) * 4,
+                       0);
     for (std::size_t i = 0; i < pieces.size(); ++i) {
         const Coverage& p = pieces[i];
         for (int py = 0; py < p.height; ++py)
             for (int px = 0; px < p.width; ++px) {
-                std::uint8_t* t = &font.atlas_[(static_cast<std::size_t>(at[i].second + py) * static_cast<std::size_t>(width) +
+                std::uint8_t* t = &font.atlas_[(static_cast<std::size_t>(at[i].second + py) *
+                                                    static_cast<std::size_t>(width) +
                                                 static_cast<std::size_t>(at[i].first + px)) *
                                                4];
                 t[0] = t[1] = t[2] = 255;
@@ -165,11 +178,14 @@ int LabelFont::text_width(std::string_view text) const {
     return std::max(widest, line);
 }
 
-void add_label(UiDrawList& out, const LabelFont& font, TextureId atlas, const scene::TextRun& run, int frame_width,
-               int frame_height) {
-    const Rect clip = run.clip.width > 0 && run.clip.height > 0 ? run.clip : Rect{0, 0, frame_width, frame_height};
+void add_label(UiDrawList& out, const LabelFont& font, TextureId atlas, const scene::TextRun& run,
+               int frame_width, int frame_height) {
+    const Rect clip = run.clip.width > 0 && run.clip.height > 0
+                          ? run.clip
+                          : Rect{0, 0, frame_width, frame_height};
     const float tw = 1.0f / float(font.atlas_width()), th = 1.0f / float(font.atlas_height());
-    const int left = static_cast<int>(std::lround(run.x)), top = static_cast<int>(std::lround(run.y));
+    const int left = static_cast<int>(std::lround(run.x)),
+              top = static_cast<int>(std::lround(run.y));
     const auto pass = [&](bool halo, Color colour) {
         if (colour.a <= 0) return;
         UiCommand command;
@@ -196,7 +212,8 @@ void add_label(UiDrawList& out, const LabelFont& font, TextureId atlas, const sc
                 out.vertices.push_back({x1, y0, u1, v0, rgba});
                 out.vertices.push_back({x1, y1, u1, v1, rgba});
                 out.vertices.push_back({x0, y1, u0, v1, rgba});
-                out.indices.insert(out.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+                out.indices.insert(out.indices.end(),
+                                   {base, base + 1, base + 2, base, base + 2, base + 3});
             }
             pen += g.advance;
         }

@@ -31,7 +31,7 @@ struct Glyph {
 };
 
 class LabelFont {
-public:
+  public:
     // Printable ASCII (32 to 126) at `pixel_size` pixels per em (4 to 400),
     // halos `halo_radius` pixels wide (1 to 64); any other character draws
     // as '?'. Errors only for sizes out of range or where FreeType fails.
@@ -51,7 +51,7 @@ public:
     int atlas_height() const { return atlas_height_; }
     const std::vector<std::uint8_t>& atlas_rgba() const { return atlas_; }
 
-private:
+  private:
     int pixel_size_ = 0, ascender_ = 0, line_height_ = 0, halo_radius_ = 0;
     int atlas_width_ = 0, atlas_height_ = 0;
     std::array<Glyph, 95> glyphs_{};
@@ -62,7 +62,7 @@ private:
 // command for its halos (when its halo colour is not clear), one for its
 // ink, clipped to run.clip (the whole frame when it has no size). Glyphs
 // sit on whole pixels, so the atlas is sampled texel for pixel.
-void add_label(UiDrawList& out, const LabelFont& font, TextureId atlas, const scene::TextRun& run, int frame_width,
-               int frame_height);
+void add_label(UiDrawList& out, const LabelFont& font, TextureId atlas, const scene::TextRun& run,
+               int frame_width, int frame_height);
 
 }  // namespace attitude::render

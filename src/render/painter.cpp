@@ -1,12 +1,12 @@
 #include "render/painter.hpp"
 
-#include "render/drawn_area.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <string>
 #include <utility>
+
+#include "render/drawn_area.hpp"
 
 namespace attitude::render {
 
@@ -56,7 +56,8 @@ MeshUpload mesh_upload(const model::Model& model, const std::vector<TextureId>& 
     }
     // Blended parts last, so that the opaque ones behind them are drawn
     // first (part_state, render/frame_checks.hpp).
-    std::stable_partition(up.parts.begin(), up.parts.end(), [](const MeshPart& p) { return !p.blend; });
+    std::stable_partition(up.parts.begin(), up.parts.end(),
+                          [](const MeshPart& p) { return !p.blend; });
     return up;
 }
 
@@ -110,21 +111,23 @@ void Painter::release_all() {
         device_->destroy_geometry(g);
     lines_.clear();
     triangles_.clear();
-    for (const CachedFont& f : fonts_) device_->destroy_texture(f.texture);
+    for (const CachedFont& f : fonts_)
+        device_->destroy_texture(f.texture);
     fonts_.clear();
 }
 
 Result<const Painter::CachedFont*> Painter::font_for(int size, int halo) {
     for (std::size_t i = 0; i < fonts_.size(); ++i)
         if (fonts_[i].size == size && fonts_[i].halo == halo) {
-            std::rotate(fonts_.begin() + static_cast<std::ptrdiff_t>(i), fonts_.begin() + static_cast<std::ptrdiff_t>(i) + 1,
-                        fonts_.end());
+            std::rotate(fonts_.begin() + static_cast<std::ptrdiff_t>(i),
+                        fonts_.begin() + static_cast<std::ptrdiff_t>(i) + 1, fonts_.end());
             return &fonts_.back();
         }
     auto font = LabelFont::create(size, halo);
     if (!font) return font.error();
-    auto texture = device_->create_texture({font->atlas_width(), font->atlas_height(), font->atlas_rgba().data(),
-                                            Wrap::ClampToEdge, Wrap::ClampToEdge, true});
+    auto texture = device_->create_texture({font->atlas_width(), font->atlas_height(),
+                                            font->atlas_rgba().data(), Wrap::ClampToEdge,
+                                            Wrap::ClampToEdge, true});
     if (!texture) return texture.error();
     constexpr std::size_t kKept = 4;
     if (fonts_.size() == kKept) {
@@ -207,7 +210,8 @@ Result<bool> Painter::draw(const scene::Plan& plan, const UiDrawList* ui) {
     UiDrawList labels;
     for (const scene::TextRun& run : plan.labels) {
         if (run.text.empty()) continue;
-        auto font = font_for(std::clamp(static_cast<int>(std::lround(run.size)), 4, 400), std::clamp(run.halo_width, 1, 64));
+        auto font = font_for(std::clamp(static_cast<int>(std::lround(run.size)), 4, 400),
+                             std::clamp(run.halo_width, 1, 64));
         if (!font) return font.error();
         add_label(labels, (*font)->font, (*font)->texture, run, plan.width, plan.height);
     }
@@ -223,7 +227,8 @@ Result<bool> Painter::draw(const scene::Plan& plan, const UiDrawList* ui) {
     };
     std::size_t used_lines = 0, used_triangles = 0;
     const auto draw_geometry = [&](Topology topology, const std::vector<LineVertex>& vertices,
-                                   const DrawUniforms& u, const DrawState& state, const Rect& viewport) {
+                                   const DrawUniforms& u, const DrawState& state,
+                                   const Rect& viewport) {
         const GeometryId g =
             geometry(topology, topology == Topology::Lines ? used_lines++ : used_triangles++);
         device_->update_geometry(g, vertices);
@@ -236,10 +241,11 @@ Result<bool> Painter::draw(const scene::Plan& plan, const UiDrawList* ui) {
         for (const scene::Draw& d : vp.draws) {
             if (const auto* m = std::get_if<scene::MeshDraw>(&d)) {
                 device_->draw_mesh(mesh->mesh, m->uniforms, m->state, m->opacity);
-                reached = hull(reached, drawn_box(m->uniforms, mesh->box_corners, vp.rect, plan.width, plan.height,
-                                                  kTrianglePad));
+                reached = hull(reached, drawn_box(m->uniforms, mesh->box_corners, vp.rect,
+                                                  plan.width, plan.height, kTrianglePad));
             } else if (const auto* g = std::get_if<scene::GeometryDraw>(&d)) {
-                reached = hull(reached, draw_geometry(g->topology, g->vertices, g->uniforms, g->state, vp.rect));
+                reached = hull(reached, draw_geometry(g->topology, g->vertices, g->uniforms,
+                                                      g->state, vp.rect));
             }
         }
         add_drawn(reached);
@@ -248,7 +254,11 @@ Result<bool> Painter::draw(const scene::Plan& plan, const UiDrawList* ui) {
         const Rect frame{0, 0, plan.width, plan.height};
         device_->set_viewport(frame);
         add_drawn(draw_geometry(Topology::Lines, plan.frame_lines, plan.frame_uniforms,
-                                DrawState{false, false, false, false}, frame));
+                                DrawState{.depth_test = false,
+                                          .depth_write = false,
+                                          .cull_back_faces = false,
+                                          .blend = false},
+                                frame));
     }
     if (drawn_area_enabled_) device_->set_drawn_area(drawn);
     // The labels after every line.

@@ -422,7 +422,8 @@ Result<bool> Context::create_device(std::uint32_t family) {
     // Overlay lines of a set width are made by a geometry shader
     // (shaders/wide_line.geom).
     if (!available.geometryShader)
-        return error("Vulkan: " + info.renderer + " has no geometry shaders, which attitude's lines need; devices: " +
+        return error("Vulkan: " + info.renderer +
+                     " has no geometry shaders, which attitude's lines need; devices: " +
                      device_names(*this));
     VkPhysicalDeviceFeatures enabled{};
     enabled.geometryShader = VK_TRUE;

@@ -112,10 +112,11 @@ struct VulkanGeometry {
 };
 
 class VulkanDevice : public Device {
-public:
+  public:
     // Headless when window is null; else the window device, which presents
     // every frame to `window` (opened with GLFW_NO_API).
-    static Result<std::unique_ptr<Device>> create(const VulkanOptions& options, GLFWwindow* window = nullptr, bool vsync = true) {
+    static Result<std::unique_ptr<Device>> create(const VulkanOptions& options,
+                                                  GLFWwindow* window = nullptr, bool vsync = true) {
         auto gipa = open_loader();
         if (!gipa) return gipa.error();
         const auto make = [&]() -> Result<std::unique_ptr<Device>> {
@@ -137,11 +138,14 @@ public:
         // offer that extension, and Mesa 22.3's lavapipe negotiates loader
         // interface 5 where direct loading needs 7 (both checked 2026-12-16):
         // the variable is set for the one call and restored.
-        const bool user_drivers = std::getenv("VK_DRIVER_FILES") || std::getenv("VK_ICD_FILENAMES") || std::getenv("VK_ADD_DRIVER_FILES");
+        const bool user_drivers = std::getenv("VK_DRIVER_FILES") ||
+                                  std::getenv("VK_ICD_FILENAMES") ||
+                                  std::getenv("VK_ADD_DRIVER_FILES");
         if (window || !options.device_name.empty() || user_drivers) return make();
         std::string lavapipe;
         for (const auto& m : driver_manifests())
-            if (m.filename().string().starts_with("lvp_icd")) lavapipe += (lavapipe.empty() ? "" : ":") + m.string();
+            if (m.filename().string().starts_with("lvp_icd"))
+                lavapipe += (lavapipe.empty() ? "" : ":") + m.string();
         if (lavapipe.empty()) return make();
         setenv("VK_DRIVER_FILES", lavapipe.c_str(), 1);
         auto restricted = make();
@@ -169,10 +173,12 @@ public:
         m.parts = mesh.parts;
         const VkDeviceSize vbytes = mesh.vertices.size() * sizeof(MeshVertex);
         const VkDeviceSize ibytes = mesh.indices.size() * sizeof(std::uint32_t);
-        auto vb = ctx_.create_buffer(std::max<VkDeviceSize>(vbytes, 16), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+        auto vb = ctx_.create_buffer(std::max<VkDeviceSize>(vbytes, 16),
+                                     VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
         if (!vb) return vb.error();
         m.vertices = std::move(vb).value();
-        auto ib = ctx_.create_buffer(std::max<VkDeviceSize>(ibytes, 16), VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+        auto ib = ctx_.create_buffer(std::max<VkDeviceSize>(ibytes, 16),
+                                     VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
         if (!ib) return ib.error();
         m.indices = std::move(ib).value();
         if (vbytes) std::memcpy(m.vertices.mapped, mesh.vertices.data(), vbytes);
@@ -197,9 +203,13 @@ public:
         retire(retired_textures_, std::move(node.mapped()));
     }
 
-    void destroy_geometry(GeometryId id) override { geometry_.erase(id); }  // its copies live in the frame's stream
+    void destroy_geometry(GeometryId id) override {
+        geometry_.erase(id);
+    }  // its copies live in the frame's stream
 
-    LiveObjects live_objects() const override { return {meshes_.size(), textures_.size(), geometry_.size()}; }
+    LiveObjects live_objects() const override {
+        return {meshes_.size(), textures_.size(), geometry_.size()};
+    }
 
     Result<TextureId> create_texture(const TextureDesc& desc) override {
         auto t = ctx_.make_texture(desc);
@@ -224,8 +234,11 @@ public:
     }
 
     Result<bool> begin_frame(int width, int height, int samples, Color clear) override {
-        frame_read_back_ = frame_ended_ = false;  // the last frame's pixels are drawn over from here
-        if (width <= 0 || height <= 0) return error("Vulkan: a frame needs a positive size, not " + std::to_string(width) + "x" + std::to_string(height));
+        frame_read_back_ = frame_ended_ =
+            false;  // the last frame's pixels are drawn over from here
+        if (width <= 0 || height <= 0)
+            return error("Vulkan: a frame needs a positive size, not " + std::to_string(width) +
+                         "x" + std::to_string(height));
         if (recording_) abandon_frame();
         release_retired();
         samples = passes_.clamp_samples(samples);
@@ -244,7 +257,8 @@ public:
         VkCommandBufferBeginInfo begin{};
         begin.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
         begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-        if (VkResult r = vk_.vkBeginCommandBuffer(frame_cmd_, &begin); r != VK_SUCCESS) return vk_error("vkBeginCommandBuffer", r);
+        if (VkResult r = vk_.vkBeginCommandBuffer(frame_cmd_, &begin); r != VK_SUCCESS)
+            return vk_error("vkBeginCommandBuffer", r);
         recording_ = true;
         pending_ui_.clear();  // an abandoned frame's
         clear_ = clear;
@@ -256,14 +270,16 @@ public:
         rp.sType = VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO;
         rp.renderPass = targets_.pass;
         rp.framebuffer = targets_.framebuffer;
-        rp.renderArea = {{0, 0}, {static_cast<std::uint32_t>(width), static_cast<std::uint32_t>(height)}};
+        rp.renderArea = {{0, 0},
+                         {static_cast<std::uint32_t>(width), static_cast<std::uint32_t>(height)}};
         rp.clearValueCount = 2;
         rp.pClearValues = clears;
         vk_.vkCmdBeginRenderPass(frame_cmd_, &rp, VK_SUBPASS_CONTENTS_INLINE);
         // The whole frame, no scissor to speak of (GL: glViewport, scissor off).
         VkViewport vp{0, 0, float(width), float(height), 0.0f, 1.0f};
         vk_.vkCmdSetViewport(frame_cmd_, 0, 1, &vp);
-        VkRect2D all{{0, 0}, {static_cast<std::uint32_t>(width), static_cast<std::uint32_t>(height)}};
+        VkRect2D all{{0, 0},
+                     {static_cast<std::uint32_t>(width), static_cast<std::uint32_t>(height)}};
         vk_.vkCmdSetScissor(frame_cmd_, 0, 1, &all);
         viewport_empty_ = false;
         viewport_size_ = {float(width), float(height)};
@@ -288,7 +304,8 @@ public:
             const double start = std::clamp<double>(origin, lo, std::max(lo, hi - extent));
             return std::pair{float(start), float(extent)};
         };
-        const auto lo = static_cast<double>(ctx_.limits.viewportBoundsRange[0]), hi = static_cast<double>(ctx_.limits.viewportBoundsRange[1]);
+        const auto lo = static_cast<double>(ctx_.limits.viewportBoundsRange[0]),
+                   hi = static_cast<double>(ctx_.limits.viewportBoundsRange[1]);
         const auto [vx, vw] = fit(r.x, r.width, ctx_.limits.maxViewportDimensions[0], lo, hi);
         const auto [vy, vh] = fit(r.y, r.height, ctx_.limits.maxViewportDimensions[1], lo, hi);
         VkViewport vp{vx, vy, vw, vh, 0.0f, 1.0f};
@@ -296,7 +313,8 @@ public:
         viewport_size_ = {vw, vh};  // for the wide lines' pixels
         const PixelBox box = clamped_to_frame(r, targets_.width, targets_.height);
         const int x0 = box.x0, y0 = box.y0, x1 = box.x1, y1 = box.y1;
-        VkRect2D scissor{{x0, y0}, {static_cast<std::uint32_t>(x1 - x0), static_cast<std::uint32_t>(y1 - y0)}};
+        VkRect2D scissor{
+            {x0, y0}, {static_cast<std::uint32_t>(x1 - x0), static_cast<std::uint32_t>(y1 - y0)}};
         vk_.vkCmdSetScissor(frame_cmd_, 0, 1, &scissor);
         // Cleared only where this frame wrote depth already (depth_rects.hpp).
         if (depth_written_.set_viewport({x0, y0, x1, y1})) {
@@ -344,7 +362,8 @@ public:
         DrawUniforms gu = u;
         gu.flags[2] = kClipYSign;
         gu.line[0] = viewport_size_[0], gu.line[1] = viewport_size_[1];
-        if (!bind(g.topology == Topology::Lines ? Program::Lines : Program::Triangles, s, gu, -1)) return;
+        if (!bind(g.topology == Topology::Lines ? Program::Lines : Program::Triangles, s, gu, -1))
+            return;
         vk_.vkCmdBindVertexBuffers(frame_cmd_, 0, 1, chunks_[g.chunk].buffer.address(), &g.offset);
         vk_.vkCmdDraw(frame_cmd_, static_cast<std::uint32_t>(g.vertices.size()), 1, 0, 0);
     }
@@ -367,7 +386,8 @@ public:
         // A command whose indices or vertices lie past the lists is skipped
         // (render/frame_checks.hpp); the others still draw. An unknown
         // texture draws colour only, as -1 does.
-        const VkDeviceSize vbytes = ui.vertices.size() * sizeof(UiVertex), ibytes = ui.indices.size() * sizeof(std::uint32_t);
+        const VkDeviceSize vbytes = ui.vertices.size() * sizeof(UiVertex),
+                           ibytes = ui.indices.size() * sizeof(std::uint32_t);
         auto vat = stream_alloc(vbytes, 16);
         if (!vat) return fail(vat.error().message);
         std::memcpy(chunks_[vat->first].mapped + vat->second, ui.vertices.data(), vbytes);
@@ -387,8 +407,10 @@ public:
 
         VkViewport vp{0, 0, w, h, 0.0f, 1.0f};
         vk_.vkCmdSetViewport(frame_cmd_, 0, 1, &vp);
-        vk_.vkCmdBindVertexBuffers(frame_cmd_, 0, 1, chunks_[vat->first].buffer.address(), &vat->second);
-        vk_.vkCmdBindIndexBuffer(frame_cmd_, chunks_[iat->first].buffer, iat->second, VK_INDEX_TYPE_UINT32);
+        vk_.vkCmdBindVertexBuffers(frame_cmd_, 0, 1, chunks_[vat->first].buffer.address(),
+                                   &vat->second);
+        vk_.vkCmdBindIndexBuffer(frame_cmd_, chunks_[iat->first].buffer, iat->second,
+                                 VK_INDEX_TYPE_UINT32);
         int bound_texture = -2;  // none yet
         for (const UiCommand& c : ui.commands) {
             const PixelBox clip = clamped_to_frame(c.clip, targets_.width, targets_.height);
@@ -402,11 +424,16 @@ public:
                 bound_texture = texture;
             }
             // The clip rect is top-left based, as Vulkan's framebuffer is.
-            VkRect2D scissor{{x0, y0}, {static_cast<std::uint32_t>(x1 - x0), static_cast<std::uint32_t>(y1 - y0)}};
+            VkRect2D scissor{
+                {x0, y0},
+                {static_cast<std::uint32_t>(x1 - x0), static_cast<std::uint32_t>(y1 - y0)}};
             vk_.vkCmdSetScissor(frame_cmd_, 0, 1, &scissor);
-            vk_.vkCmdDrawIndexed(frame_cmd_, c.index_count, 1, c.first_index, static_cast<std::int32_t>(c.vertex_offset), 0);
+            vk_.vkCmdDrawIndexed(frame_cmd_, c.index_count, 1, c.first_index,
+                                 static_cast<std::int32_t>(c.vertex_offset), 0);
         }
-        VkRect2D all{{0, 0}, {static_cast<std::uint32_t>(targets_.width), static_cast<std::uint32_t>(targets_.height)}};
+        VkRect2D all{{0, 0},
+                     {static_cast<std::uint32_t>(targets_.width),
+                      static_cast<std::uint32_t>(targets_.height)}};
         vk_.vkCmdSetScissor(frame_cmd_, 0, 1, &all);
         depth_written_.set_scissor({0, 0, targets_.width, targets_.height});
     }
@@ -423,7 +450,8 @@ public:
             // The interface over the resolved frame (draw_ui), in the
             // resolve pass, then the pass ends.
             in_resolve_pass_ = true;
-            for (const UiDrawList& ui : pending_ui_) draw_ui_now(ui);
+            for (const UiDrawList& ui : pending_ui_)
+                draw_ui_now(ui);
             in_resolve_pass_ = false;
             pending_ui_.clear();
             vk_.vkCmdEndRenderPass(frame_cmd_);
@@ -435,7 +463,8 @@ public:
         if (read_back) record_read_back(frame_cmd_);
         std::optional<std::uint32_t> shown;  // the swapchain image this frame goes to
         if (presenter_) {
-            auto acquired = presenter_->acquire_and_blit(targets_.color.image, targets_.width, targets_.height);
+            auto acquired =
+                presenter_->acquire_and_blit(targets_.color.image, targets_.width, targets_.height);
             if (!acquired) {
                 abandon_commands();
                 return acquired.error();
@@ -456,7 +485,10 @@ public:
         frame_read_back_ = read_back;
         // Shown through shared memory: the read-back frame, as headless.
         if (shared_memory_)
-            if (auto ok = shared_memory_->present(targets_.readback.mapped, targets_.width, targets_.height); !ok) return ok.error();
+            if (auto ok = shared_memory_->present(targets_.readback.mapped, targets_.width,
+                                                  targets_.height);
+                !ok)
+                return ok.error();
         return true;
     }
 
@@ -467,19 +499,24 @@ public:
         if (recording_) return error("Vulkan: read_pixels during a frame (end it first)");
         if (!frame_ended_) return error("Vulkan: read_pixels before a frame has ended");
         if (!frame_read_back_) {
-            if (auto ok = ctx_.once([&](VkCommandBuffer cmd) { record_read_back(cmd); }); !ok) return ok.error();
+            if (auto ok = ctx_.once([&](VkCommandBuffer cmd) { record_read_back(cmd); }); !ok)
+                return ok.error();
             frame_read_back_ = true;
         }
         // Vulkan's row 0 is the top: the rows are already in image order.
         Image image{targets_.width, targets_.height, {}};
-        image.rgba.assign(targets_.readback.mapped, targets_.readback.mapped + targets_.readback.size);
+        image.rgba.assign(targets_.readback.mapped,
+                          targets_.readback.mapped + targets_.readback.size);
         return image;
     }
 
-    Result<std::vector<std::array<float, 4>>> capture_clip_positions(MeshId id, const DrawUniforms& u) override {
+    Result<std::vector<std::array<float, 4>>> capture_clip_positions(
+        MeshId id, const DrawUniforms& u) override {
         if (!passes_.can_capture())
-            return error("Vulkan: capturing clip positions needs the vertexPipelineStoresAndAtomics feature, which " +
-                         ctx_.info.renderer + " lacks");
+            return error(
+                "Vulkan: capturing clip positions needs the vertexPipelineStoresAndAtomics "
+                "feature, which " +
+                ctx_.info.renderer + " lacks");
         const VulkanMesh& m = meshes_.at(id);
         std::vector<std::array<float, 4>> clip(m.vertex_count);
         if (m.vertex_count == 0) return clip;
@@ -494,7 +531,7 @@ public:
         return clip;
     }
 
-private:
+  private:
     VulkanDevice() = default;
 
     // ---- set-up ---------------------------------------------------------------
@@ -519,14 +556,19 @@ private:
         if (ctx_.window) {
             using P = VulkanOptions::Present;
             std::string why_not = "Vulkan: " + ctx_.info.renderer + " is not a CPU device";
-            if (options.present == P::SharedMemory || (options.present == P::Auto && ctx_.cpu_device))
-                shared_memory_ = X11ShmPresenter::open(ctx_.window, options.present == P::Auto, vsync, why_not);
+            if (options.present == P::SharedMemory ||
+                (options.present == P::Auto && ctx_.cpu_device))
+                shared_memory_ =
+                    X11ShmPresenter::open(ctx_.window, options.present == P::Auto, vsync, why_not);
             if (shared_memory_) {
                 ctx_.info.context += ", shown through X11 shared memory";
                 return true;
             }
             if (options.present == P::SharedMemory)
-                return error("Vulkan: the window's frames cannot be shown through X11 shared memory (--vk-present x11-shm): " + why_not);
+                return error(
+                    "Vulkan: the window's frames cannot be shown through X11 shared memory "
+                    "(--vk-present x11-shm): " +
+                    why_not);
             presenter_ = std::make_unique<Presenter>(ctx_, vsync);
             auto ok = presenter_->init();
             if (!ok) return ok.error();
@@ -554,10 +596,12 @@ private:
     void record_read_back(VkCommandBuffer cmd) {
         VkBufferImageCopy copy{};
         copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-        copy.imageExtent = {static_cast<std::uint32_t>(targets_.width), static_cast<std::uint32_t>(targets_.height), 1};
+        copy.imageExtent = {static_cast<std::uint32_t>(targets_.width),
+                            static_cast<std::uint32_t>(targets_.height), 1};
         vk_.vkCmdCopyImageToBuffer(cmd, targets_.color.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                                    targets_.readback.buffer, 1, &copy);
-        ctx_.host_read_barrier(cmd, targets_.readback.buffer, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT);
+        ctx_.host_read_barrier(cmd, targets_.readback.buffer, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                               VK_ACCESS_TRANSFER_WRITE_BIT);
     }
 
     // ---- destroying what a frame may still read --------------------------------
@@ -585,7 +629,8 @@ private:
 
     // Bytes in the frame's stream: (chunk, offset). Chunks stay allocated and
     // are reused from the start each frame (the previous frame has finished).
-    Result<std::pair<std::size_t, VkDeviceSize>> stream_alloc(VkDeviceSize size, VkDeviceSize align) {
+    Result<std::pair<std::size_t, VkDeviceSize>> stream_alloc(VkDeviceSize size,
+                                                              VkDeviceSize align) {
         for (;;) {
             if (stream_chunk_ < chunks_.size()) {
                 const VkDeviceSize offset = (stream_offset_ + align - 1) / align * align;
@@ -597,8 +642,10 @@ private:
                 stream_offset_ = 0;
                 continue;
             }
-            auto chunk = ctx_.create_buffer(std::max(kStreamChunk, size), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT |
-                                                                             VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+            auto chunk = ctx_.create_buffer(std::max(kStreamChunk, size),
+                                            VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT |
+                                                VK_BUFFER_USAGE_VERTEX_BUFFER_BIT |
+                                                VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
             if (!chunk) return chunk.error();
             chunks_.push_back(std::move(chunk).value());
         }
@@ -613,13 +660,16 @@ private:
             vk_.vkCmdBindPipeline(frame_cmd_, VK_PIPELINE_BIND_POINT_GRAPHICS, *p);
             bound_pipeline_ = *p;
         }
-        auto at = stream_alloc(sizeof u, std::max<VkDeviceSize>(ctx_.limits.minUniformBufferOffsetAlignment, 16));
+        auto at = stream_alloc(
+            sizeof u, std::max<VkDeviceSize>(ctx_.limits.minUniformBufferOffsetAlignment, 16));
         if (!at) return fail(at.error().message), false;
         std::memcpy(chunks_[at->first].mapped + at->second, &u, sizeof u);
-        auto set = passes_.draw_set(at->first, chunks_[at->first].buffer, texture, textures_, white_);
+        auto set =
+            passes_.draw_set(at->first, chunks_[at->first].buffer, texture, textures_, white_);
         if (!set) return fail(set.error().message), false;
         const auto offset = static_cast<std::uint32_t>(at->second);
-        vk_.vkCmdBindDescriptorSets(frame_cmd_, VK_PIPELINE_BIND_POINT_GRAPHICS, passes_.draw_layout(), 0, 1, &*set, 1, &offset);
+        vk_.vkCmdBindDescriptorSets(frame_cmd_, VK_PIPELINE_BIND_POINT_GRAPHICS,
+                                    passes_.draw_layout(), 0, 1, &*set, 1, &offset);
         return true;
     }
 
@@ -643,12 +693,14 @@ private:
     Targets targets_;
     bool recording_ = false, viewport_empty_ = false;
     std::array<float, 2> viewport_size_{1, 1};  // the current viewport's, pixels (wide lines)
-    std::vector<UiDrawList> pending_ui_;         // a multisampled frame's interface, drawn after the resolve
-    Color clear_;                                // begin_frame's, for the resolve pass's clear
-    std::optional<std::vector<Rect>> drawn_area_;  // set_drawn_area's, this frame; none: the whole frame
+    std::vector<UiDrawList>
+        pending_ui_;  // a multisampled frame's interface, drawn after the resolve
+    Color clear_;     // begin_frame's, for the resolve pass's clear
+    std::optional<std::vector<Rect>>
+        drawn_area_;  // set_drawn_area's, this frame; none: the whole frame
     bool in_resolve_pass_ = false;
-    bool frame_ended_ = false;      // targets_ hold a frame end_frame ended
-    bool frame_read_back_ = false;  // ... and targets_.readback holds its pixels
+    bool frame_ended_ = false;         // targets_ hold a frame end_frame ended
+    bool frame_read_back_ = false;     // ... and targets_.readback holds its pixels
     DepthWrittenRects depth_written_;  // where set_viewport must clear depth
     VkPipeline bound_pipeline_ = VK_NULL_HANDLE;
     std::string deferred_;  // the first error inside a frame, returned by end_frame
@@ -668,7 +720,9 @@ private:
 
 }  // namespace
 
-Result<std::unique_ptr<Device>> create_vulkan_headless(const VulkanOptions& options) { return VulkanDevice::create(options); }
+Result<std::unique_ptr<Device>> create_vulkan_headless(const VulkanOptions& options) {
+    return VulkanDevice::create(options);
+}
 
 std::vector<std::string> vulkan_validation_messages(const Device& device) {
     if (const auto* vk = dynamic_cast<const VulkanDevice*>(&device)) return vk->messages();
@@ -678,8 +732,10 @@ std::vector<std::string> vulkan_validation_messages(const Device& device) {
 }  // namespace attitude::render
 
 namespace attitude::render {
-Result<std::unique_ptr<Device>> create_vulkan_window(GLFWwindow* window, const VulkanOptions& options, bool vsync) {
-    if (!window) return error("Vulkan: no window to draw into (open one with open_window(Backend::Vulkan))");
+Result<std::unique_ptr<Device>> create_vulkan_window(GLFWwindow* window,
+                                                     const VulkanOptions& options, bool vsync) {
+    if (!window)
+        return error("Vulkan: no window to draw into (open one with open_window(Backend::Vulkan))");
     return VulkanDevice::create(options, window, vsync);
 }
 }  // namespace attitude::render

@@ -216,7 +216,8 @@ void Passes::record_resolve(VkCommandBuffer cmd, const Targets& t, const Color& 
         const PixelBox box = clamped_to_frame(r, t.width, t.height);
         if (box.empty()) continue;
         const VkRect2D scissor{{box.x0, box.y0},
-                               {static_cast<std::uint32_t>(box.x1 - box.x0), static_cast<std::uint32_t>(box.y1 - box.y0)}};
+                               {static_cast<std::uint32_t>(box.x1 - box.x0),
+                                static_cast<std::uint32_t>(box.y1 - box.y0)}};
         vk.vkCmdSetScissor(cmd, 0, 1, &scissor);
         vk.vkCmdDraw(cmd, 3, 1, 0, 0);
     }

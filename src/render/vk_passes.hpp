@@ -65,7 +65,8 @@ class Passes {
 
     // The pipeline for this program and state at `samples`, made on first
     // use; after_resolve: for the resolve pass (one sample, no depth).
-    Result<VkPipeline> pipeline(Program program, const DrawState& s, int samples, bool after_resolve = false);
+    Result<VkPipeline> pipeline(Program program, const DrawState& s, int samples,
+                                bool after_resolve = false);
     VkPipelineLayout draw_layout() const { return draw_.layout; }
     // Set 0 for a chunk of the frame's stream (`buffer`, its Draw blocks) and
     // a texture (one of `textures`, or `white` for -1), made on first use.
@@ -130,8 +131,9 @@ class Passes {
     std::map<std::uint32_t, OwnedPipeline> pipelines_;
     // The resolve and capture passes' pools first (init), then the draw sets'.
     std::vector<OwnedDescriptorPool> pools_;
-    VkDescriptorPool draw_pool_ = VK_NULL_HANDLE;  // the one draw sets come from now (owned in pools_)
-    std::uint32_t sets_in_pool_ = 0;                // sets taken from draw_pool_
+    VkDescriptorPool draw_pool_ =
+        VK_NULL_HANDLE;               // the one draw sets come from now (owned in pools_)
+    std::uint32_t sets_in_pool_ = 0;  // sets taken from draw_pool_
     std::map<std::pair<std::size_t, TextureId>, VkDescriptorSet> sets_;
 };
 

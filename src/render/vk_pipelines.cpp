@@ -71,8 +71,10 @@ Result<bool> Passes::init_draw() {
     // Set 0: the Draw block (dynamic offset into the frame's stream) and
     // the base-colour texture.
     VkDescriptorSetLayoutBinding bindings[2]{};
-    bindings[0] = {0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, 1,
-                   VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_GEOMETRY_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, nullptr};
+    bindings[0] = {
+        0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, 1,
+        VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_GEOMETRY_BIT | VK_SHADER_STAGE_FRAGMENT_BIT,
+        nullptr};
     bindings[1] = {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT,
                    nullptr};
     auto sl = set_layout(bindings, 2);
@@ -97,7 +99,8 @@ Result<bool> Passes::init_draw() {
 
 // ---- pipelines --------------------------------------------------------------------
 
-Result<VkPipeline> Passes::pipeline(Program program, const DrawState& s, int samples, bool after_resolve) {
+Result<VkPipeline> Passes::pipeline(Program program, const DrawState& s, int samples,
+                                    bool after_resolve) {
     if (after_resolve) samples = 1;
     const std::uint32_t key = static_cast<std::uint32_t>(program) | (s.depth_test ? 4u : 0u) |
                               (s.depth_write ? 8u : 0u) | (s.cull_back_faces ? 16u : 0u) |

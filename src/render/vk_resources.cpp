@@ -21,7 +21,8 @@ Result<std::uint32_t> Context::memory_type(std::uint32_t bits, VkMemoryPropertyF
     return error("Vulkan: no suitable memory type on " + info.renderer);
 }
 
-Result<OwnedMemory> Context::allocate_memory(const VkMemoryRequirements& req, VkMemoryPropertyFlags need,
+Result<OwnedMemory> Context::allocate_memory(const VkMemoryRequirements& req,
+                                             VkMemoryPropertyFlags need,
                                              VkMemoryPropertyFlags prefer) const {
     auto type = memory_type(req.memoryTypeBits, need, prefer);
     if (!type) return type.error();
@@ -52,8 +53,9 @@ Result<Buffer> Context::create_buffer(VkDeviceSize size, VkBufferUsageFlags usag
     b.buffer = OwnedBuffer(vk, device, buffer);
     VkMemoryRequirements req{};
     vk.vkGetBufferMemoryRequirements(device, buffer, &req);
-    auto allocated = allocate_memory(req, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
-                                  VK_MEMORY_PROPERTY_HOST_CACHED_BIT);
+    auto allocated = allocate_memory(
+        req, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
+        VK_MEMORY_PROPERTY_HOST_CACHED_BIT);
     if (!allocated) return allocated.error();
     b.memory = std::move(allocated).value();
     VkResult r = vk.vkBindBufferMemory(device, buffer, b.memory, 0);

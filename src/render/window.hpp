@@ -21,7 +21,7 @@ struct WindowOptions {
 
 // Owns the GLFW window, and GLFW itself while any window is open.
 class Window {
-public:
+  public:
     ~Window();
     Window(const Window&) = delete;
     Window& operator=(const Window&) = delete;
@@ -34,7 +34,7 @@ public:
     void window_size(int& width, int& height) const;
     bool should_close() const;
 
-private:
+  private:
     friend Result<std::unique_ptr<Window>> open_window(Backend, const WindowOptions&);
     Window(GLFWwindow* w, Backend api) : window_(w), api_(api) {}
     GLFWwindow* window_;

@@ -15,10 +15,10 @@
 
 #include <cerrno>
 #include <chrono>
-#include <thread>
-#include <vector>
 #include <cstring>
 #include <string>
+#include <thread>
+#include <vector>
 
 namespace attitude::render {
 
@@ -80,7 +80,8 @@ struct X11ShmPresenter::Impl {
             XDestroyImage(image);
             image = nullptr;
         }
-        if (segment.shmaddr && segment.shmaddr != reinterpret_cast<char*>(-1)) shmdt(segment.shmaddr);
+        if (segment.shmaddr && segment.shmaddr != reinterpret_cast<char*>(-1))
+            shmdt(segment.shmaddr);
         segment = {};
     }
 
@@ -89,19 +90,24 @@ struct X11ShmPresenter::Impl {
     // when the process ends, however it ends.
     Result<bool> make_image(int width, int height) {
         drop_image();
-        image = XShmCreateImage(display, visual, static_cast<unsigned>(depth), ZPixmap, nullptr, &segment,
-                                static_cast<unsigned>(width), static_cast<unsigned>(height));
-        if (!image) return error("X11: XShmCreateImage failed for " + std::to_string(width) + "x" + std::to_string(height));
+        image =
+            XShmCreateImage(display, visual, static_cast<unsigned>(depth), ZPixmap, nullptr,
+                            &segment, static_cast<unsigned>(width), static_cast<unsigned>(height));
+        if (!image)
+            return error("X11: XShmCreateImage failed for " + std::to_string(width) + "x" +
+                         std::to_string(height));
         if (image->bits_per_pixel != 32 || image->byte_order != LSBFirst) {
             drop_image();
             return error("X11: the window's image format is not 32-bit little-endian");
         }
-        const std::size_t bytes = static_cast<std::size_t>(image->bytes_per_line) * static_cast<std::size_t>(height);
+        const std::size_t bytes =
+            static_cast<std::size_t>(image->bytes_per_line) * static_cast<std::size_t>(height);
         segment.shmid = shmget(IPC_PRIVATE, bytes, IPC_CREAT | 0600);
         if (segment.shmid < 0) {
             const int e = errno;
             drop_image();
-            return error("X11: shmget of " + std::to_string(bytes) + " bytes failed: " + std::strerror(e));
+            return error("X11: shmget of " + std::to_string(bytes) +
+                         " bytes failed: " + std::strerror(e));
         }
         segment.shmaddr = static_cast<char*>(shmat(segment.shmid, nullptr, 0));
         if (segment.shmaddr == reinterpret_cast<char*>(-1)) {
@@ -122,7 +128,8 @@ struct X11ShmPresenter::Impl {
         if (!sent || g_trapped_error != 0) {
             drop_image();
             return error("X11: the X server could not attach the shared memory (X error " +
-                         std::to_string(g_trapped_error) + "; a display on another machine cannot share memory)");
+                         std::to_string(g_trapped_error) +
+                         "; a display on another machine cannot share memory)");
         }
         attached = true;
         return true;
@@ -132,8 +139,8 @@ struct X11ShmPresenter::Impl {
 X11ShmPresenter::X11ShmPresenter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 X11ShmPresenter::~X11ShmPresenter() = default;
 
-std::unique_ptr<X11ShmPresenter> X11ShmPresenter::open(GLFWwindow* window, bool unless_dri3, bool pace_to_display,
-                                                       std::string& why_not) {
+std::unique_ptr<X11ShmPresenter> X11ShmPresenter::open(GLFWwindow* window, bool unless_dri3,
+                                                       bool pace_to_display, std::string& why_not) {
     // GLFW 3.3 is built for one window system; Debian's libglfw3 for X11.
     Display* display = window ? glfwGetX11Display() : nullptr;
     const Window xwindow = display ? glfwGetX11Window(window) : 0;
@@ -146,7 +153,8 @@ std::unique_ptr<X11ShmPresenter> X11ShmPresenter::open(GLFWwindow* window, bool 
     int opcode = 0, event = 0, err = 0;
     int major = 0, minor = 0;
     Bool pixmaps = False;
-    if (!XQueryExtension(display, "MIT-SHM", &opcode, &event, &err) || !XShmQueryVersion(display, &major, &minor, &pixmaps)) {
+    if (!XQueryExtension(display, "MIT-SHM", &opcode, &event, &err) ||
+        !XShmQueryVersion(display, &major, &minor, &pixmaps)) {
         why_not = "the X server has no MIT-SHM extension";
         return nullptr;
     }
@@ -160,9 +168,10 @@ std::unique_ptr<X11ShmPresenter> X11ShmPresenter::open(GLFWwindow* window, bool 
         return nullptr;
     }
     const Visual* v = attributes.visual;
-    if ((attributes.depth != 24 && attributes.depth != 32) || v->red_mask != 0xff0000ul || v->green_mask != 0xff00ul ||
-        v->blue_mask != 0xfful) {
-        why_not = "the window's visual is not 24- or 32-bit TrueColor with 8-bit red, green and blue";
+    if ((attributes.depth != 24 && attributes.depth != 32) || v->red_mask != 0xff0000ul ||
+        v->green_mask != 0xff00ul || v->blue_mask != 0xfful) {
+        why_not =
+            "the window's visual is not 24- or 32-bit TrueColor with 8-bit red, green and blue";
         return nullptr;
     }
     auto impl = std::make_unique<Impl>();
@@ -172,9 +181,11 @@ std::unique_ptr<X11ShmPresenter> X11ShmPresenter::open(GLFWwindow* window, bool 
     impl->visual = attributes.visual;
     impl->depth = attributes.depth;
     if (pace_to_display) {
-        const GLFWvidmode* mode = glfwGetPrimaryMonitor() ? glfwGetVideoMode(glfwGetPrimaryMonitor()) : nullptr;
+        const GLFWvidmode* mode =
+            glfwGetPrimaryMonitor() ? glfwGetVideoMode(glfwGetPrimaryMonitor()) : nullptr;
         const int hz = mode && mode->refreshRate > 0 ? mode->refreshRate : 60;
-        impl->refresh = std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(1.0 / hz));
+        impl->refresh = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+            std::chrono::duration<double>(1.0 / hz));
     }
     impl->gc = XCreateGC(display, xwindow, 0, nullptr);
     if (!impl->gc) {
@@ -211,20 +222,24 @@ Result<bool> X11ShmPresenter::present(const std::uint8_t* rgba, int width, int h
     auto* segment = reinterpret_cast<std::uint8_t*>(m.image->data);
     if (width == window_width && height == window_height) {
         for (std::size_t y = 0; y < static_cast<std::size_t>(height); ++y)
-            rgba_to_x11_bgrx(rgba + y * frame_row, segment + y * window_row, static_cast<std::size_t>(width));
+            rgba_to_x11_bgrx(rgba + y * frame_row, segment + y * window_row,
+                             static_cast<std::size_t>(width));
     } else {
         std::vector<std::uint8_t> row(static_cast<std::size_t>(window_width) * 4);
         for (int y = 0; y < window_height; ++y) {
-            const std::uint8_t* from = rgba + static_cast<std::size_t>(y * height / window_height) * frame_row;
+            const std::uint8_t* from =
+                rgba + static_cast<std::size_t>(y * height / window_height) * frame_row;
             for (int x = 0; x < window_width; ++x)
-                std::memcpy(&row[static_cast<std::size_t>(x) * 4], from + static_cast<std::size_t>(x * width / window_width) * 4, 4);
-            rgba_to_x11_bgrx(row.data(), segment + static_cast<std::size_t>(y) * window_row, row.size() / 4);
+                std::memcpy(&row[static_cast<std::size_t>(x) * 4],
+                            from + static_cast<std::size_t>(x * width / window_width) * 4, 4);
+            rgba_to_x11_bgrx(row.data(), segment + static_cast<std::size_t>(y) * window_row,
+                             row.size() / 4);
         }
     }
     if (m.refresh.count() > 0) std::this_thread::sleep_until(m.last_put + m.refresh);
     m.last_put = std::chrono::steady_clock::now();
-    XShmPutImage(m.display, m.window, m.gc, m.image, 0, 0, 0, 0, static_cast<unsigned>(window_width),
-                 static_cast<unsigned>(window_height), False);
+    XShmPutImage(m.display, m.window, m.gc, m.image, 0, 0, 0, 0,
+                 static_cast<unsigned>(window_width), static_cast<unsigned>(window_height), False);
     XFlush(m.display);
     m.put_pending = true;
     return true;

@@ -37,8 +37,8 @@ class X11ShmPresenter {
     // `pace_to_display`, presents are at least a refresh of the primary
     // monitor apart (60 Hz when it does not say): what vsync asks for, as far
     // as a server without a vblank to wait on allows.
-    static std::unique_ptr<X11ShmPresenter> open(GLFWwindow* window, bool unless_dri3, bool pace_to_display,
-                                                 std::string& why_not);
+    static std::unique_ptr<X11ShmPresenter> open(GLFWwindow* window, bool unless_dri3,
+                                                 bool pace_to_display, std::string& why_not);
     ~X11ShmPresenter();
     X11ShmPresenter(const X11ShmPresenter&) = delete;
     X11ShmPresenter& operator=(const X11ShmPresenter&) = delete;

@@ -23,11 +23,17 @@ namespace attitude::scene {
 
 namespace {
 
-double contrast(double a, double b) { return (std::max(a, b) + 0.05) / (std::min(a, b) + 0.05); }
+double contrast(double a, double b) {
+    return (std::max(a, b) + 0.05) / (std::min(a, b) + 0.05);
+}
 
 // WCAG 2's relative luminance of a linear colour: 0.2126 r + 0.7152 g + 0.0722 b.
-double luminance_of_linear(double r, double g, double b) { return 0.2126 * r + 0.7152 * g + 0.0722 * b; }
-double luminance_of_linear(Color c) { return luminance_of_linear(double(c.r), double(c.g), double(c.b)); }
+double luminance_of_linear(double r, double g, double b) {
+    return 0.2126 * r + 0.7152 * g + 0.0722 * b;
+}
+double luminance_of_linear(Color c) {
+    return luminance_of_linear(double(c.r), double(c.g), double(c.b));
+}
 
 }  // namespace
 
@@ -41,14 +47,19 @@ LabelInks label_inks(Color background) {
     // one is #1d2125 (the report's text).
     const LabelInks light{{0.92f, 0.92f, 0.92f, 1}, {0.6f, 0.6f, 0.65f, 1}, {0.7f, 0.7f, 0.7f, 1}};
     const Color grey = srgb_to_linear({0x57 / 255.0f, 0x60 / 255.0f, 0x6a / 255.0f, 1});
-    const LabelInks dark{srgb_to_linear({0x1d / 255.0f, 0x21 / 255.0f, 0x25 / 255.0f, 1}), grey, grey};
+    const LabelInks dark{srgb_to_linear({0x1d / 255.0f, 0x21 / 255.0f, 0x25 / 255.0f, 1}), grey,
+                         grey};
     const double bg = relative_luminance(background);
-    return contrast(luminance_of_linear(light.main), bg) >= contrast(luminance_of_linear(dark.main), bg) ? light : dark;
+    return contrast(luminance_of_linear(light.main), bg) >=
+                   contrast(luminance_of_linear(dark.main), bg)
+               ? light
+               : dark;
 }
 
 std::size_t longest_line(const std::string& text) {
     std::size_t longest = 0, run = 0;
-    for (char ch : text) run = ch == '\n' ? (longest = std::max(longest, run), 0) : run + 1;
+    for (char ch : text)
+        run = ch == '\n' ? (longest = std::max(longest, run), 0) : run + 1;
     return std::max(longest, run);
 }
 
@@ -56,8 +67,8 @@ std::size_t line_count(const std::string& text) {
     return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1;
 }
 
-LabelStyle label_style(const Scenario::Overlays& overlays, Color background, bool transparent, int image_height,
-                       const std::vector<LabelRoom>& rooms) {
+LabelStyle label_style(const Scenario::Overlays& overlays, Color background, bool transparent,
+                       int image_height, const std::vector<LabelRoom>& rooms) {
     LabelStyle style;
     // 12 pixels reads on a small figure; 9 is the least a crowded one gets.
     constexpr double kSmallest = 9, kSmallestDefault = 12;
@@ -68,11 +79,13 @@ LabelStyle label_style(const Scenario::Overlays& overlays, Color background, boo
         for (const LabelRoom& room : rooms) {
             if (room.longest == 0) continue;
             // The line and a pad of a third of an em on either side.
-            double fits = double(room.width) / (double(room.longest) * kLabelAdvancePerEm + 2.0 / 3.0);
+            double fits =
+                double(room.width) / (double(room.longest) * kLabelAdvancePerEm + 2.0 / 3.0);
             // Down: the lines (DejaVu Sans Mono's line is 2384 / 2048 em) and
             // a pad of a third of an em above and below.
             if (room.height > 0)
-                fits = std::min(fits, double(room.height) / (double(room.lines) * 2384.0 / 2048.0 + 2.0 / 3.0));
+                fits = std::min(
+                    fits, double(room.height) / (double(room.lines) * 2384.0 / 2048.0 + 2.0 / 3.0));
             size = std::min(size, std::max(kSmallest, std::floor(fits)));
         }
         style.size = float(size);
@@ -89,7 +102,8 @@ LabelStyle label_style(const Scenario::Overlays& overlays, Color background, boo
         const Color& m = style.inks.main;
         const double lum = luminance_of_linear(m);
         // Against black (0) and white (1) by WCAG's ratio.
-        style.halo = (lum + 0.05) / 0.05 >= 1.05 / (lum + 0.05) ? Color{0, 0, 0, 0.9f} : Color{1, 1, 1, 0.9f};
+        style.halo = (lum + 0.05) / 0.05 >= 1.05 / (lum + 0.05) ? Color{0, 0, 0, 0.9f}
+                                                                : Color{1, 1, 1, 0.9f};
         style.halo_width = std::max(2, static_cast<int>(std::lround(style.size / 9)));
     } else {
         style.halo = srgb_to_linear(background);
@@ -114,7 +128,8 @@ void add_line(std::vector<LineVertex>& out, Vec3 a, Vec3 b, Color c) {
 
 // What a viewport shows: a method piecewise or a curve through the keys.
 SequenceMethod shown_by(const Cell& cell) {
-    return cell.curve ? SequenceMethod{*cell.curve, Method::Slerp} : SequenceMethod{Curve::Piecewise, cell.method};
+    return cell.curve ? SequenceMethod{*cell.curve, Method::Slerp}
+                      : SequenceMethod{Curve::Piecewise, cell.method};
 }
 
 // The keys' time a t value stands for: t itself for two keys (at 0 and 1).
@@ -135,8 +150,8 @@ Vec3 nose_point(const Mat3& rotation) {
 
 // The world-space overlays of one viewport showing `shown` at t, whose
 // rotation is `rotation`.
-std::vector<LineVertex> overlay_lines(const FrameSpec& spec, const Sequence& seq, SequenceMethod shown, double t,
-                                      const Mat3& rotation) {
+std::vector<LineVertex> overlay_lines(const FrameSpec& spec, const Sequence& seq,
+                                      SequenceMethod shown, double t, const Mat3& rotation) {
     std::vector<LineVertex> lines;
     const Scenario::Overlays& o = spec.overlays;
     if (o.world_axes) {
@@ -177,14 +192,16 @@ std::vector<LineVertex> overlay_lines(const FrameSpec& spec, const Sequence& seq
             }
         }
     }
-    if (o.rotation_axis && shown.curve == Curve::Piecewise && shown.method == Method::AxisAngleLerp) {
+    if (o.rotation_axis && shown.curve == Curve::Piecewise &&
+        shown.method == Method::AxisAngleLerp) {
         // Eq 2.25's axis, lerped as axis-angle interpolation lerps it (on
         // the segment shown).
         const double time = time_at(seq, t);
         const std::size_t i = seq.segment_at(time);
         const auto& keys = seq.keys();
         const double u = (time - keys[i].time) / (keys[i + 1].time - keys[i].time);
-        const AxisAngle aa = axis_angle_lerp(keys[i].key.axis_angle(), keys[i + 1].key.axis_angle(), u);
+        const AxisAngle aa =
+            axis_angle_lerp(keys[i].key.axis_angle(), keys[i + 1].key.axis_angle(), u);
         const Vec3 a = unit_vector(aa.axis).value_or(Vec3{1, 0, 0});
         add_line(lines, -1.5 * a, 1.5 * a, {0.95f, 0.3f, 0.95f, 1});
     }
@@ -218,31 +235,38 @@ FrameSpec::FrameSpec(const Scenario& s) {
 }
 
 std::vector<Cell> layout_cells(Layout layout, const std::vector<Method>& methods,
-                               const std::vector<double>& ts, int w, int h, const std::vector<Curve>& curves) {
+                               const std::vector<double>& ts, int w, int h,
+                               const std::vector<Curve>& curves) {
     std::vector<Cell> cells;
     // What each row (grid) or column (row) shows: the methods, then the curves.
     std::vector<Cell> shown;
-    for (Method m : methods) shown.push_back({{}, m, 0, std::nullopt});
-    for (Curve c : curves) shown.push_back({{}, Method::Slerp, 0, c});
+    for (Method m : methods)
+        shown.push_back({{}, m, 0, std::nullopt});
+    for (Curve c : curves)
+        shown.push_back({{}, Method::Slerp, 0, c});
     if (shown.empty() || ts.empty()) return cells;
     const auto cell = [&](int col, int cols, int row, int rows) {
         const int x0 = col * w / cols, x1 = (col + 1) * w / cols;
         const int y0 = row * h / rows, y1 = (row + 1) * h / rows;
         return Rect{x0, y0, x1 - x0, y1 - y0};
     };
-    const auto at = [&](std::size_t k, Rect r, double t) { return Cell{r, shown[k].method, t, shown[k].curve}; };
+    const auto at = [&](std::size_t k, Rect r, double t) {
+        return Cell{r, shown[k].method, t, shown[k].curve};
+    };
     const int nm = static_cast<int>(shown.size()), nt = static_cast<int>(ts.size());
     switch (layout) {
         case Layout::Single:
             cells.push_back(at(0, {0, 0, w, h}, ts.front()));
             break;
         case Layout::Row:
-            for (int m = 0; m < nm; ++m) cells.push_back(at(static_cast<std::size_t>(m), cell(m, nm, 0, 1), ts.front()));
+            for (int m = 0; m < nm; ++m)
+                cells.push_back(at(static_cast<std::size_t>(m), cell(m, nm, 0, 1), ts.front()));
             break;
         case Layout::Grid:  // methods down, t across: a filmstrip per method
             for (int m = 0; m < nm; ++m)
                 for (int t = 0; t < nt; ++t)
-                    cells.push_back(at(static_cast<std::size_t>(m), cell(t, nt, m, nm), ts[static_cast<std::size_t>(t)]));
+                    cells.push_back(at(static_cast<std::size_t>(m), cell(t, nt, m, nm),
+                                       ts[static_cast<std::size_t>(t)]));
             break;
         case Layout::Auto: {
             // The columns that make the smaller side of a cell largest (the
@@ -257,7 +281,9 @@ std::vector<Cell> layout_cells(Layout layout, const std::vector<Method>& methods
             }
             const int rows = (nm + best_cols - 1) / best_cols;
             for (int m = 0; m < nm; ++m)
-                cells.push_back(at(static_cast<std::size_t>(m), cell(m % best_cols, best_cols, m / best_cols, rows), ts.front()));
+                cells.push_back(at(static_cast<std::size_t>(m),
+                                   cell(m % best_cols, best_cols, m / best_cols, rows),
+                                   ts.front()));
             break;
         }
     }
@@ -271,7 +297,9 @@ std::vector<Cell> layout_cells(const FrameSpec& spec) {
 Sequence frame_sequence(const FrameSpec& spec) {
     if (!spec.sequence.empty())
         return Sequence(spec.sequence, spec.options,
-                        spec.tangents.size() == spec.sequence.size() ? spec.tangents : std::vector<CubicTangents>{});
+                        spec.tangents.size() == spec.sequence.size()
+                            ? spec.tangents
+                            : std::vector<CubicTangents>{});
     return Sequence({{0.0, spec.from}, {1.0, spec.to}}, spec.options);
 }
 
@@ -297,12 +325,14 @@ double radius_about_origin(const model::Model& model) {
     double most = 0;
     for (const auto& p : model.primitives)
         for (const auto& v : p.positions)
-            most = std::max(most, double(v.x) * double(v.x) + double(v.y) * double(v.y) + double(v.z) * double(v.z));
+            most = std::max(most, double(v.x) * double(v.x) + double(v.y) * double(v.y) +
+                                      double(v.z) * double(v.z));
     return std::sqrt(most);
 }
 
 AngleOfView angle_of_view_in(const FrameSpec& spec, const Rect& viewport) {
-    AngleOfView out{spec.angle_of_view, spec.fov_on_smaller_side ? smaller_side(viewport) : spec.fov_axis};
+    AngleOfView out{spec.angle_of_view,
+                    spec.fov_on_smaller_side ? smaller_side(viewport) : spec.fov_axis};
     if (spec.framing != Scenario::ObserverSettings::Framing::Fit) return out;
     // Framed to fit: the model turns about the origin, so one sphere holds it
     // at every orientation and t (a filmstrip's cells keep one scale), with
@@ -311,7 +341,8 @@ AngleOfView angle_of_view_in(const FrameSpec& spec, const Rect& viewport) {
     double framed = spec.model_radius;
     if (framed > 0 && spec.overlays.nose_path) framed = std::max(framed, kNosePathRadius);
     if (framed > 0 && spec.overlays.local_axes) framed = std::max(framed, kLocalAxisLength);
-    if (const auto fit = angle_framing_sphere(spec.observer, Vec3{0, 0, 0}, framed)) out = {*fit, smaller_side(viewport)};
+    if (const auto fit = angle_framing_sphere(spec.observer, Vec3{0, 0, 0}, framed))
+        out = {*fit, smaller_side(viewport)};
     return out;
 }
 
@@ -350,10 +381,12 @@ void fit_lines_to_background(std::vector<LineVertex>& lines, Color background) {
     // Contrast (bg + 0.05) / (l + 0.05) >= 3.
     const double most = (bg + 0.05) / 3 - 0.05;
     for (LineVertex& v : lines) {
-        const double l = luminance_of_linear(double(v.color[0]), double(v.color[1]), double(v.color[2]));
+        const double l =
+            luminance_of_linear(double(v.color[0]), double(v.color[1]), double(v.color[2]));
         if (l <= most) continue;
         const float k = float(std::max(0.0, most) / l);
-        for (int i = 0; i < 3; ++i) v.color[i] *= k;
+        for (int i = 0; i < 3; ++i)
+            v.color[i] *= k;
     }
 }
 
@@ -385,7 +418,8 @@ std::string reread_note(const FrameSpec& spec, Method m) {
     const std::string kind = fixed ? "fixed" : "euler";
     const auto note = [&](const char* which, const std::string& k) {
         const bool same_kind = k.starts_with(kind);
-        return std::string("\n") + which + " " + k + " -> " + (same_kind ? "" : kind + " ") + spec.options.order.name();
+        return std::string("\n") + which + " " + k + " -> " + (same_kind ? "" : kind + " ") +
+               spec.options.order.name();
     };
     const auto& keys = spec.sequence;
     if (keys.empty()) {
@@ -394,7 +428,8 @@ std::string reread_note(const FrameSpec& spec, Method m) {
         return "";
     }
     for (std::size_t i = 0; i < keys.size(); ++i)
-        if (const std::string k = keyed(keys[i].key); !k.empty()) return note(("K" + std::to_string(i)).c_str(), k);
+        if (const std::string k = keyed(keys[i].key); !k.empty())
+            return note(("K" + std::to_string(i)).c_str(), k);
     return "";
 }
 
@@ -413,11 +448,14 @@ std::string label_text(const FrameSpec& spec, Method m, double t) {
         // The long way turns through 360 - theta: past half-way that angle
         // would wrap (157.5 at t = 0.5 and 123.75, not 236.25, at t = 0.75
         // for keys 45 apart), so it is t of the whole turn.
-        const double theta = Degrees(rotation_angle_between(spec.from.quat(), spec.to.quat())).value;
+        const double theta =
+            Degrees(rotation_angle_between(spec.from.quat(), spec.to.quat())).value;
         const bool long_way = spec.options.path == QuatPath::LongWay;
         const double total = long_way ? 360.0 - theta : theta;
-        const double covered = long_way ? t * total : Degrees(rotation_angle_between(spec.from.quat(), r.quat)).value;
-        std::snprintf(line, sizeof line, "%s  t=%.2f\n%.1f of %.1f deg", id.c_str(), t, covered, total);
+        const double covered =
+            long_way ? t * total : Degrees(rotation_angle_between(spec.from.quat(), r.quat)).value;
+        std::snprintf(line, sizeof line, "%s  t=%.2f\n%.1f of %.1f deg", id.c_str(), t, covered,
+                      total);
     } else {
         const Interpolated slerp = interpolate(Method::Slerp, spec.from, spec.to, t, spec.options);
         const double from_slerp = Degrees(rotation_angle_between(r.quat, slerp.quat)).value;
@@ -431,28 +469,35 @@ namespace {
 
 // label_text of a sequence (or a curve) with the frame's sequence, made once
 // per frame by plan_frame rather than once per label.
-std::string sequence_label(const FrameSpec& spec, const Sequence& seq, SequenceMethod shown, double t) {
-    if (spec.sequence.empty() && shown.curve == Curve::Piecewise) return label_text(spec, shown.method, t);
+std::string sequence_label(const FrameSpec& spec, const Sequence& seq, SequenceMethod shown,
+                           double t) {
+    if (spec.sequence.empty() && shown.curve == Curve::Piecewise)
+        return label_text(spec, shown.method, t);
     const SequenceSample s = seq.sample(shown, time_at(seq, t));
     char line[160];
     const std::string id(sequence_method_id(shown));
     const std::size_t k = s.segment;
     if (shown.curve == Curve::Piecewise && shown.method == Method::MatrixLerp)
-        std::snprintf(line, sizeof line, "%s  time %.2f\nK%zu-K%zu  det %.3f", id.c_str(), s.time, k, k + 1,
-                      s.result.matrix.determinant());
+        std::snprintf(line, sizeof line, "%s  time %.2f\nK%zu-K%zu  det %.3f", id.c_str(), s.time,
+                      k, k + 1, s.result.matrix.determinant());
     else
-        std::snprintf(line, sizeof line, "%s  time %.2f\nK%zu-K%zu  %.1f deg/s", id.c_str(), s.time, k, k + 1,
-                      Degrees(Radians(length(s.angular_velocity))).value);
+        std::snprintf(line, sizeof line, "%s  time %.2f\nK%zu-K%zu  %.1f deg/s", id.c_str(), s.time,
+                      k, k + 1, Degrees(Radians(length(s.angular_velocity))).value);
     const bool angles = shown.curve == Curve::FixedCatmullRom ||
-                        (shown.curve == Curve::Piecewise && (shown.method == Method::FixedLerp || shown.method == Method::EulerLerp));
-    return line + (angles ? reread_note(spec, shown.curve == Curve::FixedCatmullRom ? Method::FixedLerp : shown.method) : "");
+                        (shown.curve == Curve::Piecewise &&
+                         (shown.method == Method::FixedLerp || shown.method == Method::EulerLerp));
+    return line + (angles
+                       ? reread_note(spec, shown.curve == Curve::FixedCatmullRom ? Method::FixedLerp
+                                                                                 : shown.method)
+                       : "");
 }
 
 // overlays.gimbal_rings: the fixed-angle method's angles at each of its
 // viewports' times, drawn as a gimbal over the viewport.
-void add_gimbal_rings(Plan& plan, const FrameSpec& spec, const Sequence& seq, const LabelStyle& label) {
-    const GimbalStyle style{line_width(spec.overlays, spec.height), label.size, label.halo, label.halo_width,
-                            spec.background};
+void add_gimbal_rings(Plan& plan, const FrameSpec& spec, const Sequence& seq,
+                      const LabelStyle& label) {
+    const GimbalStyle style{line_width(spec.overlays, spec.height), label.size, label.halo,
+                            label.halo_width, spec.background};
     for (ViewportPlan& vp : plan.viewports) {
         if (vp.curve || vp.method != Method::FixedLerp) continue;
         // Fixed-angle lerp (Eq 2.23's angles, lerped) on the segment the
@@ -460,12 +505,15 @@ void add_gimbal_rings(Plan& plan, const FrameSpec& spec, const Sequence& seq, co
         const double time = time_at(seq, vp.t);
         const std::size_t i = seq.segment_at(time);
         const auto& keys = seq.keys();
-        const double u = std::clamp((time - keys[i].time) / (keys[i + 1].time - keys[i].time), 0.0, 1.0);
+        const double u =
+            std::clamp((time - keys[i].time) / (keys[i + 1].time - keys[i].time), 0.0, 1.0);
         const AxisOrder order = spec.options.order;
-        const GimbalRings rings = gimbal_rings(fixed_lerp(keys[i].key.fixed(order), keys[i + 1].key.fixed(order), u));
+        const GimbalRings rings =
+            gimbal_rings(fixed_lerp(keys[i].key.fixed(order), keys[i + 1].key.fixed(order), u));
         StageMatrices world = vp.stages;
         world.object_to_world = Mat4::identity();
-        draw_gimbal_rings(vp, rings, order, world, draw_uniforms(world, spec), plan.frame_uniforms, style, plan.labels);
+        draw_gimbal_rings(vp, rings, order, world, draw_uniforms(world, spec), plan.frame_uniforms,
+                          style, plan.labels);
     }
 }
 
@@ -476,20 +524,24 @@ void add_gimbal_rings(Plan& plan, const FrameSpec& spec, const Sequence& seq, co
 // background. A vertex past the model's is not marked (Shot::create refuses
 // such a scenario).
 void mark_vertex(Plan& plan, int vertex) {
-    const std::optional<Vec3> p = plan.model.model ? model_vertex(*plan.model.model, vertex) : std::nullopt;
+    const std::optional<Vec3> p =
+        plan.model.model ? model_vertex(*plan.model.model, vertex) : std::nullopt;
     if (!p) return;
     const double arm = 0.06;  // in the model's units (the aircraft is about 2 long)
     std::vector<LineVertex> cross, halo;
     for (const Vec3 d : {Vec3{arm, 0, 0}, Vec3{0, arm, 0}, Vec3{0, 0, arm}})
         for (const Vec3 end : {*p - d, *p + d}) {
             cross.push_back({{float(end.x), float(end.y), float(end.z)}, {1, 1, 1, 1}});
-            halo.push_back({{float(end.x), float(end.y), float(end.z)}, {0.05f, 0.05f, 0.08f, 0.85f}});
+            halo.push_back(
+                {{float(end.x), float(end.y), float(end.z)}, {0.05f, 0.05f, 0.08f, 0.85f}});
         }
-    const DrawState over_everything{.depth_test = false, .depth_write = false, .cull_back_faces = false, .blend = true};
+    const DrawState over_everything{
+        .depth_test = false, .depth_write = false, .cull_back_faces = false, .blend = true};
     for (ViewportPlan& vp : plan.viewports) {
         std::optional<DrawUniforms> stages;
         for (const Draw& d : vp.draws)
-            if (const auto* mesh = std::get_if<MeshDraw>(&d); mesh && !stages) stages = mesh->uniforms;
+            if (const auto* mesh = std::get_if<MeshDraw>(&d); mesh && !stages)
+                stages = mesh->uniforms;
         if (!stages) continue;
         DrawUniforms wide = *stages;
         wide.line[2] *= 3;  // the line width in pixels (draw_uniforms)
@@ -574,10 +626,14 @@ Plan plan_frame(const FrameSpec& spec, const ModelRef& model) {
         if (!lines.empty())
             vp.draws.push_back(GeometryDraw{Topology::Lines, std::move(lines),
                                             draw_uniforms(world, spec),
-                                            DrawState{true, true, false, false}});
+                                            DrawState{.depth_test = true,
+                                                      .depth_write = true,
+                                                      .cull_back_faces = false,
+                                                      .blend = false}});
         if (spec.overlays.key_ghosts) {
             // The keys of the segment shown (the two keys, for two).
-            const DrawState ghost{true, false, true, true};
+            const DrawState ghost{
+                .depth_test = true, .depth_write = false, .cull_back_faces = true, .blend = true};
             const std::size_t i = seq.segment_at(time);
             for (const Keyframe* k : {&seq.keys()[i], &seq.keys()[i + 1]})
                 vp.draws.push_back(
@@ -590,13 +646,14 @@ Plan plan_frame(const FrameSpec& spec, const ModelRef& model) {
     // One size for the frame: the one every label fits at.
     std::vector<LabelRoom> rooms;
     for (std::size_t i = 0; i < labels.size(); ++i)
-        rooms.push_back({plan.viewports[i].rect.width, longest_line(labels[i]), plan.viewports[i].rect.height,
-                         line_count(labels[i])});
-    const LabelStyle style = label_style(spec.overlays, spec.background, spec.transparent, spec.height, rooms);
+        rooms.push_back({plan.viewports[i].rect.width, longest_line(labels[i]),
+                         plan.viewports[i].rect.height, line_count(labels[i])});
+    const LabelStyle style =
+        label_style(spec.overlays, spec.background, spec.transparent, spec.height, rooms);
     for (std::size_t i = 0; i < labels.size(); ++i) {
         const Rect& r = plan.viewports[i].rect;
-        plan.labels.push_back({std::move(labels[i]), float(r.x) + style.pad, float(r.y) + style.pad, style.size,
-                               style.inks.main, style.halo, r, style.halo_width});
+        plan.labels.push_back({std::move(labels[i]), float(r.x) + style.pad, float(r.y) + style.pad,
+                               style.size, style.inks.main, style.halo, r, style.halo_width});
     }
     if (spec.overlays.gimbal_rings) add_gimbal_rings(plan, spec, seq, style);
     if (spec.overlays.picked_vertex) mark_vertex(plan, *spec.overlays.picked_vertex);

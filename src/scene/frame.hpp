@@ -146,7 +146,8 @@ struct LabelInks {
     Color main, quiet, note;
 };
 LabelInks label_inks(Color background);
-double relative_luminance(Color srgb);  // WCAG 2: of the linear r, g, b, 0.2126 r + 0.7152 g + 0.0722 b
+double relative_luminance(
+    Color srgb);  // WCAG 2: of the linear r, g, b, 0.2126 r + 0.7152 g + 0.0722 b
 
 // Line colours for a background (sRGB-encoded): on a light one (relative
 // luminance above 0.18) every colour darker than it needs is scaled down,
@@ -184,8 +185,8 @@ struct LabelRoom {
 };
 std::size_t longest_line(const std::string& text);
 std::size_t line_count(const std::string& text);
-LabelStyle label_style(const Scenario::Overlays& overlays, Color background, bool transparent, int image_height,
-                       const std::vector<LabelRoom>& rooms);
+LabelStyle label_style(const Scenario::Overlays& overlays, Color background, bool transparent,
+                       int image_height, const std::vector<LabelRoom>& rooms);
 
 // `plan` drawn at (x, y) of a larger frame of width x height (the viewer's
 // window, with the plan's frame between its panels): every viewport and

@@ -62,7 +62,8 @@ constexpr double kLineHeightPerEm = 2384.0 / 2048.0;
 Color ink_on(Color srgb, Color background) {
     std::vector<LineVertex> one{{{0, 0, 0}, {0, 0, 0, 0}}};
     const Color linear = srgb_to_linear(srgb);
-    one[0].color[0] = linear.r, one[0].color[1] = linear.g, one[0].color[2] = linear.b, one[0].color[3] = linear.a;
+    one[0].color[0] = linear.r, one[0].color[1] = linear.g, one[0].color[2] = linear.b,
+    one[0].color[3] = linear.a;
     fit_lines_to_background(one, background);
     return {one[0].color[0], one[0].color[1], one[0].color[2], one[0].color[3]};
 }
@@ -85,41 +86,50 @@ std::string wrapped(const std::string& text, std::size_t columns) {
     return out + (out.empty() ? "" : "\n") + line;
 }
 
-void add_banner(ViewportPlan& vp, const DrawUniforms& frame_uniforms, const GimbalStyle& style, bool roomy,
-                std::vector<TextRun>& labels) {
+void add_banner(ViewportPlan& vp, const DrawUniforms& frame_uniforms, const GimbalStyle& style,
+                bool roomy, std::vector<TextRun>& labels) {
     const Rect& r = vp.rect;
     const double size = double(style.label_size);
     const double advance = kLabelAdvancePerEm * size;
-    const auto columns = static_cast<std::size_t>(std::max(1.0, std::floor((r.width - 12) / advance)));
-    const std::string text = wrapped(roomy ? "GIMBAL LOCK: rings c and a turn about one line" : "GIMBAL LOCK", columns);
+    const auto columns =
+        static_cast<std::size_t>(std::max(1.0, std::floor((r.width - 12) / advance)));
+    const std::string text =
+        wrapped(roomy ? "GIMBAL LOCK: rings c and a turn about one line" : "GIMBAL LOCK", columns);
     const double height = double(line_count(text)) * kLineHeightPerEm * size + 8;
     // Two triangles in the viewport's normalised device coordinates (y up).
     const float top = float(-1 + 2 * std::min(height, double(r.height)) / r.height);
     const Color fill = srgb_to_linear({0.35f, 0.08f, 0.05f, 0.85f});
     std::vector<LineVertex> quad;
-    for (const auto& [x, y] : {std::pair{-1.0f, -1.0f}, {1.0f, -1.0f}, {1.0f, top}, {-1.0f, -1.0f}, {1.0f, top},
+    for (const auto& [x, y] : {std::pair{-1.0f, -1.0f},
+                               {1.0f, -1.0f},
+                               {1.0f, top},
+                               {-1.0f, -1.0f},
+                               {1.0f, top},
                                {-1.0f, top}})
         quad.push_back({{x, y, 0}, {fill.r, fill.g, fill.b, fill.a}});
-    vp.draws.push_back(GeometryDraw{Topology::Triangles, std::move(quad), frame_uniforms,
-                                    DrawState{.depth_test = false, .depth_write = false, .cull_back_faces = false,
-                                              .blend = true}});
+    vp.draws.push_back(GeometryDraw{
+        Topology::Triangles, std::move(quad), frame_uniforms,
+        DrawState{
+            .depth_test = false, .depth_write = false, .cull_back_faces = false, .blend = true}});
     labels.push_back({text, float(r.x + 6), float(r.y + r.height - height + 4), style.label_size,
                       srgb_to_linear({1.0f, 0.75f, 0.6f, 1}), Color{0, 0, 0, 0}, r, 1});
 }
 
 }  // namespace
 
-void draw_gimbal_rings(ViewportPlan& vp, const GimbalRings& rings, const AxisOrder& order, const StageMatrices& world,
-                       const DrawUniforms& world_uniforms, const DrawUniforms& frame_uniforms, const GimbalStyle& style,
+void draw_gimbal_rings(ViewportPlan& vp, const GimbalRings& rings, const AxisOrder& order,
+                       const StageMatrices& world, const DrawUniforms& world_uniforms,
+                       const DrawUniforms& frame_uniforms, const GimbalStyle& style,
                        std::vector<TextRun>& labels) {
     const Rect& r = vp.rect;
-    const Color colours[3] = {{0.95f, 0.55f, 0.2f, 1}, {0.85f, 0.85f, 0.3f, 1}, {0.3f, 0.85f, 0.9f, 1}};
+    const Color colours[3] = {
+        {0.95f, 0.55f, 0.2f, 1}, {0.85f, 0.85f, 0.3f, 1}, {0.3f, 0.85f, 0.9f, 1}};
     // Wider than the other overlays, and wider still at the lock, so that
     // the rings read as the thing the figure is about.
     DrawUniforms wide = world_uniforms;
     wide.line[2] = float(style.line_width * (rings.near_lock ? 2.0 : 4.0 / 3.0));
-    const DrawState over_everything{.depth_test = false, .depth_write = false, .cull_back_faces = false,
-                                    .blend = true};
+    const DrawState over_everything{
+        .depth_test = false, .depth_write = false, .cull_back_faces = false, .blend = true};
     // In a narrow cell (a row of eight at 1280 wide) the labels are the
     // angles' letters, so that they do not cover the rings they explain.
     const double size = double(style.label_size);
@@ -135,9 +145,10 @@ void draw_gimbal_rings(ViewportPlan& vp, const GimbalRings& rings, const AxisOrd
     for (const TextRun& t : labels) {
         if (!(t.clip == r)) continue;
         const double em = double(t.size);
-        placed.push_back({double(t.x) - r.x, double(t.y) - r.y,
-                          double(t.x) - r.x + double(longest_line(t.text)) * kLabelAdvancePerEm * em,
-                          double(t.y) - r.y + double(line_count(t.text)) * kLineHeightPerEm * em});
+        placed.push_back(
+            {double(t.x) - r.x, double(t.y) - r.y,
+             double(t.x) - r.x + double(longest_line(t.text)) * kLabelAdvancePerEm * em,
+             double(t.y) - r.y + double(line_count(t.text)) * kLineHeightPerEm * em});
     }
     for (std::size_t i = 0; i < 3; ++i) {
         const GimbalRing& ring = rings.rings[i];
@@ -145,7 +156,8 @@ void draw_gimbal_rings(ViewportPlan& vp, const GimbalRings& rings, const AxisOrd
         std::vector<LineVertex> lines;
         for (std::size_t k = 0; k + 1 < ring.points.size(); ++k)
             for (const Vec3& p : {ring.points[k], ring.points[k + 1]})
-                lines.push_back({{float(p.x), float(p.y), float(p.z)}, {ink.r, ink.g, ink.b, ink.a}});
+                lines.push_back(
+                    {{float(p.x), float(p.y), float(p.z)}, {ink.r, ink.g, ink.b, ink.a}});
         vp.draws.push_back(GeometryDraw{Topology::Lines, std::move(lines), wide, over_everything});
 
         // The label at the ring's highest point on screen.
@@ -157,17 +169,20 @@ void draw_gimbal_rings(ViewportPlan& vp, const GimbalRings& rings, const AxisOrd
         if (!top) continue;
         const char axis = ring.local_axis == Axis::X ? 'x' : ring.local_axis == Axis::Y ? 'y' : 'z';
         const std::string text =
-            roomy ? std::string(1, ring.angle_name) + " (" + order.name() + " " + axis + ")" : std::string(1, ring.angle_name);
+            roomy ? std::string(1, ring.angle_name) + " (" + order.name() + " " + axis + ")"
+                  : std::string(1, ring.angle_name);
         const double width = double(text.size()) * advance;
         const double x = std::clamp(top->x + 4, 2.0, std::max(2.0, r.width - width - 2));
         double y = std::max(top->y - line_height - 2, 2 + double(i) * line_height);
         for (bool moved = true; moved;) {
             moved = false;
             for (const Box& b : placed)
-                if (x < b.x1 && x + width > b.x0 && y < b.y1 && y + line_height > b.y0) y = b.y1, moved = true;
+                if (x < b.x1 && x + width > b.x0 && y < b.y1 && y + line_height > b.y0)
+                    y = b.y1, moved = true;
         }
         placed.push_back({x, y, x + width, y + line_height});
-        labels.push_back({text, float(r.x + x), float(r.y + y), style.label_size, ink, style.halo, r, style.halo_width});
+        labels.push_back({text, float(r.x + x), float(r.y + y), style.label_size, ink, style.halo,
+                          r, style.halo_width});
     }
     if (rings.near_lock) add_banner(vp, frame_uniforms, style, roomy, labels);
 }

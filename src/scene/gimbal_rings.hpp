@@ -54,8 +54,9 @@ struct GimbalStyle {
 // label already placed; near the lock, a banner across the viewport's foot
 // ("GIMBAL LOCK: rings c and a turn about one line", wrapped to its width).
 // The labels go to `labels`, clipped to the viewport.
-void draw_gimbal_rings(ViewportPlan& vp, const GimbalRings& rings, const AxisOrder& order, const StageMatrices& world,
-                       const DrawUniforms& world_uniforms, const DrawUniforms& frame_uniforms, const GimbalStyle& style,
+void draw_gimbal_rings(ViewportPlan& vp, const GimbalRings& rings, const AxisOrder& order,
+                       const StageMatrices& world, const DrawUniforms& world_uniforms,
+                       const DrawUniforms& frame_uniforms, const GimbalStyle& style,
                        std::vector<TextRun>& labels);
 
 }  // namespace attitude::scene

@@ -21,8 +21,8 @@
 #include <vector>
 
 #include "math/interpolate.hpp"
-#include "math/sequence.hpp"
 #include "math/pipeline.hpp"
+#include "math/sequence.hpp"
 #include "model/mesh.hpp"
 #include "scene/draw_types.hpp"
 
@@ -75,7 +75,7 @@ struct TextRun {
     std::string text;
     float x = 0, y = 0;
     float size = 16;
-    Color color;  // linear
+    Color color;             // linear
     Color halo{0, 0, 0, 0};  // linear
     Rect clip;
     int halo_width = 1;  // pixels, 1 to 64

@@ -255,13 +255,15 @@ Plan plan_roundoff(const Scenario& s, const RoundoffRun& run, const MoonModel& m
         }
         if (ro.magnify != 1) {
             char line[120];
-            std::snprintf(line, sizeof line, "moon and ring: error across the orbit drawn x%g, along it as it is",
+            std::snprintf(line, sizeof line,
+                          "moon and ring: error across the orbit drawn x%g, along it as it is",
                           ro.magnify);
             note = line;
             rooms.push_back({spec.width, note.size()});
         }
     }
-    const LabelStyle style = label_style(overlays_in_pixels(s), spec.background, spec.transparent, spec.height, rooms);
+    const LabelStyle style =
+        label_style(overlays_in_pixels(s), spec.background, spec.transparent, spec.height, rooms);
     // DejaVu Sans Mono's line: 2384 of 2048 units per em.
     const double line_height = double(style.size) * 2384.0 / 2048.0, pad = double(style.pad);
     for (int col = 0; col < n; ++col) {
@@ -304,18 +306,28 @@ Plan plan_roundoff(const Scenario& s, const RoundoffRun& run, const MoonModel& m
                               1.0f);
             add_lit_triangles(ghost, moon, state.exact_points, view.observer.eye, light,
                               view.ambient, kGhostOpacity);
-            vp.draws.push_back(
-                GeometryDraw{Topology::Lines, lines, u, DrawState{true, true, false, false}});
+            vp.draws.push_back(GeometryDraw{Topology::Lines, lines, u,
+                                            DrawState{.depth_test = true,
+                                                      .depth_write = true,
+                                                      .cull_back_faces = false,
+                                                      .blend = false}});
             vp.draws.push_back(GeometryDraw{Topology::Triangles, std::move(lit), u,
-                                            DrawState{true, true, false, false}});
+                                            DrawState{.depth_test = true,
+                                                      .depth_write = true,
+                                                      .cull_back_faces = false,
+                                                      .blend = false}});
             vp.draws.push_back(GeometryDraw{Topology::Triangles, std::move(ghost), u,
-                                            DrawState{true, false, false, true}});
+                                            DrawState{.depth_test = true,
+                                                      .depth_write = false,
+                                                      .cull_back_faces = false,
+                                                      .blend = true}});
             plan.viewports.push_back(std::move(vp));
         };
 
         // The whole orbit, above its plane, between the label and the close view.
         const int split = spec.height * 11 / 20;
-        const int top = s.overlays.labels ? static_cast<int>(std::lround(2 * pad + 4 * line_height)) : 0;
+        const int top =
+            s.overlays.labels ? static_cast<int>(std::lround(2 * pad + 4 * line_height)) : 0;
         draw_scene({x0, std::min(top, split / 2), x1 - x0, split - std::min(top, split / 2)},
                    aim({0, 0, 0}, kViewDirection, kViewHalfExtentRadii * setup.orbit_radius));
 
@@ -348,10 +360,12 @@ Plan plan_roundoff(const Scenario& s, const RoundoffRun& run, const MoonModel& m
 
         if (s.overlays.labels) {
             const Rect column{x0, 0, x1 - x0, spec.height};
-            plan.labels.push_back({std::move(texts[static_cast<std::size_t>(col)]), float(x0) + style.pad, style.pad,
-                                   style.size, style.inks.main, style.halo, column, style.halo_width});
-            plan.labels.push_back({"the moon, close up", float(inset.x) + style.pad, float(inset.y) + style.pad,
-                                   style.size, style.inks.quiet, style.halo, inset, style.halo_width});
+            plan.labels.push_back({std::move(texts[static_cast<std::size_t>(col)]),
+                                   float(x0) + style.pad, style.pad, style.size, style.inks.main,
+                                   style.halo, column, style.halo_width});
+            plan.labels.push_back({"the moon, close up", float(inset.x) + style.pad,
+                                   float(inset.y) + style.pad, style.size, style.inks.quiet,
+                                   style.halo, inset, style.halo_width});
         }
     }
     fit_lines_to_background(plan.frame_lines, spec.background);

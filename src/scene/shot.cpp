@@ -1,8 +1,7 @@
 #include "scene/shot.hpp"
 
-#include <atomic>
-
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include "model/gltf_loader.hpp"
@@ -28,7 +27,8 @@ Result<model::Model> load_scenario_model(const Scenario& s, const std::string& d
 Result<bool> read_animation_keys(Scenario& s) {
     if (s.keys.animation.empty() || s.roundoff) return true;
     const std::string what = "keys.animation '" + s.keys.animation + "'";
-    if (s.model.path == kBuiltinAircraft) return error(what + ": the bundled aircraft has no animations (set model.path)");
+    if (s.model.path == kBuiltinAircraft)
+        return error(what + ": the bundled aircraft has no animations (set model.path)");
     auto selector = model::parse_channel_selector(s.keys.animation);
     if (!selector) return error(what + ": " + selector.error().message);
     model::LoadOptions load;
@@ -39,19 +39,24 @@ Result<bool> read_animation_keys(Scenario& s) {
     if (!loaded) return error(what + ": " + loaded.error().message);
     auto channel = model::select_rotation_channel(*loaded, *selector, s.model.path);
     if (!channel) {
-        const std::string& why = channel.error().message;  // the loader's and the count's name the file
-        return error(what + ": " + (why.starts_with(s.model.path) ? why : s.model.path + ": " + why));
+        const std::string& why =
+            channel.error().message;  // the loader's and the count's name the file
+        return error(what + ": " +
+                     (why.starts_with(s.model.path) ? why : s.model.path + ": " + why));
     }
     model::ChannelKeys keys = model::channel_keys(**channel);
     const std::string animation = s.keys.animation;
     std::vector<Curve> curves = s.curves;
-    if (std::find(curves.begin(), curves.end(), Curve::GltfCubicSpline) != curves.end() && keys.tangents.empty())
-        return error(what + ": curves lists gltf-cubicspline, but " + s.model.path + ": " + (**channel).source + " is " +
-                     (**channel).interpolation + ", without tangents");
+    if (std::find(curves.begin(), curves.end(), Curve::GltfCubicSpline) != curves.end() &&
+        keys.tangents.empty())
+        return error(what + ": curves lists gltf-cubicspline, but " + s.model.path + ": " +
+                     (**channel).source + " is " + (**channel).interpolation +
+                     ", without tangents");
     set_sequence(s, std::move(keys.keys));  // clears animation, tangents and gltf-cubicspline
     s.keys.animation = animation;
     s.keys.tangents = std::move(keys.tangents);
-    if (std::find(curves.begin(), curves.end(), keys.sampler) == curves.end()) curves.push_back(keys.sampler);
+    if (std::find(curves.begin(), curves.end(), keys.sampler) == curves.end())
+        curves.push_back(keys.sampler);
     s.curves = std::move(curves);
     return true;
 }
@@ -86,7 +91,8 @@ Scenario::ObserverSettings observer_at_shown_angle(const Scenario& scenario, dou
     double half_tangent = std::tan(0.5 * a.angle.value);
     if (a.axis != wanted) {
         const double aspect = double(r.width) / std::max(1, r.height);
-        half_tangent = a.axis == FovAxis::Horizontal ? half_tangent / aspect : half_tangent * aspect;
+        half_tangent =
+            a.axis == FovAxis::Horizontal ? half_tangent / aspect : half_tangent * aspect;
     }
     shown.fov_deg = std::clamp(to_degrees(2 * std::atan(half_tangent)), 1e-3, 179.0);
     shown.fov_axis = wanted;
@@ -98,11 +104,14 @@ Result<Shot> Shot::create(const Scenario& scenario, ModelRef model) {
     if (!model.model) return error("internal error: a shot without a model");
     if (!scenario.roundoff && (!scenario.keys.from || !scenario.keys.to))
         return error("internal error: a shot of an incomplete scenario");
-    if (const auto& vertex = scenario.overlays.picked_vertex; vertex && !model_vertex(*model.model, *vertex)) {
+    if (const auto& vertex = scenario.overlays.picked_vertex;
+        vertex && !model_vertex(*model.model, *vertex)) {
         std::size_t count = 0;
-        for (const auto& primitive : model.model->primitives) count += primitive.positions.size();
-        return error("overlays.picked_vertex: " + std::to_string(*vertex) + " is past the model's vertices (" +
-                     std::to_string(count) + ": 0 to " + std::to_string(count == 0 ? 0 : count - 1) + ")");
+        for (const auto& primitive : model.model->primitives)
+            count += primitive.positions.size();
+        return error("overlays.picked_vertex: " + std::to_string(*vertex) +
+                     " is past the model's vertices (" + std::to_string(count) + ": 0 to " +
+                     std::to_string(count == 0 ? 0 : count - 1) + ")");
     }
     Shot shot(scenario, std::move(model));
     if (scenario.roundoff) {

@@ -12,7 +12,9 @@ render::TextureId texture_of(void* imgui_texture) {
     return static_cast<render::TextureId>(reinterpret_cast<std::intptr_t>(imgui_texture)) - 1;
 }
 
-void* imgui_texture(render::TextureId id) { return reinterpret_cast<void*>(static_cast<std::intptr_t>(id) + 1); }
+void* imgui_texture(render::TextureId id) {
+    return reinterpret_cast<void*>(static_cast<std::intptr_t>(id) + 1);
+}
 
 render::UiDrawList to_ui_draw_list(const ImDrawData& data) {
     render::UiDrawList out;
@@ -27,8 +29,10 @@ render::UiDrawList to_ui_draw_list(const ImDrawData& data) {
         const auto vertex_base = static_cast<std::uint32_t>(out.vertices.size());
         const auto index_base = static_cast<std::uint32_t>(out.indices.size());
         for (const ImDrawVert& v : list.VtxBuffer)
-            out.vertices.push_back({(v.pos.x - origin.x) * scale.x, (v.pos.y - origin.y) * scale.y, v.uv.x, v.uv.y, v.col});
-        for (const ImDrawIdx i : list.IdxBuffer) out.indices.push_back(i);
+            out.vertices.push_back({(v.pos.x - origin.x) * scale.x, (v.pos.y - origin.y) * scale.y,
+                                    v.uv.x, v.uv.y, v.col});
+        for (const ImDrawIdx i : list.IdxBuffer)
+            out.indices.push_back(i);
         for (const ImDrawCmd& cmd : list.CmdBuffer) {
             // No user callbacks are installed; ImDrawCallback_ResetRenderState
             // needs nothing, as every command carries its whole state.
@@ -40,7 +44,8 @@ render::UiDrawList to_ui_draw_list(const ImDrawData& data) {
             if (x1 <= x0 || y1 <= y0) continue;
             render::UiCommand c;
             c.clip = {static_cast<int>(std::floor(x0)), static_cast<int>(std::floor(y0)),
-                      static_cast<int>(std::ceil(x1) - std::floor(x0)), static_cast<int>(std::ceil(y1) - std::floor(y0))};
+                      static_cast<int>(std::ceil(x1) - std::floor(x0)),
+                      static_cast<int>(std::ceil(y1) - std::floor(y0))};
             c.texture = texture_of(cmd.TextureId);
             c.first_index = index_base + cmd.IdxOffset;
             c.index_count = cmd.ElemCount;
@@ -59,7 +64,8 @@ Result<render::TextureId> upload_font_atlas(render::Device& device) {
     if (!pixels || width <= 0 || height <= 0) return error("ImGui built no font atlas");
     // White glyphs with coverage in alpha: white is the same in sRGB and
     // linear, and alpha is never encoded, so the sRGB texture is exact.
-    auto id = device.create_texture({width, height, pixels, render::Wrap::ClampToEdge, render::Wrap::ClampToEdge, false});
+    auto id = device.create_texture(
+        {width, height, pixels, render::Wrap::ClampToEdge, render::Wrap::ClampToEdge, false});
     if (!id) return id.error();
     io.Fonts->SetTexID(imgui_texture(*id));
     return *id;

@@ -6,20 +6,26 @@
 namespace attitude::viewer {
 
 void InputQueue::push(const InputEvent& e) {
-    if (e.kind == InputEvent::Kind::Cursor && !waiting_.empty() && waiting_.back().kind == InputEvent::Kind::Cursor) {
+    if (e.kind == InputEvent::Kind::Cursor && !waiting_.empty() &&
+        waiting_.back().kind == InputEvent::Kind::Cursor) {
         waiting_.back() = e;  // only where the cursor ended up matters
         return;
     }
     if (waiting_.size() >= kCapacity) {
         // A window that is not drawn for a long time (a debugger, a stalled
         // driver): lose motion, never what was typed or clicked.
-        const auto droppable = std::find_if(waiting_.begin(), waiting_.end(), [](const InputEvent& w) {
-            return w.kind == InputEvent::Kind::Cursor || w.kind == InputEvent::Kind::Scroll ||
-                   (w.kind == InputEvent::Kind::Key && w.action == InputEvent::kRepeat);
-        });
-        if (droppable != waiting_.end()) waiting_.erase(droppable);
-        else if (e.kind != InputEvent::Kind::Key && e.kind != InputEvent::Kind::Char && e.kind != InputEvent::Kind::Button) return;
-        else waiting_.pop_front();
+        const auto droppable =
+            std::find_if(waiting_.begin(), waiting_.end(), [](const InputEvent& w) {
+                return w.kind == InputEvent::Kind::Cursor || w.kind == InputEvent::Kind::Scroll ||
+                       (w.kind == InputEvent::Kind::Key && w.action == InputEvent::kRepeat);
+            });
+        if (droppable != waiting_.end())
+            waiting_.erase(droppable);
+        else if (e.kind != InputEvent::Kind::Key && e.kind != InputEvent::Kind::Char &&
+                 e.kind != InputEvent::Kind::Button)
+            return;
+        else
+            waiting_.pop_front();
     }
     waiting_.push_back(e);
 }
@@ -52,8 +58,9 @@ std::vector<InputEvent> InputQueue::take_frame() {
                 // editing key's press waits, or ImGui would read Ctrl+A as A.
                 if (e.action != InputEvent::kRepeat) {
                     const bool modifier = is_modifier_key(e.code);
-                    const bool editing = !modifier && (e.action == InputEvent::kPress ? is_editing_key(e.code, e.mods)
-                                                                                      : held_as_editing_.count(e.code) > 0);
+                    const bool editing = !modifier && (e.action == InputEvent::kPress
+                                                           ? is_editing_key(e.code, e.mods)
+                                                           : held_as_editing_.count(e.code) > 0);
                     if (modifier || editing) {
                         if (modifier && editing_key_pressed) return frame;
                         if (!keys_changed.insert(e.code).second) return frame;

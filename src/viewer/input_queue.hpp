@@ -30,25 +30,33 @@ namespace attitude::viewer {
 struct InputEvent {
     enum class Kind { Key, Char, Button, Cursor, Scroll };
     Kind kind = Kind::Key;
-    int code = 0;      // the key (GLFW_KEY_*), the character (a code point) or the button
-    int scancode = 0;  // keys
-    int action = 0;    // keys and buttons: 0 release, 1 press, 2 repeat (GLFW's values)
-    int mods = 0;      // keys and buttons: GLFW_MOD_*
+    int code = 0;         // the key (GLFW_KEY_*), the character (a code point) or the button
+    int scancode = 0;     // keys
+    int action = 0;       // keys and buttons: 0 release, 1 press, 2 repeat (GLFW's values)
+    int mods = 0;         // keys and buttons: GLFW_MOD_*
     double x = 0, y = 0;  // cursor position, or scroll offsets
-    double time = 0;   // seconds, when the window system delivered it
+    double time = 0;      // seconds, when the window system delivered it
 
     static constexpr int kRelease = 0, kPress = 1, kRepeat = 2;
     static InputEvent key(int key, int scancode, int action, int mods, double time) {
         return {Kind::Key, key, scancode, action, mods, 0, 0, time};
     }
-    static InputEvent character(unsigned codepoint, double time) { return {Kind::Char, int(codepoint), 0, 0, 0, 0, 0, time}; }
-    static InputEvent button(int button, int action, int mods, double time) { return {Kind::Button, button, 0, action, mods, 0, 0, time}; }
-    static InputEvent cursor(double x, double y, double time) { return {Kind::Cursor, 0, 0, 0, 0, x, y, time}; }
-    static InputEvent scroll(double dx, double dy, double time) { return {Kind::Scroll, 0, 0, 0, 0, dx, dy, time}; }
+    static InputEvent character(unsigned codepoint, double time) {
+        return {Kind::Char, int(codepoint), 0, 0, 0, 0, 0, time};
+    }
+    static InputEvent button(int button, int action, int mods, double time) {
+        return {Kind::Button, button, 0, action, mods, 0, 0, time};
+    }
+    static InputEvent cursor(double x, double y, double time) {
+        return {Kind::Cursor, 0, 0, 0, 0, x, y, time};
+    }
+    static InputEvent scroll(double dx, double dy, double time) {
+        return {Kind::Scroll, 0, 0, 0, 0, dx, dy, time};
+    }
 };
 
 class InputQueue {
-public:
+  public:
     // Consecutive cursor moves are one (the last position); past this many
     // waiting events the oldest cursor moves and repeats are dropped first,
     // never a press, release or character.
@@ -67,7 +75,7 @@ public:
     // were). Call for each press a frame takes, in order.
     bool is_double_click(const InputEvent& press, double seconds = 0.30);
 
-private:
+  private:
     std::deque<InputEvent> waiting_;
     std::set<int> held_as_editing_;  // keys taken pressed as editing keys, not yet released
     double last_press_time_[8] = {-1e9, -1e9, -1e9, -1e9, -1e9, -1e9, -1e9, -1e9};
@@ -82,6 +90,8 @@ inline bool is_editing_key(int key, int mods) {
 }
 
 // Shift, Control, Alt and Super, left and right (GLFW 340 to 347).
-inline bool is_modifier_key(int key) { return key >= 340 && key <= 347; }
+inline bool is_modifier_key(int key) {
+    return key >= 340 && key <= 347;
+}
 
 }  // namespace attitude::viewer

@@ -67,29 +67,46 @@ const std::vector<PresetGuide>& preset_guides() {
          "parallel to the view direction shows the fallback the pipeline uses there instead.",
          false},
         {"sequence-loop", "Four keys: kinks and smooth curves",
-         "Four keys one second apart: level, nose along +x (the fixed angles in gimbal lock), nose straight up, "
-         "level again. The yellow nose path runs over the whole sequence and the cyan crosses mark the keys. "
-         "Piecewise slerp draws a spherical triangle with corners at the keys; bezier-slerp, squad and the "
-         "rotation spline round them. Open the plots: slerp's angular speed is flat on each segment and jumps "
-         "at the keys (90, 120, 90 degrees per second), bezier-slerp and squad are continuous there (C1), and "
-         "the rotation spline also has no corner in its speed (C2). Drag a key on the timeline to space the "
-         "keys unevenly: bezier-slerp and squad then jump in speed at the key (their tangent keeps its "
+         "Four keys one second apart: level, nose along +x (the fixed angles in gimbal lock), nose "
+         "straight up, "
+         "level again. The yellow nose path runs over the whole sequence and the cyan crosses mark "
+         "the keys. "
+         "Piecewise slerp draws a spherical triangle with corners at the keys; bezier-slerp, squad "
+         "and the "
+         "rotation spline round them. Open the plots: slerp's angular speed is flat on each "
+         "segment and jumps "
+         "at the keys (90, 120, 90 degrees per second), bezier-slerp and squad are continuous "
+         "there (C1), and "
+         "the rotation spline also has no corner in its speed (C2). Drag a key on the timeline to "
+         "space the "
+         "keys unevenly: bezier-slerp and squad then jump in speed at the key (their tangent keeps "
+         "its "
          "direction but not its length), while the spline stays smooth.",
          false},
         {"euler-wobble", "Curves on Euler angles wobble",
-         "Four keys written as fixed xyz angles near the lock. The last two are only 45 degrees apart as "
-         "rotations, but their first and third angles differ by 170 degrees each. Play the last second: "
-         "fixed-angle lerp and the per-channel Catmull-Rom curve follow the numbers and swing the aircraft "
-         "away from the short turn, up to 25 degrees from the rotation spline and at twice its angular "
-         "speed (see the speed plot), while slerp and the spline take the short way. This is what animation "
+         "Four keys written as fixed xyz angles near the lock. The last two are only 45 degrees "
+         "apart as "
+         "rotations, but their first and third angles differ by 170 degrees each. Play the last "
+         "second: "
+         "fixed-angle lerp and the per-channel Catmull-Rom curve follow the numbers and swing the "
+         "aircraft "
+         "away from the short turn, up to 25 degrees from the rotation spline and at twice its "
+         "angular "
+         "speed (see the speed plot), while slerp and the spline take the short way. This is what "
+         "animation "
          "curves on rotation channels do near gimbal lock.",
          false},
         {"hemisphere-flip", "A full turn in quarter turns: quaternion signs",
-         "A full turn about y keyed every 90 degrees, the 270-degree key written as -90. As written, the "
-         "quaternions of the 180 and the -90 key are in opposite hemispheres, so a curve that took them as "
-         "they are would turn back. The quaternion methods first give each key the sign nearer the one before, "
-         "so slerp, squad and the rotation spline turn on at 90 degrees per second. Axis-angle interpolation "
-         "lerps the written angles from 180 down to -90 and turns back through 0, three times as fast: watch "
+         "A full turn about y keyed every 90 degrees, the 270-degree key written as -90. As "
+         "written, the "
+         "quaternions of the 180 and the -90 key are in opposite hemispheres, so a curve that took "
+         "them as "
+         "they are would turn back. The quaternion methods first give each key the sign nearer the "
+         "one before, "
+         "so slerp, squad and the rotation spline turn on at 90 degrees per second. Axis-angle "
+         "interpolation "
+         "lerps the written angles from 180 down to -90 and turns back through 0, three times as "
+         "fast: watch "
          "its viewport between 2 and 3 seconds, and its speed plot.",
          false},
         {std::string(kRoundoffPresetName), "The moon and accumulated round-off",
@@ -143,7 +160,8 @@ RoundoffExperiment run_roundoff_experiment(const OrbitSetup& setup) {
         series.approach = approach;
         series.single_precision = single;
         series.orthonormalized = orthonormalize;
-        series.label = std::string(scene::approach_words(approach)) + (single ? ", float" : ", double") +
+        series.label = std::string(scene::approach_words(approach)) +
+                       (single ? ", float" : ", double") +
                        (orthonormalize ? ", orthonormalised" : "");
         series.samples = single ? run_orbit<float>(approach, s) : run_orbit<double>(approach, s);
         out.series.push_back(std::move(series));

@@ -14,13 +14,13 @@
 namespace attitude::viewer {
 
 struct ViewerOptions {
-    Scenario scenario;            // complete (check_complete passed)
-    std::string preset;           // the preset it came from, if any (the presets menu marks it)
-    bool overridden = false;      // --set changed the scenario: start from `scenario`, not the preset
+    Scenario scenario;        // complete (check_complete passed)
+    std::string preset;       // the preset it came from, if any (the presets menu marks it)
+    bool overridden = false;  // --set changed the scenario: start from `scenario`, not the preset
     render::Backend backend = render::Backend::Gl;
     render::VulkanOptions vulkan_options;
     bool vsync = true;
-    std::string data_folder;      // the bundled aircraft and the presets
+    std::string data_folder;           // the bundled aircraft and the presets
     std::string screenshot_dir = ".";  // where F12 writes attitude-view-NNNN.png
     // For tests and scripts: quit after this many frames (0: run until
     // closed), and write the setup as a scenario file when quitting.
@@ -73,6 +73,7 @@ const std::vector<std::string>& panel_names();
 // Runs the viewer in an open window until it is closed (Esc, the window's
 // close button, or exit_after_frames). Returns the exit status: 0 on a clean
 // close, 1 when the device or the first frame fails (the message on `err`).
-int run_viewer(render::Window& window, const ViewerOptions& options, std::ostream& out, std::ostream& err);
+int run_viewer(render::Window& window, const ViewerOptions& options, std::ostream& out,
+               std::ostream& err);
 
 }  // namespace attitude::viewer

@@ -125,7 +125,8 @@ Result<Orientation> key_from_quat(Quat q) {
 Result<Orientation> key_from_exp_map(Vec3 v) {
     if (!is_finite(v)) return error("exponential map: the components must be finite numbers");
     if (length(v) > to_radians(kMaxAngleDegrees))
-        return error("exponential map: its length is a turn of " + shortest(Degrees(Radians(length(v))).value) +
+        return error("exponential map: its length is a turn of " +
+                     shortest(Degrees(Radians(length(v))).value) +
                      " degrees, out of range (at most 1e9 in magnitude)");
     return Orientation(ExpMap{v});
 }
@@ -150,13 +151,15 @@ namespace {
 std::vector<double> matrix_rows(const Mat3& m) {
     std::vector<double> v;
     for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) v.push_back(m(i, j));
+        for (int j = 0; j < 3; ++j)
+            v.push_back(m(i, j));
     return v;
 }
 Mat3 matrix_from_rows(const std::vector<double>& v) {
     Mat3 m;
     for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) m(i, j) = v[static_cast<std::size_t>(i * 3 + j)];
+        for (int j = 0; j < 3; ++j)
+            m(i, j) = v[static_cast<std::size_t>(i * 3 + j)];
     return m;
 }
 
@@ -178,7 +181,8 @@ void FormDraft::follow(std::vector<double> current) {
     if (edited) return;
     values = std::move(current);
     texts.clear();
-    for (double v : values) texts.push_back(field_text(v));
+    for (double v : values)
+        texts.push_back(field_text(v));
     typed.assign(values.size(), false);
     refusal.clear();
 }
@@ -211,11 +215,13 @@ std::vector<std::string> form_field_names(Representation r) {
         case Representation::Matrix:
             for (int row = 0; row < 3; ++row)
                 for (int column = 0; column < 3; ++column)
-                    names.push_back("matrix row " + std::to_string(row) + " column " + std::to_string(column));
+                    names.push_back("matrix row " + std::to_string(row) + " column " +
+                                    std::to_string(column));
             return names;
         case Representation::Look:
             for (const char* part : {"nose along", "up hint"})
-                for (const char* axis : xyz) names.push_back(std::string(part) + " " + axis);
+                for (const char* axis : xyz)
+                    names.push_back(std::string(part) + " " + axis);
             return names;
         default:
             return names;
@@ -225,29 +231,40 @@ std::vector<std::string> form_field_names(Representation r) {
 std::vector<std::string> observer_field_names() {
     std::vector<std::string> names;
     for (const char* part : {"EYE", "COI", "UP"})
-        for (const char* axis : {"x", "y", "z"}) names.push_back(std::string(part) + " " + axis);
+        for (const char* axis : {"x", "y", "z"})
+            names.push_back(std::string(part) + " " + axis);
     return names;
 }
 
 std::vector<double> key_form_values(const KeyForms& f, Representation r) {
     switch (r) {
-        case Representation::Quaternion: return {f.quat.w, f.quat.x, f.quat.y, f.quat.z};
-        case Representation::Matrix: return matrix_rows(f.matrix);
+        case Representation::Quaternion:
+            return {f.quat.w, f.quat.x, f.quat.y, f.quat.z};
+        case Representation::Matrix:
+            return matrix_rows(f.matrix);
         case Representation::Look:
-            return {f.look_direction.x, f.look_direction.y, f.look_direction.z, f.look_up.x, f.look_up.y, f.look_up.z};
-        default: return {};
+            return {f.look_direction.x, f.look_direction.y, f.look_direction.z,
+                    f.look_up.x,        f.look_up.y,        f.look_up.z};
+        default:
+            return {};
     }
 }
 
 Result<Orientation> key_from_form(Representation r, const std::vector<double>& v) {
-    const std::size_t wanted = r == Representation::Quaternion ? 4 : r == Representation::Matrix ? 9 : r == Representation::Look ? 6 : 0;
+    const std::size_t wanted = r == Representation::Quaternion ? 4
+                               : r == Representation::Matrix   ? 9
+                               : r == Representation::Look     ? 6
+                                                               : 0;
     if (wanted == 0 || v.size() != wanted)
-        return error(std::string(representation_name(r)) + ": expected " + std::to_string(wanted) + " numbers, got " +
-                     std::to_string(v.size()));
+        return error(std::string(representation_name(r)) + ": expected " + std::to_string(wanted) +
+                     " numbers, got " + std::to_string(v.size()));
     switch (r) {
-        case Representation::Quaternion: return key_from_quat({v[0], v[1], v[2], v[3]});
-        case Representation::Matrix: return key_from_matrix(matrix_from_rows(v));
-        default: return key_from_look({v[0], v[1], v[2]}, {v[3], v[4], v[5]});
+        case Representation::Quaternion:
+            return key_from_quat({v[0], v[1], v[2], v[3]});
+        case Representation::Matrix:
+            return key_from_matrix(matrix_from_rows(v));
+        default:
+            return key_from_look({v[0], v[1], v[2]}, {v[3], v[4], v[5]});
     }
 }
 
@@ -385,7 +402,8 @@ void Playback::step_frame(int direction) {
 
 MethodReadout method_readout(Method method, const Orientation& k0, const Orientation& k1, double t,
                              const InterpolationOptions& options) {
-    return sequence_readout({Curve::Piecewise, method}, Sequence({{0.0, k0}, {1.0, k1}}, options), t);
+    return sequence_readout({Curve::Piecewise, method}, Sequence({{0.0, k0}, {1.0, k1}}, options),
+                            t);
 }
 
 MethodReadout sequence_readout(SequenceMethod shown, const Sequence& sequence, double time) {
@@ -417,25 +435,31 @@ MethodReadout sequence_readout(SequenceMethod shown, const Sequence& sequence, d
 
 MethodPlot method_plot(Method method, const Orientation& k0, const Orientation& k1,
                        const InterpolationOptions& options, int samples) {
-    return sequence_plot({Curve::Piecewise, method}, Sequence({{0.0, k0}, {1.0, k1}}, options), samples);
+    return sequence_plot({Curve::Piecewise, method}, Sequence({{0.0, k0}, {1.0, k1}}, options),
+                         samples);
 }
 
 std::string plot_title(PlotQuantity q, bool sequence) {
     switch (q) {
         case PlotQuantity::AngularSpeed:
-            return sequence ? "angular speed (deg/s of the keys' time)" : "angular speed (deg per unit t)";
+            return sequence ? "angular speed (deg/s of the keys' time)"
+                            : "angular speed (deg per unit t)";
         case PlotQuantity::DegreesFromSlerp:
             return sequence ? "degrees from piecewise slerp" : "degrees from slerp";
-        case PlotQuantity::Determinant: return "determinant";
+        case PlotQuantity::Determinant:
+            return "determinant";
     }
     return "";
 }
 
 const std::vector<double>& plot_values(const MethodPlot& p, PlotQuantity q) {
     switch (q) {
-        case PlotQuantity::AngularSpeed: return p.angular_speed_deg;
-        case PlotQuantity::DegreesFromSlerp: return p.degrees_from_slerp;
-        case PlotQuantity::Determinant: return p.determinant;
+        case PlotQuantity::AngularSpeed:
+            return p.angular_speed_deg;
+        case PlotQuantity::DegreesFromSlerp:
+            return p.degrees_from_slerp;
+        case PlotQuantity::Determinant:
+            return p.determinant;
     }
     return p.determinant;
 }
@@ -456,7 +480,9 @@ PlotAxis plot_axis(PlotQuantity q, const std::vector<MethodPlot>& plots) {
     for (const MethodPlot& p : plots)
         for (double v : plot_values(p, q))
             if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
-    const double least = q == PlotQuantity::AngularSpeed ? 10 : q == PlotQuantity::DegreesFromSlerp ? 5 : 1;
+    const double least = q == PlotQuantity::AngularSpeed       ? 10
+                         : q == PlotQuantity::DegreesFromSlerp ? 5
+                                                               : 1;
     PlotAxis axis;
     axis.lo = lo < 0 ? -nice_ceiling(-lo) : 0;
     axis.hi = std::max(least, nice_ceiling(std::max(hi, 1e-300)));
@@ -483,8 +509,11 @@ MethodPlot sequence_plot(SequenceMethod shown, const Sequence& sequence, int sam
     plot.method = shown.method;
     if (shown.curve != Curve::Piecewise) plot.curve = shown.curve;
     const double start = sequence.start_time(), span = sequence.end_time() - start;
-    for (const Keyframe& k : sequence.keys()) plot.key_t.push_back((k.time - start) / span);
-    const auto time_of = [&](double t) { return t >= 1.0 ? sequence.end_time() : start + t * span; };
+    for (const Keyframe& k : sequence.keys())
+        plot.key_t.push_back((k.time - start) / span);
+    const auto time_of = [&](double t) {
+        return t >= 1.0 ? sequence.end_time() : start + t * span;
+    };
     const double step = 1.0 / (samples - 1);
     Quat previous;
     double previous_time = start;
@@ -512,8 +541,8 @@ MethodPlot sequence_plot(SequenceMethod shown, const Sequence& sequence, int sam
 // ---- the window's layout -----------------------------------------------------------
 
 bool overlaps(const Rect& a, const Rect& b) {
-    return a.width > 0 && a.height > 0 && b.width > 0 && b.height > 0 && a.x < b.x + b.width && b.x < a.x + a.width &&
-           a.y < b.y + b.height && b.y < a.y + a.height;
+    return a.width > 0 && a.height > 0 && b.width > 0 && b.height > 0 && a.x < b.x + b.width &&
+           b.x < a.x + a.width && a.y < b.y + b.height && b.y < a.y + a.height;
 }
 
 DockLayout dock_layout(const DockRequest& r) {
@@ -527,7 +556,8 @@ DockLayout dock_layout(const DockRequest& r) {
     const double share = one_column ? kMaxOneColumnShare : kMaxColumnShare;
     const auto column = [&](bool shown, double points) {
         if (!shown) return 0;
-        const double px = std::clamp(std::isfinite(points) ? points : kMinColumn, kMinColumn, 4000.0) * scale;
+        const double px =
+            std::clamp(std::isfinite(points) ? points : kMinColumn, kMinColumn, 4000.0) * scale;
         return static_cast<int>(std::min(px, share * w));
     };
     const int left = column(r.left_shown, r.left_width);
@@ -545,13 +575,15 @@ DockLayout dock_layout(const DockRequest& r) {
 }
 
 void ViewerState::set_column_widths(double left_points, double right_points) {
-    if (std::isfinite(left_points)) left_column_width_ = std::clamp(left_points, kMinColumn, 4000.0);
-    if (std::isfinite(right_points)) right_column_width_ = std::clamp(right_points, kMinColumn, 4000.0);
+    if (std::isfinite(left_points))
+        left_column_width_ = std::clamp(left_points, kMinColumn, 4000.0);
+    if (std::isfinite(right_points))
+        right_column_width_ = std::clamp(right_points, kMinColumn, 4000.0);
 }
 
 DockRequest ViewerState::dock_request(int window_width, int window_height, double ui_scale) const {
-    return {window_width, window_height, ui_scale, left_column_shown_, right_column_shown_, left_column_width_,
-            right_column_width_};
+    return {window_width,        window_height,      ui_scale,           left_column_shown_,
+            right_column_shown_, left_column_width_, right_column_width_};
 }
 
 // ---- observer navigation ------------------------------------------------------
@@ -614,12 +646,14 @@ std::optional<VertexPick> pick_vertex(std::span<const Vec3> object_vertices,
         const Viewport vp{std::max(1, viewport.width), std::max(1, viewport.height)};
         std::vector<PipelinePoint> points;
         points.reserve(object_vertices.size());
-        for (const Vec3& v : object_vertices) points.push_back(run_pipeline(stages, vp, v));
+        for (const Vec3& v : object_vertices)
+            points.push_back(run_pipeline(stages, vp, v));
         const double mx = mouse_x - viewport.x, my = mouse_y - viewport.y;
         double nearest_depth = std::numeric_limits<double>::infinity();
         const std::array<std::uint32_t, 3>* hit = nullptr;
         for (const auto& tri : triangles) {
-            if (tri[0] >= points.size() || tri[1] >= points.size() || tri[2] >= points.size()) continue;
+            if (tri[0] >= points.size() || tri[1] >= points.size() || tri[2] >= points.size())
+                continue;
             const PipelinePoint &a = points[tri[0]], &b = points[tri[1]], &c = points[tri[2]];
             if (!a.screen || !b.screen || !c.screen) continue;  // a corner behind the eye
             const Vec3 pa = *a.screen, pb = *b.screen, pc = *c.screen;
@@ -710,14 +744,17 @@ std::span<const Shortcut> shortcuts() {
         {Command::ResetView, "R", "reset the view"},
         {Command::Reset, "Ctrl+R", "reset everything to the scenario or preset opened"},
         {Command::ToggleHelp, "F1", "this help"},
-        {Command::Screenshot, "F12", "screenshot of the frame without panels (in --screenshot-dir)"},
+        {Command::Screenshot, "F12",
+         "screenshot of the frame without panels (in --screenshot-dir)"},
         {Command::ScreenshotWithPanels, "Shift+F12", "screenshot with the panels"},
         {Command::ExportScenario, "Ctrl+E", "export the current setup as a scenario file"},
         {Command::NextPreset, "P", "next preset"},
         {Command::PreviousPreset, "Shift+P", "previous preset"},
         {Command::ToggleLeftColumn, "F2", "show or hide the left column (the attitude panel)"},
-        {Command::ToggleRightColumn, "F3", "show or hide the right column (readouts, plots, pipeline)"},
-        {Command::LargerPanels, "Ctrl+=", "larger panels and text (for a projector; --ui-scale sets it at start)"},
+        {Command::ToggleRightColumn, "F3",
+         "show or hide the right column (readouts, plots, pipeline)"},
+        {Command::LargerPanels,
+         "Ctrl+=", "larger panels and text (for a projector; --ui-scale sets it at start)"},
         {Command::SmallerPanels, "Ctrl+-", "smaller panels and text"},
         {Command::Quit, "Escape", "quit (as does closing the window)"},
     };
@@ -734,7 +771,9 @@ std::span<const MenuOnlyCommand> menu_only_commands() {
 
 // ---- the state ------------------------------------------------------------------
 
-ViewerState::ViewerState() { adopt(bundled_comparison()); }
+ViewerState::ViewerState() {
+    adopt(bundled_comparison());
+}
 
 Result<ViewerState> ViewerState::from_scenario(const Scenario& scenario) {
     if (auto complete = check_complete(scenario); !complete) return complete.error();
@@ -778,7 +817,8 @@ void ViewerState::set_info(std::string text) {
 Result<bool> ViewerState::open_scenario_file(const std::string& path) {
     auto loaded = load_scenario_file(path);
     if (loaded)
-        if (auto keys = scene::read_animation_keys(loaded.value()); !keys) loaded = error(path + ": " + keys.error().message);
+        if (auto keys = scene::read_animation_keys(loaded.value()); !keys)
+            loaded = error(path + ": " + keys.error().message);
     if (!loaded) {
         set_error(loaded.error().message);
         return loaded.error();
@@ -792,7 +832,8 @@ Result<bool> ViewerState::open_scenario_file(const std::string& path) {
 Result<bool> ViewerState::open_preset(const std::string& name, const std::string& presets_folder) {
     auto loaded = load_preset(name, presets_folder);
     if (loaded)
-        if (auto keys = scene::read_animation_keys(loaded.value()); !keys) loaded = error(name + ": " + keys.error().message);
+        if (auto keys = scene::read_animation_keys(loaded.value()); !keys)
+            loaded = error(name + ": " + keys.error().message);
     if (!loaded) {
         set_error("preset: " + loaded.error().message);
         return error("preset: " + loaded.error().message);
@@ -833,17 +874,22 @@ Scenario ViewerState::exported_scenario() const {
     s.t = {t()};
     s.frames.reset();
     s.observer_arc.reset();
-    s.layout = s.layout == Layout::Single && s.methods.size() + s.curves.size() == 1 ? Layout::Single : Layout::Auto;
+    s.layout = s.layout == Layout::Single && s.methods.size() + s.curves.size() == 1
+                   ? Layout::Single
+                   : Layout::Auto;
     // Named after what it shows: once the keys, methods, curves, options or
     // model are no longer the file's or preset's, neither are its name and
     // its description of what to look for.
-    const bool edited = !(s.keys == opened_.keys) || s.methods != opened_.methods || s.curves != opened_.curves ||
-                        s.order != opened_.order || s.long_way != opened_.long_way || s.model.path != opened_.model.path;
+    const bool edited = !(s.keys == opened_.keys) || s.methods != opened_.methods ||
+                        s.curves != opened_.curves || s.order != opened_.order ||
+                        s.long_way != opened_.long_way || s.model.path != opened_.model.path;
     if (edited) {
-        const std::string from = opened_.name.empty() ? std::string("the viewer's start") : opened_.name;
+        const std::string from =
+            opened_.name.empty() ? std::string("the viewer's start") : opened_.name;
         s.name = (opened_.name.empty() ? std::string("attitude-view") : opened_.name) + "-edited";
         s.description = "Edited in attitude view from " + from +
-                        ": its keys, methods or options have changed since, so what it said to look for no longer applies.";
+                        ": its keys, methods or options have changed since, so what it said to "
+                        "look for no longer applies.";
     }
     s.observer.fov_axis = cell_fov_axis();
     return s;
@@ -879,12 +925,13 @@ void ViewerState::set_frame_size(int width, int height) {
 std::vector<ViewerState::ViewportCell> ViewerState::viewport_cells() const {
     // The layout exported_scenario() has: single when it was single and one
     // method is on, else a row.
-    const Layout layout = scenario_.layout == Layout::Single && scenario_.methods.size() + scenario_.curves.size() == 1
+    const Layout layout = scenario_.layout == Layout::Single &&
+                                  scenario_.methods.size() + scenario_.curves.size() == 1
                               ? Layout::Single
                               : Layout::Auto;
     std::vector<ViewportCell> cells;
-    for (const scene::Cell& c :
-         scene::layout_cells(layout, scenario_.methods, {t()}, frame_width(), frame_height(), scenario_.curves))
+    for (const scene::Cell& c : scene::layout_cells(layout, scenario_.methods, {t()}, frame_width(),
+                                                    frame_height(), scenario_.curves))
         cells.push_back({c.rect, c.method, c.curve});
     return cells;
 }
@@ -910,9 +957,13 @@ double ViewerState::key_time(int index) const {
     return is_sequence() ? scenario_.keys.sequence[static_cast<std::size_t>(i)].time : double(i);
 }
 
-double ViewerState::current_time() const { return sequence_time(scenario_, t()); }
+double ViewerState::current_time() const {
+    return sequence_time(scenario_, t());
+}
 
-Sequence ViewerState::sequence() const { return Sequence(keyframes(scenario_), options()); }
+Sequence ViewerState::sequence() const {
+    return Sequence(keyframes(scenario_), options());
+}
 
 void ViewerState::write_key(int index, const Orientation& value) {
     const int i = clamped_key(index);
@@ -945,10 +996,11 @@ void ViewerState::select_key(int index) {
 Result<bool> ViewerState::add_key_at_t() {
     const double time = current_time();
     std::vector<Keyframe> keys = keyframes(scenario_);
-    const auto at = std::find_if(keys.begin(), keys.end(), [&](const Keyframe& k) { return k.time >= time; });
+    const auto at =
+        std::find_if(keys.begin(), keys.end(), [&](const Keyframe& k) { return k.time >= time; });
     if (at != keys.end() && at->time == time) {
-        const std::string text = "add key: K" + std::to_string(at - keys.begin()) + " is already at time " +
-                                 format_number(time) + "; move t first";
+        const std::string text = "add key: K" + std::to_string(at - keys.begin()) +
+                                 " is already at time " + format_number(time) + "; move t first";
         set_error(text);
         return error(text);
     }
@@ -957,7 +1009,8 @@ Result<bool> ViewerState::add_key_at_t() {
     // keys stays one.
     // (time is after the first key's and before the last one's here.)
     const Orientation& before = (at - 1)->key;
-    const Orientation added = key_in_representation(r.quat, before.representation(), order_of(before, scenario_.order));
+    const Orientation added =
+        key_in_representation(r.quat, before.representation(), order_of(before, scenario_.order));
     const auto index = at - keys.begin();
     keys.insert(at, Keyframe{time, added});
     set_sequence(scenario_, std::move(keys));
@@ -987,7 +1040,8 @@ Result<bool> ViewerState::delete_key(int index) {
 Result<bool> ViewerState::set_key_time_text(int index, std::string_view typed) {
     const auto time = parse_number(typed);
     if (!time) {
-        const std::string text = "K" + std::to_string(clamped_key(index)) + " time: " + time.error().message;
+        const std::string text =
+            "K" + std::to_string(clamped_key(index)) + " time: " + time.error().message;
         set_error(text);
         return error(text);
     }
@@ -1011,7 +1065,8 @@ Result<bool> ViewerState::set_key_time(int index, double time) {
         return refuse(format_number(time) + " is not before K" + std::to_string(i + 1) + "'s " +
                       format_number(keys[static_cast<std::size_t>(i + 1)].time));
     if (std::fabs(time) > kMaxKeyTime)
-        return refuse(format_number(time) + " is out of range (at most " + shortest(kMaxKeyTime) + " in magnitude)");
+        return refuse(format_number(time) + " is out of range (at most " + shortest(kMaxKeyTime) +
+                      " in magnitude)");
     keys[static_cast<std::size_t>(i)].time = time;
     set_sequence(scenario_, std::move(keys));
     playback_.set_seconds_per_pass(key_time(key_count() - 1) - key_time(0));
@@ -1024,13 +1079,15 @@ bool ViewerState::curve_enabled(Curve c) const {
 
 void ViewerState::set_curve_enabled(Curve c, bool on) {
     // gltf-cubicspline needs the tangents of keys read from a file's channel.
-    if (on == curve_enabled(c) || c == Curve::Piecewise || (c == Curve::GltfCubicSpline && scenario_.keys.tangents.empty()))
+    if (on == curve_enabled(c) || c == Curve::Piecewise ||
+        (c == Curve::GltfCubicSpline && scenario_.keys.tangents.empty()))
         return;
     std::vector<Curve> curves;
     for (Curve candidate : kCurves)
         if (candidate == c ? on : curve_enabled(candidate)) curves.push_back(candidate);
     scenario_.curves = curves;
-    if (scenario_.layout == Layout::Single && scenario_.methods.size() + curves.size() != 1) scenario_.layout = Layout::Row;
+    if (scenario_.layout == Layout::Single && scenario_.methods.size() + curves.size() != 1)
+        scenario_.layout = Layout::Row;
 }
 
 Representation ViewerState::editor_representation(int index) const {
@@ -1067,7 +1124,8 @@ void ViewerState::swap_keys() {
     // The orientations in reverse order; a sequence keeps its times.
     if (is_sequence()) {
         auto keys = scenario_.keys.sequence;
-        for (std::size_t i = 0, j = keys.size() - 1; i < j; ++i, --j) std::swap(keys[i].key, keys[j].key);
+        for (std::size_t i = 0, j = keys.size() - 1; i < j; ++i, --j)
+            std::swap(keys[i].key, keys[j].key);
         set_sequence(scenario_, std::move(keys));
     } else {
         std::swap(scenario_.keys.from, scenario_.keys.to);
@@ -1110,8 +1168,9 @@ void ViewerState::update_arcball(double mouse_x, double mouse_y, bool snap) {
     if (snap) q = snapped_to_step(q, Degrees(kArcballSnapDeg));
     // A world-space rotation applies after the key's own (Eq 2.32).
     const Quat turned = normalized(then(drag.start_key.quat(), q));
-    write_key(drag.key_index, key_in_representation(turned, drag.start_key.representation(),
-                                                    order_of(drag.start_key, editor_order(drag.key_index))));
+    write_key(drag.key_index,
+              key_in_representation(turned, drag.start_key.representation(),
+                                    order_of(drag.start_key, editor_order(drag.key_index))));
 }
 
 void ViewerState::end_arcball() {
@@ -1140,7 +1199,8 @@ Result<bool> ViewerState::set_method_enabled(Method m, bool on) {
         return error(text);
     }
     scenario_.methods = methods;
-    if (scenario_.layout == Layout::Single && methods.size() + scenario_.curves.size() != 1) scenario_.layout = Layout::Row;
+    if (scenario_.layout == Layout::Single && methods.size() + scenario_.curves.size() != 1)
+        scenario_.layout = Layout::Row;
     if (!method_enabled(selected_method_)) selected_method_ = methods.front();
     return true;
 }
@@ -1152,23 +1212,28 @@ GimbalRings ViewerState::current_gimbal_rings() const {
     const double time = current_time();
     const std::size_t i = seq.segment_at(time);
     const auto& keys = seq.keys();
-    const double u = std::clamp((time - keys[i].time) / (keys[i + 1].time - keys[i].time), 0.0, 1.0);
+    const double u =
+        std::clamp((time - keys[i].time) / (keys[i + 1].time - keys[i].time), 0.0, 1.0);
     return gimbal_rings(fixed_lerp(keys[i].key.fixed(order), keys[i + 1].key.fixed(order), u));
 }
 
 std::vector<MethodReadout> ViewerState::readouts() const {
     std::vector<MethodReadout> out;
     const Sequence seq = sequence();
-    for (Method m : scenario_.methods) out.push_back(sequence_readout({Curve::Piecewise, m}, seq, current_time()));
-    for (Curve c : scenario_.curves) out.push_back(sequence_readout({c, Method::Slerp}, seq, current_time()));
+    for (Method m : scenario_.methods)
+        out.push_back(sequence_readout({Curve::Piecewise, m}, seq, current_time()));
+    for (Curve c : scenario_.curves)
+        out.push_back(sequence_readout({c, Method::Slerp}, seq, current_time()));
     return out;
 }
 
 std::vector<MethodPlot> ViewerState::plots(int samples) const {
     std::vector<MethodPlot> out;
     const Sequence seq = sequence();
-    for (Method m : scenario_.methods) out.push_back(sequence_plot({Curve::Piecewise, m}, seq, samples));
-    for (Curve c : scenario_.curves) out.push_back(sequence_plot({c, Method::Slerp}, seq, samples));
+    for (Method m : scenario_.methods)
+        out.push_back(sequence_plot({Curve::Piecewise, m}, seq, samples));
+    for (Curve c : scenario_.curves)
+        out.push_back(sequence_plot({c, Method::Slerp}, seq, samples));
     return out;
 }
 
@@ -1202,8 +1267,8 @@ void ViewerState::take_navigation(const Scenario::ObserverSettings& moved) {
     for (const Vec3& p : {moved.eye, moved.coi})
         for (double c : {p.x, p.y, p.z})
             if (!(std::fabs(c) <= kMaxCoordinate)) {
-                set_info("observer: the camera stops here (a scenario's points are at most " + shortest(kMaxCoordinate) +
-                         " from the origin along each axis)");
+                set_info("observer: the camera stops here (a scenario's points are at most " +
+                         shortest(kMaxCoordinate) + " from the origin along each axis)");
                 return;
             }
     scenario_.observer = moved;
@@ -1212,8 +1277,11 @@ void ViewerState::take_navigation(const Scenario::ObserverSettings& moved) {
 void ViewerState::fix_fitted_angle() {
     if (scenario_.observer.framing != Scenario::ObserverSettings::Framing::Fit) return;
     // The angle the first cell shows, along the side the viewer's angle spans.
-    scenario_.observer = scene::observer_at_shown_angle(exported_scenario(), model_radius_, cell_fov_axis());
-    set_info("observer: a fixed angle of view from here (the one fitted); tick \"fit the model to each viewport\" to fit again");
+    scenario_.observer =
+        scene::observer_at_shown_angle(exported_scenario(), model_radius_, cell_fov_axis());
+    set_info(
+        "observer: a fixed angle of view from here (the one fitted); tick \"fit the model to each "
+        "viewport\" to fit again");
 }
 
 void ViewerState::pan(double dx_px, double dy_px, int viewport_width, int viewport_height) {
@@ -1255,7 +1323,9 @@ Result<bool> ViewerState::set_observer(Vec3 eye, Vec3 coi, Vec3 up) {
         edited.observer = current_observer();
         edited.observer_arc.reset();
     }
-    const auto numbers = [](Vec3 v) { return shortest(v.x) + "," + shortest(v.y) + "," + shortest(v.z); };
+    const auto numbers = [](Vec3 v) {
+        return shortest(v.x) + "," + shortest(v.y) + "," + shortest(v.z);
+    };
     const auto ok = apply_overrides(edited, {{"observer.eye", numbers(eye), "EYE"},
                                              {"observer.coi", numbers(coi), "COI"},
                                              {"observer.up", numbers(up), "UP"}});
@@ -1280,8 +1350,8 @@ std::optional<ViewBasis> ViewerState::view_basis_now() const {
 }
 
 std::optional<VertexPick> ViewerState::pick(std::span<const Vec3> object_vertices,
-                                            std::span<const std::array<std::uint32_t, 3>> triangles, double mouse_x,
-                                            double mouse_y) {
+                                            std::span<const std::array<std::uint32_t, 3>> triangles,
+                                            double mouse_x, double mouse_y) {
     set_pick(std::nullopt);
     for (const ViewportCell& cell : viewport_cells()) {
         const Rect& r = cell.rect;
@@ -1290,7 +1360,8 @@ std::optional<VertexPick> ViewerState::pick(std::span<const Vec3> object_vertice
         const SequenceMethod shown = cell.curve ? SequenceMethod{*cell.curve, Method::Slerp}
                                                 : SequenceMethod{Curve::Piecewise, cell.method};
         const Interpolated orientation = sequence().value(shown, current_time());
-        auto found = pick_vertex(object_vertices, stages_for(r, orientation.matrix), r, mouse_x, mouse_y, 6.0, triangles);
+        auto found = pick_vertex(object_vertices, stages_for(r, orientation.matrix), r, mouse_x,
+                                 mouse_y, 6.0, triangles);
         if (found) {
             found->method = cell.method;
             found->curve = cell.curve;

@@ -131,8 +131,10 @@ struct FormDraft {
     // Accepted: the draft follows the key again; refused: it keeps what was
     // typed and says why.
     void applied(const Result<bool>& result) {
-        if (result) revert();
-        else refusal = result.error().message;
+        if (result)
+            revert();
+        else
+            refusal = result.error().message;
     }
 };
 
@@ -224,7 +226,7 @@ class Playback {
 struct MethodReadout {
     Method method = Method::Slerp;
     std::optional<Curve> curve;  // a curve through the keys instead of `method`
-    Mat3 matrix;  // the raw result: not a rotation for matrix lerp
+    Mat3 matrix;                 // the raw result: not a rotation for matrix lerp
     double determinant = 1;
     double orthonormality_error = 0;  // ‖MᵀM − I‖_F
     // The rest describe `quat`: the result's rotation, for matrix lerp its
@@ -240,7 +242,8 @@ struct MethodReadout {
     Vec3 exp_map;                   // radians
     double degrees_from_slerp = 0;  // rotation angle between this and slerp at the same t
     std::size_t segment = 0;        // keys segment and segment + 1
-    double angular_speed_deg = 0;   // |angular velocity|, degrees per unit of the keys' time (Sequence::sample)
+    double angular_speed_deg =
+        0;  // |angular velocity|, degrees per unit of the keys' time (Sequence::sample)
 };
 
 MethodReadout method_readout(Method method, const Orientation& k0, const Orientation& k1, double t,
@@ -273,8 +276,8 @@ MethodPlot sequence_plot(SequenceMethod shown, const Sequence& sequence, int sam
 // One quantity's plot: every shown method's (and curve's) values over t on
 // one set of axes, so that they are compared at a glance.
 enum class PlotQuantity { AngularSpeed, DegreesFromSlerp, Determinant };
-inline constexpr PlotQuantity kPlotQuantities[] = {PlotQuantity::AngularSpeed, PlotQuantity::DegreesFromSlerp,
-                                                   PlotQuantity::Determinant};
+inline constexpr PlotQuantity kPlotQuantities[] = {
+    PlotQuantity::AngularSpeed, PlotQuantity::DegreesFromSlerp, PlotQuantity::Determinant};
 // The title with its unit: "angular speed (deg per unit t)", and for a
 // sequence "(deg/s of the keys' time)"; "degrees from slerp" (a sequence:
 // "from piecewise slerp"); "determinant".
@@ -353,9 +356,9 @@ std::optional<VertexPick> pick_vertex(std::span<const Vec3> object_vertices,
 // ---- gimbal rings -------------------------------------------------------------
 // The fixed-angle method's gimbal is plan content (scene/gimbal_rings.hpp,
 // overlays.gimbal_rings): the viewer shows what attitude shot draws.
+using scene::gimbal_rings;
 using scene::GimbalRing;
 using scene::GimbalRings;
-using scene::gimbal_rings;
 
 // ---- presets and the round-off experiment -------------------------------------
 
@@ -492,7 +495,8 @@ struct DockRequest {
 // the right column cuts at 288 pixels and fits at 307).
 // kStatusHeight: the status line, its sparkline and two lines of messages
 // (more scroll), so that a message does not move the frame.
-inline constexpr double kMinColumn = 300, kMaxColumnShare = 0.3, kMaxOneColumnShare = 0.6, kStatusHeight = 96;
+inline constexpr double kMinColumn = 300, kMaxColumnShare = 0.3, kMaxOneColumnShare = 0.6,
+                        kStatusHeight = 96;
 DockLayout dock_layout(const DockRequest& request);
 bool overlaps(const Rect& a, const Rect& b);  // share an interior point
 
@@ -625,7 +629,8 @@ class ViewerState {
 
     // ---- methods, curves and options
     bool curve_enabled(Curve c) const;
-    void set_curve_enabled(Curve c, bool on);  // in kCurves order; gltf-cubicspline only with a file's tangents
+    void set_curve_enabled(
+        Curve c, bool on);  // in kCurves order; gltf-cubicspline only with a file's tangents
     bool method_enabled(Method m) const;
     // Keeps the methods in kAllMethods order; refuses to turn off the last one.
     Result<bool> set_method_enabled(Method m, bool on);
@@ -676,14 +681,16 @@ class ViewerState {
     Result<bool> set_observer(Vec3 eye, Vec3 coi, Vec3 up);
     // observer.framing: "fit" frames the model in each viewport, "fixed"
     // keeps fov_deg (scene/frame.hpp, angle_framing_sphere).
-    void set_framing(Scenario::ObserverSettings::Framing framing) { scenario_.observer.framing = framing; }
+    void set_framing(Scenario::ObserverSettings::Framing framing) {
+        scenario_.observer.framing = framing;
+    }
     std::optional<ViewBasis> view_basis_now() const;  // of the current observer
 
     // ---- picking in the frame (viewport_cells()), object vertices of the model
     // with the viewport's method's orientation at t; the result is kept.
     std::optional<VertexPick> pick(std::span<const Vec3> object_vertices,
-                                   std::span<const std::array<std::uint32_t, 3>> triangles, double mouse_x,
-                                   double mouse_y);
+                                   std::span<const std::array<std::uint32_t, 3>> triangles,
+                                   double mouse_x, double mouse_y);
     // The pick is also the scenario's overlays.picked_vertex, so that the
     // frame plan marks it and the export draws it as the window does.
     const std::optional<VertexPick>& picked() const { return picked_; }
@@ -711,7 +718,7 @@ class ViewerState {
   private:
     Scenario scenario_;
     double model_radius_ = 0;  // set_model_radius
-    Scenario opened_;  // what reset() comes back to
+    Scenario opened_;          // what reset() comes back to
     std::string preset_name_;
     std::optional<Scenario> roundoff_;
     Playback playback_;
@@ -719,7 +726,7 @@ class ViewerState {
     int selected_key_ = 0;
     // One per key (key_count()).
     std::vector<Representation> editor_representation_{Representation::Fixed,
-                                                         Representation::Fixed};
+                                                       Representation::Fixed};
     std::vector<AxisOrder> editor_order_{AxisOrder::xyz(), AxisOrder::xyz()};
     Method selected_method_ = Method::Slerp;
     bool help_shown_ = false;
@@ -741,9 +748,9 @@ class ViewerState {
 
     void adopt(const Scenario& scenario);  // a newly opened scenario becomes state and reset target
     void write_key(int index, const Orientation& key);  // the key, the sequence's and from / to
-    void reset_editors();                  // one editor form and order per key, from the keys
+    void reset_editors();  // one editor form and order per key, from the keys
     int clamped_key(int index) const { return std::clamp(index, 0, key_count() - 1); }
-    void leave_arc();                      // the camera off the arc, where it is now
+    void leave_arc();  // the camera off the arc, where it is now
     // An orbit's, pan's or zoom's observer, kept within the scenario's limits.
     void take_navigation(const Scenario::ObserverSettings& moved);
     // Fit framing becomes fixed at the angle the first cell shows, along

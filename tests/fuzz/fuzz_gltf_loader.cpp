@@ -51,10 +51,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             if (!is_finite(v)) __builtin_trap();
     }
     for (const auto& mat : m.materials)
-        if (mat.base_color_texture < -1 || mat.base_color_texture >= static_cast<int>(m.textures.size())) __builtin_trap();
+        if (mat.base_color_texture < -1 ||
+            mat.base_color_texture >= static_cast<int>(m.textures.size()))
+            __builtin_trap();
     for (const auto& t : m.textures)
         if (t.width <= 0 || t.height <= 0 ||
-            t.rgba.size() != static_cast<std::size_t>(t.width) * static_cast<std::size_t>(t.height) * 4)
+            t.rgba.size() !=
+                static_cast<std::size_t>(t.width) * static_cast<std::size_t>(t.height) * 4)
             __builtin_trap();
     // And what it promises of an animation's rotation channels.
     for (const auto& a : m.animations)
@@ -63,10 +66,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             if (n == 0 || r.values.size() != n) __builtin_trap();
             if (r.node < 0) __builtin_trap();
             const bool cubic = r.interpolation == "CUBICSPLINE";
-            if (!cubic && r.interpolation != "LINEAR" && r.interpolation != "STEP") __builtin_trap();
-            if ((cubic ? n : 0) != r.in_tangents.size() || r.in_tangents.size() != r.out_tangents.size()) __builtin_trap();
+            if (!cubic && r.interpolation != "LINEAR" && r.interpolation != "STEP")
+                __builtin_trap();
+            if ((cubic ? n : 0) != r.in_tangents.size() ||
+                r.in_tangents.size() != r.out_tangents.size())
+                __builtin_trap();
             for (std::size_t i = 0; i < n; ++i) {
-                if (!std::isfinite(r.times[i]) || (i > 0 && !(r.times[i] > r.times[i - 1]))) __builtin_trap();
+                if (!std::isfinite(r.times[i]) || (i > 0 && !(r.times[i] > r.times[i - 1])))
+                    __builtin_trap();
                 const auto& q = r.values[i];
                 const double len2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
                 if (!(std::fabs(len2 - 1.0) < 1e-9)) __builtin_trap();

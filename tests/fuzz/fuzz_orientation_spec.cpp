@@ -24,7 +24,9 @@ namespace {
 
 using attitude::Orientation;
 
-bool finite_angles(double a, double b, double c) { return std::isfinite(a) && std::isfinite(b) && std::isfinite(c); }
+bool finite_angles(double a, double b, double c) {
+    return std::isfinite(a) && std::isfinite(b) && std::isfinite(c);
+}
 
 void check(const Orientation& o) {
     if (!is_finite(o.matrix()) || !is_finite(o.quat())) __builtin_trap();
@@ -32,7 +34,8 @@ void check(const Orientation& o) {
     for (const auto& order : attitude::AxisOrder::all()) {
         const auto f = o.fixed(order);
         const auto e = o.euler(order);
-        if (!finite_angles(f.a.value, f.b.value, f.c.value) || !finite_angles(e.a.value, e.b.value, e.c.value))
+        if (!finite_angles(f.a.value, f.b.value, f.c.value) ||
+            !finite_angles(e.a.value, e.b.value, e.c.value))
             __builtin_trap();
     }
     const auto aa = o.axis_angle();

@@ -22,7 +22,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     limits.max_side = 2048;
     limits.max_pixels = 512 * 512;
     constexpr std::size_t kMaxText = 64 * 1024;
-    auto text = attitude::render::png_text(data, size, attitude::render::kScenarioKeyword, "fuzz.png", kMaxText);
+    auto text = attitude::render::png_text(data, size, attitude::render::kScenarioKeyword,
+                                           "fuzz.png", kMaxText);
     if (!text && text.error().message.rfind("fuzz.png: ", 0) != 0) __builtin_trap();
     if (text && *text && (*text)->size() > kMaxText) __builtin_trap();
 
@@ -34,14 +35,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const auto& im = *image;
     if (im.width <= 0 || im.height <= 0 || static_cast<std::uint64_t>(im.width) > limits.max_side ||
         static_cast<std::uint64_t>(im.height) > limits.max_side ||
-        static_cast<std::uint64_t>(im.width) * static_cast<std::uint64_t>(im.height) > limits.max_pixels)
+        static_cast<std::uint64_t>(im.width) * static_cast<std::uint64_t>(im.height) >
+            limits.max_pixels)
         __builtin_trap();
-    if (im.rgba.size() != static_cast<std::size_t>(im.width) * static_cast<std::size_t>(im.height) * 4) __builtin_trap();
+    if (im.rgba.size() !=
+        static_cast<std::size_t>(im.width) * static_cast<std::size_t>(im.height) * 4)
+        __builtin_trap();
 
     auto png = attitude::render::encode_png(im);
     if (!png) __builtin_trap();
     auto back = attitude::render::decode_png(png->data(), png->size(), "written.png", limits);
-    if (!back || back->width != im.width || back->height != im.height || back->rgba != im.rgba) __builtin_trap();
+    if (!back || back->width != im.width || back->height != im.height || back->rgba != im.rgba)
+        __builtin_trap();
 
     const auto same = attitude::golden::compare_images(im, *back, {});
     if (!same.passed || same.differing_pixels != 0 || same.ssim < 1 - 1e-12) __builtin_trap();

@@ -43,7 +43,8 @@ void check_sequence(const Scenario& s) {
     if (!s.keys.from || !s.keys.to) __builtin_trap();
     for (double t : attitude::t_values(s)) {
         const double time = attitude::sequence_time(s, t);
-        if (!std::isfinite(time) || time < keys.front().time || time > keys.back().time) __builtin_trap();
+        if (!std::isfinite(time) || time < keys.front().time || time > keys.back().time)
+            __builtin_trap();
     }
 }
 

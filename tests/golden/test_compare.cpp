@@ -127,7 +127,8 @@ TEST(GoldenCompare, SsimIsSymmetricAndDropsWithNoise) {
         seed = seed * 1103515245u + 12345u;
         v = static_cast<std::uint8_t>(std::clamp(int(v) + int((seed >> 16) % 61) - 30, 0, 255));
     }
-    const double ab = attitude::golden::ssim_luminance(a, b), ba = attitude::golden::ssim_luminance(b, a);
+    const double ab = attitude::golden::ssim_luminance(a, b),
+                 ba = attitude::golden::ssim_luminance(b, a);
     EXPECT_NEAR(ab, ba, 1e-12);
     const double ac = attitude::golden::ssim_luminance(a, c);
     EXPECT_LT(ab, 1.0);
@@ -150,7 +151,7 @@ TEST(GoldenCompare, HeatMapColoursBelowAndPastTheThreshold) {
     const Image m = attitude::golden::diff_heat_map(a, b, 8);
     ASSERT_EQ(m.width, 4);
     EXPECT_EQ(m.pixel(0, 0)[0], m.pixel(0, 0)[2]);  // grey
-    EXPECT_LT(m.pixel(0, 0)[0], 50);                 // and dimmed
+    EXPECT_LT(m.pixel(0, 0)[0], 50);                // and dimmed
     EXPECT_EQ(m.pixel(1, 0)[2], 255);
     EXPECT_EQ(m.pixel(2, 0)[0], 255);
     EXPECT_GT(m.pixel(2, 0)[1], 200);
@@ -160,13 +161,14 @@ TEST(GoldenCompare, HeatMapColoursBelowAndPastTheThreshold) {
 
 TEST(GoldenDriver, MesaVersionIsReadFromTheVersionStrings) {
     EXPECT_EQ(attitude::golden::mesa_version("4.5 (Core Profile) Mesa 22.3.6"), "22.3.6");
-    EXPECT_EQ(attitude::golden::mesa_version("Vulkan 1.3.230, llvmpipe Mesa 22.3.6 (LLVM 15.0.6)"), "22.3.6");
+    EXPECT_EQ(attitude::golden::mesa_version("Vulkan 1.3.230, llvmpipe Mesa 22.3.6 (LLVM 15.0.6)"),
+              "22.3.6");
     EXPECT_EQ(attitude::golden::mesa_version("NVIDIA 535.1"), "");
 }
 
 TEST(GoldenDriver, ChangeIsReportedWithBothStrings) {
-    attitude::golden::DriverRecord a{"OpenGL", "llvmpipe (LLVM 15.0.6, 256 bits)", "4.5 (Core Profile) Mesa 22.3.6",
-                                     "EGL surfaceless", "22.3.6"};
+    attitude::golden::DriverRecord a{"OpenGL", "llvmpipe (LLVM 15.0.6, 256 bits)",
+                                     "4.5 (Core Profile) Mesa 22.3.6", "EGL surfaceless", "22.3.6"};
     EXPECT_EQ(attitude::golden::driver_change(a, a), "");
     auto b = a;
     b.version = "4.5 (Core Profile) Mesa 23.1.0";
@@ -179,9 +181,12 @@ TEST(GoldenDriver, ChangeIsReportedWithBothStrings) {
 
 TEST(GoldenFiles, NamesCarryFrameAndBackend) {
     using attitude::golden::Backend;
-    EXPECT_EQ(attitude::golden::golden_file_name("gimbal-lock", 0, 1, Backend::Gl), "gimbal-lock.gl.png");
-    EXPECT_EQ(attitude::golden::golden_file_name("flip", 3, 9, Backend::Vulkan), "flip-0003.vulkan.png");
-    EXPECT_EQ(attitude::golden::driver_file_name("flip", Backend::Vulkan), "flip.vulkan.driver.json");
+    EXPECT_EQ(attitude::golden::golden_file_name("gimbal-lock", 0, 1, Backend::Gl),
+              "gimbal-lock.gl.png");
+    EXPECT_EQ(attitude::golden::golden_file_name("flip", 3, 9, Backend::Vulkan),
+              "flip-0003.vulkan.png");
+    EXPECT_EQ(attitude::golden::driver_file_name("flip", Backend::Vulkan),
+              "flip.vulkan.driver.json");
 }
 
 }  // namespace

@@ -26,7 +26,8 @@ std::vector<Case> varied_cases(std::size_t n, unsigned seed) {
     std::vector<Case> cases;
     for (std::size_t i = 0; i < n; ++i) {
         const int w = 160 + static_cast<int>(rng() % 1600), h = 120 + static_cast<int>(rng() % 900);
-        cases.push_back(make_case("case-" + std::to_string(1000 + i), w, h, rng() % 5 == 0 ? 1 + rng() % 12 : 1));
+        cases.push_back(make_case("case-" + std::to_string(1000 + i), w, h,
+                                  rng() % 5 == 0 ? 1 + rng() % 12 : 1));
     }
     return cases;
 }
@@ -38,13 +39,17 @@ TEST(Shards, ParseRefusesWhatIsNotKOfN) {
     for (const auto& [text, message] : std::vector<std::pair<std::string, std::string>>{
              {"", "--shard : expected K/N, shard K of N (for example 2/4)"},
              {"4", "--shard 4: expected K/N, shard K of N (for example 2/4)"},
-             {"a/4", "--shard a/4: expected K/N with whole numbers, shard K of N (for example 2/4)"},
-             {"1/4 ", "--shard 1/4 : expected K/N with whole numbers, shard K of N (for example 2/4)"},
+             {"a/4",
+              "--shard a/4: expected K/N with whole numbers, shard K of N (for example 2/4)"},
+             {"1/4 ",
+              "--shard 1/4 : expected K/N with whole numbers, shard K of N (for example 2/4)"},
              {"0/4", "--shard 0/4: K must be in 1..4"},
              {"5/4", "--shard 5/4: K must be in 1..4"},
              {"-1/4", "--shard -1/4: K must be in 1..4"},
              {"1/0", "--shard 1/0: N must be in 1..10000"},
-             {"1/99999999999", "--shard 1/99999999999: expected K/N with whole numbers, shard K of N (for example 2/4)"},
+             {"1/99999999999",
+              "--shard 1/99999999999: expected K/N with whole numbers, shard K of N (for example "
+              "2/4)"},
          }) {
         auto r = parse_shard(text);
         ASSERT_FALSE(r.ok()) << text;
@@ -60,19 +65,23 @@ TEST(Shards, EveryCaseIsInExactlyOneShardAndTheSplitIsTheSameEachTime) {
             const auto mine = shard_of(cases, {k, n});
             EXPECT_TRUE(std::is_sorted(mine.begin(), mine.end()));
             EXPECT_EQ(mine, shard_of(cases, {k, n})) << "shard " << k << "/" << n;
-            for (std::size_t i : mine) ++owner[i];
+            for (std::size_t i : mine)
+                ++owner[i];
         }
-        EXPECT_TRUE(std::all_of(owner.begin(), owner.end(), [](int o) { return o == 1; })) << n << " shards";
+        EXPECT_TRUE(std::all_of(owner.begin(), owner.end(), [](int o) { return o == 1; }))
+            << n << " shards";
     }
 }
 
 TEST(Shards, TheSplitDoesNotDependOnTheOrderTheCasesCameIn) {
     auto cases = varied_cases(60, 3);
     std::vector<std::string> first;
-    for (std::size_t i : shard_of(cases, {2, 4})) first.push_back(cases[i].name);
+    for (std::size_t i : shard_of(cases, {2, 4}))
+        first.push_back(cases[i].name);
     std::reverse(cases.begin(), cases.end());
     std::vector<std::string> second;
-    for (std::size_t i : shard_of(cases, {2, 4})) second.push_back(cases[i].name);
+    for (std::size_t i : shard_of(cases, {2, 4}))
+        second.push_back(cases[i].name);
     std::sort(first.begin(), first.end());
     std::sort(second.begin(), second.end());
     EXPECT_EQ(first, second);
@@ -81,12 +90,14 @@ TEST(Shards, TheSplitDoesNotDependOnTheOrderTheCasesCameIn) {
 TEST(Shards, ShardsAreBalancedByCost) {
     const auto cases = varied_cases(500, 11);
     double total = 0;
-    for (const auto& c : cases) total += case_cost(c);
+    for (const auto& c : cases)
+        total += case_cost(c);
     for (int n : {2, 4, 8}) {
         double largest = 0;
         for (int k = 1; k <= n; ++k) {
             double cost = 0;
-            for (std::size_t i : shard_of(cases, {k, n})) cost += case_cost(cases[i]);
+            for (std::size_t i : shard_of(cases, {k, n}))
+                cost += case_cost(cases[i]);
             largest = std::max(largest, cost);
         }
         EXPECT_LT(largest, 1.02 * total / n) << n << " shards";
@@ -94,7 +105,8 @@ TEST(Shards, ShardsAreBalancedByCost) {
 }
 
 TEST(Shards, CostGrowsWithPixelsFramesAndSamples) {
-    const Case small = make_case("a", 320, 240, 1), large = make_case("b", 1920, 1080, 1), many = make_case("c", 320, 240, 9);
+    const Case small = make_case("a", 320, 240, 1), large = make_case("b", 1920, 1080, 1),
+               many = make_case("c", 320, 240, 9);
     EXPECT_GT(case_cost(large), 5 * case_cost(small));
     EXPECT_DOUBLE_EQ(case_cost(many), 9 * case_cost(small));
     Case one_sample = small;
@@ -115,12 +127,20 @@ ImageResult image(const std::string& name, Backend b, std::size_t frame, Status 
 }
 
 TEST(Shards, JoinedReportsHaveOnePerBackendWithTheImagesInOrder) {
-    DriverRecord lavapipe{"Vulkan", "llvmpipe (LLVM 15.0.6, 256 bits)", "1.3", "headless", "22.3.6"};
+    DriverRecord lavapipe{"Vulkan", "llvmpipe (LLVM 15.0.6, 256 bits)", "1.3", "headless",
+                          "22.3.6"};
     DriverRecord llvmpipe{"OpenGL", "llvmpipe (LLVM 15.0.6, 256 bits)", "4.5", "OSMesa", "22.3.6"};
-    BackendReport vk1{Backend::Vulkan, true, "", lavapipe, {image("b", Backend::Vulkan, 0, Status::Passed)}, 2.0};
-    BackendReport gl1{Backend::Gl, true, "", llvmpipe, {image("c", Backend::Gl, 0, Status::Failed)}, 1.0};
-    BackendReport vk2{Backend::Vulkan, true, "", lavapipe,
-                      {image("a", Backend::Vulkan, 1, Status::Passed), image("a", Backend::Vulkan, 0, Status::Passed)}, 3.0};
+    BackendReport vk1{
+        Backend::Vulkan, true, "", lavapipe, {image("b", Backend::Vulkan, 0, Status::Passed)}, 2.0};
+    BackendReport gl1{Backend::Gl, true, "", llvmpipe, {image("c", Backend::Gl, 0, Status::Failed)},
+                      1.0};
+    BackendReport vk2{Backend::Vulkan,
+                      true,
+                      "",
+                      lavapipe,
+                      {image("a", Backend::Vulkan, 1, Status::Passed),
+                       image("a", Backend::Vulkan, 0, Status::Passed)},
+                      3.0};
     BackendReport empty{Backend::Gl, true, "", {}, {}, 0.0};  // a worker that drew nothing
     const auto joined = join_reports({empty, vk1, gl1, vk2});
     ASSERT_EQ(joined.size(), 2u);
@@ -137,13 +157,16 @@ TEST(Shards, JoinedReportsHaveOnePerBackendWithTheImagesInOrder) {
     // A part with another device, or none, is said.
     DriverRecord other = lavapipe;
     other.mesa = "23.1.0";
-    BackendReport vk3{Backend::Vulkan, true, "", other, {image("d", Backend::Vulkan, 0, Status::Passed)}, 1.0};
+    BackendReport vk3{
+        Backend::Vulkan, true, "", other, {image("d", Backend::Vulkan, 0, Status::Passed)}, 1.0};
     BackendReport vk4{Backend::Vulkan, false, "no Vulkan device", {}, {}, 0.0};
     const auto mixed = join_reports({vk1, vk3, vk4});
     ASSERT_EQ(mixed.size(), 1u);
     EXPECT_FALSE(mixed[0].device_ok);
-    EXPECT_NE(mixed[0].device_error.find("another device"), std::string::npos) << mixed[0].device_error;
-    EXPECT_NE(mixed[0].device_error.find("no Vulkan device"), std::string::npos) << mixed[0].device_error;
+    EXPECT_NE(mixed[0].device_error.find("another device"), std::string::npos)
+        << mixed[0].device_error;
+    EXPECT_NE(mixed[0].device_error.find("no Vulkan device"), std::string::npos)
+        << mixed[0].device_error;
 }
 
 }  // namespace

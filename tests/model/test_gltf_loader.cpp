@@ -10,13 +10,13 @@
 #include <stdlib.h>
 #include <unistd.h>
 
-#include <cctype>
 #include <array>
+#include <cctype>
 #include <cmath>
-#include <numbers>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -30,7 +30,9 @@ namespace fs = std::filesystem;
 
 const std::string kFixtures = ATTITUDE_MODEL_FIXTURES;
 
-std::string fixture(const std::string& name) { return kFixtures + "/" + name; }
+std::string fixture(const std::string& name) {
+    return kFixtures + "/" + name;
+}
 
 // The error message of loading `path`, or a marker when it loads.
 std::string load_error(const std::string& path, const LoadOptions& options = {}) {
@@ -45,9 +47,9 @@ std::string read_bytes(const std::string& path) {
 }
 
 // Loads or fails the test, naming the message.
-#define ASSERT_LOADS(model, ...)                                                     \
-    auto model##_result = load_gltf(__VA_ARGS__);                                    \
-    ASSERT_TRUE(model##_result.ok()) << model##_result.error().message;              \
+#define ASSERT_LOADS(model, ...)                                        \
+    auto model##_result = load_gltf(__VA_ARGS__);                       \
+    ASSERT_TRUE(model##_result.ok()) << model##_result.error().message; \
     const Model& model = *model##_result
 
 constexpr float kTol = 1e-5f;
@@ -56,30 +58,40 @@ constexpr float kTol = 1e-5f;
     if (std::fabs(actual.x - expected.x) <= tol && std::fabs(actual.y - expected.y) <= tol &&
         std::fabs(actual.z - expected.z) <= tol)
         return ::testing::AssertionSuccess();
-    return ::testing::AssertionFailure() << "(" << actual.x << ", " << actual.y << ", " << actual.z << ") is not ("
-                                         << expected.x << ", " << expected.y << ", " << expected.z << ")";
+    return ::testing::AssertionFailure()
+           << "(" << actual.x << ", " << actual.y << ", " << actual.z << ") is not (" << expected.x
+           << ", " << expected.y << ", " << expected.z << ")";
 }
 
 template <std::size_t N>
-::testing::AssertionResult near_n(const std::array<float, N>& actual, const std::array<float, N>& expected,
-                                  float tol = kTol) {
+::testing::AssertionResult near_n(const std::array<float, N>& actual,
+                                  const std::array<float, N>& expected, float tol = kTol) {
     for (std::size_t i = 0; i < N; ++i)
         if (!(std::fabs(actual[i] - expected[i]) <= tol)) {
             auto f = ::testing::AssertionFailure() << "component " << i << ":";
-            for (std::size_t k = 0; k < N; ++k) f << " " << actual[k] << "/" << expected[k];
+            for (std::size_t k = 0; k < N; ++k)
+                f << " " << actual[k] << "/" << expected[k];
             return f << " (actual/expected)";
         }
     return ::testing::AssertionSuccess();
 }
 
-void expect_positions(const Primitive& p, const std::vector<Vec3f>& expected, const std::string& what) {
+void expect_positions(const Primitive& p, const std::vector<Vec3f>& expected,
+                      const std::string& what) {
     ASSERT_EQ(p.positions.size(), expected.size()) << what;
-    for (std::size_t i = 0; i < expected.size(); ++i) EXPECT_TRUE(near3(p.positions[i], expected[i])) << what << " vertex " << i;
+    for (std::size_t i = 0; i < expected.size(); ++i)
+        EXPECT_TRUE(near3(p.positions[i], expected[i])) << what << " vertex " << i;
 }
 
-Vec3f cross3(Vec3f a, Vec3f b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
-float dot3(Vec3f a, Vec3f b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-float length3(Vec3f a) { return std::sqrt(dot3(a, a)); }
+Vec3f cross3(Vec3f a, Vec3f b) {
+    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+float dot3(Vec3f a, Vec3f b) {
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+float length3(Vec3f a) {
+    return std::sqrt(dot3(a, a));
+}
 
 // The geometric normal of triangle t from its winding (counter-clockwise front).
 Vec3f face_normal(const Primitive& p, std::size_t t) {
@@ -95,12 +107,17 @@ void expect_normals_face_front(const Primitive& p, const std::string& what) {
         EXPECT_NEAR(length3(p.normals[i]), 1.0f, kTol) << what << " normal " << i;
     for (std::size_t t = 0; t < p.indices.size() / 3; ++t)
         for (int k = 0; k < 3; ++k)
-            EXPECT_GT(dot3(p.normals[p.indices[3 * t + static_cast<std::size_t>(k)]], face_normal(p, t)), 0.0f)
-                << what << " triangle " << t << " corner " << k << ": the normal faces away from the winding";
+            EXPECT_GT(
+                dot3(p.normals[p.indices[3 * t + static_cast<std::size_t>(k)]], face_normal(p, t)),
+                0.0f)
+                << what << " triangle " << t << " corner " << k
+                << ": the normal faces away from the winding";
 }
 
 std::array<int, 4> pixel(const Texture& t, int x, int y) {
-    const std::size_t at = (static_cast<std::size_t>(y) * static_cast<std::size_t>(t.width) + static_cast<std::size_t>(x)) * 4;
+    const std::size_t at = (static_cast<std::size_t>(y) * static_cast<std::size_t>(t.width) +
+                            static_cast<std::size_t>(x)) *
+                           4;
     return {t.rgba[at], t.rgba[at + 1], t.rgba[at + 2], t.rgba[at + 3]};
 }
 
@@ -194,7 +211,8 @@ TEST(GltfFeatures, ImagesNotDecodedWhenNotAsked) {
 
 TEST(GltfFeatures, FromMemoryWithDataUris) {
     const std::string bytes = read_bytes(fixture("datauri.gltf"));
-    auto r = load_gltf_from_memory(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size(), "mem.gltf", "");
+    auto r = load_gltf_from_memory(reinterpret_cast<const std::uint8_t*>(bytes.data()),
+                                   bytes.size(), "mem.gltf", "");
     ASSERT_TRUE(r.ok()) << r.error().message;
     EXPECT_EQ(r->path, "mem.gltf");
     expect_textured_quad(*r);
@@ -215,12 +233,15 @@ TEST(GltfFeatures, TrsAndMatrixHierarchyFlattened) {
     expect_positions(m.primitives[1], {{8, 0, 6}, {8, 2, 6}, {6, 0, 6}}, "nodes[2]");
     for (const Primitive& p : m.primitives) {
         EXPECT_EQ(p.indices, (std::vector<std::uint32_t>{0, 1, 2}));
-        for (const Vec3f& n : p.normals) EXPECT_TRUE(near3(n, {0, 0, 1}));
+        for (const Vec3f& n : p.normals)
+            EXPECT_TRUE(near3(n, {0, 0, 1}));
     }
     EXPECT_TRUE(near3({static_cast<float>(m.bounds.min.x), static_cast<float>(m.bounds.min.y),
-                       static_cast<float>(m.bounds.min.z)}, {6, 0, 0}));
+                       static_cast<float>(m.bounds.min.z)},
+                      {6, 0, 0}));
     EXPECT_TRUE(near3({static_cast<float>(m.bounds.max.x), static_cast<float>(m.bounds.max.y),
-                       static_cast<float>(m.bounds.max.z)}, {8, 2, 6}));
+                       static_cast<float>(m.bounds.max.z)},
+                      {8, 2, 6}));
 }
 
 TEST(GltfFeatures, SecondScene) {
@@ -245,17 +266,17 @@ TEST(GltfFeatures, SceneThatDoesNotExist) {
 TEST(GltfFeatures, IndexTypesAndNonIndexed) {
     ASSERT_LOADS(m, fixture("indices.gltf"));
     ASSERT_EQ(m.primitives.size(), 4u);
-    const std::vector<std::vector<std::uint32_t>> expected = {
-        {0, 1, 2, 0, 2, 3},   // u8
-        {1, 2, 3, 1, 3, 0},   // u16
-        {2, 3, 0, 2, 0, 1},   // u32
-        {0, 1, 2, 3, 4, 5}};  // non-indexed
+    const std::vector<std::vector<std::uint32_t>> expected = {{0, 1, 2, 0, 2, 3},   // u8
+                                                              {1, 2, 3, 1, 3, 0},   // u16
+                                                              {2, 3, 0, 2, 0, 1},   // u32
+                                                              {0, 1, 2, 3, 4, 5}};  // non-indexed
     for (std::size_t i = 0; i < 3; ++i) {
         expect_positions(m.primitives[i], kQuad, "primitive " + std::to_string(i));
         EXPECT_EQ(m.primitives[i].indices, expected[i]) << "primitive " << i;
         expect_normals_face_front(m.primitives[i], "primitive " + std::to_string(i));
     }
-    expect_positions(m.primitives[3], {kQuad[0], kQuad[1], kQuad[2], kQuad[0], kQuad[2], kQuad[3]}, "non-indexed");
+    expect_positions(m.primitives[3], {kQuad[0], kQuad[1], kQuad[2], kQuad[0], kQuad[2], kQuad[3]},
+                     "non-indexed");
     EXPECT_EQ(m.primitives[3].indices, expected[3]);
     EXPECT_EQ(m.vertex_count(), 18u);
     EXPECT_EQ(m.triangle_count(), 8u);
@@ -276,7 +297,8 @@ TEST(GltfFeatures, TriangleStripAndFan) {
     for (const Primitive* p : {&strip, &fan}) {
         ASSERT_EQ(p->indices.size(), 9u);
         for (std::size_t t = 0; t < 3; ++t)
-            EXPECT_GT(face_normal(*p, t).z, 0.0f) << p->source << " triangle " << t << " is not counter-clockwise from +z";
+            EXPECT_GT(face_normal(*p, t).z, 0.0f)
+                << p->source << " triangle " << t << " is not counter-clockwise from +z";
         expect_normals_face_front(*p, p->source);
     }
     EXPECT_EQ(m.warnings, std::vector<std::string>{});
@@ -299,8 +321,10 @@ TEST(GltfFeatures, InterleavedWithByteStride) {
     const Primitive& p = m.primitives[0];
     expect_positions(p, kQuad, "interleaved");
     EXPECT_EQ(p.indices, kQuadIndices);
-    const std::vector<Vec3f> normals = {{0, 0, 1}, {0, 0.6f, 0.8f}, {0.6f, 0, 0.8f}, {0, -0.6f, 0.8f}};
-    const std::vector<Vec4f> colors = {{1, 0, 0, 1}, {0, 1, 0, 0.5f}, {0, 0, 1, 0.25f}, {1, 1, 1, 0}};
+    const std::vector<Vec3f> normals = {
+        {0, 0, 1}, {0, 0.6f, 0.8f}, {0.6f, 0, 0.8f}, {0, -0.6f, 0.8f}};
+    const std::vector<Vec4f> colors = {
+        {1, 0, 0, 1}, {0, 1, 0, 0.5f}, {0, 0, 1, 0.25f}, {1, 1, 1, 0}};
     ASSERT_EQ(p.normals.size(), 4u);
     ASSERT_EQ(p.colors.size(), 4u);
     for (std::size_t i = 0; i < 4; ++i) {
@@ -313,7 +337,8 @@ TEST(GltfFeatures, SparseAccessors) {
     ASSERT_LOADS(m, fixture("sparse.gltf"));
     ASSERT_EQ(m.primitives.size(), 2u);
     // On a bufferView: vertices 1 and 3 replaced.
-    expect_positions(m.primitives[0], {{0, 0, 0}, {5, 0, 0}, {1, 1, 0}, {5, 5, 0}}, "sparse over a bufferView");
+    expect_positions(m.primitives[0], {{0, 0, 0}, {5, 0, 0}, {1, 1, 0}, {5, 5, 0}},
+                     "sparse over a bufferView");
     EXPECT_EQ(m.primitives[0].indices, kQuadIndices);
     // Without a bufferView: zeros, then vertices 1 and 2 set; the node moves z by 1.
     expect_positions(m.primitives[1], {{0, 0, 1}, {1, 0, 1}, {0, 1, 1}}, "sparse over zeros");
@@ -326,8 +351,9 @@ TEST(GltfFeatures, QuantizedAndNormalizedIntegers) {
     const Primitive& a = m.primitives[0];
     // Plain SHORT positions 0 and 100 under a node scale of 0.01.
     expect_positions(a, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, "SHORT positions");
-    for (const Vec3f& n : a.normals) EXPECT_TRUE(near3(n, {0, 0, 1}));  // normalised BYTE 127
-    ASSERT_EQ(a.texcoords.size(), 3u);                                  // normalised USHORT
+    for (const Vec3f& n : a.normals)
+        EXPECT_TRUE(near3(n, {0, 0, 1}));  // normalised BYTE 127
+    ASSERT_EQ(a.texcoords.size(), 3u);     // normalised USHORT
     EXPECT_TRUE(near_n(a.texcoords[0], {0, 0}));
     EXPECT_TRUE(near_n(a.texcoords[1], {1, 0}));
     EXPECT_TRUE(near_n(a.texcoords[2], {0, 1}));
@@ -338,8 +364,9 @@ TEST(GltfFeatures, QuantizedAndNormalizedIntegers) {
     const Primitive& b = m.primitives[1];
     // Normalised BYTE positions: -128 clamps to -1 (specification 3.11).
     expect_positions(b, {{-1, 0, 1}, {1, 0, 1}, {0, 1, 1}}, "normalised BYTE positions");
-    for (const Vec3f& n : b.normals) EXPECT_TRUE(near3(n, {0, 0, 1}));  // normalised SHORT 32767
-    ASSERT_EQ(b.texcoords.size(), 3u);                                  // plain UBYTE
+    for (const Vec3f& n : b.normals)
+        EXPECT_TRUE(near3(n, {0, 0, 1}));  // normalised SHORT 32767
+    ASSERT_EQ(b.texcoords.size(), 3u);     // plain UBYTE
     EXPECT_TRUE(near_n(b.texcoords[1], {1, 0}));
     EXPECT_TRUE(near_n(b.texcoords[2], {0, 1}));
 }
@@ -352,9 +379,19 @@ TEST(GltfFeatures, FlatNormalsComputedWhenAbsent) {
     ASSERT_EQ(flat.positions.size(), 9u);
     EXPECT_EQ(flat.indices, (std::vector<std::uint32_t>{0, 1, 2, 3, 4, 5, 6, 7, 8}));
     const Vec3f expected[] = {{0, 0, 1}, {0, 1, 0}, {1, 0, 0}};
-    for (std::size_t v = 0; v < 9; ++v) EXPECT_TRUE(near3(flat.normals[v], expected[v / 3])) << "corner " << v;
+    for (std::size_t v = 0; v < 9; ++v)
+        EXPECT_TRUE(near3(flat.normals[v], expected[v / 3])) << "corner " << v;
     expect_normals_face_front(flat, "flat");
-    expect_positions(flat, {{0, 0, 0}, {5, 0, 0}, {0, 5, 0}, {0, 0, 0}, {0, 0, 5}, {5, 0, 0}, {0, 0, 0}, {0, 5, 0}, {0, 0, 5}},
+    expect_positions(flat,
+                     {{0, 0, 0},
+                      {5, 0, 0},
+                      {0, 5, 0},
+                      {0, 0, 0},
+                      {0, 0, 5},
+                      {5, 0, 0},
+                      {0, 0, 0},
+                      {0, 5, 0},
+                      {0, 0, 5}},
                      "flat");
 }
 
@@ -364,7 +401,8 @@ TEST(GltfFeatures, GivenNormalsKeptAndMadeUnit) {
     const Primitive& given = m.primitives[1];
     ASSERT_EQ(given.positions.size(), 3u);  // indexed, not split per corner
     EXPECT_EQ(given.indices, (std::vector<std::uint32_t>{0, 1, 2}));
-    for (const Vec3f& n : given.normals) EXPECT_TRUE(near3(n, {0, 0, 1}));  // (0, 0, 2) in the file
+    for (const Vec3f& n : given.normals)
+        EXPECT_TRUE(near3(n, {0, 0, 1}));  // (0, 0, 2) in the file
     expect_normals_face_front(given, "given");
 }
 
@@ -372,15 +410,16 @@ TEST(GltfFeatures, VertexColors) {
     ASSERT_LOADS(m, fixture("colors.gltf"));
     ASSERT_EQ(m.primitives.size(), 5u);
     const std::vector<std::vector<Vec4f>> expected = {
-        {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}},           // float RGB: alpha 1
-        {{1, 0, 0, 0.5f}, {0, 1, 0, 0.25f}, {0, 0, 1, 1}},    // float RGBA
-        {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}},           // normalised UBYTE RGB
-        {{1, 0, 0, 1}, {0, 1, 0, 0}, {0, 0, 1, 0.2f}},        // normalised UBYTE RGBA (51 / 255)
-        {{1, 0, 0, 1}, {0, 1, 0, 0}, {0, 0, 1, 1}}};          // normalised USHORT RGBA
+        {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}},         // float RGB: alpha 1
+        {{1, 0, 0, 0.5f}, {0, 1, 0, 0.25f}, {0, 0, 1, 1}},  // float RGBA
+        {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}},         // normalised UBYTE RGB
+        {{1, 0, 0, 1}, {0, 1, 0, 0}, {0, 0, 1, 0.2f}},      // normalised UBYTE RGBA (51 / 255)
+        {{1, 0, 0, 1}, {0, 1, 0, 0}, {0, 0, 1, 1}}};        // normalised USHORT RGBA
     for (std::size_t i = 0; i < 5; ++i) {
         ASSERT_EQ(m.primitives[i].colors.size(), 3u) << "primitive " << i;
         for (std::size_t v = 0; v < 3; ++v)
-            EXPECT_TRUE(near_n(m.primitives[i].colors[v], expected[i][v])) << "primitive " << i << " vertex " << v;
+            EXPECT_TRUE(near_n(m.primitives[i].colors[v], expected[i][v]))
+                << "primitive " << i << " vertex " << v;
     }
 }
 
@@ -393,12 +432,14 @@ TEST(GltfFeatures, MirroredNodeFlipsWinding) {
     EXPECT_EQ(p.source, "meshes[0].primitives[0] under nodes[0]");
     ASSERT_EQ(p.indices.size(), 3u);
     // T's corners mirrored, (0,0,0) (-1,0,0) (0,1,0), drawn in the order a, c, b.
-    const std::vector<Vec3f> corners = {p.positions[p.indices[0]], p.positions[p.indices[1]], p.positions[p.indices[2]]};
+    const std::vector<Vec3f> corners = {p.positions[p.indices[0]], p.positions[p.indices[1]],
+                                        p.positions[p.indices[2]]};
     EXPECT_TRUE(near3(corners[0], {0, 0, 0}));
     EXPECT_TRUE(near3(corners[1], {0, 1, 0}));
     EXPECT_TRUE(near3(corners[2], {-1, 0, 0}));
     EXPECT_GT(face_normal(p, 0).z, 0.0f);
-    for (const Vec3f& n : p.normals) EXPECT_TRUE(near3(n, {0, 0, 1}));
+    for (const Vec3f& n : p.normals)
+        EXPECT_TRUE(near3(n, {0, 0, 1}));
     expect_normals_face_front(p, "mirrored, flat normals");
 }
 
@@ -419,7 +460,8 @@ TEST(GltfFeatures, TwoNegativeScalesDoNotFlip) {
     const Primitive& p = m.primitives[2];
     expect_positions(p, {{0, 0, 2}, {-1, 0, 2}, {0, -1, 2}}, "rotated");
     EXPECT_EQ(p.indices, (std::vector<std::uint32_t>{0, 1, 2}));
-    for (const Vec3f& n : p.normals) EXPECT_TRUE(near3(n, {0, 0, 1}));
+    for (const Vec3f& n : p.normals)
+        EXPECT_TRUE(near3(n, {0, 0, 1}));
     expect_normals_face_front(p, "rotated");
 }
 
@@ -456,7 +498,8 @@ TEST(GltfFeatures, FitIntoUnitCubeCentred) {
     EXPECT_NEAR(hi.x, 1.0, 1e-12);
     EXPECT_NEAR(hi.y, 0.5, 1e-12);
     EXPECT_NEAR(hi.z, 0.25, 1e-12);
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(m.bounds.centre()[k], 0.0, 1e-12) << "axis " << k;
+    for (int k = 0; k < 3; ++k)
+        EXPECT_NEAR(m.bounds.centre()[k], 0.0, 1e-12) << "axis " << k;
     float extreme = 0;
     for (const Primitive& p : m.primitives)
         for (const Vec3f& v : p.positions)
@@ -466,8 +509,14 @@ TEST(GltfFeatures, FitIntoUnitCubeCentred) {
             }
     EXPECT_FLOAT_EQ(extreme, 1.0f);
     ASSERT_EQ(m.primitives.size(), 1u);
-    expect_positions(m.primitives[0], {{-1, -0.5f, -0.25f}, {1, -0.5f, -0.25f}, {1, 0.5f, 0.25f},
-                                       {-1, -0.5f, -0.25f}, {1, 0.5f, 0.25f}, {-1, 0.5f, 0.25f}}, "fitted");
+    expect_positions(m.primitives[0],
+                     {{-1, -0.5f, -0.25f},
+                      {1, -0.5f, -0.25f},
+                      {1, 0.5f, 0.25f},
+                      {-1, -0.5f, -0.25f},
+                      {1, 0.5f, 0.25f},
+                      {-1, 0.5f, 0.25f}},
+                     "fitted");
 }
 
 TEST(GltfFeatures, LimitsFromText) {
@@ -479,7 +528,8 @@ TEST(GltfFeatures, LimitsFromText) {
     auto unknown = set_limit(l, "bogus=1");
     ASSERT_FALSE(unknown.ok());
     EXPECT_EQ(unknown.error().message,
-              "'bogus': unknown limit (file_bytes buffer_bytes total_bytes vertices indices image_pixels image_side "
+              "'bogus': unknown limit (file_bytes buffer_bytes total_bytes vertices indices "
+              "image_pixels image_side "
               "json_depth node_depth instances animation_keys)");
     auto negative = set_limit(l, "vertices=-1");
     ASSERT_FALSE(negative.ok());
@@ -492,17 +542,20 @@ TEST(GltfFeatures, LimitsFromText) {
 // ---- refusals: one per failure mode, the whole message ---------------------------
 
 struct Refusal {
-    const char* file;     // under fixtures/bad/
-    std::string message;  // after "<path>: "
+    const char* file;                // under fixtures/bad/
+    std::string message;             // after "<path>: "
     std::uint64_t max_vertices = 0;  // 0: the default
 };
 
-void PrintTo(const Refusal& r, std::ostream* os) { *os << r.file; }
+void PrintTo(const Refusal& r, std::ostream* os) {
+    *os << r.file;
+}
 
 // A gtest name from a file name: "node_cycle.gltf" -> "node_cycle_gltf".
 std::string test_name(const char* file) {
     std::string name;
-    for (const char* c = file; *c; ++c) name += std::isalnum(static_cast<unsigned char>(*c)) ? *c : '_';
+    for (const char* c = file; *c; ++c)
+        name += std::isalnum(static_cast<unsigned char>(*c)) ? *c : '_';
     return name;
 }
 
@@ -511,9 +564,11 @@ const std::string kPos = "meshes[0].primitives[0].attributes.POSITION (accessors
 const Refusal kRefusals[] = {
     // [1] files
     {"traversal_buffer.gltf", "buffers[0].uri '../textured.bin': leaves the model's folder"},
-    {"traversal_buffer_encoded.gltf", "buffers[0].uri '%2e%2e/textured.bin': leaves the model's folder"},
+    {"traversal_buffer_encoded.gltf",
+     "buffers[0].uri '%2e%2e/textured.bin': leaves the model's folder"},
     {"traversal_image.gltf", "images[0].uri '../checker.png': leaves the model's folder"},
-    {"traversal_image_encoded.gltf", "images[0].uri '%2e%2e/checker.png': leaves the model's folder"},
+    {"traversal_image_encoded.gltf",
+     "images[0].uri '%2e%2e/checker.png': leaves the model's folder"},
     {"absolute.gltf", "buffers[0].uri '/etc/passwd': absolute paths are refused"},
     {"directory.gltf", "buffers[0].uri 'subdir': is a directory, not a file"},
     {"missing_file.gltf", "buffers[0].uri 'missing.bin': the file does not exist"},
@@ -526,7 +581,8 @@ const Refusal kRefusals[] = {
     // [3] JSON, buffers and ranges
     {"base64.gltf", "buffers[0].uri: the data URI is not valid base64 (character '!' at offset 4)"},
     {"datauri_length.gltf", "buffers[0].uri: the data URI holds 36 bytes, byteLength says 40"},
-    {"view_past_buffer.gltf", "bufferViews[0]: bytes 0 to 48 run past the end of buffers[0] (36 bytes)"},
+    {"view_past_buffer.gltf",
+     "bufferViews[0]: bytes 0 to 48 run past the end of buffers[0] (36 bytes)"},
     {"missing_buffer.gltf", "bufferViews[0].buffer: 3 is not a buffer (the file has 1)"},
     {"stride_not_multiple.gltf", "bufferViews[0].byteStride: 6 is not a multiple of 4 in [4, 252]"},
     {"stride_too_large.gltf", "bufferViews[0].byteStride: 256 is not a multiple of 4 in [4, 252]"},
@@ -536,18 +592,23 @@ const Refusal kRefusals[] = {
     {"huge_count.gltf", "meshes: the scene needs more than 16000000 vertices (vertices)"},
     {"count_out_of_range.gltf", "accessors[0].count: 4294967299 is out of range"},
     {"index_out_of_range.gltf",
-     "meshes[0].primitives[0].indices (accessors[1]): index 7 at position 2 is out of range (the primitive has 3 vertices)"},
+     "meshes[0].primitives[0].indices (accessors[1]): index 7 at position 2 is out of range (the "
+     "primitive has 3 vertices)"},
     {"nan_position.gltf", kPos + ": holds a NaN or infinite value"},
-    {"infinite_normal.gltf", "meshes[0].primitives[0].attributes.NORMAL (accessors[1]): holds a NaN or infinite value"},
+    {"infinite_normal.gltf",
+     "meshes[0].primitives[0].attributes.NORMAL (accessors[1]): holds a NaN or infinite value"},
     // structure
     {"node_cycle.gltf", "nodes[0]: is its own ancestor (the node hierarchy has a cycle)"},
     {"two_parents.gltf", "nodes[2]: has two parents, nodes[0] and nodes[1]"},
     {"own_child.gltf", "nodes[0]: is its own child"},
     {"node_depth.gltf", "nodes[256]: nested more than 256 deep (node_depth)"},
-    {"deep_json.gltf", "extras[0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0]"
-                       "[0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0]"
-                       "[0][0][0][0]: nested more than 64 levels deep (json_depth)"},
-    {"required_extension.gltf", "extensionsRequired: 'KHR_draco_mesh_compression' is not supported"},
+    {"deep_json.gltf",
+     "extras[0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0]"
+     "[0]"
+     "[0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0]"
+     "[0][0][0][0]: nested more than 64 levels deep (json_depth)"},
+    {"required_extension.gltf",
+     "extensionsRequired: 'KHR_draco_mesh_compression' is not supported"},
     {"invalid_json.gltf", "not valid JSON"},
     {"empty.gltf", "the file is empty"},
     // a limit
@@ -565,17 +626,21 @@ TEST_P(GltfRefusals, ExactMessage) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Bad, GltfRefusals, ::testing::ValuesIn(kRefusals),
-                         [](const ::testing::TestParamInfo<Refusal>& param) { return test_name(param.param.file); });
+                         [](const ::testing::TestParamInfo<Refusal>& param) {
+                             return test_name(param.param.file);
+                         });
 
 TEST(GltfRefusalsOther, ModelFileMissing) {
-    EXPECT_EQ(load_error(fixture("no-such-model.gltf")), fixture("no-such-model.gltf") + ": No such file or directory");
+    EXPECT_EQ(load_error(fixture("no-such-model.gltf")),
+              fixture("no-such-model.gltf") + ": No such file or directory");
 }
 
 TEST(GltfRefusalsOther, ModelFileOverTheLimit) {
     LoadOptions o;
     o.limits.max_file_bytes = 100;
-    EXPECT_EQ(load_error(fixture("textured.gltf"), o),
-              fixture("textured.gltf") + ": is 1753 bytes, over the limit of 100 bytes (file_bytes)");
+    EXPECT_EQ(
+        load_error(fixture("textured.gltf"), o),
+        fixture("textured.gltf") + ": is 1753 bytes, over the limit of 100 bytes (file_bytes)");
 }
 
 // A .glb that does not start with the GLB magic is read as JSON too (a
@@ -587,8 +652,10 @@ TEST(GltfRefusalsOther, AGlbWithoutItsMagicSaysWhatAGlbStartsWith) {
     for (const char* name : {"plane.glb", "PLANE.GLB"}) {
         auto r = load_gltf_from_memory(bytes, garbage.size(), name, "");
         ASSERT_FALSE(r.ok());
-        EXPECT_EQ(r.error().message,
-                  std::string(name) + ": not a GLB (it does not start with the bytes 'glTF') and not glTF JSON either");
+        EXPECT_EQ(
+            r.error().message,
+            std::string(name) +
+                ": not a GLB (it does not start with the bytes 'glTF') and not glTF JSON either");
     }
     auto r = load_gltf_from_memory(bytes, garbage.size(), "plane.gltf", "");
     ASSERT_FALSE(r.ok());
@@ -597,16 +664,18 @@ TEST(GltfRefusalsOther, AGlbWithoutItsMagicSaysWhatAGlbStartsWith) {
 
 TEST(GltfRefusalsOther, FromMemoryRefusesExternalFiles) {
     const std::string bytes = read_bytes(fixture("textured.gltf"));
-    auto r = load_gltf_from_memory(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size(), "fuzz.gltf", "");
+    auto r = load_gltf_from_memory(reinterpret_cast<const std::uint8_t*>(bytes.data()),
+                                   bytes.size(), "fuzz.gltf", "");
     ASSERT_FALSE(r.ok());
-    EXPECT_EQ(r.error().message, "fuzz.gltf: buffers[0].uri 'textured.bin': external files are not allowed here");
+    EXPECT_EQ(r.error().message,
+              "fuzz.gltf: buffers[0].uri 'textured.bin': external files are not allowed here");
 }
 
 // ---- the file gate and symbolic links --------------------------------------------
 
 // A fresh folder under the system's temporary folder, removed afterwards.
 class GltfFileGate : public ::testing::Test {
-protected:
+  protected:
     void SetUp() override {
         std::string pattern = (fs::temp_directory_path() / "attitude-model-test-XXXXXX").string();
         ASSERT_NE(mkdtemp(pattern.data()), nullptr);
@@ -640,20 +709,23 @@ TEST_F(GltfFileGate, CopyLoads) {
 
 TEST_F(GltfFileGate, BufferSymlinkOutside) {
     link("textured.bin", outside_ / "textured.bin");
-    EXPECT_EQ(load_error(gltf()),
-              gltf() + ": buffers[0].uri 'textured.bin': resolves outside the model's folder (through a symbolic link)");
+    EXPECT_EQ(load_error(gltf()), gltf() +
+                                      ": buffers[0].uri 'textured.bin': resolves outside the "
+                                      "model's folder (through a symbolic link)");
 }
 
 TEST_F(GltfFileGate, RelativeBufferSymlinkOutside) {
     link("textured.bin", "../outside/textured.bin");
-    EXPECT_EQ(load_error(gltf()),
-              gltf() + ": buffers[0].uri 'textured.bin': resolves outside the model's folder (through a symbolic link)");
+    EXPECT_EQ(load_error(gltf()), gltf() +
+                                      ": buffers[0].uri 'textured.bin': resolves outside the "
+                                      "model's folder (through a symbolic link)");
 }
 
 TEST_F(GltfFileGate, ImageSymlinkOutside) {
     link("checker.png", outside_ / "checker.png");
-    EXPECT_EQ(load_error(gltf()),
-              gltf() + ": images[0].uri 'checker.png': resolves outside the model's folder (through a symbolic link)");
+    EXPECT_EQ(load_error(gltf()), gltf() +
+                                      ": images[0].uri 'checker.png': resolves outside the model's "
+                                      "folder (through a symbolic link)");
 }
 
 TEST_F(GltfFileGate, FolderSymlinkOutside) {
@@ -664,8 +736,10 @@ TEST_F(GltfFileGate, FolderSymlinkOutside) {
     ASSERT_NE(text.find(from), std::string::npos);
     text.replace(text.find(from), from.size(), to);
     std::ofstream(gltf(), std::ios::binary) << text;
-    EXPECT_EQ(load_error(gltf()), gltf() + ": buffers[0].uri 'data/textured.bin': resolves outside the model's folder "
-                                           "(through a symbolic link)");
+    EXPECT_EQ(load_error(gltf()),
+              gltf() +
+                  ": buffers[0].uri 'data/textured.bin': resolves outside the model's folder "
+                  "(through a symbolic link)");
 }
 
 TEST_F(GltfFileGate, SymlinkInsideLoads) {
@@ -697,7 +771,8 @@ TEST(GltfDefects, MirroredNodeKeepsGivenNormalsFacingOut) {
     ASSERT_LOADS(m, fixture("mirrored.gltf"));
     ASSERT_EQ(m.primitives.size(), 3u);
     const Primitive& p = m.primitives[1];  // scale (-1, 1, 1), NORMAL +z
-    for (const Vec3f& n : p.normals) EXPECT_TRUE(near3(n, {0, 0, 1})) << "a mirror in x keeps +z normals +z";
+    for (const Vec3f& n : p.normals)
+        EXPECT_TRUE(near3(n, {0, 0, 1})) << "a mirror in x keeps +z normals +z";
     expect_normals_face_front(p, "mirrored, given normals");
 }
 
@@ -728,7 +803,9 @@ struct Unclear {
     const char* mention;  // a word the problem should use, or ""
 };
 
-void PrintTo(const Unclear& u, std::ostream* os) { *os << u.file; }
+void PrintTo(const Unclear& u, std::ostream* os) {
+    *os << u.file;
+}
 
 class GltfDefectsMessages : public ::testing::TestWithParam<Unclear> {};
 
@@ -737,8 +814,10 @@ TEST_P(GltfDefectsMessages, NameTheElement) {
     const std::string path = fixture(std::string("defects/") + u.file);
     const std::string message = load_error(path);
     const std::string prefix = path + ": " + u.element;
-    EXPECT_EQ(message.rfind(prefix, 0), 0u) << "message: " << message << "\nexpected to start with: " << prefix;
-    EXPECT_NE(message.find(u.mention), std::string::npos) << "message: " << message << "\nexpected to mention: " << u.mention;
+    EXPECT_EQ(message.rfind(prefix, 0), 0u)
+        << "message: " << message << "\nexpected to start with: " << prefix;
+    EXPECT_NE(message.find(u.mention), std::string::npos)
+        << "message: " << message << "\nexpected to mention: " << u.mention;
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -756,7 +835,8 @@ INSTANTIATE_TEST_SUITE_P(
         // BIN chunk is there, after a JSON chunk whose length is not a multiple of 4
         Unclear{"json_chunk_unpadded.glb", "GLB: ", "JSON chunk"},
         // loader: "...: has 0 components per element, expected 3"
-        Unclear{"accessor_mat4.gltf", "meshes[0].primitives[0].attributes.POSITION (accessors[0])", "MAT4"}),
+        Unclear{"accessor_mat4.gltf", "meshes[0].primitives[0].attributes.POSITION (accessors[0])",
+                "MAT4"}),
     [](const ::testing::TestParamInfo<Unclear>& param) { return test_name(param.param.file); });
 
 // A PNG whose first IDAT chunk is empty reached stb_image, which copied it
@@ -767,9 +847,11 @@ INSTANTIATE_TEST_SUITE_P(
 // fault aborts the test.
 TEST(GltfDefects, APngWithAnEmptyFirstIdatIsDrawnWithoutAndNamed) {
     ASSERT_LOADS(m, fixture("defects/png_empty_first_idat.gltf"));
-    EXPECT_EQ(m.warnings, (std::vector<std::string>{
-                              "images[0]: a PNG whose first IDAT chunk is empty; drawn without it",
-                              "materials[0]: its base colour texture has no decodable image; drawn without it"}));
+    EXPECT_EQ(
+        m.warnings,
+        (std::vector<std::string>{
+            "images[0]: a PNG whose first IDAT chunk is empty; drawn without it",
+            "materials[0]: its base colour texture has no decodable image; drawn without it"}));
 }
 
 // The fuzzer's input itself (tests/fuzz/found/gltf_loader/, kept beside the seeds): the
@@ -777,9 +859,10 @@ TEST(GltfDefects, APngWithAnEmptyFirstIdatIsDrawnWithoutAndNamed) {
 // build always said, and no longer passes through the fault on the way.
 TEST(GltfDefects, TheFuzzersStbInputEndsAtItsIndices) {
     const std::string path = kFixtures + "/../../fuzz/found/gltf_loader/loader-ubsan-stb-getn.glb";
-    EXPECT_EQ(load_error(path), path +
-                                    ": meshes[0].primitives[0].indices (accessors[3]): index 16256 at position 3 is "
-                                    "out of range (the primitive has 4 vertices)");
+    EXPECT_EQ(load_error(path),
+              path +
+                  ": meshes[0].primitives[0].indices (accessors[3]): index 16256 at position 3 is "
+                  "out of range (the primitive has 4 vertices)");
 }
 
 // An empty BIN chunk is allowed (the specification says it SHOULD be omitted,
@@ -802,11 +885,12 @@ std::array<double, 4> about_z(double degrees) {  // [w, x, y, z]
     const double h = degrees * std::numbers::pi / 360.0;
     return {std::cos(h), 0.0, 0.0, std::sin(h)};
 }
-void expect_quats(const std::vector<std::array<double, 4>>& got, const std::vector<std::array<double, 4>>& want,
-                  double tol) {
+void expect_quats(const std::vector<std::array<double, 4>>& got,
+                  const std::vector<std::array<double, 4>>& want, double tol) {
     ASSERT_EQ(got.size(), want.size());
     for (std::size_t i = 0; i < got.size(); ++i)
-        for (std::size_t c = 0; c < 4; ++c) EXPECT_NEAR(got[i][c], want[i][c], tol) << "key " << i << " component " << c;
+        for (std::size_t c = 0; c < 4; ++c)
+            EXPECT_NEAR(got[i][c], want[i][c], tol) << "key " << i << " component " << c;
 }
 }  // namespace
 
@@ -853,23 +937,28 @@ TEST(GltfAnimations, AChannelWithoutATargetNodeIsIgnoredByItsOwnIndex) {
     ASSERT_LOADS(m, fixture("defects/anim_channel_without_node.gltf"));
     EXPECT_EQ(m.animations[0].rotations.size(), 0u);
     EXPECT_EQ(m.animations[0].other_channels, 1);
-    EXPECT_EQ(m.warnings,
-              std::vector<std::string>{"animations[0].channels[0]: has no sampler, target node or target path; ignored"});
+    EXPECT_EQ(
+        m.warnings,
+        std::vector<std::string>{
+            "animations[0].channels[0]: has no sampler, target node or target path; ignored"});
 }
 
 TEST(GltfAnimations, TheKeyLimitIsNamed) {
     LoadOptions o;
     ASSERT_TRUE(set_limit(o.limits, "animation_keys=2"));
     const std::string path = fixture("animated.gltf");
-    EXPECT_EQ(load_error(path, o),
-              path + ": animations[0].samplers[0].input (accessors[2]): count 3 is over the limit of 2 (animation_keys)");
+    EXPECT_EQ(load_error(path, o), path +
+                                       ": animations[0].samplers[0].input (accessors[2]): count 3 "
+                                       "is over the limit of 2 (animation_keys)");
 }
 
 struct AnimationDefect {
     const char* file;  // under fixtures/defects/
     const char* message;
 };
-void PrintTo(const AnimationDefect& d, std::ostream* os) { *os << d.file; }
+void PrintTo(const AnimationDefect& d, std::ostream* os) {
+    *os << d.file;
+}
 class GltfAnimationDefects : public ::testing::TestWithParam<AnimationDefect> {};
 
 TEST_P(GltfAnimationDefects, AreRefusedNamingTheElement) {
@@ -881,24 +970,36 @@ INSTANTIATE_TEST_SUITE_P(
     Animations, GltfAnimationDefects,
     ::testing::Values(
         AnimationDefect{"anim_times_not_increasing.gltf",
-                        "animations[0].samplers[0].input (accessors[2]): its times must increase strictly: element 2 (1) "
+                        "animations[0].samplers[0].input (accessors[2]): its times must increase "
+                        "strictly: element 2 (1) "
                         "is not after element 1 (1)"},
         AnimationDefect{"anim_cubic_count.gltf",
-                        "animations[2].samplers[0].output (accessors[8]): has 5 elements; CUBICSPLINE with 2 keys needs 6 "
+                        "animations[2].samplers[0].output (accessors[8]): has 5 elements; "
+                        "CUBICSPLINE with 2 keys needs 6 "
                         "(an in-tangent, a value and an out-tangent per key)"},
         AnimationDefect{"anim_zero_rotation.gltf",
-                        "animations[0].samplers[0].output (accessors[3]): element 1 is not a rotation (its length is 0)"},
+                        "animations[0].samplers[0].output (accessors[3]): element 1 is not a "
+                        "rotation (its length is 0)"},
         AnimationDefect{"anim_integer_not_normalized.gltf",
-                        "animations[1].samplers[0].output (accessors[6]): rotations must be VEC4 floats or normalised "
+                        "animations[1].samplers[0].output (accessors[6]): rotations must be VEC4 "
+                        "floats or normalised "
                         "bytes or shorts"},
-        AnimationDefect{"anim_bad_interpolation.gltf",
-                        "animations[1].samplers[0].interpolation: 'SMOOTH' is not STEP, LINEAR or CUBICSPLINE"},
-        AnimationDefect{"anim_sampler_without_input.gltf", "animations[0].samplers[0]: has no input accessor"},
+        AnimationDefect{
+            "anim_bad_interpolation.gltf",
+            "animations[1].samplers[0].interpolation: 'SMOOTH' is not STEP, LINEAR or CUBICSPLINE"},
+        AnimationDefect{"anim_sampler_without_input.gltf",
+                        "animations[0].samplers[0]: has no input accessor"},
         AnimationDefect{"anim_bad_path.gltf",
-                        "animations[0].channels[1].target.path: 'rotate' is not translation, rotation, scale or weights"},
-        AnimationDefect{"anim_node_missing.gltf", "animations[1].channels[0].target.node: 7 does not exist"},
-        AnimationDefect{"anim_sampler_missing.gltf",
-                        "animations[1].channels[0].sampler: 3 does not exist in animations[1].samplers"},
-        AnimationDefect{"anim_times_not_float.gltf",
-                        "animations[1].samplers[0].input (accessors[5]): key times must be SCALAR floats"}),
-    [](const ::testing::TestParamInfo<AnimationDefect>& param) { return test_name(param.param.file); });
+                        "animations[0].channels[1].target.path: 'rotate' is not translation, "
+                        "rotation, scale or weights"},
+        AnimationDefect{"anim_node_missing.gltf",
+                        "animations[1].channels[0].target.node: 7 does not exist"},
+        AnimationDefect{
+            "anim_sampler_missing.gltf",
+            "animations[1].channels[0].sampler: 3 does not exist in animations[1].samplers"},
+        AnimationDefect{
+            "anim_times_not_float.gltf",
+            "animations[1].samplers[0].input (accessors[5]): key times must be SCALAR floats"}),
+    [](const ::testing::TestParamInfo<AnimationDefect>& param) {
+        return test_name(param.param.file);
+    });

@@ -44,12 +44,24 @@ void counted_delete(void* p) noexcept {
 
 }  // namespace
 
-void* operator new(std::size_t n) { return counted_new(n); }
-void* operator new[](std::size_t n) { return counted_new(n); }
-void operator delete(void* p) noexcept { counted_delete(p); }
-void operator delete[](void* p) noexcept { counted_delete(p); }
-void operator delete(void* p, std::size_t) noexcept { counted_delete(p); }
-void operator delete[](void* p, std::size_t) noexcept { counted_delete(p); }
+void* operator new(std::size_t n) {
+    return counted_new(n);
+}
+void* operator new[](std::size_t n) {
+    return counted_new(n);
+}
+void operator delete(void* p) noexcept {
+    counted_delete(p);
+}
+void operator delete[](void* p) noexcept {
+    counted_delete(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+    counted_delete(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+    counted_delete(p);
+}
 
 namespace {
 
@@ -96,7 +108,8 @@ TEST(LoaderMemory, AccessorRangeCheckedBeforeAllocating) {
     std::string message;
     const std::size_t peak = peak_while_loading(path, &message);
     EXPECT_EQ(message, path +
-                           ": meshes[0].primitives[0].attributes.COLOR_0 (accessors[2]): reads 255999952 bytes past the "
+                           ": meshes[0].primitives[0].attributes.COLOR_0 (accessors[2]): reads "
+                           "255999952 bytes past the "
                            "end of bufferViews[2]");
     EXPECT_LT(peak, 16 * kMiB) << peak / kMiB << " MiB for a 1.2 KB file";
 }
@@ -111,7 +124,8 @@ TEST(LoaderMemory, AccessorRangeCheckedBeforeAllocating) {
 // 256 MB files. The path should be built only for the message.
 TEST(LoaderMemory, JsonPrecheckMemoryIsLinearInTheFile) {
     std::string message;
-    const std::size_t peak = peak_while_loading(kFixtures + "/defects/json_long_paths.gltf", &message);
+    const std::size_t peak =
+        peak_while_loading(kFixtures + "/defects/json_long_paths.gltf", &message);
     EXPECT_EQ(message, "(loaded)");
     EXPECT_LT(peak, 16 * kMiB) << peak / kMiB << " MiB for a 48 KB file";
 }
@@ -126,7 +140,8 @@ TEST(LoaderMemory, JsonPrecheckMemoryIsLinearInTheFile) {
 // decode only the images a material uses, and cap the total.
 TEST(LoaderMemory, UnusedImagesAreNotDecoded) {
     std::string message;
-    const std::size_t peak = peak_while_loading(kFixtures + "/defects/unused_images.gltf", &message);
+    const std::size_t peak =
+        peak_while_loading(kFixtures + "/defects/unused_images.gltf", &message);
     EXPECT_EQ(message, "(loaded)");
     EXPECT_LT(peak, 8 * kMiB) << peak / kMiB << " MiB for a 22 KB file";
 }

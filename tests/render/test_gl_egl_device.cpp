@@ -11,8 +11,8 @@
 #include <string>
 
 #include "core/orientation_spec.hpp"
-#include "model/gltf_loader.hpp"
 #include "frame_painter.hpp"
+#include "model/gltf_loader.hpp"
 
 namespace attitude::render {
 namespace {

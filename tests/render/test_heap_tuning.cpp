@@ -22,7 +22,8 @@
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 #define SANITIZER_ALLOCATOR 1
 #elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
+    __has_feature(memory_sanitizer)
 #define SANITIZER_ALLOCATOR 1
 #endif
 #endif
@@ -82,7 +83,8 @@ TEST(HeapTuning, FrameSizedBlocksComeFromAHugePageHeap) {
     GTEST_SKIP() << "sanitizer build: the tuning is off by design";
 #else
     ASSERT_TRUE(tuning.applied);
-    ASSERT_GE(tuning.advised, std::size_t{64} << 20) << "the heap was grown and marked by at least 64 MiB";
+    ASSERT_GE(tuning.advised, std::size_t{64} << 20)
+        << "the heap was grown and marked by at least 64 MiB";
     // A second call is the first call's result, and tunes nothing again.
     EXPECT_EQ(attitude::render::tune_heap_for_rendering().advised, tuning.advised);
 
@@ -91,14 +93,15 @@ TEST(HeapTuning, FrameSizedBlocksComeFromAHugePageHeap) {
     ASSERT_NE(block, nullptr);
     const Mapping m = mapping_of(block + kTarget / 2);
     ASSERT_TRUE(m.found);
-    EXPECT_EQ(m.name, "[heap]") << "a 14.7 MB block should come from the main heap, not a mapping of its own";
+    EXPECT_EQ(m.name, "[heap]")
+        << "a 14.7 MB block should come from the main heap, not a mapping of its own";
     EXPECT_NE((" " + m.vm_flags + " ").find(" hg "), std::string::npos)
         << "the heap should be marked MADV_HUGEPAGE (VmFlags 'hg'); flags: " << m.vm_flags;
     std::memset(block, 1, kTarget);
     if (thp_mode().find("[never]") == std::string::npos) {
         const Mapping written = mapping_of(block + kTarget / 2);
-        EXPECT_GE(written.anon_huge_kb, std::size_t{2048}) << "written, the block should be backed by huge pages (THP mode: "
-                                                           << thp_mode() << ")";
+        EXPECT_GE(written.anon_huge_kb, std::size_t{2048})
+            << "written, the block should be backed by huge pages (THP mode: " << thp_mode() << ")";
     }
     std::free(block);
 
@@ -106,7 +109,8 @@ TEST(HeapTuning, FrameSizedBlocksComeFromAHugePageHeap) {
     void* from_thread = nullptr;
     std::thread([&] { from_thread = std::malloc(std::size_t{1} << 20); }).join();
     ASSERT_NE(from_thread, nullptr);
-    EXPECT_EQ(mapping_of(from_thread).name, "[heap]") << "a thread's block should come from the main heap too";
+    EXPECT_EQ(mapping_of(from_thread).name, "[heap]")
+        << "a thread's block should come from the main heap too";
     std::free(from_thread);
 #endif
 }

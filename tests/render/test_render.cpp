@@ -132,15 +132,20 @@ TEST_P(Render, NdcUpIsTheTopOfTheImageAndViewportsAreTopLeftBased) {
                 if (im.pixel(x, y)[0] > 0) top = std::min(top, y), bottom = std::max(bottom, y);
         return std::pair{top, bottom};
     };
-    const Image whole =
-        draw_one(*upper, draw_uniforms(identity, s), DrawState{false, false, false, false}, 64, 64);
+    const Image whole = draw_one(
+        *upper, draw_uniforms(identity, s),
+        DrawState{
+            .depth_test = false, .depth_write = false, .cull_back_faces = false, .blend = false},
+        64, 64);
     const auto [top, bottom] = lit_rows(whole, 0, 64);
     EXPECT_EQ(top, 0);
     EXPECT_LE(bottom, 26);  // y_ndc >= 0.2 is y_s <= 25.6
     // The same triangle in the top-left quarter of a 64x64 frame.
-    const Image quarter =
-        draw_one(*upper, draw_uniforms(identity, s), DrawState{false, false, false, false}, 64, 64,
-                 1, {0, 0, 32, 32});
+    const Image quarter = draw_one(
+        *upper, draw_uniforms(identity, s),
+        DrawState{
+            .depth_test = false, .depth_write = false, .cull_back_faces = false, .blend = false},
+        64, 64, 1, {0, 0, 32, 32});
     const auto [qtop, qbottom] = lit_rows(quarter, 0, 64);
     EXPECT_EQ(qtop, 0);
     EXPECT_LE(qbottom, 13);
@@ -160,10 +165,11 @@ TEST_P(Render, EveryMethodShowsTheKeysAtZeroAndOne) {
             FrameSpec s = spec(from, to);
             s.ts = {t};
             s.overlays = [] {
-        Scenario::Overlays o;  // every overlay off: the model alone
-        o.labels = o.world_axes = o.ground_grid = o.local_axes = o.key_ghosts = o.nose_path = o.rotation_axis = false;
-        return o;
-    }();
+                Scenario::Overlays o;  // every overlay off: the model alone
+                o.labels = o.world_axes = o.ground_grid = o.local_axes = o.key_ghosts =
+                    o.nose_path = o.rotation_axis = false;
+                return o;
+            }();
             const Image row = render(s);
             // The same frame with every viewport showing slerp, which returns
             // the key exactly.
@@ -185,10 +191,11 @@ TEST_P(Render, NoseMarkerIsWhereThePipelinePredicts) {
         s.width = 400;
         s.height = 300;
         s.overlays = [] {
-        Scenario::Overlays o;  // every overlay off: the model alone
-        o.labels = o.world_axes = o.ground_grid = o.local_axes = o.key_ghosts = o.nose_path = o.rotation_axis = false;
-        return o;
-    }();
+            Scenario::Overlays o;  // every overlay off: the model alone
+            o.labels = o.world_axes = o.ground_grid = o.local_axes = o.key_ghosts = o.nose_path =
+                o.rotation_axis = false;
+            return o;
+        }();
         s.observer = {{0, 0.4, 0}, {0, 0, 0}};
         // A wide angle: the nose tip is close to the eye.
         s.angle_of_view = Radians(Degrees(40));
@@ -227,7 +234,8 @@ TEST_P(Render, BackFaceCullingKeepsTheClosedModelWhole) {
     s.layout = Layout::Single;
     s.overlays = [] {
         Scenario::Overlays o;  // every overlay off: the model alone
-        o.labels = o.world_axes = o.ground_grid = o.local_axes = o.key_ghosts = o.nose_path = o.rotation_axis = false;
+        o.labels = o.world_axes = o.ground_grid = o.local_axes = o.key_ghosts = o.nose_path =
+            o.rotation_axis = false;
         return o;
     }();
     const StageMatrices st = stage_matrices(s, {0, 0, s.width, s.height}, s.from.matrix());
@@ -278,7 +286,11 @@ TEST_P(Render, MultisamplingSoftensEdges) {
     StageMatrices identity;
     const auto levels = [&](int samples) {
         const Image image = draw_one(*mesh, draw_uniforms(identity, s),
-                                     DrawState{false, false, false, false}, 200, 200, samples);
+                                     DrawState{.depth_test = false,
+                                               .depth_write = false,
+                                               .cull_back_faces = false,
+                                               .blend = false},
+                                     200, 200, samples);
         std::set<int> seen;
         for (std::size_t i = 0; i < image.rgba.size(); i += 4)
             seen.insert(image.rgba[i]);
@@ -302,8 +314,11 @@ TEST_P(Render, DepthRunsFromZeroAtNearToOneAtFar) {
         if (!mesh.ok()) return -1;
         StageMatrices st;
         st.eye_to_clip = eye_to_clip({Degrees(60), FovAxis::Vertical, 1.0, n, f});
-        const Image image =
-            draw_one(*mesh, draw_uniforms(st, s), DrawState{true, true, false, false}, 64, 64);
+        const Image image = draw_one(
+            *mesh, draw_uniforms(st, s),
+            DrawState{
+                .depth_test = true, .depth_write = true, .cull_back_faces = false, .blend = false},
+            64, 64);
         int lit = 0;
         for (std::size_t i = 0; i < image.rgba.size(); i += 4)
             lit += image.rgba[i] > 0;
@@ -331,8 +346,11 @@ TEST_P(Render, DepthTestKeepsTheNearerOfTwoTriangles) {
     const Image image = draw_one(*mesh, draw_uniforms(st, s), DrawState{}, 64, 64);
     const std::uint8_t* centre = image.pixel(32, 32);
     EXPECT_EQ(centre[1], 255) << "the far red triangle drew over the near white one";
-    const Image no_test =
-        draw_one(*mesh, draw_uniforms(st, s), DrawState{false, false, false, false}, 64, 64);
+    const Image no_test = draw_one(
+        *mesh, draw_uniforms(st, s),
+        DrawState{
+            .depth_test = false, .depth_write = false, .cull_back_faces = false, .blend = false},
+        64, 64);
     EXPECT_EQ(no_test.pixel(32, 32)[1], 0) << "without the depth test the last drawn wins";
 }
 
@@ -356,7 +374,8 @@ TEST_P(Render, BlendedPartsBlendAndWriteNoDepth) {
         MeshPart red{0, 3, {1, 0, 0, 0.5f}, -1, false, true, blend};
         (far_first ? white : red).first_index = 0;
         (far_first ? red : white).first_index = 3;
-        up.parts = far_first ? std::vector<MeshPart>{white, red} : std::vector<MeshPart>{red, white};
+        up.parts =
+            far_first ? std::vector<MeshPart>{white, red} : std::vector<MeshPart>{red, white};
         auto mesh = device().create_mesh(up);
         EXPECT_TRUE(mesh.ok());
         const Image image = draw_one(*mesh, draw_uniforms(st, s), DrawState{}, 64, 64);
@@ -369,9 +388,12 @@ TEST_P(Render, BlendedPartsBlendAndWriteNoDepth) {
     EXPECT_EQ(pink[0], 255);
     EXPECT_NEAR(pink[1], 188, 1);
     EXPECT_NEAR(pink[2], 188, 1);
-    EXPECT_EQ(draw(true, false), (std::array<int, 3>{255, 0, 0})) << "an opaque part replaces what is behind";
-    EXPECT_EQ(draw(false, true), (std::array<int, 3>{255, 255, 255})) << "the blended part wrote depth";
-    EXPECT_EQ(draw(false, false), (std::array<int, 3>{255, 0, 0})) << "the opaque near part hides the far one";
+    EXPECT_EQ(draw(true, false), (std::array<int, 3>{255, 0, 0}))
+        << "an opaque part replaces what is behind";
+    EXPECT_EQ(draw(false, true), (std::array<int, 3>{255, 255, 255}))
+        << "the blended part wrote depth";
+    EXPECT_EQ(draw(false, false), (std::array<int, 3>{255, 0, 0}))
+        << "the opaque near part hides the far one";
 }
 
 TEST_P(Render, TransparentBackgroundHasZeroAlphaAroundAnOpaqueModel) {
@@ -381,7 +403,8 @@ TEST_P(Render, TransparentBackgroundHasZeroAlphaAroundAnOpaqueModel) {
     s.transparent = true;
     s.overlays = [] {
         Scenario::Overlays o;  // every overlay off: the model alone
-        o.labels = o.world_axes = o.ground_grid = o.local_axes = o.key_ghosts = o.nose_path = o.rotation_axis = false;
+        o.labels = o.world_axes = o.ground_grid = o.local_axes = o.key_ghosts = o.nose_path =
+            o.rotation_axis = false;
         return o;
     }();
     const Image image = render(s);
@@ -482,16 +505,26 @@ class AreaOverride final : public Device {
     const DeviceInfo& info() const override { return d_->info(); }
     Result<MeshId> create_mesh(const MeshUpload& m) override { return d_->create_mesh(m); }
     void destroy_mesh(MeshId m) override { d_->destroy_mesh(m); }
-    Result<TextureId> create_texture(const TextureDesc& t) override { return d_->create_texture(t); }
+    Result<TextureId> create_texture(const TextureDesc& t) override {
+        return d_->create_texture(t);
+    }
     void destroy_texture(TextureId t) override { d_->destroy_texture(t); }
     GeometryId create_geometry(Topology t) override { return d_->create_geometry(t); }
-    void update_geometry(GeometryId g, const std::vector<LineVertex>& v) override { d_->update_geometry(g, v); }
+    void update_geometry(GeometryId g, const std::vector<LineVertex>& v) override {
+        d_->update_geometry(g, v);
+    }
     void destroy_geometry(GeometryId g) override { d_->destroy_geometry(g); }
     LiveObjects live_objects() const override { return d_->live_objects(); }
-    Result<bool> begin_frame(int w, int h, int samples, Color clear) override { return d_->begin_frame(w, h, samples, clear); }
+    Result<bool> begin_frame(int w, int h, int samples, Color clear) override {
+        return d_->begin_frame(w, h, samples, clear);
+    }
     void set_viewport(Rect r) override { d_->set_viewport(r); }
-    void draw_mesh(MeshId m, const DrawUniforms& u, const DrawState& s, float opacity) override { d_->draw_mesh(m, u, s, opacity); }
-    void draw_geometry(GeometryId g, const DrawUniforms& u, const DrawState& s) override { d_->draw_geometry(g, u, s); }
+    void draw_mesh(MeshId m, const DrawUniforms& u, const DrawState& s, float opacity) override {
+        d_->draw_mesh(m, u, s, opacity);
+    }
+    void draw_geometry(GeometryId g, const DrawUniforms& u, const DrawState& s) override {
+        d_->draw_geometry(g, u, s);
+    }
     void draw_ui(const UiDrawList& ui) override { d_->draw_ui(ui); }
     void set_drawn_area(const std::vector<Rect>& rects) override {
         last_area = replace ? replace(rects) : rects;
@@ -499,7 +532,8 @@ class AreaOverride final : public Device {
     }
     Result<bool> end_frame() override { return d_->end_frame(); }
     Result<Image> read_pixels() override { return d_->read_pixels(); }
-    Result<std::vector<std::array<float, 4>>> capture_clip_positions(MeshId m, const DrawUniforms& u) override {
+    Result<std::vector<std::array<float, 4>>> capture_clip_positions(
+        MeshId m, const DrawUniforms& u) override {
         return d_->capture_clip_positions(m, u);
     }
 
@@ -529,7 +563,8 @@ std::vector<std::pair<std::string, scene::Plan>> drawn_area_plans(const scene::M
         close.observer.eye = eye;
         close.near = 0.01;
         close.framing = Scenario::ObserverSettings::Framing::Fixed;
-        plans.emplace_back("eye at " + std::to_string(eye.x) + "," + std::to_string(eye.y) + "," + std::to_string(eye.z),
+        plans.emplace_back("eye at " + std::to_string(eye.x) + "," + std::to_string(eye.y) + "," +
+                               std::to_string(eye.z),
                            scene::plan_frame(close, model));
     }
     FrameSpec singular = make_spec("axis:0,1,0:90", "axis:0,1,0:-90");
@@ -552,11 +587,13 @@ std::vector<std::pair<std::string, scene::Plan>> drawn_area_plans(const scene::M
     crossing.clear = {0.1f, 0.1f, 0.1f, 1};
     scene::GeometryDraw triangle;
     triangle.topology = Topology::Triangles;
-    triangle.vertices = {{{0, 0, 2}, {1, 1, 1, 1}}, {{0.2f, 0, 2}, {1, 1, 1, 1}}, {{1, 1, -1}, {1, 1, 1, 1}}};
-    triangle.uniforms.object_to_world = triangle.uniforms.world_to_eye = triangle.uniforms.normal_to_world =
-        {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+    triangle.vertices = {
+        {{0, 0, 2}, {1, 1, 1, 1}}, {{0.2f, 0, 2}, {1, 1, 1, 1}}, {{1, 1, -1}, {1, 1, 1, 1}}};
+    triangle.uniforms.object_to_world = triangle.uniforms.world_to_eye =
+        triangle.uniforms.normal_to_world = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
     triangle.uniforms.eye_to_clip = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0};
-    triangle.state = DrawState{false, false, false, false};
+    triangle.state = DrawState{
+        .depth_test = false, .depth_write = false, .cull_back_faces = false, .blend = false};
     scene::ViewportPlan whole_frame;
     whole_frame.rect = {0, 0, 160, 90};
     whole_frame.draws.emplace_back(triangle);
@@ -588,11 +625,14 @@ TEST_P(Render, ResolvingOnlyTheDrawnAreaChangesNoPixel) {
         auto a = limited.draw_image(plan);
         auto b = whole.draw_image(plan);
         ASSERT_TRUE(a.ok() && b.ok()) << name;
-        EXPECT_EQ(differing(*a, *b), 0) << name << ": largest difference " << max_difference(*a, *b);
+        EXPECT_EQ(differing(*a, *b), 0)
+            << name << ": largest difference " << max_difference(*a, *b);
         std::int64_t covered = 0;
-        for (const Rect& r : told.last_area) covered += std::int64_t{r.width} * r.height;
+        for (const Rect& r : told.last_area)
+            covered += std::int64_t{r.width} * r.height;
         if (name == "row" || name == "2 samples" || name == "transparent") {
-            EXPECT_LT(covered, std::int64_t{plan.width} * plan.height * 3 / 4) << name << ": the area is not smaller";
+            EXPECT_LT(covered, std::int64_t{plan.width} * plan.height * 3 / 4)
+                << name << ": the area is not smaller";
         }
     }
 }
@@ -603,7 +643,8 @@ TEST_P(Render, ResolvingOnlyTheDrawnAreaChangesNoPixel) {
 // and so the image differs from the whole resolve.
 TEST_P(Render, ADeviceResolvesOnlyTheDrawnAreaItIsTold) {
     const scene::ModelRef model = scene::share_model(this->model());
-    const scene::Plan plan = scene::plan_frame(make_spec("fixed:xyz:0,90,0", "fixed:xyz:90,45,90"), model);
+    const scene::Plan plan =
+        scene::plan_frame(make_spec("fixed:xyz:0,90,0", "fixed:xyz:90,45,90"), model);
     Painter whole(device());
     whole.set_drawn_area_enabled(false);
     auto full = whole.draw_image(plan);
@@ -612,7 +653,8 @@ TEST_P(Render, ADeviceResolvesOnlyTheDrawnAreaItIsTold) {
     // Each rectangle's left half only.
     told.replace = [](const std::vector<Rect>& rects) {
         std::vector<Rect> halves;
-        for (Rect r : rects) halves.push_back({r.x, r.y, r.width / 2, r.height});
+        for (Rect r : rects)
+            halves.push_back({r.x, r.y, r.width / 2, r.height});
         return halves;
     };
     Painter painter(told);
@@ -670,7 +712,8 @@ TEST_P(Render, SwitchingModelsFiftyTimesLeavesTheLiveObjectsWhereTheyStarted) {
             if (i % 2) {
                 EXPECT_EQ(device().live_objects(), one_model) << "after switch " << i;
             } else {
-                EXPECT_EQ(device().live_objects().textures, one_model.textures + textured->textures.size());
+                EXPECT_EQ(device().live_objects().textures,
+                          one_model.textures + textured->textures.size());
             }
         }
         // The last frame drew the aircraft after a textured model: what it

@@ -26,9 +26,9 @@
 #include <utility>
 #include <vector>
 
-#include "render/device.hpp"
 #include "frame_painter.hpp"
 #include "read_frame.hpp"
+#include "render/device.hpp"
 
 #ifndef ATTITUDE_TEST_ON_VULKAN
 #error "ATTITUDE_TEST_ON_VULKAN must be 0 (OpenGL) or 1 (Vulkan): see tests/render/CMakeLists.txt"
@@ -50,7 +50,9 @@ Result<std::unique_ptr<Device>> create_device() {
 constexpr const char* kFrameSizeLimit = "maxImageDimension2D";
 #else
 #define UI_SUITE GlUi
-Result<std::unique_ptr<Device>> create_device() { return create_gl_headless(); }
+Result<std::unique_ptr<Device>> create_device() {
+    return create_gl_headless();
+}
 constexpr const char* kFrameSizeLimit = "GL_MAX_RENDERBUFFER_SIZE";
 #endif
 
@@ -158,7 +160,8 @@ class UI_SUITE : public ::testing::Test {
     static Image draw_two_lists(bool green_over_the_first) {
         const std::uint8_t texels[] = {255, 0, 0,   255, 0,   255, 0,   255,
                                        0,   0, 255, 255, 128, 128, 128, 255};
-        auto texture = device_->create_texture({2, 2, texels, Wrap::ClampToEdge, Wrap::ClampToEdge, true});
+        auto texture =
+            device_->create_texture({2, 2, texels, Wrap::ClampToEdge, Wrap::ClampToEdge, true});
         EXPECT_TRUE(texture.ok()) << texture.error().message;
         if (!texture.ok()) return Image{};
         UiBuilder first;
@@ -217,7 +220,8 @@ TEST_F(UI_SUITE, UntexturedQuadKeepsItsSrgbColourAndPlace) {
 TEST_F(UI_SUITE, TexturedQuadShowsItsTexture) {
     const std::uint8_t texels[] = {255, 0, 0,   255, 0,   255, 0,   255,   // top: red, green
                                    0,   0, 255, 255, 128, 128, 128, 255};  // bottom: blue, grey
-    auto texture = device_->create_texture({2, 2, texels, Wrap::ClampToEdge, Wrap::ClampToEdge, true});
+    auto texture =
+        device_->create_texture({2, 2, texels, Wrap::ClampToEdge, Wrap::ClampToEdge, true});
     ASSERT_TRUE(texture.ok()) << texture.error().message;
     UiBuilder ui;
     ui.quad(32, 8, 48, 24, rgba(255, 255, 255), *texture);
@@ -346,18 +350,20 @@ TEST_F(UI_SUITE, SetViewportClearsDepthWhereTheFrameDrewBefore) {
     const GeometryId fill = device_->create_geometry(Topology::Triangles);
     const auto quad = [&](Color c, float z) {
         std::vector<LineVertex> v;
-        for (const auto& p : {std::array<float, 2>{-1, -1}, {1, -1}, {1, 1}, {-1, -1}, {1, 1}, {-1, 1}})
+        for (const auto& p :
+             {std::array<float, 2>{-1, -1}, {1, -1}, {1, 1}, {-1, -1}, {1, 1}, {-1, 1}})
             v.push_back(LineVertex{{p[0], p[1], z}, {c.r, c.g, c.b, c.a}});
         device_->update_geometry(fill, v);
     };
     DrawUniforms u;
-    u.object_to_world = u.world_to_eye = u.eye_to_clip = u.normal_to_world = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+    u.object_to_world = u.world_to_eye = u.eye_to_clip =
+        u.normal_to_world = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
     ASSERT_TRUE(device_->begin_frame(kWidth, kHeight, 4, background_linear()).ok());
     device_->set_viewport(Rect{0, 0, 64, kHeight});
     quad({0.8f, 0.1f, 0.1f, 1}, 0.2f);  // near
     device_->draw_geometry(fill, u, DrawState{});
     device_->set_viewport(Rect{32, 0, 64, kHeight});  // overlaps x 32..63
-    quad({0.1f, 0.6f, 0.1f, 1}, 0.8f);  // far
+    quad({0.1f, 0.6f, 0.1f, 1}, 0.8f);                // far
     device_->draw_geometry(fill, u, DrawState{});
     auto image = end_and_read(*device_);
     ASSERT_TRUE(image.ok()) << image.error().message;
@@ -366,7 +372,8 @@ TEST_F(UI_SUITE, SetViewportClearsDepthWhereTheFrameDrewBefore) {
     const std::uint8_t* only_green = image->pixel(80, 32);
     EXPECT_GT(only_red[0], 200);
     EXPECT_GT(only_green[1], 150);
-    EXPECT_GT(overlap[1], 150) << "the far quad is hidden in the overlap: set_viewport did not clear depth there";
+    EXPECT_GT(overlap[1], 150)
+        << "the far quad is hidden in the overlap: set_viewport did not clear depth there";
     EXPECT_LT(overlap[0], 100);
 }
 
@@ -383,7 +390,8 @@ TEST_F(UI_SUITE, BufferGrowsAndShrinks) {
                       rgba(10 * i, 15 * j, 200));
     // Past one streamed chunk (1 MiB on Vulkan): vertices no command uses,
     // 1.2 MB of them, after the quads'.
-    many.list.vertices.resize(many.list.vertices.size() + 60000, UiVertex{-10, -10, 0, 0, rgba(255, 0, 255)});
+    many.list.vertices.resize(many.list.vertices.size() + 60000,
+                              UiVertex{-10, -10, 0, 0, rgba(255, 0, 255)});
     ASSERT_GT(many.list.vertices.size() * sizeof(UiVertex), std::size_t{1} << 20);
     const Image image = draw(many.list);
     for (int j = 0; j < kHeight / 4; ++j)
@@ -413,7 +421,8 @@ TEST_F(UI_SUITE, CommandPastTheListIsSkipped) {
     ui.list.commands[4].index_count = 2;
     ui.list.commands[5].clip = Rect{70, 0, -10, 10};  // negative width
     ui.list.commands[6].clip = Rect{80, 0, std::numeric_limits<int>::max(), 10};
-    ui.list.commands[7].clip = Rect{0, 20, std::numeric_limits<int>::max(), std::numeric_limits<int>::max()};
+    ui.list.commands[7].clip =
+        Rect{0, 20, std::numeric_limits<int>::max(), std::numeric_limits<int>::max()};
     const Image image = draw(ui.list);
     EXPECT_TRUE(is_background(image, 5, 5));
     EXPECT_TRUE(is_background(image, 25, 5));
@@ -458,11 +467,13 @@ TEST_F(UI_SUITE, ABadFrameSizeFailsEveryTimeAndTheNextGoodOneDraws) {
 TEST_F(UI_SUITE, HugeAndNegativeRectsDrawNothingOutside) {
     constexpr int kMax = std::numeric_limits<int>::max(), kMin = std::numeric_limits<int>::min();
     UiBuilder ui;
-    ui.quad(0, 0, kWidth, kHeight, rgba(250, 250, 0), -1, Rect{48, 32, kMax, kMax});  // the bottom-right quarter
+    ui.quad(0, 0, kWidth, kHeight, rgba(250, 250, 0), -1,
+            Rect{48, 32, kMax, kMax});  // the bottom-right quarter
     ui.quad(0, 0, kWidth, kHeight, rgba(250, 0, 0), -1, Rect{10, 10, -20, 30});
     ui.quad(0, 0, kWidth, kHeight, rgba(250, 0, 0), -1, Rect{10, 10, 30, -20});
     ui.quad(0, 0, kWidth, kHeight, rgba(250, 0, 0), -1, Rect{kMax, kMax, kMax, kMax});
-    ui.quad(0, 0, kWidth, kHeight, rgba(250, 0, 0), -1, Rect{kMin, 0, kMax, kHeight});  // ends at x = -1
+    ui.quad(0, 0, kWidth, kHeight, rgba(250, 0, 0), -1,
+            Rect{kMin, 0, kMax, kHeight});  // ends at x = -1
     ui.quad(0, 0, kWidth, kHeight, rgba(250, 0, 0), -1, Rect{kMin, kMin, kMax, kMax});
     const Image image = draw(ui.list);
     ASSERT_EQ(image.width, kWidth);
@@ -476,11 +487,12 @@ TEST_F(UI_SUITE, HugeAndNegativeRectsDrawNothingOutside) {
     // (48, 32)), then ones with negative sizes, which draw nothing.
     const GeometryId fill = device_->create_geometry(Topology::Triangles);
     DrawUniforms u;
-    u.object_to_world = u.world_to_eye = u.eye_to_clip = u.normal_to_world = {1, 0, 0, 0, 0, 1, 0, 0,
-                                                                               0, 0, 1, 0, 0, 0, 0, 1};
+    u.object_to_world = u.world_to_eye = u.eye_to_clip =
+        u.normal_to_world = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
     const auto colour_fill = [&](Color c) {
         std::vector<LineVertex> v;
-        for (const auto& p : {std::array<float, 2>{-1, -1}, {1, -1}, {1, 1}, {-1, -1}, {1, 1}, {-1, 1}})
+        for (const auto& p :
+             {std::array<float, 2>{-1, -1}, {1, -1}, {1, 1}, {-1, -1}, {1, 1}, {-1, 1}})
             v.push_back(LineVertex{{p[0], p[1], 0.5f}, {c.r, c.g, c.b, c.a}});
         device_->update_geometry(fill, v);
     };
@@ -489,7 +501,8 @@ TEST_F(UI_SUITE, HugeAndNegativeRectsDrawNothingOutside) {
     colour_fill({0.8f, 0.1f, 0.1f, 1});
     device_->draw_geometry(fill, u, DrawState{});
     colour_fill({0.1f, 0.8f, 0.1f, 1});
-    for (Rect r : {Rect{10, 10, -5, 20}, Rect{0, 0, 20, -1}, Rect{kMin, kMin, -1, -1}, Rect{kMax, kMax, kMax, kMax}}) {
+    for (Rect r : {Rect{10, 10, -5, 20}, Rect{0, 0, 20, -1}, Rect{kMin, kMin, -1, -1},
+                   Rect{kMax, kMax, kMax, kMax}}) {
         device_->set_viewport(r);
         device_->draw_geometry(fill, u, DrawState{});
     }
@@ -500,8 +513,10 @@ TEST_F(UI_SUITE, HugeAndNegativeRectsDrawNothingOutside) {
         for (int x = 0; x < kWidth; ++x) {
             const std::uint8_t* p = framed->pixel(x, y);
             ASSERT_LT(p[1], 200) << "green at (" << x << ", " << y << "): an empty viewport drew";
-            if (x < 48 || y < 32) ASSERT_TRUE(is_background(*framed, x, y));
-            else if (p[0] > 200) ++red;
+            if (x < 48 || y < 32)
+                ASSERT_TRUE(is_background(*framed, x, y));
+            else if (p[0] > 200)
+                ++red;
         }
     // The huge viewport's top-left corner is at (48, 32): red reaches there.
     EXPECT_GT(framed->pixel(48, 32)[0], 200);
@@ -534,7 +549,8 @@ TEST_F(UI_SUITE, EveryCommandKeepsItsOwnUniformsOverTwoLists) {
 Image textured_frame(Device& device) {
     const std::uint8_t texels[] = {255, 0, 0,   255, 0,   255, 0,   255,
                                    0,   0, 255, 255, 128, 128, 128, 255};
-    auto texture = device.create_texture({2, 2, texels, Wrap::ClampToEdge, Wrap::ClampToEdge, true});
+    auto texture =
+        device.create_texture({2, 2, texels, Wrap::ClampToEdge, Wrap::ClampToEdge, true});
     EXPECT_TRUE(texture.ok()) << texture.error().message;
     UiBuilder ui;
     ui.quad(8, 8, 40, 40, rgba(255, 255, 255), texture.ok() ? *texture : -1);
@@ -644,7 +660,8 @@ TEST_F(UI_SUITE, DrawsWhatOpenGLDraws) {
         ui.list.vertices.push_back({93.1f, 30.2f, 0, 0, rgba(10, 250, 20, 220)});
         ui.list.vertices.push_back({61.6f, 60.9f, 0, 0, rgba(250, 20, 10, 220)});
         const auto first = std::uint32_t(ui.list.indices.size());
-        for (std::uint32_t i : {0u, 1u, 2u}) ui.list.indices.push_back(i);
+        for (std::uint32_t i : {0u, 1u, 2u})
+            ui.list.indices.push_back(i);
         ui.list.commands.push_back(UiCommand{kWholeFrame, -1, first, 3, base});
         return ui.list;
     };
@@ -669,7 +686,8 @@ TEST_F(UI_SUITE, DrawsWhatOpenGLDraws) {
         largest = std::max(largest, here);
         if (here) ++different;
     }
-    std::cout << "GL vs Vulkan UI: " << different << " pixels differ, by at most " << largest << "\n";
+    std::cout << "GL vs Vulkan UI: " << different << " pixels differ, by at most " << largest
+              << "\n";
     EXPECT_EQ(different, 0) << "by at most " << largest;
     // Not two empty frames: the panels are there.
     EXPECT_TRUE(pixel_is(on_vk, 8, 8, 255, 0, 0));

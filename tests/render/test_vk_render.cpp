@@ -67,7 +67,8 @@ std::set<std::string> mapped_libraries(const std::string& part) {
     std::string line;
     while (std::getline(maps, line)) {
         const auto slash = line.rfind('/');
-        if (slash != std::string::npos && line.find(part, slash) != std::string::npos) found.insert(line.substr(slash + 1));
+        if (slash != std::string::npos && line.find(part, slash) != std::string::npos)
+            found.insert(line.substr(slash + 1));
     }
     return found;
 }
@@ -76,7 +77,8 @@ std::set<std::string> mapped_libraries(const std::string& part) {
 // lavapipe's manifest alone: no other driver is opened, and the variable that
 // did it is gone again afterwards. A user's own driver variable is obeyed.
 TEST(VkCreate, TheDefaultDeviceOpensNoOtherDriverAndLeavesTheEnvironmentAlone) {
-    if (std::getenv("VK_DRIVER_FILES") || std::getenv("VK_ICD_FILENAMES") || std::getenv("VK_ADD_DRIVER_FILES"))
+    if (std::getenv("VK_DRIVER_FILES") || std::getenv("VK_ICD_FILENAMES") ||
+        std::getenv("VK_ADD_DRIVER_FILES"))
         GTEST_SKIP() << "the environment names Vulkan drivers already";
     auto d = create_vulkan_headless();
     ASSERT_TRUE(d.ok()) << d.error().message;
@@ -93,7 +95,8 @@ TEST(VkCreate, AUsersDriverVariableIsObeyed) {
     auto d = create_vulkan_headless();
     unsetenv("VK_DRIVER_FILES");
     ASSERT_FALSE(d.ok()) << "a device was made although VK_DRIVER_FILES names no driver";
-    EXPECT_NE(d.error().message.find("VK_DRIVER_FILES=/nonexistent/no_icd.json"), std::string::npos) << d.error().message;
+    EXPECT_NE(d.error().message.find("VK_DRIVER_FILES=/nonexistent/no_icd.json"), std::string::npos)
+        << d.error().message;
 }
 
 // A 2x2 sRGB texture, nearest and clamped, on a screen-filling quad: the
@@ -108,7 +111,8 @@ MeshUpload textured_quad(TextureId texture) {
     up.parts = {MeshPart{0, 6, {1, 1, 1, 1}, texture, false, true}};
     return up;
 }
-constexpr std::uint8_t kTexels[16] = {200, 30, 30, 255, 30, 200, 30, 255, 30, 30, 200, 255, 240, 240, 240, 255};
+constexpr std::uint8_t kTexels[16] = {200, 30, 30,  255, 30,  200, 30,  255,
+                                      30,  30, 200, 255, 240, 240, 240, 255};
 
 Image draw_textured(Device& d, bool nearest) {
     auto tex = d.create_texture({2, 2, kTexels, Wrap::ClampToEdge, Wrap::ClampToEdge, nearest});
@@ -119,7 +123,10 @@ Image draw_textured(Device& d, bool nearest) {
     s.ambient = 1.0;
     EXPECT_TRUE(d.begin_frame(64, 64, 1, {0, 0, 0, 1}).ok());
     d.set_viewport({0, 0, 64, 64});
-    d.draw_mesh(*mesh, draw_uniforms(StageMatrices{}, s), DrawState{false, false, false, false});
+    d.draw_mesh(
+        *mesh, draw_uniforms(StageMatrices{}, s),
+        DrawState{
+            .depth_test = false, .depth_write = false, .cull_back_faces = false, .blend = false});
     auto image = end_and_read(d);
     EXPECT_TRUE(image.ok()) << image.error().message;
     return image.ok() ? std::move(image).value() : Image{};
@@ -129,7 +136,8 @@ TEST_F(Vk, TexturesAreSrgbAndTexcoordZeroIsTheTopRow) {
     const Image image = draw_textured(device(), true);
     const auto expect_texel = [&](int x, int y, int texel) {
         for (int c = 0; c < 3; ++c)
-            EXPECT_NEAR(image.pixel(x, y)[c], kTexels[4 * texel + c], 1) << x << "," << y << " channel " << c;
+            EXPECT_NEAR(image.pixel(x, y)[c], kTexels[4 * texel + c], 1)
+                << x << "," << y << " channel " << c;
     };
     expect_texel(16, 16, 0);  // texcoord (0, 0) at the top left, as glTF has it
     expect_texel(48, 16, 1);
@@ -168,7 +176,8 @@ TEST(VkValidation, AFullFrameReportsNothing) {
     auto clip = device.capture_clip_positions(*mesh, draw_uniforms(StageMatrices{}, s));
     ASSERT_TRUE(clip.ok()) << clip.error().message;
     const auto messages = vulkan_validation_messages(device);
-    for (const auto& m : messages) ADD_FAILURE() << m;
+    for (const auto& m : messages)
+        ADD_FAILURE() << m;
     EXPECT_TRUE(messages.empty());
 }
 
@@ -203,7 +212,8 @@ TEST(VkAgainstGl, TheSameFrameOnBothBackends) {
     auto gl_frames = FramePainter::create(**gl, model);
     auto vk_frames = FramePainter::create(**vk, model);
     ASSERT_TRUE(gl_frames.ok() && vk_frames.ok());
-    FrameSpec s = make_spec("fixed:xyz:0,90,0", "fixed:xyz:90,45,90");  // labels and overlays on, 4 samples
+    FrameSpec s =
+        make_spec("fixed:xyz:0,90,0", "fixed:xyz:90,45,90");  // labels and overlays on, 4 samples
     ASSERT_EQ(s.samples, 4);
     auto a = gl_frames->render(s);
     auto b = vk_frames->render(s);
@@ -213,9 +223,11 @@ TEST(VkAgainstGl, TheSameFrameOnBothBackends) {
     const auto flat = [](const Image& im, int x, int y) {
         for (int dy = -1; dy <= 1; ++dy)
             for (int dx = -1; dx <= 1; ++dx) {
-                const int xx = std::clamp(x + dx, 0, im.width - 1), yy = std::clamp(y + dy, 0, im.height - 1);
+                const int xx = std::clamp(x + dx, 0, im.width - 1),
+                          yy = std::clamp(y + dy, 0, im.height - 1);
                 for (int c = 0; c < 4; ++c)
-                    if (std::abs(int(im.pixel(xx, yy)[c]) - int(im.pixel(x, y)[c])) > 2) return false;
+                    if (std::abs(int(im.pixel(xx, yy)[c]) - int(im.pixel(x, y)[c])) > 2)
+                        return false;
             }
         return true;
     };
@@ -224,7 +236,8 @@ TEST(VkAgainstGl, TheSameFrameOnBothBackends) {
     for (int y = 0; y < s.height; ++y)
         for (int x = 0; x < s.width; ++x) {
             int d = 0;
-            for (int c = 0; c < 4; ++c) d = std::max(d, std::abs(int(a->pixel(x, y)[c]) - int(b->pixel(x, y)[c])));
+            for (int c = 0; c < 4; ++c)
+                d = std::max(d, std::abs(int(a->pixel(x, y)[c]) - int(b->pixel(x, y)[c])));
             worst = std::max(worst, d);
             over8 += d > 8;
             sum += d;
@@ -232,8 +245,8 @@ TEST(VkAgainstGl, TheSameFrameOnBothBackends) {
         }
     const double pixels = double(s.width) * s.height;
     std::cout << "GL vs Vulkan, 320x180 gimbal lock, 4 samples: max channel difference " << worst
-              << ", pixels differing by more than 8: " << over8 << " (" << 100 * over8 / pixels << "%), mean "
-              << sum / pixels << ", away from edges at most " << flat_worst << "\n";
+              << ", pixels differing by more than 8: " << over8 << " (" << 100 * over8 / pixels
+              << "%), mean " << sum / pixels << ", away from edges at most " << flat_worst << "\n";
     EXPECT_LE(flat_worst, 2);
     EXPECT_LE(over8 / pixels, 0.04);
     EXPECT_LE(sum / pixels, 1.5);

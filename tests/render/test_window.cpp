@@ -34,10 +34,10 @@
 #include <vector>
 
 #include "core/orientation_spec.hpp"
-#include "model/gltf_loader.hpp"
 #include "frame_painter.hpp"
-#include "render/window.hpp"
+#include "model/gltf_loader.hpp"
 #include "read_frame.hpp"
+#include "render/window.hpp"
 
 #ifndef ATTITUDE_TEST_ON_VULKAN
 #error "ATTITUDE_TEST_ON_VULKAN must be 0 (OpenGL) or 1 (Vulkan): see tests/render/CMakeLists.txt"
@@ -56,12 +56,14 @@ constexpr Backend kApi = Backend::Vulkan;
 constexpr const char* kName = ATTITUDE_TEST_NAME;
 constexpr const char* kTitle = "attitude vulkan window test";
 constexpr bool kSharedMemory = ATTITUDE_TEST_VK_SHARED_MEMORY;
-constexpr const char* kShown = kSharedMemory ? ", shown through X11 shared memory" : ", shown by a swapchain";
+constexpr const char* kShown =
+    kSharedMemory ? ", shown through X11 shared memory" : ", shown by a swapchain";
 
 VulkanOptions validating() {
     VulkanOptions o;
     o.validation = true;
-    o.present = kSharedMemory ? VulkanOptions::Present::SharedMemory : VulkanOptions::Present::Swapchain;
+    o.present =
+        kSharedMemory ? VulkanOptions::Present::SharedMemory : VulkanOptions::Present::Swapchain;
     return o;
 }
 
@@ -72,7 +74,9 @@ void expect_no_validation_messages(const Device& device, const char* when) {
 }
 
 // Headless frames come from the same lavapipe, so the same bytes.
-Result<std::unique_ptr<Device>> create_headless() { return create_vulkan_headless(validating()); }
+Result<std::unique_ptr<Device>> create_headless() {
+    return create_vulkan_headless(validating());
+}
 
 // lavapipe by name: the headless frames are lavapipe's, and a GPU would be
 // the window's default (see the vsync device below).
@@ -83,7 +87,8 @@ Result<std::unique_ptr<Device>> create_window_device(GLFWwindow* window) {
 }
 void expect_window_device_info(const Device& device) {
     EXPECT_EQ(device.info().api, "Vulkan");
-    EXPECT_EQ(device.info().context, std::string("GLFW window, device 'llvmpipe' as asked, validation on") + kShown);
+    EXPECT_EQ(device.info().context,
+              std::string("GLFW window, device 'llvmpipe' as asked, validation on") + kShown);
     EXPECT_NE(device.info().renderer.find("llvmpipe"), std::string::npos) << device.info().renderer;
 }
 
@@ -93,7 +98,9 @@ Result<std::unique_ptr<Device>> create_vsync_window_device(GLFWwindow* window) {
     return create_vulkan_window(window, validating(), true);
 }
 void expect_vsync_device_info(const Device& device) {
-    EXPECT_EQ(device.info().context, std::string("GLFW window, the first device that presents to it, validation on") + kShown);
+    EXPECT_EQ(
+        device.info().context,
+        std::string("GLFW window, the first device that presents to it, validation on") + kShown);
     std::cout << "window device by default: " << device.info().renderer << "\n";
 }
 
@@ -106,7 +113,8 @@ constexpr const char* kRefusalOfTheOtherApi = "OpenGL";
 #else
 #define WINDOW_SUITE GlWindow
 constexpr Backend kApi = Backend::Gl;
-constexpr const char* kName = ATTITUDE_TEST_NAME;  // "gl": the ctest test is gl_window; grabs gl_window_*.png
+constexpr const char* kName =
+    ATTITUDE_TEST_NAME;  // "gl": the ctest test is gl_window; grabs gl_window_*.png
 constexpr const char* kTitle = "attitude gl window test";
 
 // OpenGL has no validation layer.
@@ -114,7 +122,9 @@ void expect_no_validation_messages(const Device&, const char*) {}
 
 // Made before any window exists: one GL context current per thread at a
 // time (EGL and GLX cannot both be).
-Result<std::unique_ptr<Device>> create_headless() { return create_gl_headless(); }
+Result<std::unique_ptr<Device>> create_headless() {
+    return create_gl_headless();
+}
 
 Result<std::unique_ptr<Device>> create_window_device(GLFWwindow* window) {
     return create_gl_window(window, false);
@@ -270,7 +280,8 @@ class WINDOW_SUITE : public ::testing::Test {
   protected:
     void SetUp() override {
         const char* display = std::getenv("DISPLAY");
-        ASSERT_TRUE(display && *display) << "run under xvfb-run (ctest does: test " << kName << "_window)";
+        ASSERT_TRUE(display && *display)
+            << "run under xvfb-run (ctest does: test " << kName << "_window)";
     }
 };
 
@@ -407,22 +418,26 @@ TEST_F(WINDOW_SUITE, ShowsTheHeadlessFrameBeforeAndAfterAResize) {
         {
             UiDrawList ui;
             const std::uint32_t colour = 200u | 30u << 8 | 90u << 16 | 255u << 24;  // #c81e5a
-            for (auto [px, py] : {std::pair{100.0f, 50.0f}, {300.0f, 50.0f}, {300.0f, 150.0f}, {100.0f, 150.0f}})
+            for (auto [px, py] :
+                 {std::pair{100.0f, 50.0f}, {300.0f, 50.0f}, {300.0f, 150.0f}, {100.0f, 150.0f}})
                 ui.vertices.push_back({px, py, 0, 0, colour});
             ui.indices = {0, 1, 2, 0, 2, 3};
             ui.commands.push_back(UiCommand{Rect{0, 0, 400, 300}, -1, 0, 6, 0});
             ASSERT_TRUE((*device)->begin_frame(400, 300, 4, {0.05f, 0.05f, 0.05f, 1}).ok());
             (*device)->draw_ui(ui);
-                auto with_ui = end_and_read(**device);
+            auto with_ui = end_and_read(**device);
             ASSERT_TRUE(with_ui.ok()) << with_ui.error().message;
             ASSERT_EQ(with_ui->width, 400);
             for (auto [px, py] : {std::pair{100, 50}, {200, 100}, {299, 149}}) {
                 const std::uint8_t* p = with_ui->pixel(px, py);
-                EXPECT_TRUE(std::abs(p[0] - 200) <= 1 && std::abs(p[1] - 30) <= 1 && std::abs(p[2] - 90) <= 1)
-                    << "(" << px << ", " << py << ") is " << int(p[0]) << "," << int(p[1]) << "," << int(p[2]);
+                EXPECT_TRUE(std::abs(p[0] - 200) <= 1 && std::abs(p[1] - 30) <= 1 &&
+                            std::abs(p[2] - 90) <= 1)
+                    << "(" << px << ", " << py << ") is " << int(p[0]) << "," << int(p[1]) << ","
+                    << int(p[2]);
             }
             for (auto [px, py] : {std::pair{99, 100}, {300, 100}, {200, 49}, {200, 150}})
-                EXPECT_LT(with_ui->pixel(px, py)[0], 100) << "(" << px << ", " << py << ") is not the background";
+                EXPECT_LT(with_ui->pixel(px, py)[0], 100)
+                    << "(" << px << ", " << py << ") is not the background";
         }
         expect_no_validation_messages(**device, "the panels");
     }                        // the device goes before its window
@@ -456,9 +471,13 @@ void refuses_no_window_and_the_other_apis_window() {
         << device.error().message;
 }
 #if ATTITUDE_TEST_ON_VULKAN
-TEST_F(WINDOW_SUITE, RefusesNoWindowAndAnOpenGLWindow) { refuses_no_window_and_the_other_apis_window(); }
+TEST_F(WINDOW_SUITE, RefusesNoWindowAndAnOpenGLWindow) {
+    refuses_no_window_and_the_other_apis_window();
+}
 #else
-TEST_F(WINDOW_SUITE, RefusesAWindowWithoutAnOpenGLContext) { refuses_no_window_and_the_other_apis_window(); }
+TEST_F(WINDOW_SUITE, RefusesAWindowWithoutAnOpenGLContext) {
+    refuses_no_window_and_the_other_apis_window();
+}
 #endif
 
 // No display: open_window fails with a message that says what to do, and

@@ -6,8 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <utility>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -156,7 +156,8 @@ TEST(FramePlan, EachOverlayAddsItsOwnLinesAndNothingElse) {
     Scenario s = two_keys();
     s.overlays = [] {
         Scenario::Overlays o;  // every overlay off: the model alone
-        o.labels = o.world_axes = o.ground_grid = o.local_axes = o.key_ghosts = o.nose_path = o.rotation_axis = false;
+        o.labels = o.world_axes = o.ground_grid = o.local_axes = o.key_ghosts = o.nose_path =
+            o.rotation_axis = false;
         return o;
     }();
     const Plan bare = plan_of(s);
@@ -216,7 +217,8 @@ TEST(FramePlan, LabelsAreTextRunsInsideTheirViewports) {
         EXPECT_EQ(run.size, plan.labels[0].size);
         EXPECT_LE(run.size, std::max(12.0f, float(s.image.height) / 40 + 0.5f));
         EXPECT_GE(run.size, 9.0f);
-        EXPECT_LE(run.x + run.size * float(kLabelAdvancePerEm) * float(longest_line(run.text)), float(r.x + r.width))
+        EXPECT_LE(run.x + run.size * float(kLabelAdvancePerEm) * float(longest_line(run.text)),
+                  float(r.x + r.width))
             << run.text;
         EXPECT_EQ(run.clip, r) << "a label draws inside its own viewport only";
         // On the default dark background: the light ink, with a halo of the background.
@@ -236,9 +238,11 @@ TEST(FramePlan, LabelsTakeTheScenariosSizeAndColourAndAHaloThatReadsOnAnything) 
     // Default: the height / 40 (27 at 1080 rows), the longest label fitting.
     EXPECT_EQ(plan_of(s).labels[0].size, 27.0f);
     s.overlays.label_size = 30;
-    for (const TextRun& run : plan_of(s).labels) EXPECT_EQ(run.size, 30.0f);
+    for (const TextRun& run : plan_of(s).labels)
+        EXPECT_EQ(run.size, 30.0f);
     s.overlays.label_color = Rgba{1, 0, 0, 1};
-    for (const TextRun& run : plan_of(s).labels) EXPECT_EQ(run.color, (Color{1, 0, 0, 1}));
+    for (const TextRun& run : plan_of(s).labels)
+        EXPECT_EQ(run.color, (Color{1, 0, 0, 1}));
     // On white: the dark ink, haloed in white.
     s.overlays.label_color.reset();
     s.image.background = {1, 1, 1, 1};
@@ -254,8 +258,9 @@ TEST(FramePlan, LabelsTakeTheScenariosSizeAndColourAndAHaloThatReadsOnAnything) 
     // Narrow viewports: one smaller size for all, never below 9 pixels.
     Scenario narrow = two_keys();
     narrow.image.width = 1280, narrow.image.height = 720;
-    narrow.methods = {Method::MatrixLerp, Method::FixedLerp, Method::AxisAngleLerp, Method::Slerp,
-                      Method::ExpMapLerp, Method::MatrixLerpOrtho, Method::EulerLerp, Method::Nlerp};
+    narrow.methods = {Method::MatrixLerp, Method::FixedLerp,  Method::AxisAngleLerp,
+                      Method::Slerp,      Method::ExpMapLerp, Method::MatrixLerpOrtho,
+                      Method::EulerLerp,  Method::Nlerp};
     const Plan crowded = plan_of(narrow);
     for (const TextRun& run : crowded.labels) {
         EXPECT_EQ(run.size, crowded.labels[0].size);
@@ -266,7 +271,8 @@ TEST(FramePlan, LabelsTakeTheScenariosSizeAndColourAndAHaloThatReadsOnAnything) 
     EXPECT_LT(crowded.labels[0].size, 18.0f);
     EXPECT_GE(crowded.labels[0].size, 9.0f);
     narrow.methods.resize(3);
-    for (const TextRun& run : plan_of(narrow).labels) EXPECT_EQ(run.size, 18.0f);  // 720 / 40: room enough
+    for (const TextRun& run : plan_of(narrow).labels)
+        EXPECT_EQ(run.size, 18.0f);  // 720 / 40: room enough
 }
 
 TEST(FramePlan, OnALightBackgroundEveryLineHasThreeToOneContrast) {
@@ -275,12 +281,14 @@ TEST(FramePlan, OnALightBackgroundEveryLineHasThreeToOneContrast) {
         std::vector<LineVertex> all;
         for (const ViewportPlan& vp : p.viewports)
             for (const Draw& d : vp.draws)
-                if (const auto* g = std::get_if<GeometryDraw>(&d); g && g->topology == Topology::Lines)
+                if (const auto* g = std::get_if<GeometryDraw>(&d);
+                    g && g->topology == Topology::Lines)
                     all.insert(all.end(), g->vertices.begin(), g->vertices.end());
         return all;
     };
     const auto luminance = [](const LineVertex& v) {
-        return 0.2126 * double(v.color[0]) + 0.7152 * double(v.color[1]) + 0.0722 * double(v.color[2]);
+        return 0.2126 * double(v.color[0]) + 0.7152 * double(v.color[1]) +
+               0.0722 * double(v.color[2]);
     };
     const std::vector<LineVertex> dark = lines_of(plan_of(s));
     s.image.background = {1, 1, 1, 1};
@@ -305,9 +313,12 @@ TEST(FramePlan, TheLabelSizeFitsEveryRoomAcrossAndDown) {
     // allows 149, but 30 down for two lines only 10.
     EXPECT_EQ(label_style(auto_size, {0, 0, 0, 1}, false, 2000, {{1000, 10, 30, 2}}).size, 10.0f);
     EXPECT_EQ(label_style(auto_size, {0, 0, 0, 1}, false, 2000, {{1000, 10, 0, 2}}).size, 50.0f);
-    EXPECT_EQ(label_style(auto_size, {0, 0, 0, 1}, false, 2000, {{100, 10, 0, 1}}).size, 14.0f);  // 100 / 6.69
-    EXPECT_EQ(label_style(auto_size, {0, 0, 0, 1}, false, 2000, {{10, 10, 5, 3}}).size, 9.0f);     // never below 9
-    EXPECT_EQ(label_style(auto_size, {0, 0, 0, 1}, false, 200, {}).size, 12.0f);                   // never below 12 by default
+    EXPECT_EQ(label_style(auto_size, {0, 0, 0, 1}, false, 2000, {{100, 10, 0, 1}}).size,
+              14.0f);  // 100 / 6.69
+    EXPECT_EQ(label_style(auto_size, {0, 0, 0, 1}, false, 2000, {{10, 10, 5, 3}}).size,
+              9.0f);  // never below 9
+    EXPECT_EQ(label_style(auto_size, {0, 0, 0, 1}, false, 200, {}).size,
+              12.0f);  // never below 12 by default
     EXPECT_EQ(label_style(auto_size, {0, 0, 0, 1}, false, 720, {}).halo_width, 1);
     EXPECT_EQ(label_style(auto_size, {0, 0, 0, 1}, true, 720, {}).halo_width, 2);
     EXPECT_EQ(label_style(auto_size, {0, 0, 0, 1}, true, 2160, {}).halo_width, 6);
@@ -318,11 +329,13 @@ TEST(FramePlan, PlacedInALargerFrameMovesViewportsLabelsAndTheirClips) {
     const Plan moved = placed_in(plan, 30, 40, plan.width + 100, plan.height + 90);
     ASSERT_EQ(moved.labels.size(), plan.labels.size());
     for (std::size_t i = 0; i < plan.labels.size(); ++i) {
-        EXPECT_EQ(moved.viewports[i].rect, (Rect{plan.viewports[i].rect.x + 30, plan.viewports[i].rect.y + 40,
-                                                 plan.viewports[i].rect.width, plan.viewports[i].rect.height}));
+        EXPECT_EQ(moved.viewports[i].rect,
+                  (Rect{plan.viewports[i].rect.x + 30, plan.viewports[i].rect.y + 40,
+                        plan.viewports[i].rect.width, plan.viewports[i].rect.height}));
         EXPECT_EQ(moved.labels[i].x, plan.labels[i].x + 30);
         EXPECT_EQ(moved.labels[i].y, plan.labels[i].y + 40);
-        EXPECT_EQ(moved.labels[i].clip, moved.viewports[i].rect) << "the label is still cut to its viewport";
+        EXPECT_EQ(moved.labels[i].clip, moved.viewports[i].rect)
+            << "the label is still cut to its viewport";
     }
 }
 
@@ -339,7 +352,8 @@ TEST(FramePlan, TheLongWaySlerpLabelCountsAlongTheWholeTurn) {
     ASSERT_EQ(plan.labels.size(), 4u);
     EXPECT_EQ(plan.labels[0].text, "slerp  t=0.25\n78.8 of 315.0 deg");
     EXPECT_EQ(plan.labels[1].text, "slerp  t=0.50\n157.5 of 315.0 deg");
-    EXPECT_EQ(plan.labels[2].text, "slerp  t=0.75\n236.2 of 315.0 deg");  // 236.25, printed to one place
+    EXPECT_EQ(plan.labels[2].text,
+              "slerp  t=0.75\n236.2 of 315.0 deg");  // 236.25, printed to one place
     EXPECT_EQ(plan.labels[3].text, "slerp  t=1.00\n315.0 of 315.0 deg");
     s.long_way = false;
     // The short way's covered angle is measured from q(t): 33.7499... here.
@@ -355,14 +369,18 @@ TEST(FramePlan, AKeyReReadInAnotherOrderIsNamedInTheLabel) {
     s.layout = Layout::Row;
     Plan plan = plan_of(s);
     ASSERT_EQ(plan.labels.size(), 3u);
-    EXPECT_EQ(plan.labels[0].text.substr(plan.labels[0].text.rfind('\n') + 1), "K0 fixed zyx -> xyz");
-    EXPECT_EQ(plan.labels[1].text.substr(plan.labels[1].text.rfind('\n') + 1), "K0 fixed zyx -> euler xyz");
-    EXPECT_EQ(std::count(plan.labels[2].text.begin(), plan.labels[2].text.end(), '\n'), 1);  // slerp: quaternions
+    EXPECT_EQ(plan.labels[0].text.substr(plan.labels[0].text.rfind('\n') + 1),
+              "K0 fixed zyx -> xyz");
+    EXPECT_EQ(plan.labels[1].text.substr(plan.labels[1].text.rfind('\n') + 1),
+              "K0 fixed zyx -> euler xyz");
+    EXPECT_EQ(std::count(plan.labels[2].text.begin(), plan.labels[2].text.end(), '\n'),
+              1);  // slerp: quaternions
     s = two_keys("quat:1,0,0,0", "euler:zxz:10,20,30");
     s.methods = {Method::FixedLerp};
     s.layout = Layout::Row;
     plan = plan_of(s);
-    EXPECT_EQ(plan.labels[0].text.substr(plan.labels[0].text.rfind('\n') + 1), "K1 euler zxz -> fixed xyz");
+    EXPECT_EQ(plan.labels[0].text.substr(plan.labels[0].text.rfind('\n') + 1),
+              "K1 euler zxz -> fixed xyz");
     s = two_keys();  // the chapter's keys, fixed xyz, as the method runs
     s.methods = {Method::FixedLerp};
     s.layout = Layout::Row;
@@ -375,7 +393,9 @@ TEST(FramePlan, AKeyReReadInAnotherOrderIsNamedInTheLabel) {
 // grey in between at least 3.8:1: the worst is mid grey, where the two inks
 // tie (sqrt of their own ratio); a halo behind the text is what will lift it.
 TEST(FramePlan, LabelInksContrastWithTheBackground) {
-    const auto luminance_of_linear = [](Color c) { return 0.2126 * double(c.r) + 0.7152 * double(c.g) + 0.0722 * double(c.b); };
+    const auto luminance_of_linear = [](Color c) {
+        return 0.2126 * double(c.r) + 0.7152 * double(c.g) + 0.0722 * double(c.b);
+    };
     const auto contrast = [&](Color ink, Color background) {
         const double a = luminance_of_linear(ink), b = relative_luminance(background);
         return (std::max(a, b) + 0.05) / (std::min(a, b) + 0.05);
@@ -397,8 +417,10 @@ TEST(FramePlan, LabelInksContrastWithTheBackground) {
     // And the plan's labels use it.
     Scenario white = two_keys();
     white.image.background = {1, 1, 1, 1};
-    for (const TextRun& run : plan_of(white).labels) EXPECT_LT(run.color.r, 0.05f) << run.text;
-    for (const TextRun& run : plan_of(two_keys()).labels) EXPECT_EQ(run.color.r, 0.92f) << run.text;
+    for (const TextRun& run : plan_of(white).labels)
+        EXPECT_LT(run.color.r, 0.05f) << run.text;
+    for (const TextRun& run : plan_of(two_keys()).labels)
+        EXPECT_EQ(run.color.r, 0.92f) << run.text;
 }
 
 TEST(FramePlan, ClearColourIsTheLinearBackgroundOrTransparent) {
@@ -507,7 +529,8 @@ TEST(Framing, FitPutsTheModelsSphereAtNinetyPercentOfEachViewportsSmallerSide) {
     auto fixed = Shot::create(s, model_reaching({0, 1, 0}));
     ASSERT_TRUE(fixed);
     const StageMatrices st = fixed->plan(0).viewports.at(0).stages;
-    const Vec3 edge{std::tan(to_radians(12.0)) * 5, 0, 0};  // 12 degrees off the axis, at the origin's depth
+    const Vec3 edge{std::tan(to_radians(12.0)) * 5, 0,
+                    0};  // 12 degrees off the axis, at the origin's depth
     EXPECT_NEAR(ndc_of(st, edge).x, 1, 1e-9);
 }
 

@@ -2,10 +2,10 @@
 // order, and decides nothing; it uploads a model once and frees it when the
 // last reference goes (the viewer switching models); and the calls it makes
 // are the plan's, for layouts, overlays, labels and the round-off frame.
-#include <cmath>
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <variant>
@@ -103,8 +103,8 @@ void expect_drawn_exactly(const scene::Plan& plan, const std::vector<RecordedCal
     const RecordedCall& area = next(Verb::SetDrawnArea);
     EXPECT_LE(area.rects.size(), plan.viewports.size() + (plan.frame_lines.empty() ? 0 : 1));
     for (const Rect& r : area.rects) {
-        EXPECT_TRUE(r.width > 0 && r.height > 0 && r.x >= 0 && r.y >= 0 && r.x + r.width <= plan.width &&
-                    r.y + r.height <= plan.height)
+        EXPECT_TRUE(r.width > 0 && r.height > 0 && r.x >= 0 && r.y >= 0 &&
+                    r.x + r.width <= plan.width && r.y + r.height <= plan.height)
             << r.x << "," << r.y << " " << r.width << "x" << r.height;
     }
     if (!plan.labels.empty()) {
@@ -115,7 +115,8 @@ void expect_drawn_exactly(const scene::Plan& plan, const std::vector<RecordedCal
         std::size_t with_clip = 0;
         for (const UiCommand& c : text.ui.commands) {
             EXPECT_GE(c.texture, 0);
-            for (const scene::TextRun& run : plan.labels) with_clip += run.clip == c.clip && run.clip.width > 0;
+            for (const scene::TextRun& run : plan.labels)
+                with_clip += run.clip == c.clip && run.clip.width > 0;
         }
         EXPECT_GE(with_clip, plan.labels.size()) << "every run's commands carry its clip";
     }
@@ -135,14 +136,17 @@ TEST(Painter, TellsTheDeviceWhereTheDrawsReached) {
     const scene::Plan plan = plan_of(gimbal_lock_row(), aircraft());
     ASSERT_TRUE(painter.draw(plan));
     const std::vector<RecordedCall> frame = device.last_frame();
-    const auto area = std::find_if(frame.begin(), frame.end(), [](const RecordedCall& c) { return c.verb == Verb::SetDrawnArea; });
+    const auto area = std::find_if(frame.begin(), frame.end(), [](const RecordedCall& c) {
+        return c.verb == Verb::SetDrawnArea;
+    });
     ASSERT_NE(area, frame.end()) << said(frame);
     ASSERT_EQ(area->rects.size(), plan.viewports.size());
     const auto inside = [](const PixelBox& p, const Rect& r) {
         return p.x0 >= r.x && p.y0 >= r.y && p.x1 <= r.x + r.width && p.y1 <= r.y + r.height;
     };
     std::int64_t area_pixels = 0;
-    for (const Rect& r : area->rects) area_pixels += std::int64_t{r.width} * r.height;
+    for (const Rect& r : area->rects)
+        area_pixels += std::int64_t{r.width} * r.height;
     std::size_t viewports = 0, vertices = 0;
     Rect vp;
     for (const RecordedCall& c : frame) {
@@ -154,15 +158,18 @@ TEST(Painter, TellsTheDeviceWhereTheDrawsReached) {
         // Each vertex alone, through the same stages, unpadded: inside.
         std::vector<std::array<float, 3>> at;
         if (c.verb == Verb::DrawMesh) {
-            for (const MeshVertex& v : device.mesh(c.id).vertices) at.push_back({v.position[0], v.position[1], v.position[2]});
+            for (const MeshVertex& v : device.mesh(c.id).vertices)
+                at.push_back({v.position[0], v.position[1], v.position[2]});
         } else {
-            for (const LineVertex& v : c.vertices) at.push_back({v.position[0], v.position[1], v.position[2]});
+            for (const LineVertex& v : c.vertices)
+                at.push_back({v.position[0], v.position[1], v.position[2]});
         }
         for (const auto& p : at) {
             const PixelBox landed = drawn_box(c.uniforms, {p}, vp, plan.width, plan.height, 0.0);
             if (landed.empty()) continue;  // outside the viewport
             ++vertices;
-            ASSERT_TRUE(inside(landed, reached)) << verb_name(c.verb) << " in viewport " << viewports;
+            ASSERT_TRUE(inside(landed, reached))
+                << verb_name(c.verb) << " in viewport " << viewports;
         }
     }
     EXPECT_GT(vertices, 1000u);
@@ -197,7 +204,8 @@ TEST(Painter, DrawsGridsSingleViewportsAndBareFrames) {
     Scenario bare = gimbal_lock_row();
     bare.overlays = [] {
         Scenario::Overlays o;
-        o.labels = o.world_axes = o.ground_grid = o.local_axes = o.key_ghosts = o.nose_path = o.rotation_axis = false;
+        o.labels = o.world_axes = o.ground_grid = o.local_axes = o.key_ghosts = o.nose_path =
+            o.rotation_axis = false;
         return o;
     }();
     Scenario grounded = gimbal_lock_row();
@@ -372,14 +380,19 @@ TEST(Painter, BlendedMaterialsReachTheDeviceLastAndMarked) {
     glass.base_color = {0.6f, 0.8f, 1.0f, 0.4f};
     glass.blend = true;
     m.materials.push_back(glass);
-    m.primitives.front().material = static_cast<int>(m.materials.size() - 1);  // the first primitive
+    m.primitives.front().material =
+        static_cast<int>(m.materials.size() - 1);  // the first primitive
     const MeshUpload up = mesh_upload(m, {});
     ASSERT_EQ(up.parts.size(), m.primitives.size());
     EXPECT_TRUE(up.parts.back().blend) << "the blended part is drawn after the opaque ones";
     EXPECT_EQ(up.parts.back().first_index, 0u) << "it is the first primitive's indices";
     EXPECT_FLOAT_EQ(up.parts.back().base_color.a, 0.4f);
-    for (std::size_t i = 0; i + 1 < up.parts.size(); ++i) EXPECT_FALSE(up.parts[i].blend) << i;
-    EXPECT_EQ(part_state(DrawState{}, up.parts.back()), (DrawState{true, false, true, true}));
+    for (std::size_t i = 0; i + 1 < up.parts.size(); ++i)
+        EXPECT_FALSE(up.parts[i].blend) << i;
+    EXPECT_EQ(
+        part_state(DrawState{}, up.parts.back()),
+        (DrawState{
+            .depth_test = true, .depth_write = false, .cull_back_faces = true, .blend = true}));
     EXPECT_EQ(part_state(DrawState{}, up.parts.front()), DrawState{});
 }
 

@@ -46,7 +46,8 @@ Plan plan_of(const Scenario& s, ModelRef model = share_model(model::Model{})) {
 std::vector<const GeometryDraw*> over_everything(const ViewportPlan& vp) {
     std::vector<const GeometryDraw*> out;
     for (const Draw& d : vp.draws)
-        if (const auto* g = std::get_if<GeometryDraw>(&d); g && !g->state.depth_test) out.push_back(g);
+        if (const auto* g = std::get_if<GeometryDraw>(&d); g && !g->state.depth_test)
+            out.push_back(g);
     return out;
 }
 
@@ -67,7 +68,8 @@ const ViewportPlan& viewport_of(const Plan& plan, Method m) {
 TEST(GimbalRingsInThePlan, OffByDefaultAndTheFrameIsUnchanged) {
     Scenario s = gimbal_lock_keys();
     const Plan plain = plan_of(s);
-    for (const ViewportPlan& vp : plain.viewports) EXPECT_TRUE(over_everything(vp).empty());
+    for (const ViewportPlan& vp : plain.viewports)
+        EXPECT_TRUE(over_everything(vp).empty());
     s.overlays.gimbal_rings = true;
     const Plan with = plan_of(s);
     // Only the fixed-angle viewport changes.
@@ -91,12 +93,14 @@ TEST(GimbalRingsInThePlan, ThreeRingsAndTheirLabelsInTheFixedAngleViewportOnly) 
         }
         ASSERT_EQ(drawn.size(), 3u) << "three rings, no banner";
         // Each ring is the gimbal of the fixed angles at the viewport's t, in world space.
-        const FixedAngles at = fixed_lerp(s.keys.from->fixed(AxisOrder::xyz()), s.keys.to->fixed(AxisOrder::xyz()), 0.5);
+        const FixedAngles at = fixed_lerp(s.keys.from->fixed(AxisOrder::xyz()),
+                                          s.keys.to->fixed(AxisOrder::xyz()), 0.5);
         const GimbalRings want = gimbal_rings(at);
         for (std::size_t k = 0; k < 3; ++k) {
             ASSERT_EQ(drawn[k]->topology, Topology::Lines);
             ASSERT_EQ(drawn[k]->vertices.size(), 2 * (want.rings[k].points.size() - 1));
-            const auto& v = drawn[k]->vertices[2];  // the second segment's start: the ring's second point
+            const auto& v =
+                drawn[k]->vertices[2];  // the second segment's start: the ring's second point
             EXPECT_NEAR(v.position[0], want.rings[k].points[1].x, 1e-6);
             EXPECT_NEAR(v.position[1], want.rings[k].points[1].y, 1e-6);
             EXPECT_NEAR(v.position[2], want.rings[k].points[1].z, 1e-6);
@@ -115,15 +119,18 @@ TEST(GimbalRingsInThePlan, ThreeRingsAndTheirLabelsInTheFixedAngleViewportOnly) 
         for (const TextRun* t : rings) {
             EXPECT_GE(t->x, float(vp.rect.x));
             EXPECT_GE(t->y, float(vp.rect.y));
-            EXPECT_LE(double(t->x) + 9 * kLabelAdvancePerEm * double(t->size), vp.rect.x + vp.rect.width);
+            EXPECT_LE(double(t->x) + 9 * kLabelAdvancePerEm * double(t->size),
+                      vp.rect.x + vp.rect.width);
         }
         // Nor over the viewport's own label (its method and t), which comes first.
         const TextRun* own = nullptr;
         for (const TextRun& t : plan.labels)
             if (t.clip == vp.rect && !own) own = &t;
         ASSERT_TRUE(own && own->text.rfind("fixed", 0) == 0);
-        const double own_bottom = double(own->y) + double(line_count(own->text)) * 2384.0 / 2048.0 * double(own->size);
-        for (const TextRun* t : rings) EXPECT_GE(double(t->y), own_bottom - 1e-3) << t->text << " over the method's label";
+        const double own_bottom =
+            double(own->y) + double(line_count(own->text)) * 2384.0 / 2048.0 * double(own->size);
+        for (const TextRun* t : rings)
+            EXPECT_GE(double(t->y), own_bottom - 1e-3) << t->text << " over the method's label";
         for (std::size_t i = 0; i < 3; ++i)
             for (std::size_t j = i + 1; j < 3; ++j) {
                 const double wi = 9 * kLabelAdvancePerEm * double(rings[i]->size),
@@ -139,7 +146,7 @@ TEST(GimbalRingsInThePlan, ThreeRingsAndTheirLabelsInTheFixedAngleViewportOnly) 
 TEST(GimbalRingsInThePlan, AtTheLockABannerAcrossTheViewportsFootSaysSo) {
     Scenario s = gimbal_lock_keys();
     s.overlays.gimbal_rings = true;
-    s.t = {0};  // fixed (0, 90, 0): the outer and inner rings coincide
+    s.t = {0};             // fixed (0, 90, 0): the outer and inner rings coincide
     s.image.width = 2000;  // roomy cells: the banner's long form
     const Plan plan = plan_of(s);
     const ViewportPlan& fixed = viewport_of(plan, Method::FixedLerp);
@@ -175,7 +182,8 @@ TEST(GimbalRingsInThePlan, ANarrowViewportLabelsTheRingsByTheirLetters) {
     std::vector<std::string> texts = texts_inside(plan, fixed.rect);
     EXPECT_NE(std::find(texts.begin(), texts.end(), "a"), texts.end());
     EXPECT_NE(std::find(texts.begin(), texts.end(), "c"), texts.end());
-    EXPECT_NE(std::find(texts.begin(), texts.end(), "GIMBAL\nLOCK"), texts.end()) << "wrapped to the cell";
+    EXPECT_NE(std::find(texts.begin(), texts.end(), "GIMBAL\nLOCK"), texts.end())
+        << "wrapped to the cell";
 }
 
 TEST(PickedVertexInThePlan, ACrossAtTheVertexInEveryViewportWhereItsMethodPutsIt) {
@@ -193,7 +201,8 @@ TEST(PickedVertexInThePlan, ACrossAtTheVertexInEveryViewportWhereItsMethodPutsIt
             for (int axis = 0; axis < 3; ++axis) {
                 const float mid = 0.5f * (g->vertices[2 * std::size_t(axis)].position[axis] +
                                           g->vertices[2 * std::size_t(axis) + 1].position[axis]);
-                EXPECT_NEAR(mid, (std::array<float, 3>{0.25f, 0.5f, -0.75f})[std::size_t(axis)], 1e-6);
+                EXPECT_NEAR(mid, (std::array<float, 3>{0.25f, 0.5f, -0.75f})[std::size_t(axis)],
+                            1e-6);
             }
         }
         EXPECT_FLOAT_EQ(drawn[0]->uniforms.line[2], 3 * drawn[1]->uniforms.line[2]);
@@ -206,7 +215,8 @@ TEST(PickedVertexInThePlan, AVertexPastTheModelsIsRefusedNamingTheField) {
     s.overlays.picked_vertex = 3;
     const auto shot = Shot::create(s, three_vertices());
     ASSERT_FALSE(shot);
-    EXPECT_EQ(shot.error().message, "overlays.picked_vertex: 3 is past the model's vertices (3: 0 to 2)");
+    EXPECT_EQ(shot.error().message,
+              "overlays.picked_vertex: 3 is past the model's vertices (3: 0 to 2)");
 }
 
 TEST(PlanMarksScenario, BothFieldsReadWriteAndOverrideAsTheFileSays) {

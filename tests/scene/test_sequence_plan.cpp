@@ -18,7 +18,9 @@
 namespace attitude::scene {
 namespace {
 
-ModelRef empty_model() { return share_model(model::Model{}); }
+ModelRef empty_model() {
+    return share_model(model::Model{});
+}
 
 Plan plan_of(const Scenario& s, std::size_t image = 0) {
     auto shot = Shot::create(s, empty_model());
@@ -50,16 +52,20 @@ std::vector<const MeshDraw*> meshes(const ViewportPlan& vp) {
 std::vector<LineVertex> lines(const ViewportPlan& vp) {
     std::vector<LineVertex> out;
     for (const Draw& d : vp.draws)
-        if (const auto* g = std::get_if<GeometryDraw>(&d)) out.insert(out.end(), g->vertices.begin(), g->vertices.end());
+        if (const auto* g = std::get_if<GeometryDraw>(&d))
+            out.insert(out.end(), g->vertices.begin(), g->vertices.end());
     return out;
 }
 
-Mat3 object_rotation(const ViewportPlan& vp) { return vp.stages.object_to_world.upper3x3(); }
+Mat3 object_rotation(const ViewportPlan& vp) {
+    return vp.stages.object_to_world.upper3x3();
+}
 
 double largest_difference(const Mat3& a, const Mat3& b) {
     double d = 0;
     for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) d = std::max(d, std::fabs(a(r, c) - b(r, c)));
+        for (int c = 0; c < 3; ++c)
+            d = std::max(d, std::fabs(a(r, c) - b(r, c)));
     return d;
 }
 
@@ -80,14 +86,17 @@ TEST(SequencePlan, EachViewportShowsTheSequenceAtItsTime) {
     const Sequence seq(s.keys.sequence, interpolation_options(s));
     const Plan plan = plan_of(s);
     // t = 0.5 over keys at 0..3 is time 1.5.
-    const SequenceMethod shown[] = {{Curve::Piecewise, Method::Slerp}, {Curve::Squad, Method::Slerp},
+    const SequenceMethod shown[] = {{Curve::Piecewise, Method::Slerp},
+                                    {Curve::Squad, Method::Slerp},
                                     {Curve::RotationSpline, Method::Slerp}};
     for (std::size_t i = 0; i < 3; ++i) {
         const Mat3 expected = seq.value(shown[i], 1.5).matrix;
         EXPECT_LE(largest_difference(object_rotation(plan.viewports[i]), expected), 1e-15) << i;
     }
     // The curves are not piecewise slerp at 1.5 (squad rounds the corner).
-    EXPECT_GT(rotation_angle_between(seq.value(shown[0], 1.5).quat, seq.value(shown[1], 1.5).quat).value, 0.05);
+    EXPECT_GT(
+        rotation_angle_between(seq.value(shown[0], 1.5).quat, seq.value(shown[1], 1.5).quat).value,
+        0.05);
 }
 
 TEST(SequencePlan, GhostsAreTheKeysOfTheSegmentShown) {
@@ -100,7 +109,8 @@ TEST(SequencePlan, GhostsAreTheKeysOfTheSegmentShown) {
         const Mat4 expected = Mat4::affine(s.keys.sequence[1 + k].key.matrix());
         const auto& got = m[1 + k]->uniforms.object_to_world;
         const auto want = expected.to_column_major_float();
-        for (std::size_t e = 0; e < 16; ++e) EXPECT_FLOAT_EQ(got[e], want[e]) << k;
+        for (std::size_t e = 0; e < 16; ++e)
+            EXPECT_FLOAT_EQ(got[e], want[e]) << k;
         EXPECT_FLOAT_EQ(m[1 + k]->opacity, 0.22f);
     }
 }
@@ -130,7 +140,8 @@ TEST(SequencePlan, TheNosePathRunsThroughEveryKeysMarker) {
     }
     // 64 steps a segment, three segments: 192 line pieces of path.
     std::size_t amber = 0;
-    for (std::size_t i = 0; i < v.size(); i += 2) amber += v[i].color[0] == 1.0f && v[i].color[1] == 0.8f;
+    for (std::size_t i = 0; i < v.size(); i += 2)
+        amber += v[i].color[0] == 1.0f && v[i].color[1] == 0.8f;
     EXPECT_EQ(amber, 192u);
 }
 
@@ -151,9 +162,12 @@ TEST(SequencePlan, AKeyWrittenInAnotherOrderIsNamedOnTheAngleCurves) {
     s.methods = {Method::FixedLerp};
     s.curves = {Curve::FixedCatmullRom, Curve::Squad};
     const Plan plan = plan_of(s);
-    EXPECT_NE(plan.labels[0].text.find("\nK2 fixed zyx -> xyz"), std::string::npos) << plan.labels[0].text;
-    EXPECT_NE(plan.labels[1].text.find("\nK2 fixed zyx -> xyz"), std::string::npos) << plan.labels[1].text;
-    EXPECT_EQ(plan.labels[2].text.find("->"), std::string::npos) << plan.labels[2].text;  // squad reads no angles
+    EXPECT_NE(plan.labels[0].text.find("\nK2 fixed zyx -> xyz"), std::string::npos)
+        << plan.labels[0].text;
+    EXPECT_NE(plan.labels[1].text.find("\nK2 fixed zyx -> xyz"), std::string::npos)
+        << plan.labels[1].text;
+    EXPECT_EQ(plan.labels[2].text.find("->"), std::string::npos)
+        << plan.labels[2].text;  // squad reads no angles
 }
 
 TEST(SequencePlan, AGridIsAFilmstripOverTheSequence) {
@@ -180,7 +194,8 @@ TEST(SequencePlan, TwoKeysThroughASequenceAreTheTwoKeyFrameExactly) {
     s.t = {0.3};
     const Plan plan = plan_of(s);
     for (const ViewportPlan& vp : plan.viewports) {
-        const Interpolated r = interpolate(*vp.method, *s.keys.from, *s.keys.to, 0.3, interpolation_options(s));
+        const Interpolated r =
+            interpolate(*vp.method, *s.keys.from, *s.keys.to, 0.3, interpolation_options(s));
         EXPECT_EQ(vp.stages.object_to_world, Mat4::affine(r.matrix)) << method_id(*vp.method);
     }
     // And a curve shown with two keys is a curve through two keys.
@@ -191,7 +206,9 @@ TEST(SequencePlan, TwoKeysThroughASequenceAreTheTwoKeyFrameExactly) {
 }
 
 const std::string kAnimated =
-    (std::filesystem::path(__FILE__).parent_path() / "../model/fixtures/animated.gltf").lexically_normal().string();
+    (std::filesystem::path(__FILE__).parent_path() / "../model/fixtures/animated.gltf")
+        .lexically_normal()
+        .string();
 
 Scenario from_animation(const std::string& channel) {
     Scenario s;
@@ -244,19 +261,22 @@ TEST(SequencePlan, BadChannelsAreNamed) {
     s = from_animation("0:tail");
     r = read_animation_keys(s);
     ASSERT_FALSE(r.ok());
-    EXPECT_EQ(r.error().message, "keys.animation '0:tail': " + kAnimated +
-                                     ": animation 0 turns no node 'tail' (its rotation channels turn 0 \"wing\")");
+    EXPECT_EQ(r.error().message,
+              "keys.animation '0:tail': " + kAnimated +
+                  ": animation 0 turns no node 'tail' (its rotation channels turn 0 \"wing\")");
     s = from_animation("0");
     s.curves = {Curve::GltfCubicSpline};
     r = read_animation_keys(s);
     ASSERT_FALSE(r.ok());
-    EXPECT_EQ(r.error().message, "keys.animation '0': curves lists gltf-cubicspline, but " + kAnimated +
+    EXPECT_EQ(r.error().message, "keys.animation '0': curves lists gltf-cubicspline, but " +
+                                     kAnimated +
                                      ": animations[0].channels[0] is LINEAR, without tangents");
     Scenario builtin;
     builtin.keys.animation = "0";
     r = read_animation_keys(builtin);
     ASSERT_FALSE(r.ok());
-    EXPECT_EQ(r.error().message, "keys.animation '0': the bundled aircraft has no animations (set model.path)");
+    EXPECT_EQ(r.error().message,
+              "keys.animation '0': the bundled aircraft has no animations (set model.path)");
     // Nothing to read: nothing done.
     Scenario plain;
     EXPECT_TRUE(read_animation_keys(plain).ok());

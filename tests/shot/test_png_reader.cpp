@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
-
 #include <zlib.h>
 
 #include <filesystem>
@@ -22,7 +21,8 @@ namespace fs = std::filesystem;
 using Bytes = std::vector<std::uint8_t>;
 
 void put_u32(Bytes& out, std::uint32_t v) {
-    for (int shift = 24; shift >= 0; shift -= 8) out.push_back(static_cast<std::uint8_t>(v >> shift));
+    for (int shift = 24; shift >= 0; shift -= 8)
+        out.push_back(static_cast<std::uint8_t>(v >> shift));
 }
 
 void put_chunk(Bytes& out, const char* type, const Bytes& data) {
@@ -30,10 +30,13 @@ void put_chunk(Bytes& out, const char* type, const Bytes& data) {
     const std::size_t start = out.size();
     out.insert(out.end(), type, type + 4);
     out.insert(out.end(), data.begin(), data.end());
-    put_u32(out, static_cast<std::uint32_t>(crc32(0, out.data() + start, static_cast<uInt>(out.size() - start))));
+    put_u32(out, static_cast<std::uint32_t>(
+                     crc32(0, out.data() + start, static_cast<uInt>(out.size() - start))));
 }
 
-Bytes signature() { return {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'}; }
+Bytes signature() {
+    return {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+}
 
 Bytes ihdr(std::uint32_t w, std::uint32_t h, std::uint8_t colour_type = 2) {
     Bytes d;
@@ -52,11 +55,13 @@ Bytes zlib_of(const Bytes& raw) {
 }
 
 // A w x h RGB PNG, every row filter 0, every pixel (r, g, b).
-Bytes rgb_png(std::uint32_t w, std::uint32_t h, std::uint8_t r, std::uint8_t g, std::uint8_t b, bool empty_idat_first = false) {
+Bytes rgb_png(std::uint32_t w, std::uint32_t h, std::uint8_t r, std::uint8_t g, std::uint8_t b,
+              bool empty_idat_first = false) {
     Bytes raw;
     for (std::uint32_t y = 0; y < h; ++y) {
         raw.push_back(0);
-        for (std::uint32_t x = 0; x < w; ++x) raw.insert(raw.end(), {r, g, b});
+        for (std::uint32_t x = 0; x < w; ++x)
+            raw.insert(raw.end(), {r, g, b});
     }
     Bytes png = signature();
     put_chunk(png, "IHDR", ihdr(w, h));
@@ -75,17 +80,21 @@ TEST(PngReader, DecodesAPngItDidNotWrite) {
     ASSERT_TRUE(image.ok()) << image.error().message;
     EXPECT_EQ(image->width, 3);
     EXPECT_EQ(image->height, 2);
-    for (int i = 0; i < 6; ++i) EXPECT_EQ(Bytes(image->rgba.begin() + 4 * i, image->rgba.begin() + 4 * i + 4), (Bytes{10, 20, 30, 255}));
+    for (int i = 0; i < 6; ++i)
+        EXPECT_EQ(Bytes(image->rgba.begin() + 4 * i, image->rgba.begin() + 4 * i + 4),
+                  (Bytes{10, 20, 30, 255}));
 }
 
 TEST(PngReader, RefusesWhatIsNotAPngWithTheFileNamed) {
     // A JPEG's first bytes: stb_image would decode a JPEG, but a golden is a PNG.
     auto jpeg = decode({0xff, 0xd8, 0xff, 0xe0, 0, 16, 'J', 'F', 'I', 'F', 0});
     ASSERT_FALSE(jpeg.ok());
-    EXPECT_EQ(jpeg.error().message, "golden/x.png: not a PNG file (it does not start with the PNG signature)");
+    EXPECT_EQ(jpeg.error().message,
+              "golden/x.png: not a PNG file (it does not start with the PNG signature)");
     auto empty = decode({});
     ASSERT_FALSE(empty.ok());
-    EXPECT_EQ(empty.error().message, "golden/x.png: not a PNG file (it does not start with the PNG signature)");
+    EXPECT_EQ(empty.error().message,
+              "golden/x.png: not a PNG file (it does not start with the PNG signature)");
 }
 
 // The bytes that made stb_image copy into a buffer it had not allocated (the
@@ -108,12 +117,16 @@ TEST(PngReader, RefusesAnIdatThatClaimsMoreThanTheFileHas) {
     png.insert(png.end(), {'I', 'D', 'A', 'T', 1, 2, 3, 4});
     auto image = decode(png);
     ASSERT_FALSE(image.ok());
-    EXPECT_EQ(image.error().message, "golden/x.png: a PNG whose IDAT chunk at byte " + std::to_string(at) +
+    EXPECT_EQ(image.error().message, "golden/x.png: a PNG whose IDAT chunk at byte " +
+                                         std::to_string(at) +
                                          " claims 2147483648 bytes, more than the 4 after it");
-    const std::string found = std::string(ATTITUDE_SOURCE_DIR) + "/tests/fuzz/found/png/idat-claims-2-gib.png";
+    const std::string found =
+        std::string(ATTITUDE_SOURCE_DIR) + "/tests/fuzz/found/png/idat-claims-2-gib.png";
     auto from_fuzzer = read_png(found);
     ASSERT_FALSE(from_fuzzer.ok());
-    EXPECT_EQ(from_fuzzer.error().message, found + ": a PNG whose IDAT chunk at byte 130 claims 1493172224 bytes, more than the 203 after it");
+    EXPECT_EQ(from_fuzzer.error().message, found +
+                                               ": a PNG whose IDAT chunk at byte 130 claims "
+                                               "1493172224 bytes, more than the 203 after it");
 }
 
 TEST(PngReader, RefusesAHeaderThatAsksForMoreThanTheLimits) {
@@ -126,11 +139,13 @@ TEST(PngReader, RefusesAHeaderThatAsksForMoreThanTheLimits) {
     auto big = decode(png);
     ASSERT_FALSE(big.ok());
     EXPECT_EQ(big.error().message,
-              "golden/x.png: 20000x20000 is larger than attitude reads (at most 16384 on a side and 67108864 pixels)");
+              "golden/x.png: 20000x20000 is larger than attitude reads (at most 16384 on a side "
+              "and 67108864 pixels)");
     auto small_limits = decode(rgb_png(64, 64, 0, 0, 0), PngLimits{1 << 20, 32, 1024});
     ASSERT_FALSE(small_limits.ok());
-    EXPECT_EQ(small_limits.error().message,
-              "golden/x.png: 64x64 is larger than attitude reads (at most 32 on a side and 1024 pixels)");
+    EXPECT_EQ(
+        small_limits.error().message,
+        "golden/x.png: 64x64 is larger than attitude reads (at most 32 on a side and 1024 pixels)");
 }
 
 TEST(PngReader, RefusesTruncatedAndCorruptData) {
@@ -154,7 +169,8 @@ TEST(PngText, WhatIsWrittenIsReadBack) {
     info.srgb = true;
     info.dpi = 300;
     info.software = "attitude test";
-    info.scenario = std::string("{\"description\": \"Kardanische Sperre \xe2\x80\x94\"}") + std::string(5000, ' ');
+    info.scenario = std::string("{\"description\": \"Kardanische Sperre \xe2\x80\x94\"}") +
+                    std::string(5000, ' ');
     auto png = encode_png(image, 1, info);
     ASSERT_TRUE(png.ok());
     auto text = png_text(png->data(), png->size(), kScenarioKeyword, "fig.png", 1 << 20);
@@ -198,7 +214,8 @@ TEST(PngText, RefusesMalformedTextAndBombs) {
         auto r = png_text(png.data(), png.size(), kScenarioKeyword, "fig.png", max_bytes);
         return r.ok() ? std::string("ok") : r.error().message;
     };
-    EXPECT_EQ(message(itxt_png(itxt_data(2, 0, {'x'}))), "fig.png: its iTXt chunk \"attitude-scenario\" has an unknown compression");
+    EXPECT_EQ(message(itxt_png(itxt_data(2, 0, {'x'}))),
+              "fig.png: its iTXt chunk \"attitude-scenario\" has an unknown compression");
     EXPECT_EQ(message(itxt_png(itxt_data(1, 0, {'n', 'o', 't', ' ', 'z'}))),
               "fig.png: its iTXt chunk \"attitude-scenario\" is not a whole zlib stream");
     Bytes cut = zlib_of(Bytes(100, 'a'));
@@ -211,7 +228,8 @@ TEST(PngText, RefusesMalformedTextAndBombs) {
     const std::string keyword = kScenarioKeyword;
     Bytes no_language(keyword.begin(), keyword.end());
     no_language.insert(no_language.end(), {0, 0, 0});
-    EXPECT_EQ(message(itxt_png(no_language)), "fig.png: its iTXt chunk \"attitude-scenario\" is cut short");
+    EXPECT_EQ(message(itxt_png(no_language)),
+              "fig.png: its iTXt chunk \"attitude-scenario\" is cut short");
     Bytes truncated = itxt_png(itxt_data(0, 0, {'{', '}'}));
     truncated.resize(truncated.size() - 20);
     EXPECT_EQ(message(truncated), "fig.png: a PNG chunk at byte 33 runs past the end of the file");
@@ -228,7 +246,8 @@ struct PngFile : ::testing::Test {
 
 TEST_F(PngFile, ReadsARegularFile) {
     const Bytes png = rgb_png(4, 4, 9, 8, 7);
-    std::ofstream((dir / "a.png").string(), std::ios::binary).write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+    std::ofstream((dir / "a.png").string(), std::ios::binary)
+        .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
     auto image = read_png((dir / "a.png").string());
     ASSERT_TRUE(image.ok()) << image.error().message;
     EXPECT_EQ(image->width, 4);
@@ -245,12 +264,14 @@ TEST_F(PngFile, RefusesWhatIsNotARegularFileWithoutWaiting) {
     EXPECT_EQ(from_folder.error().message, dir.string() + ": is not a regular file");
     auto missing = read_png((dir / "none.png").string());
     ASSERT_FALSE(missing.ok());
-    EXPECT_EQ(missing.error().message, (dir / "none.png").string() + ": cannot be opened (No such file or directory)");
+    EXPECT_EQ(missing.error().message,
+              (dir / "none.png").string() + ": cannot be opened (No such file or directory)");
 }
 
 TEST_F(PngFile, RefusesAFileOverTheSizeLimit) {
     const Bytes png = rgb_png(32, 32, 1, 1, 1);
-    std::ofstream((dir / "b.png").string(), std::ios::binary).write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+    std::ofstream((dir / "b.png").string(), std::ios::binary)
+        .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
     PngLimits limits;
     limits.max_file_bytes = 64;
     auto image = read_png((dir / "b.png").string(), limits);

@@ -4,7 +4,6 @@
 // only on the pixels; failures leave no file.
 #include <gtest/gtest.h>
 #include <unistd.h>
-
 #include <zlib.h>
 
 #include <algorithm>
@@ -21,7 +20,9 @@ namespace fs = std::filesystem;
 
 Image random_image(int w, int h, bool opaque, unsigned seed) {
     std::mt19937 rng(seed);
-    Image image{w, h, std::vector<std::uint8_t>(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4)};
+    Image image{
+        w, h,
+        std::vector<std::uint8_t>(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4)};
     for (std::size_t i = 0; i < image.rgba.size(); ++i)
         image.rgba[i] = opaque && i % 4 == 3 ? 255 : static_cast<std::uint8_t>(rng() >> 24);
     // Flat runs as well as noise, as in a rendered frame.
@@ -50,7 +51,8 @@ TEST_F(PngWriter, WhatIsReadBackIsWhatWasWritten) {
             ASSERT_TRUE(back.ok()) << back.error().message;
             EXPECT_EQ(back->width, w);
             EXPECT_EQ(back->height, h);
-            EXPECT_TRUE(back->rgba == image.rgba) << w << "x" << h << (opaque ? " opaque" : " with alpha");
+            EXPECT_TRUE(back->rgba == image.rgba)
+                << w << "x" << h << (opaque ? " opaque" : " with alpha");
             auto png = encode_png(image);
             ASSERT_TRUE(png.ok());
             EXPECT_EQ((*png)[25], opaque ? 2 : 6) << "colour type: RGB when opaque, else RGBA";
@@ -69,9 +71,12 @@ TEST_F(PngWriter, TheBytesDependOnlyOnThePixels) {
 std::vector<std::uint8_t> inflate_idat(const std::vector<std::uint8_t>& png) {
     std::vector<std::uint8_t> idat;
     for (std::size_t at = 8; at + 12 <= png.size();) {
-        const std::size_t length = (std::size_t{png[at]} << 24) | (std::size_t{png[at + 1]} << 16) | (std::size_t{png[at + 2]} << 8) | png[at + 3];
-        if (std::equal(png.begin() + static_cast<std::ptrdiff_t>(at + 4), png.begin() + static_cast<std::ptrdiff_t>(at + 8), "IDAT"))
-            idat.insert(idat.end(), png.begin() + static_cast<std::ptrdiff_t>(at + 8), png.begin() + static_cast<std::ptrdiff_t>(at + 8 + length));
+        const std::size_t length = (std::size_t{png[at]} << 24) | (std::size_t{png[at + 1]} << 16) |
+                                   (std::size_t{png[at + 2]} << 8) | png[at + 3];
+        if (std::equal(png.begin() + static_cast<std::ptrdiff_t>(at + 4),
+                       png.begin() + static_cast<std::ptrdiff_t>(at + 8), "IDAT"))
+            idat.insert(idat.end(), png.begin() + static_cast<std::ptrdiff_t>(at + 8),
+                        png.begin() + static_cast<std::ptrdiff_t>(at + 8 + length));
         at += 12 + length;
     }
     z_stream z{};
@@ -99,11 +104,14 @@ TEST_F(PngWriter, OneThreadOrTwoWriteTheSameValidStream) {
             const Image image = random_image(w, h, opaque, seed++);
             auto one = encode_png(image, 1), two = encode_png(image, 2);
             ASSERT_TRUE(one.ok() && two.ok());
-            EXPECT_TRUE(*one == *two) << w << "x" << h << ": the bytes must not depend on the thread count";
+            EXPECT_TRUE(*one == *two)
+                << w << "x" << h << ": the bytes must not depend on the thread count";
             const std::vector<std::uint8_t> rows = inflate_idat(*one);
             const std::size_t stride = static_cast<std::size_t>(w) * (opaque ? 3 : 4) + 1;
             ASSERT_EQ(rows.size(), stride * static_cast<std::size_t>(h)) << w << "x" << h;
-            for (int y = 0; y < h; ++y) EXPECT_EQ(rows[static_cast<std::size_t>(y) * stride], 1) << "row " << y << ": filter Sub";
+            for (int y = 0; y < h; ++y)
+                EXPECT_EQ(rows[static_cast<std::size_t>(y) * stride], 1)
+                    << "row " << y << ": filter Sub";
         }
 }
 

@@ -58,7 +58,8 @@ TEST_F(AtomicFile, AFailedWriteNamesThePathAndLeavesNothing) {
     const fs::path p = dir_ / "missing-folder" / "c.png";
     auto r = write_file_atomically(p.string(), std::string_view("data"));
     ASSERT_FALSE(r);
-    EXPECT_EQ(r.error().message, p.string() + ": there is no folder " + (dir_ / "missing-folder").string());
+    EXPECT_EQ(r.error().message,
+              p.string() + ": there is no folder " + (dir_ / "missing-folder").string());
     EXPECT_FALSE(fs::exists(p));
 }
 
@@ -66,13 +67,15 @@ TEST_F(AtomicFile, AFailedWriteNamesThePathAndLeavesNothing) {
 // is someone else's and stays as it was (the tests run as root, where
 // nothing else would stop a rename over a device).
 TEST_F(AtomicFile, RefusesLinksFoldersDevicesAndFifosAndLeavesThemAlone) {
-    const fs::path target = dir_ / "target.png", link = dir_ / "link.png", folder = dir_ / "folder.png",
-                   fifo = dir_ / "fifo.png", device = dir_ / "null.png";
+    const fs::path target = dir_ / "target.png", link = dir_ / "link.png",
+                   folder = dir_ / "folder.png", fifo = dir_ / "fifo.png",
+                   device = dir_ / "null.png";
     { std::ofstream(target) << "keep me"; }
     fs::create_symlink(target, link);
     fs::create_directory(folder);
     ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-    const bool made_device = ::mknod(device.c_str(), S_IFCHR | 0600, makedev(1, 3)) == 0;  // as /dev/null
+    const bool made_device =
+        ::mknod(device.c_str(), S_IFCHR | 0600, makedev(1, 3)) == 0;  // as /dev/null
     struct Case {
         fs::path path;
         std::string what;
@@ -85,8 +88,10 @@ TEST_F(AtomicFile, RefusesLinksFoldersDevicesAndFifosAndLeavesThemAlone) {
     for (const Case& c : cases) {
         auto r = write_file_atomically(c.path.string(), std::string_view("new"));
         ASSERT_FALSE(r) << c.path;
-        EXPECT_EQ(r.error().message.rfind(c.path.string() + ": " + c.what, 0), 0u) << r.error().message;
-        EXPECT_NE(r.error().message.find("left it untouched"), std::string::npos) << r.error().message;
+        EXPECT_EQ(r.error().message.rfind(c.path.string() + ": " + c.what, 0), 0u)
+            << r.error().message;
+        EXPECT_NE(r.error().message.find("left it untouched"), std::string::npos)
+            << r.error().message;
         EXPECT_FALSE(fs::exists(temporary_of(c.path)));
     }
     EXPECT_TRUE(fs::is_symlink(link));

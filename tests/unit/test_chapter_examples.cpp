@@ -34,8 +34,11 @@ TEST_F(AircraftPlacement, PitchAndYawMatricesOfEqs2_16And2_17) {
     const Mat3 rx = rotation_about(Axis::X, Radians(psi));
     const Mat3 ry = rotation_about(Axis::Y, Radians(phi));
     const double s17 = std::sqrt(17.0), s2 = std::sqrt(2.0), s34 = std::sqrt(34.0);
-    EXPECT_TRUE(MatNear(rx, Mat3::from_rows({1, 0, 0}, {0, s17 / 5, -2 * s2 / 5}, {0, 2 * s2 / 5, s17 / 5}), 1e-15));
-    EXPECT_TRUE(MatNear(ry, Mat3::from_rows({5 / s34, 0, 3 / s34}, {0, 1, 0}, {-3 / s34, 0, 5 / s34}), 1e-15));
+    EXPECT_TRUE(
+        MatNear(rx, Mat3::from_rows({1, 0, 0}, {0, s17 / 5, -2 * s2 / 5}, {0, 2 * s2 / 5, s17 / 5}),
+                1e-15));
+    EXPECT_TRUE(MatNear(
+        ry, Mat3::from_rows({5 / s34, 0, 3 / s34}, {0, 1, 0}, {-3 / s34, 0, 5 / s34}), 1e-15));
     // Eq 2.16 also writes the entries as sqrt(34)/sqrt(50) and 4/sqrt(50).
     EXPECT_NEAR(rx(1, 1), std::sqrt(34.0) / std::sqrt(50.0), 1e-15);
     EXPECT_NEAR(rx(2, 1), 4 / std::sqrt(50.0), 1e-15);
@@ -52,21 +55,23 @@ TEST_F(AircraftPlacement, DirectionCosinesOfEq2_20EqualRyRx) {
 
     const auto m = look_rotation(d);
     ASSERT_TRUE(m.has_value());
-    EXPECT_TRUE(MatNear(*m, Mat3::from_columns(normalized(u), normalized(v), normalized(d)), 1e-15));
+    EXPECT_TRUE(
+        MatNear(*m, Mat3::from_columns(normalized(u), normalized(v), normalized(d)), 1e-15));
     // The printed entries of Eq 2.20.
     const double s2 = std::sqrt(2.0), s17 = std::sqrt(17.0), s34 = std::sqrt(34.0);
     EXPECT_TRUE(MatNear(*m,
                         Mat3::from_rows({5 / s34, 6 / (5 * s17), 3 / (5 * s2)},
-                                        {0, s17 / 5, -2 * s2 / 5},
-                                        {-3 / s34, 2 / s17, 1 / s2}),
+                                        {0, s17 / 5, -2 * s2 / 5}, {-3 / s34, 2 / s17, 1 / s2}),
                         1e-15));
 
     const double psi = std::atan2(-d.y, std::hypot(d.x, d.z));
     const double phi = std::atan2(d.x, d.z);
-    const Mat3 ry_rx = rotation_about(Axis::Y, Radians(phi)) * rotation_about(Axis::X, Radians(psi));
+    const Mat3 ry_rx =
+        rotation_about(Axis::Y, Radians(phi)) * rotation_about(Axis::X, Radians(psi));
     EXPECT_TRUE(MatNear(*m, ry_rx, 1e-15));
     // Rx Ry (the other order) is a different orientation: the order matters.
-    const Mat3 rx_ry = rotation_about(Axis::X, Radians(psi)) * rotation_about(Axis::Y, Radians(phi));
+    const Mat3 rx_ry =
+        rotation_about(Axis::X, Radians(psi)) * rotation_about(Axis::Y, Radians(phi));
     EXPECT_GT(max_abs_difference(*m, rx_ry), 0.1);
 }
 
@@ -176,7 +181,8 @@ TEST(EulerEqualsFixedReversed, ForEveryOrder) {
         }
     }
     const Radians a(0.3), b(-0.7);
-    const Mat3 local_y = rotation_about(Axis::X, a) * rotation_about(Axis::Y, b) * rotation_about(Axis::X, -a);
+    const Mat3 local_y =
+        rotation_about(Axis::X, a) * rotation_about(Axis::Y, b) * rotation_about(Axis::X, -a);
     EXPECT_TRUE(MatNear(local_y * rotation_about(Axis::X, a),
                         rotation_about(Axis::X, a) * rotation_about(Axis::Y, b), 1e-15));
 }

@@ -28,10 +28,11 @@ TEST(AxisOrder, ParsesTheTwelveAndRejectsTheRest) {
 
 TEST(FixedAngles, XyzIsRzRyRx) {
     const FixedAngles f{AxisOrder::xyz(), Degrees(10), Degrees(45), Degrees(90)};
-    EXPECT_TRUE(MatNear(to_matrix(f),
-                        rotation_about(Axis::Z, Degrees(90)) * rotation_about(Axis::Y, Degrees(45)) *
-                            rotation_about(Axis::X, Degrees(10)),
-                        0.0));
+    EXPECT_TRUE(
+        MatNear(to_matrix(f),
+                rotation_about(Axis::Z, Degrees(90)) * rotation_about(Axis::Y, Degrees(45)) *
+                    rotation_about(Axis::X, Degrees(10)),
+                0.0));
     EXPECT_TRUE(SameRotation(to_quat(f), quat_from_matrix(to_matrix(f)), 1e-15));
 }
 
@@ -41,7 +42,8 @@ TEST(FixedAngles, ExtractionRoundTripsInThePrincipalRangeForEveryOrder) {
         const bool proper = order.repeats_first_axis();
         for (int k = 0; k < 300; ++k) {
             const Radians a(rnd.uniform(-kPi, kPi)), c(rnd.uniform(-kPi, kPi));
-            const Radians b(proper ? rnd.uniform(0.01, kPi - 0.01) : rnd.uniform(-kPi / 2 + 0.01, kPi / 2 - 0.01));
+            const Radians b(proper ? rnd.uniform(0.01, kPi - 0.01)
+                                   : rnd.uniform(-kPi / 2 + 0.01, kPi / 2 - 0.01));
             const FixedAngles f{order, a, b, c};
             const FixedAngles back = fixed_from_matrix(to_matrix(f), order);
             ASSERT_NEAR(back.a.value, a.value, 1e-12) << order.name();
@@ -93,9 +95,11 @@ TEST(FixedAngles, GimbalLockGivesTheStatedChoiceForEveryOrder) {
     test::Random rnd(103);
     for (const AxisOrder order : AxisOrder::all()) {
         const bool proper = order.repeats_first_axis();
-        for (const double b : proper ? std::vector<double>{0.0, kPi} : std::vector<double>{kPi / 2, -kPi / 2}) {
+        for (const double b :
+             proper ? std::vector<double>{0.0, kPi} : std::vector<double>{kPi / 2, -kPi / 2}) {
             for (int k = 0; k < 50; ++k) {
-                const FixedAngles f{order, Radians(rnd.uniform(-3, 3)), Radians(b), Radians(rnd.uniform(-3, 3))};
+                const FixedAngles f{order, Radians(rnd.uniform(-3, 3)), Radians(b),
+                                    Radians(rnd.uniform(-3, 3))};
                 const Mat3 m = to_matrix(f);
                 const FixedAngles back = fixed_from_matrix(m, order);
                 ASSERT_EQ(back.c.value, 0.0) << order.name();
@@ -131,7 +135,8 @@ TEST(QuatFromMatrix, RoundTripsAndIsCanonical) {
 TEST(QuatFromMatrix, EveryShepperdBranchNearHalfTurns) {
     // 180 degrees about each axis and near it: w is (nearly) 0, so the trace
     // branch would divide by almost nothing; the largest diagonal wins.
-    for (const Vec3 axis : {Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, 0, 1}, normalized(Vec3{1, 1, 1}), normalized(Vec3{-1, 2, 0.5})}) {
+    for (const Vec3 axis : {Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, 0, 1}, normalized(Vec3{1, 1, 1}),
+                            normalized(Vec3{-1, 2, 0.5})}) {
         for (const double angle : {kPi, kPi - 1e-9, kPi - 1e-5, kPi + 1e-7}) {
             const Quat q = to_quat(AxisAngle{axis, Radians(angle)});
             const Quat back = quat_from_matrix(to_matrix(q));
@@ -152,7 +157,8 @@ TEST(QuatFromMatrix, SlightlyOffOrthonormalMatricesGiveTheNearbyRotation) {
         const Quat q = rnd.rotation();
         Mat3 m = to_matrix(q);
         for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) m(i, j) += rnd.uniform(-1e-7, 1e-7);
+            for (int j = 0; j < 3; ++j)
+                m(i, j) += rnd.uniform(-1e-7, 1e-7);
         const Quat back = quat_from_matrix(m);
         ASSERT_NEAR(norm(back), 1.0, 1e-15);
         ASSERT_LT(rotation_angle_between(back, q).value, 1e-6);
@@ -171,10 +177,12 @@ TEST(NearestRotation, IsTheRotationForARotationAndBeatsOthersOtherwise) {
         // For an arbitrary matrix, no random rotation is nearer in Frobenius norm.
         Mat3 m;
         for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) m(i, j) = rnd.uniform(-1, 1);
+            for (int j = 0; j < 3; ++j)
+                m(i, j) = rnd.uniform(-1, 1);
         const double best = frobenius_norm(to_matrix(nearest_rotation(m).quat) - m);
         for (int trial = 0; trial < 50; ++trial) {
-            const Quat r = nearest_rotation(m).quat * to_quat(AxisAngle{rnd.unit_vector(), Radians(rnd.uniform(1e-3, 0.3))});
+            const Quat r = nearest_rotation(m).quat *
+                           to_quat(AxisAngle{rnd.unit_vector(), Radians(rnd.uniform(1e-3, 0.3))});
             ASSERT_LE(best, frobenius_norm(to_matrix(r) - m) + 1e-12);
         }
     }

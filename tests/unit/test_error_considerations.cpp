@@ -14,7 +14,8 @@ using test::VecNear;
 Mat3 perturbed(const Mat3& m, test::Random& rnd, double amount) {
     Mat3 p = m;
     for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) p(i, j) += rnd.uniform(-amount, amount);
+        for (int j = 0; j < 3; ++j)
+            p(i, j) += rnd.uniform(-amount, amount);
     return p;
 }
 
@@ -47,8 +48,10 @@ TEST(CrossProductOrthonormalization, TheChaptersLiteralOrderTurnsTheResult180Deg
 }
 
 TEST(CrossProductOrthonormalization, RefusesDegenerateColumns) {
-    EXPECT_FALSE(orthonormalized_cross(Mat3::from_rows({0, 0, 0}, {0, 1, 0}, {0, 0, 0})).has_value());
-    EXPECT_FALSE(orthonormalized_cross(Mat3::from_columns({1, 0, 0}, {2, 0, 0}, {0, 0, 1})).has_value());
+    EXPECT_FALSE(
+        orthonormalized_cross(Mat3::from_rows({0, 0, 0}, {0, 1, 0}, {0, 0, 0})).has_value());
+    EXPECT_FALSE(
+        orthonormalized_cross(Mat3::from_columns({1, 0, 0}, {2, 0, 0}, {0, 0, 1})).has_value());
 }
 
 TEST(GramSchmidt, OrthonormalisesAndCanKeepScale) {
@@ -76,9 +79,11 @@ TEST(Cofactor, IsTheDeterminantTimesTheInverseTransposeAndFiniteWhenSingular) {
     for (int k = 0; k < 500; ++k) {
         Mat3 a;
         for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) a(i, j) = rnd.uniform(-2, 2);
+            for (int j = 0; j < 3; ++j)
+                a(i, j) = rnd.uniform(-2, 2);
         // cofactor(A)^T A = det(A) I.
-        ASSERT_TRUE(MatNear(cofactor(a).transposed() * a, a.determinant() * Mat3::identity(), 1e-12));
+        ASSERT_TRUE(
+            MatNear(cofactor(a).transposed() * a, a.determinant() * Mat3::identity(), 1e-12));
     }
     // Figure 2.15's collapsed halfway: no inverse, but a finite (zero) cofactor.
     const Mat3 flat = Mat3::from_rows({0, 0, 0}, {0, 1, 0}, {0, 0, 0});
@@ -96,7 +101,8 @@ TEST(Decompose, RecoversTranslationRotationAndScaleInAnyOrder) {
             const Mat3 r = to_matrix(rnd.rotation());
             const bool uniform = rnd.integer(0, 1) == 1;
             const double s0 = rnd.uniform(0.1, 10);
-            const Vec3 s = uniform ? Vec3{s0, s0, s0} : Vec3{s0, rnd.uniform(0.1, 10), rnd.uniform(0.1, 10)};
+            const Vec3 s =
+                uniform ? Vec3{s0, s0, s0} : Vec3{s0, rnd.uniform(0.1, 10), rnd.uniform(0.1, 10)};
             const auto d = decompose_affine(compose_affine(t, r, s), order);
             ASSERT_TRUE(d.has_value());
             ASSERT_TRUE(VecNear(d->translation, t, 0));
@@ -136,7 +142,8 @@ TEST(Decompose, ShearMirrorsAndBadMatricesAreReported) {
     Mat4 projective = Mat4::identity();
     projective(3, 2) = 1;
     EXPECT_FALSE(decompose_affine(projective).has_value());
-    EXPECT_FALSE(decompose_affine(Mat4::affine(Mat3::from_rows({1, 0, 0}, {0, 0, 0}, {0, 0, 1}))).has_value());
+    EXPECT_FALSE(decompose_affine(Mat4::affine(Mat3::from_rows({1, 0, 0}, {0, 0, 0}, {0, 0, 1})))
+                     .has_value());
 }
 
 // Figures 2.11 to 2.13: what each approach to animating the orbit keeps and

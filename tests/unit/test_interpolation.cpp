@@ -14,7 +14,8 @@ using test::VecNear;
 constexpr double kPi = std::numbers::pi;
 
 TEST(Methods, IdsRoundTrip) {
-    for (Method m : kAllMethods) EXPECT_EQ(parse_method(method_id(m)), m);
+    for (Method m : kAllMethods)
+        EXPECT_EQ(parse_method(method_id(m)), m);
     EXPECT_FALSE(parse_method("lerp").has_value());
     EXPECT_EQ(method_id(kFiveMethods[3]), "slerp");
 }
@@ -47,7 +48,8 @@ TEST(AxisAngleLerp, TurnsTheAxisAlongTheGreatCircleWhileTheAngleGoesLinearly) {
     EXPECT_NEAR(Degrees(half.angle).value, 60, 1e-12);
     const AxisAngle quarter = axis_angle_lerp(k0, k1, 0.25);
     // A0 rotated about A0 x A1 = z by a quarter of 90 degrees.
-    EXPECT_TRUE(VecNear(quarter.axis, rotation_about(Axis::Z, Degrees(22.5)) * Vec3{1, 0, 0}, 1e-15));
+    EXPECT_TRUE(
+        VecNear(quarter.axis, rotation_about(Axis::Z, Degrees(22.5)) * Vec3{1, 0, 0}, 1e-15));
     EXPECT_NEAR(length(quarter.axis), 1.0, 1e-15);
 }
 

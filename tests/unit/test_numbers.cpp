@@ -65,11 +65,13 @@ TEST(Shortest, IsTheStandardLibrarysShortestRoundTripForRandomDoubles) {
     std::mt19937_64 rng(20261225);
     for (int i = 0; i < 200000; ++i) {
         // Every bit pattern, and numbers of the sizes people type.
-        const double v = i % 2 ? random_double(rng) : std::ldexp(double(rng() % 2000001) - 1e6, int(rng() % 40) - 30);
+        const double v = i % 2 ? random_double(rng)
+                               : std::ldexp(double(rng() % 2000001) - 1e6, int(rng() % 40) - 30);
         const std::string text = shortest(v), oracle = to_chars_compact(v);
         ASSERT_EQ(std::strtod(text.c_str(), nullptr), v) << text;
         ASSERT_EQ(text.size(), oracle.size()) << text << " against " << oracle;
-        ASSERT_EQ(text.find('e') == std::string::npos, oracle.find('e') == std::string::npos) << text << " against " << oracle;
+        ASSERT_EQ(text.find('e') == std::string::npos, oracle.find('e') == std::string::npos)
+            << text << " against " << oracle;
         ASSERT_EQ(significant_digits(text), significant_digits(to_chars_scientific(v))) << text;
         if (std::fabs(v) < 0x1p53) {
             ASSERT_EQ(text, oracle);
@@ -134,8 +136,9 @@ TEST(Shortest, FloatsAreWrittenWithTheDigitsOfAFloat) {
 }
 
 TEST(ParseNumber, AcceptsWhatTheStandardParserAcceptsWithTheSameValue) {
-    for (const char* text : {"1e-3", "-0", "1E13", "1e+13", ".5", "1.", "00012", "4.9e-324", "1e-320",
-                             "1.7976931348623157e308", "0.1", "-2.5e-7", "123456789012345678901234567890"}) {
+    for (const char* text :
+         {"1e-3", "-0", "1E13", "1e+13", ".5", "1.", "00012", "4.9e-324", "1e-320",
+          "1.7976931348623157e308", "0.1", "-2.5e-7", "123456789012345678901234567890"}) {
         double expected = 0;
         const auto r = std::from_chars(text, text + std::strlen(text), expected);
         ASSERT_EQ(r.ec, std::errc()) << text;
@@ -152,7 +155,8 @@ TEST(ParseNumber, AgreesWithTheStandardParserOnRandomShortestTexts) {
     for (int i = 0; i < 100000; ++i) {
         const double v = random_double(rng);
         char buf[64];
-        const auto w = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::scientific, int(rng() % 20));
+        const auto w =
+            std::to_chars(buf, buf + sizeof buf, v, std::chars_format::scientific, int(rng() % 20));
         const std::string text(buf, w.ptr);
         double expected = 0;
         const auto standard = std::from_chars(text.data(), text.data() + text.size(), expected);
@@ -176,7 +180,8 @@ TEST(ParseNumber, RefusesWhatIsNotOneFiniteNumberSayingWhy) {
     EXPECT_EQ(parse_number("-Infinity").error().message, "'-Infinity' is not a finite number");
     EXPECT_EQ(parse_number("nan").error().message, "'nan' is not a finite number");
     EXPECT_EQ(parse_number("").error().message, "empty number");
-    for (const char* text : {"1.2.3", "-", "+", "1e", "1e+", "0x10", "1_0", "++1", "+-1", "-+1", "1 2", "e5", ".", "1,5"}) {
+    for (const char* text : {"1.2.3", "-", "+", "1e", "1e+", "0x10", "1_0", "++1", "+-1", "-+1",
+                             "1 2", "e5", ".", "1,5"}) {
         const auto r = parse_number(text);
         ASSERT_FALSE(r) << text << " read as " << *r;
         EXPECT_EQ(r.error().message, "'" + std::string(text) + "' is not a number") << text;
@@ -189,8 +194,10 @@ TEST(ParseNumber, RefusesWhatIsNotOneFiniteNumberSayingWhy) {
 TEST(AngleLimit, OneMessageForEveryReader) {
     EXPECT_EQ(angle_degrees_problem(1e9), "");
     EXPECT_EQ(angle_degrees_problem(-1e9), "");
-    EXPECT_EQ(angle_degrees_problem(2e9), "2e+09 degrees is out of range (at most 1e9 in magnitude)");
-    EXPECT_EQ(angle_degrees_problem(-1000000001), "-1000000001 degrees is out of range (at most 1e9 in magnitude)");
+    EXPECT_EQ(angle_degrees_problem(2e9),
+              "2e+09 degrees is out of range (at most 1e9 in magnitude)");
+    EXPECT_EQ(angle_degrees_problem(-1000000001),
+              "-1000000001 degrees is out of range (at most 1e9 in magnitude)");
 }
 
 }  // namespace

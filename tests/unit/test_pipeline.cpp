@@ -125,9 +125,10 @@ TEST(Screen, CornersAndCentreLandWhereSpecSays) {
     const Mat4 s = image_to_screen(vp);
     EXPECT_TRUE(VecNear(s.transform_point({-1, 1, 0.3}), {0, 0, 0.3}, 0));      // top-left
     EXPECT_TRUE(VecNear(s.transform_point({1, -1, 0.3}), {640, 480, 0.3}, 0));  // bottom-right
-    EXPECT_TRUE(VecNear(s.transform_point({0, 0, 0}), {320, 240, 0}, 0));      // centre
+    EXPECT_TRUE(VecNear(s.transform_point({0, 0, 0}), {320, 240, 0}, 0));       // centre
     // The centre of pixel (0, 0) is at (0.5, 0.5).
-    EXPECT_TRUE(VecNear(s.transform_point({-1 + 1.0 / 640, 1 - 1.0 / 480, 0}), {0.5, 0.5, 0}, 1e-12));
+    EXPECT_TRUE(
+        VecNear(s.transform_point({-1 + 1.0 / 640, 1 - 1.0 / 480, 0}), {0.5, 0.5, 0}, 1e-12));
 }
 
 TEST(RunPipeline, ChainsTheStagesAndFlagsTheViewVolume) {
@@ -163,11 +164,12 @@ TEST(RunPipeline, ChainsTheStagesAndFlagsTheViewVolume) {
 TEST(StageMatrices, UploadIsColumnMajor) {
     Mat4 m;
     for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j) m(i, j) = 10 * i + j;
+        for (int j = 0; j < 4; ++j)
+            m(i, j) = 10 * i + j;
     const auto f = m.to_column_major_float();
-    EXPECT_EQ(f[1], 10.0f);  // column 0, row 1
-    EXPECT_EQ(f[4], 1.0f);   // column 1, row 0
-    EXPECT_EQ(f[14], 23.0f); // column 3, row 2: the z translation
+    EXPECT_EQ(f[1], 10.0f);   // column 0, row 1
+    EXPECT_EQ(f[4], 1.0f);    // column 1, row 0
+    EXPECT_EQ(f[14], 23.0f);  // column 3, row 2: the z translation
 }
 
 }  // namespace

@@ -14,7 +14,8 @@ TEST(Properties, EveryMethodReturnsBothKeysAtZeroAndOne) {
     test::Random rnd(1);
     for (int k = 0; k < kPairs; ++k) {
         const Orientation k0 = rnd.key(), k1 = rnd.key();
-        const InterpolationOptions options{rnd.order(), rnd.integer(0, 1) ? QuatPath::LongWay : QuatPath::Shortest};
+        const InterpolationOptions options{
+            rnd.order(), rnd.integer(0, 1) ? QuatPath::LongWay : QuatPath::Shortest};
         for (Method m : kAllMethods) {
             const Interpolated a = interpolate(m, k0, k1, 0.0, options);
             const Interpolated b = interpolate(m, k0, k1, 1.0, options);
@@ -46,7 +47,9 @@ TEST(Properties, SlerpStaysUnitAndMovesAtConstantSpeedAlongTheGeodesic) {
     for (int k = 0; k < kPairs; ++k) {
         const Quat q0 = rnd.rotation(), q1 = rnd.rotation();
         const bool long_way = rnd.integer(0, 1) == 1;
-        const auto path = [&](double t) { return long_way ? slerp_long_way(q0, q1, t) : slerp(q0, q1, t); };
+        const auto path = [&](double t) {
+            return long_way ? slerp_long_way(q0, q1, t) : slerp(q0, q1, t);
+        };
         // Total turn: the rotation between the keys, or its complement the long way.
         const double shortest = rotation_angle_between(q0, q1).value;
         const double total = long_way ? 2 * std::numbers::pi - shortest : shortest;
@@ -93,13 +96,15 @@ TEST(Properties, NearIdenticalAndAntipodalKeysGiveFiniteResults) {
         const Quat q = rnd.rotation();
         const double eps = std::pow(10.0, -rnd.uniform(0, 16));
         const Quat near = normalized(q * to_quat(AxisAngle{rnd.unit_vector(), Radians(eps)}));
-        const std::array<Orientation, 4> partners = {Orientation(near), Orientation(-q), Orientation(q),
-                                                     Orientation(to_matrix(q) * rotation_about(Axis::Z, Radians(std::numbers::pi)))};
+        const std::array<Orientation, 4> partners = {
+            Orientation(near), Orientation(-q), Orientation(q),
+            Orientation(to_matrix(q) * rotation_about(Axis::Z, Radians(std::numbers::pi)))};
         for (const Orientation& other : partners) {
             for (Method m : kAllMethods) {
                 for (QuatPath path : {QuatPath::Shortest, QuatPath::LongWay}) {
                     for (double t : {0.0, 0.5, 0.73, 1.0}) {
-                        const Interpolated r = interpolate(m, Orientation(q), other, t, {AxisOrder::xyz(), path});
+                        const Interpolated r =
+                            interpolate(m, Orientation(q), other, t, {AxisOrder::xyz(), path});
                         ASSERT_TRUE(is_finite(r.matrix) && is_finite(r.quat)) << method_id(m);
                     }
                 }
@@ -120,7 +125,8 @@ TEST(Properties, AllMethodsAgreeWhenBothKeysTurnAboutOneAxisFromTheIdentity) {
         const double t = rnd.uniform(0, 1);
         const Interpolated s = interpolate(Method::Slerp, k0, k1, t);
         for (Method m : {Method::AxisAngleLerp, Method::ExpMapLerp}) {
-            ASSERT_TRUE(SameRotation(interpolate(m, k0, k1, t).quat, s.quat, 1e-13)) << method_id(m);
+            ASSERT_TRUE(SameRotation(interpolate(m, k0, k1, t).quat, s.quat, 1e-13))
+                << method_id(m);
         }
     }
 }

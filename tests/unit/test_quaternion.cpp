@@ -54,7 +54,8 @@ TEST(Quaternion, UnitEq2_28) {
 
 TEST(Quaternion, FromAxisAngleEq2_29) {
     const Quat q = to_quat(AxisAngle{{0, 0, 1}, Degrees(90)});
-    EXPECT_TRUE(SameRotation(q, Quat{std::cos(std::numbers::pi / 4), 0, 0, std::sin(std::numbers::pi / 4)}, 1e-16));
+    EXPECT_TRUE(SameRotation(
+        q, Quat{std::cos(std::numbers::pi / 4), 0, 0, std::sin(std::numbers::pi / 4)}, 1e-16));
     // 90 degrees about z takes x to y (counter-clockwise seen from +z).
     EXPECT_TRUE(VecNear(rotate(q, {1, 0, 0}), {0, 1, 0}, 1e-15));
     EXPECT_TRUE(MatNear(to_matrix(q), rotation_about(Axis::Z, Degrees(90)), 1e-15));
@@ -72,7 +73,8 @@ TEST(Quaternion, NegatedIsTheSameRotationEq2_30) {
         const Quat other = to_quat(AxisAngle{-aa.axis, Radians(-aa.angle.value)});
         ASSERT_TRUE(SameRotation(other, q, 1e-15));
         // Eq 2.30's other line: -q is QuatRot(360 - theta, -A).
-        const Quat other_way = to_quat(AxisAngle{-aa.axis, Radians(2 * std::numbers::pi - aa.angle.value)});
+        const Quat other_way =
+            to_quat(AxisAngle{-aa.axis, Radians(2 * std::numbers::pi - aa.angle.value)});
         ASSERT_LT(norm(other_way + canonical(q)), 1e-14);
         // canonical() picks one of the pair.
         ASSERT_EQ(canonical(q), canonical(-q));

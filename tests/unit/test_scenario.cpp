@@ -292,7 +292,8 @@ TEST(Scenario, WritingAndReadingBackGivesTheSameScenario) {
                                        "image": {"background": [0.123456789, 0, 1, 1]}, "t": [0.1, 0.7])"))};
     for (const std::string& name : preset_names())
         cases.push_back(*load_preset(name, kPresets));
-    cases.push_back(parses(R"({"roundoff": {"frames": 1234567, "frames_per_orbit": 17, "precision": "double",
+    cases.push_back(
+        parses(R"({"roundoff": {"frames": 1234567, "frames_per_orbit": 17, "precision": "double",
         "orthonormalize": true, "approaches": ["rebuild-from-angle"], "magnify": 2.5}, "frames": 4})"));
     // Random keys, computed in radians as the viewer's dragged ones are.
     test::Random rnd(77);
@@ -321,23 +322,30 @@ TEST(Scenario, ObserverFramingIsFitByDefaultAndFixedWhereAnAngleOfViewIsGiven) {
     EXPECT_EQ(Scenario{}.observer.framing, Framing::Fit);
     // An angle of view given is the angle used...
     EXPECT_EQ(parses(with_keys(R"("observer": {"fov_deg": 30})")).observer.framing, Framing::Fixed);
-    EXPECT_EQ(parses(with_keys(R"("observer": {"fov_axis": "vertical"})")).observer.framing, Framing::Fixed);
+    EXPECT_EQ(parses(with_keys(R"("observer": {"fov_axis": "vertical"})")).observer.framing,
+              Framing::Fixed);
     // ...unless framing is given too, before or after it in the file.
-    for (const char* observer : {R"("observer": {"framing": "fit", "fov_deg": 30})",
-                                 R"("observer": {"fov_deg": 30, "framing": "fit"})",
-                                 R"("observer": {"framing": "fit", "fov_axis": "vertical", "fov_deg": 30})"}) {
+    for (const char* observer :
+         {R"("observer": {"framing": "fit", "fov_deg": 30})",
+          R"("observer": {"fov_deg": 30, "framing": "fit"})",
+          R"("observer": {"framing": "fit", "fov_axis": "vertical", "fov_deg": 30})"}) {
         const Scenario s = parses(with_keys(observer));
         EXPECT_EQ(s.observer.framing, Framing::Fit) << observer;
         EXPECT_EQ(s.observer.fov_deg, 30) << observer;
     }
-    EXPECT_EQ(parses(with_keys(R"("observer": {"framing": "fixed"})")).observer.framing, Framing::Fixed);
-    // Written always (exports write fov_deg, which alone would read as fixed), and read back the same.
-    for (const char* observer : {R"("observer": {"framing": "fit"})", R"("observer": {"framing": "fixed"})",
-                                 R"("observer": {"fov_deg": 30})"}) {
+    EXPECT_EQ(parses(with_keys(R"("observer": {"framing": "fixed"})")).observer.framing,
+              Framing::Fixed);
+    // Written always (exports write fov_deg, which alone would read as fixed), and read back the
+    // same.
+    for (const char* observer :
+         {R"("observer": {"framing": "fit"})", R"("observer": {"framing": "fixed"})",
+          R"("observer": {"fov_deg": 30})"}) {
         const Scenario s = parses(with_keys(observer));
         const std::string json = to_json(s);
-        EXPECT_NE(json.find(s.observer.framing == Framing::Fit ? R"("framing": "fit")" : R"("framing": "fixed")"),
-                  std::string::npos) << json;
+        EXPECT_NE(json.find(s.observer.framing == Framing::Fit ? R"("framing": "fit")"
+                                                               : R"("framing": "fixed")"),
+                  std::string::npos)
+            << json;
         auto back = parse_scenario(json, "exported.json", "");
         ASSERT_TRUE(back.ok()) << back.error().message;
         EXPECT_TRUE(*back == s) << observer;
@@ -369,18 +377,22 @@ TEST(ScenarioOverrides, ABatchChecksTheRulesBetweenFieldsOnceEveryOverrideIsIn) 
     // saying what disagrees at the end; the scenario unchanged.
     Scenario s;
     const Scenario before = s;
-    auto r = apply_overrides(s, {{"layout", "single", "--layout single"}, {"methods", "slerp,fixed", ""}});
+    auto r = apply_overrides(
+        s, {{"layout", "single", "--layout single"}, {"methods", "slerp,fixed", ""}});
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.error().message, "--layout single: single shows one method, but methods lists 2");
     EXPECT_TRUE(s == before);
     // A stretch that agreed again starts over: near=200 alone, after far=500.
-    r = apply_overrides(s, {{"observer.near", "200", ""}, {"observer.far", "500", ""}, {"observer.far", "150", ""}});
+    r = apply_overrides(
+        s,
+        {{"observer.near", "200", ""}, {"observer.far", "500", ""}, {"observer.far", "150", ""}});
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.error().message, "--set observer.far: far (150) must be greater than near (200)");
     // A bad value is refused at once, named as typed.
     r = apply_overrides(s, {{"size", "100000x100000", "--size 100000x100000"}});
     ASSERT_FALSE(r.ok());
-    EXPECT_EQ(r.error().message, "--size 100000x100000: width: 100000 is out of range (must be in [16, 8192])");
+    EXPECT_EQ(r.error().message,
+              "--size 100000x100000: width: 100000 is out of range (must be in [16, 8192])");
     EXPECT_FALSE(parse_override("badkey").ok());
     auto o = parse_override("observer.fov_deg=30");
     ASSERT_TRUE(o.ok());
@@ -418,10 +430,11 @@ TEST(Scenario, TheExportedFileIsReadable) {
 // ---- errors, with their exact messages --------------------------------------------------
 
 TEST(ScenarioErrors, UnknownFieldsNameThePathAndTheValidFields) {
-    EXPECT_EQ(fails(with_keys(R"("colour": 1)")),
-              "s.json: $.colour: unknown field (valid: name, description, model, keys, methods, curves, "
-              "order, long_way, t, "
-              "frames, layout, observer, observer_arc, image, overlays, lighting, golden, roundoff)");
+    EXPECT_EQ(
+        fails(with_keys(R"("colour": 1)")),
+        "s.json: $.colour: unknown field (valid: name, description, model, keys, methods, curves, "
+        "order, long_way, t, "
+        "frames, layout, observer, observer_arc, image, overlays, lighting, golden, roundoff)");
     EXPECT_EQ(fails(with_keys(R"("observer": {"fov": 30})")),
               "s.json: $.observer.fov: unknown field (valid: eye, coi, up, tilt_deg, fov_deg, "
               "fov_axis, framing, near, far)");
@@ -514,7 +527,9 @@ TEST(ScenarioErrors, BadOrientationSpecsCarryTheSpecParsersMessage) {
 }
 
 TEST(ScenarioErrors, MissingKeys) {
-    EXPECT_EQ(fails("{}"), "s.json: $.keys: required ({\"from\": SPEC, \"to\": SPEC}, or [{\"time\": T, \"spec\": SPEC}, ...])");
+    EXPECT_EQ(fails("{}"),
+              "s.json: $.keys: required ({\"from\": SPEC, \"to\": SPEC}, or [{\"time\": T, "
+              "\"spec\": SPEC}, ...])");
     EXPECT_EQ(fails(R"({"keys": {"from": "quat:1,0,0,0"}})"),
               "s.json: $.keys.to: required (an orientation spec)");
     EXPECT_EQ(fails(R"({"keys": {"to": "quat:1,0,0,0"}})"),
@@ -578,7 +593,8 @@ TEST(ScenarioErrors, UnknownNamesListTheValidOnes) {
               "matrix-ortho, euler, nlerp)");
     EXPECT_EQ(fails(with_keys(R"("methods": ["slerp", "fixed", "slerp"])")),
               "s.json: $.methods[2]: 'slerp' is listed twice");
-    EXPECT_EQ(fails(with_keys(R"("methods": [])")), "s.json: $.methods: needs at least one method (or a curve in curves)");
+    EXPECT_EQ(fails(with_keys(R"("methods": [])")),
+              "s.json: $.methods: needs at least one method (or a curve in curves)");
     EXPECT_EQ(fails(with_keys(R"("methods": ["all"])")),
               "s.json: $.methods[0]: \"all\" stands alone, not in a list with other ids");
     EXPECT_EQ(
@@ -776,7 +792,8 @@ TEST(ScenarioOverrides, LabelSizeAndColourTakeAutoAndRefuseNonsense) {
     EXPECT_EQ(override_fails("overlays.label_size", "3"),
               "--set overlays.label_size: 3 is out of range (must be in [4, 400])");
     EXPECT_EQ(override_fails("overlays.label_size", "big"),
-              "--set overlays.label_size: 'big' is not a size: expected pixels (\"12\" or \"12px\") or points (\"9pt\")");
+              "--set overlays.label_size: 'big' is not a size: expected pixels (\"12\" or "
+              "\"12px\") or points (\"9pt\")");
     EXPECT_NE(override_fails("overlays.label_color", "red").find("or \"auto\""), std::string::npos);
     EXPECT_EQ(override_fails("overlays.line_width", "0.1"),
               "--set overlays.line_width: 0.1 is out of range (must be in [0.5, 64])");
@@ -791,12 +808,14 @@ TEST(ScenarioOverrides, LabelSizeAndColourTakeAutoAndRefuseNonsense) {
     t.overlays.label_color = Rgba{0.2, 0.4, 0.6, 1};
     EXPECT_EQ(parses(to_json(t)).overlays, t.overlays);
     EXPECT_EQ(fails(with_keys(R"("overlays": {"label_size": "16"})")),
-              "s.json: $.overlays.label_size: expected pixels (a number), a size in points (\"9pt\") or null, got '16'");
+              "s.json: $.overlays.label_size: expected pixels (a number), a size in points "
+              "(\"9pt\") or null, got '16'");
 }
 
 TEST(ScenarioOverrides, SizesInPointsAreDrawnAtTheImagesDpi) {
     // In a file: "9pt" with image.dpi; written back as typed.
-    Scenario s = parses(with_keys(R"("image": {"dpi": 300}, "overlays": {"label_size": "9pt", "line_width": "0.75 pt"})"));
+    Scenario s = parses(with_keys(
+        R"("image": {"dpi": 300}, "overlays": {"label_size": "9pt", "line_width": "0.75 pt"})"));
     EXPECT_EQ(s.image.dpi, 300.0);
     EXPECT_EQ(s.overlays.label_size, 9.0);
     EXPECT_EQ(s.overlays.label_size_unit, SizeUnit::Points);
@@ -821,22 +840,27 @@ TEST(ScenarioOverrides, SizesInPointsAreDrawnAtTheImagesDpi) {
     EXPECT_EQ(s.overlays.label_size_unit, SizeUnit::Pixels);
     // Points need a dpi, and must come to a size the pixels allow.
     EXPECT_EQ(fails(with_keys(R"("overlays": {"label_size": "9pt"})")),
-              "s.json: $.overlays.label_size: 9pt is in points, which needs image.dpi (the print resolution, e.g. 300; attitude shot --dpi sets it)");
+              "s.json: $.overlays.label_size: 9pt is in points, which needs image.dpi (the print "
+              "resolution, e.g. 300; attitude shot --dpi sets it)");
     EXPECT_EQ(fails(with_keys(R"("image": {"dpi": 72}, "overlays": {"line_width": "0.25pt"})")),
-              "s.json: $.overlays.line_width: 0.25pt at 72 dpi is 0.25 pixels, out of range (must be in [0.5, 64])");
+              "s.json: $.overlays.line_width: 0.25pt at 72 dpi is 0.25 pixels, out of range (must "
+              "be in [0.5, 64])");
     // On the command line the check waits for every override (the dpi may come after).
     Scenario later = s;
     ASSERT_TRUE(apply_override(later, "image.dpi=null"));
     ASSERT_TRUE(apply_override(later, "overlays.label_size=9pt"));
     EXPECT_EQ(check_complete(later).error().message,
-              "overlays.label_size: 9pt is in points, which needs image.dpi (the print resolution, e.g. 300; attitude shot --dpi sets it)");
+              "overlays.label_size: 9pt is in points, which needs image.dpi (the print resolution, "
+              "e.g. 300; attitude shot --dpi sets it)");
     ASSERT_TRUE(apply_override(later, "image.dpi=150"));
     EXPECT_TRUE(check_complete(later));
     EXPECT_EQ(override_fails("overlays.label_size", "0pt"),
               "--set overlays.label_size: 0 is out of range (must be in (0, 1000]) (points)");
     EXPECT_EQ(override_fails("overlays.label_size", "9em"),
-              "--set overlays.label_size: '9em' is not a size: expected pixels (\"12\" or \"12px\") or points (\"9pt\")");
-    EXPECT_EQ(override_fails("image.dpi", "0"), "--set image.dpi: 0 is out of range (must be in (0, 100000])");
+              "--set overlays.label_size: '9em' is not a size: expected pixels (\"12\" or "
+              "\"12px\") or points (\"9pt\")");
+    EXPECT_EQ(override_fails("image.dpi", "0"),
+              "--set image.dpi: 0 is out of range (must be in (0, 100000])");
 }
 
 TEST(ScenarioOverrides, BadValuesUseTheFilesRulesAndNameTheKey) {
@@ -899,15 +923,23 @@ TEST(ScenarioOverrides, BadValuesUseTheFilesRulesAndNameTheKey) {
 // UTF-8 JSON, so an override must be UTF-8 too; well-formed text of any
 // script is taken as it is.
 TEST(ScenarioOverrides, TextMustBeUtf8) {
-    EXPECT_EQ(override_fails("description", "sel\xf6" "aient"),
-              "--set description: not UTF-8 text (byte 4 of the value cannot start or continue a character there)");
+    EXPECT_EQ(override_fails("description",
+                             "sel\xf6"
+                             "aient"),
+              "--set description: not UTF-8 text (byte 4 of the value cannot start or continue a "
+              "character there)");
     EXPECT_EQ(override_fails("name", "\xc0\xaf"),  // an overlong '/'
-              "--set name: not UTF-8 text (byte 1 of the value cannot start or continue a character there)");
+              "--set name: not UTF-8 text (byte 1 of the value cannot start or continue a "
+              "character there)");
     EXPECT_EQ(override_fails("model.path", "a\xed\xa0\x80.glb"),  // a UTF-16 surrogate
-              "--set model.path: not UTF-8 text (byte 2 of the value cannot start or continue a character there)");
+              "--set model.path: not UTF-8 text (byte 2 of the value cannot start or continue a "
+              "character there)");
     EXPECT_EQ(override_fails("layout", "row\xe2\x82"),  // cut short
-              "--set layout: not UTF-8 text (byte 4 of the value cannot start or continue a character there)");
-    const Scenario s = overridden(bundled_comparison(), "description", "Gimbal lock \xe2\x80\x94 Kardanische Sperre, \xe4\xb8\x87\xe5\x90\x91\xe9\x94\x81 \xf0\x9f\x9b\xa9");
+              "--set layout: not UTF-8 text (byte 4 of the value cannot start or continue a "
+              "character there)");
+    const Scenario s = overridden(bundled_comparison(), "description",
+                                  "Gimbal lock \xe2\x80\x94 Kardanische Sperre, "
+                                  "\xe4\xb8\x87\xe5\x90\x91\xe9\x94\x81 \xf0\x9f\x9b\xa9");
     auto back = parse_scenario(to_json(s), "written.json", "");
     ASSERT_TRUE(back.ok()) << back.error().message;
     EXPECT_EQ(back->description, s.description);
@@ -915,16 +947,18 @@ TEST(ScenarioOverrides, TextMustBeUtf8) {
 }
 
 TEST(ScenarioOverrides, UnknownKeysListTheValidOnes) {
-    EXPECT_EQ(override_fails("observer.fov", "30"),
-              "--set observer.fov: unknown key (valid: observer.eye, observer.coi, observer.up, "
-              "observer.tilt_deg, "
-              "observer.fov_deg, observer.fov_axis, observer.framing, observer.near, observer.far)");
-    EXPECT_EQ(override_fails("colour", "red"),
-              "--set colour: unknown key (valid: name, description, model.*, keys.*, methods, curves, "
-              "order, long_way, t, "
-              "frames, layout, observer.*, observer_arc.*, image.*, overlays.*, lighting.*, "
-              "golden.*, roundoff.*, background, "
-              "size)");
+    EXPECT_EQ(
+        override_fails("observer.fov", "30"),
+        "--set observer.fov: unknown key (valid: observer.eye, observer.coi, observer.up, "
+        "observer.tilt_deg, "
+        "observer.fov_deg, observer.fov_axis, observer.framing, observer.near, observer.far)");
+    EXPECT_EQ(
+        override_fails("colour", "red"),
+        "--set colour: unknown key (valid: name, description, model.*, keys.*, methods, curves, "
+        "order, long_way, t, "
+        "frames, layout, observer.*, observer_arc.*, image.*, overlays.*, lighting.*, "
+        "golden.*, roundoff.*, background, "
+        "size)");
     EXPECT_EQ(
         override_fails("image", "640"),
         "--set image: is a group of settings; set one of image.width, image.height, image.samples, "
@@ -953,7 +987,8 @@ TEST(ScenarioOverrides, EveryListedKeyIsAccepted) {
     }
 }
 
-// ---- the round-off experiment (section 2.1.8) ----------------------------------------------------
+// ---- the round-off experiment (section 2.1.8)
+// ----------------------------------------------------
 
 TEST(ScenarioRoundoff, AnEmptySectionGetsEveryDefaultAndNeedsNoKeys) {
     const Scenario plain = parses(with_keys());
@@ -964,9 +999,10 @@ TEST(ScenarioRoundoff, AnEmptySectionGetsEveryDefaultAndNeedsNoKeys) {
     EXPECT_EQ(s.roundoff->frames_per_orbit, 360);
     EXPECT_EQ(s.roundoff->precision, RoundoffPrecision::Float);
     EXPECT_FALSE(s.roundoff->orthonormalize);
-    EXPECT_EQ(s.roundoff->approaches,
-              (std::vector<OrbitApproach>{OrbitApproach::TransformPoints, OrbitApproach::UpdateMatrix,
-                                          OrbitApproach::RebuildFromAngle}));
+    EXPECT_EQ(
+        s.roundoff->approaches,
+        (std::vector<OrbitApproach>{OrbitApproach::TransformPoints, OrbitApproach::UpdateMatrix,
+                                    OrbitApproach::RebuildFromAngle}));
     EXPECT_EQ(s.roundoff->magnify, 100);
     // The identity stands in for the keys, so every renderer's frame is defined.
     ASSERT_TRUE(s.keys.from && s.keys.to);
@@ -976,28 +1012,32 @@ TEST(ScenarioRoundoff, AnEmptySectionGetsEveryDefaultAndNeedsNoKeys) {
     EXPECT_EQ(to_spec(*parses(with_keys(R"("roundoff": {})")).keys.from), "fixed:xyz:0,90,0");
     EXPECT_EQ(fails(R"({"roundoff": {}, "keys": {"from": "quat:1,0,0,0"}})"),
               "s.json: $.keys.to: required (an orientation spec)");
-    EXPECT_FALSE(parses(R"({"roundoff": null, "keys": {"from": "quat:1,0,0,0", "to": "quat:1,0,0,0"}})").roundoff);
+    EXPECT_FALSE(
+        parses(R"({"roundoff": null, "keys": {"from": "quat:1,0,0,0", "to": "quat:1,0,0,0"}})")
+            .roundoff);
 }
 
 TEST(ScenarioRoundoff, EveryFieldIsRead) {
-    const Scenario s = parses(R"({"roundoff": {"frames": 2e6, "frames_per_orbit": 1000, "precision": "double",
+    const Scenario s =
+        parses(R"({"roundoff": {"frames": 2e6, "frames_per_orbit": 1000, "precision": "double",
         "orthonormalize": true, "approaches": ["rebuild-from-angle", "update-matrix"], "magnify": 1}})");
     ASSERT_TRUE(s.roundoff);
     EXPECT_EQ(s.roundoff->frames, 2000000);
     EXPECT_EQ(s.roundoff->frames_per_orbit, 1000);
     EXPECT_EQ(s.roundoff->precision, RoundoffPrecision::Double);
     EXPECT_TRUE(s.roundoff->orthonormalize);
-    EXPECT_EQ(s.roundoff->approaches,
-              (std::vector<OrbitApproach>{OrbitApproach::RebuildFromAngle, OrbitApproach::UpdateMatrix}));
+    EXPECT_EQ(s.roundoff->approaches, (std::vector<OrbitApproach>{OrbitApproach::RebuildFromAngle,
+                                                                  OrbitApproach::UpdateMatrix}));
     EXPECT_EQ(s.roundoff->magnify, 1);
     EXPECT_EQ(approach_id(OrbitApproach::TransformPoints), "transform-points");
     EXPECT_EQ(precision_id(RoundoffPrecision::Double), "double");
 }
 
 TEST(ScenarioRoundoff, BadValuesNameTheirPath) {
-    EXPECT_EQ(fails(R"({"roundoff": {"frame": 10}})"),
-              "s.json: $.roundoff.frame: unknown field (valid: frames, frames_per_orbit, precision, "
-              "orthonormalize, approaches, magnify)");
+    EXPECT_EQ(
+        fails(R"({"roundoff": {"frame": 10}})"),
+        "s.json: $.roundoff.frame: unknown field (valid: frames, frames_per_orbit, precision, "
+        "orthonormalize, approaches, magnify)");
     EXPECT_EQ(fails(R"({"roundoff": {"frames": 0}})"),
               "s.json: $.roundoff.frames: 0 is out of range (must be in [1, 1e+07])");
     EXPECT_EQ(fails(R"({"roundoff": {"frames": 20000000}})"),
@@ -1023,7 +1063,8 @@ TEST(ScenarioRoundoff, BadValuesNameTheirPath) {
               "s.json: $.roundoff.magnify: 0.5 is out of range (must be in [1, 1e+12])");
     EXPECT_EQ(fails(R"({"roundoff": {"orthonormalize": 1}})"),
               "s.json: $.roundoff.orthonormalize: expected true or false, got a number");
-    EXPECT_EQ(fails(R"({"roundoff": [1]})"), "s.json: $.roundoff: expected an object, got an array");
+    EXPECT_EQ(fails(R"({"roundoff": [1]})"),
+              "s.json: $.roundoff: expected an object, got an array");
 }
 
 TEST(ScenarioRoundoff, OverridesCreateChangeAndRemoveTheSection) {
@@ -1033,8 +1074,9 @@ TEST(ScenarioRoundoff, OverridesCreateChangeAndRemoveTheSection) {
     EXPECT_EQ(s.roundoff->precision, RoundoffPrecision::Float);  // the others at their defaults
     EXPECT_TRUE(check_complete(s).ok()) << "a round-off scenario needs no keys";
     s = overridden(s, "roundoff.approaches", "update-matrix, rebuild-from-angle");
-    EXPECT_EQ(s.roundoff->approaches,
-              (std::vector<OrbitApproach>{OrbitApproach::UpdateMatrix, OrbitApproach::RebuildFromAngle}));
+    EXPECT_EQ(
+        s.roundoff->approaches,
+        (std::vector<OrbitApproach>{OrbitApproach::UpdateMatrix, OrbitApproach::RebuildFromAngle}));
     s = overridden(s, "roundoff.precision", "double");
     s = overridden(s, "roundoff.orthonormalize", "true");
     s = overridden(s, "roundoff.magnify", "1e6");
@@ -1044,17 +1086,21 @@ TEST(ScenarioRoundoff, OverridesCreateChangeAndRemoveTheSection) {
     EXPECT_EQ(s.roundoff->magnify, 1e6);
     EXPECT_EQ(s.roundoff->frames_per_orbit, 90);
     EXPECT_EQ(override_fails("roundoff.approaches", "update-matrix,spin", s),
-              "--set roundoff.approaches: unknown approach 'spin' (valid: transform-points, update-matrix, "
+              "--set roundoff.approaches: unknown approach 'spin' (valid: transform-points, "
+              "update-matrix, "
               "rebuild-from-angle)");
     EXPECT_EQ(override_fails("roundoff.frames", "1e8", s),
               "--set roundoff.frames: 1e+08 is out of range (must be in [1, 1e+07])");
     EXPECT_EQ(override_fails("roundoff", "off", s),
-              "--set roundoff: expected none (to remove the round-off experiment); set it with roundoff.frames, "
-              "roundoff.frames_per_orbit, roundoff.precision, roundoff.orthonormalize, roundoff.approaches, "
+              "--set roundoff: expected none (to remove the round-off experiment); set it with "
+              "roundoff.frames, "
+              "roundoff.frames_per_orbit, roundoff.precision, roundoff.orthonormalize, "
+              "roundoff.approaches, "
               "roundoff.magnify");
-    EXPECT_EQ(override_fails("roundoff.speed", "2", s),
-              "--set roundoff.speed: unknown key (valid: roundoff.frames, roundoff.frames_per_orbit, "
-              "roundoff.precision, roundoff.orthonormalize, roundoff.approaches, roundoff.magnify)");
+    EXPECT_EQ(
+        override_fails("roundoff.speed", "2", s),
+        "--set roundoff.speed: unknown key (valid: roundoff.frames, roundoff.frames_per_orbit, "
+        "roundoff.precision, roundoff.orthonormalize, roundoff.approaches, roundoff.magnify)");
     s = overridden(s, "roundoff", "none");
     EXPECT_FALSE(s.roundoff);
     EXPECT_FALSE(check_complete(s).ok()) << "without the experiment the keys are needed again";
@@ -1066,7 +1112,8 @@ TEST(ScenarioRoundoff, EachImageIsASimulatedFrameCount) {
     s = overridden(s, "frames", "5");
     EXPECT_EQ(roundoff_frames(s), (std::vector<long>{0, 250, 500, 750, 1000}));
     s = overridden(s, "roundoff.frames", "7");
-    EXPECT_EQ(roundoff_frames(s), (std::vector<long>{0, 2, 4, 5, 7}));  // rounded, half away from zero
+    EXPECT_EQ(roundoff_frames(s),
+              (std::vector<long>{0, 2, 4, 5, 7}));  // rounded, half away from zero
     EXPECT_TRUE(roundoff_frames(parses(with_keys())).empty());
 }
 
@@ -1080,8 +1127,10 @@ TEST(ScenarioRoundoff, ThePresetIsTheChaptersExperiment) {
     EXPECT_EQ(r.roundoff->approaches, Scenario::Roundoff{}.approaches);
     EXPECT_FALSE(r.frames);
     const std::string text = to_json(r);
-    EXPECT_NE(text.find("\"approaches\": [\"transform-points\", \"update-matrix\", \"rebuild-from-angle\"]"),
-              std::string::npos)
+    EXPECT_NE(
+        text.find(
+            "\"approaches\": [\"transform-points\", \"update-matrix\", \"rebuild-from-angle\"]"),
+        std::string::npos)
         << text;
     EXPECT_NE(to_json(Scenario{}).find("\"roundoff\": null"), std::string::npos);
 }

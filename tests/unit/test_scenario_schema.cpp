@@ -26,7 +26,9 @@ std::string read(const std::string& relative) {
 std::vector<std::string> table_fields() {
     std::vector<std::string> out;
     for (const std::string& key : override_keys()) {
-        if (key == "keys" || key == "observer_arc" || key == "roundoff" || key == "background" || key == "size") continue;
+        if (key == "keys" || key == "observer_arc" || key == "roundoff" || key == "background" ||
+            key == "size")
+            continue;
         out.push_back(key);
     }
     return out;
@@ -37,8 +39,10 @@ TEST(ScenarioSchema, EveryFieldIsInTheFuzzDictionary) {
     ASSERT_FALSE(dict.empty());
     for (const std::string& key : table_fields()) {
         const std::string leaf = key.substr(key.rfind('.') + 1);
-        EXPECT_NE(dict.find("\"" + key + "=\""), std::string::npos) << key << ": its --set spelling";
-        EXPECT_NE(dict.find("\"\\\"" + leaf + "\\\":\""), std::string::npos) << key << ": its JSON name";
+        EXPECT_NE(dict.find("\"" + key + "=\""), std::string::npos)
+            << key << ": its --set spelling";
+        EXPECT_NE(dict.find("\"\\\"" + leaf + "\\\":\""), std::string::npos)
+            << key << ": its JSON name";
     }
 }
 
@@ -47,7 +51,8 @@ TEST(ScenarioSchema, EveryFieldHasARowInDocsScenarios) {
     ASSERT_FALSE(doc.empty());
     for (const std::string& key : table_fields()) {
         // A row of the field table starts "| `KEY`" (or lists it after a comma).
-        const bool row = doc.find("| `" + key + "`") != std::string::npos || doc.find(", `" + key + "` |") != std::string::npos;
+        const bool row = doc.find("| `" + key + "`") != std::string::npos ||
+                         doc.find(", `" + key + "` |") != std::string::npos;
         EXPECT_TRUE(row) << key << " has no row in docs/scenarios.md";
     }
 }

@@ -25,28 +25,34 @@ constexpr SequenceMethod kCatmullRom{Curve::FixedCatmullRom};
 
 std::vector<SequenceMethod> every_method() {
     std::vector<SequenceMethod> all;
-    for (Method m : kAllMethods) all.push_back({Curve::Piecewise, m});
-    for (Curve c : kCurves) all.push_back({c});
+    for (Method m : kAllMethods)
+        all.push_back({Curve::Piecewise, m});
+    for (Curve c : kCurves)
+        all.push_back({c});
     return all;
 }
 
 // n random keys; times random increasing from `start` (evenly spaced when
 // `even`), consecutive keys at most `max_step` radians apart so that the
 // curves are well away from their 180-degree ambiguities.
-std::vector<Keyframe> random_keys(Random& rng, int n, bool even, double start = 0.0, double max_step = 2.0) {
+std::vector<Keyframe> random_keys(Random& rng, int n, bool even, double start = 0.0,
+                                  double max_step = 2.0) {
     std::vector<Keyframe> keys;
     double t = start;
     Quat q = rng.rotation();
     for (int i = 0; i < n; ++i) {
         keys.push_back({t, Orientation(q)});
         t += even ? 0.5 : rng.uniform(0.2, 2.0);
-        const Quat step = to_quat(AxisAngle{rng.unit_vector(), Radians(rng.uniform(0.05, max_step))});
+        const Quat step =
+            to_quat(AxisAngle{rng.unit_vector(), Radians(rng.uniform(0.05, max_step))});
         q = step * q;
     }
     return keys;
 }
 
-double relative_difference(Vec3 a, Vec3 b) { return length(a - b) / std::max(1.0, std::max(length(a), length(b))); }
+double relative_difference(Vec3 a, Vec3 b) {
+    return length(a - b) / std::max(1.0, std::max(length(a), length(b)));
+}
 
 TEST(SequenceRefusals, NameTheKeyAtFault) {
     std::vector<Keyframe> keys{{0.0, Orientation()}};
@@ -54,15 +60,18 @@ TEST(SequenceRefusals, NameTheKeyAtFault) {
     keys.push_back({1.0, Orientation()});
     EXPECT_EQ(sequence_problem(keys), "");
     keys.push_back({1.0, Orientation()});
-    EXPECT_EQ(sequence_problem(keys), "key 2: its time is not after key 1's (times must increase strictly)");
+    EXPECT_EQ(sequence_problem(keys),
+              "key 2: its time is not after key 1's (times must increase strictly)");
     keys.back().time = 0.5;
-    EXPECT_EQ(sequence_problem(keys), "key 2: its time is not after key 1's (times must increase strictly)");
+    EXPECT_EQ(sequence_problem(keys),
+              "key 2: its time is not after key 1's (times must increase strictly)");
     keys.back().time = std::nan("");
     EXPECT_EQ(sequence_problem(keys), "key 2: its time is not a finite number");
     keys.back().time = std::numeric_limits<double>::infinity();
     EXPECT_EQ(sequence_problem(keys), "key 2: its time is not a finite number");
     keys.back().time = 1.0 + 1e-15;
-    EXPECT_EQ(sequence_problem(keys), "key 2: its time is too close to key 1's to tell the segment apart");
+    EXPECT_EQ(sequence_problem(keys),
+              "key 2: its time is too close to key 1's to tell the segment apart");
 }
 
 TEST(SequenceIds, EveryMethodAndCurveReadsBack) {
@@ -97,7 +106,8 @@ TEST(SequenceProperties, EveryCurvePassesThroughItsKeysWithUnitQuaternions) {
         const auto keys = random_keys(rng, n, trial % 2 == 0);
         const Sequence s(keys, {rng.order(), QuatPath::Shortest});
         for (const SequenceMethod m : every_method()) {
-            if (m == SequenceMethod{Curve::Piecewise, Method::MatrixLerp}) continue;  // not a rotation between keys
+            if (m == SequenceMethod{Curve::Piecewise, Method::MatrixLerp})
+                continue;  // not a rotation between keys
             for (int i = 0; i < n; ++i) {
                 const SequenceSample at = s.sample(m, keys[i].time);
                 ASSERT_TRUE(SameRotation(at.result.quat, keys[i].key.quat(), 1e-12))
@@ -124,7 +134,8 @@ TEST(SequenceProperties, TwoKeysGiveTheTwoKeyMethods) {
     Random rng(7);
     for (int trial = 0; trial < 200; ++trial) {
         const Orientation k0 = rng.key(), k1 = rng.key();
-        const InterpolationOptions options{rng.order(), trial % 3 == 0 ? QuatPath::LongWay : QuatPath::Shortest};
+        const InterpolationOptions options{rng.order(),
+                                           trial % 3 == 0 ? QuatPath::LongWay : QuatPath::Shortest};
         const Sequence s({{2.0, k0}, {5.0, k1}}, options);
         for (double u : {0.0, 0.1, 0.5, 0.77, 1.0}) {
             for (Method m : kAllMethods) {
@@ -134,12 +145,14 @@ TEST(SequenceProperties, TwoKeysGiveTheTwoKeyMethods) {
             }
             const Quat slerped = interpolate(Method::Slerp, k0, k1, u, options).quat;
             for (const SequenceMethod m : {kBezier, kSquad, kSpline}) {
-                if (m == kSpline && options.path == QuatPath::LongWay) continue;  // the spline has no long way
+                if (m == kSpline && options.path == QuatPath::LongWay)
+                    continue;  // the spline has no long way
                 ASSERT_TRUE(SameRotation(s.sample(m, 2.0 + 3.0 * u).result.quat, slerped, 1e-9))
                     << sequence_method_id(m) << " u " << u << " trial " << trial;
             }
             if (options.path == QuatPath::Shortest) {
-                ASSERT_TRUE(SameRotation(s.sample({Curve::GltfLinear}, 2.0 + 3.0 * u).result.quat, slerped, 1e-12));
+                ASSERT_TRUE(SameRotation(s.sample({Curve::GltfLinear}, 2.0 + 3.0 * u).result.quat,
+                                         slerped, 1e-12));
             }
         }
     }
@@ -153,12 +166,14 @@ TEST(SequenceProperties, PiecewiseSlerpTurnsAtAConstantRateAndJumpsAtKeys) {
     for (int trial = 0; trial < 200; ++trial) {
         const auto keys = random_keys(rng, 3, false);
         const Sequence s(keys);
-        const SequenceSample a = s.sample(kSlerp, keys[0].time + 0.3 * (keys[1].time - keys[0].time));
+        const SequenceSample a =
+            s.sample(kSlerp, keys[0].time + 0.3 * (keys[1].time - keys[0].time));
         EXPECT_EQ(a.derivative, Derivative::Analytic);
         // Differences of the same curve, by the nlerp-free route of a piecewise
         // method that is sampled numerically (slerp through interpolate()).
         const double h = 1e-6, t = a.time;
-        const Quat qp = s.sample(kSlerp, t + h).result.quat, qm = s.sample(kSlerp, t - h).result.quat;
+        const Quat qp = s.sample(kSlerp, t + h).result.quat,
+                   qm = s.sample(kSlerp, t - h).result.quat;
         const Quat dq = (1.0 / (2 * h)) * (qp - (dot(qm, qp) < 0 ? -1.0 : 1.0) * qm);
         const Vec3 numeric = 2.0 * (dq * conjugate(a.result.quat)).vector();
         ASSERT_LT(relative_difference(a.angular_velocity, numeric), 1e-7);
@@ -178,11 +193,13 @@ TEST(SequenceProperties, BezierSlerpAndSquadAreC1OnEvenlySpacedKeys) {
         const Sequence s(random_keys(rng, n, true));
         for (const SequenceMethod m : {kBezier, kSquad}) {
             for (int i = 1; i + 1 < n; ++i) {
-                const Vec3 left = s.sample_segment(m, static_cast<std::size_t>(i - 1), 1.0).angular_velocity;
-                const Vec3 right = s.sample_segment(m, static_cast<std::size_t>(i), 0.0).angular_velocity;
+                const Vec3 left =
+                    s.sample_segment(m, static_cast<std::size_t>(i - 1), 1.0).angular_velocity;
+                const Vec3 right =
+                    s.sample_segment(m, static_cast<std::size_t>(i), 0.0).angular_velocity;
                 ASSERT_LT(relative_difference(left, right), 1e-9)
-                    << sequence_method_id(m) << " key " << i << "\n left " << test::str(left) << "\n right "
-                    << test::str(right);
+                    << sequence_method_id(m) << " key " << i << "\n left " << test::str(left)
+                    << "\n right " << test::str(right);
             }
         }
     }
@@ -216,12 +233,16 @@ TEST(SequenceProperties, RotationSplineIsC2OnAnySpacing) {
         const Sequence s(keys);
         EXPECT_LT(s.spline_iterations(), 20);
         for (int i = 1; i + 1 < n; ++i) {
-            const SequenceSample left = s.sample_segment(kSpline, static_cast<std::size_t>(i - 1), 1.0);
-            const SequenceSample right = s.sample_segment(kSpline, static_cast<std::size_t>(i), 0.0);
-            ASSERT_LT(relative_difference(left.angular_velocity, right.angular_velocity), 1e-12) << "key " << i;
-            ASSERT_LT(relative_difference(left.angular_acceleration, right.angular_acceleration), 1e-9)
-                << "key " << i << " of " << n << "\n left " << test::str(left.angular_acceleration) << "\n right "
-                << test::str(right.angular_acceleration);
+            const SequenceSample left =
+                s.sample_segment(kSpline, static_cast<std::size_t>(i - 1), 1.0);
+            const SequenceSample right =
+                s.sample_segment(kSpline, static_cast<std::size_t>(i), 0.0);
+            ASSERT_LT(relative_difference(left.angular_velocity, right.angular_velocity), 1e-12)
+                << "key " << i;
+            ASSERT_LT(relative_difference(left.angular_acceleration, right.angular_acceleration),
+                      1e-9)
+                << "key " << i << " of " << n << "\n left " << test::str(left.angular_acceleration)
+                << "\n right " << test::str(right.angular_acceleration);
         }
         // Against central differences of the curve itself (a different route:
         // quaternions, not the J_r algebra).
@@ -237,13 +258,19 @@ TEST(SequenceProperties, RotationSplineIsC2OnAnySpacing) {
         if (x.u < 1e-3 || x.u > 1 - 1e-3) continue;  // sample_segment clamps u to [0, 1]
         const Quat d1 = (1.0 / (2 * h)) * (q_at(h) - q_at(-h));
         const Quat d2 = (1.0 / (h * h)) * (q_at(h) - 2.0 * x.result.quat + q_at(-h));
-        ASSERT_LT(relative_difference(x.angular_velocity, 2.0 * (d1 * conjugate(x.result.quat)).vector()), 1e-6);
-        ASSERT_LT(relative_difference(x.angular_acceleration, 2.0 * (d2 * conjugate(x.result.quat)).vector()), 1e-5);
+        ASSERT_LT(
+            relative_difference(x.angular_velocity, 2.0 * (d1 * conjugate(x.result.quat)).vector()),
+            1e-6);
+        ASSERT_LT(relative_difference(x.angular_acceleration,
+                                      2.0 * (d2 * conjugate(x.result.quat)).vector()),
+                  1e-5);
         // End rates (SPEC section 9), in the world frame.
         const Vec3 first = s.sample(kSpline, keys[0].time).angular_velocity;
         const Quat q01 = s.quats()[1] * conjugate(s.quats()[0]);
-        const Vec3 world_rv = 2.0 * std::atan2(length(q01.vector()), q01.w) / length(q01.vector()) * q01.vector();
-        ASSERT_LT(relative_difference(first, (1.0 / (keys[1].time - keys[0].time)) * world_rv), 1e-12);
+        const Vec3 world_rv =
+            2.0 * std::atan2(length(q01.vector()), q01.w) / length(q01.vector()) * q01.vector();
+        ASSERT_LT(relative_difference(first, (1.0 / (keys[1].time - keys[0].time)) * world_rv),
+                  1e-12);
     }
 }
 
@@ -270,12 +297,16 @@ TEST(SequenceProperties, SamplingDoesNotDependOnWhereTheTimesStart) {
         const Sequence sa(a), sb(b);
         for (const SequenceMethod m : every_method()) {
             for (double f : {0.0, 0.13, 0.5, 0.81, 1.0}) {
-                const SequenceSample x = sa.sample(m, sa.start_time() + f * (sa.end_time() - sa.start_time()));
-                const SequenceSample y = sb.sample(m, sb.start_time() + f * (sb.end_time() - sb.start_time()));
+                const SequenceSample x =
+                    sa.sample(m, sa.start_time() + f * (sa.end_time() - sa.start_time()));
+                const SequenceSample y =
+                    sb.sample(m, sb.start_time() + f * (sb.end_time() - sb.start_time()));
                 ASSERT_EQ(x.segment, y.segment) << sequence_method_id(m);
                 // 1000 + t keeps about 13 of t's 16 digits.
-                ASSERT_TRUE(test::MatNear(x.result.matrix, y.result.matrix, 1e-10)) << sequence_method_id(m);
-                ASSERT_LT(relative_difference(x.angular_velocity, y.angular_velocity), 1e-6) << sequence_method_id(m);
+                ASSERT_TRUE(test::MatNear(x.result.matrix, y.result.matrix, 1e-10))
+                    << sequence_method_id(m);
+                ASSERT_LT(relative_difference(x.angular_velocity, y.angular_velocity), 1e-6)
+                    << sequence_method_id(m);
             }
         }
     }
@@ -290,17 +321,20 @@ TEST(SequenceProperties, TheLongWayTurnsEverySegmentTheLongWay) {
     const Sequence s(keys, {AxisOrder::xyz(), QuatPath::LongWay});
     for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
         EXPECT_LT(dot(s.quats()[i], s.quats()[i + 1]), 0.0);
-        const double angle = length(s.sample_segment(kSlerp, i, 0.5).angular_velocity) * (keys[i + 1].time - keys[i].time);
+        const double angle = length(s.sample_segment(kSlerp, i, 0.5).angular_velocity) *
+                             (keys[i + 1].time - keys[i].time);
         EXPECT_GT(angle, std::numbers::pi) << "segment " << i;
         for (const SequenceMethod m : {kBezier, kSquad}) {
-            const double turned = length(s.sample_segment(m, i, 0.5).angular_velocity) * (keys[i + 1].time - keys[i].time);
+            const double turned = length(s.sample_segment(m, i, 0.5).angular_velocity) *
+                                  (keys[i + 1].time - keys[i].time);
             EXPECT_GT(turned, 0.5 * std::numbers::pi) << sequence_method_id(m) << " segment " << i;
         }
     }
     const Sequence shortest(keys);
     for (double f : {0.1, 0.4, 0.77}) {
         const double t = keys.front().time + f * (keys.back().time - keys.front().time);
-        EXPECT_TRUE(SameRotation(s.sample(kSpline, t).result.quat, shortest.sample(kSpline, t).result.quat, 1e-14));
+        EXPECT_TRUE(SameRotation(s.sample(kSpline, t).result.quat,
+                                 shortest.sample(kSpline, t).result.quat, 1e-14));
     }
 }
 
@@ -309,10 +343,13 @@ TEST(SequenceProperties, TheLongWayTurnsEverySegmentTheLongWay) {
 // segment's duration there, not 0.
 TEST(SequenceProperties, TheLongWayBetweenEqualKeysIsAFullTurn) {
     const Quat q = to_quat(AxisAngle{normalized(Vec3{1, 2, 3}), Degrees(40.0)});
-    const Sequence s({{0.0, Orientation(q)}, {2.0, Orientation(q)}, {3.0, Orientation(to_quat(AxisAngle{{0, 1, 0}, Degrees(30.0)}))}},
+    const Sequence s({{0.0, Orientation(q)},
+                      {2.0, Orientation(q)},
+                      {3.0, Orientation(to_quat(AxisAngle{{0, 1, 0}, Degrees(30.0)}))}},
                      {AxisOrder::xyz(), QuatPath::LongWay});
     const SequenceSample x = s.sample(kSlerp, 0.7);
-    EXPECT_TRUE(VecNear(x.angular_velocity, std::numbers::pi * rotate(q, {1, 0, 0}), 1e-9)) << test::str(x.angular_velocity);
+    EXPECT_TRUE(VecNear(x.angular_velocity, std::numbers::pi * rotate(q, {1, 0, 0}), 1e-9))
+        << test::str(x.angular_velocity);
 }
 
 // fixed-catmull-rom interpolates the unwrapped fixed angles: a key at 170
@@ -321,7 +358,10 @@ TEST(SequenceCatmullRom, UnwrapsAnglesAndUsesCatmullRomTangents) {
     const auto fixed = [](double a, double b, double c) {
         return Orientation(FixedAngles{AxisOrder::xyz(), Degrees(a), Degrees(b), Degrees(c)});
     };
-    const Sequence s({{0.0, fixed(0, 0, 150)}, {1.0, fixed(0, 0, 170)}, {2.0, fixed(0, 0, -170)}, {4.0, fixed(0, 0, -120)}});
+    const Sequence s({{0.0, fixed(0, 0, 150)},
+                      {1.0, fixed(0, 0, 170)},
+                      {2.0, fixed(0, 0, -170)},
+                      {4.0, fixed(0, 0, -120)}});
     // Midway through the middle segment the z angle is near 180, not near 0.
     const Quat mid = s.sample(kCatmullRom, 1.5).result.quat;
     const FixedAngles f = fixed_from_matrix(to_matrix(mid), AxisOrder::xyz());
@@ -339,27 +379,33 @@ TEST(SequenceCatmullRom, UnwrapsAnglesAndUsesCatmullRomTangents) {
 // slerp; CUBICSPLINE is Hermite on the stored values with tangents times
 // the duration, normalised.
 TEST(SequenceGltf, SamplersFollowTheGltfSpecification) {
-    const Quat q0 = to_quat(AxisAngle{{0, 1, 0}, Degrees(10.0)}), q1 = to_quat(AxisAngle{{0, 1, 0}, Degrees(70.0)}),
+    const Quat q0 = to_quat(AxisAngle{{0, 1, 0}, Degrees(10.0)}),
+               q1 = to_quat(AxisAngle{{0, 1, 0}, Degrees(70.0)}),
                q2 = to_quat(AxisAngle{{1, 0, 0}, Degrees(40.0)});
     std::vector<CubicTangents> tangents(3);
     tangents[0].out = {0.0, 0.1, 0.2, 0.0};
     tangents[1].in = {0.0, 0.0, 0.3, 0.1};
-    const Sequence s({{1.0, Orientation(q0)}, {3.0, Orientation(q1)}, {4.0, Orientation(q2)}}, {}, tangents);
+    const Sequence s({{1.0, Orientation(q0)}, {3.0, Orientation(q1)}, {4.0, Orientation(q2)}}, {},
+                     tangents);
     EXPECT_TRUE(SameRotation(s.sample({Curve::GltfStep}, 2.9).result.quat, q0, 1e-15));
     EXPECT_TRUE(SameRotation(s.sample({Curve::GltfStep}, 3.0).result.quat, q1, 1e-15));
     EXPECT_TRUE(SameRotation(s.sample({Curve::GltfStep}, 4.0).result.quat, q2, 1e-15));
     EXPECT_TRUE(VecNear(s.sample({Curve::GltfStep}, 2.0).angular_velocity, {0, 0, 0}, 0));
-    EXPECT_TRUE(SameRotation(s.sample({Curve::GltfLinear}, 2.0).result.quat, slerp(q0, q1, 0.5), 1e-15));
+    EXPECT_TRUE(
+        SameRotation(s.sample({Curve::GltfLinear}, 2.0).result.quat, slerp(q0, q1, 0.5), 1e-15));
     // CUBICSPLINE at u = 0.25 of the first segment, by hand.
     const double u = 0.25, h = 2.0;
-    const Quat v = (2 * u * u * u - 3 * u * u + 1) * q0 + ((u * u * u - 2 * u * u + u) * h) * tangents[0].out +
+    const Quat v = (2 * u * u * u - 3 * u * u + 1) * q0 +
+                   ((u * u * u - 2 * u * u + u) * h) * tangents[0].out +
                    (-2 * u * u * u + 3 * u * u) * q1 + ((u * u * u - u * u) * h) * tangents[1].in;
-    EXPECT_TRUE(SameRotation(s.sample({Curve::GltfCubicSpline}, 1.5).result.quat, normalized(v), 1e-15));
+    EXPECT_TRUE(
+        SameRotation(s.sample({Curve::GltfCubicSpline}, 1.5).result.quat, normalized(v), 1e-15));
     // At a key, d/dt of the normalised curve is the out-tangent less its part
     // along the key: w = 2 (out - (q0 . out) q0) q0*.
     const Quat out = tangents[0].out;
     const Vec3 w = 2.0 * ((out - dot(q0, out) * q0) * conjugate(q0)).vector();
-    EXPECT_LT(relative_difference(s.sample({Curve::GltfCubicSpline}, 1.0).angular_velocity, w), 1e-8);
+    EXPECT_LT(relative_difference(s.sample({Curve::GltfCubicSpline}, 1.0).angular_velocity, w),
+              1e-8);
 }
 
 }  // namespace

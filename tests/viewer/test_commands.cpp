@@ -146,7 +146,8 @@ TEST(Commands, SnappedArcballTurnsByWholeFifteenDegreeSteps) {
 std::pair<std::set<std::string>, std::string> key_and_modifiers(std::string_view keys) {
     std::set<std::string> modifiers;
     std::string text(keys);
-    for (auto& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    for (auto& c : text)
+        c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     std::size_t plus;
     // A trailing "+" would be the key itself, not a separator.
     while ((plus = text.find('+')) != std::string::npos && plus + 1 < text.size()) {
@@ -180,13 +181,15 @@ TEST(Commands, SelectingAKeyIsReachableFromTheKeyboard) {
 
 TEST(Commands, EveryCommandHasOneShortcutOrIsMenuOnlyAndRuns) {
     std::map<int, int> count;
-    for (const Shortcut& s : shortcuts()) ++count[static_cast<int>(s.command)];
+    for (const Shortcut& s : shortcuts())
+        ++count[static_cast<int>(s.command)];
     for (const MenuOnlyCommand& m : menu_only_commands()) {
         ++count[static_cast<int>(m.command)];
         EXPECT_FALSE(m.where.empty());
     }
     for (int c = 0; c < kCommandCount; ++c) {
-        EXPECT_EQ(count[c], 1) << "command " << c << " needs exactly one shortcut or menu-only entry";
+        EXPECT_EQ(count[c], 1) << "command " << c
+                               << " needs exactly one shortcut or menu-only entry";
         ViewerState state;
         EXPECT_TRUE(state.run(static_cast<Command>(c))) << c;
     }
@@ -242,7 +245,8 @@ TEST(Shortcuts, DocsViewerListsExactlyTheShortcutTable) {
     while (std::getline(rows, row) && row.rfind("| ", 0) == 0) {
         const std::string keys = row.substr(2, row.find(" |", 2) - 2);
         if (const std::size_t dots = keys.find(" .. "); dots != std::string::npos) {
-            for (int k = std::stoi(keys.substr(0, dots)); k <= std::stoi(keys.substr(dots + 4)); ++k)
+            for (int k = std::stoi(keys.substr(0, dots)); k <= std::stoi(keys.substr(dots + 4));
+                 ++k)
                 documented.insert(std::to_string(k));
             continue;
         }
@@ -255,7 +259,8 @@ TEST(Shortcuts, DocsViewerListsExactlyTheShortcutTable) {
         }
     }
     std::set<std::string> table;
-    for (const Shortcut& s : shortcuts()) table.insert(std::string(s.keys));
+    for (const Shortcut& s : shortcuts())
+        table.insert(std::string(s.keys));
     EXPECT_EQ(documented, table);
 }
 

@@ -15,7 +15,8 @@ namespace attitude::viewer {
 namespace {
 
 bool inside(const Rect& inner, const Rect& outer) {
-    return inner.x >= outer.x && inner.y >= outer.y && inner.x + inner.width <= outer.x + outer.width &&
+    return inner.x >= outer.x && inner.y >= outer.y &&
+           inner.x + inner.width <= outer.x + outer.width &&
            inner.y + inner.height <= outer.y + outer.height;
 }
 
@@ -27,13 +28,15 @@ Rect moved(Rect r, const Rect& by) {
 
 TEST(DockLayout, NoViewportIsUnderAPanelAtAnySize) {
     const std::string presets = std::string(ATTITUDE_DATA_DIR) + "/scenarios";
-    for (const auto& [w, h] : {std::pair{1024, 640}, std::pair{1280, 720}, std::pair{1366, 768}, std::pair{1600, 900},
-                               std::pair{1920, 1080}, std::pair{2560, 1440}, std::pair{3840, 2160}, std::pair{1024, 1400}})
+    for (const auto& [w, h] : {std::pair{1024, 640}, std::pair{1280, 720}, std::pair{1366, 768},
+                               std::pair{1600, 900}, std::pair{1920, 1080}, std::pair{2560, 1440},
+                               std::pair{3840, 2160}, std::pair{1024, 1400}})
         for (double scale : {1.0, 1.25, 1.5, 2.0})
             for (int shown = 0; shown < 4; ++shown)
                 for (const char* preset : {"gimbal-lock", "sequence-loop"}) {
-                    SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h) + " scale " + std::to_string(scale) +
-                                 " columns " + std::to_string(shown) + " " + preset);
+                    SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h) + " scale " +
+                                 std::to_string(scale) + " columns " + std::to_string(shown) + " " +
+                                 preset);
                     ViewerState state;
                     ASSERT_TRUE(state.open_preset(preset, presets));
                     state.show_left_column(shown & 1);
@@ -55,10 +58,12 @@ TEST(DockLayout, NoViewportIsUnderAPanelAtAnySize) {
                     EXPECT_EQ(d.left.width > 0, bool(shown & 1));
                     EXPECT_EQ(d.right.width > 0, bool(shown & 2) && !d.one_column);
                     if (crowded) {
-                        // One column of at least kMinColumn where the window has room for it, at most 60 %.
+                        // One column of at least kMinColumn where the window has room for it, at
+                        // most 60 %.
                         const Rect& column = d.left.width > 0 ? d.left : d.right;
                         if (shown) {
-                            const double points = (shown & 1) ? 430.0 : 440.0;  // the default widths
+                            const double points =
+                                (shown & 1) ? 430.0 : 440.0;  // the default widths
                             const double want = std::min(points * scale, kMaxOneColumnShare * w);
                             EXPECT_EQ(column.width, static_cast<int>(want));
                         }
@@ -72,7 +77,8 @@ TEST(DockLayout, NoViewportIsUnderAPanelAtAnySize) {
                     for (const auto& cell : state.viewport_cells()) {
                         const Rect r = moved(cell.rect, d.frame);
                         EXPECT_TRUE(inside(r, d.frame));
-                        for (const Rect* panel : {&d.left, &d.right, &d.status}) EXPECT_FALSE(overlaps(r, *panel));
+                        for (const Rect* panel : {&d.left, &d.right, &d.status})
+                            EXPECT_FALSE(overlaps(r, *panel));
                     }
                 }
 }
@@ -89,7 +95,7 @@ TEST(DockLayout, ColumnsTakeTheUsersWidthWithinTheirLimits) {
     state.set_column_widths(10, 5000);
     d = dock_layout(state.dock_request(1600, 900, 1.5));
     EXPECT_FALSE(d.one_column);
-    EXPECT_EQ(d.left.width, 450);  // 300 points at 1.5 pixels a point
+    EXPECT_EQ(d.left.width, 450);   // 300 points at 1.5 pixels a point
     EXPECT_EQ(d.right.width, 480);  // capped at 0.3 * 1600
     // Not finite: ignored, the last widths stay.
     state.set_column_widths(std::nan(""), 320);

@@ -14,10 +14,14 @@
 namespace attitude::viewer {
 namespace {
 
-constexpr int kBackspace = 259, kEnter = 257, kTab = 258, kLeftCtrl = 341, kKey3 = '3', kKey0 = '0', kKeyA = 'A';
-constexpr int kPress = InputEvent::kPress, kRelease = InputEvent::kRelease, kRepeat = InputEvent::kRepeat;
+constexpr int kBackspace = 259, kEnter = 257, kTab = 258, kLeftCtrl = 341, kKey3 = '3', kKey0 = '0',
+              kKeyA = 'A';
+constexpr int kPress = InputEvent::kPress, kRelease = InputEvent::kRelease,
+              kRepeat = InputEvent::kRepeat;
 
-InputEvent key(int k, int action, int mods = 0) { return InputEvent::key(k, 0, action, mods, 0); }
+InputEvent key(int k, int action, int mods = 0) {
+    return InputEvent::key(k, 0, action, mods, 0);
+}
 void type(InputQueue& q, int k, char c) {
     q.push(key(k, kPress));
     q.push(InputEvent::character(static_cast<unsigned char>(c), 0));
@@ -29,26 +33,30 @@ void type(InputQueue& q, int k, char c) {
 struct ImGuiLikeReader {
     bool down[512] = {};
     int presses[512] = {};
-    int presses_with_ctrl[512] = {};  // seen pressed in a frame that ends with Ctrl down (io.KeyCtrl)
+    int presses_with_ctrl[512] =
+        {};  // seen pressed in a frame that ends with Ctrl down (io.KeyCtrl)
     std::string text;
     int frames = 0;
     void frame(const std::vector<InputEvent>& events) {
         bool was[512];
         std::copy(std::begin(down), std::end(down), was);
         for (const InputEvent& e : events) {
-            if (e.kind == InputEvent::Kind::Key && e.action != kRepeat) down[e.code] = e.action == kPress;
+            if (e.kind == InputEvent::Kind::Key && e.action != kRepeat)
+                down[e.code] = e.action == kPress;
             if (e.kind == InputEvent::Kind::Char) text += char(e.code);
         }
         for (int k = 0; k < 512; ++k)
             if (down[k] && !was[k]) {
                 ++presses[k];
                 if (down[kLeftCtrl]) ++presses_with_ctrl[k];
-                if (k == kBackspace && !text.empty()) text.pop_back();  // after the frame's characters, as InputText
+                if (k == kBackspace && !text.empty())
+                    text.pop_back();  // after the frame's characters, as InputText
             }
         ++frames;
     }
     void drain(InputQueue& q) {
-        while (!q.empty()) frame(q.take_frame());
+        while (!q.empty())
+            frame(q.take_frame());
     }
 };
 
@@ -123,7 +131,8 @@ TEST(InputQueue, CtrlIsHeldThroughTheClickItModifies) {
     q.push(InputEvent::button(0, kRelease, 2, 0));
     q.push(key(kLeftCtrl, kRelease));
     std::vector<std::vector<InputEvent>> frames;
-    while (!q.empty()) frames.push_back(q.take_frame());
+    while (!q.empty())
+        frames.push_back(q.take_frame());
     ASSERT_EQ(frames.size(), 4u);
     EXPECT_EQ(frames[1][0].kind, InputEvent::Kind::Button);
     EXPECT_EQ(frames[3][0].code, kLeftCtrl);
@@ -138,7 +147,8 @@ TEST(InputQueue, TwoClicksInOneFrameAreTwoClicksAndADoubleClick) {
     int presses = 0, doubles = 0;
     while (!q.empty())
         for (const InputEvent& e : q.take_frame())
-            if (e.kind == InputEvent::Kind::Button && e.action == kPress) ++presses, doubles += q.is_double_click(e);
+            if (e.kind == InputEvent::Kind::Button && e.action == kPress)
+                ++presses, doubles += q.is_double_click(e);
     EXPECT_EQ(presses, 2);
     EXPECT_EQ(doubles, 1);
 }
@@ -148,13 +158,15 @@ TEST(InputQueue, SlowClicksAndAThirdQuickClickAreNotDoubleClicks) {
     EXPECT_FALSE(q.is_double_click(InputEvent::button(0, kPress, 0, 1.0)));
     EXPECT_FALSE(q.is_double_click(InputEvent::button(0, kPress, 0, 1.5)));  // half a second later
     EXPECT_TRUE(q.is_double_click(InputEvent::button(0, kPress, 0, 1.7)));
-    EXPECT_FALSE(q.is_double_click(InputEvent::button(0, kPress, 0, 1.8)));  // a third: a new pair begins
+    EXPECT_FALSE(
+        q.is_double_click(InputEvent::button(0, kPress, 0, 1.8)));  // a third: a new pair begins
     EXPECT_FALSE(q.is_double_click(InputEvent::button(1, kPress, 0, 1.85)));  // another button
 }
 
 TEST(InputQueue, CursorMovesInARowAreOneAndRepeatsAreNotTransitions) {
     InputQueue q;
-    for (int i = 0; i < 100; ++i) q.push(InputEvent::cursor(i, i, 0));
+    for (int i = 0; i < 100; ++i)
+        q.push(InputEvent::cursor(i, i, 0));
     EXPECT_EQ(q.size(), 1u);
     q.push(key(kTab, kPress));
     q.push(key(kTab, kRepeat));
@@ -175,7 +187,8 @@ TEST(InputQueue, AFullQueueLosesMotionNeverAKeystroke) {
     EXPECT_LE(q.size(), InputQueue::kCapacity);
     std::size_t chars = 0;
     while (!q.empty())
-        for (const InputEvent& e : q.take_frame()) chars += e.kind == InputEvent::Kind::Char;
+        for (const InputEvent& e : q.take_frame())
+            chars += e.kind == InputEvent::Kind::Char;
     EXPECT_EQ(chars, (InputQueue::kCapacity + 50 + 9) / 10);
 }
 
@@ -200,8 +213,10 @@ TEST(InputQueue, CtrlAIsReadWithCtrlDownHoweverItsEventsFallIntoFrames) {
     for (const bool alone : {false, true}) {
         InputQueue q;
         const ImGuiLikeReader reader = ctrl_a(q, alone);
-        EXPECT_EQ(reader.presses[kKeyA], 1) << (alone ? "Ctrl in a frame of its own" : "all in one go");
-        EXPECT_EQ(reader.presses_with_ctrl[kKeyA], 1) << (alone ? "Ctrl in a frame of its own" : "all in one go");
+        EXPECT_EQ(reader.presses[kKeyA], 1)
+            << (alone ? "Ctrl in a frame of its own" : "all in one go");
+        EXPECT_EQ(reader.presses_with_ctrl[kKeyA], 1)
+            << (alone ? "Ctrl in a frame of its own" : "all in one go");
         EXPECT_FALSE(reader.down[kKeyA]);
         EXPECT_FALSE(reader.down[kLeftCtrl]);
     }
@@ -209,7 +224,7 @@ TEST(InputQueue, CtrlAIsReadWithCtrlDownHoweverItsEventsFallIntoFrames) {
 
 TEST(InputQueue, CtrlShortcutsAreEditingKeys) {
     EXPECT_TRUE(is_editing_key(kBackspace, 0));
-    EXPECT_TRUE(is_editing_key(kKeyA, 0x2));  // Ctrl+A selects all in a field
+    EXPECT_TRUE(is_editing_key(kKeyA, 0x2));   // Ctrl+A selects all in a field
     EXPECT_FALSE(is_editing_key(kKeyA, 0x1));  // Shift+A types "A"
     EXPECT_FALSE(is_editing_key(kKey3, 0));
 }

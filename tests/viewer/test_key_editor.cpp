@@ -139,19 +139,22 @@ TEST(FormDrafts, ANewMatrixIsEnteredThroughItsNineFieldsAtOnce) {
     const std::vector<double> typed = {0, -1, 0, 1, 0, 0, 0, 0, 1};
     Mat3 m0 = state.key(0).matrix();
     for (int row = 0; row < 3; ++row) {
-        for (int j = 0; j < 3; ++j) d.values[std::size_t(row * 3 + j)] = typed[std::size_t(row * 3 + j)];
+        for (int j = 0; j < 3; ++j)
+            d.values[std::size_t(row * 3 + j)] = typed[std::size_t(row * 3 + j)];
         d.edit();
         // Mid-way, one row typed: the draft keeps it and the key is untouched.
         EXPECT_TRUE(MatNear(state.key(0).matrix(), m0, 0));
         d.follow(key_form_values(state.key_forms_of(0), Representation::Matrix));  // the next frame
-        EXPECT_EQ(d.values[std::size_t(row * 3)], typed[std::size_t(row * 3)]) << "a frame lost what was typed";
+        EXPECT_EQ(d.values[std::size_t(row * 3)], typed[std::size_t(row * 3)])
+            << "a frame lost what was typed";
     }
     d.applied(state.set_key(0, key_from_form(Representation::Matrix, d.values)));
     EXPECT_FALSE(d.edited);
     EXPECT_TRUE(d.refusal.empty());
     Mat3 want;
     for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) want(i, j) = typed[std::size_t(i * 3 + j)];
+        for (int j = 0; j < 3; ++j)
+            want(i, j) = typed[std::size_t(i * 3 + j)];
     EXPECT_TRUE(MatNear(state.key(0).matrix(), want, 0));
     EXPECT_EQ(state.key(0).representation(), Representation::Matrix);
 }
@@ -222,7 +225,8 @@ TEST(FormDrafts, AQuaternionIsNormalisedOnceFromAllFourNumbers) {
 TEST(FormDrafts, FormsGiveAndTakeTheirNumbersInFieldOrder) {
     const Orientation key = fixed_key(10, 20, 30);
     const KeyForms f = key_forms(key, AxisOrder::xyz());
-    for (Representation r : {Representation::Quaternion, Representation::Matrix, Representation::Look}) {
+    for (Representation r :
+         {Representation::Quaternion, Representation::Matrix, Representation::Look}) {
         const auto values = key_form_values(f, r);
         auto back = key_from_form(r, values);
         ASSERT_TRUE(back) << representation_name(r);
@@ -232,7 +236,8 @@ TEST(FormDrafts, FormsGiveAndTakeTheirNumbersInFieldOrder) {
     EXPECT_TRUE(key_form_values(f, Representation::Fixed).empty());
     const auto wrong = key_from_form(Representation::Matrix, {1, 0, 0});
     ASSERT_FALSE(wrong);
-    EXPECT_NE(wrong.error().message.find("expected 9 numbers, got 3"), std::string::npos) << wrong.error().message;
+    EXPECT_NE(wrong.error().message.find("expected 9 numbers, got 3"), std::string::npos)
+        << wrong.error().message;
     const auto look = key_from_form(Representation::Look, {0, 1, 0, 0, 2, 0});
     ASSERT_FALSE(look);
     EXPECT_NE(look.error().message.find("parallel"), std::string::npos);

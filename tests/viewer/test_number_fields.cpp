@@ -17,10 +17,12 @@ namespace attitude::viewer {
 namespace {
 
 // Every spelling the spec grammar reads, and its value.
-const char* const kAccepted[] = {"1e-3", "-0", "+2", "1E13", "1e+2", ".5", "5.", "  7 ", "-2.5E-7", "0012", "1e-320"};
+const char* const kAccepted[] = {"1e-3", "-0",   "+2",      "1E13", "1e+2",  ".5",
+                                 "5.",   "  7 ", "-2.5E-7", "0012", "1e-320"};
 // Spellings that are not one finite number; ImGui's own double fields kept
 // or cut several of them ("1e-3" lost its e, "1.2.3" read as 1.2).
-const char* const kRefused[] = {"1-3", "-", "+", "1.2.3", "1e", "e5", "", "inf", "nan", "1e400", "0x10", "1,5", "2 3"};
+const char* const kRefused[] = {"1-3", "-",   "+",     "1.2.3", "1e",  "e5", "",
+                                "inf", "nan", "1e400", "0x10",  "1,5", "2 3"};
 
 struct FormCase {
     std::string name;
@@ -31,11 +33,13 @@ struct FormCase {
 std::vector<FormCase> every_form() {
     ViewerState state;
     std::vector<FormCase> forms;
-    for (Representation r : {Representation::Quaternion, Representation::Matrix, Representation::Look})
-        forms.push_back({std::string(representation_name(r)), key_form_values(state.key_forms_of(0), r),
-                         form_field_names(r)});
+    for (Representation r :
+         {Representation::Quaternion, Representation::Matrix, Representation::Look})
+        forms.push_back({std::string(representation_name(r)),
+                         key_form_values(state.key_forms_of(0), r), form_field_names(r)});
     const auto& o = state.scenario().observer;
-    forms.push_back({"observer", {o.eye.x, o.eye.y, o.eye.z, o.coi.x, o.coi.y, o.coi.z, o.up.x, o.up.y, o.up.z},
+    forms.push_back({"observer",
+                     {o.eye.x, o.eye.y, o.eye.z, o.coi.x, o.coi.y, o.coi.z, o.up.x, o.up.y, o.up.z},
                      observer_field_names()});
     return forms;
 }
@@ -49,7 +53,8 @@ TEST(NumberFields, EveryAcceptedSpellingReadsAsTheSpecGrammarsValueInEveryField)
                 d.follow(form.values);
                 d.type(field, typed);
                 const auto read = d.read(form.names);
-                ASSERT_TRUE(read) << form.name << " " << form.names[field] << " '" << typed << "': " << read.error().message;
+                ASSERT_TRUE(read) << form.name << " " << form.names[field] << " '" << typed
+                                  << "': " << read.error().message;
                 const double want = *parse_number(typed);
                 EXPECT_EQ(std::memcmp(&(*read)[field], &want, sizeof want), 0)
                     << form.names[field] << " '" << typed << "' read as " << (*read)[field];
@@ -71,7 +76,8 @@ TEST(NumberFields, EveryRefusedSpellingIsRefusedNamingTheField) {
                 d.type(field, typed);
                 const auto read = d.read(form.names);
                 ASSERT_FALSE(read) << form.names[field] << " '" << typed << "' was read";
-                EXPECT_EQ(read.error().message, form.names[field] + ": " + parse_number(typed).error().message);
+                EXPECT_EQ(read.error().message,
+                          form.names[field] + ": " + parse_number(typed).error().message);
             }
 }
 
@@ -85,7 +91,8 @@ TEST(NumberFields, AQuaternionComponentTyped1eMinus3IsATinyTurnNotARightAngle) {
     const auto values = d.read(form_field_names(Representation::Quaternion));
     ASSERT_TRUE(values);
     ASSERT_TRUE(state.set_key(0, key_from_form(Representation::Quaternion, *values)));
-    EXPECT_NEAR(Degrees(state.key(0).axis_angle().angle).value, 2 * std::atan(1e-3) * 180 / M_PI, 1e-9);
+    EXPECT_NEAR(Degrees(state.key(0).axis_angle().angle).value, 2 * std::atan(1e-3) * 180 / M_PI,
+                1e-9);
 }
 
 TEST(NumberFields, AKeyTimeIsReadByTheSpecGrammar) {
@@ -109,7 +116,8 @@ TEST(ObserverEdit, AnEyeBeyondTheScenarioLimitIsRefusedWithTheScenarioWords) {
     const auto before = state.scenario().observer;
     const auto r = state.set_observer({1e13, 0, 0}, {0, 0, 0}, {0, 1, 0});
     ASSERT_FALSE(r);
-    EXPECT_EQ(r.error().message, "observer: EYE: 1e+13 is out of range (at most 1e+12 in magnitude)");
+    EXPECT_EQ(r.error().message,
+              "observer: EYE: 1e+13 is out of range (at most 1e+12 in magnitude)");
     EXPECT_EQ(state.scenario().observer, before);
     EXPECT_FALSE(state.set_observer({0, 0, 5}, {0, -2e12, 0}, {0, 1, 0}));
     // The limit itself is taken, and its export reads back.
@@ -125,28 +133,66 @@ TEST(ObserverEdit, AnEyeBeyondTheScenarioLimitIsRefusedWithTheScenarioWords) {
 TEST(ViewerStateProperty, WhateverTheStateTakesExportsAndReadsBackTheSame) {
     std::mt19937_64 rng(20261225);
     std::uniform_real_distribution<double> unit(-1, 1);
-    const double strange[] = {0.0, -0.0, 1e-300, -1e-300, 1e12, -1e12, 0.1, 1e-7, 123456.789, 5e-324};
-    const auto any = [&]() { return rng() % 3 == 0 ? strange[rng() % std::size(strange)] : unit(rng) * std::pow(10.0, double(rng() % 13) - 6); };
-    const char* const specs[] = {"fixed:xyz:0,90,0", "euler:zxz:10,20,30", "quat:1,1e-300,0,0", "look:3,-4,5",
-                                 "axis:0,0,1:1e9", "exp:1e-300,0,0", "matrix:0,-1,0,1,0,0,0,0,1", "fixed:zyx:-0,-0,-0"};
+    const double strange[] = {0.0,   -0.0, 1e-300, -1e-300,    1e12,
+                              -1e12, 0.1,  1e-7,   123456.789, 5e-324};
+    const auto any = [&]() {
+        return rng() % 3 == 0 ? strange[rng() % std::size(strange)]
+                              : unit(rng) * std::pow(10.0, double(rng() % 13) - 6);
+    };
+    const char* const specs[] = {"fixed:xyz:0,90,0",
+                                 "euler:zxz:10,20,30",
+                                 "quat:1,1e-300,0,0",
+                                 "look:3,-4,5",
+                                 "axis:0,0,1:1e9",
+                                 "exp:1e-300,0,0",
+                                 "matrix:0,-1,0,1,0,0,0,0,1",
+                                 "fixed:zyx:-0,-0,-0"};
     int taken = 0;
     for (int round = 0; round < 40; ++round) {
         ViewerState state;
         for (int edit = 0; edit < 30; ++edit) {
             switch (rng() % 9) {
-                case 0: taken += state.set_observer({any(), any(), any()}, {any(), any(), any()}, {any(), any(), any()}).ok(); break;
-                case 1: taken += state.set_key(int(rng() % 2), key_from_spec(specs[rng() % std::size(specs)])).ok(); break;
-                case 2: state.orbit(any() * 1e3, any() * 1e3, 1 + int(rng() % 4000), 1 + int(rng() % 4000)); break;
-                case 3: state.pan(any() * 1e3, any() * 1e3, 1 + int(rng() % 4000), 1 + int(rng() % 4000)); break;
-                case 4: state.zoom(any() * 100); break;
-                case 5: state.set_order(AxisOrder::all()[rng() % AxisOrder::all().size()]); break;
-                case 6: state.set_long_way(rng() % 2); break;
-                case 7: state.playback().set_t(std::fabs(unit(rng))); break;
-                case 8: (void)state.set_method_enabled(kAllMethods[rng() % kAllMethods.size()], rng() % 2); break;
+                case 0:
+                    taken += state
+                                 .set_observer({any(), any(), any()}, {any(), any(), any()},
+                                               {any(), any(), any()})
+                                 .ok();
+                    break;
+                case 1:
+                    taken +=
+                        state
+                            .set_key(int(rng() % 2), key_from_spec(specs[rng() % std::size(specs)]))
+                            .ok();
+                    break;
+                case 2:
+                    state.orbit(any() * 1e3, any() * 1e3, 1 + int(rng() % 4000),
+                                1 + int(rng() % 4000));
+                    break;
+                case 3:
+                    state.pan(any() * 1e3, any() * 1e3, 1 + int(rng() % 4000),
+                              1 + int(rng() % 4000));
+                    break;
+                case 4:
+                    state.zoom(any() * 100);
+                    break;
+                case 5:
+                    state.set_order(AxisOrder::all()[rng() % AxisOrder::all().size()]);
+                    break;
+                case 6:
+                    state.set_long_way(rng() % 2);
+                    break;
+                case 7:
+                    state.playback().set_t(std::fabs(unit(rng)));
+                    break;
+                case 8:
+                    (void)state.set_method_enabled(kAllMethods[rng() % kAllMethods.size()],
+                                                   rng() % 2);
+                    break;
             }
             const Scenario exported = state.exported_scenario();
             const auto back = parse_scenario(state.exported_json(), "exported", "");
-            ASSERT_TRUE(back) << "round " << round << " edit " << edit << ": " << back.error().message;
+            ASSERT_TRUE(back) << "round " << round << " edit " << edit << ": "
+                              << back.error().message;
             ASSERT_EQ(*back, exported) << "round " << round << " edit " << edit;
         }
     }

@@ -58,7 +58,9 @@ TEST(Pan, TheCoiFollowsTheMouse) {
     const Rect viewport{0, 0, 640, 480};
     const Vec3 old_coi = s.observer.coi;
     const auto screen_of = [&](const Scenario& sc, Vec3 p) {
-        return *run_pipeline(scene::stage_matrices(scene::frame_spec(sc, 0), viewport, Mat3::identity()), {640, 480}, p)
+        return *run_pipeline(
+                    scene::stage_matrices(scene::frame_spec(sc, 0), viewport, Mat3::identity()),
+                    {640, 480}, p)
                     .screen;
     };
     const Vec3 before = screen_of(s, old_coi);

@@ -35,8 +35,8 @@ TEST(Picking, ThePredictedScreenPositionPicksThatVertex) {
     for (const auto& cell : cells) {
         const Interpolated r =
             interpolate(cell.method, state.key(0), state.key(1), 0.4, state.options());
-        const StageMatrices stages =
-            scene::stage_matrices(scene::frame_spec(state.exported_scenario(), 0), cell.rect, r.matrix);
+        const StageMatrices stages = scene::stage_matrices(
+            scene::frame_spec(state.exported_scenario(), 0), cell.rect, r.matrix);
         for (int n = 0; n < 20; ++n) {
             const std::size_t i =
                 std::uniform_int_distribution<std::size_t>(0, vertices.size() - 1)(rng);
@@ -89,7 +89,8 @@ TEST(Picking, NothingWithinReachPicksNothing) {
     s.keys.from = Orientation();
     s.keys.to = Orientation();
     const Rect rect{0, 0, 400, 400};
-    const StageMatrices stages = scene::stage_matrices(scene::frame_spec(s, 0), rect, Mat3::identity());
+    const StageMatrices stages =
+        scene::stage_matrices(scene::frame_spec(s, 0), rect, Mat3::identity());
     const Vec3 centre = *run_pipeline(stages, {400, 400}, vertices[0]).screen;
     EXPECT_FALSE(pick_vertex(vertices, stages, rect, centre.x + 7, centre.y));
     EXPECT_TRUE(pick_vertex(vertices, stages, rect, centre.x + 5, centre.y));
@@ -105,7 +106,8 @@ TEST(Picking, TheNearerOfTwoCoincidingVerticesWins) {
     const std::vector<Vec3> vertices{0.5 * eye,
                                      0.25 * eye};  // on one line of sight; the first is nearer
     const Rect rect{0, 0, 400, 400};
-    const StageMatrices stages = scene::stage_matrices(scene::frame_spec(s, 0), rect, Mat3::identity());
+    const StageMatrices stages =
+        scene::stage_matrices(scene::frame_spec(s, 0), rect, Mat3::identity());
     const Vec3 at = *run_pipeline(stages, {400, 400}, vertices[1]).screen;
     const auto picked = pick_vertex(vertices, stages, rect, at.x, at.y);
     ASSERT_TRUE(picked);
@@ -117,7 +119,8 @@ TEST(Picking, AClickOnAFaceFarFromItsCornersPicksTheFrontFacesNearestCorner) {
     s.keys.from = Orientation();
     s.keys.to = Orientation();
     const Rect rect{0, 0, 400, 400};
-    const StageMatrices stages = scene::stage_matrices(scene::frame_spec(s, 0), rect, Mat3::identity());
+    const StageMatrices stages =
+        scene::stage_matrices(scene::frame_spec(s, 0), rect, Mat3::identity());
     // Two big squares facing the eye, one nearer it than the other, both
     // around the origin's line of sight: corners 0-3 the near one's.
     const Vec3 eye = s.observer.eye;
@@ -127,7 +130,8 @@ TEST(Picking, AClickOnAFaceFarFromItsCornersPicksTheFrontFacesNearestCorner) {
     for (double along : {0.3, -0.3})
         for (const auto& [a, b] : {std::pair{-1.0, -1.0}, {1.0, -1.0}, {1.0, 1.0}, {-1.0, 1.0}})
             vertices.push_back(along * toward + a * side + b * up);
-    const std::vector<std::array<std::uint32_t, 3>> triangles = {{0, 1, 2}, {0, 2, 3}, {4, 5, 6}, {4, 6, 7}};
+    const std::vector<std::array<std::uint32_t, 3>> triangles = {
+        {0, 1, 2}, {0, 2, 3}, {4, 5, 6}, {4, 6, 7}};
     // A point a little off the centre of the squares, towards corner 2.
     const Vec3 target = 0.3 * toward + 0.3 * side + 0.3 * up;
     const Vec3 at = *run_pipeline(stages, {400, 400}, target).screen;
@@ -153,15 +157,18 @@ TEST(Picking, TheAircraftsFuselageIsPickableAnywhereItIsDrawn) {
     std::vector<std::array<std::uint32_t, 3>> triangles;
     for (const auto& p : model->primitives) {
         const auto base = static_cast<std::uint32_t>(vertices.size());
-        for (const auto& v : p.positions) vertices.push_back({double(v.x), double(v.y), double(v.z)});
+        for (const auto& v : p.positions)
+            vertices.push_back({double(v.x), double(v.y), double(v.z)});
         for (std::size_t i = 0; i + 2 < p.indices.size(); i += 3)
-            triangles.push_back({base + p.indices[i], base + p.indices[i + 1], base + p.indices[i + 2]});
+            triangles.push_back(
+                {base + p.indices[i], base + p.indices[i + 1], base + p.indices[i + 2]});
     }
     Scenario s;
     s.keys.from = Orientation();
     s.keys.to = Orientation();
     const Rect rect{0, 0, 600, 600};
-    const StageMatrices stages = scene::stage_matrices(scene::frame_spec(s, 0), rect, Mat3::identity());
+    const StageMatrices stages =
+        scene::stage_matrices(scene::frame_spec(s, 0), rect, Mat3::identity());
     // The middle of every triangle that faces the eye: each is pickable,
     // and the vertex picked is a corner of a triangle under the mouse.
     int tried = 0, picked_count = 0;
@@ -171,7 +178,9 @@ TEST(Picking, TheAircraftsFuselageIsPickableAnywhereItIsDrawn) {
         const auto p = run_pipeline(stages, {600, 600}, centre);
         if (!p.screen) continue;
         ++tried;
-        picked_count += pick_vertex(vertices, stages, rect, p.screen->x, p.screen->y, 6.0, triangles).has_value();
+        picked_count +=
+            pick_vertex(vertices, stages, rect, p.screen->x, p.screen->y, 6.0, triangles)
+                .has_value();
     }
     ASSERT_GT(tried, 20);
     EXPECT_EQ(picked_count, tried) << "a click on the drawn aircraft always picks a vertex";

@@ -45,11 +45,14 @@ void expect_same_frame(const ViewerState& state) {
             EXPECT_EQ(vp.method, cells[i].method) << i;
         }
         EXPECT_EQ(vp.t, state.t()) << i;
-        const SequenceMethod shown = cells[i].curve ? SequenceMethod{*cells[i].curve, Method::Slerp}
-                                                    : SequenceMethod{Curve::Piecewise, cells[i].method};
+        const SequenceMethod shown = cells[i].curve
+                                         ? SequenceMethod{*cells[i].curve, Method::Slerp}
+                                         : SequenceMethod{Curve::Piecewise, cells[i].method};
         const Mat3 m = state.sequence().value(shown, state.current_time()).matrix;
         if (!state.is_sequence() && !cells[i].curve) {  // two keys: the two-key method itself
-            EXPECT_EQ(m, interpolate(cells[i].method, state.key(0), state.key(1), state.t(), state.options()).matrix);
+            EXPECT_EQ(m, interpolate(cells[i].method, state.key(0), state.key(1), state.t(),
+                                     state.options())
+                             .matrix);
         }
         const StageMatrices ours = state.stages_for(cells[i].rect, m);
         EXPECT_EQ(ours.object_to_world, vp.stages.object_to_world);
@@ -60,15 +63,17 @@ void expect_same_frame(const ViewerState& state) {
 
 TEST(PlanAgreement, TheDefaultRow) {
     ViewerState state;
-    state.set_model_radius(aircraft().radius_about_origin);  // as the viewer's model load does (fit framing)
-    state.set_frame_size(1283, 611);  // not divisible by five
+    state.set_model_radius(
+        aircraft().radius_about_origin);  // as the viewer's model load does (fit framing)
+    state.set_frame_size(1283, 611);      // not divisible by five
     state.playback().set_t(0.37);
     expect_same_frame(state);
 }
 
 TEST(PlanAgreement, AfterNavigationAndEditing) {
     ViewerState state;
-    state.set_model_radius(aircraft().radius_about_origin);  // as the viewer's model load does (fit framing)
+    state.set_model_radius(
+        aircraft().radius_about_origin);  // as the viewer's model load does (fit framing)
     ASSERT_TRUE(state.set_method_enabled(Method::EulerLerp, true));
     state.orbit(-120, 40, 300, 500);
     state.pan(15, 9, 300, 500);
@@ -80,7 +85,8 @@ TEST(PlanAgreement, AfterNavigationAndEditing) {
 
 TEST(PlanAgreement, OneMethodIsASingleViewport) {
     ViewerState state;
-    state.set_model_radius(aircraft().radius_about_origin);  // as the viewer's model load does (fit framing)
+    state.set_model_radius(
+        aircraft().radius_about_origin);  // as the viewer's model load does (fit framing)
     for (Method m :
          {Method::MatrixLerp, Method::FixedLerp, Method::AxisAngleLerp, Method::ExpMapLerp})
         ASSERT_TRUE(state.set_method_enabled(m, false));
@@ -131,14 +137,16 @@ TEST(PlanAgreement, TheWheelOnAFittedViewFixesTheAngleItShowsThenZooms) {
         ViewerState state;
         state.set_model_radius(aircraft().radius_about_origin);
         if (single) {
-            for (Method m : {Method::MatrixLerp, Method::FixedLerp, Method::AxisAngleLerp, Method::ExpMapLerp})
+            for (Method m :
+                 {Method::MatrixLerp, Method::FixedLerp, Method::AxisAngleLerp, Method::ExpMapLerp})
                 ASSERT_TRUE(state.set_method_enabled(m, false));
         }
         state.set_frame_size(single ? 1200 : 1283, single ? 400 : 611);
         ASSERT_EQ(state.scenario().observer.framing, Scenario::ObserverSettings::Framing::Fit);
         const Rect cell = state.viewport_cells().front().rect;
         const Mat4 fitted = state.stages_for(cell, Mat3::identity()).eye_to_clip;
-        const double distance = length(state.scenario().observer.eye - state.scenario().observer.coi);
+        const double distance =
+            length(state.scenario().observer.eye - state.scenario().observer.coi);
         state.zoom(0);
         EXPECT_EQ(state.scenario().observer.framing, Scenario::ObserverSettings::Framing::Fixed);
         // The same projection, up to the scalar the chapter's form puts in
@@ -146,9 +154,11 @@ TEST(PlanAgreement, TheWheelOnAFittedViewFixesTheAngleItShowsThenZooms) {
         const Mat4 fixed = state.stages_for(cell, Mat3::identity()).eye_to_clip;
         const double k = fitted(3, 2) / fixed(3, 2);
         for (int r = 0; r < 4; ++r)
-            for (int c = 0; c < 4; ++c) EXPECT_NEAR(k * fixed(r, c), fitted(r, c), 1e-12) << r << "," << c;
+            for (int c = 0; c < 4; ++c)
+                EXPECT_NEAR(k * fixed(r, c), fitted(r, c), 1e-12) << r << "," << c;
         state.zoom(3);
-        EXPECT_NEAR(length(state.scenario().observer.eye - state.scenario().observer.coi), distance * 0.729, 1e-9);
+        EXPECT_NEAR(length(state.scenario().observer.eye - state.scenario().observer.coi),
+                    distance * 0.729, 1e-9);
         expect_same_frame(state);
     }
 }
@@ -209,8 +219,9 @@ TEST(PlanAgreement, EveryPresetShowsTheWholeAircraftInEachCell) {
                 for (const scene::ViewportPlan& vp : plan_of(state).viewports) {
                     SCOPED_TRACE(name + " " + std::to_string(width) + "x" + std::to_string(height) +
                                  " t=" + std::to_string(t) + " " +
-                                 std::string(vp.curve ? sequence_method_id({*vp.curve, Method::Slerp})
-                                                                 : method_id(*vp.method)));
+                                 std::string(vp.curve
+                                                 ? sequence_method_id({*vp.curve, Method::Slerp})
+                                                 : method_id(*vp.method)));
                     double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
                     bool all_inside = true;
                     for (const Vec3& v : vertices) {

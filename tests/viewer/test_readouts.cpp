@@ -61,14 +61,16 @@ TEST(Plots, NiceCeilingsAreOneTwoTwoAndAHalfOrFiveTimesAPowerOfTen) {
 TEST(Plots, OneAxisPerQuantityForEveryMethodWithAFlatLineReadingAsFlat) {
     const Orientation k0 = spec("fixed:xyz:0,90,0"), k1 = spec("fixed:xyz:90,45,90");
     std::vector<MethodPlot> plots;
-    for (Method m : kFiveMethods) plots.push_back(method_plot(m, k0, k1, {}, 41));
+    for (Method m : kFiveMethods)
+        plots.push_back(method_plot(m, k0, k1, {}, 41));
     // Speed: from 0 up past every method's fastest, so slerp's constant
     // 45 deg per unit t sits in the middle of the axis, not on an edge.
     const PlotAxis speed = plot_axis(PlotQuantity::AngularSpeed, plots);
     EXPECT_EQ(speed.lo, 0);
     double fastest = 0;
     for (const MethodPlot& p : plots)
-        for (double v : p.angular_speed_deg) fastest = std::max(fastest, v);
+        for (double v : p.angular_speed_deg)
+            fastest = std::max(fastest, v);
     EXPECT_GE(speed.hi, fastest);
     EXPECT_LT(speed.hi, 2.5 * fastest);
     EXPECT_EQ(speed.ticks, (std::vector<double>{0, speed.hi / 2, speed.hi}));
@@ -90,14 +92,17 @@ TEST(Plots, OneAxisPerQuantityForEveryMethodWithAFlatLineReadingAsFlat) {
 }
 
 TEST(Plots, HoveringReadsTheValueAtAnyT) {
-    const MethodPlot p = method_plot(Method::MatrixLerp, spec("axis:0,1,0:90"), spec("axis:0,1,0:-90"), {}, 11);
+    const MethodPlot p =
+        method_plot(Method::MatrixLerp, spec("axis:0,1,0:90"), spec("axis:0,1,0:-90"), {}, 11);
     EXPECT_NEAR(plot_value_at(p, PlotQuantity::Determinant, 0.5), 0, 1e-15);
     EXPECT_NEAR(plot_value_at(p, PlotQuantity::Determinant, 0.0), 1, 1e-15);
     EXPECT_NEAR(plot_value_at(p, PlotQuantity::Determinant, -1), 1, 1e-15);  // held at the ends
     // Between samples 0.5 and 0.6: the line between their values.
-    EXPECT_NEAR(plot_value_at(p, PlotQuantity::Determinant, 0.55), 0.5 * (p.determinant[5] + p.determinant[6]), 1e-12);
+    EXPECT_NEAR(plot_value_at(p, PlotQuantity::Determinant, 0.55),
+                0.5 * (p.determinant[5] + p.determinant[6]), 1e-12);
     // Speed samples sit at the intervals' middles.
-    EXPECT_NEAR(plot_value_at(p, PlotQuantity::AngularSpeed, p.speed_t[3]), p.angular_speed_deg[3], 1e-12);
+    EXPECT_NEAR(plot_value_at(p, PlotQuantity::AngularSpeed, p.speed_t[3]), p.angular_speed_deg[3],
+                1e-12);
 }
 
 TEST(Readouts, MatrixLerpReportsItsNearestRotation) {

@@ -166,7 +166,8 @@ TEST(Export, AnEditedPresetIsNoLongerNamedAfterIt) {
     const Scenario s = state.exported_scenario();
     EXPECT_EQ(s.name, "gimbal-lock-edited");
     EXPECT_NE(s.description, description);
-    EXPECT_NE(s.description.find("Edited in attitude view from gimbal-lock"), std::string::npos) << s.description;
+    EXPECT_NE(s.description.find("Edited in attitude view from gimbal-lock"), std::string::npos)
+        << s.description;
     // Back as it was: the preset's own name again.
     state.reset();
     EXPECT_EQ(state.exported_scenario().name, "gimbal-lock");

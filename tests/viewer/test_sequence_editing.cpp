@@ -29,7 +29,8 @@ TEST(SequenceEditing, APresetsKeysAreTheViewersKeys) {
     ASSERT_EQ(state.key_count(), 4);
     for (int k = 0; k < 4; ++k) {
         EXPECT_EQ(state.key_time(k), double(k));
-        EXPECT_EQ(to_spec(state.key(k)), to_spec(state.scenario().keys.sequence[std::size_t(k)].key));
+        EXPECT_EQ(to_spec(state.key(k)),
+                  to_spec(state.scenario().keys.sequence[std::size_t(k)].key));
     }
     // t = 0.5 of a three-second sequence.
     EXPECT_EQ(state.current_time(), 1.5);
@@ -60,7 +61,8 @@ TEST(SequenceEditing, EditingAKeyKeepsTheEndsAndFromToTogether) {
 TEST(SequenceEditing, AddKeyAtTPutsTheSelectedMethodsResultThere) {
     ViewerState state = loop();
     state.playback().set_t(0.25);  // time 0.75, in segment 0
-    const Interpolated expected = state.sequence().value({Curve::Piecewise, state.selected_method()}, 0.75);
+    const Interpolated expected =
+        state.sequence().value({Curve::Piecewise, state.selected_method()}, 0.75);
     ASSERT_TRUE(state.add_key_at_t());
     ASSERT_EQ(state.key_count(), 5);
     EXPECT_EQ(state.key_time(1), 0.75);
@@ -134,8 +136,9 @@ TEST(SequenceEditing, CurvesTurnOnAndOffInTheirOrder) {
     EXPECT_FALSE(state.curve_enabled(Curve::Squad));
     state.set_curve_enabled(Curve::FixedCatmullRom, true);
     state.set_curve_enabled(Curve::Squad, true);
-    EXPECT_EQ(state.scenario().curves, (std::vector<Curve>{Curve::BezierSlerp, Curve::Squad, Curve::RotationSpline,
-                                                           Curve::FixedCatmullRom}));
+    EXPECT_EQ(state.scenario().curves,
+              (std::vector<Curve>{Curve::BezierSlerp, Curve::Squad, Curve::RotationSpline,
+                                  Curve::FixedCatmullRom}));
     state.set_curve_enabled(Curve::GltfCubicSpline, true);  // needs a file's tangents: not offered
     EXPECT_FALSE(state.curve_enabled(Curve::GltfCubicSpline));
     // Cells: the methods', then the curves'.
@@ -152,12 +155,16 @@ TEST(SequenceEditing, ReadoutsGiveEachCurveItsSegmentAndSpeed) {
     ASSERT_EQ(readouts.size(), 4u);  // slerp, bezier-slerp, squad, rotation-spline
     EXPECT_FALSE(readouts[0].curve);
     EXPECT_EQ(readouts[0].segment, 1u);
-    EXPECT_NEAR(readouts[0].angular_speed_deg, 120.0, 1e-9);  // piecewise slerp, K1 to K2 in one second
+    EXPECT_NEAR(readouts[0].angular_speed_deg, 120.0,
+                1e-9);  // piecewise slerp, K1 to K2 in one second
     EXPECT_EQ(readouts[0].degrees_from_slerp, 0.0);
     EXPECT_EQ(readouts[2].curve, Curve::Squad);
     const Sequence seq = state.sequence();
-    EXPECT_NEAR(readouts[2].angular_speed_deg,
-                Degrees(Radians(length(seq.sample({Curve::Squad, Method::Slerp}, 1.5).angular_velocity))).value, 1e-9);
+    EXPECT_NEAR(
+        readouts[2].angular_speed_deg,
+        Degrees(Radians(length(seq.sample({Curve::Squad, Method::Slerp}, 1.5).angular_velocity)))
+            .value,
+        1e-9);
     EXPECT_GT(readouts[2].degrees_from_slerp, 1.0);
 }
 
@@ -180,7 +187,7 @@ TEST(SequenceEditing, PlotsMarkTheKeysAndShowSlerpsJumpAndSquadsContinuity) {
     const MethodPlot& slerp = plots[0];
     const MethodPlot& squad = plots[2];
     const double before = 1.0 / 3.0 - 0.5 / 300, after = 1.0 / 3.0 + 0.5 / 300;
-    EXPECT_NEAR(speed_near(slerp, before), 90.0, 1e-6);   // degrees per second of the keys' time
+    EXPECT_NEAR(speed_near(slerp, before), 90.0, 1e-6);  // degrees per second of the keys' time
     EXPECT_NEAR(speed_near(slerp, after), 120.0, 1e-6);  // the jump at K1
     // Squad is C1 at K1: each side's speed, carried linearly to the key from
     // its two nearest intervals, meets the other's (slerp's sides do not).
@@ -202,7 +209,8 @@ TEST(SequenceEditing, PickingOnACurvesViewportNamesTheCurve) {
     const Rect& squad = cells[2].rect;
     ASSERT_EQ(cells[2].curve, Curve::Squad);
     // The origin of object space is at the centre of the aircraft: pick there.
-    const Mat3 m = state.sequence().value({Curve::Squad, Method::Slerp}, state.current_time()).matrix;
+    const Mat3 m =
+        state.sequence().value({Curve::Squad, Method::Slerp}, state.current_time()).matrix;
     const StageMatrices st = state.stages_for(squad, m);
     const Vec3 vertex{0, 0, 0};
     const PipelinePoint p = run_pipeline(st, {squad.width, squad.height}, vertex);
@@ -217,8 +225,8 @@ TEST(SequenceEditing, GimbalRingsFollowTheSegmentShown) {
     ViewerState state = loop();
     state.playback().set_t(0.5);  // time 1.5: halfway from K1 (0, 90, 0) to K2 (-90, 0, 0)
     const GimbalRings rings = state.current_gimbal_rings();
-    const GimbalRings expected =
-        gimbal_rings(fixed_lerp(state.key(1).fixed(AxisOrder::xyz()), state.key(2).fixed(AxisOrder::xyz()), 0.5));
+    const GimbalRings expected = gimbal_rings(fixed_lerp(
+        state.key(1).fixed(AxisOrder::xyz()), state.key(2).fixed(AxisOrder::xyz()), 0.5));
     EXPECT_EQ(rings.near_lock, expected.near_lock);
     ASSERT_EQ(rings.rings[0].points.size(), expected.rings[0].points.size());
     for (std::size_t i = 0; i < rings.rings[0].points.size(); ++i)

@@ -42,14 +42,19 @@ int main(int argc, char** argv) {
     for (int i = 1; i + 1 < argc; i += 2) {
         const int v = std::atoi(argv[i + 1]);
         if (v <= 0) {
-            std::fprintf(stderr, "attitude_bench_sequences: %s needs a whole number above 0\n", argv[i]);
+            std::fprintf(stderr, "attitude_bench_sequences: %s needs a whole number above 0\n",
+                         argv[i]);
             return 2;
         }
-        if (!std::strcmp(argv[i], "--rounds")) rounds = v;
-        else if (!std::strcmp(argv[i], "--samples")) samples = v;
-        else if (!std::strcmp(argv[i], "--keys")) key_count = std::max(2, v);
+        if (!std::strcmp(argv[i], "--rounds"))
+            rounds = v;
+        else if (!std::strcmp(argv[i], "--samples"))
+            samples = v;
+        else if (!std::strcmp(argv[i], "--keys"))
+            key_count = std::max(2, v);
         else {
-            std::fprintf(stderr, "usage: attitude_bench_sequences [--rounds N] [--samples N] [--keys N]\n");
+            std::fprintf(stderr,
+                         "usage: attitude_bench_sequences [--rounds N] [--samples N] [--keys N]\n");
             return 2;
         }
     }
@@ -67,14 +72,17 @@ int main(int argc, char** argv) {
     }
     std::vector<double> times(static_cast<std::size_t>(samples));
     std::uniform_real_distribution<double> when(keys.front().time, keys.back().time);
-    for (double& x : times) x = when(rng);
+    for (double& x : times)
+        x = when(rng);
 
     const auto build_start = Clock::now();
     const Sequence sequence(keys);
-    const double build_ms = std::chrono::duration<double, std::milli>(Clock::now() - build_start).count();
+    const double build_ms =
+        std::chrono::duration<double, std::milli>(Clock::now() - build_start).count();
 
     std::vector<Row> rows;
-    for (Method m : kFiveMethods) rows.push_back({{Curve::Piecewise, m}, {}, {}});
+    for (Method m : kFiveMethods)
+        rows.push_back({{Curve::Piecewise, m}, {}, {}});
     for (Curve c : kCurves)
         if (c != Curve::GltfCubicSpline) rows.push_back({{c}, {}, {}});
     double sink = 0;
@@ -82,24 +90,32 @@ int main(int argc, char** argv) {
         for (std::size_t k = 0; k < rows.size(); ++k) {
             Row& row = rows[(k + static_cast<std::size_t>(round)) % rows.size()];
             auto start = Clock::now();
-            for (double x : times) sink += sequence.value(row.method, x).quat.w;
+            for (double x : times)
+                sink += sequence.value(row.method, x).quat.w;
             row.value_s.push_back(std::chrono::duration<double>(Clock::now() - start).count());
             start = Clock::now();
-            for (double x : times) sink += sequence.sample(row.method, x).angular_velocity.x;
+            for (double x : times)
+                sink += sequence.sample(row.method, x).angular_velocity.x;
             row.sample_s.push_back(std::chrono::duration<double>(Clock::now() - start).count());
         }
     }
     const double slerp_value = median(rows[3].value_s), slerp_sample = median(rows[3].sample_s);
-    std::printf("%d keys, %d sample times, median of %d interleaved rounds; building the sequence (every curve's "
-                "precomputation, the rotation spline's Newton solve: %d iterations) took %.2f ms\n\n",
-                key_count, samples, rounds, sequence.spline_iterations(), build_ms);
-    std::printf("| method | orientation (s) | vs slerp | with angular velocity and acceleration (s) | vs slerp | derivatives |\n");
+    std::printf(
+        "%d keys, %d sample times, median of %d interleaved rounds; building the sequence (every "
+        "curve's "
+        "precomputation, the rotation spline's Newton solve: %d iterations) took %.2f ms\n\n",
+        key_count, samples, rounds, sequence.spline_iterations(), build_ms);
+    std::printf(
+        "| method | orientation (s) | vs slerp | with angular velocity and acceleration (s) | vs "
+        "slerp | derivatives |\n");
     std::printf("| --- | ---: | ---: | ---: | ---: | --- |\n");
     for (const Row& row : rows) {
         const double v = median(row.value_s), s = median(row.sample_s);
-        const bool analytic = sequence.sample(row.method, keys[1].time + 0.1).derivative == Derivative::Analytic;
-        std::printf("| %s | %.3f | %.2fx | %.3f | %.2fx | %s |\n", std::string(sequence_method_id(row.method)).c_str(), v,
-                    v / slerp_value, s, s / slerp_sample, analytic ? "analytic" : "7-point differences");
+        const bool analytic =
+            sequence.sample(row.method, keys[1].time + 0.1).derivative == Derivative::Analytic;
+        std::printf("| %s | %.3f | %.2fx | %.3f | %.2fx | %s |\n",
+                    std::string(sequence_method_id(row.method)).c_str(), v, v / slerp_value, s,
+                    s / slerp_sample, analytic ? "analytic" : "7-point differences");
     }
     std::printf("\n(checksum %.6g)\n", sink);
     return 0;

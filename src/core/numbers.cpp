@@ -168,9 +168,10 @@ std::string shortest(double value, NumberLayout layout) {
 }
 
 std::string shortest(float value, NumberLayout layout) {
-    if (!std::isfinite(value)) return not_finite(value);
+    const auto widened = static_cast<double>(value);  // exact: every float is a double
+    if (!std::isfinite(value)) return not_finite(widened);
     // Read as a float directly: through a double, a text can round twice.
-    return fewest_digits(value, layout,
+    return fewest_digits(widened, layout,
                          [value](const char* text) { return std::strtof(text, nullptr) == value; });
 }
 

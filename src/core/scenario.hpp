@@ -174,8 +174,8 @@ struct Scenario {
         // ("0.75pt", with image.dpi); none: 1.5 per 720 rows of the image,
         // at least 1.
         std::optional<double> line_width;
-        // What label_size and line_width are given in (last, so that the
-        // fields above keep their order for aggregate initialisation).
+        // What label_size and line_width are given in. (Set fields by name:
+        // positional initialisation of this struct breaks as fields join it.)
         SizeUnit label_size_unit = SizeUnit::Pixels;
         SizeUnit line_width_unit = SizeUnit::Pixels;
         // The fixed-angle method's viewport shows its angles as a gimbal

@@ -169,4 +169,7 @@ struct EmbeddedFigure {
 };
 Result<EmbeddedFigure> scenario_from_png(const std::string& path);
 
+// The presets' names, comma-separated, for shot's and view's --help.
+std::string preset_list_text();
+
 }  // namespace attitude::cli

@@ -202,6 +202,13 @@ Result<Scenario> starting_scenario(const std::string& scenario_file, const std::
     return bundled_comparison();
 }
 
+std::string preset_list_text() {
+    std::string names;
+    for (const auto& n : preset_names())
+        names += (names.empty() ? "" : ", ") + n;
+    return names;
+}
+
 CLI::App* add_shot_command(CLI::App& app, ShotArgs& a) {
     CLI::App* sub =
         app.add_subcommand("shot",
@@ -211,13 +218,7 @@ CLI::App* add_shot_command(CLI::App& app, ShotArgs& a) {
                     "a scenario file (docs/scenarios.md), by position or after --scenario as "
                     "interp and export take "
                     "it; default: the built-in defaults");
-    sub->add_option(
-        "--preset", a.preset, "one of the chapter's presets: " + [] {
-            std::string names;
-            for (const auto& n : preset_names())
-                names += (names.empty() ? "" : ", ") + n;
-            return names;
-        }());
+    sub->add_option("--preset", a.preset, "one of the chapter's presets: " + preset_list_text());
     sub->add_option("-o,--output", a.output,
                     "what to write, a new name or a regular file: a PNG (several frames: "
                     "OUT-0000.png, ..., or a "

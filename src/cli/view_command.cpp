@@ -42,13 +42,8 @@ CLI::App* add_view_command(CLI::App& app, ViewArgs& a) {
                     "a scenario file to start from (docs/scenarios.md), by position or after "
                     "--scenario; default: the "
                     "bundled comparison");
-    sub->add_option(
-        "--preset", a.preset, "start from one of the chapter's presets: " + [] {
-            std::string names;
-            for (const auto& n : preset_names())
-                names += (names.empty() ? "" : ", ") + n;
-            return names;
-        }());
+    sub->add_option("--preset", a.preset,
+                    "start from one of the chapter's presets: " + preset_list_text());
     sub->add_option("--set", a.sets,
                     "override a scenario field, KEY=VALUE (repeat), as for attitude shot");
     add_device_options(sub, a.device, kViewDevices);

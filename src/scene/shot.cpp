@@ -100,19 +100,22 @@ Scenario::ObserverSettings observer_at_shown_angle(const Scenario& scenario, dou
     return shown;
 }
 
+Result<bool> check_picked_vertex(const Scenario& scenario, const model::Model& model) {
+    const auto& vertex = scenario.overlays.picked_vertex;
+    if (!vertex || model_vertex(model, *vertex)) return true;
+    std::size_t count = 0;
+    for (const auto& primitive : model.primitives)
+        count += primitive.positions.size();
+    return error("overlays.picked_vertex: " + std::to_string(*vertex) +
+                 " is past the model's vertices (" + std::to_string(count) + ": 0 to " +
+                 std::to_string(count == 0 ? 0 : count - 1) + ")");
+}
+
 Result<Shot> Shot::create(const Scenario& scenario, ModelRef model) {
     if (!model.model) return error("internal error: a shot without a model");
     if (!scenario.roundoff && (!scenario.keys.from || !scenario.keys.to))
         return error("internal error: a shot of an incomplete scenario");
-    if (const auto& vertex = scenario.overlays.picked_vertex;
-        vertex && !model_vertex(*model.model, *vertex)) {
-        std::size_t count = 0;
-        for (const auto& primitive : model.model->primitives)
-            count += primitive.positions.size();
-        return error("overlays.picked_vertex: " + std::to_string(*vertex) +
-                     " is past the model's vertices (" + std::to_string(count) + ": 0 to " +
-                     std::to_string(count == 0 ? 0 : count - 1) + ")");
-    }
+    if (auto pick = check_picked_vertex(scenario, *model.model); !pick) return pick.error();
     Shot shot(scenario, std::move(model));
     if (scenario.roundoff) {
         shot.moon_ = moon_model(*shot.model_.model, OrbitSetup{}.moon_radius);

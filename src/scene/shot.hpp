@@ -32,6 +32,11 @@ Result<model::Model> load_scenario_model(const Scenario& scenario, const std::st
 // 'Tail' (its rotation channels turn 1 "Fin")".
 Result<bool> read_animation_keys(Scenario& scenario);
 
+// overlays.picked_vertex names a vertex of `model`, or is none; the message
+// names the field and the model's range. Shot::create checks it, and the
+// viewer when it opens a scenario.
+Result<bool> check_picked_vertex(const Scenario& scenario, const model::Model& model);
+
 // The interpolation frame at index `frame` (< the shot's image_count): a
 // grid shows every t at once; single and row layouts show the frame's own t.
 FrameSpec frame_spec(const Scenario& scenario, std::size_t frame);

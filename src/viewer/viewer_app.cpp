@@ -508,8 +508,15 @@ Result<bool> Viewer::load_model(const std::string& path, bool first) {
             object_triangles_.push_back(
                 {base + p.indices[i], base + p.indices[i + 1], base + p.indices[i + 2]});
     }
-    state_.clear_pick();
-    if (!first) say("opened " + path);
+    // A scenario's own pick stays with its model (the plan marks it); a
+    // model opened later clears it (its vertices are others).
+    if (first) {
+        if (auto pick = scene::check_picked_vertex(state_.scenario(), *model_.model); !pick)
+            return pick.error();
+    } else {
+        state_.clear_pick();
+        say("opened " + path);
+    }
     return true;
 }
 

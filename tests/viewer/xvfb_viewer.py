@@ -575,6 +575,30 @@ class ViewerMarks(ViewerHelpers, unittest.TestCase):
         self.assertGreater(differing_fraction(rgb_pixels(bare), shot, 2), 0.001, "F12 shows neither the pick nor the rings")
 
 
+    def test_a_scenarios_own_pick_is_kept_and_one_past_the_model_refused(self):
+        # Opening a scenario kept no pick before (the model's load cleared
+        # it), so the export of a figure with a cross lost the cross.
+        work = tempfile.mkdtemp(prefix="attitude-view-pick-")
+        try:
+            keys = {"from": "fixed:xyz:0,90,0", "to": "fixed:xyz:90,45,90"}
+            for vertex, status in ((100, 0), (999999, 2)):
+                path = os.path.join(work, f"pick-{vertex}.json")
+                with open(path, "w") as f:
+                    json.dump({"keys": keys, "overlays": {"picked_vertex": vertex}}, f)
+                out = os.path.join(work, f"out-{vertex}.json")
+                r = subprocess.run([ARGS.attitude, "view", "--backend", ARGS.backend, path, "--exit-after-frames", "3",
+                                    "--export-on-exit", out], capture_output=True, text=True, timeout=ARGS.timeout)
+                self.assertEqual(r.returncode, status, r.stderr)
+                if status == 0:
+                    with open(out) as f:
+                        self.assertEqual(json.load(f)["overlays"]["picked_vertex"], vertex)
+                else:
+                    self.assertIn("overlays.picked_vertex: 999999 is past the model's vertices", r.stderr)
+                    self.assertFalse(os.path.exists(out))
+        finally:
+            shutil.rmtree(work, ignore_errors=True)
+
+
 class ViewerDrop(ViewerHelpers, unittest.TestCase):
     """Opening a model: --drop PATH goes through the drop callback after the
     first frame (xdotool cannot send XDND)."""
